@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.16)
+# VTK (pulled in by PCLConfig) declares an MPI target that needs the C language.
+project(edgegrasp VERSION 0.1.0 LANGUAGES C CXX)
+
+option(EDGEGRASP_BUILD_APPS "Build the command-line applications" ON)
+option(EDGEGRASP_BUILD_TESTS "Build the unit and regression tests" ON)
+option(EDGEGRASP_BUILD_BENCHMARKS "Build the google-benchmark binary" ON)
+option(EDGEGRASP_KINECT "Build the live capture app against PCL's OpenNI2 grabber" ON)
+option(EDGEGRASP_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  message(STATUS "No build type given; building RelWithDebInfo (override with -DCMAKE_BUILD_TYPE)")
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(EdgegraspHelpers)
+include(GNUInstallDirs)
+
+find_package(PCL 1.13 REQUIRED COMPONENTS common io features filters sample_consensus
+                                           segmentation search kdtree)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_subdirectory(pcl_filters)
+add_subdirectory(src)
+if(EDGEGRASP_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+if(EDGEGRASP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(EDGEGRASP_BUILD_BENCHMARKS)
+  # add_subdirectory(benchmarks)
+endif()
+
+# --- install + package config ---------------------------------------------------------
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/edgegrasp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY pcl_filters/include/edgegrasp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT edgegraspTargets NAMESPACE edgegrasp::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/edgegrasp)
+configure_package_config_file(cmake/edgegraspConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/edgegraspConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/edgegrasp)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/edgegraspConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/edgegraspConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/edgegraspConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/edgegrasp)

@@ -1,0 +1,28 @@
+# Small, argument-checked helpers shared by every edgegrasp target.
+
+# edgegrasp_target_defaults(<target>): warnings, C++17, sanitizers when asked.
+function(edgegrasp_target_defaults target)
+  if(NOT TARGET ${target})
+    message(FATAL_ERROR "edgegrasp_target_defaults: '${target}' is not a target")
+  endif()
+  target_compile_features(${target} PUBLIC cxx_std_17)
+  set_target_properties(${target} PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter)
+  if(EDGEGRASP_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                             -fno-sanitize-recover=undefined)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+endfunction()
+
+# edgegrasp_add_app(<name> SOURCES ... LIBS ...)
+function(edgegrasp_add_app name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  if(NOT ARG_SOURCES)
+    message(FATAL_ERROR "edgegrasp_add_app(${name}): SOURCES is required")
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS})
+  edgegrasp_target_defaults(${name})
+  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endfunction()

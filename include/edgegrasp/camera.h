@@ -1,0 +1,51 @@
+/**
+ * \file camera.h
+ * \brief Pinhole intrinsics of an organized depth camera, presets, and their recovery from an
+ *        organized cloud.
+ */
+#pragma once
+
+#include <edgegrasp/filters/organized_xyz.h>
+
+#include <string>
+
+namespace edgegrasp {
+
+/** Pinhole model: u = fx·x/z + cx, v = fy·y/z + cy (pixels; x right, y down, z forward). */
+struct CameraIntrinsics {
+  int width = 640;
+  int height = 480;
+  double fx = 525.0;
+  double fy = 525.0;
+  double cx = 319.5;
+  double cy = 239.5;
+
+  /** Kinect v1 / OpenNI default at 640x480 (f = 525, mOSD's exact model). */
+  static CameraIntrinsics
+  kinectV1();
+  /** Kinect One (v2) depth camera at 512x424, f ≈ 365.5. */
+  static CameraIntrinsics
+  kinectOne();
+
+  /** Empty when valid, else one sentence naming the bad field. */
+  std::string
+  validate() const;
+};
+
+/** Result of recovering intrinsics from the points of an organized cloud. */
+struct IntrinsicsFit {
+  CameraIntrinsics intrinsics;
+  /** RMS reprojection residual over the points used (px). */
+  double rms_px = 0.0;
+  std::size_t points_used = 0;
+};
+
+/**
+ * Recover fx, cx (from u = fx·x/z + cx) and fy, cy (from v) by linear least squares over every
+ * valid point. Fails (false + error) with fewer than 16 valid points, or when the points do not
+ * spread over at least 2 columns and 2 rows.
+ */
+bool
+estimateIntrinsics(const filters::OrganizedXYZ& xyz, IntrinsicsFit& fit, std::string& error);
+
+} // namespace edgegrasp

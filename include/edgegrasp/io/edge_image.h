@@ -1,0 +1,32 @@
+/**
+ * \file edge_image.h
+ * \brief Colour pictures of edge maps (the first picture a user sees) and atomic PNG writes.
+ *
+ * Colours: DD red, DD occluded side orange, CD convex green, CD concave blue, NaN boundary
+ * grey, object-side ticks yellow, on a dimmed depth image (near = bright).
+ */
+#pragma once
+
+#include <edgegrasp/filters/organized_xyz.h>
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace edgegrasp {
+namespace io {
+
+/** BGR picture of the labels over the depth image. */
+cv::Mat
+renderEdgeImage(const filters::OrganizedXYZ& xyz,
+                const std::vector<std::uint32_t>& labels,
+                bool side_ticks);
+
+/** Write a PNG atomically; throws InputError naming the file on failure. */
+void
+writePng(const cv::Mat& image, const std::string& path);
+
+} // namespace io
+} // namespace edgegrasp

@@ -1,0 +1,17 @@
+# The PCL extension module: organized-cloud edge filters, templated on the point type and
+# explicitly instantiated for the common XYZ types (EDGEGRASP_NO_PRECOMPILE for others).
+add_library(edgegrasp_filters
+  src/edge_params.cpp
+  src/organized_edge_labeler.cpp
+  src/edge_type_filter.cpp)
+add_library(edgegrasp::filters ALIAS edgegrasp_filters)
+target_include_directories(edgegrasp_filters PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(edgegrasp_filters SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
+target_link_libraries(edgegrasp_filters PUBLIC pcl_common pcl_filters Eigen3::Eigen)
+set_target_properties(edgegrasp_filters PROPERTIES EXPORT_NAME filters)
+edgegrasp_target_defaults(edgegrasp_filters)
+install(TARGETS edgegrasp_filters EXPORT edgegraspTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

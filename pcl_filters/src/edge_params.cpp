@@ -1,0 +1,491 @@
+#include <edgegrasp/filters/edge_label.h>
+#include <edgegrasp/filters/edge_params.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace edgegrasp {
+namespace filters {
+
+namespace {
+
+inline float
+jumpThreshold(float z, const EdgeParams& p)
+{
+  return std::max(p.depth_jump_ratio * z, p.depth_jump_min_m);
+}
+
+std::string
+fieldError(const char* field, const std::string& expected, double got)
+{
+  std::ostringstream s;
+  s << "EdgeParams." << field << " must be " << expected << ", got " << got;
+  return s.str();
+}
+
+// 8-neighbour offsets, in (du, dv).
+constexpr int kDu8[8] = {1, 1, 0, -1, -1, -1, 0, 1};
+constexpr int kDv8[8] = {0, 1, 1, 1, 0, -1, -1, -1};
+// 4-neighbour offsets: right, down, left, up.
+constexpr int kDu4[4] = {1, 0, -1, 0};
+constexpr int kDv4[4] = {0, 1, 0, -1};
+
+// Separable "any set within Chebyshev radius r" dilation of a byte mask.
+void
+dilate(const std::vector<std::uint8_t>& in,
+       int w,
+       int h,
+       int r,
+       std::vector<std::uint8_t>& out)
+{
+  std::vector<std::uint8_t> tmp(in.size(), 0);
+  std::vector<int> prefix(static_cast<std::size_t>(std::max(w, h)) + 1);
+  for (int v = 0; v < h; ++v) {
+    const std::uint8_t* row = &in[static_cast<std::size_t>(v) * w];
+    prefix[0] = 0;
+    for (int u = 0; u < w; ++u)
+      prefix[u + 1] = prefix[u] + (row[u] ? 1 : 0);
+    for (int u = 0; u < w; ++u) {
+      const int a = std::max(0, u - r), b = std::min(w, u + r + 1);
+      tmp[static_cast<std::size_t>(v) * w + u] = (prefix[b] - prefix[a]) > 0;
+    }
+  }
+  out.assign(in.size(), 0);
+  for (int u = 0; u < w; ++u) {
+    prefix[0] = 0;
+    for (int v = 0; v < h; ++v)
+      prefix[v + 1] = prefix[v] + (tmp[static_cast<std::size_t>(v) * w + u] ? 1 : 0);
+    for (int v = 0; v < h; ++v) {
+      const int a = std::max(0, v - r), b = std::min(h, v + r + 1);
+      out[static_cast<std::size_t>(v) * w + u] = (prefix[b] - prefix[a]) > 0;
+    }
+  }
+}
+
+// Edge-preserving box mean of depth along rows then columns: only neighbours within the
+// jump threshold of the centre take part, so the mean never crosses a depth discontinuity.
+void
+smoothDepth(const std::vector<float>& z,
+            const std::vector<std::uint8_t>& valid,
+            int w,
+            int h,
+            int r,
+            const EdgeParams& p,
+            std::vector<float>& out)
+{
+  out = z;
+  if (r <= 0)
+    return;
+  std::vector<float> tmp(z.size());
+  for (int pass = 0; pass < 2; ++pass) {
+    const std::vector<float>& src = pass == 0 ? z : tmp;
+    std::vector<float>& dst = pass == 0 ? tmp : out;
+    const int step = pass == 0 ? 1 : w;
+    for (int v = 0; v < h; ++v) {
+      for (int u = 0; u < w; ++u) {
+        const std::size_t i = static_cast<std::size_t>(v) * w + u;
+        if (!valid[i]) {
+          dst[i] = src[i];
+          continue;
+        }
+        const int pos = pass == 0 ? u : v;
+        const int len = pass == 0 ? w : h;
+        const float zc = src[i];
+        const float t = jumpThreshold(zc, p);
+        float sum = 0.0f;
+        int cnt = 0;
+        for (int k = std::max(0, pos - r); k <= std::min(len - 1, pos + r); ++k) {
+          const std::size_t j = i + static_cast<std::ptrdiff_t>(k - pos) * step;
+          if (valid[j] && std::fabs(src[j] - zc) < t) {
+            sum += src[j];
+            ++cnt;
+          }
+        }
+        dst[i] = sum / static_cast<float>(cnt);
+      }
+    }
+  }
+}
+
+// Removes 8-connected components of `type` with fewer than min_px pixels.
+void
+removeSmallComponents(std::vector<std::uint32_t>& labels,
+                      int w,
+                      int h,
+                      std::uint32_t type,
+                      int min_px)
+{
+  if (min_px <= 1)
+    return;
+  std::vector<std::uint8_t> seen(labels.size(), 0);
+  std::vector<std::size_t> stack, comp;
+  for (std::size_t s = 0; s < labels.size(); ++s) {
+    if (seen[s] || !(labels[s] & type))
+      continue;
+    stack.assign(1, s);
+    comp.clear();
+    seen[s] = 1;
+    while (!stack.empty()) {
+      const std::size_t i = stack.back();
+      stack.pop_back();
+      comp.push_back(i);
+      const int u = static_cast<int>(i % w), v = static_cast<int>(i / w);
+      for (int k = 0; k < 8; ++k) {
+        const int uu = u + kDu8[k], vv = v + kDv8[k];
+        if (uu < 0 || vv < 0 || uu >= w || vv >= h)
+          continue;
+        const std::size_t j = static_cast<std::size_t>(vv) * w + uu;
+        if (!seen[j] && (labels[j] & type)) {
+          seen[j] = 1;
+          stack.push_back(j);
+        }
+      }
+    }
+    if (static_cast<int>(comp.size()) < min_px) {
+      std::uint32_t clear = type;
+      if (type == EDGE_DD)
+        clear |= EDGE_SHADOW | EDGE_SIDE_VALID | 0xFF00u;
+      for (std::size_t i : comp)
+        labels[i] &= ~clear;
+    }
+  }
+}
+
+} // namespace
+
+std::string
+EdgeParams::validate() const
+{
+  if (!(min_depth_m > 0.0f) || !std::isfinite(min_depth_m))
+    return fieldError("min_depth_m", "a finite depth > 0 m", min_depth_m);
+  if (!(max_depth_m > min_depth_m) || !std::isfinite(max_depth_m))
+    return fieldError("max_depth_m", "finite and > min_depth_m", max_depth_m);
+  if (border_px < 0 || border_px > 1000)
+    return fieldError("border_px", "in [0, 1000] px", border_px);
+  if (roi_u0 < 0 || roi_v0 < 0 || roi_width < 0 || roi_height < 0)
+    return fieldError("roi_u0/roi_v0/roi_width/roi_height", ">= 0 px",
+                      std::min(std::min(roi_u0, roi_v0), std::min(roi_width, roi_height)));
+  if (!(depth_jump_ratio > 0.0f && depth_jump_ratio < 1.0f))
+    return fieldError("depth_jump_ratio", "in (0, 1)", depth_jump_ratio);
+  if (!(depth_jump_min_m >= 0.0f && depth_jump_min_m < 1.0f))
+    return fieldError("depth_jump_min_m", "in [0, 1) m", depth_jump_min_m);
+  if (shadow_search_px < 0 || shadow_search_px > 200)
+    return fieldError("shadow_search_px", "in [0, 200] px", shadow_search_px);
+  if (smooth_radius_px < 0 || smooth_radius_px > 20)
+    return fieldError("smooth_radius_px", "in [0, 20] px", smooth_radius_px);
+  if (crease_step_px < 1 || crease_step_px > 50)
+    return fieldError("crease_step_px", "in [1, 50] px", crease_step_px);
+  if (!(crease_angle_deg > 0.0f && crease_angle_deg < 180.0f))
+    return fieldError("crease_angle_deg", "in (0, 180) deg", crease_angle_deg);
+  if (!(crease_low_angle_deg > 0.0f && crease_low_angle_deg <= crease_angle_deg))
+    return fieldError("crease_low_angle_deg", "in (0, crease_angle_deg] deg",
+                      crease_low_angle_deg);
+  if (!(crease_scale_ratio_max >= 1.0f && crease_scale_ratio_max <= 2.5f))
+    return fieldError("crease_scale_ratio_max", "in [1, 2.5]", crease_scale_ratio_max);
+  if (min_component_px < 0 || min_component_px > 100000)
+    return fieldError("min_component_px", "in [0, 100000] px", min_component_px);
+  return {};
+}
+
+std::string
+findInfinite(const OrganizedXYZ& xyz)
+{
+  for (std::size_t i = 0; i < xyz.size(); ++i) {
+    const char* axis = std::isinf(xyz.x[i])   ? "x"
+                       : std::isinf(xyz.y[i]) ? "y"
+                       : std::isinf(xyz.z[i]) ? "z"
+                                              : nullptr;
+    if (axis) {
+      std::ostringstream s;
+      s << "point " << i << " (u " << i % xyz.width << ", v " << i / xyz.width
+        << ") has an infinite " << axis << "; missing depth must be NaN";
+      return s.str();
+    }
+  }
+  return {};
+}
+
+bool
+labelEdges(const OrganizedXYZ& xyz,
+           const EdgeParams& p,
+           std::vector<std::uint32_t>& labels,
+           std::string& error)
+{
+  labels.clear();
+  const int w = xyz.width, h = xyz.height;
+  const std::size_t n = xyz.size();
+  if (w <= 0 || h <= 0 || xyz.x.size() != n || xyz.y.size() != n || xyz.z.size() != n) {
+    error = "x/y/z arrays do not match width x height";
+    return false;
+  }
+  if (w < 3 || h < 3) {
+    std::ostringstream s;
+    s << "organized frame of " << w << " x " << h
+      << " is too small: edge labelling needs at least 3 x 3 pixels";
+    error = s.str();
+    return false;
+  }
+  error = p.validate();
+  if (!error.empty())
+    return false;
+  error = findInfinite(xyz);
+  if (!error.empty())
+    return false;
+
+  const int u_end = p.roi_width > 0 ? std::min(w, p.roi_u0 + p.roi_width) : w;
+  const int v_end = p.roi_height > 0 ? std::min(h, p.roi_v0 + p.roi_height) : h;
+  std::vector<std::uint8_t> valid(n, 0);
+  const std::vector<float>& z = xyz.z;
+  std::size_t n_valid = 0;
+  for (int v = p.roi_v0; v < v_end; ++v)
+    for (int u = p.roi_u0; u < u_end; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      if (xyz.finite(i) && z[i] >= p.min_depth_m && z[i] <= p.max_depth_m) {
+        valid[i] = 1;
+        ++n_valid;
+      }
+    }
+  labels.assign(n, 0u);
+  if (n_valid == 0)
+    return true;
+
+  // --- DD: scale-aware jump between 4-neighbours; the nearer pixel is the object side.
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      if (!valid[i])
+        continue;
+      for (int k = 0; k < 2; ++k) {
+        const int uu = u + kDu4[k], vv = v + kDv4[k];
+        if (uu >= w || vv >= h)
+          continue;
+        const std::size_t j = static_cast<std::size_t>(vv) * w + uu;
+        if (!valid[j])
+          continue;
+        const float d = z[j] - z[i];
+        const float t = jumpThreshold(std::min(z[i], z[j]), p);
+        if (d > t) {
+          labels[i] |= EDGE_DD;
+          labels[j] |= EDGE_DD_OCCLUDED;
+        }
+        else if (d < -t) {
+          labels[j] |= EDGE_DD;
+          labels[i] |= EDGE_DD_OCCLUDED;
+        }
+      }
+    }
+
+  // --- Missing depth: a shadow when a farther surface lies across the gap, else NaN boundary.
+  std::vector<std::uint8_t> shadow_dirs(n, 0);
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      if (!valid[i])
+        continue;
+      bool borders_gap = false;
+      for (int k = 0; k < 4; ++k) {
+        const int uu = u + kDu4[k], vv = v + kDv4[k];
+        if (uu < 0 || vv < 0 || uu >= w || vv >= h)
+          continue;
+        if (valid[static_cast<std::size_t>(vv) * w + uu])
+          continue;
+        borders_gap = true;
+        const float t = jumpThreshold(z[i], p);
+        for (int s = 2; s <= p.shadow_search_px; ++s) {
+          const int ru = u + s * kDu4[k], rv = v + s * kDv4[k];
+          if (ru < 0 || rv < 0 || ru >= w || rv >= h)
+            break;
+          const std::size_t r = static_cast<std::size_t>(rv) * w + ru;
+          if (!valid[r])
+            continue;
+          if (z[r] - z[i] > t)
+            shadow_dirs[i] |= static_cast<std::uint8_t>(1u << k);
+          break;
+        }
+      }
+      if (shadow_dirs[i])
+        labels[i] |= EDGE_DD | EDGE_SHADOW;
+      else if (borders_gap && !(labels[i] & EDGE_DD))
+        labels[i] |= EDGE_NAN_BOUNDARY;
+    }
+
+  // --- Object side of every DD pixel: away from farther 8-neighbours and shadow gaps.
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      if (!(labels[i] & EDGE_DD))
+        continue;
+      labels[i] &= ~(EDGE_DD_OCCLUDED | EDGE_NAN_BOUNDARY);
+      const float t = jumpThreshold(z[i], p);
+      float su = 0.0f, sv = 0.0f;
+      for (int k = 0; k < 8; ++k) {
+        const int uu = u + kDu8[k], vv = v + kDv8[k];
+        if (uu < 0 || vv < 0 || uu >= w || vv >= h)
+          continue;
+        const std::size_t j = static_cast<std::size_t>(vv) * w + uu;
+        if (valid[j] && z[j] - z[i] > t) {
+          const float norm = (kDu8[k] != 0 && kDv8[k] != 0) ? 0.70710678f : 1.0f;
+          su -= kDu8[k] * norm;
+          sv -= kDv8[k] * norm;
+        }
+      }
+      for (int k = 0; k < 4; ++k)
+        if (shadow_dirs[i] & (1u << k)) {
+          su -= kDu4[k];
+          sv -= kDv4[k];
+        }
+      labels[i] = withObjectSide(labels[i], su, sv);
+    }
+
+  // --- CD: bend angle between 3D chords of the smoothed surface, away from DD and gaps.
+  const int s = p.crease_step_px;
+  std::vector<float> zs;
+  smoothDepth(z, valid, w, h, p.smooth_radius_px, p, zs);
+  std::vector<std::uint8_t> blocked(n), near_block;
+  for (std::size_t i = 0; i < n; ++i)
+    blocked[i] =
+        !valid[i] || (labels[i] & (EDGE_DD | EDGE_DD_OCCLUDED | EDGE_NAN_BOUNDARY));
+  dilate(blocked, w, h, s, near_block);
+  std::vector<float> px(n), py(n), pz(n);
+  for (std::size_t i = 0; i < n; ++i)
+    if (valid[i]) {
+      const float scale = zs[i] / z[i];
+      px[i] = xyz.x[i] * scale;
+      py[i] = xyz.y[i] * scale;
+      pz[i] = zs[i];
+    }
+  std::vector<float> bend_cos(n, 1.0f);
+  std::vector<std::uint8_t> bend_dir(n, 0), convex(n, 0);
+  const int du_dir[4] = {1, 0, 1, 1};
+  const int dv_dir[4] = {0, 1, 1, -1};
+  for (int v = s; v < h - s; ++v)
+    for (int u = s; u < w - s; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      if (near_block[i])
+        continue;
+      float best = 1.0f;
+      int best_k = 0;
+      bool best_convex = false;
+      for (int k = 0; k < 4; ++k) {
+        const std::ptrdiff_t off =
+            static_cast<std::ptrdiff_t>(dv_dir[k]) * s * w + du_dir[k] * s;
+        const std::size_t a = i - off, b = i + off;
+        const float ax = px[i] - px[a], ay = py[i] - py[a], az = pz[i] - pz[a];
+        const float bx = px[b] - px[i], by = py[b] - py[i], bz = pz[b] - pz[i];
+        const float na = ax * ax + ay * ay + az * az, nb = bx * bx + by * by + bz * bz;
+        if (na <= 0.0f || nb <= 0.0f)
+          continue;
+        const float c = (ax * bx + ay * by + az * bz) / std::sqrt(na * nb);
+        if (c < best) {
+          best = c;
+          best_k = k;
+          // Convex when the chord midpoint lies farther along the viewing ray than p.
+          const float mx = 0.5f * (px[a] + px[b]) - px[i];
+          const float my = 0.5f * (py[a] + py[b]) - py[i];
+          const float mz = 0.5f * (pz[a] + pz[b]) - pz[i];
+          best_convex = (mx * px[i] + my * py[i] + mz * pz[i]) > 0.0f;
+        }
+      }
+      bend_cos[i] = best;
+      bend_dir[i] = static_cast<std::uint8_t>(best_k);
+      convex[i] = best_convex;
+    }
+  const float deg = 3.14159265f / 180.0f;
+  const float cos_high = std::cos(p.crease_angle_deg * deg);
+  const float cos_low = std::cos(p.crease_low_angle_deg * deg);
+  // Bend cosine along direction k at step t; 2 (never a crease) when a sample is unusable.
+  auto bendAt = [&](std::size_t i, int k, int t) -> float {
+    const int u = static_cast<int>(i % w), v = static_cast<int>(i / w);
+    const int ua = u - t * du_dir[k], va = v - t * dv_dir[k];
+    const int ub = u + t * du_dir[k], vb = v + t * dv_dir[k];
+    if (ua < 0 || ub < 0 || ua >= w || ub >= w || va < 0 || vb < 0 || va >= h || vb >= h)
+      return 2.0f;
+    const std::size_t a = static_cast<std::size_t>(va) * w + ua;
+    const std::size_t b = static_cast<std::size_t>(vb) * w + ub;
+    if (!valid[a] || !valid[b])
+      return 2.0f;
+    const float ax = px[i] - px[a], ay = py[i] - py[a], az = pz[i] - pz[a];
+    const float bx = px[b] - px[i], by = py[b] - py[i], bz = pz[b] - pz[i];
+    const float na = ax * ax + ay * ay + az * az, nb = bx * bx + by * by + bz * bz;
+    if (na <= 0.0f || nb <= 0.0f)
+      return 2.0f;
+    return (ax * bx + ay * by + az * bz) / std::sqrt(na * nb);
+  };
+  // Candidates: bend at step s above the low threshold, and a crease rather than a smooth
+  // bend: a smooth surface (a cylinder near its silhouette) bends about twice as much over
+  // twice the baseline, a crease about as much. Localization uses the finer step s/2, whose
+  // response peaks within a pixel of the crease.
+  const int s_fine = std::max(1, s / 2);
+  std::vector<float> fine_cos(n, 2.0f);
+  for (int v = s; v < h - s; ++v)
+    for (int u = s; u < w - s; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      const float c = bend_cos[i];
+      if (c > cos_low)
+        continue;
+      const int k = bend_dir[i];
+      const float c2 = bendAt(i, k, 2 * s);
+      if (c2 <= 1.0f) {
+        const float a1 = std::acos(std::max(-1.0f, c)), a2 = std::acos(std::max(-1.0f, c2));
+        const std::size_t a = i - (static_cast<std::ptrdiff_t>(dv_dir[k]) * 2 * s * w +
+                                   du_dir[k] * 2 * s);
+        const std::size_t b = i + (static_cast<std::ptrdiff_t>(dv_dir[k]) * 2 * s * w +
+                                   du_dir[k] * 2 * s);
+        const bool same_surface = !(labels[a] & (EDGE_DD | EDGE_DD_OCCLUDED)) &&
+                                  !(labels[b] & (EDGE_DD | EDGE_DD_OCCLUDED));
+        if (same_surface && a2 > p.crease_scale_ratio_max * a1)
+          continue;
+      }
+      const float cf = bendAt(i, k, s_fine);
+      fine_cos[i] = cf <= 1.0f ? cf : c;
+    }
+  // Non-maximum suppression across the crease, then hysteresis from the strong pixels.
+  std::vector<std::uint8_t> cand(n, 0); // 1 weak, 2 strong
+  std::vector<std::size_t> stack;
+  for (int v = s; v < h - s; ++v)
+    for (int u = s; u < w - s; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      const float c = fine_cos[i];
+      if (c > 1.0f)
+        continue;
+      const int k = bend_dir[i];
+      const std::ptrdiff_t off = static_cast<std::ptrdiff_t>(dv_dir[k]) * w + du_dir[k];
+      if (!(c <= fine_cos[i + off] && c < fine_cos[i - off]))
+        continue;
+      cand[i] = bend_cos[i] <= cos_high ? 2 : 1;
+      if (cand[i] == 2)
+        stack.push_back(i);
+    }
+  while (!stack.empty()) {
+    const std::size_t i = stack.back();
+    stack.pop_back();
+    labels[i] |= convex[i] ? EDGE_CD_CONVEX : EDGE_CD_CONCAVE;
+    const int u = static_cast<int>(i % w), v = static_cast<int>(i / w);
+    for (int k = 0; k < 8; ++k) {
+      const int uu = u + kDu8[k], vv = v + kDv8[k];
+      if (uu < 0 || vv < 0 || uu >= w || vv >= h)
+        continue;
+      const std::size_t j = static_cast<std::size_t>(vv) * w + uu;
+      if (cand[j] == 1) {
+        cand[j] = 2;
+        stack.push_back(j);
+      }
+    }
+  }
+
+  // --- Clean: drop specks, then erase the border band.
+  removeSmallComponents(labels, w, h, EDGE_DD, p.min_component_px);
+  removeSmallComponents(labels, w, h, EDGE_CD_CONVEX, p.min_component_px);
+  removeSmallComponents(labels, w, h, EDGE_CD_CONCAVE, p.min_component_px);
+  if (p.border_px > 0)
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u)
+        if (u < p.border_px || v < p.border_px || u >= w - p.border_px ||
+            v >= h - p.border_px)
+          labels[static_cast<std::size_t>(v) * w + u] = 0u;
+  return true;
+}
+
+} // namespace filters
+} // namespace edgegrasp

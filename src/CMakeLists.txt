@@ -1,0 +1,37 @@
+# Core library: camera model, synthetic scenes, grasp planner. No IO/visualization headers.
+add_library(edgegrasp_core
+  core/camera.cpp
+  synth/scene.cpp)
+add_library(edgegrasp::core ALIAS edgegrasp_core)
+target_include_directories(edgegrasp_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(edgegrasp_core PUBLIC edgegrasp_filters Eigen3::Eigen
+                                     PRIVATE pcl_sample_consensus pcl_search pcl_kdtree)
+set_target_properties(edgegrasp_core PROPERTIES EXPORT_NAME core)
+edgegrasp_target_defaults(edgegrasp_core)
+
+# IO library: PCD frames, strict YAML profiles and scenes, JSON, pictures. Depends on core.
+add_library(edgegrasp_io
+  io/strict_yaml.cpp
+  io/scene_yaml.cpp
+  io/cloud_io.cpp
+  io/edge_image.cpp)
+add_library(edgegrasp::io ALIAS edgegrasp_io)
+target_link_libraries(edgegrasp_io PUBLIC edgegrasp_core yaml-cpp opencv_core
+                                   PRIVATE pcl_io opencv_imgproc opencv_imgcodecs)
+target_include_directories(edgegrasp_io SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+set_target_properties(edgegrasp_io PROPERTIES EXPORT_NAME io)
+edgegrasp_target_defaults(edgegrasp_io)
+
+# Command-line front ends as functions, so tests can drive them in-process.
+find_package(CLI11 REQUIRED)
+add_library(edgegrasp_cli STATIC
+  cli/synth_cli.cpp
+  cli/edges_cli.cpp)
+target_link_libraries(edgegrasp_cli PUBLIC edgegrasp_io PRIVATE CLI11::CLI11)
+edgegrasp_target_defaults(edgegrasp_cli)
+
+install(TARGETS edgegrasp_core edgegrasp_io EXPORT edgegraspTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

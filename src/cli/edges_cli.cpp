@@ -1,0 +1,72 @@
+#include <edgegrasp/cli/cli.h>
+#include <edgegrasp/filters/edge_label.h>
+#include <edgegrasp/filters/edge_params.h>
+#include <edgegrasp/io/cloud_io.h>
+#include <edgegrasp/io/config_error.h>
+#include <edgegrasp/io/edge_image.h>
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <iostream>
+
+namespace edgegrasp {
+namespace cli {
+
+int
+runEdges(int argc, char** argv)
+{
+  CLI::App app{"Label depth- and curvature-discontinuity edges of an organized PCD."};
+  std::string in_path, out_path, png_path;
+  bool ticks = false;
+  filters::EdgeParams p;
+  app.add_option("input", in_path, "organized PCD")->required();
+  app.add_option("-o,--output", out_path, "PCD to write: the input plus a uint32 edge_label "
+                                          "field (see edge_label.h)")
+      ->required();
+  app.add_option("--png", png_path, "also write a colour picture of the edge map");
+  app.add_flag("--ticks", ticks, "draw object-side ticks on DD edges in the picture");
+  app.add_option("--depth-jump-ratio", p.depth_jump_ratio, "DD jump threshold as a fraction "
+                                                           "of depth")
+      ->capture_default_str();
+  app.add_option("--crease-angle-deg", p.crease_angle_deg, "CD seed bend angle (deg)")
+      ->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    const io::Frame frame = io::loadFrame(in_path);
+    std::vector<std::uint32_t> labels;
+    std::string error;
+    const auto t0 = std::chrono::steady_clock::now();
+    if (!filters::labelEdges(frame.xyz, p, labels, error))
+      throw io::InputError(in_path + ": " + error);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+            .count();
+    io::saveWithEdgeLabels(frame, labels, out_path);
+    if (!png_path.empty())
+      io::writePng(io::renderEdgeImage(frame.xyz, labels, ticks), png_path);
+    std::size_t count[5] = {0, 0, 0, 0, 0};
+    for (std::uint32_t l : labels)
+      for (std::uint32_t t :
+           {filters::EDGE_DD, filters::EDGE_DD_OCCLUDED, filters::EDGE_CD_CONVEX,
+            filters::EDGE_CD_CONCAVE, filters::EDGE_NAN_BOUNDARY})
+        if (l & t)
+          ++count[filters::edgeTypeIndex(t)];
+    std::cout << "wrote " << out_path << ": DD " << count[0] << ", DD occluded " << count[1]
+              << ", CD convex " << count[2] << ", CD concave " << count[3]
+              << ", NaN boundary " << count[4] << " px in " << ms << " ms\n";
+    if (!png_path.empty())
+      std::cout << "edge picture: " << png_path << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "edgegrasp_edges: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+} // namespace cli
+} // namespace edgegrasp

@@ -1,0 +1,127 @@
+#include <edgegrasp/io/scene_yaml.h>
+#include <edgegrasp/io/strict_yaml.h>
+
+#include <cmath>
+
+namespace edgegrasp {
+namespace io {
+
+namespace {
+
+Eigen::Vector3d
+vec3(StrictMap& m, const std::string& key, double lim)
+{
+  const std::vector<double> v = m.numbers(key, 3);
+  for (double x : v)
+    if (std::fabs(x) > lim)
+      throw InputError(m.where(key) + ": coordinates must be within ±" + std::to_string(lim) +
+                       " m");
+  return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
+} // namespace
+
+CameraIntrinsics
+readCameraMap(StrictMap& cam);
+
+CameraIntrinsics
+readCameraMap(StrictMap& cam)
+{
+  if (cam.has("preset")) {
+    const std::string preset = cam.text("preset");
+    cam.done();
+    if (preset == "kinect_v1")
+      return CameraIntrinsics::kinectV1();
+    if (preset == "kinect_one")
+      return CameraIntrinsics::kinectOne();
+    throw InputError(cam.where("preset") + ": expected kinect_v1 or kinect_one, got '" +
+                     preset + "'");
+  }
+  CameraIntrinsics k;
+  k.width = cam.integer("width", 3, 16384);
+  k.height = cam.integer("height", 3, 16384);
+  k.fx = cam.number("fx", 1.0, 1e5);
+  k.fy = cam.number("fy", 1.0, 1e5);
+  k.cx = cam.number("cx", -1e5, 1e5);
+  k.cy = cam.number("cy", -1e5, 1e5);
+  cam.done();
+  return k;
+}
+
+synth::Scene
+loadScene(const std::string& path)
+{
+  StrictMap root(loadYamlFile(path), path, "");
+  synth::Scene s;
+  {
+    StrictMap cam = root.map("camera");
+    s.camera = readCameraMap(cam);
+  }
+  {
+    StrictMap pose = root.map("camera_pose");
+    s.camera_position = vec3(pose, "position", 100.0);
+    s.look_at = vec3(pose, "look_at", 100.0);
+    pose.done();
+  }
+  {
+    StrictMap t = root.map("table", true);
+    const bool yes = true;
+    s.table = t.boolean("enabled", &yes);
+    const double h0 = 0.0;
+    s.table_height_m = t.number("height_m", -100, 100, &h0);
+    const std::vector<double> size0 = {1.2, 0.9};
+    const std::vector<double> size = t.numbers("size_m", 2, &size0);
+    if (!(size[0] > 0 && size[1] > 0))
+      throw InputError(t.where("size_m") + ": both sizes must be > 0 m");
+    s.table_size_m = Eigen::Vector2d(size[0], size[1]);
+    t.done();
+  }
+  {
+    StrictMap nm = root.map("noise", true);
+    synth::Noise& n = s.noise;
+    const synth::Noise d;
+    n.enabled = nm.boolean("enabled", &d.enabled);
+    const int seed0 = 1;
+    n.seed = static_cast<std::uint32_t>(nm.integer("seed", 0, 2147483647, &seed0));
+    n.axial_scale = nm.number("axial_scale", 0, 100, &d.axial_scale);
+    n.inverse_depth_step = nm.number("inverse_depth_step", 0, 1, &d.inverse_depth_step);
+    n.grazing_limit_deg = nm.number("grazing_limit_deg", 1, 90, &d.grazing_limit_deg);
+    n.projector_baseline_m = nm.number("projector_baseline_m", 0, 1, &d.projector_baseline_m);
+    n.dropout_probability = nm.number("dropout_probability", 0, 1, &d.dropout_probability);
+    nm.done();
+  }
+  for (StrictMap& o : root.maps("objects")) {
+    synth::Primitive p;
+    const std::string type = o.text("type");
+    p.center = vec3(o, "center", 100.0);
+    const double zero = 0.0;
+    p.yaw_rad = o.number("yaw_deg", -3600, 3600, &zero) * M_PI / 180.0;
+    if (type == "box") {
+      p.type = synth::Primitive::Type::Box;
+      p.size = vec3(o, "size", 10.0);
+      if ((p.size.array() <= 0).any())
+        throw InputError(o.where("size") + ": box extents must be > 0 m");
+    }
+    else if (type == "cylinder") {
+      p.type = synth::Primitive::Type::Cylinder;
+      p.size = Eigen::Vector3d(o.number("radius", 1e-4, 10), 0, o.number("height", 1e-4, 10));
+    }
+    else if (type == "sphere") {
+      p.type = synth::Primitive::Type::Sphere;
+      p.size = Eigen::Vector3d(o.number("radius", 1e-4, 10), 0, 0);
+    }
+    else
+      throw InputError(o.where("type") + ": expected box, cylinder or sphere, got '" + type +
+                       "'");
+    o.done();
+    s.objects.push_back(p);
+  }
+  root.done();
+  const std::string bad = s.validate();
+  if (!bad.empty())
+    throw InputError(path + ": " + bad);
+  return s;
+}
+
+} // namespace io
+} // namespace edgegrasp

@@ -1,0 +1,222 @@
+#include <edgegrasp/io/strict_yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <optional>
+#include <sstream>
+
+namespace edgegrasp {
+namespace io {
+
+namespace {
+std::string
+scalarText(const YAML::Node& n)
+{
+  if (n.IsScalar())
+    return "'" + n.Scalar() + "'";
+  if (n.IsSequence())
+    return "a sequence";
+  if (n.IsMap())
+    return "a mapping";
+  return "nothing";
+}
+} // namespace
+
+YAML::Node
+loadYamlFile(const std::string& path)
+{
+  std::ifstream in(path);
+  if (!in)
+    throw InputError(path + ": cannot open file");
+  try {
+    YAML::Node root = YAML::LoadFile(path);
+    if (!root.IsMap())
+      throw InputError(path + ": expected a YAML mapping at the top level");
+    return root;
+  } catch (const YAML::Exception& e) {
+    throw InputError(path + ": invalid YAML at line " + std::to_string(e.mark.line + 1) +
+                     ": " + e.msg);
+  }
+}
+
+StrictMap::StrictMap(const YAML::Node& node, std::string file, std::string path)
+: node_(node), file_(std::move(file)), path_(std::move(path))
+{
+  if (!node_.IsMap())
+    throw InputError(file_ + ": key '" + path_ + "': expected a mapping, got " +
+                     scalarText(node_));
+  std::set<std::string> seen;
+  for (const auto& kv : node_) {
+    const std::string k = kv.first.as<std::string>();
+    if (!seen.insert(k).second)
+      throw InputError(where(k) + ": duplicate key");
+  }
+}
+
+std::string
+StrictMap::where(const std::string& key) const
+{
+  return file_ + ": key '" + (path_.empty() ? key : path_ + "." + key) + "'";
+}
+
+bool
+StrictMap::has(const std::string& key) const
+{
+  for (const auto& kv : node_)
+    if (kv.first.as<std::string>() == key)
+      return true;
+  return false;
+}
+
+std::optional<YAML::Node>
+StrictMap::find(const std::string& key, bool required)
+{
+  read_.insert(key);
+  for (auto it = node_.begin(); it != node_.end(); ++it)
+    if (it->first.as<std::string>() == key)
+      return it->second;
+  if (required)
+    throw InputError(where(key) + ": missing (required)");
+  return std::nullopt;
+}
+
+double
+StrictMap::number(const std::string& key, double lo, double hi, const double* fallback)
+{
+  const std::optional<YAML::Node> n = find(key, fallback == nullptr);
+  if (!n)
+    return *fallback;
+  double v = 0;
+  bool ok = n->IsScalar();
+  if (ok) {
+    try {
+      std::size_t used = 0;
+      v = std::stod(n->Scalar(), &used);
+      ok = used == n->Scalar().size() && std::isfinite(v);
+    } catch (...) {
+      ok = false;
+    }
+  }
+  std::ostringstream range;
+  range << "a number in [" << lo << ", " << hi << "]";
+  if (!ok)
+    throw InputError(where(key) + ": expected " + range.str() + ", got " + scalarText(*n));
+  if (v < lo || v > hi)
+    throw InputError(where(key) + ": expected " + range.str() + ", got " + n->Scalar());
+  return v;
+}
+
+int
+StrictMap::integer(const std::string& key, int lo, int hi, const int* fallback)
+{
+  const std::optional<YAML::Node> n = find(key, fallback == nullptr);
+  if (!n)
+    return *fallback;
+  long v = 0;
+  bool ok = n->IsScalar();
+  if (ok) {
+    try {
+      std::size_t used = 0;
+      v = std::stol(n->Scalar(), &used);
+      ok = used == n->Scalar().size();
+    } catch (...) {
+      ok = false;
+    }
+  }
+  const std::string range =
+      "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  if (!ok)
+    throw InputError(where(key) + ": expected " + range + ", got " + scalarText(*n));
+  if (v < lo || v > hi)
+    throw InputError(where(key) + ": expected " + range + ", got " + n->Scalar());
+  return static_cast<int>(v);
+}
+
+bool
+StrictMap::boolean(const std::string& key, const bool* fallback)
+{
+  const std::optional<YAML::Node> n = find(key, fallback == nullptr);
+  if (!n)
+    return *fallback;
+  if (n->IsScalar()) {
+    const std::string& s = n->Scalar();
+    if (s == "true")
+      return true;
+    if (s == "false")
+      return false;
+  }
+  throw InputError(where(key) + ": expected true or false, got " + scalarText(*n));
+}
+
+std::string
+StrictMap::text(const std::string& key, const std::string* fallback)
+{
+  const std::optional<YAML::Node> n = find(key, fallback == nullptr);
+  if (!n)
+    return *fallback;
+  if (!n->IsScalar())
+    throw InputError(where(key) + ": expected a string, got " + scalarText(*n));
+  return n->Scalar();
+}
+
+std::vector<double>
+StrictMap::numbers(const std::string& key, std::size_t count, const std::vector<double>* fallback)
+{
+  const std::optional<YAML::Node> n = find(key, fallback == nullptr);
+  if (!n)
+    return *fallback;
+  const std::string expect = "expected a sequence of " + std::to_string(count) + " numbers";
+  if (!n->IsSequence() || n->size() != count)
+    throw InputError(where(key) + ": " + expect + ", got " + scalarText(*n));
+  std::vector<double> out;
+  for (const auto& e : *n) {
+    try {
+      std::size_t used = 0;
+      const double v = std::stod(e.Scalar(), &used);
+      if (!e.IsScalar() || used != e.Scalar().size() || !std::isfinite(v))
+        throw InputError("");
+      out.push_back(v);
+    } catch (...) {
+      throw InputError(where(key) + ": " + expect + ", got element " + scalarText(e));
+    }
+  }
+  return out;
+}
+
+StrictMap
+StrictMap::map(const std::string& key, bool optional)
+{
+  const std::optional<YAML::Node> n = find(key, !optional);
+  const std::string sub = path_.empty() ? key : path_ + "." + key;
+  if (!n)
+    return StrictMap(YAML::Node(YAML::NodeType::Map), file_, sub);
+  return StrictMap(*n, file_, sub);
+}
+
+std::vector<StrictMap>
+StrictMap::maps(const std::string& key, bool optional)
+{
+  const std::optional<YAML::Node> n = find(key, !optional);
+  std::vector<StrictMap> out;
+  if (!n)
+    return out;
+  if (!n->IsSequence())
+    throw InputError(where(key) + ": expected a sequence of mappings, got " + scalarText(*n));
+  const std::string sub = path_.empty() ? key : path_ + "." + key;
+  for (std::size_t i = 0; i < n->size(); ++i)
+    out.emplace_back((*n)[i], file_, sub + "[" + std::to_string(i) + "]");
+  return out;
+}
+
+void
+StrictMap::done() const
+{
+  for (const auto& kv : node_) {
+    const std::string k = kv.first.as<std::string>();
+    if (!read_.count(k))
+      throw InputError(where(k) + ": unknown key");
+  }
+}
+
+} // namespace io
+} // namespace edgegrasp

@@ -1,0 +1,303 @@
+#include <edgegrasp/filters/edge_label.h>
+#include <edgegrasp/synth/scene.h>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <sstream>
+
+namespace edgegrasp {
+namespace synth {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct Hit {
+  double t = kInf;
+  int surface = -1;
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+};
+
+// Ray o + t d against an axis-aligned box [-h, h] (local frame); face = 2·axis + (sign > 0).
+void
+hitBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& h, int id,
+       Hit& best, double t_min)
+{
+  double t0 = -kInf, t1 = kInf;
+  int axis0 = -1;
+  double sign0 = 0;
+  for (int a = 0; a < 3; ++a) {
+    if (std::fabs(d[a]) < 1e-15) {
+      if (o[a] < -h[a] || o[a] > h[a])
+        return;
+      continue;
+    }
+    double ta = (-h[a] - o[a]) / d[a], tb = (h[a] - o[a]) / d[a];
+    double s = -1;
+    if (ta > tb) {
+      std::swap(ta, tb);
+      s = 1;
+    }
+    if (ta > t0) {
+      t0 = ta;
+      axis0 = a;
+      sign0 = s;
+    }
+    t1 = std::min(t1, tb);
+  }
+  if (t0 > t1 || t0 < t_min || t0 >= best.t || axis0 < 0)
+    return;
+  best.t = t0;
+  best.surface = id * 8 + 2 * axis0 + (sign0 > 0 ? 1 : 0);
+  best.normal = Eigen::Vector3d::Zero();
+  best.normal[axis0] = sign0;
+}
+
+void
+hitCylinder(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double r, double hh, int id,
+            Hit& best, double t_min)
+{
+  // Side.
+  const double a = d.x() * d.x() + d.y() * d.y();
+  if (a > 1e-15) {
+    const double b = 2 * (o.x() * d.x() + o.y() * d.y());
+    const double c = o.x() * o.x() + o.y() * o.y() - r * r;
+    const double disc = b * b - 4 * a * c;
+    if (disc >= 0) {
+      const double t = (-b - std::sqrt(disc)) / (2 * a);
+      const double z = o.z() + t * d.z();
+      if (t >= t_min && t < best.t && std::fabs(z) <= hh) {
+        best.t = t;
+        best.surface = id * 8 + 0;
+        best.normal = Eigen::Vector3d(o.x() + t * d.x(), o.y() + t * d.y(), 0).normalized();
+      }
+    }
+  }
+  // Caps.
+  if (std::fabs(d.z()) > 1e-15)
+    for (int s = -1; s <= 1; s += 2) {
+      const double t = (s * hh - o.z()) / d.z();
+      const Eigen::Vector3d p = o + t * d;
+      if (t >= t_min && t < best.t && p.x() * p.x() + p.y() * p.y() <= r * r &&
+          d.z() * s < 0) {
+        best.t = t;
+        best.surface = id * 8 + (s > 0 ? 1 : 2);
+        best.normal = Eigen::Vector3d(0, 0, s);
+      }
+    }
+}
+
+void
+hitSphere(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double r, int id, Hit& best,
+          double t_min)
+{
+  const double b = o.dot(d), c = o.squaredNorm() - r * r;
+  const double disc = b * b - c * d.squaredNorm();
+  if (disc < 0)
+    return;
+  const double t = (-b - std::sqrt(disc)) / d.squaredNorm();
+  if (t >= t_min && t < best.t) {
+    best.t = t;
+    best.surface = id * 8;
+    best.normal = (o + t * d).normalized();
+  }
+}
+
+// World-frame ray against the whole scene.
+Hit
+castRay(const Scene& s, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min)
+{
+  Hit best;
+  if (s.table && std::fabs(d.z()) > 1e-15) {
+    const double t = (s.table_height_m - o.z()) / d.z();
+    const Eigen::Vector3d p = o + t * d;
+    if (t >= t_min && d.z() < 0 && std::fabs(p.x()) <= 0.5 * s.table_size_m.x() &&
+        std::fabs(p.y()) <= 0.5 * s.table_size_m.y()) {
+      best.t = t;
+      best.surface = 0;
+      best.normal = Eigen::Vector3d::UnitZ();
+    }
+  }
+  for (std::size_t k = 0; k < s.objects.size(); ++k) {
+    const Primitive& pr = s.objects[k];
+    const int id = static_cast<int>(k) + 1;
+    const Eigen::Matrix3d r_inv =
+        Eigen::AngleAxisd(-pr.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Vector3d lo = r_inv * (o - pr.center), ld = r_inv * d;
+    Hit local = best;
+    switch (pr.type) {
+    case Primitive::Type::Box: hitBox(lo, ld, 0.5 * pr.size, id, local, t_min); break;
+    case Primitive::Type::Cylinder:
+      hitCylinder(lo, ld, pr.size.x(), 0.5 * pr.size.z(), id, local, t_min);
+      break;
+    case Primitive::Type::Sphere: hitSphere(lo, ld, pr.size.x(), id, local, t_min); break;
+    }
+    if (local.surface != best.surface || local.t != best.t) {
+      best = local;
+      best.normal = r_inv.transpose() * local.normal;
+    }
+  }
+  return best;
+}
+
+} // namespace
+
+std::string
+Scene::validate() const
+{
+  std::ostringstream e;
+  const std::string cam = camera.validate();
+  if (!cam.empty())
+    return cam;
+  if ((camera_position - look_at).norm() < 1e-6)
+    return "camera position and look_at coincide";
+  const Eigen::Vector3d fwd = (look_at - camera_position).normalized();
+  if (std::fabs(fwd.z()) > 0.999999)
+    return "camera must not look straight along the world z axis (image up is undefined); "
+           "tilt it slightly";
+  if (table && !(table_size_m.x() > 0 && table_size_m.y() > 0))
+    return "table size must be > 0 m";
+  for (std::size_t k = 0; k < objects.size(); ++k) {
+    const Primitive& p = objects[k];
+    const bool ok = p.type == Primitive::Type::Box
+                        ? (p.size.array() > 0).all()
+                        : p.type == Primitive::Type::Cylinder ? (p.size.x() > 0 && p.size.z() > 0)
+                                                              : p.size.x() > 0;
+    if (!ok || !p.center.allFinite() || !std::isfinite(p.yaw_rad)) {
+      e << "object " << k + 1 << " has a non-positive size or a non-finite pose";
+      return e.str();
+    }
+  }
+  if (noise.enabled &&
+      (noise.axial_scale < 0 || noise.inverse_depth_step < 0 ||
+       noise.dropout_probability < 0 || noise.dropout_probability > 1 ||
+       !(noise.grazing_limit_deg > 0 && noise.grazing_limit_deg <= 90)))
+    return "noise parameters out of range (axial_scale >= 0, inverse_depth_step >= 0, "
+           "dropout_probability in [0, 1], grazing_limit_deg in (0, 90])";
+  return {};
+}
+
+Eigen::Matrix3d
+cameraRotation(const Scene& s)
+{
+  const Eigen::Vector3d zc = (s.look_at - s.camera_position).normalized();
+  const Eigen::Vector3d xc = zc.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d yc = zc.cross(xc);
+  Eigen::Matrix3d r;
+  r.col(0) = xc;
+  r.col(1) = yc;
+  r.col(2) = zc;
+  return r;
+}
+
+bool
+render(const Scene& s, Rendering& out, std::string& error)
+{
+  error = s.validate();
+  if (!error.empty())
+    return false;
+  const CameraIntrinsics& k = s.camera;
+  const int w = k.width, h = k.height;
+  const std::size_t n = static_cast<std::size_t>(w) * h;
+  out.xyz.resize(w, h);
+  out.labels.assign(n, 0);
+  out.gt_edges.assign(n, 0);
+  out.surface.assign(n, -1);
+  const Eigen::Matrix3d r = cameraRotation(s);
+  const Eigen::Vector3d projector = s.camera_position + s.noise.projector_baseline_m * r.col(0);
+  std::mt19937 rng(s.noise.seed);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  const double cos_graze = std::cos(s.noise.grazing_limit_deg * M_PI / 180.0);
+  std::vector<double> exact_z(n, std::numeric_limits<double>::quiet_NaN());
+
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      const Eigen::Vector3d ray_c((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);
+      const Eigen::Vector3d d = r * ray_c;
+      const Hit hit = castRay(s, s.camera_position, d, 1e-6);
+      // Random draws happen for every pixel so that noise is a pure function of the seed.
+      const double g = gauss(rng), drop = uni(rng);
+      if (hit.surface < 0)
+        continue;
+      double z = hit.t; // ray_c has z = 1, so t is the optical-axis depth
+      exact_z[i] = z;
+      out.surface[i] = hit.surface;
+      const int prim = hit.surface / 8;
+      out.labels[i] = prim == 0 ? 1u : static_cast<std::uint32_t>(10 * (prim + 1));
+      if (s.noise.enabled) {
+        const Eigen::Vector3d p = s.camera_position + hit.t * d;
+        bool missing = drop < s.noise.dropout_probability;
+        if (std::fabs(hit.normal.dot(d.normalized())) < cos_graze)
+          missing = true;
+        if (!missing && s.noise.projector_baseline_m > 0) {
+          const Eigen::Vector3d to_p = p - projector;
+          const double len = to_p.norm();
+          const Hit blocker = castRay(s, projector, to_p / len, 1e-6);
+          if (blocker.t < len - 1e-4)
+            missing = true;
+        }
+        if (missing) {
+          out.labels[i] = 0;
+          continue;
+        }
+        const double sigma = s.noise.axial_scale * (0.0012 + 0.0019 * (z - 0.4) * (z - 0.4));
+        z += sigma * g;
+        if (s.noise.inverse_depth_step > 0) {
+          const double q = s.noise.inverse_depth_step;
+          z = 1.0 / (std::round(1.0 / (z * q)) * q);
+        }
+      }
+      out.xyz.x[i] = static_cast<float>(ray_c.x() * z);
+      out.xyz.y[i] = static_cast<float>(ray_c.y() * z);
+      out.xyz.z[i] = static_cast<float>(z);
+    }
+
+  // Ground-truth edges from the exact geometry: a change of surface between 4-neighbours with
+  // a depth gap larger than 2 % of depth (or 1 cm) is DD on the nearer pixel; a change of
+  // surface without a gap is a crease, convex within one solid, concave between solids.
+  using namespace edgegrasp::filters;
+  std::vector<float> su(n, 0.0f), sv(n, 0.0f);
+  const int du4[2] = {1, 0}, dv4[2] = {0, 1};
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      if (out.surface[i] < 0)
+        continue;
+      for (int q = 0; q < 2; ++q) {
+        const int uu = u + du4[q], vv = v + dv4[q];
+        if (uu >= w || vv >= h)
+          continue;
+        const std::size_t j = static_cast<std::size_t>(vv) * w + uu;
+        if (out.surface[j] < 0 || out.surface[j] == out.surface[i])
+          continue;
+        const double zi = exact_z[i], zj = exact_z[j];
+        const double t = std::max(0.02 * std::min(zi, zj), 0.01);
+        if (std::fabs(zi - zj) > t) {
+          const std::size_t near = zi < zj ? i : j;
+          out.gt_edges[near] |= EDGE_DD;
+          const float sign = near == i ? -1.0f : 1.0f; // object side points away from far
+          su[near] += sign * du4[q];
+          sv[near] += sign * dv4[q];
+        }
+        else {
+          const std::uint32_t type =
+              out.surface[i] / 8 == out.surface[j] / 8 ? EDGE_CD_CONVEX : EDGE_CD_CONCAVE;
+          out.gt_edges[i] |= type;
+          out.gt_edges[j] |= type;
+        }
+      }
+    }
+  for (std::size_t i = 0; i < n; ++i)
+    if (out.gt_edges[i] & EDGE_DD)
+      out.gt_edges[i] = withObjectSide(EDGE_DD, su[i], sv[i]);
+  return true;
+}
+
+} // namespace synth
+} // namespace edgegrasp
