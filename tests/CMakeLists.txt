@@ -19,4 +19,6 @@ endfunction()
 
 edgegrasp_add_test(test_edges SOURCES
   test_edges_synthetic.cpp
+  test_edges_inputs.cpp
   LIBS edgegrasp_core edgegrasp_filters)
+edgegrasp_add_test(test_edges_real SOURCES test_edges_real.cpp LIBS edgegrasp_io)

@@ -108,13 +108,15 @@ smoothDepth(const std::vector<float>& z,
   }
 }
 
-// Removes 8-connected components of `type` with fewer than min_px pixels.
+// Removes components of `type` with fewer than min_px pixels; pixels within Chebyshev
+// distance `reach` are connected (1 = 8-connectivity; 2 bridges one-pixel gaps).
 void
 removeSmallComponents(std::vector<std::uint32_t>& labels,
                       int w,
                       int h,
                       std::uint32_t type,
-                      int min_px)
+                      int min_px,
+                      int reach = 1)
 {
   if (min_px <= 1)
     return;
@@ -131,16 +133,17 @@ removeSmallComponents(std::vector<std::uint32_t>& labels,
       stack.pop_back();
       comp.push_back(i);
       const int u = static_cast<int>(i % w), v = static_cast<int>(i / w);
-      for (int k = 0; k < 8; ++k) {
-        const int uu = u + kDu8[k], vv = v + kDv8[k];
-        if (uu < 0 || vv < 0 || uu >= w || vv >= h)
-          continue;
-        const std::size_t j = static_cast<std::size_t>(vv) * w + uu;
-        if (!seen[j] && (labels[j] & type)) {
-          seen[j] = 1;
-          stack.push_back(j);
+      for (int dv = -reach; dv <= reach; ++dv)
+        for (int du = -reach; du <= reach; ++du) {
+          const int uu = u + du, vv = v + dv;
+          if (uu < 0 || vv < 0 || uu >= w || vv >= h)
+            continue;
+          const std::size_t j = static_cast<std::size_t>(vv) * w + uu;
+          if (!seen[j] && (labels[j] & type)) {
+            seen[j] = 1;
+            stack.push_back(j);
+          }
         }
-      }
     }
     if (static_cast<int>(comp.size()) < min_px) {
       std::uint32_t clear = type;
@@ -185,6 +188,8 @@ EdgeParams::validate() const
     return fieldError("crease_scale_ratio_max", "in [1, 2.5]", crease_scale_ratio_max);
   if (min_component_px < 0 || min_component_px > 100000)
     return fieldError("min_component_px", "in [0, 100000] px", min_component_px);
+  if (min_cd_component_px < 0 || min_cd_component_px > 100000)
+    return fieldError("min_cd_component_px", "in [0, 100000] px", min_cd_component_px);
   return {};
 }
 
@@ -476,8 +481,8 @@ labelEdges(const OrganizedXYZ& xyz,
 
   // --- Clean: drop specks, then erase the border band.
   removeSmallComponents(labels, w, h, EDGE_DD, p.min_component_px);
-  removeSmallComponents(labels, w, h, EDGE_CD_CONVEX, p.min_component_px);
-  removeSmallComponents(labels, w, h, EDGE_CD_CONCAVE, p.min_component_px);
+  removeSmallComponents(labels, w, h, EDGE_CD_CONVEX, p.min_cd_component_px, 2);
+  removeSmallComponents(labels, w, h, EDGE_CD_CONCAVE, p.min_cd_component_px, 2);
   if (p.border_px > 0)
     for (int v = 0; v < h; ++v)
       for (int u = 0; u < w; ++u)

@@ -35,7 +35,7 @@ struct EdgeParams {
   /** How far (px) to look across missing depth for a farther surface: a valid pixel whose
    * neighbour is missing is a shadowed DD when the first valid pixel within this distance is
    * farther by more than the jump threshold; otherwise a NaN boundary. */
-  int shadow_search_px = 16;
+  int shadow_search_px = 40;
   /** Radius (px) of the edge-preserving box smoothing applied before the crease test. */
   int smooth_radius_px = 2;
   /** Baseline (px) of the crease test: the 3D chords p-s..p and p..p+s are compared. */
@@ -48,8 +48,11 @@ struct EdgeParams {
    * seen near its silhouette) about twice as much. Candidates whose bend over 2·step exceeds
    * this ratio times the bend over step are smooth, not CD. */
   float crease_scale_ratio_max = 1.5f;
-  /** Edge components (8-connected, same type) with fewer pixels are removed. */
+  /** DD components (8-connected) with fewer pixels are removed. */
   int min_component_px = 6;
+  /** CD components (8-connected, same type) with fewer pixels are removed: depth
+   * quantization on slanted planes leaves short false creases. */
+  int min_cd_component_px = 12;
 
   /** Empty when valid, otherwise one sentence naming the bad field and what was expected. */
   std::string
