@@ -1,6 +1,8 @@
 # Core library: camera model, synthetic scenes, grasp planner. No IO/visualization headers.
 add_library(edgegrasp_core
   core/camera.cpp
+  core/segments.cpp
+  core/grasp_planner.cpp
   synth/scene.cpp)
 add_library(edgegrasp::core ALIAS edgegrasp_core)
 target_include_directories(edgegrasp_core PUBLIC
@@ -16,9 +18,13 @@ add_library(edgegrasp_io
   io/strict_yaml.cpp
   io/scene_yaml.cpp
   io/cloud_io.cpp
-  io/edge_image.cpp)
+  io/edge_image.cpp
+  io/profiles.cpp
+  io/grasp_json.cpp
+  io/overlay.cpp)
 add_library(edgegrasp::io ALIAS edgegrasp_io)
 target_link_libraries(edgegrasp_io PUBLIC edgegrasp_core yaml-cpp opencv_core
+                                          nlohmann_json::nlohmann_json
                                    PRIVATE pcl_io opencv_imgproc opencv_imgcodecs)
 target_include_directories(edgegrasp_io SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 set_target_properties(edgegrasp_io PROPERTIES EXPORT_NAME io)
@@ -28,7 +34,9 @@ edgegrasp_target_defaults(edgegrasp_io)
 find_package(CLI11 REQUIRED)
 add_library(edgegrasp_cli STATIC
   cli/synth_cli.cpp
-  cli/edges_cli.cpp)
+  cli/edges_cli.cpp
+  cli/options.cpp
+  cli/pcd_cli.cpp)
 target_link_libraries(edgegrasp_cli PUBLIC edgegrasp_io PRIVATE CLI11::CLI11)
 edgegrasp_target_defaults(edgegrasp_cli)
 

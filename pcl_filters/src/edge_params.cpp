@@ -31,79 +31,98 @@ constexpr int kDv8[8] = {0, 1, 1, 1, 0, -1, -1, -1};
 constexpr int kDu4[4] = {1, 0, -1, 0};
 constexpr int kDv4[4] = {0, 1, 0, -1};
 
+// Scratch buffers reused across calls on one thread: a 640x480 frame needs about 10 MB of
+// them, and allocating (and page-faulting) that on every frame cost as much as the work.
+struct Workspace {
+  std::vector<std::uint8_t> valid, blocked, near_block, near_smooth, tmp8, bend_dir, convex,
+      cand, shadow_dirs, seen;
+  std::vector<float> zs, tmpf, bend_cos, fine_cos;
+  std::vector<int> prefix;
+  std::vector<std::size_t> stack, comp;
+};
+
+Workspace&
+workspace()
+{
+  thread_local Workspace ws;
+  return ws;
+}
+
 // Separable "any set within Chebyshev radius r" dilation of a byte mask.
 void
 dilate(const std::vector<std::uint8_t>& in,
        int w,
        int h,
        int r,
-       std::vector<std::uint8_t>& out)
+       std::vector<std::uint8_t>& out,
+       Workspace& ws)
 {
-  std::vector<std::uint8_t> tmp(in.size(), 0);
-  std::vector<int> prefix(static_cast<std::size_t>(std::max(w, h)) + 1);
+  std::vector<std::uint8_t>& tmp = ws.tmp8;
+  tmp.resize(in.size());
+  out.resize(in.size());
+  std::vector<int>& prefix = ws.prefix;
+  prefix.resize(static_cast<std::size_t>(std::max(w, h)) + 1);
   for (int v = 0; v < h; ++v) {
     const std::uint8_t* row = &in[static_cast<std::size_t>(v) * w];
     prefix[0] = 0;
     for (int u = 0; u < w; ++u)
       prefix[u + 1] = prefix[u] + (row[u] ? 1 : 0);
-    for (int u = 0; u < w; ++u) {
-      const int a = std::max(0, u - r), b = std::min(w, u + r + 1);
-      tmp[static_cast<std::size_t>(v) * w + u] = (prefix[b] - prefix[a]) > 0;
-    }
+    std::uint8_t* dst = &tmp[static_cast<std::size_t>(v) * w];
+    for (int u = 0; u < w; ++u)
+      dst[u] = (prefix[std::min(w, u + r + 1)] - prefix[std::max(0, u - r)]) > 0;
   }
-  out.assign(in.size(), 0);
   for (int u = 0; u < w; ++u) {
     prefix[0] = 0;
     for (int v = 0; v < h; ++v)
       prefix[v + 1] = prefix[v] + (tmp[static_cast<std::size_t>(v) * w + u] ? 1 : 0);
-    for (int v = 0; v < h; ++v) {
-      const int a = std::max(0, v - r), b = std::min(h, v + r + 1);
-      out[static_cast<std::size_t>(v) * w + u] = (prefix[b] - prefix[a]) > 0;
-    }
+    for (int v = 0; v < h; ++v)
+      out[static_cast<std::size_t>(v) * w + u] =
+          (prefix[std::min(h, v + r + 1)] - prefix[std::max(0, v - r)]) > 0;
   }
 }
 
-// Edge-preserving box mean of depth along rows then columns: only neighbours within the
-// jump threshold of the centre take part, so the mean never crosses a depth discontinuity.
+// Box mean of depth over a (2r+1)² window, by running sums; invalid pixels count as 0. Only
+// windows free of missing depth and edges are ever read (see the near_smooth mask).
 void
-smoothDepth(const std::vector<float>& z,
-            const std::vector<std::uint8_t>& valid,
-            int w,
-            int h,
-            int r,
-            const EdgeParams& p,
-            std::vector<float>& out)
+boxSmooth(const std::vector<float>& z,
+          const std::vector<std::uint8_t>& valid,
+          int w,
+          int h,
+          int r,
+          std::vector<float>& out,
+          Workspace& ws)
 {
-  out = z;
-  if (r <= 0)
+  out.resize(z.size());
+  if (r <= 0) {
+    out = z;
     return;
-  std::vector<float> tmp(z.size());
-  for (int pass = 0; pass < 2; ++pass) {
-    const std::vector<float>& src = pass == 0 ? z : tmp;
-    std::vector<float>& dst = pass == 0 ? tmp : out;
-    const int step = pass == 0 ? 1 : w;
+  }
+  std::vector<float>& tmp = ws.tmpf;
+  tmp.resize(z.size());
+  const float norm = 1.0f / static_cast<float>((2 * r + 1) * (2 * r + 1));
+  for (int v = 0; v < h; ++v) {
+    const std::size_t row = static_cast<std::size_t>(v) * w;
+    double acc = 0.0;
+    for (int u = 0; u < std::min(w, r); ++u)
+      acc += valid[row + u] ? z[row + u] : 0.0f;
+    for (int u = 0; u < w; ++u) {
+      if (u + r < w)
+        acc += valid[row + u + r] ? z[row + u + r] : 0.0f;
+      if (u - r - 1 >= 0)
+        acc -= valid[row + u - r - 1] ? z[row + u - r - 1] : 0.0f;
+      tmp[row + u] = static_cast<float>(acc);
+    }
+  }
+  for (int u = 0; u < w; ++u) {
+    double acc = 0.0;
+    for (int v = 0; v < std::min(h, r); ++v)
+      acc += tmp[static_cast<std::size_t>(v) * w + u];
     for (int v = 0; v < h; ++v) {
-      for (int u = 0; u < w; ++u) {
-        const std::size_t i = static_cast<std::size_t>(v) * w + u;
-        if (!valid[i]) {
-          dst[i] = src[i];
-          continue;
-        }
-        const int pos = pass == 0 ? u : v;
-        const int len = pass == 0 ? w : h;
-        const float zc = src[i];
-        const float t = jumpThreshold(zc, p);
-        float sum = 0.0f;
-        int cnt = 0;
-        for (int k = std::max(0, pos - r); k <= std::min(len - 1, pos + r); ++k) {
-          const std::size_t j = i + static_cast<std::ptrdiff_t>(k - pos) * step;
-          if (valid[j] && std::fabs(src[j] - zc) < t) {
-            sum += src[j];
-            ++cnt;
-          }
-        }
-        dst[i] = sum / static_cast<float>(cnt);
-      }
+      if (v + r < h)
+        acc += tmp[static_cast<std::size_t>(v + r) * w + u];
+      if (v - r - 1 >= 0)
+        acc -= tmp[static_cast<std::size_t>(v - r - 1) * w + u];
+      out[static_cast<std::size_t>(v) * w + u] = static_cast<float>(acc) * norm;
     }
   }
 }
@@ -120,8 +139,11 @@ removeSmallComponents(std::vector<std::uint32_t>& labels,
 {
   if (min_px <= 1)
     return;
-  std::vector<std::uint8_t> seen(labels.size(), 0);
-  std::vector<std::size_t> stack, comp;
+  Workspace& ws = workspace();
+  std::vector<std::uint8_t>& seen = ws.seen;
+  seen.assign(labels.size(), 0);
+  std::vector<std::size_t>& stack = ws.stack;
+  std::vector<std::size_t>& comp = ws.comp;
   for (std::size_t s = 0; s < labels.size(); ++s) {
     if (seen[s] || !(labels[s] & type))
       continue;
@@ -240,7 +262,8 @@ labelEdges(const OrganizedXYZ& xyz,
 
   const int u_end = p.roi_width > 0 ? std::min(w, p.roi_u0 + p.roi_width) : w;
   const int v_end = p.roi_height > 0 ? std::min(h, p.roi_v0 + p.roi_height) : h;
-  std::vector<std::uint8_t> valid(n, 0);
+  std::vector<std::uint8_t>& valid = workspace().valid;
+  valid.assign(n, 0);
   const std::vector<float>& z = xyz.z;
   std::size_t n_valid = 0;
   for (int v = p.roi_v0; v < v_end; ++v)
@@ -282,7 +305,8 @@ labelEdges(const OrganizedXYZ& xyz,
     }
 
   // --- Missing depth: a shadow when a farther surface lies across the gap, else NaN boundary.
-  std::vector<std::uint8_t> shadow_dirs(n, 0);
+  std::vector<std::uint8_t>& shadow_dirs = workspace().shadow_dirs;
+  shadow_dirs.assign(n, 0);
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * w + u;
@@ -344,136 +368,167 @@ labelEdges(const OrganizedXYZ& xyz,
     }
 
   // --- CD: bend angle between 3D chords of the smoothed surface, away from DD and gaps.
-  const int s = p.crease_step_px;
-  std::vector<float> zs;
-  smoothDepth(z, valid, w, h, p.smooth_radius_px, p, zs);
-  std::vector<std::uint8_t> blocked(n), near_block;
+  Workspace& ws = workspace();
+  const int s = p.crease_step_px, r = p.smooth_radius_px;
+  // A pixel is tested only when no DD, occluded side, NaN boundary or missing pixel lies
+  // within s of it (so both chords lie on one surface), and its chord ends only use
+  // smoothing windows (radius r) free of them too: plain box sums are then exact.
+  ws.blocked.resize(n);
   for (std::size_t i = 0; i < n; ++i)
-    blocked[i] =
+    ws.blocked[i] =
         !valid[i] || (labels[i] & (EDGE_DD | EDGE_DD_OCCLUDED | EDGE_NAN_BOUNDARY));
-  dilate(blocked, w, h, s, near_block);
-  std::vector<float> px(n), py(n), pz(n);
-  for (std::size_t i = 0; i < n; ++i)
-    if (valid[i]) {
-      const float scale = zs[i] / z[i];
-      px[i] = xyz.x[i] * scale;
-      py[i] = xyz.y[i] * scale;
-      pz[i] = zs[i];
-    }
-  std::vector<float> bend_cos(n, 1.0f);
-  std::vector<std::uint8_t> bend_dir(n, 0), convex(n, 0);
+  dilate(ws.blocked, w, h, s, ws.near_block, ws);
+  dilate(ws.blocked, w, h, r, ws.near_smooth, ws);
+  // Box windows are cut by the image border: those pixels are never chord ends either.
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u)
+      if (u < r || v < r || u >= w - r || v >= h - r)
+        ws.near_smooth[static_cast<std::size_t>(v) * w + u] = 1;
+  boxSmooth(z, valid, w, h, r, ws.zs, ws);
+  ws.bend_cos.assign(n, 2.0f);
+  ws.bend_dir.resize(n);
+  ws.convex.resize(n);
   const int du_dir[4] = {1, 0, 1, 1};
   const int dv_dir[4] = {0, 1, 1, -1};
-  for (int v = s; v < h - s; ++v)
-    for (int u = s; u < w - s; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * w + u;
-      if (near_block[i])
-        continue;
-      float best = 1.0f;
-      int best_k = 0;
-      bool best_convex = false;
-      for (int k = 0; k < 4; ++k) {
-        const std::ptrdiff_t off =
-            static_cast<std::ptrdiff_t>(dv_dir[k]) * s * w + du_dir[k] * s;
-        const std::size_t a = i - off, b = i + off;
-        const float ax = px[i] - px[a], ay = py[i] - py[a], az = pz[i] - pz[a];
-        const float bx = px[b] - px[i], by = py[b] - py[i], bz = pz[b] - pz[i];
-        const float na = ax * ax + ay * ay + az * az, nb = bx * bx + by * by + bz * bz;
-        if (na <= 0.0f || nb <= 0.0f)
-          continue;
-        const float c = (ax * bx + ay * by + az * bz) / std::sqrt(na * nb);
-        if (c < best) {
-          best = c;
-          best_k = k;
-          // Convex when the chord midpoint lies farther along the viewing ray than p.
-          const float mx = 0.5f * (px[a] + px[b]) - px[i];
-          const float my = 0.5f * (py[a] + py[b]) - py[i];
-          const float mz = 0.5f * (pz[a] + pz[b]) - pz[i];
-          best_convex = (mx * px[i] + my * py[i] + mz * pz[i]) > 0.0f;
-        }
-      }
-      bend_cos[i] = best;
-      bend_dir[i] = static_cast<std::uint8_t>(best_k);
-      convex[i] = best_convex;
-    }
+  std::ptrdiff_t off_s[4], off_1[4];
+  for (int k = 0; k < 4; ++k) {
+    off_s[k] = static_cast<std::ptrdiff_t>(dv_dir[k]) * s * w + du_dir[k] * s;
+    off_1[k] = static_cast<std::ptrdiff_t>(dv_dir[k]) * w + du_dir[k];
+  }
   const float deg = 3.14159265f / 180.0f;
   const float cos_high = std::cos(p.crease_angle_deg * deg);
   const float cos_low = std::cos(p.crease_low_angle_deg * deg);
-  // Bend cosine along direction k at step t; 2 (never a crease) when a sample is unusable.
-  auto bendAt = [&](std::size_t i, int k, int t) -> float {
-    const int u = static_cast<int>(i % w), v = static_cast<int>(i / w);
-    const int ua = u - t * du_dir[k], va = v - t * dv_dir[k];
-    const int ub = u + t * du_dir[k], vb = v + t * dv_dir[k];
-    if (ua < 0 || ub < 0 || ua >= w || ub >= w || va < 0 || vb < 0 || va >= h || vb >= h)
-      return 2.0f;
-    const std::size_t a = static_cast<std::size_t>(va) * w + ua;
-    const std::size_t b = static_cast<std::size_t>(vb) * w + ub;
-    if (!valid[a] || !valid[b])
-      return 2.0f;
-    const float ax = px[i] - px[a], ay = py[i] - py[a], az = pz[i] - pz[a];
-    const float bx = px[b] - px[i], by = py[b] - py[i], bz = pz[b] - pz[i];
-    const float na = ax * ax + ay * ay + az * az, nb = bx * bx + by * by + bz * bz;
-    if (na <= 0.0f || nb <= 0.0f)
-      return 2.0f;
-    return (ax * bx + ay * by + az * bz) / std::sqrt(na * nb);
+  const float tan_half_low = std::tan(0.5f * p.crease_low_angle_deg * deg);
+  const float tan2 = tan_half_low * tan_half_low;
+  const float* zs = ws.zs.data();
+  const float* X = xyz.x.data();
+  const float* Y = xyz.y.data();
+  // Smoothed point of pixel i: the measured ray scaled to the smoothed depth.
+  auto P = [&](std::size_t i, float& px, float& py, float& pz) {
+    const float k = zs[i] / z[i];
+    px = X[i] * k;
+    py = Y[i] * k;
+    pz = zs[i];
   };
-  // Candidates: bend at step s above the low threshold, and a crease rather than a smooth
-  // bend: a smooth surface (a cylinder near its silhouette) bends about twice as much over
-  // twice the baseline, a crease about as much. Localization uses the finer step s/2, whose
-  // response peaks within a pixel of the crease.
-  const int s_fine = std::max(1, s / 2);
-  std::vector<float> fine_cos(n, 2.0f);
+  auto bendCos = [&](std::size_t i, std::ptrdiff_t off, bool& is_convex) -> float {
+    float ax, ay, az, px, py, pz, bx, by, bz;
+    P(i - off, ax, ay, az);
+    P(i, px, py, pz);
+    P(i + off, bx, by, bz);
+    const float vax = px - ax, vay = py - ay, vaz = pz - az;
+    const float vbx = bx - px, vby = by - py, vbz = bz - pz;
+    const float na = vax * vax + vay * vay + vaz * vaz, nb = vbx * vbx + vby * vby + vbz * vbz;
+    if (!(na > 0.0f && nb > 0.0f))
+      return 2.0f;
+    // Convex when the chord midpoint lies farther along the viewing ray than p.
+    is_convex = ((vbx - vax) * px + (vby - vay) * py + (vbz - vaz) * pz) > 0.0f;
+    return (vax * vbx + vay * vby + vaz * vbz) / std::sqrt(na * nb);
+  };
   for (int v = s; v < h - s; ++v)
     for (int u = s; u < w - s; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * w + u;
-      const float c = bend_cos[i];
+      if (ws.near_block[i])
+        continue;
+      float best = 2.0f;
+      int best_k = 0;
+      bool best_convex = false;
+      for (int k = 0; k < 4; ++k) {
+        const std::size_t a = i - off_s[k], b = i + off_s[k];
+        if (ws.near_smooth[a] || ws.near_smooth[b])
+          continue;
+        // Cheap pre-test: |a + b − 2p| / |b − a| >= tan(θ/2) for any bend θ < 90°, so
+        // pixels below the low threshold in every direction skip the exact angle.
+        const float mz = zs[a] + zs[b] - 2.0f * zs[i];
+        float ax, ay, az, px, py, pz, bx, by, bz;
+        P(a, ax, ay, az);
+        P(i, px, py, pz);
+        P(b, bx, by, bz);
+        const float mx = ax + bx - 2.0f * px, my = ay + by - 2.0f * py;
+        const float cx = bx - ax, cy = by - ay, cz = bz - az;
+        if (mx * mx + my * my + mz * mz < tan2 * (cx * cx + cy * cy + cz * cz))
+          continue;
+        bool cv = false;
+        const float c = bendCos(i, off_s[k], cv);
+        if (c < best) {
+          best = c;
+          best_k = k;
+          best_convex = cv;
+        }
+      }
+      if (best > cos_low)
+        continue;
+      ws.bend_cos[i] = best;
+      ws.bend_dir[i] = static_cast<std::uint8_t>(best_k);
+      ws.convex[i] = best_convex;
+    }
+  // Candidates must be creases rather than smooth bends: a smooth surface (a cylinder near
+  // its silhouette) bends about twice as much over twice the baseline, a crease about as
+  // much. Localization uses the finer step s/2, whose response peaks within a pixel.
+  const int s_fine = std::max(1, s / 2);
+  ws.fine_cos.assign(n, 2.0f);
+  for (int v = s; v < h - s; ++v)
+    for (int u = s; u < w - s; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      const float c = ws.bend_cos[i];
       if (c > cos_low)
         continue;
-      const int k = bend_dir[i];
-      const float c2 = bendAt(i, k, 2 * s);
-      if (c2 <= 1.0f) {
-        const float a1 = std::acos(std::max(-1.0f, c)), a2 = std::acos(std::max(-1.0f, c2));
-        const std::size_t a = i - (static_cast<std::ptrdiff_t>(dv_dir[k]) * 2 * s * w +
-                                   du_dir[k] * 2 * s);
-        const std::size_t b = i + (static_cast<std::ptrdiff_t>(dv_dir[k]) * 2 * s * w +
-                                   du_dir[k] * 2 * s);
-        const bool same_surface = !(labels[a] & (EDGE_DD | EDGE_DD_OCCLUDED)) &&
-                                  !(labels[b] & (EDGE_DD | EDGE_DD_OCCLUDED));
-        if (same_surface && a2 > p.crease_scale_ratio_max * a1)
+      const int k = ws.bend_dir[i];
+      const int ua = u - 2 * s * du_dir[k], va = v - 2 * s * dv_dir[k];
+      const int ub = u + 2 * s * du_dir[k], vb = v + 2 * s * dv_dir[k];
+      if (ua >= 0 && ub >= 0 && ua < w && ub < w && va >= 0 && vb >= 0 && va < h && vb < h) {
+        const std::size_t a = static_cast<std::size_t>(va) * w + ua;
+        const std::size_t b = static_cast<std::size_t>(vb) * w + ub;
+        if (!ws.near_smooth[a] && !ws.near_smooth[b]) {
+          bool cv;
+          const float c2 = bendCos(i, 2 * off_s[k], cv);
+          if (c2 <= 1.0f) {
+            const float a1 = std::acos(std::max(-1.0f, c));
+            const float a2 = std::acos(std::max(-1.0f, c2));
+            if (a2 > p.crease_scale_ratio_max * a1)
+              continue;
+          }
+        }
+      }
+      bool cv;
+      const float cf = bendCos(i, static_cast<std::ptrdiff_t>(s_fine) * off_1[k], cv);
+      // The same test at half the baseline, always available: a smooth bend halves.
+      if (cf <= 1.0f && s_fine < s) {
+        const float a1 = std::acos(std::max(-1.0f, c));
+        const float af = std::acos(std::max(-1.0f, cf));
+        if (af * p.crease_scale_ratio_max * static_cast<float>(s) / (2.0f * s_fine) < a1)
           continue;
       }
-      const float cf = bendAt(i, k, s_fine);
-      fine_cos[i] = cf <= 1.0f ? cf : c;
+      ws.fine_cos[i] = cf <= 1.0f ? cf : c;
     }
   // Non-maximum suppression across the crease, then hysteresis from the strong pixels.
-  std::vector<std::uint8_t> cand(n, 0); // 1 weak, 2 strong
-  std::vector<std::size_t> stack;
+  ws.cand.assign(n, 0); // 1 weak, 2 strong
+  std::vector<std::size_t>& stack = ws.stack;
+  stack.clear();
   for (int v = s; v < h - s; ++v)
     for (int u = s; u < w - s; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * w + u;
-      const float c = fine_cos[i];
+      const float c = ws.fine_cos[i];
       if (c > 1.0f)
         continue;
-      const int k = bend_dir[i];
-      const std::ptrdiff_t off = static_cast<std::ptrdiff_t>(dv_dir[k]) * w + du_dir[k];
-      if (!(c <= fine_cos[i + off] && c < fine_cos[i - off]))
+      const std::ptrdiff_t off = off_1[ws.bend_dir[i]];
+      if (!(c <= ws.fine_cos[i + off] && c < ws.fine_cos[i - off]))
         continue;
-      cand[i] = bend_cos[i] <= cos_high ? 2 : 1;
-      if (cand[i] == 2)
+      ws.cand[i] = ws.bend_cos[i] <= cos_high ? 2 : 1;
+      if (ws.cand[i] == 2)
         stack.push_back(i);
     }
   while (!stack.empty()) {
     const std::size_t i = stack.back();
     stack.pop_back();
-    labels[i] |= convex[i] ? EDGE_CD_CONVEX : EDGE_CD_CONCAVE;
+    labels[i] |= ws.convex[i] ? EDGE_CD_CONVEX : EDGE_CD_CONCAVE;
     const int u = static_cast<int>(i % w), v = static_cast<int>(i / w);
     for (int k = 0; k < 8; ++k) {
       const int uu = u + kDu8[k], vv = v + kDv8[k];
       if (uu < 0 || vv < 0 || uu >= w || vv >= h)
         continue;
       const std::size_t j = static_cast<std::size_t>(vv) * w + uu;
-      if (cand[j] == 1) {
-        cand[j] = 2;
+      if (ws.cand[j] == 1) {
+        ws.cand[j] = 2;
         stack.push_back(j);
       }
     }

@@ -1,0 +1,8 @@
+find_package(benchmark REQUIRED)
+add_executable(edgegrasp_bench bench_main.cpp)
+target_link_libraries(edgegrasp_bench PRIVATE edgegrasp_io edgegrasp_filters pcl_features
+                                              pcl_search pcl_kdtree pcl_io benchmark::benchmark)
+target_compile_definitions(edgegrasp_bench PRIVATE
+  EDGEGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  EDGEGRASP_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+edgegrasp_target_defaults(edgegrasp_bench)

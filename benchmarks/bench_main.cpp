@@ -1,0 +1,175 @@
+// edgegrasp_bench: our edge labelling and planner next to PCL's organized edge detectors, on
+// real mOSD frames (when ../shared/data is present) and generated scenes, in one run so that
+// ratios compare like with like. Speed lives here, never in test asserts.
+#include <edgegrasp/filters/edge_params.h>
+#include <edgegrasp/grasp_planner.h>
+#include <edgegrasp/io/cloud_io.h>
+#include <edgegrasp/io/scene_yaml.h>
+#include <edgegrasp/synth/scene.h>
+
+#include <pcl/features/integral_image_normal.h>
+#include <pcl/features/organized_edge_detection.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_types.h>
+
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+
+using namespace edgegrasp;
+
+namespace {
+
+std::string
+dataDir()
+{
+  const char* env = std::getenv("EDGEGRASP_DATA");
+  return env ? env : EDGEGRASP_SHARED_DATA;
+}
+
+// The benchmark frames: five mOSD scenes spanning the categories (boxes, stacked, occluded,
+// cylindric, complex), or generated scenes when the shared data is absent.
+const std::vector<std::string>&
+frameNames()
+{
+  static const std::vector<std::string> names = {"learn/learn5", "learn/learn20", "learn/learn28",
+                                                 "learn/learn38", "test/test57"};
+  return names;
+}
+
+struct Frame {
+  filters::OrganizedXYZ xyz;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud;
+};
+
+const Frame&
+frame(int k)
+{
+  static std::map<int, Frame> cache;
+  auto it = cache.find(k);
+  if (it != cache.end())
+    return it->second;
+  Frame f;
+  const std::string path = dataDir() + "/mosd/" + frameNames()[k] + ".pcd";
+  if (std::filesystem::exists(path))
+    f.xyz = io::loadFrame(path).xyz;
+  else {
+    const synth::Scene s =
+        io::loadScene(std::string(EDGEGRASP_SOURCE_DIR) + "/samples/scenes/table_mixed.yaml");
+    synth::Rendering r;
+    std::string e;
+    synth::render(s, r, e);
+    f.xyz = r.xyz;
+  }
+  f.cloud.reset(new pcl::PointCloud<pcl::PointXYZ>(f.xyz.width, f.xyz.height));
+  for (std::size_t i = 0; i < f.xyz.size(); ++i)
+    (*f.cloud)[i] = pcl::PointXYZ(f.xyz.x[i], f.xyz.y[i], f.xyz.z[i]);
+  f.cloud->is_dense = false;
+  return cache.emplace(k, std::move(f)).first->second;
+}
+
+void
+frameArgs(benchmark::internal::Benchmark* b)
+{
+  for (int k = 0; k < static_cast<int>(frameNames().size()); ++k)
+    b->Arg(k);
+}
+
+// Ours: DD with object side + CD with convex/concave, one call.
+void
+BM_EdgesOurs(benchmark::State& state)
+{
+  const Frame& f = frame(static_cast<int>(state.range(0)));
+  std::vector<std::uint32_t> labels;
+  std::string error;
+  for (auto _ : state) {
+    filters::labelEdges(f.xyz, filters::EdgeParams{}, labels, error);
+    benchmark::DoNotOptimize(labels.data());
+  }
+}
+BENCHMARK(BM_EdgesOurs)->Apply(frameArgs)->Unit(benchmark::kMillisecond);
+
+// PCL: depth discontinuities only (occluding/occluded/NaN boundary).
+void
+BM_EdgesPclOrganizedEdgeBase(benchmark::State& state)
+{
+  const Frame& f = frame(static_cast<int>(state.range(0)));
+  pcl::OrganizedEdgeBase<pcl::PointXYZ, pcl::Label> oed;
+  oed.setDepthDisconThreshold(0.02f);
+  oed.setMaxSearchNeighbors(50);
+  oed.setEdgeType(oed.EDGELABEL_NAN_BOUNDARY | oed.EDGELABEL_OCCLUDING | oed.EDGELABEL_OCCLUDED);
+  oed.setInputCloud(f.cloud);
+  pcl::PointCloud<pcl::Label> labels;
+  std::vector<pcl::PointIndices> indices;
+  for (auto _ : state) {
+    labels.clear();
+    indices.clear();
+    oed.compute(labels, indices);
+    benchmark::DoNotOptimize(labels.data());
+  }
+}
+BENCHMARK(BM_EdgesPclOrganizedEdgeBase)->Apply(frameArgs)->Unit(benchmark::kMillisecond);
+
+// PCL: integral-image normals + depth and high-curvature edges (its CD counterpart).
+void
+BM_EdgesPclOrganizedEdgeFromNormals(benchmark::State& state)
+{
+  const Frame& f = frame(static_cast<int>(state.range(0)));
+  pcl::IntegralImageNormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
+  ne.setNormalEstimationMethod(ne.COVARIANCE_MATRIX);
+  ne.setNormalSmoothingSize(10.0f);
+  ne.setBorderPolicy(ne.BORDER_POLICY_MIRROR);
+  pcl::OrganizedEdgeFromNormals<pcl::PointXYZ, pcl::Normal, pcl::Label> oed;
+  oed.setDepthDisconThreshold(0.02f);
+  oed.setMaxSearchNeighbors(50);
+  oed.setEdgeType(oed.EDGELABEL_NAN_BOUNDARY | oed.EDGELABEL_OCCLUDING | oed.EDGELABEL_OCCLUDED |
+                  oed.EDGELABEL_HIGH_CURVATURE);
+  pcl::PointCloud<pcl::Normal>::Ptr normals(new pcl::PointCloud<pcl::Normal>);
+  pcl::PointCloud<pcl::Label> labels;
+  std::vector<pcl::PointIndices> indices;
+  for (auto _ : state) {
+    ne.setInputCloud(f.cloud);
+    ne.compute(*normals);
+    oed.setInputNormals(normals);
+    oed.setInputCloud(f.cloud);
+    labels.clear();
+    indices.clear();
+    oed.compute(labels, indices);
+    benchmark::DoNotOptimize(labels.data());
+  }
+}
+BENCHMARK(BM_EdgesPclOrganizedEdgeFromNormals)->Apply(frameArgs)->Unit(benchmark::kMillisecond);
+
+// The whole planner per frame (edges → grasps), default Baxter gripper, known intrinsics.
+void
+BM_PipelineOurs(benchmark::State& state)
+{
+  const Frame& f = frame(static_cast<int>(state.range(0)));
+  const GraspPlanner planner(PlannerParams{}, GripperProfile{});
+  const CameraIntrinsics k = CameraIntrinsics::kinectV1();
+  PlanResult r;
+  std::string error;
+  double edges = 0, segments = 0, pairs = 0, geometry = 0, ranking = 0;
+  for (auto _ : state) {
+    planner.plan(f.xyz, &k, r, error);
+    edges += r.timing.edges_ms;
+    segments += r.timing.segments_ms;
+    pairs += r.timing.pairs_ms;
+    geometry += r.timing.geometry_ms;
+    ranking += r.timing.ranking_ms;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["edges_ms"] = edges / n;
+  state.counters["segments_ms"] = segments / n;
+  state.counters["pairs_ms"] = pairs / n;
+  state.counters["geometry_ms"] = geometry / n;
+  state.counters["ranking_ms"] = ranking / n;
+  state.counters["grasps"] = static_cast<double>(r.grasps.size());
+}
+BENCHMARK(BM_PipelineOurs)->Apply(frameArgs)->Unit(benchmark::kMillisecond);
+
+} // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,36 @@
+/**
+ * \file options.h
+ * \brief Shared pieces of the command-line programs: profile loading, file discovery, a
+ *        progress bar.
+ */
+#pragma once
+
+#include <edgegrasp/camera.h>
+#include <edgegrasp/gripper.h>
+
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace edgegrasp {
+namespace cli {
+
+/** Gripper from a YAML file, or the Baxter default when `path` is empty. */
+GripperProfile
+gripperOrDefault(const std::string& path);
+
+/** Camera from a YAML file; null when `path` is empty (intrinsics are then recovered). */
+std::unique_ptr<CameraIntrinsics>
+cameraOrNone(const std::string& path);
+
+/** Every .pcd below `dir`, sorted, as paths relative to it. */
+std::vector<std::string>
+findPcdFiles(const std::string& dir);
+
+/** "\r[=====>    ] k/n name" on stderr; a newline at the end. */
+void
+progress(std::size_t done, std::size_t total, const std::string& name);
+
+} // namespace cli
+} // namespace edgegrasp

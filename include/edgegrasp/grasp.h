@@ -1,0 +1,131 @@
+/**
+ * \file grasp.h
+ * \brief A planned parallel-gripper grasp and the per-stage record of a planning run.
+ *
+ * Grasp frame (right-handed, camera optical frame coordinates):
+ *
+ *        approach z (plane normal, away from the camera: the direction the hand moves)
+ *            ^
+ *            |   fingers close along  y  (closing axis, from contact 0 toward contact 1)
+ *            |
+ *            +------> y
+ *           /
+ *          x = y × z  (third axis, along the contact edges)
+ *
+ * `position` is the midpoint of the two contact points, `pregrasp_position` lies
+ * pregrasp_backoff_m back along −z, and `orientation_xyzw` rotates grasp-frame vectors into
+ * the camera frame (its matrix has columns x, y, z).
+ */
+#pragma once
+
+#include <edgegrasp/camera.h>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace edgegrasp {
+
+/** A line segment of a reachable edge, in pixels. */
+struct Segment {
+  int id = -1;
+  /** filters::EDGE_DD or filters::EDGE_CD_CONVEX. */
+  std::uint32_t edge_type = 0;
+  Eigen::Vector2f p0 = Eigen::Vector2f::Zero(), p1 = Eigen::Vector2f::Zero();
+  /** Unit normal; for DD it points from free space into the object (the finger force). */
+  Eigen::Vector2f normal = Eigen::Vector2f::Zero();
+  /** DD only: the normal is the measured object side. CD normals are oriented per pair. */
+  bool has_side = false;
+  /** Edge pixels of the segment (row-major indices). */
+  std::vector<int> pixels;
+
+  float
+  lengthPx() const
+  {
+    return (p1 - p0).norm();
+  }
+  Eigen::Vector2f
+  direction() const
+  {
+    return (p1 - p0).normalized();
+  }
+};
+
+struct Contact {
+  /** Contact-region centre on the object, metres, camera frame. */
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  /** Contact-region centre [u, v] after the mixed-pixel fix. */
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
+  /** The contact region on its segment: [u1, v1, u2, v2]. */
+  Eigen::Vector4d pixel_segment = Eigen::Vector4d::Zero();
+  std::uint32_t edge_type = 0;
+  int segment_id = -1;
+};
+
+/** The explained score: every term in [0, 1], score = weighted mean. */
+struct ScoreTerms {
+  double plane_fit = 0;       ///< 1 − plane RMS / inlier threshold
+  double segment_length = 0;  ///< shorter segment's 3D length / finger width, capped at 1
+  double overlap = 0;         ///< shorter contact region's 3D length / finger width, capped
+  double friction_margin = 0; ///< (cone half-angle − worst line-to-normal angle) / half-angle
+  double width_margin = 0;    ///< distance of the width to the nearer opening limit / half range
+  double approach_angle = 0;  ///< cos(angle between approach and the viewing ray)
+};
+
+struct Grasp {
+  double score = 0;
+  ScoreTerms terms;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d approach = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d closing = Eigen::Vector3d::UnitY();
+  Eigen::Vector3d third = Eigen::Vector3d::UnitX();
+  /** Distance between the contact points (object width at the grasp), metres. */
+  double width_m = 0;
+  Eigen::Vector3d pregrasp_position = Eigen::Vector3d::Zero();
+  std::array<Contact, 2> contacts;
+  /** Raw measurements behind the terms. */
+  double plane_rms_m = 0;
+  double plane_inlier_ratio = 0;
+  double friction_angle_deg = 0; ///< worst angle between joining line and a contact normal
+  double approach_angle_deg = 0;
+  std::array<double, 2> segment_length_m = {0, 0};
+  double overlap_m = 0;
+};
+
+/** How many candidates each stage saw and kept: "zero grasps" always has a reason. */
+struct PlanStats {
+  std::size_t dd_pixels = 0, cd_convex_pixels = 0, cd_concave_pixels = 0;
+  std::size_t chains = 0, segments = 0, long_segments = 0;
+  std::size_t pairs_tried = 0, pass_angle = 0, pass_overlap = 0, pass_relative = 0,
+              pass_image_distance = 0, pass_friction = 0, pass_contacts = 0, pass_width = 0,
+              pass_plane = 0, pass_collision = 0, grasps = 0, suppressed = 0;
+  /** The first stage that left nothing, or empty when grasps were found. */
+  std::string
+  reason() const;
+};
+
+struct PlanTiming {
+  double edges_ms = 0, segments_ms = 0, pairs_ms = 0, geometry_ms = 0, ranking_ms = 0,
+         total_ms = 0;
+};
+
+struct PlanResult {
+  /** Best first. */
+  std::vector<Grasp> grasps;
+  PlanStats stats;
+  PlanTiming timing;
+  CameraIntrinsics camera;
+  /** "profile" or "estimated" (from the cloud), with the fit residual when estimated. */
+  std::string camera_source;
+  double camera_rms_px = 0;
+  /** Edge labels (filters::EdgeType words) and segments, for pictures and debugging. */
+  std::vector<std::uint32_t> edge_labels;
+  std::vector<Segment> segments;
+};
+
+} // namespace edgegrasp

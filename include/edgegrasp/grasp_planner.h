@@ -1,0 +1,141 @@
+/**
+ * \file grasp_planner.h
+ * \brief Edge labels → segments → pairs → metric, plane and collision checks → ranked 6D
+ *        parallel-gripper grasps (METHOD.md steps 6–12).
+ */
+#pragma once
+
+#include <edgegrasp/camera.h>
+#include <edgegrasp/filters/edge_params.h>
+#include <edgegrasp/grasp.h>
+#include <edgegrasp/gripper.h>
+
+#include <functional>
+#include <string>
+
+namespace edgegrasp {
+
+/** Every tunable of the planner, with units; defaults from the authors' OSD set. */
+struct PlannerParams {
+  filters::EdgeParams edges;
+
+  // --- chains and segments (step 6)
+  /** Edge pixels up to this far apart (px, Chebyshev) are linked into one chain. */
+  int link_gap_px = 3;
+  /** A chain is split until every piece lies within this distance of its chord (px). */
+  float line_tolerance_px = 7.0f;
+  /** Chains with fewer pixels are dropped. */
+  int min_chain_px = 8;
+  /** Neighbouring collinear segments closer than this angle (deg) may merge. */
+  float merge_angle_deg = 22.0f;
+  /** Segments shorter than this (px) take no part in pairs (L_min). */
+  float min_segment_px = 20.0f;
+  /** DD segments whose pixels agree less than this on the object side are dropped. */
+  float min_side_agreement = 0.6f;
+
+  // --- pair tests (step 8)
+  enum class AngleTest {
+    FrictionCone,  ///< the joining line lies inside both friction cones (atan mu)
+    FixedTolerance ///< the authors' test: segments antiparallel within angle_tolerance_deg
+  };
+  AngleTest angle_test = AngleTest::FrictionCone;
+  float angle_tolerance_deg = 25.0f;
+  /** Each contact region (overlap) must be at least this long (px). */
+  float min_overlap_px = 6.0f;
+  /** Perpendicular image distance between the paired segments, exclusive window (px). */
+  float min_pair_distance_px = 10.0f;
+  float max_pair_distance_px = 100.0f;
+
+  // --- contacts (step 9)
+  /** Mixed-pixel fix: search this far along the normal into the object (px). */
+  int mixed_pixel_search_px = 5;
+  /** Then step this many pixels further onto the object surface. */
+  int contact_inset_px = 1;
+  /** At least this fraction of a contact region's samples must give a valid 3D point. */
+  float min_contact_valid_ratio = 0.5f;
+  /** A contact region longer than this in 3D is rejected (authors: 20 cm). */
+  double max_contact_length_m = 0.20;
+
+  // --- approach plane (step 10)
+  double plane_inlier_m = 0.018;
+  double plane_min_inlier_ratio = 0.8;
+  int ransac_max_iterations = 200;
+  /** Grid step (px) when sampling the region between the contact regions. */
+  int interior_step_px = 3;
+
+  // --- collision (finger and palm boxes against observed points)
+  /** Boxes are shrunk by this margin before testing observed points (m). */
+  double collision_margin_m = 0.003;
+  /** This many observed points inside a box make a collision. */
+  int min_collision_points = 3;
+
+  // --- ranking (step 12)
+  struct Weights {
+    double plane_fit = 1.0, segment_length = 1.0, overlap = 1.0, friction_margin = 1.0,
+           width_margin = 1.0, approach_angle = 1.0;
+  } weights;
+  /** A grasp within this distance (m) and 20° of closing axis of a better one is dropped
+   * as a duplicate; 0 keeps all. */
+  double suppress_radius_m = 0.01;
+  /** Keep at most this many grasps; 0 = all. */
+  int max_grasps = 0;
+
+  std::string
+  validate() const;
+};
+
+/**
+ * \brief Plans parallel-gripper grasps on one organized depth frame.
+ *
+ * Deterministic: the same frame and parameters give the same grasps in the same order (the
+ * RANSAC of every pair uses PCL's fixed seed on a model of its own).
+ */
+class GraspPlanner {
+public:
+  GraspPlanner(const PlannerParams& params, const GripperProfile& gripper);
+
+  /**
+   * Plan on `xyz`. `camera` gives the intrinsics; when null they are recovered from the cloud
+   * (estimateIntrinsics). Returns false with `error` set on bad input (too small frame, inf
+   * coordinates, intrinsics that do not match the frame, invalid parameters); a frame with no
+   * grasp is a success with an empty list and PlanStats::reason().
+   */
+  bool
+  plan(const filters::OrganizedXYZ& xyz,
+       const CameraIntrinsics* camera,
+       PlanResult& result,
+       std::string& error) const;
+
+  const PlannerParams&
+  params() const
+  {
+    return params_;
+  }
+  const GripperProfile&
+  gripper() const
+  {
+    return gripper_;
+  }
+
+  /** Test hook: called once per plan() before any work (e.g. to simulate a slow planner). */
+  void
+  setPlanHook(std::function<void()> hook)
+  {
+    hook_ = std::move(hook);
+  }
+
+private:
+  PlannerParams params_;
+  GripperProfile gripper_;
+  std::function<void()> hook_;
+};
+
+/** Chains → segments (exposed for tests and pictures). `labels` as from filters::labelEdges. */
+void
+extractSegments(const filters::OrganizedXYZ& xyz,
+                const std::vector<std::uint32_t>& labels,
+                const PlannerParams& params,
+                std::vector<Segment>& segments,
+                std::size_t& chains);
+
+} // namespace edgegrasp

@@ -1,0 +1,48 @@
+/**
+ * \file gripper.h
+ * \brief Geometry and friction of a two-finger parallel gripper.
+ */
+#pragma once
+
+#include <string>
+
+namespace edgegrasp {
+
+/**
+ * \brief A parallel-jaw gripper, in the grasp frame of grasp.h.
+ *
+ * Each finger is a box finger_width_m (along the grasp x axis) × finger_thickness_m (along
+ * the closing axis y) × finger_length_m (along the approach z). At the final pose the finger
+ * tips reach finger_insertion_m beyond the contact points along the approach, the inner faces
+ * stand clearance_m outside the contacts, and a palm box palm_thickness_m deep closes the
+ * fingers' back ends.
+ */
+struct GripperProfile {
+  std::string name = "baxter_parallel";
+  /** Opening range of the jaws (m). Baxter electric gripper as in the paper: 2–7 cm. */
+  double min_opening_m = 0.02;
+  double max_opening_m = 0.07;
+  double finger_width_m = 0.02;
+  double finger_thickness_m = 0.01;
+  double finger_length_m = 0.08;
+  double finger_insertion_m = 0.015;
+  double clearance_m = 0.005;
+  double palm_thickness_m = 0.02;
+  /** Coulomb friction at the pads; the friction cone half-angle is atan(mu). */
+  double friction_coefficient = 0.5;
+  /** Pre-grasp stand-off along −approach from the grasp position (m). */
+  double pregrasp_backoff_m = 0.10;
+
+  /** Widest object the jaws close around: max opening less the clearance on both sides. */
+  double
+  maxObjectWidth() const
+  {
+    return max_opening_m - 2.0 * clearance_m;
+  }
+
+  /** Empty when valid, otherwise one sentence naming the bad field. */
+  std::string
+  validate() const;
+};
+
+} // namespace edgegrasp

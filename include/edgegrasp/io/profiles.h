@@ -1,0 +1,40 @@
+/**
+ * \file profiles.h
+ * \brief Strict readers of gripper and camera profiles (samples/grippers, samples/cameras).
+ *
+ * Gripper (every key optional except name; defaults are GripperProfile's):
+ * \code{.yaml}
+ * name: robotiq_2f85
+ * min_opening_m: 0.0
+ * max_opening_m: 0.085
+ * finger_width_m: 0.022
+ * finger_thickness_m: 0.009
+ * finger_length_m: 0.045
+ * finger_insertion_m: 0.012
+ * clearance_m: 0.005
+ * palm_thickness_m: 0.03
+ * friction_coefficient: 0.6
+ * pregrasp_backoff_m: 0.10
+ * \endcode
+ * Camera: `name` plus either `preset: kinect_v1 | kinect_one` or all of
+ * width, height, fx, fy, cx, cy.
+ */
+#pragma once
+
+#include <edgegrasp/camera.h>
+#include <edgegrasp/gripper.h>
+
+#include <string>
+
+namespace edgegrasp {
+namespace io {
+
+/** Throws InputError naming file and key: unknown key, duplicate, wrong type, out of range. */
+GripperProfile
+loadGripperProfile(const std::string& path);
+
+CameraIntrinsics
+loadCameraProfile(const std::string& path);
+
+} // namespace io
+} // namespace edgegrasp

@@ -1,0 +1,56 @@
+#include <edgegrasp/cli/options.h>
+#include <edgegrasp/io/config_error.h>
+#include <edgegrasp/io/profiles.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+
+namespace edgegrasp {
+namespace cli {
+
+namespace fs = std::filesystem;
+
+GripperProfile
+gripperOrDefault(const std::string& path)
+{
+  return path.empty() ? GripperProfile{} : io::loadGripperProfile(path);
+}
+
+std::unique_ptr<CameraIntrinsics>
+cameraOrNone(const std::string& path)
+{
+  if (path.empty())
+    return nullptr;
+  return std::make_unique<CameraIntrinsics>(io::loadCameraProfile(path));
+}
+
+std::vector<std::string>
+findPcdFiles(const std::string& dir)
+{
+  std::vector<std::string> out;
+  std::error_code ec;
+  for (fs::recursive_directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+    if (it->is_regular_file() && it->path().extension() == ".pcd")
+      out.push_back(fs::relative(it->path(), dir).string());
+  if (ec)
+    throw io::InputError(dir + ": cannot list folder (" + ec.message() + ")");
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+void
+progress(std::size_t done, std::size_t total, const std::string& name)
+{
+  const int width = 30;
+  const int filled = total ? static_cast<int>(width * done / total) : width;
+  std::cerr << "\r[" << std::string(filled, '=') << (filled < width ? ">" : "")
+            << std::string(std::max(0, width - filled - 1), ' ') << "] " << done << "/" << total
+            << " " << name << "\x1b[K";
+  if (done == total)
+    std::cerr << "\n";
+  std::cerr.flush();
+}
+
+} // namespace cli
+} // namespace edgegrasp

@@ -1,0 +1,115 @@
+#include <edgegrasp/cli/cli.h>
+#include <edgegrasp/cli/options.h>
+#include <edgegrasp/grasp_planner.h>
+#include <edgegrasp/io/cloud_io.h>
+#include <edgegrasp/io/config_error.h>
+#include <edgegrasp/io/edge_image.h>
+#include <edgegrasp/io/grasp_json.h>
+#include <edgegrasp/io/overlay.h>
+
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <iostream>
+
+namespace edgegrasp {
+namespace cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Plans one file and writes its JSON (and overlay); throws InputError on any failure, having
+// written nothing.
+std::size_t
+processOne(const GraspPlanner& planner, const CameraIntrinsics* camera, const std::string& in,
+           const std::string& out_json, const std::string& out_png, int top)
+{
+  const io::Frame frame = io::loadFrame(in);
+  PlanResult r;
+  std::string error;
+  if (!planner.plan(frame.xyz, camera, r, error))
+    throw io::InputError(in + ": " + error);
+  const std::string text = io::dumpJson(io::planToJson(r, planner.gripper(), in, top));
+  cv::Mat overlay;
+  if (!out_png.empty())
+    overlay = io::renderOverlay(frame.xyz, r, top);
+  io::writeFileAtomic(out_json, text);
+  if (!out_png.empty())
+    io::writePng(overlay, out_png);
+  return r.grasps.size();
+}
+
+} // namespace
+
+int
+runPcd(int argc, char** argv)
+{
+  CLI::App app{"Plan ranked 6D parallel-gripper grasps on organized PCD files."};
+  std::string input, output, gripper_path, camera_path, overlay;
+  int top = 0;
+  app.add_option("input", input, "a .pcd file, or a folder searched recursively")->required();
+  app.add_option("-o,--output", output,
+                 "JSON file (file input) or folder receiving <name>.json (folder input)")
+      ->required();
+  app.add_option("--gripper", gripper_path, "gripper profile YAML (default: Baxter 2–7 cm)");
+  app.add_option("--camera", camera_path,
+                 "camera profile YAML (default: intrinsics recovered from the cloud)");
+  app.add_option("--top", top, "keep the best N grasps (0 = all)")->check(CLI::NonNegativeNumber);
+  app.add_option("--overlay", overlay,
+                 "PNG picture of edges and numbered grasps (a folder for folder input)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    const GripperProfile gripper = gripperOrDefault(gripper_path);
+    const auto camera = cameraOrNone(camera_path);
+    PlannerParams params;
+    const GraspPlanner planner(params, gripper);
+    std::error_code ec;
+    if (!fs::is_directory(input, ec)) {
+      const std::size_t n = processOne(planner, camera.get(), input, output, overlay, top);
+      std::cout << "wrote " << output << " (" << n << " grasps)";
+      if (!overlay.empty())
+        std::cout << ", overlay " << overlay;
+      std::cout << "\n";
+      return 0;
+    }
+    const std::vector<std::string> files = findPcdFiles(input);
+    if (files.empty())
+      throw io::InputError(input + ": no .pcd files in folder");
+    std::size_t failed = 0, grasps = 0;
+    for (std::size_t k = 0; k < files.size(); ++k) {
+      progress(k, files.size(), files[k]);
+      const fs::path rel(files[k]);
+      fs::path json = fs::path(output) / rel;
+      json.replace_extension(".json");
+      fs::path png;
+      if (!overlay.empty()) {
+        png = fs::path(overlay) / rel;
+        png.replace_extension(".png");
+        fs::create_directories(png.parent_path(), ec);
+      }
+      fs::create_directories(json.parent_path(), ec);
+      try {
+        grasps += processOne(planner, camera.get(), (fs::path(input) / rel).string(),
+                             json.string(), png.string(), top);
+      } catch (const std::exception& e) {
+        ++failed;
+        std::cerr << "\nedgegrasp_pcd: skipped " << e.what() << "\n";
+      }
+    }
+    progress(files.size(), files.size(), "done");
+    std::cout << "processed " << files.size() - failed << "/" << files.size() << " files, "
+              << failed << " failed, " << grasps << " grasps; results in " << output << "\n";
+    return failed ? 1 : 0;
+  } catch (const std::exception& e) {
+    std::cerr << "edgegrasp_pcd: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+} // namespace cli
+} // namespace edgegrasp

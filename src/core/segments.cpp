@@ -1,0 +1,277 @@
+// Edge chains → line segments: linking with a gap tolerance, recursive max-deviation split,
+// merging of collinear neighbours, and the object side of DD segments.
+#include <edgegrasp/filters/edge_label.h>
+#include <edgegrasp/grasp_planner.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+
+namespace edgegrasp {
+
+using namespace edgegrasp::filters;
+
+namespace {
+
+struct Px {
+  int u, v;
+};
+
+// Traces the pixels of one edge type into ordered chains. Chains start at end points (one
+// neighbour or none) so open edges are walked end to end; what remains (closed loops) is
+// traced from its first pixel. A walk that runs out of 8-neighbours jumps to the nearest
+// unvisited pixel within link_gap_px.
+std::vector<std::vector<Px>>
+traceChains(const std::vector<std::uint32_t>& labels, int w, int h, std::uint32_t type,
+            int gap, int min_px)
+{
+  const std::size_t n = labels.size();
+  std::vector<std::uint8_t> on(n, 0), seen(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    on[i] = (labels[i] & type) != 0;
+  auto at = [&](int u, int v) -> bool {
+    return u >= 0 && v >= 0 && u < w && v < h && on[static_cast<std::size_t>(v) * w + u];
+  };
+  auto neighbours = [&](int u, int v) {
+    int c = 0;
+    for (int dv = -1; dv <= 1; ++dv)
+      for (int du = -1; du <= 1; ++du)
+        c += (du || dv) && at(u + du, v + dv);
+    return c;
+  };
+  std::vector<std::vector<Px>> chains;
+  auto walk = [&](int u0, int v0) {
+    std::vector<Px> chain;
+    int u = u0, v = v0;
+    seen[static_cast<std::size_t>(v) * w + u] = 1;
+    chain.push_back({u, v});
+    for (;;) {
+      int best_u = -1, best_v = -1, best_d = 1 << 30;
+      for (int r = 1; r <= gap && best_u < 0; ++r)
+        for (int dv = -r; dv <= r; ++dv)
+          for (int du = -r; du <= r; ++du) {
+            if (std::max(std::abs(du), std::abs(dv)) != r)
+              continue;
+            const int uu = u + du, vv = v + dv;
+            if (!at(uu, vv) || seen[static_cast<std::size_t>(vv) * w + uu])
+              continue;
+            const int d = du * du + dv * dv;
+            if (d < best_d) {
+              best_d = d;
+              best_u = uu;
+              best_v = vv;
+            }
+          }
+      if (best_u < 0)
+        break;
+      u = best_u;
+      v = best_v;
+      seen[static_cast<std::size_t>(v) * w + u] = 1;
+      chain.push_back({u, v});
+    }
+    if (static_cast<int>(chain.size()) >= min_px)
+      chains.push_back(std::move(chain));
+  };
+  for (int pass = 0; pass < 2; ++pass)
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u) {
+        const std::size_t i = static_cast<std::size_t>(v) * w + u;
+        if (!on[i] || seen[i])
+          continue;
+        if (pass == 0 && neighbours(u, v) > 1)
+          continue;
+        walk(u, v);
+      }
+  return chains;
+}
+
+float
+pointLineDistance(const Px& p, const Px& a, const Px& b)
+{
+  const float dx = static_cast<float>(b.u - a.u), dy = static_cast<float>(b.v - a.v);
+  const float len = std::sqrt(dx * dx + dy * dy);
+  const float px = static_cast<float>(p.u - a.u), py = static_cast<float>(p.v - a.v);
+  if (len < 1e-6f)
+    return std::sqrt(px * px + py * py);
+  return std::fabs(px * dy - py * dx) / len;
+}
+
+// Recursive split at the point of maximum deviation from the chord.
+void
+split(const std::vector<Px>& c, int a, int b, float tol, std::vector<std::pair<int, int>>& out)
+{
+  float worst = -1;
+  int at = -1;
+  for (int k = a + 1; k < b; ++k) {
+    const float d = pointLineDistance(c[k], c[a], c[b]);
+    if (d > worst) {
+      worst = d;
+      at = k;
+    }
+  }
+  if (at >= 0 && worst > tol) {
+    split(c, a, at, tol, out);
+    split(c, at, b, tol, out);
+  }
+  else
+    out.emplace_back(a, b);
+}
+
+// Total-least-squares line through pixels; endpoints are the extreme projections.
+void
+fitSegment(const std::vector<Px>& pts, Segment& s)
+{
+  Eigen::Vector2f mean = Eigen::Vector2f::Zero();
+  for (const Px& p : pts)
+    mean += Eigen::Vector2f(static_cast<float>(p.u), static_cast<float>(p.v));
+  mean /= static_cast<float>(pts.size());
+  Eigen::Matrix2f cov = Eigen::Matrix2f::Zero();
+  for (const Px& p : pts) {
+    const Eigen::Vector2f d = Eigen::Vector2f(static_cast<float>(p.u), static_cast<float>(p.v)) - mean;
+    cov += d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2f> es(cov);
+  Eigen::Vector2f dir = es.eigenvectors().col(1);
+  // Orient along the pixel order so that p0 is the first pixel's end.
+  const Eigen::Vector2f first(static_cast<float>(pts.front().u), static_cast<float>(pts.front().v));
+  const Eigen::Vector2f last(static_cast<float>(pts.back().u), static_cast<float>(pts.back().v));
+  if ((last - first).dot(dir) < 0)
+    dir = -dir;
+  float tmin = 1e30f, tmax = -1e30f;
+  for (const Px& p : pts) {
+    const float t = (Eigen::Vector2f(static_cast<float>(p.u), static_cast<float>(p.v)) - mean).dot(dir);
+    tmin = std::min(tmin, t);
+    tmax = std::max(tmax, t);
+  }
+  s.p0 = mean + tmin * dir;
+  s.p1 = mean + tmax * dir;
+  s.normal = Eigen::Vector2f(-dir.y(), dir.x());
+}
+
+struct Piece {
+  std::vector<Px> pts;
+  std::uint32_t type;
+  Eigen::Vector2f side; // mean object-side vector (DD)
+};
+
+Eigen::Vector2f
+meanSide(const std::vector<Px>& pts, const std::vector<std::uint32_t>& labels, int w)
+{
+  Eigen::Vector2f s = Eigen::Vector2f::Zero();
+  for (const Px& p : pts) {
+    float du, dv;
+    if (objectSide(labels[static_cast<std::size_t>(p.v) * w + p.u], du, dv))
+      s += Eigen::Vector2f(du, dv);
+  }
+  return pts.empty() ? s : Eigen::Vector2f(s / static_cast<float>(pts.size()));
+}
+
+float
+pieceAngleDeg(const Piece& a, const Piece& b)
+{
+  auto dir = [](const Piece& p) {
+    return Eigen::Vector2f(static_cast<float>(p.pts.back().u - p.pts.front().u),
+                           static_cast<float>(p.pts.back().v - p.pts.front().v))
+        .normalized();
+  };
+  const float c = std::fabs(dir(a).dot(dir(b)));
+  return std::acos(std::min(1.0f, c)) * 57.2957795f;
+}
+
+float
+pieceLength(const Piece& p)
+{
+  return std::hypot(static_cast<float>(p.pts.back().u - p.pts.front().u),
+                    static_cast<float>(p.pts.back().v - p.pts.front().v));
+}
+
+// Hard merge conditions (METHOD step 6): collinear within merge_angle_deg and one is short,
+// or both DD with the same object side, or both convex CD; and the union stays within the
+// line tolerance.
+bool
+mayMerge(const Piece& a, const Piece& b, const PlannerParams& p)
+{
+  if (a.type != b.type || pieceAngleDeg(a, b) > p.merge_angle_deg)
+    return false;
+  const bool short_one =
+      pieceLength(a) < p.min_segment_px || pieceLength(b) < p.min_segment_px;
+  const bool same_side = a.type == EDGE_DD && a.side.dot(b.side) > 0.0f;
+  if (!(short_one || same_side || a.type == EDGE_CD_CONVEX))
+    return false;
+  const Px& s = a.pts.front();
+  const Px& e = b.pts.back();
+  for (const Px& q : a.pts)
+    if (pointLineDistance(q, s, e) > p.line_tolerance_px)
+      return false;
+  for (const Px& q : b.pts)
+    if (pointLineDistance(q, s, e) > p.line_tolerance_px)
+      return false;
+  return true;
+}
+
+} // namespace
+
+void
+extractSegments(const OrganizedXYZ& xyz,
+                const std::vector<std::uint32_t>& labels,
+                const PlannerParams& p,
+                std::vector<Segment>& segments,
+                std::size_t& n_chains)
+{
+  segments.clear();
+  n_chains = 0;
+  const int w = xyz.width, h = xyz.height;
+  for (std::uint32_t type : {static_cast<std::uint32_t>(EDGE_DD),
+                             static_cast<std::uint32_t>(EDGE_CD_CONVEX)}) {
+    const auto chains = traceChains(labels, w, h, type, p.link_gap_px, p.min_chain_px);
+    n_chains += chains.size();
+    for (const auto& c : chains) {
+      std::vector<std::pair<int, int>> ranges;
+      split(c, 0, static_cast<int>(c.size()) - 1, p.line_tolerance_px, ranges);
+      std::vector<Piece> pieces;
+      for (const auto& r : ranges) {
+        Piece pc;
+        pc.type = type;
+        pc.pts.assign(c.begin() + r.first, c.begin() + r.second + 1);
+        pc.side = meanSide(pc.pts, labels, w);
+        pieces.push_back(std::move(pc));
+      }
+      // Merge neighbouring pieces of the chain while the hard conditions hold.
+      std::vector<Piece> merged;
+      for (Piece& pc : pieces) {
+        if (!merged.empty() && mayMerge(merged.back(), pc, p)) {
+          Piece& m = merged.back();
+          m.pts.insert(m.pts.end(), pc.pts.begin() + 1, pc.pts.end());
+          m.side = meanSide(m.pts, labels, w);
+        }
+        else
+          merged.push_back(std::move(pc));
+      }
+      for (Piece& pc : merged) {
+        if (pc.pts.size() < 2)
+          continue;
+        Segment s;
+        s.edge_type = type;
+        fitSegment(pc.pts, s);
+        if (type == EDGE_DD) {
+          // The object side is the mean pixel side projected on the normal; a segment whose
+          // pixels disagree (a thin sliver between two jumps) has no usable side.
+          const float along = pc.side.dot(s.normal);
+          if (std::fabs(along) < p.min_side_agreement)
+            continue;
+          if (along < 0)
+            s.normal = -s.normal;
+          s.has_side = true;
+        }
+        s.pixels.reserve(pc.pts.size());
+        for (const Px& q : pc.pts)
+          s.pixels.push_back(q.v * w + q.u);
+        s.id = static_cast<int>(segments.size());
+        segments.push_back(std::move(s));
+      }
+    }
+  }
+}
+
+} // namespace edgegrasp
