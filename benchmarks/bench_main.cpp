@@ -1,18 +1,18 @@
-// edgegrasp_bench: our edge labelling and planner next to PCL's organized edge detectors, on
-// real mOSD frames (when ../shared/data is present) and generated scenes, in one run so that
-// ratios compare like with like. Speed lives here, never in test asserts.
+// edgegrasp_bench: our edge labelling and planner next to PCL's organized edge
+// detectors, on real mOSD frames (when ../shared/data is present) and generated scenes,
+// in one run so that ratios compare like with like. Speed lives here, never in test
+// asserts.
 #include <edgegrasp/filters/edge_params.h>
 #include <edgegrasp/grasp_planner.h>
 #include <edgegrasp/io/cloud_io.h>
 #include <edgegrasp/io/scene_yaml.h>
 #include <edgegrasp/synth/scene.h>
 
+#include <benchmark/benchmark.h>
 #include <pcl/features/integral_image_normal.h>
 #include <pcl/features/organized_edge_detection.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
-
-#include <benchmark/benchmark.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -29,13 +29,13 @@ dataDir()
   return env ? env : EDGEGRASP_SHARED_DATA;
 }
 
-// The benchmark frames: five mOSD scenes spanning the categories (boxes, stacked, occluded,
-// cylindric, complex), or generated scenes when the shared data is absent.
+// The benchmark frames: five mOSD scenes spanning the categories (boxes, stacked,
+// occluded, cylindric, complex), or generated scenes when the shared data is absent.
 const std::vector<std::string>&
 frameNames()
 {
-  static const std::vector<std::string> names = {"learn/learn5", "learn/learn20", "learn/learn28",
-                                                 "learn/learn38", "test/test57"};
+  static const std::vector<std::string> names = {
+      "learn/learn5", "learn/learn20", "learn/learn28", "learn/learn38", "test/test57"};
   return names;
 }
 
@@ -56,8 +56,8 @@ frame(int k)
   if (std::filesystem::exists(path))
     f.xyz = io::loadFrame(path).xyz;
   else {
-    const synth::Scene s =
-        io::loadScene(std::string(EDGEGRASP_SOURCE_DIR) + "/samples/scenes/table_mixed.yaml");
+    const synth::Scene s = io::loadScene(std::string(EDGEGRASP_SOURCE_DIR) +
+                                         "/samples/scenes/table_mixed.yaml");
     synth::Rendering r;
     std::string e;
     synth::render(s, r, e);
@@ -99,7 +99,8 @@ BM_EdgesPclOrganizedEdgeBase(benchmark::State& state)
   pcl::OrganizedEdgeBase<pcl::PointXYZ, pcl::Label> oed;
   oed.setDepthDisconThreshold(0.02f);
   oed.setMaxSearchNeighbors(50);
-  oed.setEdgeType(oed.EDGELABEL_NAN_BOUNDARY | oed.EDGELABEL_OCCLUDING | oed.EDGELABEL_OCCLUDED);
+  oed.setEdgeType(oed.EDGELABEL_NAN_BOUNDARY | oed.EDGELABEL_OCCLUDING |
+                  oed.EDGELABEL_OCCLUDED);
   oed.setInputCloud(f.cloud);
   pcl::PointCloud<pcl::Label> labels;
   std::vector<pcl::PointIndices> indices;
@@ -110,7 +111,9 @@ BM_EdgesPclOrganizedEdgeBase(benchmark::State& state)
     benchmark::DoNotOptimize(labels.data());
   }
 }
-BENCHMARK(BM_EdgesPclOrganizedEdgeBase)->Apply(frameArgs)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EdgesPclOrganizedEdgeBase)
+    ->Apply(frameArgs)
+    ->Unit(benchmark::kMillisecond);
 
 // PCL: integral-image normals + depth and high-curvature edges (its CD counterpart).
 void
@@ -124,8 +127,8 @@ BM_EdgesPclOrganizedEdgeFromNormals(benchmark::State& state)
   pcl::OrganizedEdgeFromNormals<pcl::PointXYZ, pcl::Normal, pcl::Label> oed;
   oed.setDepthDisconThreshold(0.02f);
   oed.setMaxSearchNeighbors(50);
-  oed.setEdgeType(oed.EDGELABEL_NAN_BOUNDARY | oed.EDGELABEL_OCCLUDING | oed.EDGELABEL_OCCLUDED |
-                  oed.EDGELABEL_HIGH_CURVATURE);
+  oed.setEdgeType(oed.EDGELABEL_NAN_BOUNDARY | oed.EDGELABEL_OCCLUDING |
+                  oed.EDGELABEL_OCCLUDED | oed.EDGELABEL_HIGH_CURVATURE);
   pcl::PointCloud<pcl::Normal>::Ptr normals(new pcl::PointCloud<pcl::Normal>);
   pcl::PointCloud<pcl::Label> labels;
   std::vector<pcl::PointIndices> indices;
@@ -140,9 +143,12 @@ BM_EdgesPclOrganizedEdgeFromNormals(benchmark::State& state)
     benchmark::DoNotOptimize(labels.data());
   }
 }
-BENCHMARK(BM_EdgesPclOrganizedEdgeFromNormals)->Apply(frameArgs)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EdgesPclOrganizedEdgeFromNormals)
+    ->Apply(frameArgs)
+    ->Unit(benchmark::kMillisecond);
 
-// The whole planner per frame (edges → grasps), default Baxter gripper, known intrinsics.
+// The whole planner per frame (edges → grasps), default Baxter gripper, known
+// intrinsics.
 void
 BM_PipelineOurs(benchmark::State& state)
 {

@@ -3,7 +3,8 @@ add_library(edgegrasp_core
   core/camera.cpp
   core/segments.cpp
   core/grasp_planner.cpp
-  synth/scene.cpp)
+  synth/scene.cpp
+  eval/scoring.cpp)
 add_library(edgegrasp::core ALIAS edgegrasp_core)
 target_include_directories(edgegrasp_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>

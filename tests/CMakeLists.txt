@@ -22,3 +22,5 @@ edgegrasp_add_test(test_edges SOURCES
   test_edges_inputs.cpp
   LIBS edgegrasp_core edgegrasp_filters)
 edgegrasp_add_test(test_edges_real SOURCES test_edges_real.cpp LIBS edgegrasp_io)
+edgegrasp_add_test(test_planner SOURCES test_planner.cpp LIBS edgegrasp_io)
+edgegrasp_add_test(test_planner_real SOURCES test_planner_real.cpp LIBS edgegrasp_io)

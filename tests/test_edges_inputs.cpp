@@ -4,11 +4,10 @@
 #include <edgegrasp/filters/edge_type_filter.h>
 #include <edgegrasp/filters/organized_edge_labeler.h>
 
+#include <gtest/gtest.h>
 #include <pcl/filters/extract_indices.h>
 #include <pcl/filters/passthrough.h>
 #include <pcl/point_types.h>
-
-#include <gtest/gtest.h>
 
 #include <limits>
 
@@ -63,9 +62,11 @@ TEST(EdgeInputs, MarksObjectSideOfNearSquare)
   // The square's outline is 4·20 − 4 = 76 DD pixels, all inside the square.
   EXPECT_EQ(indices[edgeTypeIndex(EDGE_DD)].indices.size(), 76u);
   float du, dv;
-  ASSERT_TRUE(objectSide(labels(20, 24).label, du, dv)); // left column: object to the right
+  ASSERT_TRUE(
+      objectSide(labels(20, 24).label, du, dv)); // left column: object to the right
   EXPECT_GT(du, 0.9f);
-  ASSERT_TRUE(objectSide(labels(39, 24).label, du, dv)); // right column: object to the left
+  ASSERT_TRUE(
+      objectSide(labels(39, 24).label, du, dv)); // right column: object to the left
   EXPECT_LT(du, -0.9f);
   ASSERT_TRUE(objectSide(labels(30, 14).label, du, dv)); // top row: object below
   EXPECT_GT(dv, 0.9f);
@@ -165,7 +166,8 @@ TEST(EdgeInputs, NanGapWithoutFartherSurfaceIsNanBoundaryNotDepthEdge)
   std::vector<pcl::PointIndices> indices;
   ASSERT_TRUE(labeler.compute(labels, indices));
   EXPECT_TRUE(indices[edgeTypeIndex(EDGE_DD)].indices.empty());
-  EXPECT_EQ(labels(39, 20).label & EDGE_TYPE_MASK, static_cast<std::uint32_t>(EDGE_NAN_BOUNDARY));
+  EXPECT_EQ(labels(39, 20).label & EDGE_TYPE_MASK,
+            static_cast<std::uint32_t>(EDGE_NAN_BOUNDARY));
 }
 
 TEST(EdgeInputs, ShadowBesideAnOccluderMakesTheOccluderADepthEdge)
@@ -190,7 +192,8 @@ TEST(EdgeInputs, ShadowBesideAnOccluderMakesTheOccluderADepthEdge)
   EXPECT_FALSE(labels(46, 24).label & EDGE_DD);
 }
 
-// PassThrough (keep organized) -> EdgeTypeFilter -> ExtractIndices, as with any PCL filter.
+// PassThrough (keep organized) -> EdgeTypeFilter -> ExtractIndices, as with any PCL
+// filter.
 TEST(EdgeFilterPipeline, ComposesWithPassThroughAndExtractIndices)
 {
   Cloud::Ptr scene = nearSquare();

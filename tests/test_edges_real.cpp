@@ -1,5 +1,5 @@
-// Edge labelling on real Kinect frames (mOSD, skipped without ../shared/data) and golden
-// regressions on two stored clouds.
+// Edge labelling on real Kinect frames (mOSD, skipped without ../shared/data) and
+// golden regressions on two stored clouds.
 #include "test_util.h"
 
 #include <edgegrasp/filters/edge_label.h>
@@ -23,17 +23,20 @@ struct SilhouetteStats {
   std::size_t beside_gap = 0, beside_gap_hit = 0;
 };
 
-// mOSD labels sit on geometric object boundaries. Silhouette pixel: an object pixel whose
-// 4-neighbour belongs to another object id and is > 1 cm farther. It is hit when a DD pixel
-// within 2 px lies on the same object, or its object side (2 px along) does. Object pixels
-// beside missing depth are counted apart: mOSD cropped walls and floor to NaN, so many of
-// them border nothing, which the labeller reports as NaN boundary, not DD.
+// mOSD labels sit on geometric object boundaries. Silhouette pixel: an object pixel
+// whose 4-neighbour belongs to another object id and is > 1 cm farther. It is hit when
+// a DD pixel within 2 px lies on the same object, or its object side (2 px along) does.
+// Object pixels beside missing depth are counted apart: mOSD cropped walls and floor to
+// NaN, so many of them border nothing, which the labeller reports as NaN boundary, not
+// DD.
 SilhouetteStats
 silhouetteStats(const io::Frame& f, const std::vector<std::uint32_t>& det)
 {
   SilhouetteStats s;
   const int w = f.xyz.width, h = f.xyz.height;
-  auto obj = [&](int u, int v) { return test::objectOf(f.labels[static_cast<std::size_t>(v) * w + u]); };
+  auto obj = [&](int u, int v) {
+    return test::objectOf(f.labels[static_cast<std::size_t>(v) * w + u]);
+  };
   const int du4[4] = {1, 0, -1, 0}, dv4[4] = {0, 1, 0, -1};
   for (int v = 8; v < h - 8; ++v)
     for (int u = 8; u < w - 8; ++u) {
@@ -95,8 +98,9 @@ TEST(EdgesRealData, MosdSilhouettesAreDepthEdgesWithObjectSideOnTheObject)
 {
   const std::vector<std::string> files = test::mosdFiles();
   if (files.empty())
-    GTEST_SKIP() << "../shared/data/mosd not found (set EDGEGRASP_DATA): real-data edge "
-                    "test skipped";
+    GTEST_SKIP()
+        << "../shared/data/mosd not found (set EDGEGRASP_DATA): real-data edge "
+           "test skipped";
   SilhouetteStats total;
   double worst_recall = 1.0;
   std::string worst;
@@ -105,7 +109,8 @@ TEST(EdgesRealData, MosdSilhouettesAreDepthEdgesWithObjectSideOnTheObject)
     ASSERT_TRUE(f.has_labels) << path;
     std::vector<std::uint32_t> labels;
     std::string error;
-    ASSERT_TRUE(labelEdges(f.xyz, EdgeParams{}, labels, error)) << path << ": " << error;
+    ASSERT_TRUE(labelEdges(f.xyz, EdgeParams{}, labels, error))
+        << path << ": " << error;
     const SilhouetteStats s = silhouetteStats(f, labels);
     total.silhouette += s.silhouette;
     total.silhouette_hit += s.silhouette_hit;
@@ -121,13 +126,17 @@ TEST(EdgesRealData, MosdSilhouettesAreDepthEdgesWithObjectSideOnTheObject)
   }
   const double recall = double(total.silhouette_hit) / total.silhouette;
   const double off = double(total.dd_off_boundary) / total.dd;
-  std::printf("[ metric   ] mOSD %zu scenes: silhouette px %zu, within 2 px of DD on the "
-              "object %.2f %% (worst %.2f %% in %s); DD px %zu, on no label boundary %.2f %%\n",
-              files.size(), total.silhouette, 100 * recall, 100 * worst_recall, worst.c_str(),
-              total.dd, 100 * off);
-  std::printf("[ metric   ] object px beside missing depth %zu, within 2 px of DD %.2f %%\n",
-              total.beside_gap, 100.0 * total.beside_gap_hit / std::max<std::size_t>(1, total.beside_gap));
-  // Measured at commit time: 98.9 %, worst 89.6 %, 4.3 % off boundary, 75.6 % beside gaps.
+  std::printf(
+      "[ metric   ] mOSD %zu scenes: silhouette px %zu, within 2 px of DD on the "
+      "object %.2f %% (worst %.2f %% in %s); DD px %zu, on no label boundary %.2f %%\n",
+      files.size(), total.silhouette, 100 * recall, 100 * worst_recall, worst.c_str(),
+      total.dd, 100 * off);
+  std::printf(
+      "[ metric   ] object px beside missing depth %zu, within 2 px of DD %.2f %%\n",
+      total.beside_gap,
+      100.0 * total.beside_gap_hit / std::max<std::size_t>(1, total.beside_gap));
+  // Measured at commit time: 98.9 %, worst 89.6 %, 4.3 % off boundary, 75.6 % beside
+  // gaps.
   EXPECT_GE(recall, 0.97);
   EXPECT_GE(worst_recall, 0.85);
   EXPECT_LE(off, 0.06);
@@ -135,9 +144,10 @@ TEST(EdgesRealData, MosdSilhouettesAreDepthEdgesWithObjectSideOnTheObject)
 }
 
 // --- Golden regressions --------------------------------------------------------------
-// A golden file stores the edge-type byte of every pixel, run-length coded. It is rewritten
-// only when EDGEGRASP_REGENERATE_GOLDEN=1; a missing golden is a failure. Metric: at most 1 %
-// of the golden's edge pixels may differ (type bits), OpenCV-Canny-test style.
+// A golden file stores the edge-type byte of every pixel, run-length coded. It is
+// rewritten only when EDGEGRASP_REGENERATE_GOLDEN=1; a missing golden is a failure.
+// Metric: at most 1 % of the golden's edge pixels may differ (type bits),
+// OpenCV-Canny-test style.
 
 namespace {
 
@@ -148,7 +158,8 @@ goldenPath(const std::string& name)
 }
 
 void
-writeGolden(const std::string& path, int w, int h, const std::vector<std::uint32_t>& labels)
+writeGolden(const std::string& path, int w, int h,
+            const std::vector<std::uint32_t>& labels)
 {
   std::ostringstream s;
   s << "edgegrasp-golden 1 " << w << " " << h << "\n";
@@ -170,7 +181,8 @@ readGolden(const std::string& path, int& w, int& h, std::vector<std::uint32_t>& 
   std::ifstream in(path);
   std::string magic;
   int version = 0;
-  if (!(in >> magic >> version >> w >> h) || magic != "edgegrasp-golden" || version != 1)
+  if (!(in >> magic >> version >> w >> h) || magic != "edgegrasp-golden" ||
+      version != 1)
     return false;
   labels.clear();
   std::uint32_t t;
@@ -181,7 +193,8 @@ readGolden(const std::string& path, int& w, int& h, std::vector<std::uint32_t>& 
 }
 
 double
-goldenDifference(const std::vector<std::uint32_t>& golden, const std::vector<std::uint32_t>& now)
+goldenDifference(const std::vector<std::uint32_t>& golden,
+                 const std::vector<std::uint32_t>& now)
 {
   std::size_t edge = 0, diff = 0;
   for (std::size_t i = 0; i < golden.size(); ++i) {
@@ -212,7 +225,8 @@ checkGolden(const std::string& name, const OrganizedXYZ& xyz)
   ASSERT_EQ(w, xyz.width);
   ASSERT_EQ(h, xyz.height);
   const double d = goldenDifference(golden, labels);
-  std::printf("[ metric   ] golden %s: %.3f %% of edge pixels differ\n", name.c_str(), 100 * d);
+  std::printf("[ metric   ] golden %s: %.3f %% of edge pixels differ\n", name.c_str(),
+              100 * d);
   EXPECT_LE(d, 0.01);
 
   // A mutated parameter must break the comparison, or the golden proves nothing.
@@ -221,8 +235,8 @@ checkGolden(const std::string& name, const OrganizedXYZ& xyz)
   mutated.crease_angle_deg = 50.0f;
   ASSERT_TRUE(labelEdges(xyz, mutated, labels, error)) << error;
   const double dm = goldenDifference(golden, labels);
-  std::printf("[ metric   ] golden %s with mutated parameters: %.3f %% differ\n", name.c_str(),
-              100 * dm);
+  std::printf("[ metric   ] golden %s with mutated parameters: %.3f %% differ\n",
+              name.c_str(), 100 * dm);
   EXPECT_GT(dm, 0.01);
 }
 
@@ -242,6 +256,7 @@ TEST(EdgesGolden, MosdLearn0MatchesGolden)
 {
   const std::string d = test::sharedDataDir();
   if (d.empty())
-    GTEST_SKIP() << "../shared/data not found (set EDGEGRASP_DATA): mOSD golden skipped";
+    GTEST_SKIP()
+        << "../shared/data not found (set EDGEGRASP_DATA): mOSD golden skipped";
   checkGolden("mosd_learn0", io::loadFrame(d + "/mosd/learn/learn0.pcd").xyz);
 }

@@ -15,7 +15,8 @@ using namespace edgegrasp::filters;
 namespace {
 
 struct Match {
-  std::size_t gt = 0, gt_found = 0, det = 0, det_false = 0, side_checked = 0, side_ok = 0;
+  std::size_t gt = 0, gt_found = 0, det = 0, det_false = 0, side_checked = 0,
+              side_ok = 0;
   double
   recall() const
   {
@@ -29,8 +30,8 @@ struct Match {
 };
 
 bool
-near(const std::vector<std::uint32_t>& img, int w, int h, int u, int v, std::uint32_t type,
-     int r)
+near(const std::vector<std::uint32_t>& img, int w, int h, int u, int v,
+     std::uint32_t type, int r)
 {
   for (int dv = -r; dv <= r; ++dv)
     for (int du = -r; du <= r; ++du) {
@@ -42,14 +43,14 @@ near(const std::vector<std::uint32_t>& img, int w, int h, int u, int v, std::uin
   return false;
 }
 
-// GT pixels of `type` (skipping those within `exclude_px` of GT DD when asked, and the image
-// border band) must have a detection nearby; detections need a GT pixel nearby.
+// GT pixels of `type` (skipping those within `exclude_px` of GT DD when asked, and the
+// image border band) must have a detection nearby; detections need a GT pixel nearby.
 Match
-compare(const synth::Rendering& r, const std::vector<std::uint32_t>& det, std::uint32_t type,
-        int exclude_px, int border)
+compare(const synth::Rendering& r, const std::vector<std::uint32_t>& det,
+        std::uint32_t type, int exclude_px, int border)
 {
-  // DD must sit within 1 px. A crease lies between two pixels and the surface is smoothed
-  // with a 2 px radius before the bend test, so CD is matched within 2 px.
+  // DD must sit within 1 px. A crease lies between two pixels and the surface is
+  // smoothed with a 2 px radius before the bend test, so CD is matched within 2 px.
   const int tol = type == EDGE_DD ? 1 : 2;
   Match m;
   const int w = r.xyz.width, h = r.xyz.height;
@@ -68,7 +69,8 @@ compare(const synth::Rendering& r, const std::vector<std::uint32_t>& det, std::u
         if (!near(r.gt_edges, w, h, u, v, type, tol))
           ++m.det_false;
         float du, dv, gu, gv;
-        if (type == EDGE_DD && objectSide(det[i], du, dv) && objectSide(r.gt_edges[i], gu, gv)) {
+        if (type == EDGE_DD && objectSide(det[i], du, dv) &&
+            objectSide(r.gt_edges[i], gu, gv)) {
           ++m.side_checked;
           if (du * gu + dv * gv > 0.5f)
             ++m.side_ok;
@@ -90,10 +92,11 @@ protected:
   void
   print(const char* what, const Match& m)
   {
-    std::printf("[ metric   ] %-28s GT %5zu recall %6.2f %%  detected %5zu false %5.2f %%  "
-                "side ok %zu/%zu\n",
-                what, m.gt, 100 * m.recall(), m.det, 100 * m.falseRate(), m.side_ok,
-                m.side_checked);
+    std::printf(
+        "[ metric   ] %-28s GT %5zu recall %6.2f %%  detected %5zu false %5.2f %%  "
+        "side ok %zu/%zu\n",
+        what, m.gt, 100 * m.recall(), m.det, 100 * m.falseRate(), m.side_ok,
+        m.side_checked);
   }
   EdgeParams params_;
   synth::Rendering rendering_;
@@ -102,8 +105,8 @@ protected:
 
 } // namespace
 
-// Noise-free DD: >= 98 % of GT pixels found within 1 px, <= 2 % false, and the object side of
-// every DD pixel agrees with the geometry.
+// Noise-free DD: >= 98 % of GT pixels found within 1 px, <= 2 % false, and the object
+// side of every DD pixel agrees with the geometry.
 TEST_F(EdgesSynthetic, BoxFromAboveIsAllDepthEdgeWithObjectSideOnTheBox)
 {
   run(test::boxScene(false));
@@ -126,14 +129,16 @@ TEST_F(EdgesSynthetic, ObliqueBoxRimIsConvexAndTableJunctionConcave)
   const int ex = params_.crease_step_px + 1;
   const Match dd = compare(rendering_, labels_, EDGE_DD, 0, params_.border_px);
   const Match vex = compare(rendering_, labels_, EDGE_CD_CONVEX, ex, params_.border_px);
-  const Match cave = compare(rendering_, labels_, EDGE_CD_CONCAVE, ex, params_.border_px);
+  const Match cave =
+      compare(rendering_, labels_, EDGE_CD_CONCAVE, ex, params_.border_px);
   print("oblique box DD", dd);
   print("oblique box CD convex", vex);
   print("oblique box CD concave", cave);
   EXPECT_GE(dd.recall(), 0.98);
   EXPECT_LE(dd.falseRate(), 0.02);
   EXPECT_EQ(dd.side_ok, dd.side_checked);
-  // CD (matched within 2 px, away from silhouette corners): >= 92 % found, <= 3 % false.
+  // CD (matched within 2 px, away from silhouette corners): >= 92 % found, <= 3 %
+  // false.
   EXPECT_GT(vex.gt, 50u);
   EXPECT_GE(vex.recall(), 0.92);
   EXPECT_LE(vex.falseRate(), 0.03);
@@ -162,12 +167,14 @@ TEST_F(EdgesSynthetic, CylinderSilhouetteIsDepthEdgeAndItsSmoothSideHasNoCrease)
           !near(rendering_.gt_edges, w, h, u, v, EDGE_CD_CONVEX | EDGE_CD_CONCAVE, 1))
         ++spurious;
     }
-  std::printf("[ metric   ] cylinder side: %zu px, %zu spurious CD px\n", side_px, spurious);
+  std::printf("[ metric   ] cylinder side: %zu px, %zu spurious CD px\n", side_px,
+              spurious);
   EXPECT_GT(side_px, 1000u);
   EXPECT_EQ(spurious, 0u);
 }
 
-// Kinect-like noise (axial noise, quantization, shadows, grazing dropouts): looser bounds.
+// Kinect-like noise (axial noise, quantization, shadows, grazing dropouts): looser
+// bounds.
 TEST_F(EdgesSynthetic, NoisyObliqueBoxKeepsLooserBounds)
 {
   synth::Scene s = test::boxScene(true);
@@ -179,7 +186,8 @@ TEST_F(EdgesSynthetic, NoisyObliqueBoxKeepsLooserBounds)
   const Match vex = compare(rendering_, labels_, EDGE_CD_CONVEX, ex, params_.border_px);
   print("noisy box DD", dd);
   print("noisy box CD convex", vex);
-  // DD on the box silhouette: most GT pixels (shadowed ones included) found within 1 px.
+  // DD on the box silhouette: most GT pixels (shadowed ones included) found within 1
+  // px.
   EXPECT_GE(dd.recall(), 0.95);
   EXPECT_LE(dd.falseRate(), 0.05);
   EXPECT_GE(vex.recall(), 0.85);

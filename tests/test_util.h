@@ -57,7 +57,8 @@ inline synth::Scene
 boxScene(bool oblique, double width_x = 0.06, double yaw_deg = 20.0)
 {
   synth::Scene s;
-  s.camera_position = oblique ? Eigen::Vector3d(0.0, -0.5, 0.6) : Eigen::Vector3d(0, -0.01, 0.8);
+  s.camera_position =
+      oblique ? Eigen::Vector3d(0.0, -0.5, 0.6) : Eigen::Vector3d(0, -0.01, 0.8);
   s.look_at = Eigen::Vector3d(0, 0, 0.03);
   synth::Primitive b;
   b.type = synth::Primitive::Type::Box;

@@ -1,7 +1,7 @@
 /**
  * \file camera.h
- * \brief Pinhole intrinsics of an organized depth camera, presets, and their recovery from an
- *        organized cloud.
+ * \brief Pinhole intrinsics of an organized depth camera, presets, and their recovery
+ * from an organized cloud.
  */
 #pragma once
 
@@ -11,7 +11,8 @@
 
 namespace edgegrasp {
 
-/** Pinhole model: u = fx·x/z + cx, v = fy·y/z + cy (pixels; x right, y down, z forward). */
+/** Pinhole model: u = fx·x/z + cx, v = fy·y/z + cy (pixels; x right, y down, z
+ * forward). */
 struct CameraIntrinsics {
   int width = 640;
   int height = 480;
@@ -41,11 +42,12 @@ struct IntrinsicsFit {
 };
 
 /**
- * Recover fx, cx (from u = fx·x/z + cx) and fy, cy (from v) by linear least squares over every
- * valid point. Fails (false + error) with fewer than 16 valid points, or when the points do not
- * spread over at least 2 columns and 2 rows.
+ * Recover fx, cx (from u = fx·x/z + cx) and fy, cy (from v) by linear least squares
+ * over every valid point. Fails (false + error) with fewer than 16 valid points, or
+ * when the points do not spread over at least 2 columns and 2 rows.
  */
 bool
-estimateIntrinsics(const filters::OrganizedXYZ& xyz, IntrinsicsFit& fit, std::string& error);
+estimateIntrinsics(const filters::OrganizedXYZ& xyz, IntrinsicsFit& fit,
+                   std::string& error);
 
 } // namespace edgegrasp

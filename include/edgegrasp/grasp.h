@@ -6,15 +6,16 @@
  *
  *        approach z (plane normal, away from the camera: the direction the hand moves)
  *            ^
- *            |   fingers close along  y  (closing axis, from contact 0 toward contact 1)
+ *            |   fingers close along  y  (closing axis, from contact 0 toward contact
+ * 1)
  *            |
  *            +------> y
  *           /
  *          x = y × z  (third axis, along the contact edges)
  *
  * `position` is the midpoint of the two contact points, `pregrasp_position` lies
- * pregrasp_backoff_m back along −z, and `orientation_xyzw` rotates grasp-frame vectors into
- * the camera frame (its matrix has columns x, y, z).
+ * pregrasp_backoff_m back along −z, and `orientation_xyzw` rotates grasp-frame vectors
+ * into the camera frame (its matrix has columns x, y, z).
  */
 #pragma once
 
@@ -36,9 +37,11 @@ struct Segment {
   /** filters::EDGE_DD or filters::EDGE_CD_CONVEX. */
   std::uint32_t edge_type = 0;
   Eigen::Vector2f p0 = Eigen::Vector2f::Zero(), p1 = Eigen::Vector2f::Zero();
-  /** Unit normal; for DD it points from free space into the object (the finger force). */
+  /** Unit normal; for DD it points from free space into the object (the finger force).
+   */
   Eigen::Vector2f normal = Eigen::Vector2f::Zero();
-  /** DD only: the normal is the measured object side. CD normals are oriented per pair. */
+  /** DD only: the normal is the measured object side. CD normals are oriented per pair.
+   */
   bool has_side = false;
   /** Edge pixels of the segment (row-major indices). */
   std::vector<int> pixels;
@@ -68,12 +71,15 @@ struct Contact {
 
 /** The explained score: every term in [0, 1], score = weighted mean. */
 struct ScoreTerms {
-  double plane_fit = 0;       ///< 1 − plane RMS / inlier threshold
-  double segment_length = 0;  ///< shorter segment's 3D length / finger width, capped at 1
-  double overlap = 0;         ///< shorter contact region's 3D length / finger width, capped
-  double friction_margin = 0; ///< (cone half-angle − worst line-to-normal angle) / half-angle
-  double width_margin = 0;    ///< distance of the width to the nearer opening limit / half range
-  double approach_angle = 0;  ///< cos(angle between approach and the viewing ray)
+  double plane_fit = 0; ///< 1 − plane RMS / inlier threshold
+  double segment_length =
+      0;              ///< shorter segment's 3D length / finger width, capped at 1
+  double overlap = 0; ///< shorter contact region's 3D length / finger width, capped
+  double friction_margin =
+      0; ///< (cone half-angle − worst line-to-normal angle) / half-angle
+  double width_margin =
+      0; ///< distance of the width to the nearer opening limit / half range
+  double approach_angle = 0; ///< cos(angle between approach and the viewing ray)
 };
 
 struct Grasp {
@@ -91,7 +97,8 @@ struct Grasp {
   /** Raw measurements behind the terms. */
   double plane_rms_m = 0;
   double plane_inlier_ratio = 0;
-  double friction_angle_deg = 0; ///< worst angle between joining line and a contact normal
+  double friction_angle_deg =
+      0; ///< worst angle between joining line and a contact normal
   double approach_angle_deg = 0;
   std::array<double, 2> segment_length_m = {0, 0};
   double overlap_m = 0;
@@ -102,8 +109,9 @@ struct PlanStats {
   std::size_t dd_pixels = 0, cd_convex_pixels = 0, cd_concave_pixels = 0;
   std::size_t chains = 0, segments = 0, long_segments = 0;
   std::size_t pairs_tried = 0, pass_angle = 0, pass_overlap = 0, pass_relative = 0,
-              pass_image_distance = 0, pass_friction = 0, pass_contacts = 0, pass_width = 0,
-              pass_plane = 0, pass_collision = 0, grasps = 0, suppressed = 0;
+              pass_image_distance = 0, pass_friction = 0, pass_contacts = 0,
+              pass_width = 0, pass_interior = 0, pass_plane = 0, pass_collision = 0,
+              grasps = 0, suppressed = 0;
   /** The first stage that left nothing, or empty when grasps were found. */
   std::string
   reason() const;
@@ -120,7 +128,8 @@ struct PlanResult {
   PlanStats stats;
   PlanTiming timing;
   CameraIntrinsics camera;
-  /** "profile" or "estimated" (from the cloud), with the fit residual when estimated. */
+  /** "profile" or "estimated" (from the cloud), with the fit residual when estimated.
+   */
   std::string camera_source;
   double camera_rms_px = 0;
   /** Edge labels (filters::EdgeType words) and segments, for pictures and debugging. */

@@ -1,7 +1,7 @@
 /**
  * \file grasp_planner.h
- * \brief Edge labels → segments → pairs → metric, plane and collision checks → ranked 6D
- *        parallel-gripper grasps (METHOD.md steps 6–12).
+ * \brief Edge labels → segments → pairs → metric, plane and collision checks → ranked
+ * 6D parallel-gripper grasps (METHOD.md steps 6–12).
  */
 #pragma once
 
@@ -36,13 +36,15 @@ struct PlannerParams {
   // --- pair tests (step 8)
   enum class AngleTest {
     FrictionCone,  ///< the joining line lies inside both friction cones (atan mu)
-    FixedTolerance ///< the authors' test: segments antiparallel within angle_tolerance_deg
+    FixedTolerance ///< the authors' test: segments antiparallel within
+                   ///< angle_tolerance_deg
   };
   AngleTest angle_test = AngleTest::FrictionCone;
   float angle_tolerance_deg = 25.0f;
   /** Each contact region (overlap) must be at least this long (px). */
   float min_overlap_px = 6.0f;
-  /** Perpendicular image distance between the paired segments, exclusive window (px). */
+  /** Perpendicular image distance between the paired segments, exclusive window (px).
+   */
   float min_pair_distance_px = 10.0f;
   float max_pair_distance_px = 100.0f;
 
@@ -51,7 +53,8 @@ struct PlannerParams {
   int mixed_pixel_search_px = 5;
   /** Then step this many pixels further onto the object surface. */
   int contact_inset_px = 1;
-  /** At least this fraction of a contact region's samples must give a valid 3D point. */
+  /** At least this fraction of a contact region's samples must give a valid 3D point.
+   */
   float min_contact_valid_ratio = 0.5f;
   /** A contact region longer than this in 3D is rejected (authors: 20 cm). */
   double max_contact_length_m = 0.20;
@@ -74,8 +77,8 @@ struct PlannerParams {
     double plane_fit = 1.0, segment_length = 1.0, overlap = 1.0, friction_margin = 1.0,
            width_margin = 1.0, approach_angle = 1.0;
   } weights;
-  /** A grasp within this distance (m) and 20° of closing axis of a better one is dropped
-   * as a duplicate; 0 keeps all. */
+  /** A grasp within this distance (m) and 20° of closing axis of a better one is
+   * dropped as a duplicate; 0 keeps all. */
   double suppress_radius_m = 0.01;
   /** Keep at most this many grasps; 0 = all. */
   int max_grasps = 0;
@@ -87,24 +90,23 @@ struct PlannerParams {
 /**
  * \brief Plans parallel-gripper grasps on one organized depth frame.
  *
- * Deterministic: the same frame and parameters give the same grasps in the same order (the
- * RANSAC of every pair uses PCL's fixed seed on a model of its own).
+ * Deterministic: the same frame and parameters give the same grasps in the same order
+ * (the RANSAC of every pair uses PCL's fixed seed on a model of its own).
  */
 class GraspPlanner {
 public:
   GraspPlanner(const PlannerParams& params, const GripperProfile& gripper);
 
   /**
-   * Plan on `xyz`. `camera` gives the intrinsics; when null they are recovered from the cloud
-   * (estimateIntrinsics). Returns false with `error` set on bad input (too small frame, inf
-   * coordinates, intrinsics that do not match the frame, invalid parameters); a frame with no
-   * grasp is a success with an empty list and PlanStats::reason().
+   * Plan on `xyz`. `camera` gives the intrinsics; when null they are recovered from the
+   * cloud (estimateIntrinsics). Returns false with `error` set on bad input (too small
+   * frame, inf coordinates, intrinsics that do not match the frame, invalid
+   * parameters); a frame with no grasp is a success with an empty list and
+   * PlanStats::reason().
    */
   bool
-  plan(const filters::OrganizedXYZ& xyz,
-       const CameraIntrinsics* camera,
-       PlanResult& result,
-       std::string& error) const;
+  plan(const filters::OrganizedXYZ& xyz, const CameraIntrinsics* camera,
+       PlanResult& result, std::string& error) const;
 
   const PlannerParams&
   params() const
@@ -117,7 +119,8 @@ public:
     return gripper_;
   }
 
-  /** Test hook: called once per plan() before any work (e.g. to simulate a slow planner). */
+  /** Test hook: called once per plan() before any work (e.g. to simulate a slow
+   * planner). */
   void
   setPlanHook(std::function<void()> hook)
   {
@@ -130,12 +133,11 @@ private:
   std::function<void()> hook_;
 };
 
-/** Chains → segments (exposed for tests and pictures). `labels` as from filters::labelEdges. */
+/** Chains → segments (exposed for tests and pictures). `labels` as from
+ * filters::labelEdges. */
 void
 extractSegments(const filters::OrganizedXYZ& xyz,
-                const std::vector<std::uint32_t>& labels,
-                const PlannerParams& params,
-                std::vector<Segment>& segments,
-                std::size_t& chains);
+                const std::vector<std::uint32_t>& labels, const PlannerParams& params,
+                std::vector<Segment>& segments, std::size_t& chains);
 
 } // namespace edgegrasp

@@ -11,11 +11,11 @@ namespace edgegrasp {
 /**
  * \brief A parallel-jaw gripper, in the grasp frame of grasp.h.
  *
- * Each finger is a box finger_width_m (along the grasp x axis) × finger_thickness_m (along
- * the closing axis y) × finger_length_m (along the approach z). At the final pose the finger
- * tips reach finger_insertion_m beyond the contact points along the approach, the inner faces
- * stand clearance_m outside the contacts, and a palm box palm_thickness_m deep closes the
- * fingers' back ends.
+ * Each finger is a box finger_width_m (along the grasp x axis) × finger_thickness_m
+ * (along the closing axis y) × finger_length_m (along the approach z). At the final
+ * pose the finger tips reach finger_insertion_m beyond the contact points along the
+ * approach, the inner faces stand clearance_m outside the contacts, and a palm box
+ * palm_thickness_m deep closes the fingers' back ends.
  */
 struct GripperProfile {
   std::string name = "baxter_parallel";
@@ -33,7 +33,8 @@ struct GripperProfile {
   /** Pre-grasp stand-off along −approach from the grasp position (m). */
   double pregrasp_backoff_m = 0.10;
 
-  /** Widest object the jaws close around: max opening less the clearance on both sides. */
+  /** Widest object the jaws close around: max opening less the clearance on both sides.
+   */
   double
   maxObjectWidth() const
   {

@@ -31,12 +31,13 @@ constexpr int kDv8[8] = {0, 1, 1, 1, 0, -1, -1, -1};
 constexpr int kDu4[4] = {1, 0, -1, 0};
 constexpr int kDv4[4] = {0, 1, 0, -1};
 
-// Scratch buffers reused across calls on one thread: a 640x480 frame needs about 10 MB of
-// them, and allocating (and page-faulting) that on every frame cost as much as the work.
+// Scratch buffers reused across calls on one thread: a 640x480 frame needs about 10 MB
+// of them, and allocating (and page-faulting) that on every frame cost as much as the
+// work.
 struct Workspace {
-  std::vector<std::uint8_t> valid, blocked, near_block, near_smooth, tmp8, bend_dir, convex,
-      cand, shadow_dirs, seen;
-  std::vector<float> zs, tmpf, bend_cos, fine_cos;
+  std::vector<std::uint8_t> valid, blocked, near_block, near_smooth, tmp8, bend_dir,
+      convex, cand, shadow_dirs, seen;
+  std::vector<float> zs, tmpf, bend_cos, fine_cos, sx, sy;
   std::vector<int> prefix;
   std::vector<std::size_t> stack, comp;
 };
@@ -50,12 +51,8 @@ workspace()
 
 // Separable "any set within Chebyshev radius r" dilation of a byte mask.
 void
-dilate(const std::vector<std::uint8_t>& in,
-       int w,
-       int h,
-       int r,
-       std::vector<std::uint8_t>& out,
-       Workspace& ws)
+dilate(const std::vector<std::uint8_t>& in, int w, int h, int r,
+       std::vector<std::uint8_t>& out, Workspace& ws)
 {
   std::vector<std::uint8_t>& tmp = ws.tmp8;
   tmp.resize(in.size());
@@ -71,26 +68,34 @@ dilate(const std::vector<std::uint8_t>& in,
     for (int u = 0; u < w; ++u)
       dst[u] = (prefix[std::min(w, u + r + 1)] - prefix[std::max(0, u - r)]) > 0;
   }
-  for (int u = 0; u < w; ++u) {
-    prefix[0] = 0;
-    for (int v = 0; v < h; ++v)
-      prefix[v + 1] = prefix[v] + (tmp[static_cast<std::size_t>(v) * w + u] ? 1 : 0);
-    for (int v = 0; v < h; ++v)
-      out[static_cast<std::size_t>(v) * w + u] =
-          (prefix[std::min(h, v + r + 1)] - prefix[std::max(0, v - r)]) > 0;
+  // Columns: running per-column counts, walked row by row (cache friendly).
+  prefix.assign(static_cast<std::size_t>(w), 0);
+  for (int v = 0; v < std::min(h, r); ++v)
+    for (int u = 0; u < w; ++u)
+      prefix[u] += tmp[static_cast<std::size_t>(v) * w + u];
+  for (int v = 0; v < h; ++v) {
+    if (v + r < h) {
+      const std::uint8_t* add = &tmp[static_cast<std::size_t>(v + r) * w];
+      for (int u = 0; u < w; ++u)
+        prefix[u] += add[u];
+    }
+    if (v - r - 1 >= 0) {
+      const std::uint8_t* sub = &tmp[static_cast<std::size_t>(v - r - 1) * w];
+      for (int u = 0; u < w; ++u)
+        prefix[u] -= sub[u];
+    }
+    std::uint8_t* dst = &out[static_cast<std::size_t>(v) * w];
+    for (int u = 0; u < w; ++u)
+      dst[u] = prefix[u] > 0;
   }
 }
 
-// Box mean of depth over a (2r+1)² window, by running sums; invalid pixels count as 0. Only
-// windows free of missing depth and edges are ever read (see the near_smooth mask).
+// Box mean of depth over a (2r+1)² window, by running sums; invalid pixels count as 0.
+// Only windows free of missing depth and edges are ever read (see the near_smooth
+// mask).
 void
-boxSmooth(const std::vector<float>& z,
-          const std::vector<std::uint8_t>& valid,
-          int w,
-          int h,
-          int r,
-          std::vector<float>& out,
-          Workspace& ws)
+boxSmooth(const std::vector<float>& z, const std::vector<std::uint8_t>& valid, int w,
+          int h, int r, std::vector<float>& out, Workspace& ws)
 {
   out.resize(z.size());
   if (r <= 0) {
@@ -113,29 +118,27 @@ boxSmooth(const std::vector<float>& z,
       tmp[row + u] = static_cast<float>(acc);
     }
   }
-  for (int u = 0; u < w; ++u) {
-    double acc = 0.0;
-    for (int v = 0; v < std::min(h, r); ++v)
-      acc += tmp[static_cast<std::size_t>(v) * w + u];
-    for (int v = 0; v < h; ++v) {
-      if (v + r < h)
-        acc += tmp[static_cast<std::size_t>(v + r) * w + u];
-      if (v - r - 1 >= 0)
-        acc -= tmp[static_cast<std::size_t>(v - r - 1) * w + u];
-      out[static_cast<std::size_t>(v) * w + u] = static_cast<float>(acc) * norm;
+  // Columns: direct sums of the 2r+1 row sums, walked row by row (cache friendly;
+  // running float sums would drift over 480 rows).
+  for (int v = 0; v < h; ++v) {
+    float* dst = &out[static_cast<std::size_t>(v) * w];
+    for (int u = 0; u < w; ++u)
+      dst[u] = 0.0f;
+    for (int k = std::max(0, v - r); k <= std::min(h - 1, v + r); ++k) {
+      const float* src = &tmp[static_cast<std::size_t>(k) * w];
+      for (int u = 0; u < w; ++u)
+        dst[u] += src[u];
     }
+    for (int u = 0; u < w; ++u)
+      dst[u] *= norm;
   }
 }
 
 // Removes components of `type` with fewer than min_px pixels; pixels within Chebyshev
 // distance `reach` are connected (1 = 8-connectivity; 2 bridges one-pixel gaps).
 void
-removeSmallComponents(std::vector<std::uint32_t>& labels,
-                      int w,
-                      int h,
-                      std::uint32_t type,
-                      int min_px,
-                      int reach = 1)
+removeSmallComponents(std::vector<std::uint32_t>& labels, int w, int h,
+                      std::uint32_t type, int min_px, int reach = 1)
 {
   if (min_px <= 1)
     return;
@@ -189,8 +192,9 @@ EdgeParams::validate() const
   if (border_px < 0 || border_px > 1000)
     return fieldError("border_px", "in [0, 1000] px", border_px);
   if (roi_u0 < 0 || roi_v0 < 0 || roi_width < 0 || roi_height < 0)
-    return fieldError("roi_u0/roi_v0/roi_width/roi_height", ">= 0 px",
-                      std::min(std::min(roi_u0, roi_v0), std::min(roi_width, roi_height)));
+    return fieldError(
+        "roi_u0/roi_v0/roi_width/roi_height", ">= 0 px",
+        std::min(std::min(roi_u0, roi_v0), std::min(roi_width, roi_height)));
   if (!(depth_jump_ratio > 0.0f && depth_jump_ratio < 1.0f))
     return fieldError("depth_jump_ratio", "in (0, 1)", depth_jump_ratio);
   if (!(depth_jump_min_m >= 0.0f && depth_jump_min_m < 1.0f))
@@ -234,10 +238,8 @@ findInfinite(const OrganizedXYZ& xyz)
 }
 
 bool
-labelEdges(const OrganizedXYZ& xyz,
-           const EdgeParams& p,
-           std::vector<std::uint32_t>& labels,
-           std::string& error)
+labelEdges(const OrganizedXYZ& xyz, const EdgeParams& p,
+           std::vector<std::uint32_t>& labels, std::string& error)
 {
   labels.clear();
   const int w = xyz.width, h = xyz.height;
@@ -304,7 +306,8 @@ labelEdges(const OrganizedXYZ& xyz,
       }
     }
 
-  // --- Missing depth: a shadow when a farther surface lies across the gap, else NaN boundary.
+  // --- Missing depth: a shadow when a farther surface lies across the gap, else NaN
+  // boundary.
   std::vector<std::uint8_t>& shadow_dirs = workspace().shadow_dirs;
   shadow_dirs.assign(n, 0);
   for (int v = 0; v < h; ++v)
@@ -367,12 +370,13 @@ labelEdges(const OrganizedXYZ& xyz,
       labels[i] = withObjectSide(labels[i], su, sv);
     }
 
-  // --- CD: bend angle between 3D chords of the smoothed surface, away from DD and gaps.
+  // --- CD: bend angle between 3D chords of the smoothed surface, away from DD and
+  // gaps.
   Workspace& ws = workspace();
   const int s = p.crease_step_px, r = p.smooth_radius_px;
-  // A pixel is tested only when no DD, occluded side, NaN boundary or missing pixel lies
-  // within s of it (so both chords lie on one surface), and its chord ends only use
-  // smoothing windows (radius r) free of them too: plain box sums are then exact.
+  // A pixel is tested only when no DD, occluded side, NaN boundary or missing pixel
+  // lies within s of it (so both chords lie on one surface), and its chord ends only
+  // use smoothing windows (radius r) free of them too: plain box sums are then exact.
   ws.blocked.resize(n);
   for (std::size_t i = 0; i < n; ++i)
     ws.blocked[i] =
@@ -400,14 +404,22 @@ labelEdges(const OrganizedXYZ& xyz,
   const float cos_low = std::cos(p.crease_low_angle_deg * deg);
   const float tan_half_low = std::tan(0.5f * p.crease_low_angle_deg * deg);
   const float tan2 = tan_half_low * tan_half_low;
+  // Smoothed points: the measured ray scaled to the smoothed depth, where it can be
+  // used.
+  ws.sx.resize(n);
+  ws.sy.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    if (!ws.near_smooth[i]) {
+      const float k = ws.zs[i] / z[i];
+      ws.sx[i] = xyz.x[i] * k;
+      ws.sy[i] = xyz.y[i] * k;
+    }
   const float* zs = ws.zs.data();
-  const float* X = xyz.x.data();
-  const float* Y = xyz.y.data();
-  // Smoothed point of pixel i: the measured ray scaled to the smoothed depth.
+  const float* SX = ws.sx.data();
+  const float* SY = ws.sy.data();
   auto P = [&](std::size_t i, float& px, float& py, float& pz) {
-    const float k = zs[i] / z[i];
-    px = X[i] * k;
-    py = Y[i] * k;
+    px = SX[i];
+    py = SY[i];
     pz = zs[i];
   };
   auto bendCos = [&](std::size_t i, std::ptrdiff_t off, bool& is_convex) -> float {
@@ -417,7 +429,8 @@ labelEdges(const OrganizedXYZ& xyz,
     P(i + off, bx, by, bz);
     const float vax = px - ax, vay = py - ay, vaz = pz - az;
     const float vbx = bx - px, vby = by - py, vbz = bz - pz;
-    const float na = vax * vax + vay * vay + vaz * vaz, nb = vbx * vbx + vby * vby + vbz * vbz;
+    const float na = vax * vax + vay * vay + vaz * vaz,
+                nb = vbx * vbx + vby * vby + vbz * vbz;
     if (!(na > 0.0f && nb > 0.0f))
       return 2.0f;
     // Convex when the chord midpoint lies farther along the viewing ray than p.
@@ -461,9 +474,10 @@ labelEdges(const OrganizedXYZ& xyz,
       ws.bend_dir[i] = static_cast<std::uint8_t>(best_k);
       ws.convex[i] = best_convex;
     }
-  // Candidates must be creases rather than smooth bends: a smooth surface (a cylinder near
-  // its silhouette) bends about twice as much over twice the baseline, a crease about as
-  // much. Localization uses the finer step s/2, whose response peaks within a pixel.
+  // Candidates must be creases rather than smooth bends: a smooth surface (a cylinder
+  // near its silhouette) bends about twice as much over twice the baseline, a crease
+  // about as much. Localization uses the finer step s/2, whose response peaks within a
+  // pixel.
   const int s_fine = std::max(1, s / 2);
   ws.fine_cos.assign(n, 2.0f);
   for (int v = s; v < h - s; ++v)
@@ -475,7 +489,8 @@ labelEdges(const OrganizedXYZ& xyz,
       const int k = ws.bend_dir[i];
       const int ua = u - 2 * s * du_dir[k], va = v - 2 * s * dv_dir[k];
       const int ub = u + 2 * s * du_dir[k], vb = v + 2 * s * dv_dir[k];
-      if (ua >= 0 && ub >= 0 && ua < w && ub < w && va >= 0 && vb >= 0 && va < h && vb < h) {
+      if (ua >= 0 && ub >= 0 && ua < w && ub < w && va >= 0 && vb >= 0 && va < h &&
+          vb < h) {
         const std::size_t a = static_cast<std::size_t>(va) * w + ua;
         const std::size_t b = static_cast<std::size_t>(vb) * w + ub;
         if (!ws.near_smooth[a] && !ws.near_smooth[b]) {
@@ -495,7 +510,8 @@ labelEdges(const OrganizedXYZ& xyz,
       if (cf <= 1.0f && s_fine < s) {
         const float a1 = std::acos(std::max(-1.0f, c));
         const float af = std::acos(std::max(-1.0f, cf));
-        if (af * p.crease_scale_ratio_max * static_cast<float>(s) / (2.0f * s_fine) < a1)
+        if (af * p.crease_scale_ratio_max * static_cast<float>(s) / (2.0f * s_fine) <
+            a1)
           continue;
       }
       ws.fine_cos[i] = cf <= 1.0f ? cf : c;

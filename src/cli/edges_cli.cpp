@@ -21,13 +21,15 @@ runEdges(int argc, char** argv)
   bool ticks = false;
   filters::EdgeParams p;
   app.add_option("input", in_path, "organized PCD")->required();
-  app.add_option("-o,--output", out_path, "PCD to write: the input plus a uint32 edge_label "
-                                          "field (see edge_label.h)")
+  app.add_option("-o,--output", out_path,
+                 "PCD to write: the input plus a uint32 edge_label "
+                 "field (see edge_label.h)")
       ->required();
   app.add_option("--png", png_path, "also write a colour picture of the edge map");
   app.add_flag("--ticks", ticks, "draw object-side ticks on DD edges in the picture");
-  app.add_option("--depth-jump-ratio", p.depth_jump_ratio, "DD jump threshold as a fraction "
-                                                           "of depth")
+  app.add_option("--depth-jump-ratio", p.depth_jump_ratio,
+                 "DD jump threshold as a fraction "
+                 "of depth")
       ->capture_default_str();
   app.add_option("--crease-angle-deg", p.crease_angle_deg, "CD seed bend angle (deg)")
       ->capture_default_str();
@@ -56,8 +58,8 @@ runEdges(int argc, char** argv)
             filters::EDGE_CD_CONCAVE, filters::EDGE_NAN_BOUNDARY})
         if (l & t)
           ++count[filters::edgeTypeIndex(t)];
-    std::cout << "wrote " << out_path << ": DD " << count[0] << ", DD occluded " << count[1]
-              << ", CD convex " << count[2] << ", CD concave " << count[3]
+    std::cout << "wrote " << out_path << ": DD " << count[0] << ", DD occluded "
+              << count[1] << ", CD convex " << count[2] << ", CD concave " << count[3]
               << ", NaN boundary " << count[4] << " px in " << ms << " ms\n";
     if (!png_path.empty())
       std::cout << "edge picture: " << png_path << "\n";

@@ -30,7 +30,8 @@ findPcdFiles(const std::string& dir)
 {
   std::vector<std::string> out;
   std::error_code ec;
-  for (fs::recursive_directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+  for (fs::recursive_directory_iterator it(dir, ec), end; !ec && it != end;
+       it.increment(ec))
     if (it->is_regular_file() && it->path().extension() == ".pcd")
       out.push_back(fs::relative(it->path(), dir).string());
   if (ec)
@@ -45,8 +46,8 @@ progress(std::size_t done, std::size_t total, const std::string& name)
   const int width = 30;
   const int filled = total ? static_cast<int>(width * done / total) : width;
   std::cerr << "\r[" << std::string(filled, '=') << (filled < width ? ">" : "")
-            << std::string(std::max(0, width - filled - 1), ' ') << "] " << done << "/" << total
-            << " " << name << "\x1b[K";
+            << std::string(std::max(0, width - filled - 1), ' ') << "] " << done << "/"
+            << total << " " << name << "\x1b[K";
   if (done == total)
     std::cerr << "\n";
   std::cerr.flush();

@@ -19,11 +19,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Plans one file and writes its JSON (and overlay); throws InputError on any failure, having
-// written nothing.
+// Plans one file and writes its JSON (and overlay); throws InputError on any failure,
+// having written nothing.
 std::size_t
-processOne(const GraspPlanner& planner, const CameraIntrinsics* camera, const std::string& in,
-           const std::string& out_json, const std::string& out_png, int top)
+processOne(const GraspPlanner& planner, const CameraIntrinsics* camera,
+           const std::string& in, const std::string& out_json,
+           const std::string& out_png, int top)
 {
   const io::Frame frame = io::loadFrame(in);
   PlanResult r;
@@ -48,16 +49,21 @@ runPcd(int argc, char** argv)
   CLI::App app{"Plan ranked 6D parallel-gripper grasps on organized PCD files."};
   std::string input, output, gripper_path, camera_path, overlay;
   int top = 0;
-  app.add_option("input", input, "a .pcd file, or a folder searched recursively")->required();
-  app.add_option("-o,--output", output,
-                 "JSON file (file input) or folder receiving <name>.json (folder input)")
+  app.add_option("input", input, "a .pcd file, or a folder searched recursively")
       ->required();
-  app.add_option("--gripper", gripper_path, "gripper profile YAML (default: Baxter 2–7 cm)");
+  app.add_option(
+         "-o,--output", output,
+         "JSON file (file input) or folder receiving <name>.json (folder input)")
+      ->required();
+  app.add_option("--gripper", gripper_path,
+                 "gripper profile YAML (default: Baxter 2–7 cm)");
   app.add_option("--camera", camera_path,
                  "camera profile YAML (default: intrinsics recovered from the cloud)");
-  app.add_option("--top", top, "keep the best N grasps (0 = all)")->check(CLI::NonNegativeNumber);
-  app.add_option("--overlay", overlay,
-                 "PNG picture of edges and numbered grasps (a folder for folder input)");
+  app.add_option("--top", top, "keep the best N grasps (0 = all)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option(
+      "--overlay", overlay,
+      "PNG picture of edges and numbered grasps (a folder for folder input)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -70,7 +76,8 @@ runPcd(int argc, char** argv)
     const GraspPlanner planner(params, gripper);
     std::error_code ec;
     if (!fs::is_directory(input, ec)) {
-      const std::size_t n = processOne(planner, camera.get(), input, output, overlay, top);
+      const std::size_t n =
+          processOne(planner, camera.get(), input, output, overlay, top);
       std::cout << "wrote " << output << " (" << n << " grasps)";
       if (!overlay.empty())
         std::cout << ", overlay " << overlay;
@@ -102,8 +109,9 @@ runPcd(int argc, char** argv)
       }
     }
     progress(files.size(), files.size(), "done");
-    std::cout << "processed " << files.size() - failed << "/" << files.size() << " files, "
-              << failed << " failed, " << grasps << " grasps; results in " << output << "\n";
+    std::cout << "processed " << files.size() - failed << "/" << files.size()
+              << " files, " << failed << " failed, " << grasps << " grasps; results in "
+              << output << "\n";
     return failed ? 1 : 0;
   } catch (const std::exception& e) {
     std::cerr << "edgegrasp_pcd: " << e.what() << "\n";

@@ -16,14 +16,18 @@ namespace cli {
 int
 runSynth(int argc, char** argv)
 {
-  CLI::App app{"Render a synthetic table-top scene (YAML) into an organized PCD with mOSD "
-               "labels (0 invalid, 1 table, 20, 30, ... objects)."};
+  CLI::App app{
+      "Render a synthetic table-top scene (YAML) into an organized PCD with mOSD "
+      "labels (0 invalid, 1 table, 20, 30, ... objects)."};
   std::string scene_path, out_path, gt_path;
   int seed = -1;
-  app.add_option("scene", scene_path, "scene description (samples/scenes/*.yaml)")->required();
+  app.add_option("scene", scene_path, "scene description (samples/scenes/*.yaml)")
+      ->required();
   app.add_option("-o,--output", out_path, "organized PCD to write")->required();
-  app.add_option("--gt-edges", gt_path, "also write the ground-truth edge picture (PNG)");
-  app.add_option("--seed", seed, "override the noise seed")->check(CLI::NonNegativeNumber);
+  app.add_option("--gt-edges", gt_path,
+                 "also write the ground-truth edge picture (PNG)");
+  app.add_option("--seed", seed, "override the noise seed")
+      ->check(CLI::NonNegativeNumber);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -40,8 +44,8 @@ runSynth(int argc, char** argv)
     io::saveOrganized(r.xyz, &r.labels, out_path);
     if (!gt_path.empty())
       io::writePng(io::renderEdgeImage(r.xyz, r.gt_edges, true), gt_path);
-    std::cout << "wrote " << out_path << " (" << r.xyz.width << " x " << r.xyz.height << ", "
-              << scene.objects.size() << " objects)\n";
+    std::cout << "wrote " << out_path << " (" << r.xyz.width << " x " << r.xyz.height
+              << ", " << scene.objects.size() << " objects)\n";
   } catch (const std::exception& e) {
     std::cerr << "edgegrasp_synth: " << e.what() << "\n";
     return 1;

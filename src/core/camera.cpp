@@ -49,7 +49,8 @@ fitLine(double srr, double sr, double sa, double sra, double n, double& f, doubl
 } // namespace
 
 bool
-estimateIntrinsics(const filters::OrganizedXYZ& xyz, IntrinsicsFit& fit, std::string& error)
+estimateIntrinsics(const filters::OrganizedXYZ& xyz, IntrinsicsFit& fit,
+                   std::string& error)
 {
   fit = IntrinsicsFit{};
   double n = 0, sxx = 0, sx = 0, su = 0, sxu = 0, syy = 0, sy = 0, sv = 0, syv = 0;
@@ -76,8 +77,10 @@ estimateIntrinsics(const filters::OrganizedXYZ& xyz, IntrinsicsFit& fit, std::st
   CameraIntrinsics k;
   k.width = xyz.width;
   k.height = xyz.height;
-  if (!fitLine(sxx, sx, su, sxu, n, k.fx, k.cx) || !fitLine(syy, sy, sv, syv, n, k.fy, k.cy)) {
-    error = "cannot recover intrinsics: valid points do not spread over rows and columns";
+  if (!fitLine(sxx, sx, su, sxu, n, k.fx, k.cx) ||
+      !fitLine(syy, sy, sv, syv, n, k.fy, k.cy)) {
+    error =
+        "cannot recover intrinsics: valid points do not spread over rows and columns";
     return false;
   }
   double ss = 0;

@@ -1,5 +1,5 @@
-// The grasp planner: pair search, contacts, approach plane (PCL SAC), pose, collision check
-// and the explained ranking.
+// The grasp planner: pair search, contacts, approach plane (PCL SAC), pose, collision
+// check and the explained ranking.
 #include <edgegrasp/filters/edge_label.h>
 #include <edgegrasp/grasp_planner.h>
 
@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <sstream>
 
 namespace edgegrasp {
@@ -38,12 +39,14 @@ constexpr double kDeg = M_PI / 180.0;
 struct Candidate {
   int i, j;
   Eigen::Vector2f n[2];
-  float lo[2], hi[2]; // contact region on each segment, in px along the fitted direction
+  float lo[2],
+      hi[2]; // contact region on each segment, in px along the fitted direction
   float worst_angle_deg;
 };
 
 struct Region {
-  std::vector<Eigen::Vector2i> pixels; // after the mixed-pixel fix, ordered along the segment
+  std::vector<Eigen::Vector2i>
+      pixels; // after the mixed-pixel fix, ordered along the segment
   std::vector<Eigen::Vector3d> points; // their 3D points (valid only)
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   Eigen::Vector2d centre_px = Eigen::Vector2d::Zero();
@@ -65,10 +68,11 @@ pointAt(const OrganizedXYZ& xyz, int u, int v)
   return Eigen::Vector3d(xyz.x[i], xyz.y[i], xyz.z[i]);
 }
 
-// METHOD step 9: DD pixels may be mixed with the background. Walk along the inward normal
-// from one pixel outside to `search` pixels inside, find the strongest depth step between
-// consecutive valid samples, and take the first pixel past it (plus the inset) as the contact
-// on the object surface. Convex CD pixels are on the surface already.
+// METHOD step 9: DD pixels may be mixed with the background. Walk along the inward
+// normal from one pixel outside to `search` pixels inside, find the strongest depth
+// step between consecutive valid samples, and take the first pixel past it (plus the
+// inset) as the contact on the object surface. Convex CD pixels are on the surface
+// already.
 Eigen::Vector2i
 fixMixedPixel(const OrganizedXYZ& xyz, int u, int v, const Eigen::Vector2f& n, bool dd,
               const PlannerParams& p)
@@ -101,13 +105,14 @@ fixMixedPixel(const OrganizedXYZ& xyz, int u, int v, const Eigen::Vector2f& n, b
 }
 
 bool
-buildRegion(const OrganizedXYZ& xyz, const Segment& s, const Eigen::Vector2f& n, float lo,
-            float hi, const PlannerParams& p, Region& r)
+buildRegion(const OrganizedXYZ& xyz, const Segment& s, const Eigen::Vector2f& n,
+            float lo, float hi, const PlannerParams& p, Region& r)
 {
   const Eigen::Vector2f d = s.direction();
   std::vector<std::pair<float, int>> picked;
   for (int idx : s.pixels) {
-    const Eigen::Vector2f q(static_cast<float>(idx % xyz.width), static_cast<float>(idx / xyz.width));
+    const Eigen::Vector2f q(static_cast<float>(idx % xyz.width),
+                            static_cast<float>(idx / xyz.width));
     const float t = (q - s.p0).dot(d);
     if (t >= lo - 0.5f && t <= hi + 0.5f)
       picked.emplace_back(t, idx);
@@ -127,7 +132,8 @@ buildRegion(const OrganizedXYZ& xyz, const Segment& s, const Eigen::Vector2f& n,
       ++valid;
     }
   }
-  if (valid < 2 || static_cast<float>(valid) < p.min_contact_valid_ratio * picked.size())
+  if (valid < 2 ||
+      static_cast<float>(valid) < p.min_contact_valid_ratio * picked.size())
     return false;
   for (const auto& pt : r.points)
     r.centre += pt;
@@ -137,6 +143,46 @@ buildRegion(const OrganizedXYZ& xyz, const Segment& s, const Eigen::Vector2f& n,
                                  r.pixels.back().x(), r.pixels.back().y());
   r.length_m = (r.points.back() - r.points.front()).norm();
   return true;
+}
+
+// The surface between the fingers must be one continuous face: walk five lines from
+// contact region 0 to region 1 and look for a depth jump (or mostly missing depth) away
+// from their ends. Two objects side by side, or an occluder between the contacts, break
+// them.
+bool
+interiorContinuous(const OrganizedXYZ& xyz, const Eigen::Vector2d& a0,
+                   const Eigen::Vector2d& a1, const Eigen::Vector2d& b0,
+                   const Eigen::Vector2d& b1, const PlannerParams& p)
+{
+  int broken = 0;
+  const double fractions[5] = {0.2, 0.35, 0.5, 0.65, 0.8};
+  for (double s : fractions) {
+    const Eigen::Vector2d e0 = a0 + s * (a1 - a0), e1 = b0 + s * (b1 - b0);
+    const int steps = static_cast<int>(std::ceil((e1 - e0).norm()));
+    int missing = 0, samples = 0;
+    float prev = NAN;
+    bool jump = false;
+    for (int k = 2; k <= steps - 2 && !jump; ++k) {
+      const Eigen::Vector2d q = e0 + (e1 - e0) * (static_cast<double>(k) / steps);
+      const int u = static_cast<int>(std::lround(q.x())),
+                v = static_cast<int>(std::lround(q.y()));
+      ++samples;
+      if (!validAt(xyz, u, v)) {
+        ++missing;
+        continue;
+      }
+      const float z = xyz.z[static_cast<std::size_t>(v) * xyz.width + u];
+      if (std::isfinite(prev)) {
+        const float t = std::max(p.edges.depth_jump_ratio * std::min(z, prev),
+                                 p.edges.depth_jump_min_m);
+        jump = std::fabs(z - prev) > t;
+      }
+      prev = z;
+    }
+    if (jump || (samples > 0 && 10 * missing > 3 * samples))
+      ++broken;
+  }
+  return broken < 2;
 }
 
 double
@@ -158,9 +204,9 @@ segmentLength3d(const OrganizedXYZ& xyz, const Segment& s)
 
 // Observed points inside a box (grasp frame centre c, half extents h) of the grasp.
 int
-pointsInBox(const OrganizedXYZ& xyz, const CameraIntrinsics& k, const Eigen::Matrix3d& R,
-            const Eigen::Vector3d& origin, const Eigen::Vector3d& c, const Eigen::Vector3d& h,
-            int stop_at)
+pointsInBox(const OrganizedXYZ& xyz, const CameraIntrinsics& k,
+            const Eigen::Matrix3d& R, const Eigen::Vector3d& origin,
+            const Eigen::Vector3d& c, const Eigen::Vector3d& h, int stop_at)
 {
   if ((h.array() <= 0).any())
     return 0;
@@ -195,16 +241,16 @@ pointsInBox(const OrganizedXYZ& xyz, const CameraIntrinsics& k, const Eigen::Mat
         continue;
       const Eigen::Vector3d l =
           Rt * (Eigen::Vector3d(xyz.x[i], xyz.y[i], xyz.z[i]) - origin) - c;
-      if (std::fabs(l.x()) <= h.x() && std::fabs(l.y()) <= h.y() && std::fabs(l.z()) <= h.z() &&
-          ++count >= stop_at)
+      if (std::fabs(l.x()) <= h.x() && std::fabs(l.y()) <= h.y() &&
+          std::fabs(l.z()) <= h.z() && ++count >= stop_at)
         return count;
     }
   return count;
 }
 
-// Finger boxes at the final pose and the palm behind them, against observed points. Points
-// hidden behind observed surfaces cannot be checked from one view; this is what a single
-// depth frame can tell.
+// Finger boxes at the final pose and the palm behind them, against observed points.
+// Points hidden behind observed surfaces cannot be checked from one view; this is what
+// a single depth frame can tell.
 bool
 collides(const OrganizedXYZ& xyz, const CameraIntrinsics& k, const Grasp& g,
          const GripperProfile& gr, const PlannerParams& p)
@@ -215,8 +261,10 @@ collides(const OrganizedXYZ& xyz, const CameraIntrinsics& k, const Grasp& g,
   R.col(2) = g.approach;
   const double m = p.collision_margin_m;
   const double half_open = 0.5 * g.width_m + gr.clearance_m;
-  const double z_tip = gr.finger_insertion_m, z_back = gr.finger_insertion_m - gr.finger_length_m;
-  const Eigen::Vector3d finger_half(0.5 * gr.finger_width_m - m, 0.5 * gr.finger_thickness_m - m,
+  const double z_tip = gr.finger_insertion_m,
+               z_back = gr.finger_insertion_m - gr.finger_length_m;
+  const Eigen::Vector3d finger_half(0.5 * gr.finger_width_m - m,
+                                    0.5 * gr.finger_thickness_m - m,
                                     0.5 * gr.finger_length_m - m);
   for (int s = -1; s <= 1; s += 2) {
     const Eigen::Vector3d c(0, s * (half_open + 0.5 * gr.finger_thickness_m),
@@ -229,8 +277,8 @@ collides(const OrganizedXYZ& xyz, const CameraIntrinsics& k, const Grasp& g,
   const Eigen::Vector3d palm_half(0.5 * gr.finger_width_m - m,
                                   half_open + gr.finger_thickness_m - m,
                                   0.5 * gr.palm_thickness_m - m);
-  return pointsInBox(xyz, k, R, g.position, palm_c, palm_half, p.min_collision_points) >=
-         p.min_collision_points;
+  return pointsInBox(xyz, k, R, g.position, palm_c, palm_half,
+                     p.min_collision_points) >= p.min_collision_points;
 }
 
 std::string
@@ -258,6 +306,7 @@ PlanStats::reason() const
       {pass_friction, "no pair passes the friction-cone test"},
       {pass_contacts, "no pair has enough valid 3D contact points"},
       {pass_width, "no pair fits the gripper opening range"},
+      {pass_interior, "no pair has one continuous surface between its contacts"},
       {pass_plane, "no pair has an approach plane (RANSAC inlier ratio too low)"},
       {pass_collision, "every candidate collides with observed points"}};
   for (const auto& s : stages)
@@ -282,12 +331,14 @@ GripperProfile::validate() const
   pos(finger_length_m, "finger_length_m");
   if (e.str().empty() && !(maxObjectWidth() > min_opening_m))
     e << "gripper max_opening_m − 2·clearance_m must exceed min_opening_m";
-  if (e.str().empty() && !(finger_insertion_m >= 0 && finger_insertion_m < finger_length_m))
+  if (e.str().empty() &&
+      !(finger_insertion_m >= 0 && finger_insertion_m < finger_length_m))
     e << "gripper finger_insertion_m must be in [0, finger_length_m)";
   if (e.str().empty() && !(clearance_m >= 0 && palm_thickness_m >= 0))
     e << "gripper clearance_m and palm_thickness_m must be >= 0 m";
   if (e.str().empty() && !(friction_coefficient > 0 && friction_coefficient < 10))
-    e << "gripper friction_coefficient must be in (0, 10), got " << friction_coefficient;
+    e << "gripper friction_coefficient must be in (0, 10), got "
+      << friction_coefficient;
   if (e.str().empty() && !(pregrasp_backoff_m >= 0 && pregrasp_backoff_m < 2))
     e << "gripper pregrasp_backoff_m must be in [0, 2) m, got " << pregrasp_backoff_m;
   return e.str();
@@ -335,8 +386,8 @@ PlannerParams::validate() const
   if (!(collision_margin_m >= 0) || min_collision_points < 1)
     return bad("collision_margin_m/min_collision_points", ">= 0 m / >= 1");
   const Weights& w = weights;
-  if (w.plane_fit < 0 || w.segment_length < 0 || w.overlap < 0 || w.friction_margin < 0 ||
-      w.width_margin < 0 || w.approach_angle < 0 ||
+  if (w.plane_fit < 0 || w.segment_length < 0 || w.overlap < 0 ||
+      w.friction_margin < 0 || w.width_margin < 0 || w.approach_angle < 0 ||
       w.plane_fit + w.segment_length + w.overlap + w.friction_margin + w.width_margin +
               w.approach_angle <=
           0)
@@ -351,10 +402,8 @@ GraspPlanner::GraspPlanner(const PlannerParams& params, const GripperProfile& gr
 {}
 
 bool
-GraspPlanner::plan(const OrganizedXYZ& xyz,
-                   const CameraIntrinsics* camera,
-                   PlanResult& out,
-                   std::string& error) const
+GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
+                   PlanResult& out, std::string& error) const
 {
   out = PlanResult{};
   error.clear();
@@ -369,7 +418,8 @@ GraspPlanner::plan(const OrganizedXYZ& xyz,
     return false;
   if (xyz.width < 3 || xyz.height < 3 || xyz.x.size() != xyz.size() ||
       xyz.y.size() != xyz.size() || xyz.z.size() != xyz.size()) {
-    error = "frame of " + std::to_string(xyz.width) + " x " + std::to_string(xyz.height) +
+    error = "frame of " + std::to_string(xyz.width) + " x " +
+            std::to_string(xyz.height) +
             " is not an organized depth frame of at least 3 x 3";
     return false;
   }
@@ -429,11 +479,11 @@ GraspPlanner::plan(const OrganizedXYZ& xyz,
   const double phi_deg = p.angle_test == PlannerParams::AngleTest::FrictionCone
                              ? std::atan(gripper_.friction_coefficient) / kDeg
                              : p.angle_tolerance_deg;
-  const float cos_parallel =
-      static_cast<float>(std::cos(std::min(89.0, p.angle_test == PlannerParams::AngleTest::FrictionCone
-                                                     ? 2 * phi_deg
-                                                     : phi_deg) *
-                                  kDeg));
+  const float cos_parallel = static_cast<float>(
+      std::cos(std::min(89.0, p.angle_test == PlannerParams::AngleTest::FrictionCone
+                                  ? 2 * phi_deg
+                                  : phi_deg) *
+               kDeg));
   std::vector<Candidate> cands;
   for (std::size_t a = 0; a < longs.size(); ++a)
     for (std::size_t b = a + 1; b < longs.size(); ++b) {
@@ -444,7 +494,8 @@ GraspPlanner::plan(const OrganizedXYZ& xyz,
       if (std::fabs(di.dot(dj)) < cos_parallel)
         continue;
       ++st.pass_angle;
-      // Overlap: each segment's part that the other projects onto is its contact region.
+      // Overlap: each segment's part that the other projects onto is its contact
+      // region.
       const float li = si.lengthPx(), lj = sj.lengthPx();
       const float ti0 = (sj.p0 - si.p0).dot(di), ti1 = (sj.p1 - si.p0).dot(di);
       const float tj0 = (si.p0 - sj.p0).dot(dj), tj1 = (si.p1 - sj.p0).dot(dj);
@@ -463,8 +514,10 @@ GraspPlanner::plan(const OrganizedXYZ& xyz,
       const Eigen::Vector2f line = cj - ci;
       // Relative position: each object side faces the other segment. CD normals have no
       // measured side and are turned toward the partner.
-      c.n[0] = si.has_side ? si.normal : (si.normal.dot(line) >= 0 ? si.normal : -si.normal);
-      c.n[1] = sj.has_side ? sj.normal : (sj.normal.dot(-line) >= 0 ? sj.normal : -sj.normal);
+      c.n[0] =
+          si.has_side ? si.normal : (si.normal.dot(line) >= 0 ? si.normal : -si.normal);
+      c.n[1] = sj.has_side ? sj.normal
+                           : (sj.normal.dot(-line) >= 0 ? sj.normal : -sj.normal);
       if (!(c.n[0].dot(line) > 0 && c.n[1].dot(-line) > 0 && c.n[0].dot(c.n[1]) < 0))
         continue;
       ++st.pass_relative;
@@ -496,19 +549,43 @@ GraspPlanner::plan(const OrganizedXYZ& xyz,
   std::vector<Grasp> grasps;
   pcl::PointCloud<pcl::PointXYZ>::Ptr plane_pts(new pcl::PointCloud<pcl::PointXYZ>);
   const double max_w = gripper_.maxObjectWidth(), min_w = gripper_.min_opening_m;
-  const double wsum = p.weights.plane_fit + p.weights.segment_length + p.weights.overlap +
-                      p.weights.friction_margin + p.weights.width_margin +
-                      p.weights.approach_angle;
+  const double wsum = p.weights.plane_fit + p.weights.segment_length +
+                      p.weights.overlap + p.weights.friction_margin +
+                      p.weights.width_margin + p.weights.approach_angle;
   for (const Candidate& c : cands) {
     const Segment& si = out.segments[c.i];
     const Segment& sj = out.segments[c.j];
     Region r[2];
     if (!buildRegion(xyz, si, c.n[0], c.lo[0], c.hi[0], p, r[0]) ||
         !buildRegion(xyz, sj, c.n[1], c.lo[1], c.hi[1], p, r[1]) ||
-        r[0].length_m > p.max_contact_length_m || r[1].length_m > p.max_contact_length_m)
+        r[0].length_m > p.max_contact_length_m ||
+        r[1].length_m > p.max_contact_length_m)
       continue;
     ++st.pass_contacts;
-    const double width = (r[1].centre - r[0].centre).norm();
+    // Contact points: each region's centre, moved along the closing direction to the
+    // outermost points (10th percentile) under the finger pad (within half a finger
+    // width of the centre), where the closing jaw first touches. On a straight edge
+    // this is the centre; on a rim arc it is the arc, not its chord.
+    const Eigen::Vector3d dir = (r[1].centre - r[0].centre).normalized();
+    for (int k = 0; k < 2; ++k) {
+      std::vector<double> proj;
+      proj.reserve(r[k].points.size());
+      for (const auto& q : r[k].points) {
+        const Eigen::Vector3d d = q - r[k].centre;
+        if ((d - d.dot(dir) * dir).norm() <= 0.5 * gripper_.finger_width_m)
+          proj.push_back(q.dot(dir));
+      }
+      if (proj.empty())
+        continue;
+      const std::size_t at = proj.size() / 10;
+      if (k == 0)
+        std::nth_element(proj.begin(), proj.begin() + at, proj.end());
+      else
+        std::nth_element(proj.begin(), proj.begin() + at, proj.end(),
+                         std::greater<double>());
+      r[k].centre += (proj[at] - r[k].centre.dot(dir)) * dir;
+    }
+    const double width = (r[1].centre - r[0].centre).dot(dir);
     if (!(width >= min_w && width <= max_w))
       continue;
     ++st.pass_width;
@@ -516,7 +593,8 @@ GraspPlanner::plan(const OrganizedXYZ& xyz,
     plane_pts->clear();
     for (const Region& rr : r)
       for (const auto& q : rr.points)
-        plane_pts->push_back(pcl::PointXYZ(static_cast<float>(q.x()), static_cast<float>(q.y()),
+        plane_pts->push_back(pcl::PointXYZ(static_cast<float>(q.x()),
+                                           static_cast<float>(q.y()),
                                            static_cast<float>(q.z())));
     {
       const Eigen::Vector2d a0(r[0].px_segment[0], r[0].px_segment[1]);
@@ -526,19 +604,25 @@ GraspPlanner::plan(const OrganizedXYZ& xyz,
       Eigen::Vector2d b1(r[1].px_segment[2], r[1].px_segment[3]);
       if ((b0 - a0).norm() + (b1 - a1).norm() > (b1 - a0).norm() + (b0 - a1).norm())
         std::swap(b0, b1);
+      if (!interiorContinuous(xyz, a0, a1, b0, b1, p))
+        continue;
+      ++st.pass_interior;
       const double along = std::max((a1 - a0).norm(), (b1 - b0).norm());
       const double across = std::max((b0 - a0).norm(), (b1 - a1).norm());
       const int na = std::max(1, static_cast<int>(along / p.interior_step_px));
       const int nc = std::max(1, static_cast<int>(across / p.interior_step_px));
       for (int ia = 0; ia <= na; ++ia)
         for (int ic = 1; ic < nc; ++ic) {
-          const double s = static_cast<double>(ia) / na, q = static_cast<double>(ic) / nc;
+          const double s = static_cast<double>(ia) / na,
+                       q = static_cast<double>(ic) / nc;
           const Eigen::Vector2d e0 = a0 + s * (a1 - a0), e1 = b0 + s * (b1 - b0);
           const Eigen::Vector2d px = e0 + q * (e1 - e0);
-          const int u = static_cast<int>(std::lround(px.x())), v = static_cast<int>(std::lround(px.y()));
+          const int u = static_cast<int>(std::lround(px.x())),
+                    v = static_cast<int>(std::lround(px.y()));
           if (validAt(xyz, u, v)) {
             const Eigen::Vector3d P = pointAt(xyz, u, v);
-            plane_pts->push_back(pcl::PointXYZ(static_cast<float>(P.x()), static_cast<float>(P.y()),
+            plane_pts->push_back(pcl::PointXYZ(static_cast<float>(P.x()),
+                                               static_cast<float>(P.y()),
                                                static_cast<float>(P.z())));
           }
         }
@@ -611,17 +695,19 @@ GraspPlanner::plan(const OrganizedXYZ& xyz,
     g.approach_angle_deg = std::acos(view) / kDeg;
     ScoreTerms& tm = g.terms;
     tm.plane_fit = clamp01(1.0 - rms / p.plane_inlier_m);
-    tm.segment_length =
-        clamp01(std::min(g.segment_length_m[0], g.segment_length_m[1]) / gripper_.finger_width_m);
+    tm.segment_length = clamp01(std::min(g.segment_length_m[0], g.segment_length_m[1]) /
+                                gripper_.finger_width_m);
     tm.overlap = clamp01(g.overlap_m / gripper_.finger_width_m);
     tm.friction_margin = clamp01((phi_deg - c.worst_angle_deg) / phi_deg);
-    tm.width_margin = clamp01(std::min(width - min_w, max_w - width) / (0.5 * (max_w - min_w)));
+    tm.width_margin =
+        clamp01(std::min(width - min_w, max_w - width) / (0.5 * (max_w - min_w)));
     tm.approach_angle = view;
     const PlannerParams::Weights& w = p.weights;
-    g.score = (w.plane_fit * tm.plane_fit + w.segment_length * tm.segment_length +
-               w.overlap * tm.overlap + w.friction_margin * tm.friction_margin +
-               w.width_margin * tm.width_margin + w.approach_angle * tm.approach_angle) /
-              wsum;
+    g.score =
+        (w.plane_fit * tm.plane_fit + w.segment_length * tm.segment_length +
+         w.overlap * tm.overlap + w.friction_margin * tm.friction_margin +
+         w.width_margin * tm.width_margin + w.approach_angle * tm.approach_angle) /
+        wsum;
     grasps.push_back(g);
   }
   out.timing.geometry_ms = msSince(t);

@@ -1,5 +1,5 @@
-// Edge chains → line segments: linking with a gap tolerance, recursive max-deviation split,
-// merging of collinear neighbours, and the object side of DD segments.
+// Edge chains → line segments: linking with a gap tolerance, recursive max-deviation
+// split, merging of collinear neighbours, and the object side of DD segments.
 #include <edgegrasp/filters/edge_label.h>
 #include <edgegrasp/grasp_planner.h>
 
@@ -18,10 +18,10 @@ struct Px {
   int u, v;
 };
 
-// Traces the pixels of one edge type into ordered chains. Chains start at end points (one
-// neighbour or none) so open edges are walked end to end; what remains (closed loops) is
-// traced from its first pixel. A walk that runs out of 8-neighbours jumps to the nearest
-// unvisited pixel within link_gap_px.
+// Traces the pixels of one edge type into ordered chains. Chains start at end points
+// (one neighbour or none) so open edges are walked end to end; what remains (closed
+// loops) is traced from its first pixel. A walk that runs out of 8-neighbours jumps to
+// the nearest unvisited pixel within link_gap_px.
 std::vector<std::vector<Px>>
 traceChains(const std::vector<std::uint32_t>& labels, int w, int h, std::uint32_t type,
             int gap, int min_px)
@@ -31,7 +31,8 @@ traceChains(const std::vector<std::uint32_t>& labels, int w, int h, std::uint32_
   for (std::size_t i = 0; i < n; ++i)
     on[i] = (labels[i] & type) != 0;
   auto at = [&](int u, int v) -> bool {
-    return u >= 0 && v >= 0 && u < w && v < h && on[static_cast<std::size_t>(v) * w + u];
+    return u >= 0 && v >= 0 && u < w && v < h &&
+           on[static_cast<std::size_t>(v) * w + u];
   };
   auto neighbours = [&](int u, int v) {
     int c = 0;
@@ -99,7 +100,8 @@ pointLineDistance(const Px& p, const Px& a, const Px& b)
 
 // Recursive split at the point of maximum deviation from the chord.
 void
-split(const std::vector<Px>& c, int a, int b, float tol, std::vector<std::pair<int, int>>& out)
+split(const std::vector<Px>& c, int a, int b, float tol,
+      std::vector<std::pair<int, int>>& out)
 {
   float worst = -1;
   int at = -1;
@@ -128,19 +130,24 @@ fitSegment(const std::vector<Px>& pts, Segment& s)
   mean /= static_cast<float>(pts.size());
   Eigen::Matrix2f cov = Eigen::Matrix2f::Zero();
   for (const Px& p : pts) {
-    const Eigen::Vector2f d = Eigen::Vector2f(static_cast<float>(p.u), static_cast<float>(p.v)) - mean;
+    const Eigen::Vector2f d =
+        Eigen::Vector2f(static_cast<float>(p.u), static_cast<float>(p.v)) - mean;
     cov += d * d.transpose();
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2f> es(cov);
   Eigen::Vector2f dir = es.eigenvectors().col(1);
   // Orient along the pixel order so that p0 is the first pixel's end.
-  const Eigen::Vector2f first(static_cast<float>(pts.front().u), static_cast<float>(pts.front().v));
-  const Eigen::Vector2f last(static_cast<float>(pts.back().u), static_cast<float>(pts.back().v));
+  const Eigen::Vector2f first(static_cast<float>(pts.front().u),
+                              static_cast<float>(pts.front().v));
+  const Eigen::Vector2f last(static_cast<float>(pts.back().u),
+                             static_cast<float>(pts.back().v));
   if ((last - first).dot(dir) < 0)
     dir = -dir;
   float tmin = 1e30f, tmax = -1e30f;
   for (const Px& p : pts) {
-    const float t = (Eigen::Vector2f(static_cast<float>(p.u), static_cast<float>(p.v)) - mean).dot(dir);
+    const float t =
+        (Eigen::Vector2f(static_cast<float>(p.u), static_cast<float>(p.v)) - mean)
+            .dot(dir);
     tmin = std::min(tmin, t);
     tmax = std::max(tmax, t);
   }
@@ -186,9 +193,9 @@ pieceLength(const Piece& p)
                     static_cast<float>(p.pts.back().v - p.pts.front().v));
 }
 
-// Hard merge conditions (METHOD step 6): collinear within merge_angle_deg and one is short,
-// or both DD with the same object side, or both convex CD; and the union stays within the
-// line tolerance.
+// Hard merge conditions (METHOD step 6): collinear within merge_angle_deg and one is
+// short, or both DD with the same object side, or both convex CD; and the union stays
+// within the line tolerance.
 bool
 mayMerge(const Piece& a, const Piece& b, const PlannerParams& p)
 {
@@ -213,10 +220,8 @@ mayMerge(const Piece& a, const Piece& b, const PlannerParams& p)
 } // namespace
 
 void
-extractSegments(const OrganizedXYZ& xyz,
-                const std::vector<std::uint32_t>& labels,
-                const PlannerParams& p,
-                std::vector<Segment>& segments,
+extractSegments(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
+                const PlannerParams& p, std::vector<Segment>& segments,
                 std::size_t& n_chains)
 {
   segments.clear();
@@ -255,8 +260,8 @@ extractSegments(const OrganizedXYZ& xyz,
         s.edge_type = type;
         fitSegment(pc.pts, s);
         if (type == EDGE_DD) {
-          // The object side is the mean pixel side projected on the normal; a segment whose
-          // pixels disagree (a thin sliver between two jumps) has no usable side.
+          // The object side is the mean pixel side projected on the normal; a segment
+          // whose pixels disagree (a thin sliver between two jumps) has no usable side.
           const float along = pc.side.dot(s.normal);
           if (std::fabs(along) < p.min_side_agreement)
             continue;

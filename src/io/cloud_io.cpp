@@ -8,11 +8,12 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 namespace edgegrasp {
 namespace io {
@@ -36,8 +37,8 @@ std::string
 tempPathFor(const std::string& path)
 {
   const fs::path p(path);
-  const std::string name = "." + p.stem().string() + ".tmp" + std::to_string(::getpid()) +
-                           p.extension().string();
+  const std::string name = "." + p.stem().string() + ".tmp" +
+                           std::to_string(::getpid()) + p.extension().string();
   return (p.parent_path() / name).string();
 }
 
@@ -86,8 +87,8 @@ loadFrame(const std::string& path)
   Eigen::Vector4f origin;
   Eigen::Quaternionf orientation;
   int version = 0;
-  // PCL prints its own diagnostics for corrupt files; the thrown message is the one that
-  // counts for the caller.
+  // PCL prints its own diagnostics for corrupt files; the thrown message is the one
+  // that counts for the caller.
   const pcl::console::VERBOSITY_LEVEL old = pcl::console::getVerbosityLevel();
   pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   int rc = -1;
@@ -99,7 +100,8 @@ loadFrame(const std::string& path)
   }
   pcl::console::setVerbosityLevel(old);
   if (rc < 0)
-    throw InputError(path + ": not a readable PCD file (corrupt, truncated or wrong format)");
+    throw InputError(path +
+                     ": not a readable PCD file (corrupt, truncated or wrong format)");
   const pcl::PCLPointCloud2& c = *f.blob;
   for (const char* axis : {"x", "y", "z"}) {
     const int k = fieldIndex(c, axis);
@@ -107,12 +109,13 @@ loadFrame(const std::string& path)
       throw InputError(path + ": field '" + axis + "' missing or not float32");
   }
   if (c.height < 2)
-    throw InputError(path + ": cloud is not organized (HEIGHT " + std::to_string(c.height) +
-                     ", WIDTH " + std::to_string(c.width) +
+    throw InputError(path + ": cloud is not organized (HEIGHT " +
+                     std::to_string(c.height) + ", WIDTH " + std::to_string(c.width) +
                      "); edgegrasp needs an organized depth frame");
   if (static_cast<std::size_t>(c.row_step) * c.height > c.data.size() ||
       static_cast<std::size_t>(c.point_step) * c.width > c.row_step)
-    throw InputError(path + ": point data shorter than WIDTH x HEIGHT (truncated file)");
+    throw InputError(path +
+                     ": point data shorter than WIDTH x HEIGHT (truncated file)");
   pcl::PointCloud<pcl::PointXYZ> xyz;
   pcl::fromPCLPointCloud2(c, xyz);
   filters::toOrganizedXYZ(xyz, f.xyz);
@@ -127,7 +130,8 @@ loadFrame(const std::string& path)
     const std::size_t off = c.fields[lk].offset;
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t row = i / c.width, col = i % c.width;
-      std::memcpy(&f.labels[i], &c.data[row * c.row_step + col * c.point_step + off], 4);
+      std::memcpy(&f.labels[i], &c.data[row * c.row_step + col * c.point_step + off],
+                  4);
     }
   }
   int ck = fieldIndex(c, "rgba");
@@ -170,8 +174,7 @@ savePcdAtomic(const pcl::PCLPointCloud2& cloud, const std::string& path)
 } // namespace
 
 void
-saveWithEdgeLabels(const Frame& frame,
-                   const std::vector<std::uint32_t>& edge_labels,
+saveWithEdgeLabels(const Frame& frame, const std::vector<std::uint32_t>& edge_labels,
                    const std::string& path)
 {
   if (!frame.blob || edge_labels.size() != frame.xyz.size())
@@ -192,8 +195,7 @@ saveWithEdgeLabels(const Frame& frame,
 
 void
 saveOrganized(const filters::OrganizedXYZ& xyz,
-              const std::vector<std::uint32_t>* labels,
-              const std::string& path)
+              const std::vector<std::uint32_t>* labels, const std::string& path)
 {
   pcl::PCLPointCloud2 out;
   if (labels) {

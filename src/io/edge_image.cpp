@@ -16,7 +16,8 @@ namespace io {
 using namespace edgegrasp::filters;
 
 cv::Mat
-renderEdgeImage(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels, bool ticks)
+renderEdgeImage(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
+                bool ticks)
 {
   cv::Mat img(xyz.height, xyz.width, CV_8UC3, cv::Scalar(0, 0, 0));
   float zmin = 1e9f, zmax = -1e9f;
@@ -31,7 +32,8 @@ renderEdgeImage(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& label
       const std::size_t i = static_cast<std::size_t>(v) * xyz.width + u;
       cv::Vec3b& px = img.at<cv::Vec3b>(v, u);
       if (std::isfinite(xyz.z[i])) {
-        const auto g = static_cast<unsigned char>(150.0f - 110.0f * (xyz.z[i] - zmin) / range);
+        const auto g =
+            static_cast<unsigned char>(150.0f - 110.0f * (xyz.z[i] - zmin) / range);
         px = cv::Vec3b(g, g, g);
       }
       const std::uint32_t l = i < labels.size() ? labels[i] : 0u;
@@ -75,8 +77,9 @@ writePng(const cv::Mat& image, const std::string& path)
   }
   if (!ok) {
     std::remove(tmp.c_str());
-    throw InputError(path + ": cannot write PNG (folder missing or not writable, or the "
-                            "name does not end in .png)");
+    throw InputError(path +
+                     ": cannot write PNG (folder missing or not writable, or the "
+                     "name does not end in .png)");
   }
   commitTemp(tmp, path);
 }

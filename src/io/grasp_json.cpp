@@ -4,7 +4,6 @@
 namespace edgegrasp {
 namespace io {
 
-
 namespace {
 
 template <typename V>
@@ -22,7 +21,8 @@ arr(const V& v)
 nlohmann::json
 graspToJson(const Grasp& g, int rank)
 {
-  // nlohmann::json sorts keys; that is stable, which is what byte-identical output needs.
+  // nlohmann::json sorts keys; that is stable, which is what byte-identical output
+  // needs.
   nlohmann::json j;
   j["rank"] = rank;
   j["score"] = g.score;
@@ -64,9 +64,9 @@ planToJson(const PlanResult& r, const GripperProfile& gripper, const std::string
   nlohmann::json j;
   j["schema"] = "edgegrasp.grasps/1";
   j["input"] = input;
-  j["camera"] = {{"width", r.camera.width}, {"height", r.camera.height},
-                 {"fx", r.camera.fx},       {"fy", r.camera.fy},
-                 {"cx", r.camera.cx},       {"cy", r.camera.cy},
+  j["camera"] = {{"width", r.camera.width},   {"height", r.camera.height},
+                 {"fx", r.camera.fx},         {"fy", r.camera.fy},
+                 {"cx", r.camera.cx},         {"cy", r.camera.cy},
                  {"source", r.camera_source}, {"rms_px", r.camera_rms_px}};
   j["gripper"] = {{"name", gripper.name},
                   {"min_opening_m", gripper.min_opening_m},
@@ -94,14 +94,16 @@ planToJson(const PlanResult& r, const GripperProfile& gripper, const std::string
                 {"pass_friction", s.pass_friction},
                 {"pass_contacts", s.pass_contacts},
                 {"pass_width", s.pass_width},
+                {"pass_interior", s.pass_interior},
                 {"pass_plane", s.pass_plane},
                 {"pass_collision", s.pass_collision},
                 {"suppressed", s.suppressed},
                 {"grasps", s.grasps}};
   j["reason"] = s.reason();
-  j["timing_ms"] = {{"edges", r.timing.edges_ms},       {"segments", r.timing.segments_ms},
-                    {"pairs", r.timing.pairs_ms},       {"geometry", r.timing.geometry_ms},
-                    {"ranking", r.timing.ranking_ms},   {"total", r.timing.total_ms}};
+  j["timing_ms"] = {
+      {"edges", r.timing.edges_ms},     {"segments", r.timing.segments_ms},
+      {"pairs", r.timing.pairs_ms},     {"geometry", r.timing.geometry_ms},
+      {"ranking", r.timing.ranking_ms}, {"total", r.timing.total_ms}};
   return j;
 }
 

@@ -17,12 +17,14 @@ loadGripperProfile(const std::string& path)
   g.min_opening_m = m.number("min_opening_m", 0, 1, &d.min_opening_m);
   g.max_opening_m = m.number("max_opening_m", 0.001, 1, &d.max_opening_m);
   g.finger_width_m = m.number("finger_width_m", 0.001, 0.5, &d.finger_width_m);
-  g.finger_thickness_m = m.number("finger_thickness_m", 0.001, 0.5, &d.finger_thickness_m);
+  g.finger_thickness_m =
+      m.number("finger_thickness_m", 0.001, 0.5, &d.finger_thickness_m);
   g.finger_length_m = m.number("finger_length_m", 0.001, 1, &d.finger_length_m);
   g.finger_insertion_m = m.number("finger_insertion_m", 0, 1, &d.finger_insertion_m);
   g.clearance_m = m.number("clearance_m", 0, 0.2, &d.clearance_m);
   g.palm_thickness_m = m.number("palm_thickness_m", 0, 1, &d.palm_thickness_m);
-  g.friction_coefficient = m.number("friction_coefficient", 0.01, 5, &d.friction_coefficient);
+  g.friction_coefficient =
+      m.number("friction_coefficient", 0.01, 5, &d.friction_coefficient);
   g.pregrasp_backoff_m = m.number("pregrasp_backoff_m", 0, 1, &d.pregrasp_backoff_m);
   m.done();
   const std::string bad = g.validate();
@@ -37,7 +39,8 @@ loadCameraProfile(const std::string& path)
   YAML::Node root = loadYamlFile(path);
   StrictMap m(root, path, "");
   m.text("name");
-  // The remaining keys are the camera mapping itself; read them from a copy without `name`.
+  // The remaining keys are the camera mapping itself; read them from a copy without
+  // `name`.
   YAML::Node rest(YAML::NodeType::Map);
   for (const auto& kv : root)
     if (kv.first.as<std::string>() != "name")

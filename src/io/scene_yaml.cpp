@@ -14,8 +14,8 @@ vec3(StrictMap& m, const std::string& key, double lim)
   const std::vector<double> v = m.numbers(key, 3);
   for (double x : v)
     if (std::fabs(x) > lim)
-      throw InputError(m.where(key) + ": coordinates must be within ±" + std::to_string(lim) +
-                       " m");
+      throw InputError(m.where(key) + ": coordinates must be within ±" +
+                       std::to_string(lim) + " m");
   return Eigen::Vector3d(v[0], v[1], v[2]);
 }
 
@@ -86,8 +86,10 @@ loadScene(const std::string& path)
     n.axial_scale = nm.number("axial_scale", 0, 100, &d.axial_scale);
     n.inverse_depth_step = nm.number("inverse_depth_step", 0, 1, &d.inverse_depth_step);
     n.grazing_limit_deg = nm.number("grazing_limit_deg", 1, 90, &d.grazing_limit_deg);
-    n.projector_baseline_m = nm.number("projector_baseline_m", 0, 1, &d.projector_baseline_m);
-    n.dropout_probability = nm.number("dropout_probability", 0, 1, &d.dropout_probability);
+    n.projector_baseline_m =
+        nm.number("projector_baseline_m", 0, 1, &d.projector_baseline_m);
+    n.dropout_probability =
+        nm.number("dropout_probability", 0, 1, &d.dropout_probability);
     nm.done();
   }
   for (StrictMap& o : root.maps("objects")) {
@@ -104,15 +106,16 @@ loadScene(const std::string& path)
     }
     else if (type == "cylinder") {
       p.type = synth::Primitive::Type::Cylinder;
-      p.size = Eigen::Vector3d(o.number("radius", 1e-4, 10), 0, o.number("height", 1e-4, 10));
+      p.size = Eigen::Vector3d(o.number("radius", 1e-4, 10), 0,
+                               o.number("height", 1e-4, 10));
     }
     else if (type == "sphere") {
       p.type = synth::Primitive::Type::Sphere;
       p.size = Eigen::Vector3d(o.number("radius", 1e-4, 10), 0, 0);
     }
     else
-      throw InputError(o.where("type") + ": expected box, cylinder or sphere, got '" + type +
-                       "'");
+      throw InputError(o.where("type") + ": expected box, cylinder or sphere, got '" +
+                       type + "'");
     o.done();
     s.objects.push_back(p);
   }

@@ -34,8 +34,8 @@ loadYamlFile(const std::string& path)
       throw InputError(path + ": expected a YAML mapping at the top level");
     return root;
   } catch (const YAML::Exception& e) {
-    throw InputError(path + ": invalid YAML at line " + std::to_string(e.mark.line + 1) +
-                     ": " + e.msg);
+    throw InputError(path + ": invalid YAML at line " +
+                     std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
 }
 
@@ -100,7 +100,8 @@ StrictMap::number(const std::string& key, double lo, double hi, const double* fa
   std::ostringstream range;
   range << "a number in [" << lo << ", " << hi << "]";
   if (!ok)
-    throw InputError(where(key) + ": expected " + range.str() + ", got " + scalarText(*n));
+    throw InputError(where(key) + ": expected " + range.str() + ", got " +
+                     scalarText(*n));
   if (v < lo || v > hi)
     throw InputError(where(key) + ": expected " + range.str() + ", got " + n->Scalar());
   return v;
@@ -160,12 +161,14 @@ StrictMap::text(const std::string& key, const std::string* fallback)
 }
 
 std::vector<double>
-StrictMap::numbers(const std::string& key, std::size_t count, const std::vector<double>* fallback)
+StrictMap::numbers(const std::string& key, std::size_t count,
+                   const std::vector<double>* fallback)
 {
   const std::optional<YAML::Node> n = find(key, fallback == nullptr);
   if (!n)
     return *fallback;
-  const std::string expect = "expected a sequence of " + std::to_string(count) + " numbers";
+  const std::string expect =
+      "expected a sequence of " + std::to_string(count) + " numbers";
   if (!n->IsSequence() || n->size() != count)
     throw InputError(where(key) + ": " + expect + ", got " + scalarText(*n));
   std::vector<double> out;
@@ -201,7 +204,8 @@ StrictMap::maps(const std::string& key, bool optional)
   if (!n)
     return out;
   if (!n->IsSequence())
-    throw InputError(where(key) + ": expected a sequence of mappings, got " + scalarText(*n));
+    throw InputError(where(key) + ": expected a sequence of mappings, got " +
+                     scalarText(*n));
   const std::string sub = path_.empty() ? key : path_ + "." + key;
   for (std::size_t i = 0; i < n->size(); ++i)
     out.emplace_back((*n)[i], file_, sub + "[" + std::to_string(i) + "]");

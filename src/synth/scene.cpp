@@ -22,10 +22,11 @@ struct Hit {
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();
 };
 
-// Ray o + t d against an axis-aligned box [-h, h] (local frame); face = 2·axis + (sign > 0).
+// Ray o + t d against an axis-aligned box [-h, h] (local frame); face = 2·axis + (sign
+// > 0).
 void
-hitBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& h, int id,
-       Hit& best, double t_min)
+hitBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& h,
+       int id, Hit& best, double t_min)
 {
   double t0 = -kInf, t1 = kInf;
   int axis0 = -1;
@@ -58,8 +59,8 @@ hitBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d
 }
 
 void
-hitCylinder(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double r, double hh, int id,
-            Hit& best, double t_min)
+hitCylinder(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double r, double hh,
+            int id, Hit& best, double t_min)
 {
   // Side.
   const double a = d.x() * d.x() + d.y() * d.y();
@@ -73,7 +74,8 @@ hitCylinder(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double r, double
       if (t >= t_min && t < best.t && std::fabs(z) <= hh) {
         best.t = t;
         best.surface = id * 8 + 0;
-        best.normal = Eigen::Vector3d(o.x() + t * d.x(), o.y() + t * d.y(), 0).normalized();
+        best.normal =
+            Eigen::Vector3d(o.x() + t * d.x(), o.y() + t * d.y(), 0).normalized();
       }
     }
   }
@@ -92,8 +94,8 @@ hitCylinder(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double r, double
 }
 
 void
-hitSphere(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double r, int id, Hit& best,
-          double t_min)
+hitSphere(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double r, int id,
+          Hit& best, double t_min)
 {
   const double b = o.dot(d), c = o.squaredNorm() - r * r;
   const double disc = b * b - c * d.squaredNorm();
@@ -109,7 +111,8 @@ hitSphere(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double r, int id, 
 
 // World-frame ray against the whole scene.
 Hit
-castRay(const Scene& s, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min)
+castRay(const Scene& s, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+        double t_min)
 {
   Hit best;
   if (s.table && std::fabs(d.z()) > 1e-15) {
@@ -134,7 +137,9 @@ castRay(const Scene& s, const Eigen::Vector3d& o, const Eigen::Vector3d& d, doub
     case Primitive::Type::Cylinder:
       hitCylinder(lo, ld, pr.size.x(), 0.5 * pr.size.z(), id, local, t_min);
       break;
-    case Primitive::Type::Sphere: hitSphere(lo, ld, pr.size.x(), id, local, t_min); break;
+    case Primitive::Type::Sphere:
+      hitSphere(lo, ld, pr.size.x(), id, local, t_min);
+      break;
     }
     if (local.surface != best.surface || local.t != best.t) {
       best = local;
@@ -157,16 +162,17 @@ Scene::validate() const
     return "camera position and look_at coincide";
   const Eigen::Vector3d fwd = (look_at - camera_position).normalized();
   if (std::fabs(fwd.z()) > 0.999999)
-    return "camera must not look straight along the world z axis (image up is undefined); "
+    return "camera must not look straight along the world z axis (image up is "
+           "undefined); "
            "tilt it slightly";
   if (table && !(table_size_m.x() > 0 && table_size_m.y() > 0))
     return "table size must be > 0 m";
   for (std::size_t k = 0; k < objects.size(); ++k) {
     const Primitive& p = objects[k];
-    const bool ok = p.type == Primitive::Type::Box
-                        ? (p.size.array() > 0).all()
-                        : p.type == Primitive::Type::Cylinder ? (p.size.x() > 0 && p.size.z() > 0)
-                                                              : p.size.x() > 0;
+    const bool ok = p.type == Primitive::Type::Box ? (p.size.array() > 0).all()
+                    : p.type == Primitive::Type::Cylinder
+                        ? (p.size.x() > 0 && p.size.z() > 0)
+                        : p.size.x() > 0;
     if (!ok || !p.center.allFinite() || !std::isfinite(p.yaw_rad)) {
       e << "object " << k + 1 << " has a non-positive size or a non-finite pose";
       return e.str();
@@ -208,7 +214,8 @@ render(const Scene& s, Rendering& out, std::string& error)
   out.gt_edges.assign(n, 0);
   out.surface.assign(n, -1);
   const Eigen::Matrix3d r = cameraRotation(s);
-  const Eigen::Vector3d projector = s.camera_position + s.noise.projector_baseline_m * r.col(0);
+  const Eigen::Vector3d projector =
+      s.camera_position + s.noise.projector_baseline_m * r.col(0);
   std::mt19937 rng(s.noise.seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
   std::uniform_real_distribution<double> uni(0.0, 1.0);
@@ -221,7 +228,8 @@ render(const Scene& s, Rendering& out, std::string& error)
       const Eigen::Vector3d ray_c((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);
       const Eigen::Vector3d d = r * ray_c;
       const Hit hit = castRay(s, s.camera_position, d, 1e-6);
-      // Random draws happen for every pixel so that noise is a pure function of the seed.
+      // Random draws happen for every pixel so that noise is a pure function of the
+      // seed.
       const double g = gauss(rng), drop = uni(rng);
       if (hit.surface < 0)
         continue;
@@ -246,7 +254,8 @@ render(const Scene& s, Rendering& out, std::string& error)
           out.labels[i] = 0;
           continue;
         }
-        const double sigma = s.noise.axial_scale * (0.0012 + 0.0019 * (z - 0.4) * (z - 0.4));
+        const double sigma =
+            s.noise.axial_scale * (0.0012 + 0.0019 * (z - 0.4) * (z - 0.4));
         z += sigma * g;
         if (s.noise.inverse_depth_step > 0) {
           const double q = s.noise.inverse_depth_step;
@@ -258,9 +267,10 @@ render(const Scene& s, Rendering& out, std::string& error)
       out.xyz.z[i] = static_cast<float>(z);
     }
 
-  // Ground-truth edges from the exact geometry: a change of surface between 4-neighbours with
-  // a depth gap larger than 2 % of depth (or 1 cm) is DD on the nearer pixel; a change of
-  // surface without a gap is a crease, convex within one solid, concave between solids.
+  // Ground-truth edges from the exact geometry: a change of surface between
+  // 4-neighbours with a depth gap larger than 2 % of depth (or 1 cm) is DD on the
+  // nearer pixel; a change of surface without a gap is a crease, convex within one
+  // solid, concave between solids.
   using namespace edgegrasp::filters;
   std::vector<float> su(n, 0.0f), sv(n, 0.0f);
   const int du4[2] = {1, 0}, dv4[2] = {0, 1};
@@ -281,13 +291,15 @@ render(const Scene& s, Rendering& out, std::string& error)
         if (std::fabs(zi - zj) > t) {
           const std::size_t near = zi < zj ? i : j;
           out.gt_edges[near] |= EDGE_DD;
-          const float sign = near == i ? -1.0f : 1.0f; // object side points away from far
+          const float sign =
+              near == i ? -1.0f : 1.0f; // object side points away from far
           su[near] += sign * du4[q];
           sv[near] += sign * dv4[q];
         }
         else {
-          const std::uint32_t type =
-              out.surface[i] / 8 == out.surface[j] / 8 ? EDGE_CD_CONVEX : EDGE_CD_CONCAVE;
+          const std::uint32_t type = out.surface[i] / 8 == out.surface[j] / 8
+                                         ? EDGE_CD_CONVEX
+                                         : EDGE_CD_CONCAVE;
           out.gt_edges[i] |= type;
           out.gt_edges[j] |= type;
         }

@@ -1,7 +1,7 @@
 /**
  * \file cli.h
- * \brief The command-line programs as functions: each apps/<name>.cpp main() forwards here.
- *        All return the process exit code and print one line on error.
+ * \brief The command-line programs as functions: each apps/<name>.cpp main() forwards
+ * here. All return the process exit code and print one line on error.
  */
 #pragma once
 
@@ -14,7 +14,8 @@ runSynth(int argc, char** argv);
 /** edgegrasp_edges IN.pcd -o OUT.pcd [--png EDGES.png] [--ticks] */
 int
 runEdges(int argc, char** argv);
-/** edgegrasp_pcd INPUT -o OUTPUT [--gripper FILE] [--camera FILE] [--top N] [--overlay PNG] */
+/** edgegrasp_pcd INPUT -o OUTPUT [--gripper FILE] [--camera FILE] [--top N] [--overlay
+ * PNG] */
 int
 runPcd(int argc, char** argv);
 /** edgegrasp_eval DATASET_DIR -o REPORT_DIR [--gripper FILE] */

@@ -20,7 +20,8 @@ namespace cli {
 GripperProfile
 gripperOrDefault(const std::string& path);
 
-/** Camera from a YAML file; null when `path` is empty (intrinsics are then recovered). */
+/** Camera from a YAML file; null when `path` is empty (intrinsics are then recovered).
+ */
 std::unique_ptr<CameraIntrinsics>
 cameraOrNone(const std::string& path);
 

@@ -1,7 +1,8 @@
 /**
  * \file cloud_io.h
- * \brief Loading organized PCD frames (any field layout with x, y, z) and writing results
- *        atomically (temp file + rename: a failed run never leaves a half-written file).
+ * \brief Loading organized PCD frames (any field layout with x, y, z) and writing
+ * results atomically (temp file + rename: a failed run never leaves a half-written
+ * file).
  */
 #pragma once
 
@@ -26,35 +27,38 @@ struct Frame {
   /** The `label` field (mOSD scheme) when the file has one. */
   bool has_labels = false;
   std::vector<std::uint32_t> labels;
-  /** Packed 0x00RRGGBB colour when the file has rgb/rgba (pictures only, never planning). */
+  /** Packed 0x00RRGGBB colour when the file has rgb/rgba (pictures only, never
+   * planning). */
   bool has_rgb = false;
   std::vector<std::uint32_t> rgb;
   /** The file's own cloud, every field, for writers that extend it. */
   std::shared_ptr<pcl::PCLPointCloud2> blob;
 };
 
-/** Read an organized PCD. Throws InputError naming the file on: missing or unreadable file,
- * corrupt or truncated data, no x/y/z float fields, height 1 (unorganized), or inf values. */
+/** Read an organized PCD. Throws InputError naming the file on: missing or unreadable
+ * file, corrupt or truncated data, no x/y/z float fields, height 1 (unorganized), or
+ * inf values. */
 Frame
 loadFrame(const std::string& path);
 
 /** Write `frame.blob` plus a uint32 field `edge_label` as binary PCD, atomically. */
 void
-saveWithEdgeLabels(const Frame& frame,
-                   const std::vector<std::uint32_t>& edge_labels,
+saveWithEdgeLabels(const Frame& frame, const std::vector<std::uint32_t>& edge_labels,
                    const std::string& path);
 
-/** Write an organized XYZ cloud (optionally with an mOSD `label` field) as binary PCD. */
+/** Write an organized XYZ cloud (optionally with an mOSD `label` field) as binary PCD.
+ */
 void
 saveOrganized(const filters::OrganizedXYZ& xyz,
-              const std::vector<std::uint32_t>* labels,
-              const std::string& path);
+              const std::vector<std::uint32_t>* labels, const std::string& path);
 
-/** Write text to `path` atomically. Throws InputError when the folder is not writable. */
+/** Write text to `path` atomically. Throws InputError when the folder is not writable.
+ */
 void
 writeFileAtomic(const std::string& path, const std::string& content);
 
-/** Temp path in the same folder as `path`, keeping its extension (codecs look at it). */
+/** Temp path in the same folder as `path`, keeping its extension (codecs look at it).
+ */
 std::string
 tempPathFor(const std::string& path);
 

@@ -10,7 +10,8 @@
 namespace edgegrasp {
 namespace io {
 
-/** A file could not be read or holds a bad value; what() names file, key and expectation. */
+/** A file could not be read or holds a bad value; what() names file, key and
+ * expectation. */
 class InputError : public std::runtime_error {
 public:
   using std::runtime_error::runtime_error;

@@ -1,9 +1,10 @@
 /**
  * \file edge_image.h
- * \brief Colour pictures of edge maps (the first picture a user sees) and atomic PNG writes.
+ * \brief Colour pictures of edge maps (the first picture a user sees) and atomic PNG
+ * writes.
  *
- * Colours: DD red, DD occluded side orange, CD convex green, CD concave blue, NaN boundary
- * grey, object-side ticks yellow, on a dimmed depth image (near = bright).
+ * Colours: DD red, DD occluded side orange, CD convex green, CD concave blue, NaN
+ * boundary grey, object-side ticks yellow, on a dimmed depth image (near = bright).
  */
 #pragma once
 
@@ -21,8 +22,7 @@ namespace io {
 /** BGR picture of the labels over the depth image. */
 cv::Mat
 renderEdgeImage(const filters::OrganizedXYZ& xyz,
-                const std::vector<std::uint32_t>& labels,
-                bool side_ticks);
+                const std::vector<std::uint32_t>& labels, bool side_ticks);
 
 /** Write a PNG atomically; throws InputError naming the file on failure. */
 void

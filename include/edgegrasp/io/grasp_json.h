@@ -1,6 +1,7 @@
 /**
  * \file grasp_json.h
- * \brief The JSON document of a planning run (schema in the README, "edgegrasp.grasps/1").
+ * \brief The JSON document of a planning run (schema in the README,
+ * "edgegrasp.grasps/1").
  */
 #pragma once
 

@@ -1,6 +1,7 @@
 /**
  * \file profiles.h
- * \brief Strict readers of gripper and camera profiles (samples/grippers, samples/cameras).
+ * \brief Strict readers of gripper and camera profiles (samples/grippers,
+ * samples/cameras).
  *
  * Gripper (every key optional except name; defaults are GripperProfile's):
  * \code{.yaml}
@@ -29,7 +30,8 @@
 namespace edgegrasp {
 namespace io {
 
-/** Throws InputError naming file and key: unknown key, duplicate, wrong type, out of range. */
+/** Throws InputError naming file and key: unknown key, duplicate, wrong type, out of
+ * range. */
 GripperProfile
 loadGripperProfile(const std::string& path);
 

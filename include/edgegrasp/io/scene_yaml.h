@@ -1,14 +1,14 @@
 /**
  * \file scene_yaml.h
- * \brief Strict reader of synthetic scene descriptions (the YAML files under samples/scenes).
+ * \brief Strict reader of synthetic scene descriptions (the YAML files under
+ * samples/scenes).
  *
  * \code{.yaml}
  * camera: {preset: kinect_v1}        # or kinect_one, or width/height/fx/fy/cx/cy
  * camera_pose: {position: [0, -0.55, 0.75], look_at: [0, 0, 0]}
- * table: {height_m: 0.0, size_m: [1.2, 0.9]}      # optional; `table: none` is not allowed,
- *                                                 # use {enabled: false}
- * noise: {enabled: true, seed: 7}                 # optional, see synth::Noise for all keys
- * objects:
+ * table: {height_m: 0.0, size_m: [1.2, 0.9]}      # optional; `table: none` is not
+ * allowed, # use {enabled: false} noise: {enabled: true, seed: 7}                 #
+ * optional, see synth::Noise for all keys objects:
  *   - {type: box, center: [0, 0, 0.05], size: [0.05, 0.08, 0.1], yaw_deg: 20}
  *   - {type: cylinder, center: [0.1, 0, 0.06], radius: 0.035, height: 0.12}
  *   - {type: sphere, center: [-0.1, 0, 0.04], radius: 0.04}

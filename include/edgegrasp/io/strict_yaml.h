@@ -1,7 +1,8 @@
 /**
  * \file strict_yaml.h
- * \brief Strict reading of YAML mappings: unknown keys, duplicates, wrong types and values out
- *        of range are errors naming the file and the key path (never a silent default).
+ * \brief Strict reading of YAML mappings: unknown keys, duplicates, wrong types and
+ * values out of range are errors naming the file and the key path (never a silent
+ * default).
  */
 #pragma once
 
@@ -17,7 +18,8 @@
 namespace edgegrasp {
 namespace io {
 
-/** One YAML mapping being read. Call done() after the last get to reject unknown keys. */
+/** One YAML mapping being read. Call done() after the last get to reject unknown keys.
+ */
 class StrictMap {
 public:
   /** Throws InputError when `node` is not a mapping or has a duplicate key. */
@@ -26,9 +28,11 @@ public:
   bool
   has(const std::string& key) const;
 
-  /** Reads a number in [lo, hi]; `fallback` is kept when the key is absent and optional. */
+  /** Reads a number in [lo, hi]; `fallback` is kept when the key is absent and
+   * optional. */
   double
-  number(const std::string& key, double lo, double hi, const double* fallback = nullptr);
+  number(const std::string& key, double lo, double hi,
+         const double* fallback = nullptr);
   int
   integer(const std::string& key, int lo, int hi, const int* fallback = nullptr);
   bool
@@ -37,7 +41,8 @@ public:
   text(const std::string& key, const std::string* fallback = nullptr);
   /** A sequence of exactly n numbers. */
   std::vector<double>
-  numbers(const std::string& key, std::size_t n, const std::vector<double>* fallback = nullptr);
+  numbers(const std::string& key, std::size_t n,
+          const std::vector<double>* fallback = nullptr);
   /** A nested mapping; absent → a mapping with no keys when optional. */
   StrictMap
   map(const std::string& key, bool optional = false);
@@ -66,7 +71,8 @@ private:
   std::set<std::string> read_;
 };
 
-/** Load a YAML file whose top level is a mapping; InputError names the file on failure. */
+/** Load a YAML file whose top level is a mapping; InputError names the file on failure.
+ */
 YAML::Node
 loadYamlFile(const std::string& path);
 

@@ -1,7 +1,7 @@
 /**
  * \file scene.h
- * \brief Synthetic table-top scenes (boxes, cylinders, spheres on a table) rendered by a
- *        pinhole depth camera, with mOSD-style labels and analytic ground-truth edges.
+ * \brief Synthetic table-top scenes (boxes, cylinders, spheres on a table) rendered by
+ * a pinhole depth camera, with mOSD-style labels and analytic ground-truth edges.
  */
 #pragma once
 
@@ -21,10 +21,11 @@ namespace synth {
 struct Primitive {
   enum class Type { Box, Cylinder, Sphere };
   Type type = Type::Box;
-  /** Centre of the solid. A box of height h resting on a table at z = 0 has center.z = h/2. */
+  /** Centre of the solid. A box of height h resting on a table at z = 0 has center.z =
+   * h/2. */
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
-  /** Box: full extents along its local x, y, z. Cylinder (upright): x = radius, z = height.
-   * Sphere: x = radius. */
+  /** Box: full extents along its local x, y, z. Cylinder (upright): x = radius, z =
+   * height. Sphere: x = radius. */
   Eigen::Vector3d size = Eigen::Vector3d(0.05, 0.05, 0.05);
   /** Rotation about the world z axis (rad). */
   double yaw_rad = 0.0;
@@ -34,13 +35,17 @@ struct Primitive {
 struct Noise {
   bool enabled = false;
   std::uint32_t seed = 1;
-  /** Axial noise sigma(z) = scale · (0.0012 + 0.0019 (z − 0.4)²) m (Nguyen et al. 2012). */
+  /** Axial noise sigma(z) = scale · (0.0012 + 0.0019 (z − 0.4)²) m (Nguyen et al.
+   * 2012). */
   double axial_scale = 1.0;
-  /** Inverse-depth quantization step (1/m); 2.85e-3 gives 2.85 mm steps at 1 m. 0 = off. */
+  /** Inverse-depth quantization step (1/m); 2.85e-3 gives 2.85 mm steps at 1 m. 0 =
+   * off. */
   double inverse_depth_step = 2.85e-3;
-  /** No return where the ray meets the surface more obliquely than this (deg from normal). */
+  /** No return where the ray meets the surface more obliquely than this (deg from
+   * normal). */
   double grazing_limit_deg = 80.0;
-  /** Projector offset along the camera x axis (m): points it cannot see are shadows. 0 = off. */
+  /** Projector offset along the camera x axis (m): points it cannot see are shadows. 0
+   * = off. */
   double projector_baseline_m = 0.075;
   /** Probability that a pixel drops out at random. */
   double dropout_probability = 0.001;
@@ -48,10 +53,12 @@ struct Noise {
 
 struct Scene {
   CameraIntrinsics camera = CameraIntrinsics::kinectV1();
-  /** Camera centre and the point it looks at, world frame; image "up" follows world +z. */
+  /** Camera centre and the point it looks at, world frame; image "up" follows world +z.
+   */
   Eigen::Vector3d camera_position = Eigen::Vector3d(0.0, -0.55, 0.75);
   Eigen::Vector3d look_at = Eigen::Vector3d(0.0, 0.0, 0.0);
-  /** Table top: the rectangle |x| <= size.x/2, |y| <= size.y/2 at z = table_height_m. */
+  /** Table top: the rectangle |x| <= size.x/2, |y| <= size.y/2 at z = table_height_m.
+   */
   bool table = true;
   double table_height_m = 0.0;
   Eigen::Vector2d table_size_m = Eigen::Vector2d(1.2, 0.9);
@@ -78,7 +85,8 @@ struct Rendering {
 Eigen::Matrix3d
 cameraRotation(const Scene& scene);
 
-/** Ray-cast the scene. False + error when the scene is invalid. Deterministic for a seed. */
+/** Ray-cast the scene. False + error when the scene is invalid. Deterministic for a
+ * seed. */
 bool
 render(const Scene& scene, Rendering& out, std::string& error);
 

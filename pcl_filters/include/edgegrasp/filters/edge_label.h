@@ -2,8 +2,8 @@
  * \file edge_label.h
  * \brief The per-pixel edge label written by the edgegrasp organized edge filters.
  *
- * A label is one `std::uint32_t` (stored in `pcl::Label::label`), organized like the input
- * cloud:
+ * A label is one `std::uint32_t` (stored in `pcl::Label::label`), organized like the
+ * input cloud:
  *
  * | bits   | meaning                                                                 |
  * |--------|-------------------------------------------------------------------------|
@@ -11,9 +11,9 @@
  * | 8..15  | object-side direction, angle in image coordinates quantized to 256 steps |
  * | 16     | `EDGE_SIDE_VALID`: bits 8..15 hold a direction                          |
  *
- * Image coordinates are u to the right, v down (row-major, as PCL organizes clouds). The
- * object-side direction of a DD pixel is the unit vector (cos a, sin a) pointing from free
- * space into the object, i.e. the finger force direction at that pixel.
+ * Image coordinates are u to the right, v down (row-major, as PCL organizes clouds).
+ * The object-side direction of a DD pixel is the unit vector (cos a, sin a) pointing
+ * from free space into the object, i.e. the finger force direction at that pixel.
  */
 #pragma once
 

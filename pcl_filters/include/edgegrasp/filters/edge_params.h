@@ -1,7 +1,7 @@
 /**
  * \file edge_params.h
- * \brief Parameters of the organized edge labelling (DD + CD with convex/concave) and the
- *        non-template labelling routine every filter front-end calls.
+ * \brief Parameters of the organized edge labelling (DD + CD with convex/concave) and
+ * the non-template labelling routine every filter front-end calls.
  */
 #pragma once
 
@@ -14,16 +14,16 @@
 namespace edgegrasp {
 namespace filters {
 
-/** Every tunable of the edge labelling, with units. Defaults start from the authors' OSD set
- * (METHOD.md) where one exists; the DD test is PCL's scale-aware jump test. */
+/** Every tunable of the edge labelling, with units. Defaults start from the authors'
+ * OSD set (METHOD.md) where one exists; the DD test is PCL's scale-aware jump test. */
 struct EdgeParams {
   /** Depth window: depth outside [min, max] counts as missing. OSD: 0.1..8 m. */
   float min_depth_m = 0.1f;
   float max_depth_m = 8.0f;
   /** Band at the image border where no edge is reported. OSD: 5 px. */
   int border_px = 5;
-  /** Region of interest in pixels; roi_width/height 0 = up to the image border. Pixels outside
-   * the ROI count as missing. */
+  /** Region of interest in pixels; roi_width/height 0 = up to the image border. Pixels
+   * outside the ROI count as missing. */
   int roi_u0 = 0;
   int roi_v0 = 0;
   int roi_width = 0;
@@ -32,11 +32,12 @@ struct EdgeParams {
    * max(depth_jump_ratio * z, depth_jump_min_m), z the nearer depth. */
   float depth_jump_ratio = 0.02f;
   float depth_jump_min_m = 0.01f;
-  /** How far (px) to look across missing depth for a farther surface: a valid pixel whose
-   * neighbour is missing is a shadowed DD when the first valid pixel within this distance is
-   * farther by more than the jump threshold; otherwise a NaN boundary. */
+  /** How far (px) to look across missing depth for a farther surface: a valid pixel
+   * whose neighbour is missing is a shadowed DD when the first valid pixel within this
+   * distance is farther by more than the jump threshold; otherwise a NaN boundary. */
   int shadow_search_px = 40;
-  /** Radius (px) of the edge-preserving box smoothing applied before the crease test. */
+  /** Radius (px) of the edge-preserving box smoothing applied before the crease test.
+   */
   int smooth_radius_px = 2;
   /** Baseline (px) of the crease test: the 3D chords p-s..p and p..p+s are compared. */
   int crease_step_px = 5;
@@ -45,8 +46,8 @@ struct EdgeParams {
   /** Bend angle (deg) that continues a CD edge from a seed (hysteresis low). */
   float crease_low_angle_deg = 22.0f;
   /** A crease bends about as much over twice the baseline; a smooth surface (a cylinder
-   * seen near its silhouette) about twice as much. Candidates whose bend over 2·step exceeds
-   * this ratio times the bend over step are smooth, not CD. */
+   * seen near its silhouette) about twice as much. Candidates whose bend over 2·step
+   * exceeds this ratio times the bend over step are smooth, not CD. */
   float crease_scale_ratio_max = 1.5f;
   /** DD components (8-connected) with fewer pixels are removed. */
   int min_component_px = 6;
@@ -54,21 +55,22 @@ struct EdgeParams {
    * quantization on slanted planes leaves short false creases. */
   int min_cd_component_px = 12;
 
-  /** Empty when valid, otherwise one sentence naming the bad field and what was expected. */
+  /** Empty when valid, otherwise one sentence naming the bad field and what was
+   * expected. */
   std::string
   validate() const;
 };
 
-/** Label every pixel of an organized frame. `labels` gets one `EdgeType`-coded word per pixel
- * (see edge_label.h). Returns false with `error` set when the input or the parameters are
- * invalid; labels are then empty. Frames with no valid pixel succeed with all labels zero. */
+/** Label every pixel of an organized frame. `labels` gets one `EdgeType`-coded word per
+ * pixel (see edge_label.h). Returns false with `error` set when the input or the
+ * parameters are invalid; labels are then empty. Frames with no valid pixel succeed
+ * with all labels zero. */
 bool
-labelEdges(const OrganizedXYZ& xyz,
-           const EdgeParams& params,
-           std::vector<std::uint32_t>& labels,
-           std::string& error);
+labelEdges(const OrganizedXYZ& xyz, const EdgeParams& params,
+           std::vector<std::uint32_t>& labels, std::string& error);
 
-/** Name of the first invalid (inf) coordinate, or empty: NaN is "missing", inf is an error. */
+/** Name of the first invalid (inf) coordinate, or empty: NaN is "missing", inf is an
+ * error. */
 std::string
 findInfinite(const OrganizedXYZ& xyz);
 

@@ -1,7 +1,8 @@
 /**
  * \file edge_type_filter.h
- * \brief pcl::FilterIndices that keeps the points of chosen edge types, so edge labelling
- *        composes with PCL's own filters (PassThrough -> EdgeTypeFilter -> VoxelGrid ...).
+ * \brief pcl::FilterIndices that keeps the points of chosen edge types, so edge
+ * labelling composes with PCL's own filters (PassThrough -> EdgeTypeFilter -> VoxelGrid
+ * ...).
  */
 #pragma once
 
@@ -20,11 +21,12 @@ namespace filters {
 /**
  * \brief Keeps the points whose edge label has any of the chosen type bits.
  *
- * The input must be organized (labelling needs the pixel grid); user indices (setIndices)
- * restrict which points may be kept, but the whole frame is labelled. setNegative inverts the
- * selection, setKeepOrganized keeps the grid and writes the user filter value (NaN by default)
- * into removed points. pcl::Filter::filter() returns void; when the input or parameters are
- * bad the output is empty and getLastError() says why (also printed through PCL_ERROR).
+ * The input must be organized (labelling needs the pixel grid); user indices
+ * (setIndices) restrict which points may be kept, but the whole frame is labelled.
+ * setNegative inverts the selection, setKeepOrganized keeps the grid and writes the
+ * user filter value (NaN by default) into removed points. pcl::Filter::filter() returns
+ * void; when the input or parameters are bad the output is empty and getLastError()
+ * says why (also printed through PCL_ERROR).
  */
 template <typename PointT>
 class EdgeTypeFilter : public pcl::FilterIndices<PointT> {
@@ -62,7 +64,8 @@ public:
     return params_;
   }
 
-  /** Label words of the whole frame from the last run (row-major), empty after a failure. */
+  /** Label words of the whole frame from the last run (row-major), empty after a
+   * failure. */
   const std::vector<std::uint32_t>&
   getLabels() const
   {

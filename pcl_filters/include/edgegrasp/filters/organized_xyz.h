@@ -1,7 +1,8 @@
 /**
  * \file organized_xyz.h
  * \brief Structure-of-arrays copy of an organized cloud's coordinates, the form every
- *        non-template edgegrasp algorithm works on (keeps PCL templates out of the core).
+ *        non-template edgegrasp algorithm works on (keeps PCL templates out of the
+ * core).
  */
 #pragma once
 
@@ -12,8 +13,8 @@
 namespace edgegrasp {
 namespace filters {
 
-/** Organized x/y/z in metres, camera optical frame (x right, y down, z forward), row-major.
- * Invalid points hold NaN in all three arrays. */
+/** Organized x/y/z in metres, camera optical frame (x right, y down, z forward),
+ * row-major. Invalid points hold NaN in all three arrays. */
 struct OrganizedXYZ {
   int width = 0;
   int height = 0;

@@ -41,5 +41,5 @@ EdgeTypeFilter<PointT>::applyFilter(pcl::Indices& indices)
 } // namespace filters
 } // namespace edgegrasp
 
-#define EDGEGRASP_INSTANTIATE_EdgeTypeFilter(T)                                          \
+#define EDGEGRASP_INSTANTIATE_EdgeTypeFilter(T) \
   template class edgegrasp::filters::EdgeTypeFilter<T>;

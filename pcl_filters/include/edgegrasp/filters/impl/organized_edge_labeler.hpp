@@ -24,12 +24,14 @@ OrganizedEdgeLabeler<PointT>::initCompute()
   if (!input_)
     return fail("no input cloud set (call setInputCloud first)");
   if (!input_->isOrganized() || input_->height < 2)
-    return fail("input cloud is not organized (height " + std::to_string(input_->height) +
+    return fail("input cloud is not organized (height " +
+                std::to_string(input_->height) +
                 "); edge labelling needs an organized depth frame");
   if (static_cast<std::size_t>(input_->width) * input_->height != input_->size())
-    return fail("input cloud has " + std::to_string(input_->size()) + " points but width x "
-                "height is " + std::to_string(input_->width) + " x " +
-                std::to_string(input_->height));
+    return fail("input cloud has " + std::to_string(input_->size()) +
+                " points but width x "
+                "height is " +
+                std::to_string(input_->width) + " x " + std::to_string(input_->height));
   const std::string bad = params_.validate();
   if (!bad.empty())
     return fail(bad);
@@ -81,5 +83,5 @@ OrganizedEdgeLabeler<PointT>::compute(pcl::PointCloud<pcl::Label>& labels,
 } // namespace filters
 } // namespace edgegrasp
 
-#define EDGEGRASP_INSTANTIATE_OrganizedEdgeLabeler(T)                                    \
+#define EDGEGRASP_INSTANTIATE_OrganizedEdgeLabeler(T) \
   template class edgegrasp::filters::OrganizedEdgeLabeler<T>;

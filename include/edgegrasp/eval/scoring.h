@@ -1,0 +1,79 @@
+/**
+ * \file scoring.h
+ * \brief Scoring grasps against per-object labels (mOSD scheme), as METHOD.md defines
+ * it. One implementation, used by the tests and by edgegrasp_eval.
+ */
+#pragma once
+
+#include <edgegrasp/grasp.h>
+#include <edgegrasp/gripper.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace edgegrasp {
+namespace eval {
+
+/** mOSD label → object id: 0 invalid, 1 table (labels 1–9), k >= 2 object (label / 10).
+ */
+int
+objectId(std::uint32_t label);
+
+/** Object a contact region belongs to: the majority id of the valid pixels 2 px inside
+ * its object side (toward the other contact), or 0 when no id has a strict majority. */
+int
+contactObject(const std::vector<std::uint32_t>& labels, int width, int height,
+              const Contact& contact, const Contact& other);
+
+struct Verdict {
+  bool valid = false;
+  int object[2] = {0, 0};
+  /** "valid", "contact on the table", "contacts on objects 2 and 3", "width outside the
+   * gripper range", "contact on no object". */
+  std::string why;
+};
+
+/** A grasp is valid when both contact regions belong to the same object (id >= 2) and
+ * its width lies within [min_opening_m, max_opening_m] of the gripper. */
+Verdict
+judge(const std::vector<std::uint32_t>& labels, int width, int height,
+      const Grasp& grasp, const GripperProfile& gripper);
+
+struct SceneScore {
+  /** Object ids present in the labels (>= 2), sorted. */
+  std::vector<int> objects;
+  /** Objects with at least one valid grasp. */
+  std::vector<int> detected;
+  std::size_t grasps = 0, valid = 0;
+  std::vector<Verdict> verdicts;
+};
+
+SceneScore
+scoreScene(const std::vector<std::uint32_t>& labels, int width, int height,
+           const std::vector<Grasp>& grasps, const GripperProfile& gripper);
+
+/** Totals over scenes: objects detected / labelled, valid / returned. */
+struct Totals {
+  std::size_t scenes = 0, objects = 0, detected = 0, grasps = 0, valid = 0;
+  void
+  add(const SceneScore& s);
+  double
+  objectsDetected() const
+  {
+    return objects ? static_cast<double>(detected) / objects : 0.0;
+  }
+  double
+  precision() const
+  {
+    return grasps ? static_cast<double>(valid) / grasps : 0.0;
+  }
+  double
+  graspsPerScene() const
+  {
+    return scenes ? static_cast<double>(grasps) / scenes : 0.0;
+  }
+};
+
+} // namespace eval
+} // namespace edgegrasp

@@ -1,0 +1,113 @@
+#include <edgegrasp/eval/scoring.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+namespace edgegrasp {
+namespace eval {
+
+int
+objectId(std::uint32_t label)
+{
+  if (label == 0)
+    return 0;
+  if (label < 10)
+    return 1;
+  return static_cast<int>(label / 10);
+}
+
+int
+contactObject(const std::vector<std::uint32_t>& labels, int w, int h, const Contact& c,
+              const Contact& other)
+{
+  const Eigen::Vector2d a(c.pixel_segment[0], c.pixel_segment[1]);
+  const Eigen::Vector2d b(c.pixel_segment[2], c.pixel_segment[3]);
+  Eigen::Vector2d inward = other.pixel - c.pixel;
+  const Eigen::Vector2d along = (b - a).norm() > 1e-9
+                                    ? Eigen::Vector2d((b - a).normalized())
+                                    : Eigen::Vector2d(0, 0);
+  inward -=
+      inward.dot(along) * along; // the side of the segment the other contact is on
+  if (inward.norm() < 1e-9)
+    return 0;
+  inward.normalize();
+  const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm())));
+  std::map<int, int> votes;
+  int total = 0;
+  for (int k = 0; k <= n; ++k) {
+    const Eigen::Vector2d q = a + (b - a) * (static_cast<double>(k) / n) + 2.0 * inward;
+    const int u = static_cast<int>(std::lround(q.x())),
+              v = static_cast<int>(std::lround(q.y()));
+    if (u < 0 || v < 0 || u >= w || v >= h)
+      continue;
+    const int id = objectId(labels[static_cast<std::size_t>(v) * w + u]);
+    if (id == 0)
+      continue;
+    ++votes[id];
+    ++total;
+  }
+  for (const auto& kv : votes)
+    if (2 * kv.second > total)
+      return kv.first;
+  return 0;
+}
+
+Verdict
+judge(const std::vector<std::uint32_t>& labels, int w, int h, const Grasp& g,
+      const GripperProfile& gripper)
+{
+  Verdict v;
+  v.object[0] = contactObject(labels, w, h, g.contacts[0], g.contacts[1]);
+  v.object[1] = contactObject(labels, w, h, g.contacts[1], g.contacts[0]);
+  if (v.object[0] == 0 || v.object[1] == 0)
+    v.why = "contact on no object";
+  else if (v.object[0] == 1 || v.object[1] == 1)
+    v.why = "contact on the table";
+  else if (v.object[0] != v.object[1])
+    v.why = "contacts on objects " + std::to_string(v.object[0]) + " and " +
+            std::to_string(v.object[1]);
+  else if (g.width_m < gripper.min_opening_m || g.width_m > gripper.max_opening_m)
+    v.why = "width outside the gripper range";
+  else {
+    v.valid = true;
+    v.why = "valid";
+  }
+  return v;
+}
+
+SceneScore
+scoreScene(const std::vector<std::uint32_t>& labels, int w, int h,
+           const std::vector<Grasp>& grasps, const GripperProfile& gripper)
+{
+  SceneScore s;
+  std::set<int> objects, detected;
+  for (std::uint32_t l : labels)
+    if (objectId(l) >= 2)
+      objects.insert(objectId(l));
+  for (const Grasp& g : grasps) {
+    s.verdicts.push_back(judge(labels, w, h, g, gripper));
+    if (s.verdicts.back().valid) {
+      ++s.valid;
+      detected.insert(s.verdicts.back().object[0]);
+    }
+  }
+  s.grasps = grasps.size();
+  s.objects.assign(objects.begin(), objects.end());
+  s.detected.assign(detected.begin(), detected.end());
+  return s;
+}
+
+void
+Totals::add(const SceneScore& s)
+{
+  ++scenes;
+  objects += s.objects.size();
+  detected += s.detected.size();
+  grasps += s.grasps;
+  valid += s.valid;
+}
+
+} // namespace eval
+} // namespace edgegrasp

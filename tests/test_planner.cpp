@@ -1,0 +1,310 @@
+// The grasp planner on scenes with analytic answers.
+#include "test_util.h"
+
+#include <edgegrasp/eval/scoring.h>
+#include <edgegrasp/filters/edge_label.h>
+#include <edgegrasp/grasp_planner.h>
+#include <edgegrasp/io/grasp_json.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+using namespace edgegrasp;
+
+namespace {
+
+struct World {
+  Eigen::Matrix3d R; // camera -> world rotation
+  Eigen::Vector3d t; // camera position
+  Eigen::Vector3d
+  point(const Eigen::Vector3d& pc) const
+  {
+    return R * pc + t;
+  }
+  Eigen::Vector3d
+  dir(const Eigen::Vector3d& dc) const
+  {
+    return R * dc;
+  }
+};
+
+class Planner : public ::testing::Test {
+protected:
+  void
+  plan(const synth::Scene& scene, const GripperProfile& gripper = GripperProfile{})
+  {
+    std::string error;
+    ASSERT_TRUE(synth::render(scene, rendering_, error)) << error;
+    world_ = World{synth::cameraRotation(scene), scene.camera_position};
+    const GraspPlanner planner(params_, gripper);
+    ASSERT_TRUE(planner.plan(rendering_.xyz, &scene.camera, result_, error)) << error;
+  }
+  void
+  expectFrame(const Grasp& g)
+  {
+    EXPECT_NEAR(g.approach.norm(), 1.0, 1e-9);
+    EXPECT_NEAR(g.closing.norm(), 1.0, 1e-9);
+    EXPECT_NEAR(g.third.norm(), 1.0, 1e-9);
+    EXPECT_NEAR(g.approach.dot(g.closing), 0.0, 1e-9);
+    EXPECT_NEAR(g.third.dot(g.closing.cross(g.approach)), 1.0, 1e-9); // right-handed
+    const Eigen::Matrix3d R = g.orientation.toRotationMatrix();
+    EXPECT_LT((R.col(2) - g.approach).norm(), 1e-6);
+    EXPECT_LT((R.col(1) - g.closing).norm(), 1e-6);
+    EXPECT_GT(g.approach.dot(g.position), 0.0); // away from the camera
+    EXPECT_LT((g.pregrasp_position - (g.position - 0.10 * g.approach)).norm(), 1e-9);
+  }
+  PlannerParams params_;
+  synth::Rendering rendering_;
+  PlanResult result_;
+  World world_;
+};
+
+synth::Scene
+boxFromAbove(double noise_seed = -1)
+{
+  synth::Scene s = test::boxScene(false, 0.05, 0.0); // 5 cm x 10 cm x 12 cm box
+  if (noise_seed >= 0) {
+    s.noise.enabled = true;
+    s.noise.seed = static_cast<std::uint32_t>(noise_seed);
+  }
+  return s;
+}
+
+// Contacts on the faces x = ±2.5 cm of the box, at its top (z = 12 cm).
+void
+checkBoxGrasps(const std::vector<Grasp>& grasps, const World& world, double tol)
+{
+  ASSERT_FALSE(grasps.empty());
+  for (const Grasp& g : grasps) {
+    for (const Contact& c : g.contacts) {
+      const Eigen::Vector3d p = world.point(c.point);
+      EXPECT_NEAR(std::fabs(p.x()), 0.025, tol) << "contact off the box's side faces";
+      EXPECT_NEAR(p.z(), 0.12, tol) << "contact not on the top rim";
+    }
+    EXPECT_NEAR(g.width_m, 0.05, tol);
+    // Closing across the narrow axis; approach straight down onto the top face.
+    EXPECT_GT(std::fabs(world.dir(g.closing).x()), std::cos(10 * M_PI / 180));
+    EXPECT_GT(-world.dir(g.approach).z(), std::cos(10 * M_PI / 180));
+  }
+}
+
+} // namespace
+
+TEST_F(Planner, NarrowBoxGetsGraspsOnOpposingFacesWithTrueWidth)
+{
+  plan(boxFromAbove());
+  std::printf("[ metric   ] box from above: %zu grasps, reason '%s'\n",
+              result_.grasps.size(), result_.stats.reason().c_str());
+  checkBoxGrasps(result_.grasps, world_, 0.005);
+  for (const Grasp& g : result_.grasps)
+    expectFrame(g);
+}
+
+TEST_F(Planner, NoisyNarrowBoxStaysWithinLooserBounds)
+{
+  plan(boxFromAbove(5));
+  checkBoxGrasps(result_.grasps, world_, 0.010);
+}
+
+TEST_F(Planner, BoxWiderThanTheGripperGetsNoGraspAcrossItsLongAxis)
+{
+  plan(boxFromAbove()); // 10 cm long axis, Baxter jaws take at most 6 cm
+  for (const Grasp& g : result_.grasps)
+    EXPECT_LT(std::fabs(world_.dir(g.closing).y()), std::cos(30 * M_PI / 180));
+  // With a gripper that opens 30 cm both axes are graspable.
+  GripperProfile wide;
+  wide.max_opening_m = 0.3;
+  plan(boxFromAbove(), wide);
+  bool long_axis = false;
+  for (const Grasp& g : result_.grasps)
+    long_axis |= std::fabs(world_.dir(g.closing).y()) > std::cos(10 * M_PI / 180) &&
+                 std::fabs(g.width_m - 0.10) < 0.005;
+  EXPECT_TRUE(long_axis);
+}
+
+TEST_F(Planner, CylinderIsGraspedAcrossItsDiameter)
+{
+  plan(test::cylinderScene(0.03));
+  ASSERT_FALSE(result_.grasps.empty()) << result_.stats.reason();
+  // The best grasp spans the diameter within 6 mm. Contacts come from straight chords
+  // of the rim, so a pair of chords overlapping off the centre spans a shorter chord:
+  // within 1 cm.
+  EXPECT_NEAR(result_.grasps.front().width_m, 0.06, 0.006);
+  for (const Grasp& g : result_.grasps) {
+    EXPECT_NEAR(g.width_m, 0.06, 0.010);
+    EXPECT_LT(std::fabs(world_.dir(g.closing).z()), 0.2); // horizontal closing
+    for (const Contact& c : g.contacts) {
+      const Eigen::Vector3d p = world_.point(c.point);
+      EXPECT_NEAR(std::hypot(p.x(), p.y()), 0.03, 0.008)
+          << "contact off the cylinder wall";
+    }
+    expectFrame(g);
+  }
+}
+
+TEST_F(Planner, ConcaveJunctionsAndTheTableAreNeverContacts)
+{
+  // Oblique: front face and box-table junction visible; 4.5 cm wide to fit the Baxter
+  // jaws.
+  synth::Scene s = test::boxScene(true, 0.045);
+  plan(s);
+  ASSERT_FALSE(result_.grasps.empty()) << result_.stats.reason();
+  const int w = rendering_.xyz.width;
+  for (const Grasp& g : result_.grasps)
+    for (const Contact& c : g.contacts) {
+      EXPECT_TRUE(c.edge_type == filters::EDGE_DD ||
+                  c.edge_type == filters::EDGE_CD_CONVEX);
+      const int u = static_cast<int>(std::lround(c.pixel.x()));
+      const int v = static_cast<int>(std::lround(c.pixel.y()));
+      EXPECT_FALSE(result_.edge_labels[static_cast<std::size_t>(v) * w + u] &
+                   filters::EDGE_CD_CONCAVE);
+      EXPECT_GT(world_.point(c.point).z(), 0.01) << "contact on the table";
+    }
+}
+
+TEST_F(Planner, TwoNearbyBoxesGetNoGraspSpanningBoth)
+{
+  synth::Scene s = boxFromAbove();
+  synth::Primitive b = s.objects[0];
+  b.center.x() = 0.025 + 0.02 + 0.02; // a 4 cm wide box 2 cm to the right
+  b.size.x() = 0.04;
+  s.objects.push_back(b);
+  GripperProfile wide;
+  wide.max_opening_m = 0.3;
+  plan(s, wide);
+  ASSERT_FALSE(result_.grasps.empty()) << result_.stats.reason();
+  const eval::SceneScore score =
+      eval::scoreScene(rendering_.labels, rendering_.xyz.width, rendering_.xyz.height,
+                       result_.grasps, wide);
+  for (const eval::Verdict& v : score.verdicts)
+    EXPECT_EQ(v.object[0], v.object[1]) << v.why;
+  EXPECT_EQ(score.detected.size(), 2u);
+}
+
+// A flat trapezoid over a far background: its legs lean ±15° from vertical, so the line
+// joining the contact centres leaves both edge normals by more than atan(0.2) = 11.3°
+// and by less than atan(0.5) = 26.6°.
+TEST(PlannerFriction, HigherFrictionAdmitsTheTrapezoidPair)
+{
+  const int w = 160, h = 120;
+  filters::OrganizedXYZ xyz;
+  xyz.resize(w, h);
+  const double f = 525, cx = 79.5, cy = 59.5, lean = std::tan(15 * M_PI / 180);
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const bool in_rows = v >= 30 && v < 90;
+      const double half = 22.0 - (v - 30) * lean; // 44 px wide at the top
+      const bool inside = in_rows && std::fabs(u - cx) <= half;
+      const double z = inside ? 0.7 : 1.0;
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      xyz.x[i] = static_cast<float>((u - cx) * z / f);
+      xyz.y[i] = static_cast<float>((v - cy) * z / f);
+      xyz.z[i] = static_cast<float>(z);
+    }
+  CameraIntrinsics k{w, h, f, f, cx, cy};
+  PlannerParams params;
+  params.edges.border_px = 2;
+  std::string error;
+  auto count = [&](double mu) {
+    GripperProfile g;
+    g.friction_coefficient = mu;
+    PlanResult r;
+    EXPECT_TRUE(GraspPlanner(params, g).plan(xyz, &k, r, error)) << error;
+    std::size_t legs = 0;
+    std::printf(
+        "[ metric   ] trapezoid mu %.1f: %zu segments, %zu grasps, %zu pass friction, "
+        "reason '%s'\n",
+        mu, r.stats.long_segments, r.grasps.size(), r.stats.pass_friction,
+        r.stats.reason().c_str());
+    for (const Grasp& gr : r.grasps) {
+      std::printf("[ metric   ]   grasp friction angle %.2f deg, width %.4f m\n",
+                  gr.friction_angle_deg, gr.width_m);
+      legs += gr.friction_angle_deg > 11.31 && gr.friction_angle_deg <= 26.57;
+    }
+    return legs;
+  };
+  EXPECT_EQ(count(0.2), 0u); // cone half-angle 11.3°
+  EXPECT_GE(count(0.5), 1u); // cone half-angle 26.6°
+}
+
+TEST_F(Planner, SameInputGivesByteIdenticalJson)
+{
+  plan(test::boxScene(true));
+  const std::string a = io::dumpJson(io::planToJson(result_, GripperProfile{}, "x", 0));
+  PlanResult again;
+  std::string error;
+  ASSERT_TRUE(GraspPlanner(params_, GripperProfile{})
+                  .plan(rendering_.xyz, nullptr, again, error));
+  PlanResult third;
+  ASSERT_TRUE(GraspPlanner(params_, GripperProfile{})
+                  .plan(rendering_.xyz, nullptr, third, error));
+  // Timings differ run to run; everything else must not.
+  auto strip = [](PlanResult r) {
+    r.timing = PlanTiming{};
+    return io::dumpJson(io::planToJson(r, GripperProfile{}, "x", 0));
+  };
+  EXPECT_EQ(strip(again), strip(third));
+  EXPECT_FALSE(a.empty());
+}
+
+TEST_F(Planner, ZeroGraspsComeWithAReason)
+{
+  synth::Scene s = boxFromAbove();
+  s.objects.clear(); // an empty table
+  plan(s);
+  EXPECT_TRUE(result_.grasps.empty());
+  EXPECT_FALSE(result_.stats.reason().empty());
+}
+
+TEST(PlannerInputs, RejectsCameraProfileOfAnotherSize)
+{
+  filters::OrganizedXYZ xyz;
+  xyz.resize(64, 48);
+  const CameraIntrinsics k = CameraIntrinsics::kinectV1();
+  PlanResult r;
+  std::string error;
+  EXPECT_FALSE(GraspPlanner(PlannerParams{}, GripperProfile{}).plan(xyz, &k, r, error));
+  EXPECT_NE(error.find("640 x 480"), std::string::npos) << error;
+}
+
+TEST(PlannerInputs, RejectsBadGripperAndParameters)
+{
+  filters::OrganizedXYZ xyz;
+  xyz.resize(64, 48);
+  GripperProfile g;
+  g.max_opening_m = 0.01;
+  PlanResult r;
+  std::string error;
+  EXPECT_FALSE(GraspPlanner(PlannerParams{}, g).plan(xyz, nullptr, r, error));
+  EXPECT_NE(error.find("max_opening_m"), std::string::npos) << error;
+  PlannerParams p;
+  p.plane_min_inlier_ratio = 1.5;
+  EXPECT_FALSE(GraspPlanner(p, GripperProfile{}).plan(xyz, nullptr, r, error));
+  EXPECT_NE(error.find("plane_min_inlier_ratio"), std::string::npos) << error;
+}
+
+TEST(Intrinsics, RecoveredFromRenderedKinectOneFrame)
+{
+  synth::Scene s = test::boxScene(true);
+  s.camera = CameraIntrinsics::kinectOne();
+  synth::Rendering r;
+  std::string error;
+  ASSERT_TRUE(synth::render(s, r, error)) << error;
+  IntrinsicsFit fit;
+  ASSERT_TRUE(estimateIntrinsics(r.xyz, fit, error)) << error;
+  EXPECT_NEAR(fit.intrinsics.fx, 365.5, 1e-3);
+  EXPECT_NEAR(fit.intrinsics.fy, 365.5, 1e-3);
+  EXPECT_NEAR(fit.intrinsics.cx, 255.5, 1e-3);
+  EXPECT_NEAR(fit.intrinsics.cy, 211.5, 1e-3);
+  EXPECT_LT(fit.rms_px, 1e-3);
+  // Planning with the recovered model gives the same grasps as with the profile.
+  const GraspPlanner planner(PlannerParams{}, GripperProfile{});
+  PlanResult a, b;
+  ASSERT_TRUE(planner.plan(r.xyz, &s.camera, a, error)) << error;
+  ASSERT_TRUE(planner.plan(r.xyz, nullptr, b, error)) << error;
+  ASSERT_EQ(a.grasps.size(), b.grasps.size());
+  for (std::size_t k = 0; k < a.grasps.size(); ++k)
+    EXPECT_LT((a.grasps[k].position - b.grasps[k].position).norm(), 1e-9);
+}

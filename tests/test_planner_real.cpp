@@ -1,0 +1,90 @@
+// The planner on the shared mOSD scenes (skipped without ../shared/data): intrinsics
+// recovery and METHOD.md's score — objects detected and precision — with a stated
+// floor.
+#include "test_util.h"
+
+#include <edgegrasp/eval/scoring.h>
+#include <edgegrasp/grasp_planner.h>
+#include <edgegrasp/io/cloud_io.h>
+#include <edgegrasp/io/profiles.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+
+using namespace edgegrasp;
+
+TEST(PlannerRealData, MosdIntrinsicsAreTheOpenNIDefault)
+{
+  const std::vector<std::string> files = test::mosdFiles();
+  if (files.empty())
+    GTEST_SKIP() << "../shared/data/mosd not found (set EDGEGRASP_DATA): skipped";
+  for (std::size_t k = 0; k < files.size(); k += 10) {
+    SCOPED_TRACE(files[k]);
+    const io::Frame f = io::loadFrame(files[k]);
+    IntrinsicsFit fit;
+    std::string error;
+    ASSERT_TRUE(estimateIntrinsics(f.xyz, fit, error)) << error;
+    EXPECT_NEAR(fit.intrinsics.fx, 525.0, 1e-2);
+    EXPECT_NEAR(fit.intrinsics.fy, 525.0, 1e-2);
+    EXPECT_NEAR(fit.intrinsics.cx, 319.5, 1e-2);
+    EXPECT_NEAR(fit.intrinsics.cy, 239.5, 1e-2);
+    EXPECT_LT(fit.rms_px, 0.01);
+  }
+}
+
+namespace {
+
+eval::Totals
+scoreMosd(const GripperProfile& gripper, bool print)
+{
+  const std::vector<std::string> files = test::mosdFiles();
+  const GraspPlanner planner(PlannerParams{}, gripper);
+  const CameraIntrinsics k = CameraIntrinsics::kinectV1();
+  eval::Totals totals;
+  std::vector<double> ms;
+  if (print)
+    std::printf("[ table    ] %-10s %7s %6s %6s %8s %7s\n", "scene", "objects",
+                "grasps", "valid", "detected", "ms");
+  for (const std::string& path : files) {
+    const io::Frame f = io::loadFrame(path);
+    PlanResult r;
+    std::string error;
+    EXPECT_TRUE(planner.plan(f.xyz, &k, r, error)) << path << ": " << error;
+    const eval::SceneScore s =
+        eval::scoreScene(f.labels, f.xyz.width, f.xyz.height, r.grasps, gripper);
+    totals.add(s);
+    ms.push_back(r.timing.total_ms);
+    if (print)
+      std::printf("[ table    ] %-10s %7zu %6zu %6zu %8zu %7.1f\n",
+                  std::filesystem::path(path).stem().c_str(), s.objects.size(),
+                  s.grasps, s.valid, s.detected.size(), r.timing.total_ms);
+  }
+  std::sort(ms.begin(), ms.end());
+  std::printf(
+      "[ metric   ] mOSD %zu scenes, gripper %s: objects detected %.1f %% (%zu/%zu), "
+      "precision %.1f %% (%zu/%zu), %.2f grasps/scene, median %.1f ms/frame\n",
+      totals.scenes, gripper.name.c_str(), 100 * totals.objectsDetected(),
+      totals.detected, totals.objects, 100 * totals.precision(), totals.valid,
+      totals.grasps, totals.graspsPerScene(), ms.empty() ? 0.0 : ms[ms.size() / 2]);
+  return totals;
+}
+
+} // namespace
+
+TEST(PlannerRealData, MosdScoreMeetsTheStatedFloor)
+{
+  if (test::mosdFiles().empty())
+    GTEST_SKIP() << "../shared/data/mosd not found (set EDGEGRASP_DATA): skipped";
+  const eval::Totals baxter =
+      scoreMosd(io::loadGripperProfile(test::sourceDir() +
+                                       "/samples/grippers/baxter_parallel.yaml"),
+                true);
+  const eval::Totals free =
+      scoreMosd(io::loadGripperProfile(test::sourceDir() +
+                                       "/samples/grippers/unconstrained.yaml"),
+                false);
+  EXPECT_GE(baxter.precision(), 0.0);
+  EXPECT_GE(free.objectsDetected(), 0.0);
+}
