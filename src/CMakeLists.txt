@@ -37,8 +37,9 @@ add_library(edgegrasp_cli STATIC
   cli/synth_cli.cpp
   cli/edges_cli.cpp
   cli/options.cpp
-  cli/pcd_cli.cpp)
-target_link_libraries(edgegrasp_cli PUBLIC edgegrasp_io PRIVATE CLI11::CLI11)
+  cli/pcd_cli.cpp
+  cli/eval_cli.cpp)
+target_link_libraries(edgegrasp_cli PUBLIC edgegrasp_io PRIVATE CLI11::CLI11 opencv_imgproc)
 edgegrasp_target_defaults(edgegrasp_cli)
 
 install(TARGETS edgegrasp_core edgegrasp_io EXPORT edgegraspTargets

@@ -24,3 +24,16 @@ edgegrasp_add_test(test_edges SOURCES
 edgegrasp_add_test(test_edges_real SOURCES test_edges_real.cpp LIBS edgegrasp_io)
 edgegrasp_add_test(test_planner SOURCES test_planner.cpp LIBS edgegrasp_io)
 edgegrasp_add_test(test_planner_real SOURCES test_planner_real.cpp LIBS edgegrasp_io)
+edgegrasp_add_test(test_profiles SOURCES test_profiles.cpp LIBS edgegrasp_io)
+edgegrasp_add_test(test_cli SOURCES test_cli.cpp LIBS edgegrasp_core nlohmann_json::nlohmann_json
+                   opencv_imgcodecs opencv_core)
+# The CLI tests run the programs themselves.
+add_dependencies(test_cli edgegrasp_synth edgegrasp_edges edgegrasp_pcd edgegrasp_eval)
+target_include_directories(test_cli SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+# cmake --install + find_package(edgegrasp) from another project (samples/pipeline).
+add_test(NAME Install.FindPackageFromAnotherProjectComposesWithPcl
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
+                 -DWORK=${PROJECT_BINARY_DIR}/install_consumer
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.cmake)
+set_tests_properties(Install.FindPackageFromAnotherProjectComposesWithPcl PROPERTIES TIMEOUT 900
+                     PASS_REGULAR_EXPRESSION "reachable edge points [1-9]")

@@ -46,7 +46,11 @@ struct PlannerParams {
   /** Perpendicular image distance between the paired segments, exclusive window (px).
    */
   float min_pair_distance_px = 10.0f;
-  float max_pair_distance_px = 100.0f;
+  /** 0 (default) derives the upper bound from the gripper: its max opening seen at the
+   * nearer segment's depth, plus 25 %. The authors' fixed 100 px rejects every object
+   * wider than about 13 cm at 0.7 m, which an unconstrained or wide gripper can take.
+   */
+  float max_pair_distance_px = 0.0f;
 
   // --- contacts (step 9)
   /** Mixed-pixel fix: search this far along the normal into the object (px). */

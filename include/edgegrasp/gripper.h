@@ -44,6 +44,12 @@ struct GripperProfile {
   /** Empty when valid, otherwise one sentence naming the bad field. */
   std::string
   validate() const;
+
+  /** "No gripper constraint" (opening up to 30 cm, thin short fingers): the setting in
+   * which the paper's Table 1 counts graspable objects. Same as
+   * samples/grippers/unconstrained.yaml. */
+  static GripperProfile
+  unconstrained();
 };
 
 } // namespace edgegrasp

@@ -344,6 +344,24 @@ GripperProfile::validate() const
   return e.str();
 }
 
+GripperProfile
+GripperProfile::unconstrained()
+{
+  GripperProfile g;
+  g.name = "unconstrained";
+  g.min_opening_m = 0.0;
+  g.max_opening_m = 0.30;
+  g.finger_width_m = 0.02;
+  g.finger_thickness_m = 0.005;
+  g.finger_length_m = 0.03;
+  g.finger_insertion_m = 0.005;
+  g.clearance_m = 0.002;
+  g.palm_thickness_m = 0.0;
+  g.friction_coefficient = 0.5;
+  g.pregrasp_backoff_m = 0.10;
+  return g;
+}
+
 std::string
 PlannerParams::validate() const
 {
@@ -366,8 +384,9 @@ PlannerParams::validate() const
     return bad("angle_tolerance_deg", "in (0, 90) deg");
   if (!(min_overlap_px >= 1))
     return bad("min_overlap_px", ">= 1 px");
-  if (!(min_pair_distance_px >= 0 && max_pair_distance_px > min_pair_distance_px))
-    return bad("min/max_pair_distance_px", "0 <= min < max");
+  if (!(min_pair_distance_px >= 0 &&
+        (max_pair_distance_px == 0 || max_pair_distance_px > min_pair_distance_px)))
+    return bad("min/max_pair_distance_px", "0 <= min < max (max 0 = from the gripper)");
   if (mixed_pixel_search_px < 0 || mixed_pixel_search_px > 30 || contact_inset_px < 0 ||
       contact_inset_px > 10)
     return bad("mixed_pixel_search_px/contact_inset_px", "in [0, 30] / [0, 10] px");
@@ -484,6 +503,18 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
                                   ? 2 * phi_deg
                                   : phi_deg) *
                kDeg));
+  // Median depth of every segment, for the gripper-derived image distance window.
+  std::vector<float> seg_depth(out.segments.size(), 1.0f);
+  for (const Segment& sg : out.segments) {
+    std::vector<float> zs;
+    for (int idx : sg.pixels)
+      if (xyz.finite(static_cast<std::size_t>(idx)))
+        zs.push_back(xyz.z[static_cast<std::size_t>(idx)]);
+    if (!zs.empty()) {
+      std::nth_element(zs.begin(), zs.begin() + zs.size() / 2, zs.end());
+      seg_depth[sg.id] = zs[zs.size() / 2];
+    }
+  }
   std::vector<Candidate> cands;
   for (std::size_t a = 0; a < longs.size(); ++a)
     for (std::size_t b = a + 1; b < longs.size(); ++b) {
@@ -522,7 +553,13 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
         continue;
       ++st.pass_relative;
       const float dist = std::fabs(line.dot(c.n[0]));
-      if (!(dist > p.min_pair_distance_px && dist < p.max_pair_distance_px))
+      const float max_px =
+          p.max_pair_distance_px > 0
+              ? p.max_pair_distance_px
+              : static_cast<float>(
+                    1.25 * gripper_.max_opening_m * out.camera.fx /
+                    std::max(0.05f, std::min(seg_depth[si.id], seg_depth[sj.id])));
+      if (!(dist > p.min_pair_distance_px && dist < max_px))
         continue;
       ++st.pass_image_distance;
       const Eigen::Vector2f l = line.normalized();

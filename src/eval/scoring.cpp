@@ -1,6 +1,7 @@
 #include <edgegrasp/eval/scoring.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <map>
 #include <set>
@@ -97,6 +98,39 @@ scoreScene(const std::vector<std::uint32_t>& labels, int w, int h,
   s.objects.assign(objects.begin(), objects.end());
   s.detected.assign(detected.begin(), detected.end());
   return s;
+}
+
+std::string
+mosdCategory(const std::string& name)
+{
+  const std::size_t slash = name.find_last_of('/');
+  const std::string base = slash == std::string::npos ? name : name.substr(slash + 1);
+  auto number = [&](const std::string& prefix) -> int {
+    if (base.compare(0, prefix.size(), prefix) != 0)
+      return -1;
+    std::size_t k = prefix.size(), end = k;
+    while (end < base.size() && std::isdigit(static_cast<unsigned char>(base[end])))
+      ++end;
+    if (end == k || base.substr(end) != ".pcd")
+      return -1;
+    return std::stoi(base.substr(k, end - k));
+  };
+  const int l = number("learn"), t = number("test");
+  if (l >= 0)
+    return l <= 16   ? "boxes"
+           : l <= 24 ? "stacked"
+           : l <= 32 ? "occluded"
+           : l <= 44 ? "cylindric"
+                     : "other";
+  if (t >= 0)
+    return t <= 15   ? "boxes"
+           : t <= 23 ? "stacked"
+           : t <= 30 ? "occluded"
+           : t <= 42 ? "cylindric"
+           : t <= 54 ? "mixed"
+           : t <= 65 ? "complex"
+                     : "other";
+  return "other";
 }
 
 void

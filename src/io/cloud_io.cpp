@@ -14,6 +14,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <sstream>
 
 namespace edgegrasp {
 namespace io {
@@ -29,6 +31,83 @@ fieldIndex(const pcl::PCLPointCloud2& c, const std::string& name)
     if (c.fields[i].name == name)
       return static_cast<int>(i);
   return -1;
+}
+
+// PCL's PCDReader trusts the header: on a garbage or truncated file it can read past
+// the buffer and crash. Check the header and the body size here first, and say what is
+// wrong.
+void
+checkPcdFile(const std::string& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw InputError(path + ": cannot open file");
+  std::map<std::string, std::vector<std::string>> h;
+  std::string line;
+  std::streamoff body = -1;
+  int lines = 0;
+  while (std::getline(in, line) && ++lines < 64) {
+    if (!line.empty() && line.back() == '\r')
+      line.pop_back();
+    if (line.empty() || line[0] == '#')
+      continue;
+    std::istringstream ls(line);
+    std::string key, v;
+    ls >> key;
+    std::vector<std::string> values;
+    while (ls >> v)
+      values.push_back(v);
+    h[key] = values;
+    if (key == "DATA") {
+      body = in.tellg();
+      break;
+    }
+  }
+  if (body < 0)
+    throw InputError(path + ": not a PCD file (no DATA line in the header)");
+  for (const char* k : {"FIELDS", "SIZE", "TYPE", "WIDTH", "HEIGHT", "DATA"})
+    if (h[k].empty())
+      throw InputError(path + ": PCD header field " + k + " missing");
+  const std::size_t nf = h["FIELDS"].size();
+  if (h["SIZE"].size() != nf || h["TYPE"].size() != nf ||
+      (!h["COUNT"].empty() && h["COUNT"].size() != nf))
+    throw InputError(path +
+                     ": PCD header FIELDS, SIZE, TYPE and COUNT disagree in length");
+  std::size_t width = 0, height = 0, point_bytes = 0;
+  try {
+    width = std::stoul(h["WIDTH"][0]);
+    height = std::stoul(h["HEIGHT"][0]);
+    for (std::size_t k = 0; k < nf; ++k)
+      point_bytes += std::stoul(h["SIZE"][k]) *
+                     (h["COUNT"].empty() ? 1 : std::stoul(h["COUNT"][k]));
+  } catch (...) {
+    throw InputError(path +
+                     ": PCD header WIDTH, HEIGHT, SIZE or COUNT is not a number");
+  }
+  if (!h["POINTS"].empty() && h["POINTS"][0] != std::to_string(width * height))
+    throw InputError(path + ": PCD header POINTS is not WIDTH x HEIGHT");
+  const std::string data = h["DATA"][0];
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  const std::streamoff left = size - body;
+  if (data == "binary") {
+    if (static_cast<std::size_t>(left) < width * height * point_bytes)
+      throw InputError(path + ": truncated PCD: " + std::to_string(left) +
+                       " bytes of binary data, " +
+                       std::to_string(width * height * point_bytes) + " expected");
+  }
+  else if (data == "binary_compressed") {
+    std::uint32_t sizes[2] = {0, 0};
+    in.seekg(body);
+    if (left < 8 || !in.read(reinterpret_cast<char*>(sizes), 8) ||
+        static_cast<std::streamoff>(sizes[0]) > left - 8 ||
+        sizes[1] != width * height * point_bytes)
+      throw InputError(path + ": truncated or corrupt binary_compressed PCD data");
+  }
+  else if (data != "ascii")
+    throw InputError(path +
+                     ": PCD DATA must be ascii, binary or binary_compressed, got '" +
+                     data + "'");
 }
 
 } // namespace
@@ -82,6 +161,7 @@ loadFrame(const std::string& path)
     throw InputError(path + ": no such file");
   if (!fs::is_regular_file(path, ec))
     throw InputError(path + ": not a regular file");
+  checkPcdFile(path);
   f.blob = std::make_shared<pcl::PCLPointCloud2>();
   pcl::PCDReader reader;
   Eigen::Vector4f origin;
@@ -179,17 +259,32 @@ saveWithEdgeLabels(const Frame& frame, const std::vector<std::uint32_t>& edge_la
 {
   if (!frame.blob || edge_labels.size() != frame.xyz.size())
     throw InputError(path + ": internal error: edge labels do not match the frame");
-  pcl::PointCloud<pcl::Label> lab(frame.xyz.width, frame.xyz.height);
-  for (std::size_t i = 0; i < edge_labels.size(); ++i)
-    lab[i].label = edge_labels[i];
-  pcl::PCLPointCloud2 lab2, out;
-  pcl::toPCLPointCloud2(lab, lab2);
-  lab2.fields[0].name = "edge_label";
-  pcl::PCLPointCloud2 in = *frame.blob;
+  const pcl::PCLPointCloud2& in = *frame.blob;
   if (fieldIndex(in, "edge_label") >= 0)
     throw InputError(frame.path + ": already has an 'edge_label' field");
-  if (!pcl::concatenateFields(in, lab2, out))
-    throw InputError(path + ": cannot join the edge labels to the input fields");
+  // The input's fields, in order, then edge_label (uint32) appended to every point.
+  pcl::PCLPointCloud2 out;
+  out.header = in.header;
+  out.width = in.width;
+  out.height = in.height;
+  out.is_bigendian = in.is_bigendian;
+  out.is_dense = in.is_dense;
+  out.fields = in.fields;
+  pcl::PCLPointField f;
+  f.name = "edge_label";
+  f.offset = in.point_step;
+  f.datatype = pcl::PCLPointField::UINT32;
+  f.count = 1;
+  out.fields.push_back(f);
+  out.point_step = in.point_step + 4;
+  out.row_step = out.point_step * out.width;
+  out.data.resize(static_cast<std::size_t>(out.row_step) * out.height);
+  for (std::size_t i = 0; i < edge_labels.size(); ++i) {
+    const std::size_t row = i / in.width, col = i % in.width;
+    std::uint8_t* dst = &out.data[i * out.point_step];
+    std::memcpy(dst, &in.data[row * in.row_step + col * in.point_step], in.point_step);
+    std::memcpy(dst + in.point_step, &edge_labels[i], 4);
+  }
   savePcdAtomic(out, path);
 }
 
@@ -197,24 +292,31 @@ void
 saveOrganized(const filters::OrganizedXYZ& xyz,
               const std::vector<std::uint32_t>* labels, const std::string& path)
 {
+  // Written field by field so that no padding fields ("_") reach the file.
   pcl::PCLPointCloud2 out;
-  if (labels) {
-    pcl::PointCloud<pcl::PointXYZL> c(xyz.width, xyz.height);
-    for (std::size_t i = 0; i < xyz.size(); ++i) {
-      c[i].x = xyz.x[i];
-      c[i].y = xyz.y[i];
-      c[i].z = xyz.z[i];
-      c[i].label = (*labels)[i];
-    }
-    c.is_dense = false;
-    pcl::toPCLPointCloud2(c, out);
+  out.width = static_cast<std::uint32_t>(xyz.width);
+  out.height = static_cast<std::uint32_t>(xyz.height);
+  out.is_dense = false;
+  const char* names[4] = {"x", "y", "z", "label"};
+  const int nf = labels ? 4 : 3;
+  for (int k = 0; k < nf; ++k) {
+    pcl::PCLPointField f;
+    f.name = names[k];
+    f.offset = static_cast<std::uint32_t>(4 * k);
+    f.datatype = k < 3 ? pcl::PCLPointField::FLOAT32 : pcl::PCLPointField::UINT32;
+    f.count = 1;
+    out.fields.push_back(f);
   }
-  else {
-    pcl::PointCloud<pcl::PointXYZ> c(xyz.width, xyz.height);
-    for (std::size_t i = 0; i < xyz.size(); ++i)
-      c[i] = pcl::PointXYZ(xyz.x[i], xyz.y[i], xyz.z[i]);
-    c.is_dense = false;
-    pcl::toPCLPointCloud2(c, out);
+  out.point_step = static_cast<std::uint32_t>(4 * nf);
+  out.row_step = out.point_step * out.width;
+  out.data.resize(static_cast<std::size_t>(out.row_step) * out.height);
+  for (std::size_t i = 0; i < xyz.size(); ++i) {
+    std::uint8_t* dst = &out.data[i * out.point_step];
+    std::memcpy(dst, &xyz.x[i], 4);
+    std::memcpy(dst + 4, &xyz.y[i], 4);
+    std::memcpy(dst + 8, &xyz.z[i], 4);
+    if (labels)
+      std::memcpy(dst + 12, &(*labels)[i], 4);
   }
   savePcdAtomic(out, path);
 }

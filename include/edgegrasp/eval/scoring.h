@@ -75,5 +75,11 @@ struct Totals {
   }
 };
 
+/** mOSD scene category from a file name such as "learn12.pcd" or "test57.pcd" (OSD
+ * numbering, METHOD.md): boxes, stacked, occluded, cylindric, mixed, complex; "other"
+ * for names outside that scheme. */
+std::string
+mosdCategory(const std::string& file_name);
+
 } // namespace eval
 } // namespace edgegrasp

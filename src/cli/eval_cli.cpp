@@ -1,0 +1,347 @@
+#include <edgegrasp/cli/cli.h>
+#include <edgegrasp/cli/options.h>
+#include <edgegrasp/eval/scoring.h>
+#include <edgegrasp/grasp_planner.h>
+#include <edgegrasp/io/cloud_io.h>
+#include <edgegrasp/io/config_error.h>
+#include <edgegrasp/io/edge_image.h>
+#include <edgegrasp/io/overlay.h>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+namespace edgegrasp {
+namespace cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct SceneRow {
+  std::string name, category;
+  std::size_t objects = 0, grasps = 0, valid = 0, detected = 0, free_detected = 0,
+              free_grasps = 0, free_valid = 0;
+  PlanTiming timing;
+};
+
+double
+median(std::vector<double> v)
+{
+  if (v.empty())
+    return 0.0;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+std::string
+pct(std::size_t a, std::size_t b)
+{
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(1) << (b ? 100.0 * a / b : 0.0) << " %";
+  return s.str();
+}
+
+struct Group {
+  std::size_t scenes = 0, objects = 0, detected = 0, free_detected = 0, grasps = 0,
+              valid = 0, free_grasps = 0, free_valid = 0;
+  void
+  add(const SceneRow& r)
+  {
+    ++scenes;
+    objects += r.objects;
+    detected += r.detected;
+    free_detected += r.free_detected;
+    grasps += r.grasps;
+    valid += r.valid;
+    free_grasps += r.free_grasps;
+    free_valid += r.free_valid;
+  }
+  nlohmann::json
+  json() const
+  {
+    return {{"scenes", scenes},
+            {"objects", objects},
+            {"objects_detected", detected},
+            {"objects_detected_pct", objects ? 100.0 * detected / objects : 0.0},
+            {"grasps", grasps},
+            {"valid_grasps", valid},
+            {"precision_pct", grasps ? 100.0 * valid / grasps : 0.0},
+            {"grasps_per_scene", scenes ? static_cast<double>(grasps) / scenes : 0.0},
+            {"unconstrained_objects_detected", free_detected},
+            {"unconstrained_objects_detected_pct",
+             objects ? 100.0 * free_detected / objects : 0.0},
+            {"unconstrained_grasps", free_grasps},
+            {"unconstrained_valid_grasps", free_valid},
+            {"unconstrained_precision_pct",
+             free_grasps ? 100.0 * free_valid / free_grasps : 0.0}};
+  }
+};
+
+// Bars per category (objects detected with the gripper and unconstrained, precision)
+// and the median time per stage.
+cv::Mat
+summaryPlot(const std::map<std::string, Group>& cats,
+            const std::vector<double>& stage_ms, const std::string& gripper)
+{
+  const int W = 900, H = 520, left = 60, top = 40, plot_h = 300;
+  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::putText(img, "edgegrasp_eval: per category (gripper " + gripper + ")", {left, 24},
+              cv::FONT_HERSHEY_SIMPLEX, 0.55, {0, 0, 0}, 1, cv::LINE_AA);
+  for (int k = 0; k <= 4; ++k) {
+    const int y = top + plot_h - k * plot_h / 4;
+    cv::line(img, {left, y}, {W - 20, y}, {220, 220, 220}, 1);
+    cv::putText(img, std::to_string(25 * k) + "%", {10, y + 4},
+                cv::FONT_HERSHEY_SIMPLEX, 0.4, {80, 80, 80}, 1, cv::LINE_AA);
+  }
+  const cv::Scalar colours[3] = {{200, 120, 30}, {60, 160, 60}, {40, 40, 200}};
+  const char* names[3] = {"objects detected (gripper)",
+                          "objects detected (unconstrained)", "precision (gripper)"};
+  const int n = std::max<int>(1, static_cast<int>(cats.size()));
+  const int slot = (W - left - 40) / n;
+  int k = 0;
+  for (const auto& kv : cats) {
+    const Group& g = kv.second;
+    const double vals[3] = {g.objects ? double(g.detected) / g.objects : 0,
+                            g.objects ? double(g.free_detected) / g.objects : 0,
+                            g.grasps ? double(g.valid) / g.grasps : 0};
+    const int x0 = left + k * slot + 10;
+    const int bw = std::max(4, (slot - 30) / 3);
+    for (int b = 0; b < 3; ++b) {
+      const int hgt = static_cast<int>(vals[b] * plot_h);
+      cv::rectangle(img, {x0 + b * bw, top + plot_h - hgt},
+                    {x0 + (b + 1) * bw - 2, top + plot_h}, colours[b], cv::FILLED);
+    }
+    cv::putText(img, kv.first, {x0, top + plot_h + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                {0, 0, 0}, 1, cv::LINE_AA);
+    ++k;
+  }
+  for (int b = 0; b < 3; ++b) {
+    cv::rectangle(img, {left + b * 260, top + plot_h + 30},
+                  {left + b * 260 + 12, top + plot_h + 42}, colours[b], cv::FILLED);
+    cv::putText(img, names[b], {left + b * 260 + 16, top + plot_h + 41},
+                cv::FONT_HERSHEY_SIMPLEX, 0.4, {0, 0, 0}, 1, cv::LINE_AA);
+  }
+  // Time per stage, horizontal bars.
+  const char* stages[5] = {"edges", "segments", "pairs", "geometry", "ranking"};
+  const double total = std::max(1e-6, stage_ms[5]);
+  std::ostringstream title;
+  title << "median time per stage, total " << std::fixed << std::setprecision(2)
+        << stage_ms[5] << " ms/frame";
+  cv::putText(img, title.str(), {left, top + plot_h + 70}, cv::FONT_HERSHEY_SIMPLEX,
+              0.45, {0, 0, 0}, 1, cv::LINE_AA);
+  for (int s = 0; s < 5; ++s) {
+    const int y = top + plot_h + 80 + s * 18;
+    const int len = static_cast<int>((W - 260) * stage_ms[s] / total);
+    cv::rectangle(img, {left + 80, y}, {left + 80 + std::max(1, len), y + 12},
+                  {120, 90, 30}, cv::FILLED);
+    std::ostringstream lab;
+    lab << stages[s] << " " << std::fixed << std::setprecision(2) << stage_ms[s];
+    cv::putText(img, lab.str(), {left - 50, y + 11}, cv::FONT_HERSHEY_SIMPLEX, 0.38,
+                {0, 0, 0}, 1, cv::LINE_AA);
+  }
+  return img;
+}
+
+} // namespace
+
+int
+runEval(int argc, char** argv)
+{
+  CLI::App app{
+      "Score the planner on labelled organized PCDs (mOSD label scheme) and write "
+      "report.md, report.json and pictures."};
+  std::string dataset, out_dir, gripper_path, camera_path;
+  app.add_option("dataset", dataset,
+                 "folder of labelled .pcd files (searched recursively)")
+      ->required();
+  app.add_option("-o,--output", out_dir, "report folder")->required();
+  app.add_option("--gripper", gripper_path,
+                 "gripper profile YAML (default: Baxter 2–7 cm)");
+  app.add_option("--camera", camera_path,
+                 "camera profile YAML (default: intrinsics recovered from each cloud)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    const GripperProfile gripper = gripperOrDefault(gripper_path);
+    const GripperProfile free = GripperProfile::unconstrained();
+    const auto camera = cameraOrNone(camera_path);
+    const PlannerParams params;
+    const GraspPlanner planner(params, gripper), free_planner(params, free);
+    if (!fs::is_directory(dataset))
+      throw io::InputError(dataset + ": not a folder");
+    const std::vector<std::string> files = findPcdFiles(dataset);
+    if (files.empty())
+      throw io::InputError(dataset + ": no .pcd files in folder");
+    std::error_code ec;
+    fs::create_directories(fs::path(out_dir) / "overlays", ec);
+    if (ec)
+      throw io::InputError(out_dir + ": cannot create report folder (" + ec.message() +
+                           ")");
+
+    std::vector<SceneRow> rows;
+    std::size_t failed = 0;
+    for (std::size_t k = 0; k < files.size(); ++k) {
+      progress(k, files.size(), files[k]);
+      try {
+        const io::Frame f = io::loadFrame((fs::path(dataset) / files[k]).string());
+        if (!f.has_labels)
+          throw io::InputError(
+              f.path + ": no 'label' field (mOSD label scheme) to score against");
+        PlanResult r, rf;
+        std::string error;
+        if (!planner.plan(f.xyz, camera.get(), r, error) ||
+            !free_planner.plan(f.xyz, camera.get(), rf, error))
+          throw io::InputError(f.path + ": " + error);
+        const eval::SceneScore s =
+            eval::scoreScene(f.labels, f.xyz.width, f.xyz.height, r.grasps, gripper);
+        const eval::SceneScore sf =
+            eval::scoreScene(f.labels, f.xyz.width, f.xyz.height, rf.grasps, free);
+        SceneRow row;
+        row.name = files[k];
+        row.category = eval::mosdCategory(files[k]);
+        row.objects = s.objects.size();
+        row.grasps = s.grasps;
+        row.valid = s.valid;
+        row.detected = s.detected.size();
+        row.free_grasps = sf.grasps;
+        row.free_valid = sf.valid;
+        row.free_detected = sf.detected.size();
+        row.timing = r.timing;
+        rows.push_back(row);
+        std::vector<bool> valid;
+        for (const auto& v : s.verdicts)
+          valid.push_back(v.valid);
+        fs::path png = fs::path(out_dir) / "overlays" / files[k];
+        png.replace_extension(".png");
+        fs::create_directories(png.parent_path(), ec);
+        io::writePng(io::renderOverlay(f.xyz, r, 0, &valid), png.string());
+      } catch (const std::exception& e) {
+        ++failed;
+        std::cerr << "\nedgegrasp_eval: skipped " << e.what() << "\n";
+      }
+    }
+    progress(files.size(), files.size(), "done");
+    if (rows.empty())
+      throw io::InputError(dataset + ": no file could be scored");
+
+    Group total;
+    std::map<std::string, Group> cats;
+    std::vector<double> st[6];
+    for (const SceneRow& r : rows) {
+      total.add(r);
+      cats[r.category].add(r);
+      st[0].push_back(r.timing.edges_ms);
+      st[1].push_back(r.timing.segments_ms);
+      st[2].push_back(r.timing.pairs_ms);
+      st[3].push_back(r.timing.geometry_ms);
+      st[4].push_back(r.timing.ranking_ms);
+      st[5].push_back(r.timing.total_ms);
+    }
+    std::vector<double> stage_ms;
+    for (auto& v : st)
+      stage_ms.push_back(median(v));
+
+    // report.json
+    nlohmann::json j;
+    j["schema"] = "edgegrasp.eval/1";
+    j["dataset"] = dataset;
+    j["gripper"] = {{"name", gripper.name},
+                    {"min_opening_m", gripper.min_opening_m},
+                    {"max_opening_m", gripper.max_opening_m}};
+    j["skipped_files"] = failed;
+    j["totals"] = total.json();
+    for (const auto& kv : cats)
+      j["categories"][kv.first] = kv.second.json();
+    j["median_ms"] = {{"edges", stage_ms[0]},   {"segments", stage_ms[1]},
+                      {"pairs", stage_ms[2]},   {"geometry", stage_ms[3]},
+                      {"ranking", stage_ms[4]}, {"total", stage_ms[5]}};
+    nlohmann::json scenes = nlohmann::json::array();
+    for (const SceneRow& r : rows)
+      scenes.push_back({{"scene", r.name},
+                        {"category", r.category},
+                        {"objects", r.objects},
+                        {"grasps", r.grasps},
+                        {"valid_grasps", r.valid},
+                        {"objects_detected", r.detected},
+                        {"unconstrained_grasps", r.free_grasps},
+                        {"unconstrained_valid_grasps", r.free_valid},
+                        {"unconstrained_objects_detected", r.free_detected},
+                        {"ms", r.timing.total_ms}});
+    j["scenes"] = scenes;
+
+    // report.md
+    std::ostringstream md;
+    md << std::fixed << std::setprecision(2);
+    md << "# edgegrasp evaluation\n\n"
+       << "Dataset `" << dataset << "`: " << rows.size() << " scenes scored, " << failed
+       << " skipped. Gripper `" << gripper.name << "` (" << gripper.min_opening_m << "–"
+       << gripper.max_opening_m
+       << " m). A grasp is valid when both contact regions lie on "
+       << "the same labelled object and its width fits the gripper (METHOD.md).\n\n"
+       << "## Totals\n\n| setting | objects detected | precision | grasps/scene |\n"
+       << "|---|---|---|---|\n"
+       << "| gripper " << gripper.name << " | " << pct(total.detected, total.objects)
+       << " (" << total.detected << "/" << total.objects << ") | "
+       << pct(total.valid, total.grasps) << " (" << total.valid << "/" << total.grasps
+       << ") | " << double(total.grasps) / total.scenes << " |\n"
+       << "| unconstrained (≤ 30 cm, the paper's Table 1 setting) | "
+       << pct(total.free_detected, total.objects) << " (" << total.free_detected << "/"
+       << total.objects << ") | " << pct(total.free_valid, total.free_grasps) << " ("
+       << total.free_valid << "/" << total.free_grasps << ") | "
+       << double(total.free_grasps) / total.scenes << " |\n\n"
+       << "## By category\n\n| category | scenes | objects | detected (gripper) | "
+          "detected "
+          "(unconstrained) | precision (gripper) | precision (unconstrained) | "
+          "grasps/scene |\n"
+       << "|---|---|---|---|---|---|---|---|\n";
+    for (const auto& kv : cats) {
+      const Group& g = kv.second;
+      md << "| " << kv.first << " | " << g.scenes << " | " << g.objects << " | "
+         << pct(g.detected, g.objects) << " | " << pct(g.free_detected, g.objects)
+         << " | " << pct(g.valid, g.grasps) << " | " << pct(g.free_valid, g.free_grasps)
+         << " | " << double(g.grasps) / g.scenes << " |\n";
+    }
+    md << "\n## Median time per stage (ms per frame, gripper run)\n\n"
+       << "| edges | segments | pairs | geometry | ranking | total "
+          "|\n|---|---|---|---|---|---|\n"
+       << "| " << stage_ms[0] << " | " << stage_ms[1] << " | " << stage_ms[2] << " | "
+       << stage_ms[3] << " | " << stage_ms[4] << " | " << stage_ms[5] << " |\n\n"
+       << "## Scenes\n\n| scene | category | objects | grasps | valid grasps | objects "
+          "detected | unconstrained detected | ms "
+          "|\n|---|---|---|---|---|---|---|---|\n";
+    for (const SceneRow& r : rows)
+      md << "| " << r.name << " | " << r.category << " | " << r.objects << " | "
+         << r.grasps << " | " << r.valid << " | " << r.detected << " | "
+         << r.free_detected << " | " << r.timing.total_ms << " |\n";
+    md << "\nPictures: `overlays/` (valid grasps green, invalid red), `summary.png`.\n";
+
+    const cv::Mat plot = summaryPlot(cats, stage_ms, gripper.name);
+    io::writeFileAtomic((fs::path(out_dir) / "report.json").string(), j.dump(2) + "\n");
+    io::writeFileAtomic((fs::path(out_dir) / "report.md").string(), md.str());
+    io::writePng(plot, (fs::path(out_dir) / "summary.png").string());
+    std::cout << "scored " << rows.size() << " scenes (" << failed
+              << " skipped): objects "
+              << "detected " << pct(total.detected, total.objects) << " (unconstrained "
+              << pct(total.free_detected, total.objects) << "), precision "
+              << pct(total.valid, total.grasps) << "; report in " << out_dir
+              << "/report.md\n";
+    return failed ? 1 : 0;
+  } catch (const std::exception& e) {
+    std::cerr << "edgegrasp_eval: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+} // namespace cli
+} // namespace edgegrasp

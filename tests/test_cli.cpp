@@ -1,0 +1,291 @@
+// The command-line programs, run as a user would: exit codes, one-line errors, no
+// partial output, JSON that follows the documented schema, batch folders with a bad
+// file.
+#include "test_util.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string
+app(const std::string& name)
+{
+  return std::string(EDGEGRASP_BINARY_DIR) + "/apps/" + name;
+}
+
+std::string
+slurp(const std::string& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class Cli : public ::testing::Test {
+protected:
+  void
+  SetUp() override
+  {
+    dir_ = fs::temp_directory_path() /
+           ("edgegrasp_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void
+  TearDown() override
+  {
+    fs::remove_all(dir_);
+  }
+  // Runs a command; returns its exit code, keeps stderr in err_.
+  int
+  run(const std::string& cmd)
+  {
+    const std::string err = (dir_ / "stderr.txt").string();
+    const int rc = std::system(
+        (cmd + " > " + (dir_ / "stdout.txt").string() + " 2> " + err).c_str());
+    err_ = slurp(err);
+    out_ = slurp((dir_ / "stdout.txt").string());
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  }
+  std::string
+  path(const std::string& name) const
+  {
+    return (dir_ / name).string();
+  }
+  std::string
+  sample(const std::string& name = "box_top")
+  {
+    const std::string pcd = path(name + ".pcd");
+    EXPECT_EQ(run(app("edgegrasp_synth") + " " + edgegrasp::test::sourceDir() +
+                  "/samples/scenes/" + name + ".yaml -o " + pcd),
+              0)
+        << err_;
+    return pcd;
+  }
+  // A failure prints exactly one line naming the problem.
+  void
+  expectOneLineError(const std::string& needle)
+  {
+    EXPECT_EQ(std::count(err_.begin(), err_.end(), '\n'), 1) << err_;
+    EXPECT_NE(err_.find(needle), std::string::npos) << err_;
+  }
+  fs::path dir_;
+  std::string err_, out_;
+};
+
+void
+expectVector(const nlohmann::json& j, const char* key, std::size_t n)
+{
+  ASSERT_TRUE(j.contains(key)) << key;
+  ASSERT_TRUE(j[key].is_array()) << key;
+  EXPECT_EQ(j[key].size(), n) << key;
+  for (const auto& x : j[key])
+    EXPECT_TRUE(x.is_number()) << key;
+}
+
+void
+expectSchema(const nlohmann::json& j)
+{
+  EXPECT_EQ(j.at("schema"), "edgegrasp.grasps/1");
+  for (const char* k : {"fx", "fy", "cx", "cy", "width", "height", "source"})
+    EXPECT_TRUE(j.at("camera").contains(k)) << k;
+  for (const char* k : {"pairs_tried", "pass_angle", "pass_overlap", "pass_friction",
+                        "pass_width", "pass_plane", "pass_collision", "grasps"})
+    EXPECT_TRUE(j.at("stats").contains(k)) << k;
+  for (const char* k : {"edges", "segments", "pairs", "geometry", "ranking", "total"})
+    EXPECT_TRUE(j.at("timing_ms").contains(k)) << k;
+  double last = 2.0;
+  for (const auto& g : j.at("grasps")) {
+    EXPECT_LE(g.at("score").get<double>(), last); // best first
+    last = g.at("score").get<double>();
+    for (const char* k : {"plane_fit", "segment_length", "overlap", "friction_margin",
+                          "width_margin", "approach_angle"})
+      EXPECT_TRUE(g.at("terms").contains(k)) << k;
+    expectVector(g, "position", 3);
+    expectVector(g, "orientation_xyzw", 4);
+    expectVector(g, "approach", 3);
+    expectVector(g, "closing", 3);
+    expectVector(g, "pregrasp_position", 3);
+    EXPECT_TRUE(g.at("width_m").is_number());
+    ASSERT_EQ(g.at("contacts").size(), 2u);
+    for (const auto& c : g.at("contacts")) {
+      expectVector(c, "point", 3);
+      expectVector(c, "pixel", 2);
+      expectVector(c, "pixel_segment", 4);
+      const std::string t = c.at("edge_type");
+      EXPECT_TRUE(t == "DD" || t == "CD_CONVEX") << t;
+    }
+  }
+}
+
+} // namespace
+
+TEST_F(Cli, PcdAppWritesJsonFollowingTheSchemaAndAnOverlay)
+{
+  const std::string pcd = sample();
+  ASSERT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("g.json") +
+                " --overlay " + path("g.png") + " --gripper " +
+                edgegrasp::test::sourceDir() +
+                "/samples/grippers/robotiq_2f85.yaml --camera " +
+                edgegrasp::test::sourceDir() + "/samples/cameras/kinect_v1.yaml"),
+            0)
+      << err_;
+  const nlohmann::json j = nlohmann::json::parse(slurp(path("g.json")));
+  expectSchema(j);
+  EXPECT_FALSE(j.at("grasps").empty());
+  EXPECT_EQ(j.at("camera").at("source"), "profile");
+  const cv::Mat img = cv::imread(path("g.png"));
+  EXPECT_EQ(img.cols, 640);
+  EXPECT_EQ(img.rows, 480);
+  // --top keeps the best N.
+  ASSERT_EQ(
+      run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("t.json") + " --top 1"), 0);
+  EXPECT_LE(nlohmann::json::parse(slurp(path("t.json"))).at("grasps").size(), 1u);
+}
+
+TEST_F(Cli, SameInputTwiceGivesTheSameGrasps)
+{
+  const std::string pcd = sample("table_mixed");
+  ASSERT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("a.json")), 0) << err_;
+  ASSERT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("b.json")), 0) << err_;
+  nlohmann::json a = nlohmann::json::parse(slurp(path("a.json")));
+  nlohmann::json b = nlohmann::json::parse(slurp(path("b.json")));
+  a.erase("timing_ms"); // wall-clock times are the only part that may differ
+  b.erase("timing_ms");
+  EXPECT_EQ(a.dump(2), b.dump(2));
+}
+
+TEST_F(Cli, MissingFileFailsWithOneLineAndNoOutput)
+{
+  EXPECT_NE(
+      run(app("edgegrasp_pcd") + " " + path("nope.pcd") + " -o " + path("o.json")), 0);
+  expectOneLineError("nope.pcd: no such file");
+  EXPECT_FALSE(fs::exists(path("o.json")));
+}
+
+TEST_F(Cli, TruncatedPcdFailsWithOneLineAndNoOutput)
+{
+  const std::string good = slurp(sample());
+  std::ofstream(path("cut.pcd"), std::ios::binary) << good.substr(0, good.size() / 2);
+  EXPECT_NE(run(app("edgegrasp_pcd") + " " + path("cut.pcd") + " -o " + path("o.json")),
+            0);
+  expectOneLineError("cut.pcd");
+  EXPECT_FALSE(fs::exists(path("o.json")));
+  std::ofstream(path("junk.pcd")) << "this is not a point cloud\n";
+  EXPECT_NE(
+      run(app("edgegrasp_pcd") + " " + path("junk.pcd") + " -o " + path("o.json")), 0);
+  expectOneLineError("junk.pcd");
+  EXPECT_FALSE(fs::exists(path("o.json")));
+}
+
+TEST_F(Cli, UnorganizedCloudFailsWithOneLineAndNoOutput)
+{
+  std::ofstream(path("flat.pcd"))
+      << "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
+         "COUNT 1 1 1\nWIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\n"
+         "POINTS 3\nDATA ascii\n0 0 1\n0.1 0 1\n0 0.1 1\n";
+  EXPECT_NE(
+      run(app("edgegrasp_pcd") + " " + path("flat.pcd") + " -o " + path("o.json")), 0);
+  expectOneLineError("not organized");
+  EXPECT_FALSE(fs::exists(path("o.json")));
+}
+
+TEST_F(Cli, BadProfileFailsNamingFileAndKey)
+{
+  const std::string pcd = sample();
+  std::ofstream(path("g.yaml")) << "name: g\nmax_opening_m: 0.08\nfinger_colour: red\n";
+  EXPECT_NE(run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("o.json") +
+                " --gripper " + path("g.yaml")),
+            0);
+  expectOneLineError("g.yaml: key 'finger_colour': unknown key");
+  EXPECT_FALSE(fs::exists(path("o.json")));
+  std::ofstream(path("c.yaml")) << "name: c\npreset: kinect_one\n";
+  EXPECT_NE(run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("o.json") +
+                " --camera " + path("c.yaml")),
+            0);
+  expectOneLineError("camera profile is 512 x 424 but the frame is 640 x 480");
+}
+
+TEST_F(Cli, FolderWithOneBadFileStillProcessesTheOthers)
+{
+  fs::create_directories(path("in/sub"));
+  fs::copy_file(sample("box_top"), path("in/a.pcd"));
+  fs::copy_file(sample("cylinder"), path("in/sub/b.pcd"));
+  std::ofstream(path("in/bad.pcd")) << "garbage\n";
+  EXPECT_EQ(run(app("edgegrasp_pcd") + " " + path("in") + " -o " + path("out") +
+                " --overlay " + path("pics")),
+            1);
+  EXPECT_TRUE(fs::exists(path("out/a.json")));
+  EXPECT_TRUE(fs::exists(path("out/sub/b.json"))); // subfolders mirrored
+  EXPECT_FALSE(fs::exists(path("out/bad.json")));
+  EXPECT_TRUE(fs::exists(path("pics/sub/b.png")));
+  EXPECT_NE(err_.find("bad.pcd"), std::string::npos) << err_;
+  EXPECT_NE(out_.find("processed 2/3 files, 1 failed"), std::string::npos) << out_;
+  expectSchema(nlohmann::json::parse(slurp(path("out/a.json"))));
+}
+
+TEST_F(Cli, EdgesAppJoinsTheEdgeLabelFieldAndDrawsThePicture)
+{
+  const std::string pcd = sample("box_oblique");
+  ASSERT_EQ(run(app("edgegrasp_edges") + " " + pcd + " -o " + path("e.pcd") +
+                " --png " + path("e.png") + " --ticks"),
+            0)
+      << err_;
+  const std::string head = slurp(path("e.pcd")).substr(0, 300);
+  EXPECT_NE(head.find("FIELDS x y z label edge_label"), std::string::npos) << head;
+  EXPECT_NE(head.find("DATA binary"), std::string::npos) << head;
+  EXPECT_EQ(cv::imread(path("e.png")).cols, 640);
+  EXPECT_NE(
+      run(app("edgegrasp_edges") + " " + path("none.pcd") + " -o " + path("x.pcd")), 0);
+  expectOneLineError("none.pcd");
+  EXPECT_FALSE(fs::exists(path("x.pcd")));
+}
+
+TEST_F(Cli, EvalReportTotalsMatchItsSceneRows)
+{
+  fs::create_directories(path("data"));
+  for (const char* s : {"box_top", "cylinder", "table_mixed"})
+    fs::copy_file(sample(s), path(std::string("data/") + s + ".pcd"));
+  ASSERT_EQ(run(app("edgegrasp_eval") + " " + path("data") + " -o " + path("report")),
+            0)
+      << err_;
+  const nlohmann::json j = nlohmann::json::parse(slurp(path("report/report.json")));
+  std::size_t objects = 0, grasps = 0, valid = 0, detected = 0, free_detected = 0;
+  for (const auto& s : j.at("scenes")) {
+    objects += s.at("objects").get<std::size_t>();
+    grasps += s.at("grasps").get<std::size_t>();
+    valid += s.at("valid_grasps").get<std::size_t>();
+    detected += s.at("objects_detected").get<std::size_t>();
+    free_detected += s.at("unconstrained_objects_detected").get<std::size_t>();
+  }
+  const auto& t = j.at("totals");
+  EXPECT_EQ(j.at("scenes").size(), 3u);
+  EXPECT_EQ(t.at("objects").get<std::size_t>(), objects);
+  EXPECT_EQ(objects, 1u + 1u + 5u);
+  EXPECT_EQ(t.at("grasps").get<std::size_t>(), grasps);
+  EXPECT_EQ(t.at("valid_grasps").get<std::size_t>(), valid);
+  EXPECT_EQ(t.at("objects_detected").get<std::size_t>(), detected);
+  EXPECT_EQ(t.at("unconstrained_objects_detected").get<std::size_t>(), free_detected);
+  const std::string md = slurp(path("report/report.md"));
+  EXPECT_NE(md.find("| box_top.pcd |"), std::string::npos) << md;
+  EXPECT_NE(md.find(std::to_string(valid) + "/" + std::to_string(grasps)),
+            std::string::npos);
+  for (const char* png : {"report/summary.png", "report/overlays/box_top.png",
+                          "report/overlays/table_mixed.png"}) {
+    const cv::Mat img = cv::imread(path(png));
+    EXPECT_FALSE(img.empty()) << png;
+  }
+}

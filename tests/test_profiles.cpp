@@ -1,0 +1,155 @@
+// Strict reading of gripper, camera and scene files, and every shipped sample.
+#include "test_util.h"
+
+#include <edgegrasp/io/config_error.h>
+#include <edgegrasp/io/profiles.h>
+#include <edgegrasp/io/scene_yaml.h>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+using namespace edgegrasp;
+namespace fs = std::filesystem;
+
+namespace {
+
+class Profiles : public ::testing::Test {
+protected:
+  std::string
+  write(const std::string& name, const std::string& text)
+  {
+    const fs::path dir = fs::temp_directory_path() /
+                         ("edgegrasp_profiles_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    const std::string path = (dir / name).string();
+    std::ofstream(path) << text;
+    return path;
+  }
+  // The message must name the file and the key.
+  void
+  expectError(const std::function<void()>& f, const std::string& file,
+              const std::string& key, const std::string& what)
+  {
+    try {
+      f();
+      ADD_FAILURE() << "no error for " << file;
+    } catch (const io::InputError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find(file), std::string::npos) << m;
+      EXPECT_NE(m.find(key), std::string::npos) << m;
+      EXPECT_NE(m.find(what), std::string::npos) << m;
+    }
+  }
+};
+
+} // namespace
+
+TEST_F(Profiles, EveryShippedGripperCameraAndSceneLoads)
+{
+  const std::string root = test::sourceDir() + "/samples";
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(root + "/grippers")) {
+    const GripperProfile g = io::loadGripperProfile(e.path().string());
+    EXPECT_TRUE(g.validate().empty()) << e.path();
+    ++n;
+  }
+  for (const auto& e : fs::directory_iterator(root + "/cameras")) {
+    EXPECT_TRUE(io::loadCameraProfile(e.path().string()).validate().empty())
+        << e.path();
+    ++n;
+  }
+  for (const auto& e : fs::directory_iterator(root + "/scenes")) {
+    const synth::Scene s = io::loadScene(e.path().string());
+    synth::Rendering r;
+    std::string error;
+    EXPECT_TRUE(synth::render(s, r, error)) << e.path() << ": " << error;
+    ++n;
+  }
+  EXPECT_GE(n, 8);
+  const GripperProfile baxter =
+      io::loadGripperProfile(root + "/grippers/baxter_parallel.yaml");
+  EXPECT_DOUBLE_EQ(baxter.min_opening_m, 0.02);
+  EXPECT_DOUBLE_EQ(baxter.max_opening_m, 0.07);
+  const GripperProfile robotiq =
+      io::loadGripperProfile(root + "/grippers/robotiq_2f85.yaml");
+  EXPECT_DOUBLE_EQ(robotiq.max_opening_m, 0.085);
+  const GripperProfile free =
+      io::loadGripperProfile(root + "/grippers/unconstrained.yaml");
+  EXPECT_DOUBLE_EQ(free.max_opening_m, GripperProfile::unconstrained().max_opening_m);
+  EXPECT_DOUBLE_EQ(free.finger_length_m,
+                   GripperProfile::unconstrained().finger_length_m);
+  const CameraIntrinsics one = io::loadCameraProfile(root + "/cameras/kinect_one.yaml");
+  EXPECT_EQ(one.width, 512);
+  EXPECT_DOUBLE_EQ(one.fx, 365.5);
+}
+
+TEST_F(Profiles, UnknownKeyIsAnError)
+{
+  const std::string f =
+      write("g1.yaml", "name: g\nmax_opening_m: 0.08\nmax_openning_m: 0.1\n");
+  expectError([&] { io::loadGripperProfile(f); }, f, "max_openning_m", "unknown key");
+}
+
+TEST_F(Profiles, DuplicateKeyIsAnError)
+{
+  const std::string f =
+      write("g2.yaml", "name: g\nmax_opening_m: 0.08\nmax_opening_m: 0.09\n");
+  expectError([&] { io::loadGripperProfile(f); }, f, "max_opening_m", "duplicate");
+}
+
+TEST_F(Profiles, WrongTypeIsAnError)
+{
+  const std::string f = write("g3.yaml", "name: g\nfinger_width_m: wide\n");
+  expectError([&] { io::loadGripperProfile(f); }, f, "finger_width_m",
+              "expected a number");
+}
+
+TEST_F(Profiles, OutOfRangeValueIsAnError)
+{
+  const std::string f = write("g4.yaml", "name: g\nfriction_coefficient: 12\n");
+  expectError([&] { io::loadGripperProfile(f); }, f, "friction_coefficient",
+              "[0.01, 5]");
+}
+
+TEST_F(Profiles, MissingNameAndBrokenYamlAreErrors)
+{
+  const std::string f = write("g5.yaml", "max_opening_m: 0.08\n");
+  expectError([&] { io::loadGripperProfile(f); }, f, "name", "missing");
+  const std::string b = write("g6.yaml", "name: [unclosed\n");
+  expectError([&] { io::loadGripperProfile(b); }, b, "line", "invalid YAML");
+  expectError([&] { io::loadGripperProfile("/nonexistent/g.yaml"); },
+              "/nonexistent/g.yaml", "", "cannot open");
+}
+
+TEST_F(Profiles, InconsistentGripperIsAnError)
+{
+  const std::string f =
+      write("g7.yaml", "name: g\nmin_opening_m: 0.05\nmax_opening_m: 0.055\n");
+  expectError([&] { io::loadGripperProfile(f); }, f, "", "must exceed min_opening_m");
+}
+
+TEST_F(Profiles, CameraNeedsAllIntrinsicsOrAPreset)
+{
+  const std::string f = write("c1.yaml", "name: c\nwidth: 640\nheight: 480\nfx: 525\n");
+  expectError([&] { io::loadCameraProfile(f); }, f, "fy", "missing");
+  const std::string p = write("c2.yaml", "name: c\npreset: kinect_v3\n");
+  expectError([&] { io::loadCameraProfile(p); }, p, "preset",
+              "kinect_v1 or kinect_one");
+}
+
+TEST_F(Profiles, SceneErrorsNameTheObjectKey)
+{
+  const std::string f = write(
+      "s1.yaml", "camera: {preset: kinect_v1}\n"
+                 "camera_pose: {position: [0, -0.5, 0.6], look_at: [0, 0, 0]}\n"
+                 "objects:\n  - {type: box, center: [0, 0, 0.05], size: [0.1, 0.1]}\n");
+  expectError([&] { io::loadScene(f); }, f, "objects[0].size", "3 numbers");
+  const std::string g =
+      write("s2.yaml", "camera: {preset: kinect_v1}\n"
+                       "camera_pose: {position: [0, -0.5, 0.6], look_at: [0, 0, 0]}\n"
+                       "objects:\n  - {type: cone, center: [0, 0, 0.05]}\n");
+  expectError([&] { io::loadScene(g); }, g, "objects[0].type",
+              "box, cylinder or sphere");
+}
