@@ -37,6 +37,8 @@ constexpr int kDv4[4] = {0, 1, 0, -1};
 struct Workspace {
   std::vector<std::uint8_t> valid, blocked, near_block, near_smooth, tmp8, bend_dir,
       convex, cand, shadow_dirs, seen;
+  std::vector<std::uint32_t> hit;
+  std::vector<std::size_t> edge_px, crease_px, dd_px;
   std::vector<float> zs, tmpf, bend_cos, fine_cos, sx, sy;
   std::vector<int> prefix;
   std::vector<std::size_t> stack, comp;
@@ -65,8 +67,14 @@ dilate(const std::vector<std::uint8_t>& in, int w, int h, int r,
     for (int u = 0; u < w; ++u)
       prefix[u + 1] = prefix[u] + (row[u] ? 1 : 0);
     std::uint8_t* dst = &tmp[static_cast<std::size_t>(v) * w];
-    for (int u = 0; u < w; ++u)
-      dst[u] = (prefix[std::min(w, u + r + 1)] - prefix[std::max(0, u - r)]) > 0;
+    const int lo = std::min(r, w), hi = std::max(lo, w - r - 1);
+    for (int u = 0; u < lo; ++u)
+      dst[u] = (prefix[std::min(w, u + r + 1)] - prefix[0]) > 0;
+    const int* __restrict pre = prefix.data();
+    for (int u = lo; u < hi; ++u)
+      dst[u] = (pre[u + r + 1] - pre[u - r]) > 0;
+    for (int u = hi; u < w; ++u)
+      dst[u] = (prefix[w] - prefix[std::max(0, u - r)]) > 0;
   }
   // Columns: running per-column counts, walked row by row (cache friendly).
   prefix.assign(static_cast<std::size_t>(w), 0);
@@ -136,23 +144,25 @@ boxSmooth(const std::vector<float>& z, const std::vector<std::uint8_t>& valid, i
 
 // Removes components of `type` with fewer than min_px pixels; pixels within Chebyshev
 // distance `reach` are connected (1 = 8-connectivity; 2 bridges one-pixel gaps).
+// `edge_px` lists every labelled pixel, so the scan never visits the (mostly empty)
+// rest of the frame.
 void
 removeSmallComponents(std::vector<std::uint32_t>& labels, int w, int h,
-                      std::uint32_t type, int min_px, int reach = 1)
+                      const std::vector<std::size_t>& edge_px, std::uint32_t type,
+                      int min_px, int reach, std::vector<std::uint8_t>& seen)
 {
   if (min_px <= 1)
     return;
   Workspace& ws = workspace();
-  std::vector<std::uint8_t>& seen = ws.seen;
-  seen.assign(labels.size(), 0);
   std::vector<std::size_t>& stack = ws.stack;
   std::vector<std::size_t>& comp = ws.comp;
-  for (std::size_t s = 0; s < labels.size(); ++s) {
-    if (seen[s] || !(labels[s] & type))
+  const std::uint8_t mark = static_cast<std::uint8_t>(type & 0xFFu);
+  for (const std::size_t s : edge_px) {
+    if ((seen[s] & mark) || !(labels[s] & type))
       continue;
     stack.assign(1, s);
     comp.clear();
-    seen[s] = 1;
+    seen[s] |= mark;
     while (!stack.empty()) {
       const std::size_t i = stack.back();
       stack.pop_back();
@@ -164,8 +174,8 @@ removeSmallComponents(std::vector<std::uint32_t>& labels, int w, int h,
           if (uu < 0 || vv < 0 || uu >= w || vv >= h)
             continue;
           const std::size_t j = static_cast<std::size_t>(vv) * w + uu;
-          if (!seen[j] && (labels[j] & type)) {
-            seen[j] = 1;
+          if (!(seen[j] & mark) && (labels[j] & type)) {
+            seen[j] |= mark;
             stack.push_back(j);
           }
         }
@@ -258,24 +268,31 @@ labelEdges(const OrganizedXYZ& xyz, const EdgeParams& p,
   error = p.validate();
   if (!error.empty())
     return false;
-  error = findInfinite(xyz);
-  if (!error.empty())
-    return false;
-
   const int u_end = p.roi_width > 0 ? std::min(w, p.roi_u0 + p.roi_width) : w;
   const int v_end = p.roi_height > 0 ? std::min(h, p.roi_v0 + p.roi_height) : h;
   std::vector<std::uint8_t>& valid = workspace().valid;
-  valid.assign(n, 0);
+  valid.resize(n);
   const std::vector<float>& z = xyz.z;
   std::size_t n_valid = 0;
-  for (int v = p.roi_v0; v < v_end; ++v)
-    for (int u = p.roi_u0; u < u_end; ++u) {
+  bool any_inf = false;
+  for (int v = 0; v < h; ++v) {
+    const bool row_in = v >= p.roi_v0 && v < v_end;
+    for (int u = 0; u < w; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * w + u;
-      if (xyz.finite(i) && z[i] >= p.min_depth_m && z[i] <= p.max_depth_m) {
-        valid[i] = 1;
-        ++n_valid;
-      }
+      const float x = xyz.x[i], y = xyz.y[i], zz = z[i];
+      if (!std::isfinite(x + y + zz))
+        any_inf |= std::isinf(x) || std::isinf(y) || std::isinf(zz);
+      const bool ok = row_in && u >= p.roi_u0 && u < u_end && std::isfinite(x) &&
+                      std::isfinite(y) && zz >= p.min_depth_m && zz <= p.max_depth_m;
+      valid[i] = ok;
+      n_valid += ok;
     }
+  }
+  if (any_inf) {
+    error = findInfinite(xyz);
+    labels.clear();
+    return false;
+  }
   labels.assign(n, 0u);
   if (n_valid == 0)
     return true;
@@ -315,6 +332,10 @@ labelEdges(const OrganizedXYZ& xyz, const EdgeParams& p,
       const std::size_t i = static_cast<std::size_t>(v) * w + u;
       if (!valid[i])
         continue;
+      // Fast path: an interior pixel whose 4-neighbours are all valid borders no gap.
+      if (u > 0 && v > 0 && u < w - 1 && v < h - 1 && valid[i - 1] && valid[i + 1] &&
+          valid[i - w] && valid[i + w])
+        continue;
       bool borders_gap = false;
       for (int k = 0; k < 4; ++k) {
         const int uu = u + kDu4[k], vv = v + kDv4[k];
@@ -343,32 +364,34 @@ labelEdges(const OrganizedXYZ& xyz, const EdgeParams& p,
     }
 
   // --- Object side of every DD pixel: away from farther 8-neighbours and shadow gaps.
-  for (int v = 0; v < h; ++v)
-    for (int u = 0; u < w; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * w + u;
-      if (!(labels[i] & EDGE_DD))
+  std::vector<std::size_t>& dd_px = workspace().dd_px;
+  dd_px.clear();
+  for (std::size_t i = 0; i < n; ++i)
+    if (labels[i] & EDGE_DD)
+      dd_px.push_back(i);
+  for (const std::size_t i : dd_px) {
+    const int u = static_cast<int>(i % w), v = static_cast<int>(i / w);
+    labels[i] &= ~(EDGE_DD_OCCLUDED | EDGE_NAN_BOUNDARY);
+    const float t = jumpThreshold(z[i], p);
+    float su = 0.0f, sv = 0.0f;
+    for (int k = 0; k < 8; ++k) {
+      const int uu = u + kDu8[k], vv = v + kDv8[k];
+      if (uu < 0 || vv < 0 || uu >= w || vv >= h)
         continue;
-      labels[i] &= ~(EDGE_DD_OCCLUDED | EDGE_NAN_BOUNDARY);
-      const float t = jumpThreshold(z[i], p);
-      float su = 0.0f, sv = 0.0f;
-      for (int k = 0; k < 8; ++k) {
-        const int uu = u + kDu8[k], vv = v + kDv8[k];
-        if (uu < 0 || vv < 0 || uu >= w || vv >= h)
-          continue;
-        const std::size_t j = static_cast<std::size_t>(vv) * w + uu;
-        if (valid[j] && z[j] - z[i] > t) {
-          const float norm = (kDu8[k] != 0 && kDv8[k] != 0) ? 0.70710678f : 1.0f;
-          su -= kDu8[k] * norm;
-          sv -= kDv8[k] * norm;
-        }
+      const std::size_t j = static_cast<std::size_t>(vv) * w + uu;
+      if (valid[j] && z[j] - z[i] > t) {
+        const float norm = (kDu8[k] != 0 && kDv8[k] != 0) ? 0.70710678f : 1.0f;
+        su -= kDu8[k] * norm;
+        sv -= kDv8[k] * norm;
       }
-      for (int k = 0; k < 4; ++k)
-        if (shadow_dirs[i] & (1u << k)) {
-          su -= kDu4[k];
-          sv -= kDv4[k];
-        }
-      labels[i] = withObjectSide(labels[i], su, sv);
     }
+    for (int k = 0; k < 4; ++k)
+      if (shadow_dirs[i] & (1u << k)) {
+        su -= kDu4[k];
+        sv -= kDv4[k];
+      }
+    labels[i] = withObjectSide(labels[i], su, sv);
+  }
 
   // --- CD: bend angle between 3D chords of the smoothed surface, away from DD and
   // gaps.
@@ -404,16 +427,14 @@ labelEdges(const OrganizedXYZ& xyz, const EdgeParams& p,
   const float cos_low = std::cos(p.crease_low_angle_deg * deg);
   const float tan_half_low = std::tan(0.5f * p.crease_low_angle_deg * deg);
   const float tan2 = tan_half_low * tan_half_low;
-  // Smoothed points: the measured ray scaled to the smoothed depth, where it can be
-  // used.
+  // Smoothed points: the measured ray scaled to the smoothed depth (0 where unusable).
   ws.sx.resize(n);
   ws.sy.resize(n);
-  for (std::size_t i = 0; i < n; ++i)
-    if (!ws.near_smooth[i]) {
-      const float k = ws.zs[i] / z[i];
-      ws.sx[i] = xyz.x[i] * k;
-      ws.sy[i] = xyz.y[i] * k;
-    }
+  for (std::size_t i = 0; i < n; ++i) {
+    const float k = valid[i] ? ws.zs[i] / z[i] : 0.0f;
+    ws.sx[i] = valid[i] ? xyz.x[i] * k : 0.0f;
+    ws.sy[i] = valid[i] ? xyz.y[i] * k : 0.0f;
+  }
   const float* zs = ws.zs.data();
   const float* SX = ws.sx.data();
   const float* SY = ws.sy.data();
@@ -437,28 +458,51 @@ labelEdges(const OrganizedXYZ& xyz, const EdgeParams& p,
     is_convex = ((vbx - vax) * px + (vby - vay) * py + (vbz - vaz) * pz) > 0.0f;
     return (vax * vbx + vay * vby + vaz * vbz) / std::sqrt(na * nb);
   };
+  // Cheap pre-test, branch-free so it vectorizes: |a + b − 2p| / |b − a| >= tan(θ/2)
+  // for any bend θ < 90°, so a direction below the low threshold is never a crease. Bit
+  // k of `hit` marks direction k.
+  std::vector<std::uint32_t>& hit = ws.hit;
+  hit.assign(n, 0u);
+  for (int v = s; v < h - s; ++v) {
+    const std::size_t row = static_cast<std::size_t>(v) * w;
+    for (int k = 0; k < 4; ++k) {
+      const std::ptrdiff_t off = off_s[k];
+      const std::uint32_t bit = 1u << k;
+      const float* __restrict xi = SX + row;
+      const float* __restrict yi = SY + row;
+      const float* __restrict zi = zs + row;
+      const float* __restrict xa = xi - off;
+      const float* __restrict ya = yi - off;
+      const float* __restrict za = zi - off;
+      const float* __restrict xb = xi + off;
+      const float* __restrict yb = yi + off;
+      const float* __restrict zb = zi + off;
+      std::uint32_t* __restrict hr = hit.data() + row;
+      for (int u = s; u < w - s; ++u) {
+        const float mx = xa[u] + xb[u] - 2.0f * xi[u];
+        const float my = ya[u] + yb[u] - 2.0f * yi[u];
+        const float mz = za[u] + zb[u] - 2.0f * zi[u];
+        const float cx = xb[u] - xa[u], cy = yb[u] - ya[u], cz = zb[u] - za[u];
+        const float lhs = mx * mx + my * my + mz * mz;
+        const float rhs = tan2 * (cx * cx + cy * cy + cz * cz);
+        hr[u] |= lhs >= rhs ? bit : 0u;
+      }
+    }
+  }
+  ws.crease_px.clear();
   for (int v = s; v < h - s; ++v)
     for (int u = s; u < w - s; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * w + u;
-      if (ws.near_block[i])
+      if (!hit[i] || ws.near_block[i])
         continue;
       float best = 2.0f;
       int best_k = 0;
       bool best_convex = false;
       for (int k = 0; k < 4; ++k) {
+        if (!(hit[i] & (1u << k)))
+          continue;
         const std::size_t a = i - off_s[k], b = i + off_s[k];
         if (ws.near_smooth[a] || ws.near_smooth[b])
-          continue;
-        // Cheap pre-test: |a + b − 2p| / |b − a| >= tan(θ/2) for any bend θ < 90°, so
-        // pixels below the low threshold in every direction skip the exact angle.
-        const float mz = zs[a] + zs[b] - 2.0f * zs[i];
-        float ax, ay, az, px, py, pz, bx, by, bz;
-        P(a, ax, ay, az);
-        P(i, px, py, pz);
-        P(b, bx, by, bz);
-        const float mx = ax + bx - 2.0f * px, my = ay + by - 2.0f * py;
-        const float cx = bx - ax, cy = by - ay, cz = bz - az;
-        if (mx * mx + my * my + mz * mz < tan2 * (cx * cx + cy * cy + cz * cz))
           continue;
         bool cv = false;
         const float c = bendCos(i, off_s[k], cv);
@@ -470,6 +514,7 @@ labelEdges(const OrganizedXYZ& xyz, const EdgeParams& p,
       }
       if (best > cos_low)
         continue;
+      ws.crease_px.push_back(i);
       ws.bend_cos[i] = best;
       ws.bend_dir[i] = static_cast<std::uint8_t>(best_k);
       ws.convex[i] = best_convex;
@@ -480,59 +525,55 @@ labelEdges(const OrganizedXYZ& xyz, const EdgeParams& p,
   // pixel.
   const int s_fine = std::max(1, s / 2);
   ws.fine_cos.assign(n, 2.0f);
-  for (int v = s; v < h - s; ++v)
-    for (int u = s; u < w - s; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * w + u;
-      const float c = ws.bend_cos[i];
-      if (c > cos_low)
-        continue;
-      const int k = ws.bend_dir[i];
-      const int ua = u - 2 * s * du_dir[k], va = v - 2 * s * dv_dir[k];
-      const int ub = u + 2 * s * du_dir[k], vb = v + 2 * s * dv_dir[k];
-      if (ua >= 0 && ub >= 0 && ua < w && ub < w && va >= 0 && vb >= 0 && va < h &&
-          vb < h) {
-        const std::size_t a = static_cast<std::size_t>(va) * w + ua;
-        const std::size_t b = static_cast<std::size_t>(vb) * w + ub;
-        if (!ws.near_smooth[a] && !ws.near_smooth[b]) {
-          bool cv;
-          const float c2 = bendCos(i, 2 * off_s[k], cv);
-          if (c2 <= 1.0f) {
-            const float a1 = std::acos(std::max(-1.0f, c));
-            const float a2 = std::acos(std::max(-1.0f, c2));
-            if (a2 > p.crease_scale_ratio_max * a1)
-              continue;
-          }
+  for (const std::size_t i : ws.crease_px) {
+    const int u = static_cast<int>(i % w), v = static_cast<int>(i / w);
+    const float c = ws.bend_cos[i];
+    if (c > cos_low)
+      continue;
+    const int k = ws.bend_dir[i];
+    const int ua = u - 2 * s * du_dir[k], va = v - 2 * s * dv_dir[k];
+    const int ub = u + 2 * s * du_dir[k], vb = v + 2 * s * dv_dir[k];
+    if (ua >= 0 && ub >= 0 && ua < w && ub < w && va >= 0 && vb >= 0 && va < h &&
+        vb < h) {
+      const std::size_t a = static_cast<std::size_t>(va) * w + ua;
+      const std::size_t b = static_cast<std::size_t>(vb) * w + ub;
+      if (!ws.near_smooth[a] && !ws.near_smooth[b]) {
+        bool cv;
+        const float c2 = bendCos(i, 2 * off_s[k], cv);
+        if (c2 <= 1.0f) {
+          const float a1 = std::acos(std::max(-1.0f, c));
+          const float a2 = std::acos(std::max(-1.0f, c2));
+          if (a2 > p.crease_scale_ratio_max * a1)
+            continue;
         }
       }
-      bool cv;
-      const float cf = bendCos(i, static_cast<std::ptrdiff_t>(s_fine) * off_1[k], cv);
-      // The same test at half the baseline, always available: a smooth bend halves.
-      if (cf <= 1.0f && s_fine < s) {
-        const float a1 = std::acos(std::max(-1.0f, c));
-        const float af = std::acos(std::max(-1.0f, cf));
-        if (af * p.crease_scale_ratio_max * static_cast<float>(s) / (2.0f * s_fine) <
-            a1)
-          continue;
-      }
-      ws.fine_cos[i] = cf <= 1.0f ? cf : c;
     }
+    bool cv;
+    const float cf = bendCos(i, static_cast<std::ptrdiff_t>(s_fine) * off_1[k], cv);
+    // The same test at half the baseline, always available: a smooth bend halves.
+    if (cf <= 1.0f && s_fine < s) {
+      const float a1 = std::acos(std::max(-1.0f, c));
+      const float af = std::acos(std::max(-1.0f, cf));
+      if (af * p.crease_scale_ratio_max * static_cast<float>(s) / (2.0f * s_fine) < a1)
+        continue;
+    }
+    ws.fine_cos[i] = cf <= 1.0f ? cf : c;
+  }
   // Non-maximum suppression across the crease, then hysteresis from the strong pixels.
   ws.cand.assign(n, 0); // 1 weak, 2 strong
   std::vector<std::size_t>& stack = ws.stack;
   stack.clear();
-  for (int v = s; v < h - s; ++v)
-    for (int u = s; u < w - s; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * w + u;
-      const float c = ws.fine_cos[i];
-      if (c > 1.0f)
-        continue;
-      const std::ptrdiff_t off = off_1[ws.bend_dir[i]];
-      if (!(c <= ws.fine_cos[i + off] && c < ws.fine_cos[i - off]))
-        continue;
-      ws.cand[i] = ws.bend_cos[i] <= cos_high ? 2 : 1;
-      if (ws.cand[i] == 2)
-        stack.push_back(i);
-    }
+  for (const std::size_t i : ws.crease_px) {
+    const float c = ws.fine_cos[i];
+    if (c > 1.0f)
+      continue;
+    const std::ptrdiff_t off = off_1[ws.bend_dir[i]];
+    if (!(c <= ws.fine_cos[i + off] && c < ws.fine_cos[i - off]))
+      continue;
+    ws.cand[i] = ws.bend_cos[i] <= cos_high ? 2 : 1;
+    if (ws.cand[i] == 2)
+      stack.push_back(i);
+  }
   while (!stack.empty()) {
     const std::size_t i = stack.back();
     stack.pop_back();
@@ -551,15 +592,33 @@ labelEdges(const OrganizedXYZ& xyz, const EdgeParams& p,
   }
 
   // --- Clean: drop specks, then erase the border band.
-  removeSmallComponents(labels, w, h, EDGE_DD, p.min_component_px);
-  removeSmallComponents(labels, w, h, EDGE_CD_CONVEX, p.min_cd_component_px, 2);
-  removeSmallComponents(labels, w, h, EDGE_CD_CONCAVE, p.min_cd_component_px, 2);
-  if (p.border_px > 0)
-    for (int v = 0; v < h; ++v)
-      for (int u = 0; u < w; ++u)
-        if (u < p.border_px || v < p.border_px || u >= w - p.border_px ||
-            v >= h - p.border_px)
-          labels[static_cast<std::size_t>(v) * w + u] = 0u;
+  {
+    std::vector<std::size_t>& edge_px = ws.edge_px;
+    edge_px.clear();
+    const std::uint32_t kinds = EDGE_DD | EDGE_CD_CONVEX | EDGE_CD_CONCAVE;
+    for (std::size_t i = 0; i < n; ++i)
+      if (labels[i] & kinds)
+        edge_px.push_back(i);
+    ws.seen.assign(n, 0);
+    removeSmallComponents(labels, w, h, edge_px, EDGE_DD, p.min_component_px, 1,
+                          ws.seen);
+    removeSmallComponents(labels, w, h, edge_px, EDGE_CD_CONVEX, p.min_cd_component_px,
+                          2, ws.seen);
+    removeSmallComponents(labels, w, h, edge_px, EDGE_CD_CONCAVE, p.min_cd_component_px,
+                          2, ws.seen);
+  }
+  if (p.border_px > 0) {
+    const int b = std::min(p.border_px, std::max(w, h));
+    for (int v = 0; v < h; ++v) {
+      std::uint32_t* row = &labels[static_cast<std::size_t>(v) * w];
+      if (v < b || v >= h - b) {
+        std::fill(row, row + w, 0u);
+        continue;
+      }
+      std::fill(row, row + std::min(b, w), 0u);
+      std::fill(row + std::max(0, w - b), row + w, 0u);
+    }
+  }
   return true;
 }
 
