@@ -85,6 +85,10 @@ TEST(PlannerRealData, MosdScoreMeetsTheStatedFloor)
       scoreMosd(io::loadGripperProfile(test::sourceDir() +
                                        "/samples/grippers/unconstrained.yaml"),
                 false);
-  EXPECT_GE(baxter.precision(), 0.0);
-  EXPECT_GE(free.objectsDetected(), 0.0);
+  // Measured when the floor was set: Baxter 35.8 % detected at 100 % precision (most
+  // mOSD objects are wider than its 6 cm), unconstrained 81.9 % at 97.7 %.
+  EXPECT_GE(baxter.objectsDetected(), 0.33);
+  EXPECT_GE(baxter.precision(), 0.97);
+  EXPECT_GE(free.objectsDetected(), 0.78);
+  EXPECT_GE(free.precision(), 0.95);
 }

@@ -28,8 +28,11 @@ struct PlannerParams {
   int min_chain_px = 8;
   /** Neighbouring collinear segments closer than this angle (deg) may merge. */
   float merge_angle_deg = 22.0f;
-  /** Segments shorter than this (px) take no part in pairs (L_min). */
-  float min_segment_px = 20.0f;
+  /** Segments shorter than this (px) take no part in pairs (L_min). The authors use 20
+   * px (OSD) and 12 px (Kinect v2); 12 px found 81.9 % instead of 73.7 % of the mOSD
+   * objects at 97.7 % instead of 99.2 % precision (unconstrained gripper), see README.
+   */
+  float min_segment_px = 12.0f;
   /** DD segments whose pixels agree less than this on the object side are dropped. */
   float min_side_agreement = 0.6f;
 

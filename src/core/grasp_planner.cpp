@@ -3,6 +3,7 @@
 #include <edgegrasp/filters/edge_label.h>
 #include <edgegrasp/grasp_planner.h>
 
+#include <Eigen/Eigenvalues>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/sample_consensus/ransac.h>
@@ -35,6 +36,27 @@ clamp01(double x)
 }
 
 constexpr double kDeg = M_PI / 180.0;
+
+// PCL's plane model, minus its error print for collinear samples: the rows of an
+// organized cloud of a plane are exact 3D lines, so RANSAC draws collinear triples
+// routinely, and rejecting them is normal operation, not an error.
+class QuietPlaneModel : public pcl::SampleConsensusModelPlane<pcl::PointXYZ> {
+public:
+  using pcl::SampleConsensusModelPlane<pcl::PointXYZ>::SampleConsensusModelPlane;
+
+protected:
+  bool
+  isSampleGood(const pcl::Indices& samples) const override
+  {
+    if (samples.size() != sample_size_)
+      return false;
+    const Eigen::Vector3f p0 = (*input_)[samples[0]].getVector3fMap();
+    const Eigen::Vector3f p1 = (*input_)[samples[1]].getVector3fMap();
+    const Eigen::Vector3f p2 = (*input_)[samples[2]].getVector3fMap();
+    return (p1 - p0).cross(p2 - p0).stableNorm() >=
+           Eigen::NumTraits<float>::dummy_precision();
+  }
+};
 
 struct Candidate {
   int i, j;
@@ -146,13 +168,15 @@ buildRegion(const OrganizedXYZ& xyz, const Segment& s, const Eigen::Vector2f& n,
 }
 
 // The surface between the fingers must be one continuous face: walk five lines from
-// contact region 0 to region 1 and look for a depth jump (or mostly missing depth) away
-// from their ends. Two objects side by side, or an occluder between the contacts, break
-// them.
+// contact region 0 to region 1 and look, away from their ends, for a depth jump, a DD
+// or concave CD pixel, or mostly missing depth. Two objects side by side or stacked, or
+// an occluder between the contacts, break them; two of five broken lines reject the
+// pair.
 bool
-interiorContinuous(const OrganizedXYZ& xyz, const Eigen::Vector2d& a0,
-                   const Eigen::Vector2d& a1, const Eigen::Vector2d& b0,
-                   const Eigen::Vector2d& b1, const PlannerParams& p)
+interiorContinuous(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
+                   const Eigen::Vector2d& a0, const Eigen::Vector2d& a1,
+                   const Eigen::Vector2d& b0, const Eigen::Vector2d& b1,
+                   const PlannerParams& p)
 {
   int broken = 0;
   const double fractions[5] = {0.2, 0.35, 0.5, 0.65, 0.8};
@@ -171,7 +195,14 @@ interiorContinuous(const OrganizedXYZ& xyz, const Eigen::Vector2d& a0,
         ++missing;
         continue;
       }
-      const float z = xyz.z[static_cast<std::size_t>(v) * xyz.width + u];
+      const std::size_t idx = static_cast<std::size_t>(v) * xyz.width + u;
+      const float z = xyz.z[idx];
+      // A concave crease or a depth edge between the contacts separates two surfaces
+      // (touching or stacked objects): not one face to squeeze.
+      if (labels[idx] & (EDGE_CD_CONCAVE | EDGE_DD | EDGE_DD_OCCLUDED)) {
+        jump = true;
+        break;
+      }
       if (std::isfinite(prev)) {
         const float t = std::max(p.edges.depth_jump_ratio * std::min(z, prev),
                                  p.edges.depth_jump_min_m);
@@ -183,6 +214,25 @@ interiorContinuous(const OrganizedXYZ& xyz, const Eigen::Vector2d& a0,
       ++broken;
   }
   return broken < 2;
+}
+
+// True when the points span no plane (second principal spread under 2 mm): RANSAC would
+// only draw degenerate samples.
+bool
+nearlyCollinear(const pcl::PointCloud<pcl::PointXYZ>& pts)
+{
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& q : pts)
+    mean += Eigen::Vector3d(q.x, q.y, q.z);
+  mean /= static_cast<double>(pts.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& q : pts) {
+    const Eigen::Vector3d d = Eigen::Vector3d(q.x, q.y, q.z) - mean;
+    cov += d * d.transpose();
+  }
+  cov /= static_cast<double>(pts.size());
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov, Eigen::EigenvaluesOnly);
+  return es.eigenvalues()[1] < 0.002 * 0.002;
 }
 
 double
@@ -585,6 +635,7 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
   t = Clock::now();
   std::vector<Grasp> grasps;
   pcl::PointCloud<pcl::PointXYZ>::Ptr plane_pts(new pcl::PointCloud<pcl::PointXYZ>);
+  std::vector<int> scratch_px;
   const double max_w = gripper_.maxObjectWidth(), min_w = gripper_.min_opening_m;
   const double wsum = p.weights.plane_fit + p.weights.segment_length +
                       p.weights.overlap + p.weights.friction_margin +
@@ -627,12 +678,14 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
       continue;
     ++st.pass_width;
     // Approach plane through both contact regions and the surface between them.
-    plane_pts->clear();
+    // Approach plane through both contact regions and the surface between them, each
+    // pixel once (repeated points make RANSAC draw degenerate samples).
+    std::vector<int>& plane_px = scratch_px;
+    plane_px.clear();
     for (const Region& rr : r)
-      for (const auto& q : rr.points)
-        plane_pts->push_back(pcl::PointXYZ(static_cast<float>(q.x()),
-                                           static_cast<float>(q.y()),
-                                           static_cast<float>(q.z())));
+      for (const auto& q : rr.pixels)
+        if (validAt(xyz, q.x(), q.y()))
+          plane_px.push_back(q.y() * xyz.width + q.x());
     {
       const Eigen::Vector2d a0(r[0].px_segment[0], r[0].px_segment[1]);
       const Eigen::Vector2d a1(r[0].px_segment[2], r[0].px_segment[3]);
@@ -641,7 +694,7 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
       Eigen::Vector2d b1(r[1].px_segment[2], r[1].px_segment[3]);
       if ((b0 - a0).norm() + (b1 - a1).norm() > (b1 - a0).norm() + (b0 - a1).norm())
         std::swap(b0, b1);
-      if (!interiorContinuous(xyz, a0, a1, b0, b1, p))
+      if (!interiorContinuous(xyz, out.edge_labels, a0, a1, b0, b1, p))
         continue;
       ++st.pass_interior;
       const double along = std::max((a1 - a0).norm(), (b1 - b0).norm());
@@ -656,18 +709,19 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
           const Eigen::Vector2d px = e0 + q * (e1 - e0);
           const int u = static_cast<int>(std::lround(px.x())),
                     v = static_cast<int>(std::lround(px.y()));
-          if (validAt(xyz, u, v)) {
-            const Eigen::Vector3d P = pointAt(xyz, u, v);
-            plane_pts->push_back(pcl::PointXYZ(static_cast<float>(P.x()),
-                                               static_cast<float>(P.y()),
-                                               static_cast<float>(P.z())));
-          }
+          if (validAt(xyz, u, v))
+            plane_px.push_back(v * xyz.width + u);
         }
     }
-    if (plane_pts->size() < 3)
+    std::sort(plane_px.begin(), plane_px.end());
+    plane_px.erase(std::unique(plane_px.begin(), plane_px.end()), plane_px.end());
+    plane_pts->clear();
+    for (const int idx : plane_px)
+      plane_pts->push_back(pcl::PointXYZ(xyz.x[idx], xyz.y[idx], xyz.z[idx]));
+    if (plane_pts->size() < 3 || nearlyCollinear(*plane_pts))
       continue;
     pcl::SampleConsensusModelPlane<pcl::PointXYZ>::Ptr model(
-        new pcl::SampleConsensusModelPlane<pcl::PointXYZ>(plane_pts));
+        new QuietPlaneModel(plane_pts));
     pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, p.plane_inlier_m);
     ransac.setMaxIterations(p.ransac_max_iterations);
     if (!ransac.computeModel())
