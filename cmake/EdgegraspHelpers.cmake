@@ -9,6 +9,10 @@ function(edgegrasp_target_defaults target)
   set_target_properties(${target} PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter)
   if(EDGEGRASP_SANITIZE)
+    # Under ASan Eigen switches to its own aligned malloc, while Debian's libpcl (built
+    # without ASan) frees Eigen buffers with plain free(): keep both on glibc's 16-byte
+    # aligned malloc.
+    target_compile_definitions(${target} PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
                                              -fno-sanitize-recover=undefined)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
