@@ -2,3 +2,6 @@ edgegrasp_add_app(edgegrasp_synth SOURCES edgegrasp_synth.cpp LIBS edgegrasp_cli
 edgegrasp_add_app(edgegrasp_edges SOURCES edgegrasp_edges.cpp LIBS edgegrasp_cli)
 edgegrasp_add_app(edgegrasp_pcd SOURCES edgegrasp_pcd.cpp LIBS edgegrasp_cli)
 edgegrasp_add_app(edgegrasp_eval SOURCES edgegrasp_eval.cpp LIBS edgegrasp_cli)
+if(EDGEGRASP_KINECT)
+  edgegrasp_add_app(edgegrasp_live SOURCES edgegrasp_live.cpp LIBS edgegrasp_live_cli)
+endif()

@@ -45,3 +45,12 @@ edgegrasp_target_defaults(edgegrasp_cli)
 install(TARGETS edgegrasp_core edgegrasp_io EXPORT edgegraspTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+
+# The live capture front end: PCL grabbers (OpenNI2, PCD replay) and an OpenCV window.
+if(EDGEGRASP_KINECT AND EDGEGRASP_BUILD_APPS)
+  find_package(OpenCV 4 REQUIRED COMPONENTS highgui)
+  add_library(edgegrasp_live_cli STATIC cli/live_cli.cpp)
+  target_link_libraries(edgegrasp_live_cli PUBLIC edgegrasp_cli PRIVATE CLI11::CLI11 pcl_io
+                                              opencv_highgui opencv_imgproc)
+  edgegrasp_target_defaults(edgegrasp_live_cli)
+endif()

@@ -37,3 +37,7 @@ add_test(NAME Install.FindPackageFromAnotherProjectComposesWithPcl
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.cmake)
 set_tests_properties(Install.FindPackageFromAnotherProjectComposesWithPcl PROPERTIES TIMEOUT 900
                      PASS_REGULAR_EXPRESSION "reachable edge points [1-9]")
+if(EDGEGRASP_KINECT AND EDGEGRASP_BUILD_APPS)
+  edgegrasp_add_test(test_live SOURCES test_live.cpp LIBS edgegrasp_io pcl_io)
+  add_dependencies(test_live edgegrasp_live edgegrasp_pcd)
+endif()

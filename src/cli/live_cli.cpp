@@ -1,0 +1,510 @@
+// edgegrasp_live: grasps on a live OpenNI2 camera or on replayed PCD frames, latest
+// frame only, with the user picking the grasp (window) or a rank (headless).
+#include <edgegrasp/cli/cli.h>
+#include <edgegrasp/cli/options.h>
+#include <edgegrasp/grasp_planner.h>
+#include <edgegrasp/io/cloud_io.h>
+#include <edgegrasp/io/config_error.h>
+#include <edgegrasp/io/grasp_json.h>
+#include <edgegrasp/io/overlay.h>
+
+#include <CLI/CLI.hpp>
+#include <opencv2/highgui.hpp>
+#include <opencv2/imgproc.hpp>
+#include <pcl/io/openni2_grabber.h>
+#include <pcl/io/pcd_grabber.h>
+#include <pcl/point_types.h>
+
+#include <sys/resource.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+namespace edgegrasp {
+namespace cli {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using CloudXYZ = pcl::PointCloud<pcl::PointXYZ>;
+using CloudRGBA = pcl::PointCloud<pcl::PointXYZRGBA>;
+
+std::atomic<bool> g_interrupted{false};
+
+extern "C" void
+onSignal(int)
+{
+  g_interrupted = true;
+}
+
+// The hand-over between the grabber thread and the planner: one slot holding the latest
+// frame. The callback only swaps a pointer in under the lock; a frame that is replaced
+// before the planner took it is counted as dropped. Nothing queues, so memory stays
+// bounded.
+class LatestFrame {
+public:
+  template <typename CloudPtr>
+  void
+  push(const CloudPtr& cloud)
+  {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (fresh_)
+        ++dropped_;
+      set(cloud);
+      seq_ = captured_++;
+      fresh_ = true;
+    }
+    cv_.notify_one();
+  }
+
+  /** Waits up to `timeout` for a frame the planner has not seen; false on timeout. */
+  bool
+  take(filters::OrganizedXYZ& xyz, std::size_t& seq, std::chrono::milliseconds timeout)
+  {
+    CloudXYZ::ConstPtr a;
+    CloudRGBA::ConstPtr b;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      if (!cv_.wait_for(lock, timeout, [&] { return fresh_; }))
+        return false;
+      a = xyz_;
+      b = rgba_;
+      seq = seq_;
+      fresh_ = false;
+    }
+    if (a)
+      filters::toOrganizedXYZ(*a, xyz);
+    else
+      filters::toOrganizedXYZ(*b, xyz);
+    return true;
+  }
+
+  std::size_t
+  captured() const
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return captured_;
+  }
+  std::size_t
+  dropped() const
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return dropped_;
+  }
+  bool
+  pending() const
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return fresh_;
+  }
+
+private:
+  void
+  set(const CloudXYZ::ConstPtr& c)
+  {
+    xyz_ = c;
+    rgba_.reset();
+  }
+  void
+  set(const CloudRGBA::ConstPtr& c)
+  {
+    rgba_ = c;
+    xyz_.reset();
+  }
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  CloudXYZ::ConstPtr xyz_;
+  CloudRGBA::ConstPtr rgba_;
+  std::size_t captured_ = 0, dropped_ = 0, seq_ = 0;
+  bool fresh_ = false;
+};
+
+struct Latency {
+  double edges = 0, segments = 0, pairs = 0, geometry = 0, ranking = 0, total = 0;
+  std::size_t n = 0;
+  void
+  add(const PlanTiming& t)
+  {
+    edges += t.edges_ms;
+    segments += t.segments_ms;
+    pairs += t.pairs_ms;
+    geometry += t.geometry_ms;
+    ranking += t.ranking_ms;
+    total += t.total_ms;
+    ++n;
+  }
+  std::string
+  text() const
+  {
+    std::ostringstream s;
+    const double k = n ? 1.0 / n : 0.0;
+    s << std::fixed << std::setprecision(2) << "latency ms: edges " << edges * k
+      << ", segments " << segments * k << ", pairs " << pairs * k << ", geometry "
+      << geometry * k << ", ranking " << ranking * k << ", total " << total * k;
+    return s.str();
+  }
+  nlohmann::json
+  json() const
+  {
+    const double k = n ? 1.0 / n : 0.0;
+    return {{"edges", edges * k},     {"segments", segments * k},
+            {"pairs", pairs * k},     {"geometry", geometry * k},
+            {"ranking", ranking * k}, {"total", total * k}};
+  }
+};
+
+long
+peakRssKb()
+{
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss;
+}
+
+// Index of the candidate whose contact line passes nearest to (x, y), or -1.
+int
+nearestCandidate(const PlanResult& r, int top, int x, int y)
+{
+  int best = -1;
+  double best_d = 25.0;
+  for (int k = 0; k < std::min<int>(top, static_cast<int>(r.grasps.size())); ++k) {
+    const Eigen::Vector2d a = r.grasps[k].contacts[0].pixel,
+                          b = r.grasps[k].contacts[1].pixel;
+    const Eigen::Vector2d p(x, y);
+    const double t = std::clamp(
+        (p - a).dot(b - a) / std::max(1e-9, (b - a).squaredNorm()), 0.0, 1.0);
+    const double d = (a + t * (b - a) - p).norm();
+    if (d < best_d) {
+      best_d = d;
+      best = k;
+    }
+  }
+  return best;
+}
+
+struct Click {
+  int x = -1, y = -1;
+  bool fresh = false;
+};
+
+void
+onMouse(int event, int x, int y, int, void* data)
+{
+  if (event == cv::EVENT_LBUTTONDOWN) {
+    auto* c = static_cast<Click*>(data);
+    c->x = x;
+    c->y = y;
+    c->fresh = true;
+  }
+}
+
+} // namespace
+
+int
+runLive(int argc, char** argv)
+{
+  CLI::App app{
+      "Plan grasps on a live OpenNI2 camera (Kinect v1, Xtion, Kinect One through an "
+      "OpenNI2 driver) or on replayed PCD frames; pick one and write it as JSON."};
+  std::string device, gripper_path, camera_path, output, lines_path;
+  std::vector<std::string> replay;
+  float fps = 30.0f;
+  bool loop = false, headless = false, exit_on_stall = false, live = false;
+  int select_rank = 1, top = 9, slow_ms = 0;
+  double stall_s = 5.0, duration_s = 0.0;
+  auto* dev =
+      app.add_option("--device", device,
+                     "OpenNI2 device: empty = first, '#N' = N-th, or a URI/serial");
+  app.add_flag("--live", live, "use the first OpenNI2 device (same as --device '')");
+  auto* rep =
+      app.add_option("--replay", replay, "a folder of .pcd frames, or .pcd files");
+  app.add_option("--fps", fps, "replay rate (frames per second, > 0)")
+      ->capture_default_str();
+  app.add_flag("--loop", loop, "replay in a loop");
+  app.add_option("--gripper", gripper_path,
+                 "gripper profile YAML (default: Baxter 2–7 cm)");
+  app.add_option("--camera", camera_path,
+                 "camera profile YAML (default: recovered per frame)");
+  app.add_option("-o,--output", output,
+                 "file receiving the chosen grasp (default: stdout)");
+  app.add_flag("--headless", headless, "no window: one JSON line per processed frame");
+  app.add_option("--lines", lines_path,
+                 "headless: write the JSON lines here (default: stdout)");
+  app.add_option("--select-rank", select_rank, "headless: the rank chosen (1 = best)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--top", top, "candidates shown and selectable (1–9)")
+      ->check(CLI::Range(1, 9))
+      ->capture_default_str();
+  app.add_option("--stall-timeout", stall_s,
+                 "seconds without a frame before reporting a stall")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_flag("--exit-on-stall", exit_on_stall,
+               "exit (code 3) when the source stalls");
+  app.add_option("--duration", duration_s,
+                 "stop after this many seconds (0 = until done)");
+  app.add_option("--slow-ms", slow_ms,
+                 "test hook: sleep this long in every planning call")
+      ->check(CLI::NonNegativeNumber);
+  dev->excludes(rep);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  g_interrupted = false;
+  try {
+    if (!(fps > 0.0f))
+      throw io::InputError("--fps must be > 0 (PCL's PCDGrabber cannot run at 0 fps)");
+    const bool use_device = live || !dev->empty();
+    if (replay.empty() && !use_device)
+      throw io::InputError(
+          "give a source: --replay DIR|FILES, or --device ID / --live");
+    if (!headless && !std::getenv("DISPLAY"))
+      throw io::InputError("no display available (DISPLAY is not set): use --headless");
+    const GripperProfile gripper = gripperOrDefault(gripper_path);
+    const auto camera = cameraOrNone(camera_path);
+    GraspPlanner planner(PlannerParams{}, gripper);
+    if (slow_ms > 0)
+      planner.setPlanHook([slow_ms] {
+        std::this_thread::sleep_for(std::chrono::milliseconds(slow_ms));
+      });
+
+    // Sources.
+    std::vector<std::string> files;
+    for (const std::string& r : replay) {
+      if (std::filesystem::is_directory(r)) {
+        for (const std::string& f : findPcdFiles(r))
+          files.push_back((std::filesystem::path(r) / f).string());
+      }
+      else {
+        if (!std::filesystem::is_regular_file(r))
+          throw io::InputError(r + ": no such file");
+        files.push_back(r);
+      }
+    }
+    if (!replay.empty() && files.empty())
+      throw io::InputError("--replay: no .pcd files found");
+    for (const std::string& f : files)
+      io::loadFrame(f); // bad frames are reported up front, by name, not mid-stream
+    LatestFrame slot;
+    std::unique_ptr<pcl::Grabber> grabber;
+    if (use_device) {
+      try {
+        auto g = std::make_unique<pcl::io::OpenNI2Grabber>(device);
+        std::function<void(const CloudXYZ::ConstPtr&)> cb =
+            [&slot](const CloudXYZ::ConstPtr& c) {
+              slot.push(c);
+            };
+        g->registerCallback(cb);
+        grabber = std::move(g);
+      } catch (const std::exception& e) {
+        std::cerr << "edgegrasp_live: no device"
+                  << (device.empty() ? "" : " '" + device + "'") << ": " << e.what()
+                  << "\n";
+        return 2;
+      }
+    }
+    else {
+      auto g = std::make_unique<pcl::PCDGrabber<pcl::PointXYZRGBA>>(files, fps, loop);
+      std::function<void(const CloudRGBA::ConstPtr&)> cb =
+          [&slot](const CloudRGBA::ConstPtr& c) {
+            slot.push(c);
+          };
+      g->registerCallback(cb);
+      grabber = std::move(g);
+    }
+
+    std::ofstream lines_file;
+    if (!lines_path.empty()) {
+      lines_file.open(lines_path, std::ios::trunc);
+      if (!lines_file)
+        throw io::InputError(lines_path + ": cannot write file");
+    }
+    std::ostream& lines = lines_path.empty() ? std::cout : lines_file;
+    const std::string window = "edgegrasp_live";
+    Click click;
+    if (!headless) {
+      cv::namedWindow(window, cv::WINDOW_AUTOSIZE);
+      cv::setMouseCallback(window, onMouse, &click);
+    }
+
+    grabber->start();
+    const auto t0 = Clock::now();
+    auto last_frame = t0, last_report = t0;
+    std::size_t processed = 0;
+    Latency latency, window_latency;
+    std::size_t window_captured = 0, window_processed = 0;
+    nlohmann::json chosen; // the full document of the chosen grasp
+    int highlighted = 0, rc = 0;
+    bool confirmed = false, stalled_reported = false;
+    filters::OrganizedXYZ xyz;
+    PlanResult result;
+    while (!g_interrupted && !confirmed) {
+      const auto now = Clock::now();
+      if (duration_s > 0 &&
+          std::chrono::duration<double>(now - t0).count() >= duration_s)
+        break;
+      if (std::chrono::duration<double>(now - last_report).count() >= 1.0) {
+        const double dt = std::chrono::duration<double>(now - last_report).count();
+        const std::size_t cap = slot.captured();
+        std::cerr << std::fixed << std::setprecision(1) << "[live] capture "
+                  << (cap - window_captured) / dt << " fps, processed "
+                  << (processed - window_processed) / dt << " fps, dropped "
+                  << slot.dropped() << " of " << cap << ", " << window_latency.text()
+                  << "\n";
+        window_captured = cap;
+        window_processed = processed;
+        window_latency = Latency{};
+        last_report = now;
+      }
+      std::size_t seq = 0;
+      if (!slot.take(xyz, seq, std::chrono::milliseconds(50))) {
+        if (!use_device && !loop && slot.captured() >= files.size() && !slot.pending())
+          break; // the replay is over and every frame was processed or dropped
+        const double idle =
+            std::chrono::duration<double>(Clock::now() - last_frame).count();
+        if (idle > stall_s && !stalled_reported) {
+          std::cerr << "edgegrasp_live: no frame for " << std::setprecision(1) << idle
+                    << " s: the source stalled"
+                    << (exit_on_stall ? ", exiting" : ", waiting") << "\n";
+          stalled_reported = true;
+          if (exit_on_stall) {
+            rc = 3;
+            break;
+          }
+        }
+        if (!headless)
+          cv::waitKey(1);
+        continue;
+      }
+      last_frame = Clock::now();
+      stalled_reported = false;
+      std::string error;
+      if (!planner.plan(xyz, camera.get(), result, error)) {
+        std::cerr << "edgegrasp_live: frame " << seq << " skipped: " << error << "\n";
+        continue;
+      }
+      ++processed;
+      latency.add(result.timing);
+      window_latency.add(result.timing);
+      const std::string source = files.empty() ? "device" : files[seq % files.size()];
+      if (headless) {
+        nlohmann::json line;
+        line["frame"] = seq;
+        line["source"] = source;
+        line["grasps"] = result.grasps.size();
+        line["reason"] = result.stats.reason();
+        line["timing_ms"] = {{"edges", result.timing.edges_ms},
+                             {"total", result.timing.total_ms}};
+        line["dropped_so_far"] = slot.dropped();
+        if (static_cast<int>(result.grasps.size()) >= select_rank) {
+          line["selected"] =
+              io::graspToJson(result.grasps[select_rank - 1], select_rank);
+          PlanResult one = result;
+          one.grasps = {result.grasps[select_rank - 1]};
+          chosen = io::planToJson(one, gripper, source, 0);
+          chosen["grasps"][0]["rank"] = select_rank;
+          chosen["frame"] = seq;
+        }
+        else
+          line["selected"] = nullptr;
+        lines << line.dump() << "\n";
+        lines.flush();
+      }
+      else {
+        cv::Mat img = io::renderOverlay(xyz, result, top);
+        std::ostringstream hud;
+        hud << "frame " << seq << "  grasps " << result.grasps.size() << "  selected "
+            << highlighted + 1 << "  (1-" << top
+            << " or click; Enter confirms; q quits)";
+        cv::putText(img, hud.str(), {8, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                    {255, 255, 255}, 1, cv::LINE_AA);
+        if (highlighted < static_cast<int>(result.grasps.size())) {
+          const Grasp& g = result.grasps[highlighted];
+          cv::line(img, cv::Point2d(g.contacts[0].pixel.x(), g.contacts[0].pixel.y()),
+                   cv::Point2d(g.contacts[1].pixel.x(), g.contacts[1].pixel.y()),
+                   {255, 255, 255}, 3, cv::LINE_AA);
+        }
+        cv::imshow(window, img);
+        const int key = cv::waitKey(1);
+        if (click.fresh) {
+          click.fresh = false;
+          const int k = nearestCandidate(result, top, click.x, click.y);
+          if (k >= 0)
+            highlighted = k;
+        }
+        if (key >= '1' && key <= '9' && key - '1' < top)
+          highlighted = key - '1';
+        else if (key == 'q' || key == 27)
+          break;
+        else if ((key == 13 || key == 10) &&
+                 highlighted < static_cast<int>(result.grasps.size())) {
+          PlanResult one = result;
+          one.grasps = {result.grasps[highlighted]};
+          chosen = io::planToJson(one, gripper, source, 0);
+          chosen["grasps"][0]["rank"] = highlighted + 1;
+          chosen["frame"] = seq;
+          confirmed = true;
+        }
+      }
+    }
+    grabber->stop();
+    if (!headless)
+      cv::destroyAllWindows();
+
+    const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+    const std::size_t captured = slot.captured(), dropped = slot.dropped();
+    nlohmann::json summary = {
+        {"captured", captured},
+        {"processed", processed},
+        {"dropped", dropped},
+        {"drop_rate", captured ? static_cast<double>(dropped) / captured : 0.0},
+        {"capture_fps", elapsed > 0 ? captured / elapsed : 0.0},
+        {"processed_fps", elapsed > 0 ? processed / elapsed : 0.0},
+        {"elapsed_s", elapsed},
+        {"mean_latency_ms", latency.json()},
+        {"peak_rss_mb", peakRssKb() / 1024.0},
+        {"interrupted", g_interrupted.load()}};
+    if (headless)
+      lines << nlohmann::json({{"summary", summary}}).dump() << "\n";
+    std::cerr << std::fixed << std::setprecision(2) << "[live] done: captured "
+              << captured << ", processed " << processed << ", dropped " << dropped
+              << " (" << (captured ? 100.0 * dropped / captured : 0.0) << " %), "
+              << summary["processed_fps"].get<double>() << " processed fps, "
+              << latency.text() << ", peak RSS " << summary["peak_rss_mb"].get<double>()
+              << " MB\n";
+    if (!chosen.is_null()) {
+      chosen["live_summary"] = summary;
+      const std::string text = io::dumpJson(chosen);
+      if (output.empty())
+        std::cout << text;
+      else
+        io::writeFileAtomic(output, text);
+    }
+    else if (!output.empty())
+      std::cerr << "edgegrasp_live: no grasp was chosen; " << output
+                << " not written\n";
+    return rc;
+  } catch (const std::exception& e) {
+    std::cerr << "edgegrasp_live: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+} // namespace cli
+} // namespace edgegrasp

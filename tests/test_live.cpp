@@ -1,0 +1,264 @@
+// The live capture app, driven through PCL's PCDGrabber with recorded and generated
+// frames (the same callback as the camera), plus the no-device and hardware paths.
+#include "test_util.h"
+
+#include <edgegrasp/io/cloud_io.h>
+#include <edgegrasp/synth/scene.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <pcl/io/openni2_grabber.h>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+std::string
+app(const std::string& name)
+{
+  return std::string(EDGEGRASP_BINARY_DIR) + "/apps/" + name;
+}
+
+std::string
+slurp(const std::string& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class Live : public ::testing::Test {
+protected:
+  void
+  SetUp() override
+  {
+    dir_ = fs::temp_directory_path() /
+           ("edgegrasp_live_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void
+  TearDown() override
+  {
+    fs::remove_all(dir_);
+  }
+  int
+  run(const std::string& cmd)
+  {
+    const int rc = std::system(
+        (cmd + " > " + path("stdout.txt") + " 2> " + path("stderr.txt")).c_str());
+    err_ = slurp(path("stderr.txt"));
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  }
+  std::string
+  path(const std::string& name) const
+  {
+    return (dir_ / name).string();
+  }
+  // JSON lines of a headless run; the last one is the summary.
+  std::vector<json>
+  lines(const std::string& file)
+  {
+    std::vector<json> out;
+    std::ifstream in(file);
+    std::string l;
+    while (std::getline(in, l))
+      out.push_back(json::parse(l));
+    return out;
+  }
+  // A generated sequence: a box seen from above under three noise seeds, then a frame
+  // with no depth at all.
+  std::string
+  generatedSequence()
+  {
+    fs::create_directories(path("seq"));
+    for (int k = 0; k < 3; ++k) {
+      edgegrasp::synth::Scene s = edgegrasp::test::boxScene(false, 0.05, 10.0 * k);
+      s.noise.enabled = true;
+      s.noise.seed = static_cast<std::uint32_t>(k + 1);
+      edgegrasp::synth::Rendering r;
+      std::string error;
+      EXPECT_TRUE(edgegrasp::synth::render(s, r, error)) << error;
+      edgegrasp::io::saveOrganized(r.xyz, nullptr,
+                                   path("seq/frame" + std::to_string(k) + ".pcd"));
+    }
+    edgegrasp::filters::OrganizedXYZ empty;
+    empty.resize(640, 480);
+    edgegrasp::io::saveOrganized(empty, nullptr, path("seq/frame3.pcd"));
+    return path("seq");
+  }
+  // Every frame processed or dropped, one line per processed frame, selections matching
+  // the pcd app on the same file.
+  void
+  checkReplay(const std::vector<json>& ls, std::size_t frames)
+  {
+    ASSERT_FALSE(ls.empty());
+    const json& summary = ls.back().at("summary");
+    const std::size_t processed = summary.at("processed"),
+                      dropped = summary.at("dropped");
+    EXPECT_EQ(summary.at("captured").get<std::size_t>(), frames);
+    EXPECT_EQ(processed + dropped, frames);
+    EXPECT_EQ(ls.size() - 1, processed);
+    std::size_t compared = 0;
+    for (std::size_t k = 0; k + 1 < ls.size(); ++k) {
+      const json& l = ls[k];
+      if (l.at("selected").is_null())
+        continue;
+      const std::string src = l.at("source");
+      const std::string out = path("pcd" + std::to_string(k) + ".json");
+      ASSERT_EQ(run(app("edgegrasp_pcd") + " " + src + " -o " + out), 0) << err_;
+      const json ref = json::parse(slurp(out));
+      ASSERT_FALSE(ref.at("grasps").empty());
+      EXPECT_EQ(l.at("selected").at("position"), ref.at("grasps")[0].at("position"))
+          << src;
+      EXPECT_EQ(l.at("selected").at("orientation_xyzw"),
+                ref.at("grasps")[0].at("orientation_xyzw"));
+      ++compared;
+    }
+    EXPECT_GT(compared, 0u);
+  }
+  fs::path dir_;
+  std::string err_;
+};
+
+} // namespace
+
+TEST_F(Live, ReplaysTheRecordedPclFrames)
+{
+  const std::string d = edgegrasp::test::sharedDataDir();
+  if (d.empty())
+    GTEST_SKIP() << "../shared/data not found: recorded-frame replay skipped";
+  ASSERT_EQ(run(app("edgegrasp_live") + " --replay " + d +
+                "/pcl_test/grabber_sequences/pcd --fps 4 --headless --lines " +
+                path("l.jsonl") + " -o " + path("chosen.json")),
+            0)
+      << err_;
+  checkReplay(lines(path("l.jsonl")), 3);
+  const json chosen = json::parse(slurp(path("chosen.json")));
+  EXPECT_EQ(chosen.at("schema"), "edgegrasp.grasps/1");
+  EXPECT_EQ(chosen.at("grasps").size(), 1u);
+}
+
+TEST_F(Live, ReplaysAGeneratedSequenceIncludingAnEmptyFrame)
+{
+  const std::string seq = generatedSequence();
+  ASSERT_EQ(run(app("edgegrasp_live") + " --replay " + seq +
+                " --fps 4 --headless --lines " + path("l.jsonl") + " --select-rank 1"),
+            0)
+      << err_;
+  const std::vector<json> ls = lines(path("l.jsonl"));
+  checkReplay(ls, 4);
+  // The frame without depth is processed like any other: no grasp, with a reason.
+  bool empty_seen = false;
+  for (const json& l : ls)
+    if (l.contains("source") &&
+        l.at("source").get<std::string>().find("frame3") != std::string::npos) {
+      empty_seen = true;
+      EXPECT_EQ(l.at("grasps"), 0);
+      EXPECT_FALSE(l.at("reason").get<std::string>().empty());
+    }
+  EXPECT_TRUE(empty_seen);
+}
+
+TEST_F(Live, SlowPlannerDropsFramesAndKeepsMemoryBounded)
+{
+  const std::string seq = generatedSequence();
+  ASSERT_EQ(run(app("edgegrasp_live") + " --replay " + seq +
+                " --loop --fps 60 --slow-ms 150 --duration 3 --headless --lines " +
+                path("l.jsonl")),
+            0)
+      << err_;
+  const json summary = lines(path("l.jsonl")).back().at("summary");
+  const std::size_t captured = summary.at("captured"),
+                    processed = summary.at("processed"),
+                    dropped = summary.at("dropped");
+  EXPECT_GT(dropped, 0u);
+  EXPECT_GT(processed, 5u);
+  // At most the frame in hand when the run stopped is neither processed nor dropped.
+  EXPECT_LE(captured - processed - dropped, 1u);
+  EXPECT_LT(summary.at("peak_rss_mb").get<double>(), 600.0);
+}
+
+TEST_F(Live, StalledSourceIsReportedAndEndsCleanlyWhenAsked)
+{
+  const std::string seq = generatedSequence();
+  fs::remove(path("seq/frame1.pcd"));
+  fs::remove(path("seq/frame2.pcd"));
+  fs::remove(path("seq/frame3.pcd"));
+  // One frame every 10 s: after the first, nothing arrives within the 1 s stall
+  // timeout.
+  EXPECT_EQ(
+      run(app("edgegrasp_live") + " --replay " + seq +
+          " --loop --fps 0.1 --stall-timeout 1 --exit-on-stall --headless --lines " +
+          path("l.jsonl")),
+      3);
+  EXPECT_NE(err_.find("the source stalled, exiting"), std::string::npos) << err_;
+  EXPECT_TRUE(lines(path("l.jsonl")).back().contains("summary"));
+}
+
+TEST_F(Live, InterruptStopsCleanlyWithACompleteOutputFile)
+{
+  const std::string seq = generatedSequence();
+  EXPECT_EQ(run("timeout --preserve-status -s INT 3 " + app("edgegrasp_live") +
+                " --replay " + seq + " --loop --fps 10 --headless --lines " +
+                path("l.jsonl") + " -o " + path("chosen.json")),
+            0)
+      << err_;
+  const json summary = lines(path("l.jsonl")).back().at("summary");
+  EXPECT_TRUE(summary.at("interrupted").get<bool>());
+  const json chosen = json::parse(slurp(path("chosen.json"))); // complete, parseable
+  EXPECT_EQ(chosen.at("grasps").size(), 1u);
+}
+
+TEST_F(Live, WithoutACameraTheLiveModeSaysNoDevice)
+{
+  try {
+    pcl::io::OpenNI2Grabber probe("");
+    GTEST_SKIP()
+        << "an OpenNI2 device is connected; the no-device path cannot be tested";
+  } catch (const std::exception&) {
+  }
+  EXPECT_EQ(run(app("edgegrasp_live") + " --live --headless"), 2);
+  EXPECT_NE(err_.find("no device"), std::string::npos) << err_;
+  EXPECT_EQ(run(app("edgegrasp_live") + " --device '#2' --headless"), 2);
+  EXPECT_NE(err_.find("no device '#2'"), std::string::npos) << err_;
+}
+
+TEST_F(Live, RealDeviceStreams)
+{
+  try {
+    pcl::io::OpenNI2Grabber probe("");
+  } catch (const std::exception& e) {
+    GTEST_SKIP() << "no OpenNI2 device connected (" << e.what() << ")";
+  }
+  ASSERT_EQ(run(app("edgegrasp_live") + " --live --headless --duration 3 --lines " +
+                path("l.jsonl")),
+            0)
+      << err_;
+  EXPECT_GT(
+      lines(path("l.jsonl")).back().at("summary").at("captured").get<std::size_t>(),
+      0u);
+}
+
+TEST_F(Live, BadArgumentsGiveOneLine)
+{
+  EXPECT_EQ(run(app("edgegrasp_live") + " --replay " + path("none") + " --headless"),
+            1);
+  EXPECT_NE(err_.find("none: no such file"), std::string::npos) << err_;
+  EXPECT_EQ(
+      run(app("edgegrasp_live") + " --replay " + path("x") + " --fps 0 --headless"), 1);
+  EXPECT_NE(err_.find("--fps must be > 0"), std::string::npos) << err_;
+  EXPECT_EQ(run("env -u DISPLAY " + app("edgegrasp_live") + " --replay " + path("x")),
+            1);
+  EXPECT_NE(err_.find("no display available"), std::string::npos) << err_;
+}
