@@ -30,13 +30,16 @@ edgegrasp_add_test(test_cli SOURCES test_cli.cpp LIBS edgegrasp_core nlohmann_js
 # The CLI tests run the programs themselves.
 add_dependencies(test_cli edgegrasp_synth edgegrasp_edges edgegrasp_pcd edgegrasp_eval)
 target_include_directories(test_cli SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-# cmake --install + find_package(edgegrasp) from another project (samples/pipeline).
-add_test(NAME Install.FindPackageFromAnotherProjectComposesWithPcl
-         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
-                 -DWORK=${PROJECT_BINARY_DIR}/install_consumer
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.cmake)
-set_tests_properties(Install.FindPackageFromAnotherProjectComposesWithPcl PROPERTIES TIMEOUT 900
-                     PASS_REGULAR_EXPRESSION "reachable edge points [1-9]")
+# cmake --install + find_package(edgegrasp) from another project (samples/pipeline). Not in
+# the sanitizer build: its instrumented static libraries need the consumer instrumented too.
+if(NOT EDGEGRASP_SANITIZE)
+  add_test(NAME Install.FindPackageFromAnotherProjectComposesWithPcl
+           COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
+                   -DWORK=${PROJECT_BINARY_DIR}/install_consumer
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.cmake)
+  set_tests_properties(Install.FindPackageFromAnotherProjectComposesWithPcl PROPERTIES TIMEOUT 900
+                       PASS_REGULAR_EXPRESSION "reachable edge points [1-9]")
+endif()
 if(EDGEGRASP_KINECT AND EDGEGRASP_BUILD_APPS)
   edgegrasp_add_test(test_live SOURCES test_live.cpp LIBS edgegrasp_io pcl_io)
   add_dependencies(test_live edgegrasp_live edgegrasp_pcd)
