@@ -4,6 +4,7 @@ add_library(edgegrasp_core
   core/segments.cpp
   core/grasp_planner.cpp
   synth/scene.cpp
+  synth/benchmark_set.cpp
   eval/scoring.cpp)
 add_library(edgegrasp::core ALIAS edgegrasp_core)
 target_include_directories(edgegrasp_core PUBLIC

@@ -256,20 +256,28 @@ TEST_F(Cli, EdgesAppJoinsTheEdgeLabelFieldAndDrawsThePicture)
 
 TEST_F(Cli, EvalReportTotalsMatchItsSceneRows)
 {
-  fs::create_directories(path("data"));
-  for (const char* s : {"box_top", "cylinder", "table_mixed"})
-    fs::copy_file(sample(s), path(std::string("data/") + s + ".pcd"));
+  // Several scenes at once: data/<name>.pcd plus data/<name>.yaml, the ground truth the
+  // evaluation reads for graspable-face recall.
+  const std::string scenes = edgegrasp::test::sourceDir() + "/samples/scenes/";
+  ASSERT_EQ(run(app("edgegrasp_synth") + " " + scenes + "box_top.yaml " + scenes +
+                "cylinder.yaml " + scenes + "table_mixed.yaml -o " + path("data")),
+            0)
+      << err_;
+  EXPECT_TRUE(fs::exists(path("data/cylinder.yaml")));
   ASSERT_EQ(run(app("edgegrasp_eval") + " " + path("data") + " -o " + path("report")),
             0)
       << err_;
   const nlohmann::json j = nlohmann::json::parse(slurp(path("report/report.json")));
-  std::size_t objects = 0, grasps = 0, valid = 0, detected = 0, free_detected = 0;
+  std::size_t objects = 0, grasps = 0, valid = 0, detected = 0, free_detected = 0,
+              faces = 0, faces_found = 0;
   for (const auto& s : j.at("scenes")) {
     objects += s.at("objects").get<std::size_t>();
     grasps += s.at("grasps").get<std::size_t>();
     valid += s.at("valid_grasps").get<std::size_t>();
     detected += s.at("objects_detected").get<std::size_t>();
     free_detected += s.at("unconstrained_objects_detected").get<std::size_t>();
+    faces += s.at("graspable_faces").get<std::size_t>();
+    faces_found += s.at("graspable_faces_found").get<std::size_t>();
   }
   const auto& t = j.at("totals");
   EXPECT_EQ(j.at("scenes").size(), 3u);
@@ -279,6 +287,10 @@ TEST_F(Cli, EvalReportTotalsMatchItsSceneRows)
   EXPECT_EQ(t.at("valid_grasps").get<std::size_t>(), valid);
   EXPECT_EQ(t.at("objects_detected").get<std::size_t>(), detected);
   EXPECT_EQ(t.at("unconstrained_objects_detected").get<std::size_t>(), free_detected);
+  EXPECT_EQ(t.at("graspable_faces").get<std::size_t>(), faces);
+  EXPECT_EQ(t.at("graspable_faces_found").get<std::size_t>(), faces_found);
+  EXPECT_GT(faces, 0u);
+  EXPECT_LE(faces_found, faces);
   const std::string md = slurp(path("report/report.md"));
   EXPECT_NE(md.find("| box_top.pcd |"), std::string::npos) << md;
   EXPECT_NE(md.find(std::to_string(valid) + "/" + std::to_string(grasps)),

@@ -4,6 +4,7 @@
 #include <edgegrasp/io/config_error.h>
 #include <edgegrasp/io/profiles.h>
 #include <edgegrasp/io/scene_yaml.h>
+#include <edgegrasp/synth/benchmark_set.h>
 
 #include <gtest/gtest.h>
 
@@ -60,7 +61,9 @@ TEST_F(Profiles, EveryShippedGripperCameraAndSceneLoads)
         << e.path();
     ++n;
   }
-  for (const auto& e : fs::directory_iterator(root + "/scenes")) {
+  for (const auto& e : fs::recursive_directory_iterator(root + "/scenes")) {
+    if (e.path().extension() != ".yaml")
+      continue;
     const synth::Scene s = io::loadScene(e.path().string());
     synth::Rendering r;
     std::string error;
@@ -83,6 +86,30 @@ TEST_F(Profiles, EveryShippedGripperCameraAndSceneLoads)
   const CameraIntrinsics one = io::loadCameraProfile(root + "/cameras/kinect_one.yaml");
   EXPECT_EQ(one.width, 512);
   EXPECT_DOUBLE_EQ(one.fx, 365.5);
+}
+
+TEST_F(Profiles, ShippedBenchmarkSetIsWhatTheGeneratorMakes)
+{
+  const auto set = synth::benchmarkSet();
+  ASSERT_EQ(set.size(), 48u);
+  std::size_t files = 0;
+  for (const auto& e :
+       fs::directory_iterator(test::sourceDir() + "/samples/scenes/bench"))
+    files += e.path().extension() == ".yaml";
+  EXPECT_EQ(files, set.size()); // regenerate with edgegrasp_synth --write-benchmark-set
+  for (const auto& ns : set) {
+    SCOPED_TRACE(ns.name);
+    const synth::Scene s =
+        io::loadScene(test::sourceDir() + "/samples/scenes/bench/" + ns.name + ".yaml");
+    ASSERT_EQ(s.objects.size(), ns.scene.objects.size());
+    EXPECT_EQ(s.noise.enabled, ns.scene.noise.enabled);
+    EXPECT_EQ(s.camera.width, ns.scene.camera.width);
+    EXPECT_LT((s.camera_position - ns.scene.camera_position).norm(), 1e-6);
+    for (std::size_t k = 0; k < s.objects.size(); ++k) {
+      EXPECT_LT((s.objects[k].center - ns.scene.objects[k].center).norm(), 1e-6);
+      EXPECT_NEAR(s.objects[k].yaw_rad, ns.scene.objects[k].yaw_rad, 1e-6);
+    }
+  }
 }
 
 TEST_F(Profiles, UnknownKeyIsAnError)

@@ -6,6 +6,8 @@
 #include <edgegrasp/io/config_error.h>
 #include <edgegrasp/io/edge_image.h>
 #include <edgegrasp/io/overlay.h>
+#include <edgegrasp/io/scene_yaml.h>
+#include <edgegrasp/synth/benchmark_set.h>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -29,6 +31,9 @@ struct SceneRow {
   std::string name, category;
   std::size_t objects = 0, grasps = 0, valid = 0, detected = 0, free_detected = 0,
               free_grasps = 0, free_valid = 0;
+  // Synthetic scenes with their YAML beside them: graspable face pairs and those found.
+  bool has_faces = false;
+  std::size_t faces = 0, faces_found = 0, free_faces = 0, free_faces_found = 0;
   PlanTiming timing;
 };
 
@@ -51,10 +56,15 @@ pct(std::size_t a, std::size_t b)
 
 struct Group {
   std::size_t scenes = 0, objects = 0, detected = 0, free_detected = 0, grasps = 0,
-              valid = 0, free_grasps = 0, free_valid = 0;
+              valid = 0, free_grasps = 0, free_valid = 0, faces = 0, faces_found = 0,
+              free_faces = 0, free_faces_found = 0;
   void
   add(const SceneRow& r)
   {
+    faces += r.faces;
+    faces_found += r.faces_found;
+    free_faces += r.free_faces;
+    free_faces_found += r.free_faces_found;
     ++scenes;
     objects += r.objects;
     detected += r.detected;
@@ -81,7 +91,14 @@ struct Group {
             {"unconstrained_grasps", free_grasps},
             {"unconstrained_valid_grasps", free_valid},
             {"unconstrained_precision_pct",
-             free_grasps ? 100.0 * free_valid / free_grasps : 0.0}};
+             free_grasps ? 100.0 * free_valid / free_grasps : 0.0},
+            {"graspable_faces", faces},
+            {"graspable_faces_found", faces_found},
+            {"graspable_face_recall_pct", faces ? 100.0 * faces_found / faces : 0.0},
+            {"unconstrained_graspable_faces", free_faces},
+            {"unconstrained_graspable_faces_found", free_faces_found},
+            {"unconstrained_graspable_face_recall_pct",
+             free_faces ? 100.0 * free_faces_found / free_faces : 0.0}};
   }
 };
 
@@ -210,6 +227,14 @@ runEval(int argc, char** argv)
         SceneRow row;
         row.name = files[k];
         row.category = eval::mosdCategory(files[k]);
+        // Synthetic benchmark scenes are named bench_<index>_<kind>_...
+        const std::string base = fs::path(files[k]).filename().string();
+        if (row.category == "other" && base.rfind("bench_", 0) == 0 &&
+            base.size() > 9) {
+          const std::size_t end = base.find('_', 9);
+          row.category =
+              "synthetic " + base.substr(9, end == std::string::npos ? end : end - 9);
+        }
         row.objects = s.objects.size();
         row.grasps = s.grasps;
         row.valid = s.valid;
@@ -218,6 +243,25 @@ runEval(int argc, char** argv)
         row.free_valid = sf.valid;
         row.free_detected = sf.detected.size();
         row.timing = r.timing;
+        fs::path yaml = fs::path(dataset) / files[k];
+        yaml.replace_extension(".yaml");
+        if (fs::exists(yaml)) {
+          const synth::Scene scene = io::loadScene(yaml.string());
+          auto objectsOf = [](const eval::SceneScore& sc) {
+            std::vector<int> ids;
+            for (const auto& v : sc.verdicts)
+              ids.push_back(v.valid ? v.object[0] : -1);
+            return ids;
+          };
+          const auto pairs = synth::graspableFacePairs(scene, f.labels, gripper);
+          const auto free_pairs = synth::graspableFacePairs(scene, f.labels, free);
+          row.has_faces = true;
+          row.faces = pairs.size();
+          row.faces_found = synth::facePairsFound(scene, pairs, r.grasps, objectsOf(s));
+          row.free_faces = free_pairs.size();
+          row.free_faces_found =
+              synth::facePairsFound(scene, free_pairs, rf.grasps, objectsOf(sf));
+        }
         rows.push_back(row);
         std::vector<bool> valid;
         for (const auto& v : s.verdicts)
@@ -277,6 +321,10 @@ runEval(int argc, char** argv)
                         {"unconstrained_grasps", r.free_grasps},
                         {"unconstrained_valid_grasps", r.free_valid},
                         {"unconstrained_objects_detected", r.free_detected},
+                        {"graspable_faces", r.faces},
+                        {"graspable_faces_found", r.faces_found},
+                        {"unconstrained_graspable_faces", r.free_faces},
+                        {"unconstrained_graspable_faces_found", r.free_faces_found},
                         {"ms", r.timing.total_ms}});
     j["scenes"] = scenes;
 
@@ -299,8 +347,16 @@ runEval(int argc, char** argv)
        << pct(total.free_detected, total.objects) << " (" << total.free_detected << "/"
        << total.objects << ") | " << pct(total.free_valid, total.free_grasps) << " ("
        << total.free_valid << "/" << total.free_grasps << ") | "
-       << double(total.free_grasps) / total.scenes << " |\n\n"
-       << "## By category\n\n| category | scenes | objects | detected (gripper) | "
+       << double(total.free_grasps) / total.scenes << " |\n\n";
+    if (total.faces + total.free_faces > 0)
+      md << "Graspable-face recall (synthetic scenes, pairs of opposite faces that fit "
+            "the "
+            "gripper, found by a valid grasp closing along them): gripper "
+         << pct(total.faces_found, total.faces) << " (" << total.faces_found << "/"
+         << total.faces << "), unconstrained "
+         << pct(total.free_faces_found, total.free_faces) << " ("
+         << total.free_faces_found << "/" << total.free_faces << ").\n\n";
+    md << "## By category\n\n| category | scenes | objects | detected (gripper) | "
           "detected "
           "(unconstrained) | precision (gripper) | precision (unconstrained) | "
           "grasps/scene |\n"

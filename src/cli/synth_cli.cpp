@@ -4,10 +4,12 @@
 #include <edgegrasp/io/config_error.h>
 #include <edgegrasp/io/edge_image.h>
 #include <edgegrasp/io/scene_yaml.h>
+#include <edgegrasp/synth/benchmark_set.h>
 #include <edgegrasp/synth/scene.h>
 
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <iostream>
 
 namespace edgegrasp {
@@ -17,35 +19,71 @@ int
 runSynth(int argc, char** argv)
 {
   CLI::App app{
-      "Render a synthetic table-top scene (YAML) into an organized PCD with mOSD "
-      "labels (0 invalid, 1 table, 20, 30, ... objects)."};
-  std::string scene_path, out_path, gt_path;
+      "Render synthetic table-top scenes (YAML) into organized PCDs with mOSD labels "
+      "(0 invalid, 1 table, 20, 30, ... objects)."};
+  std::vector<std::string> scenes;
+  std::string out_path, gt_path, set_dir;
   int seed = -1;
-  app.add_option("scene", scene_path, "scene description (samples/scenes/*.yaml)")
-      ->required();
-  app.add_option("-o,--output", out_path, "organized PCD to write")->required();
+  app.add_option("scenes", scenes, "scene descriptions (YAML)");
+  app.add_option(
+      "-o,--output", out_path,
+      "PCD to write (one scene), or a folder receiving <name>.pcd and a copy of "
+      "<name>.yaml, the ground truth edgegrasp_eval reads (several scenes)");
   app.add_option("--gt-edges", gt_path,
-                 "also write the ground-truth edge picture (PNG)");
+                 "also write the ground-truth edge picture (one scene)");
   app.add_option("--seed", seed, "override the noise seed")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--write-benchmark-set", set_dir,
+                 "write the synthetic benchmark scene list (YAML) into this folder");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  namespace fs = std::filesystem;
   try {
-    synth::Scene scene = io::loadScene(scene_path);
-    if (seed >= 0)
-      scene.noise.seed = static_cast<std::uint32_t>(seed);
-    synth::Rendering r;
-    std::string error;
-    if (!synth::render(scene, r, error))
-      throw io::InputError(scene_path + ": " + error);
-    io::saveOrganized(r.xyz, &r.labels, out_path);
-    if (!gt_path.empty())
-      io::writePng(io::renderEdgeImage(r.xyz, r.gt_edges, true), gt_path);
-    std::cout << "wrote " << out_path << " (" << r.xyz.width << " x " << r.xyz.height
-              << ", " << scene.objects.size() << " objects)\n";
+    if (!set_dir.empty()) {
+      std::error_code ec;
+      fs::create_directories(set_dir, ec);
+      const auto set = synth::benchmarkSet();
+      for (const auto& ns : set)
+        io::saveScene(ns.scene, (fs::path(set_dir) / (ns.name + ".yaml")).string(),
+                      "edgegrasp synthetic benchmark scene (edgegrasp_synth "
+                      "--write-benchmark-set)");
+      std::cout << "wrote " << set.size() << " scenes to " << set_dir << "\n";
+      if (scenes.empty())
+        return 0;
+    }
+    if (scenes.empty() || out_path.empty())
+      throw io::InputError(
+          "give SCENE.yaml ... and -o OUTPUT (or --write-benchmark-set DIR)");
+    const bool many = scenes.size() > 1 || fs::is_directory(out_path);
+    if (many && !gt_path.empty())
+      throw io::InputError("--gt-edges needs a single scene");
+    if (many) {
+      std::error_code ec;
+      fs::create_directories(out_path, ec);
+    }
+    for (const std::string& scene_path : scenes) {
+      synth::Scene scene = io::loadScene(scene_path);
+      if (seed >= 0)
+        scene.noise.seed = static_cast<std::uint32_t>(seed);
+      synth::Rendering r;
+      std::string error;
+      if (!synth::render(scene, r, error))
+        throw io::InputError(scene_path + ": " + error);
+      const std::string stem = fs::path(scene_path).stem().string();
+      const std::string pcd =
+          many ? (fs::path(out_path) / (stem + ".pcd")).string() : out_path;
+      io::saveOrganized(r.xyz, &r.labels, pcd);
+      if (many)
+        io::saveScene(scene, (fs::path(out_path) / (stem + ".yaml")).string(),
+                      "ground truth of " + stem + ".pcd");
+      if (!gt_path.empty())
+        io::writePng(io::renderEdgeImage(r.xyz, r.gt_edges, true), gt_path);
+      std::cout << "wrote " << pcd << " (" << r.xyz.width << " x " << r.xyz.height
+                << ", " << scene.objects.size() << " objects)\n";
+    }
   } catch (const std::exception& e) {
     std::cerr << "edgegrasp_synth: " << e.what() << "\n";
     return 1;

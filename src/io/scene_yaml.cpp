@@ -1,7 +1,9 @@
+#include <edgegrasp/io/cloud_io.h>
 #include <edgegrasp/io/scene_yaml.h>
 #include <edgegrasp/io/strict_yaml.h>
 
 #include <cmath>
+#include <sstream>
 
 namespace edgegrasp {
 namespace io {
@@ -124,6 +126,51 @@ loadScene(const std::string& path)
   if (!bad.empty())
     throw InputError(path + ": " + bad);
   return s;
+}
+
+void
+saveScene(const synth::Scene& s, const std::string& path, const std::string& comment)
+{
+  std::ostringstream y;
+  y.precision(10);
+  auto v3 = [&](const Eigen::Vector3d& v) {
+    std::ostringstream t;
+    t.precision(10);
+    t << "[" << v.x() << ", " << v.y() << ", " << v.z() << "]";
+    return t.str();
+  };
+  if (!comment.empty())
+    y << "# " << comment << "\n";
+  const CameraIntrinsics& k = s.camera;
+  y << "camera: {width: " << k.width << ", height: " << k.height << ", fx: " << k.fx
+    << ", fy: " << k.fy << ", cx: " << k.cx << ", cy: " << k.cy << "}\n";
+  y << "camera_pose: {position: " << v3(s.camera_position)
+    << ", look_at: " << v3(s.look_at) << "}\n";
+  y << "table: {enabled: " << (s.table ? "true" : "false")
+    << ", height_m: " << s.table_height_m << ", size_m: [" << s.table_size_m.x() << ", "
+    << s.table_size_m.y() << "]}\n";
+  const synth::Noise& n = s.noise;
+  y << "noise: {enabled: " << (n.enabled ? "true" : "false") << ", seed: " << n.seed
+    << ", axial_scale: " << n.axial_scale
+    << ", inverse_depth_step: " << n.inverse_depth_step
+    << ", grazing_limit_deg: " << n.grazing_limit_deg
+    << ", projector_baseline_m: " << n.projector_baseline_m
+    << ", dropout_probability: " << n.dropout_probability << "}\n";
+  y << "objects:\n";
+  for (const synth::Primitive& p : s.objects) {
+    y << "  - {type: ";
+    if (p.type == synth::Primitive::Type::Box)
+      y << "box, center: " << v3(p.center) << ", size: " << v3(p.size)
+        << ", yaw_deg: " << p.yaw_rad * 180.0 / M_PI << "}\n";
+    else if (p.type == synth::Primitive::Type::Cylinder)
+      y << "cylinder, center: " << v3(p.center) << ", radius: " << p.size.x()
+        << ", height: " << p.size.z() << ", yaw_deg: " << p.yaw_rad * 180.0 / M_PI
+        << "}\n";
+    else
+      y << "sphere, center: " << v3(p.center) << ", radius: " << p.size.x()
+        << ", yaw_deg: " << p.yaw_rad * 180.0 / M_PI << "}\n";
+  }
+  writeFileAtomic(path, y.str());
 }
 
 } // namespace io

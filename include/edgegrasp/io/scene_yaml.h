@@ -27,5 +27,11 @@ namespace io {
 synth::Scene
 loadScene(const std::string& path);
 
+/** Write a scene in the format loadScene reads (atomically); loadScene(saveScene(s)) ==
+ * s up to the printed precision (1e-9). */
+void
+saveScene(const synth::Scene& scene, const std::string& path,
+          const std::string& comment);
+
 } // namespace io
 } // namespace edgegrasp

@@ -1,0 +1,50 @@
+/**
+ * \file benchmark_set.h
+ * \brief The synthetic benchmark scenes (samples/scenes/bench) and the graspable face
+ * pairs their geometry defines, for recall of graspable faces.
+ */
+#pragma once
+
+#include <edgegrasp/grasp.h>
+#include <edgegrasp/gripper.h>
+#include <edgegrasp/synth/scene.h>
+
+#include <string>
+#include <vector>
+
+namespace edgegrasp {
+namespace synth {
+
+struct NamedScene {
+  std::string name;
+  Scene scene;
+};
+
+/** Deterministic set: boxes, cylinders, spheres, mixed, stacked and touching objects;
+ * 2, 5, 9 and 16 objects; clean and noisy; Kinect v1 and Kinect One alternating. */
+std::vector<NamedScene>
+benchmarkSet();
+
+/** A pair of opposite faces of one object that a gripper could close on: a box's two
+ * faces normal to its x or y axis, a cylinder's or a sphere's diameter (horizontal). */
+struct FacePair {
+  int object = 0;          ///< mOSD object id (2 = first object)
+  Eigen::Vector3d axis;    ///< closing axis, world frame (unit, horizontal)
+  double separation_m = 0; ///< distance between the faces
+};
+
+/** Face pairs whose separation fits [min_opening_m, maxObjectWidth()] of the gripper
+ * and whose object is visible (at least 200 labelled pixels in `labels`). */
+std::vector<FacePair>
+graspableFacePairs(const Scene& scene, const std::vector<std::uint32_t>& labels,
+                   const GripperProfile& gripper);
+
+/** A face pair counts as found when a grasp on its object closes along its axis (within
+ * 20°) with a width within 1 cm of its separation. Returns how many pairs were found.
+ */
+std::size_t
+facePairsFound(const Scene& scene, const std::vector<FacePair>& pairs,
+               const std::vector<Grasp>& grasps, const std::vector<int>& grasp_objects);
+
+} // namespace synth
+} // namespace edgegrasp
