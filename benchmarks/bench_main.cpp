@@ -6,6 +6,7 @@
 #include <edgegrasp/grasp_planner.h>
 #include <edgegrasp/io/cloud_io.h>
 #include <edgegrasp/io/scene_yaml.h>
+#include <edgegrasp/synth/benchmark_set.h>
 #include <edgegrasp/synth/scene.h>
 
 #include <benchmark/benchmark.h>
@@ -175,6 +176,87 @@ BM_PipelineOurs(benchmark::State& state)
   state.counters["grasps"] = static_cast<double>(r.grasps.size());
 }
 BENCHMARK(BM_PipelineOurs)->Apply(frameArgs)->Unit(benchmark::kMillisecond);
+
+// --- Scaling on generated scenes -------------------------------------------------------
+
+// The README sample scene seen by a camera of `width` x 3/4·width pixels (same field of view).
+const filters::OrganizedXYZ&
+sizedScene(int width)
+{
+  static std::map<int, filters::OrganizedXYZ> cache;
+  auto it = cache.find(width);
+  if (it != cache.end())
+    return it->second;
+  synth::Scene s =
+      io::loadScene(std::string(EDGEGRASP_SOURCE_DIR) + "/samples/scenes/table_mixed.yaml");
+  const double k = width / 640.0;
+  s.camera = CameraIntrinsics{width, width * 3 / 4, 525.0 * k, 525.0 * k, (width - 1) / 2.0,
+                              (width * 3 / 4 - 1) / 2.0};
+  synth::Rendering r;
+  std::string e;
+  synth::render(s, r, e);
+  return cache.emplace(width, r.xyz).first->second;
+}
+
+void
+runPipeline(benchmark::State& state, const filters::OrganizedXYZ& xyz)
+{
+  const GraspPlanner planner(PlannerParams{}, GripperProfile{});
+  PlanResult r;
+  std::string error;
+  double edges = 0, rest = 0;
+  for (auto _ : state) {
+    planner.plan(xyz, nullptr, r, error);
+    edges += r.timing.edges_ms;
+    rest += r.timing.total_ms - r.timing.edges_ms;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["edges_ms"] = edges / n;
+  state.counters["after_edges_ms"] = rest / n;
+  state.counters["pixels"] = static_cast<double>(xyz.size());
+  state.counters["grasps"] = static_cast<double>(r.grasps.size());
+}
+
+void
+BM_PipelineOursImageSize(benchmark::State& state)
+{
+  runPipeline(state, sizedScene(static_cast<int>(state.range(0))));
+}
+BENCHMARK(BM_PipelineOursImageSize)
+    ->Arg(320)
+    ->Arg(640)
+    ->Arg(960)
+    ->Arg(1280)
+    ->Unit(benchmark::kMillisecond);
+
+// Mixed boxes, cylinders and spheres from the synthetic benchmark set (clean, Kinect v1).
+void
+BM_PipelineOursObjectCount(benchmark::State& state)
+{
+  static std::map<int, filters::OrganizedXYZ> cache;
+  const int count = static_cast<int>(state.range(0));
+  if (!cache.count(count))
+    for (const auto& ns : synth::benchmarkSet())
+      if (ns.name.find("_mixed_") != std::string::npos &&
+          ns.name.find("clean") != std::string::npos &&
+          static_cast<int>(ns.scene.objects.size()) == count) {
+        synth::Rendering r;
+        std::string e;
+        synth::render(ns.scene, r, e);
+        cache[count] = r.xyz;
+      }
+  if (!cache.count(count)) {
+    state.SkipWithError("no such scene in the benchmark set");
+    return;
+  }
+  runPipeline(state, cache[count]);
+}
+BENCHMARK(BM_PipelineOursObjectCount)
+    ->Arg(2)
+    ->Arg(5)
+    ->Arg(9)
+    ->Arg(16)
+    ->Unit(benchmark::kMillisecond);
 
 } // namespace
 

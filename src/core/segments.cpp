@@ -27,12 +27,16 @@ traceChains(const std::vector<std::uint32_t>& labels, int w, int h, std::uint32_
             int gap, int min_px)
 {
   const std::size_t n = labels.size();
-  std::vector<std::uint8_t> on(n, 0), seen(n, 0);
+  // The pixels of this type, once; `seen` is a reused buffer cleared only where it was set.
+  thread_local std::vector<std::uint8_t> seen;
+  seen.resize(n, 0);
+  std::vector<std::size_t> pixels;
   for (std::size_t i = 0; i < n; ++i)
-    on[i] = (labels[i] & type) != 0;
+    if (labels[i] & type)
+      pixels.push_back(i);
   auto at = [&](int u, int v) -> bool {
     return u >= 0 && v >= 0 && u < w && v < h &&
-           on[static_cast<std::size_t>(v) * w + u];
+           (labels[static_cast<std::size_t>(v) * w + u] & type);
   };
   auto neighbours = [&](int u, int v) {
     int c = 0;
@@ -75,15 +79,16 @@ traceChains(const std::vector<std::uint32_t>& labels, int w, int h, std::uint32_
       chains.push_back(std::move(chain));
   };
   for (int pass = 0; pass < 2; ++pass)
-    for (int v = 0; v < h; ++v)
-      for (int u = 0; u < w; ++u) {
-        const std::size_t i = static_cast<std::size_t>(v) * w + u;
-        if (!on[i] || seen[i])
-          continue;
-        if (pass == 0 && neighbours(u, v) > 1)
-          continue;
-        walk(u, v);
-      }
+    for (const std::size_t i : pixels) {
+      if (seen[i])
+        continue;
+      const int u = static_cast<int>(i % w), v = static_cast<int>(i / w);
+      if (pass == 0 && neighbours(u, v) > 1)
+        continue;
+      walk(u, v);
+    }
+  for (const std::size_t i : pixels)
+    seen[i] = 0;
   return chains;
 }
 
