@@ -37,7 +37,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using CloudXYZ = pcl::PointCloud<pcl::PointXYZ>;
-using CloudRGBA = pcl::PointCloud<pcl::PointXYZRGBA>;
 
 std::atomic<bool> g_interrupted{false};
 
@@ -53,15 +52,14 @@ onSignal(int)
 // bounded.
 class LatestFrame {
 public:
-  template <typename CloudPtr>
   void
-  push(const CloudPtr& cloud)
+  push(const CloudXYZ::ConstPtr& cloud)
   {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (fresh_)
         ++dropped_;
-      set(cloud);
+      cloud_ = cloud;
       seq_ = captured_++;
       fresh_ = true;
     }
@@ -72,21 +70,17 @@ public:
   bool
   take(filters::OrganizedXYZ& xyz, std::size_t& seq, std::chrono::milliseconds timeout)
   {
-    CloudXYZ::ConstPtr a;
-    CloudRGBA::ConstPtr b;
+    CloudXYZ::ConstPtr cloud;
     {
       std::unique_lock<std::mutex> lock(mutex_);
       if (!cv_.wait_for(lock, timeout, [&] { return fresh_; }))
         return false;
-      a = xyz_;
-      b = rgba_;
+      cloud = cloud_;
       seq = seq_;
       fresh_ = false;
     }
-    if (a)
-      filters::toOrganizedXYZ(*a, xyz);
-    else
-      filters::toOrganizedXYZ(*b, xyz);
+    filters::toOrganizedXYZ(*cloud,
+                            xyz); // outside the lock: the callback never waits on it
     return true;
   }
 
@@ -110,22 +104,9 @@ public:
   }
 
 private:
-  void
-  set(const CloudXYZ::ConstPtr& c)
-  {
-    xyz_ = c;
-    rgba_.reset();
-  }
-  void
-  set(const CloudRGBA::ConstPtr& c)
-  {
-    rgba_ = c;
-    xyz_.reset();
-  }
   mutable std::mutex mutex_;
   std::condition_variable cv_;
-  CloudXYZ::ConstPtr xyz_;
-  CloudRGBA::ConstPtr rgba_;
+  CloudXYZ::ConstPtr cloud_;
   std::size_t captured_ = 0, dropped_ = 0, seq_ = 0;
   bool fresh_ = false;
 };
@@ -320,9 +301,10 @@ runLive(int argc, char** argv)
       }
     }
     else {
-      auto g = std::make_unique<pcl::PCDGrabber<pcl::PointXYZRGBA>>(files, fps, loop);
-      std::function<void(const CloudRGBA::ConstPtr&)> cb =
-          [&slot](const CloudRGBA::ConstPtr& c) {
+      // XYZ only: colour is never used for planning, and frames without it stay quiet.
+      auto g = std::make_unique<pcl::PCDGrabber<pcl::PointXYZ>>(files, fps, loop);
+      std::function<void(const CloudXYZ::ConstPtr&)> cb =
+          [&slot](const CloudXYZ::ConstPtr& c) {
             slot.push(c);
           };
       g->registerCallback(cb);
