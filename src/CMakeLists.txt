@@ -54,4 +54,9 @@ if(EDGEGRASP_KINECT AND EDGEGRASP_BUILD_APPS)
   target_link_libraries(edgegrasp_live_cli PUBLIC edgegrasp_cli PRIVATE CLI11::CLI11 pcl_io
                                               opencv_highgui opencv_imgproc)
   edgegrasp_target_defaults(edgegrasp_live_cli)
+  if(EDGEGRASP_SANITIZE)
+    # PCL's grabber headers pull in the OpenNI 1 SDK header XnCppWrapper.h, whose
+    # DepthMetaData binds misaligned references; that is not our code to fix.
+    target_compile_options(edgegrasp_live_cli PRIVATE -fno-sanitize=alignment)
+  endif()
 endif()
