@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <sys/wait.h>
 
@@ -299,5 +300,36 @@ TEST_F(Cli, EvalReportTotalsMatchItsSceneRows)
                           "report/overlays/table_mixed.png"}) {
     const cv::Mat img = cv::imread(path(png));
     EXPECT_FALSE(img.empty()) << png;
+  }
+}
+
+// The two pictures in the README are what `bash cmake/setup.sh` makes (regenerate them
+// with it after a change that moves edges or grasps): at most 1 % of pixels may differ.
+TEST_F(Cli, ReadmePicturesAreWhatSetupMakes)
+{
+  const std::string src = edgegrasp::test::sourceDir();
+  ASSERT_EQ(run(app("edgegrasp_synth") + " " + src +
+                "/samples/scenes/table_mixed.yaml -o " + path("t.pcd")),
+            0);
+  ASSERT_EQ(run(app("edgegrasp_edges") + " " + path("t.pcd") + " -o " + path("e.pcd") +
+                " --png " + path("edges.png") + " --ticks"),
+            0);
+  ASSERT_EQ(run(app("edgegrasp_pcd") + " " + path("t.pcd") + " -o " + path("g.json") +
+                " --gripper " + src +
+                "/samples/grippers/baxter_parallel.yaml --camera " + src +
+                "/samples/cameras/kinect_v1.yaml --overlay " + path("grasps.png")),
+            0);
+  for (const char* name : {"edges", "grasps"}) {
+    const cv::Mat now = cv::imread(path(std::string(name) + ".png"));
+    const cv::Mat shipped =
+        cv::imread(src + "/samples/pictures/table_mixed_" + std::string(name) + ".png");
+    ASSERT_FALSE(shipped.empty()) << name;
+    ASSERT_EQ(now.size(), shipped.size());
+    cv::Mat diff;
+    cv::absdiff(now, shipped, diff);
+    cv::Mat gray;
+    cv::cvtColor(diff, gray, cv::COLOR_BGR2GRAY);
+    const double changed = cv::countNonZero(gray) / static_cast<double>(gray.total());
+    EXPECT_LE(changed, 0.01) << name << ": " << 100 * changed << " % of pixels differ";
   }
 }
