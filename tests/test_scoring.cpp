@@ -1,0 +1,101 @@
+// METHOD.md's scoring on hand-made label images and grasps.
+#include <edgegrasp/eval/scoring.h>
+
+#include <gtest/gtest.h>
+
+using namespace edgegrasp;
+
+namespace {
+
+// 60 x 40 labels: table (1) everywhere, object 2 (labels 20/21, two parts) in
+// columns 10..24, object 3 (label 30) in columns 35..49, rows 10..29; row 0 invalid.
+class Scoring : public ::testing::Test {
+protected:
+  void
+  SetUp() override
+  {
+    labels_.assign(static_cast<std::size_t>(w_) * h_, 1u);
+    for (int u = 0; u < w_; ++u)
+      labels_[u] = 0;
+    for (int v = 10; v < 30; ++v) {
+      for (int u = 10; u < 25; ++u)
+        labels_[v * w_ + u] = v < 20 ? 20u : 21u;
+      for (int u = 35; u < 50; ++u)
+        labels_[v * w_ + u] = 30u;
+    }
+  }
+  // A grasp whose contacts are vertical segments at columns u0 and u1 (rows 12..27).
+  Grasp
+  grasp(double u0, double u1, double width_m = 0.04) const
+  {
+    Grasp g;
+    g.width_m = width_m;
+    const double us[2] = {u0, u1};
+    for (int k = 0; k < 2; ++k) {
+      g.contacts[k].pixel = Eigen::Vector2d(us[k], 20);
+      g.contacts[k].pixel_segment = Eigen::Vector4d(us[k], 12, us[k], 27);
+    }
+    return g;
+  }
+  const int w_ = 60, h_ = 40;
+  std::vector<std::uint32_t> labels_;
+  GripperProfile gripper_; // 2–7 cm
+};
+
+} // namespace
+
+TEST_F(Scoring, BothContactsOnOneObjectIsValid)
+{
+  const eval::Verdict v = eval::judge(labels_, w_, h_, grasp(10, 24), gripper_);
+  EXPECT_TRUE(v.valid) << v.why;
+  EXPECT_EQ(v.object[0], 2);
+  EXPECT_EQ(v.object[1], 2); // labels 20 and 21 are parts of the same object
+}
+
+TEST_F(Scoring, AContactOnTheTableIsInvalid)
+{
+  const eval::Verdict v = eval::judge(labels_, w_, h_, grasp(5, 24), gripper_);
+  EXPECT_FALSE(v.valid);
+  EXPECT_EQ(v.why, "contact on the table");
+}
+
+TEST_F(Scoring, ContactsOnTwoObjectsAreInvalid)
+{
+  const eval::Verdict v = eval::judge(labels_, w_, h_, grasp(20, 40), gripper_);
+  EXPECT_FALSE(v.valid);
+  EXPECT_EQ(v.why, "contacts on objects 2 and 3");
+}
+
+TEST_F(Scoring, WidthOutsideTheGripperIsInvalid)
+{
+  EXPECT_EQ(eval::judge(labels_, w_, h_, grasp(10, 24, 0.09), gripper_).why,
+            "width outside the gripper range");
+  EXPECT_EQ(eval::judge(labels_, w_, h_, grasp(10, 24, 0.01), gripper_).why,
+            "width outside the gripper range");
+}
+
+TEST_F(Scoring, ObjectWithoutValidGraspCountsAsMissed)
+{
+  const std::vector<Grasp> grasps = {grasp(10, 24), grasp(20, 40), grasp(35, 49, 0.2)};
+  const eval::SceneScore s = eval::scoreScene(labels_, w_, h_, grasps, gripper_);
+  EXPECT_EQ(s.objects, (std::vector<int>{2, 3}));
+  EXPECT_EQ(s.detected, (std::vector<int>{2})); // object 3 only has invalid grasps
+  EXPECT_EQ(s.grasps, 3u);
+  EXPECT_EQ(s.valid, 1u);
+  eval::Totals t;
+  t.add(s);
+  EXPECT_DOUBLE_EQ(t.objectsDetected(), 0.5);
+  EXPECT_DOUBLE_EQ(t.precision(), 1.0 / 3.0);
+  EXPECT_DOUBLE_EQ(t.graspsPerScene(), 3.0);
+}
+
+TEST(ScoringCategories, FollowTheOsdNumbering)
+{
+  EXPECT_EQ(eval::mosdCategory("learn/learn16.pcd"), "boxes");
+  EXPECT_EQ(eval::mosdCategory("learn17.pcd"), "stacked");
+  EXPECT_EQ(eval::mosdCategory("learn32.pcd"), "occluded");
+  EXPECT_EQ(eval::mosdCategory("learn44.pcd"), "cylindric");
+  EXPECT_EQ(eval::mosdCategory("test/test43.pcd"), "mixed");
+  EXPECT_EQ(eval::mosdCategory("test60.pcd"), "complex");
+  EXPECT_EQ(eval::mosdCategory("scene.pcd"), "other");
+}
