@@ -326,7 +326,9 @@ labelEdges(const OrganizedXYZ& xyz, const EdgeParams& p,
   // --- Missing depth: a shadow when a farther surface lies across the gap, else NaN
   // boundary.
   std::vector<std::uint8_t>& shadow_dirs = workspace().shadow_dirs;
-  shadow_dirs.assign(n, 0);
+  if (shadow_dirs.size() !=
+      n) // kept all-zero between calls (reset at the DD pixels below)
+    shadow_dirs.assign(n, 0);
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * w + u;
@@ -392,6 +394,8 @@ labelEdges(const OrganizedXYZ& xyz, const EdgeParams& p,
       }
     labels[i] = withObjectSide(labels[i], su, sv);
   }
+  for (const std::size_t i : dd_px)
+    shadow_dirs[i] = 0;
 
   // --- CD: bend angle between 3D chords of the smoothed surface, away from DD and
   // gaps.
@@ -412,7 +416,14 @@ labelEdges(const OrganizedXYZ& xyz, const EdgeParams& p,
       if (u < r || v < r || u >= w - r || v >= h - r)
         ws.near_smooth[static_cast<std::size_t>(v) * w + u] = 1;
   boxSmooth(z, valid, w, h, r, ws.zs, ws);
-  ws.bend_cos.assign(n, 2.0f);
+  // bend_cos, fine_cos and cand are kept at their defaults between calls: only the
+  // crease candidates are written, and they are reset at the end (saves ~4 MB of memset
+  // a frame).
+  if (ws.bend_cos.size() != n) {
+    ws.bend_cos.assign(n, 2.0f);
+    ws.fine_cos.assign(n, 2.0f);
+    ws.cand.assign(n, 0);
+  }
   ws.bend_dir.resize(n);
   ws.convex.resize(n);
   const int du_dir[4] = {1, 0, 1, 1};
@@ -462,7 +473,8 @@ labelEdges(const OrganizedXYZ& xyz, const EdgeParams& p,
   // for any bend θ < 90°, so a direction below the low threshold is never a crease. Bit
   // k of `hit` marks direction k.
   std::vector<std::uint32_t>& hit = ws.hit;
-  hit.assign(n, 0u);
+  hit.resize(
+      n); // rows s..h-s-1, columns s..w-s-1 are written below and only those are read
   for (int v = s; v < h - s; ++v) {
     const std::size_t row = static_cast<std::size_t>(v) * w;
     for (int k = 0; k < 4; ++k) {
@@ -485,7 +497,8 @@ labelEdges(const OrganizedXYZ& xyz, const EdgeParams& p,
         const float cx = xb[u] - xa[u], cy = yb[u] - ya[u], cz = zb[u] - za[u];
         const float lhs = mx * mx + my * my + mz * mz;
         const float rhs = tan2 * (cx * cx + cy * cy + cz * cz);
-        hr[u] |= lhs >= rhs ? bit : 0u;
+        const std::uint32_t b = lhs >= rhs ? bit : 0u;
+        hr[u] = k == 0 ? b : (hr[u] | b);
       }
     }
   }
@@ -524,7 +537,7 @@ labelEdges(const OrganizedXYZ& xyz, const EdgeParams& p,
   // about as much. Localization uses the finer step s/2, whose response peaks within a
   // pixel.
   const int s_fine = std::max(1, s / 2);
-  ws.fine_cos.assign(n, 2.0f);
+
   for (const std::size_t i : ws.crease_px) {
     const int u = static_cast<int>(i % w), v = static_cast<int>(i / w);
     const float c = ws.bend_cos[i];
@@ -560,7 +573,7 @@ labelEdges(const OrganizedXYZ& xyz, const EdgeParams& p,
     ws.fine_cos[i] = cf <= 1.0f ? cf : c;
   }
   // Non-maximum suppression across the crease, then hysteresis from the strong pixels.
-  ws.cand.assign(n, 0); // 1 weak, 2 strong
+  // cand: 1 weak, 2 strong
   std::vector<std::size_t>& stack = ws.stack;
   stack.clear();
   for (const std::size_t i : ws.crease_px) {
@@ -591,6 +604,12 @@ labelEdges(const OrganizedXYZ& xyz, const EdgeParams& p,
     }
   }
 
+  for (const std::size_t i : ws.crease_px) {
+    ws.bend_cos[i] = 2.0f;
+    ws.fine_cos[i] = 2.0f;
+    ws.cand[i] = 0;
+  }
+
   // --- Clean: drop specks, then erase the border band.
   {
     std::vector<std::size_t>& edge_px = ws.edge_px;
@@ -599,13 +618,16 @@ labelEdges(const OrganizedXYZ& xyz, const EdgeParams& p,
     for (std::size_t i = 0; i < n; ++i)
       if (labels[i] & kinds)
         edge_px.push_back(i);
-    ws.seen.assign(n, 0);
+    if (ws.seen.size() != n) // kept all-zero between calls (reset at edge_px below)
+      ws.seen.assign(n, 0);
     removeSmallComponents(labels, w, h, edge_px, EDGE_DD, p.min_component_px, 1,
                           ws.seen);
     removeSmallComponents(labels, w, h, edge_px, EDGE_CD_CONVEX, p.min_cd_component_px,
                           2, ws.seen);
     removeSmallComponents(labels, w, h, edge_px, EDGE_CD_CONCAVE, p.min_cd_component_px,
                           2, ws.seen);
+    for (const std::size_t i : edge_px)
+      ws.seen[i] = 0;
   }
   if (p.border_px > 0) {
     const int b = std::min(p.border_px, std::max(w, h));
