@@ -177,9 +177,11 @@ BM_PipelineOurs(benchmark::State& state)
 }
 BENCHMARK(BM_PipelineOurs)->Apply(frameArgs)->Unit(benchmark::kMillisecond);
 
-// --- Scaling on generated scenes -------------------------------------------------------
+// --- Scaling on generated scenes
+// -------------------------------------------------------
 
-// The README sample scene seen by a camera of `width` x 3/4·width pixels (same field of view).
+// The README sample scene seen by a camera of `width` x 3/4·width pixels (same field of
+// view).
 const filters::OrganizedXYZ&
 sizedScene(int width)
 {
@@ -187,11 +189,11 @@ sizedScene(int width)
   auto it = cache.find(width);
   if (it != cache.end())
     return it->second;
-  synth::Scene s =
-      io::loadScene(std::string(EDGEGRASP_SOURCE_DIR) + "/samples/scenes/table_mixed.yaml");
+  synth::Scene s = io::loadScene(std::string(EDGEGRASP_SOURCE_DIR) +
+                                 "/samples/scenes/table_mixed.yaml");
   const double k = width / 640.0;
-  s.camera = CameraIntrinsics{width, width * 3 / 4, 525.0 * k, 525.0 * k, (width - 1) / 2.0,
-                              (width * 3 / 4 - 1) / 2.0};
+  s.camera = CameraIntrinsics{width,     width * 3 / 4,     525.0 * k,
+                              525.0 * k, (width - 1) / 2.0, (width * 3 / 4 - 1) / 2.0};
   synth::Rendering r;
   std::string e;
   synth::render(s, r, e);
@@ -229,7 +231,8 @@ BENCHMARK(BM_PipelineOursImageSize)
     ->Arg(1280)
     ->Unit(benchmark::kMillisecond);
 
-// Mixed boxes, cylinders and spheres from the synthetic benchmark set (clean, Kinect v1).
+// Mixed boxes, cylinders and spheres from the synthetic benchmark set (clean, Kinect
+// v1).
 void
 BM_PipelineOursObjectCount(benchmark::State& state)
 {

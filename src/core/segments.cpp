@@ -27,7 +27,8 @@ traceChains(const std::vector<std::uint32_t>& labels, int w, int h, std::uint32_
             int gap, int min_px)
 {
   const std::size_t n = labels.size();
-  // The pixels of this type, once; `seen` is a reused buffer cleared only where it was set.
+  // The pixels of this type, once; `seen` is a reused buffer cleared only where it was
+  // set.
   thread_local std::vector<std::uint8_t> seen;
   seen.resize(n, 0);
   std::vector<std::size_t> pixels;
