@@ -1,6 +1,7 @@
 // The command-line programs, run as a user would: exit codes, one-line errors, no
 // partial output, JSON that follows the documented schema, batch folders with a bad
 // file.
+#include "process_fixture.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>
@@ -19,53 +20,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string
-app(const std::string& name)
-{
-  return std::string(EDGEGRASP_BINARY_DIR) + "/apps/" + name;
-}
+using edgegrasp::test::app;
+using edgegrasp::test::slurp;
 
-std::string
-slurp(const std::string& path)
-{
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-class Cli : public ::testing::Test {
+class Cli : public edgegrasp::test::ProcessTest {
 protected:
-  void
-  SetUp() override
-  {
-    dir_ = fs::temp_directory_path() /
-           ("edgegrasp_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void
-  TearDown() override
-  {
-    fs::remove_all(dir_);
-  }
-  // Runs a command; returns its exit code, keeps stderr in err_.
-  int
-  run(const std::string& cmd)
-  {
-    const std::string err = (dir_ / "stderr.txt").string();
-    const int rc = std::system(
-        (cmd + " > " + (dir_ / "stdout.txt").string() + " 2> " + err).c_str());
-    err_ = slurp(err);
-    out_ = slurp((dir_ / "stdout.txt").string());
-    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  }
-  std::string
-  path(const std::string& name) const
-  {
-    return (dir_ / name).string();
-  }
   std::string
   sample(const std::string& name = "box_top")
   {
@@ -83,8 +42,6 @@ protected:
     EXPECT_EQ(std::count(err_.begin(), err_.end(), '\n'), 1) << err_;
     EXPECT_NE(err_.find(needle), std::string::npos) << err_;
   }
-  fs::path dir_;
-  std::string err_, out_;
 };
 
 void

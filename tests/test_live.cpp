@@ -1,5 +1,6 @@
 // The live capture app, driven through PCL's PCDGrabber with recorded and generated
 // frames (the same callback as the camera), plus the no-device and hardware paths.
+#include "process_fixture.h"
 #include "test_util.h"
 
 #include <edgegrasp/io/cloud_io.h>
@@ -21,50 +22,11 @@ using nlohmann::json;
 
 namespace {
 
-std::string
-app(const std::string& name)
-{
-  return std::string(EDGEGRASP_BINARY_DIR) + "/apps/" + name;
-}
+using edgegrasp::test::app;
+using edgegrasp::test::slurp;
 
-std::string
-slurp(const std::string& path)
-{
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-class Live : public ::testing::Test {
+class Live : public edgegrasp::test::ProcessTest {
 protected:
-  void
-  SetUp() override
-  {
-    dir_ = fs::temp_directory_path() /
-           ("edgegrasp_live_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void
-  TearDown() override
-  {
-    fs::remove_all(dir_);
-  }
-  int
-  run(const std::string& cmd)
-  {
-    const int rc = std::system(
-        (cmd + " > " + path("stdout.txt") + " 2> " + path("stderr.txt")).c_str());
-    err_ = slurp(path("stderr.txt"));
-    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  }
-  std::string
-  path(const std::string& name) const
-  {
-    return (dir_ / name).string();
-  }
   // JSON lines of a headless run; the last one is the summary.
   std::vector<json>
   lines(const std::string& file)
@@ -127,8 +89,6 @@ protected:
     }
     EXPECT_GT(compared, 0u);
   }
-  fs::path dir_;
-  std::string err_;
 };
 
 } // namespace

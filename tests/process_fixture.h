@@ -1,0 +1,71 @@
+// A gtest fixture for tests that run the project's programs: a scratch folder per test,
+// the path of a built program, and run() keeping the exit code, stdout and stderr.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace edgegrasp {
+namespace test {
+
+inline std::string
+app(const std::string& name)
+{
+  return std::string(EDGEGRASP_BINARY_DIR) + "/apps/" + name;
+}
+
+inline std::string
+slurp(const std::string& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class ProcessTest : public ::testing::Test {
+protected:
+  void
+  SetUp() override
+  {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("edgegrasp_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void
+  TearDown() override
+  {
+    std::filesystem::remove_all(dir_);
+  }
+  /** Runs a shell command; returns its exit code and keeps stdout in out_, stderr in
+   * err_. */
+  int
+  run(const std::string& cmd)
+  {
+    const int rc = std::system(
+        (cmd + " > " + path("stdout.txt") + " 2> " + path("stderr.txt")).c_str());
+    out_ = slurp(path("stdout.txt"));
+    err_ = slurp(path("stderr.txt"));
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  }
+  std::string
+  path(const std::string& name) const
+  {
+    return (dir_ / name).string();
+  }
+  std::filesystem::path dir_;
+  std::string out_, err_;
+};
+
+} // namespace test
+} // namespace edgegrasp
