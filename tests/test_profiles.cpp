@@ -61,13 +61,18 @@ TEST_F(Profiles, EveryShippedGripperCameraAndSceneLoads)
         << e.path();
     ++n;
   }
+  // Every scene loads; the hand-written ones also render (the 48 benchmark scenes are
+  // rendered by the benchmark and compared with their generator below).
   for (const auto& e : fs::recursive_directory_iterator(root + "/scenes")) {
     if (e.path().extension() != ".yaml")
       continue;
     const synth::Scene s = io::loadScene(e.path().string());
-    synth::Rendering r;
-    std::string error;
-    EXPECT_TRUE(synth::render(s, r, error)) << e.path() << ": " << error;
+    EXPECT_TRUE(s.validate().empty()) << e.path();
+    if (e.path().parent_path() == fs::path(root + "/scenes")) {
+      synth::Rendering r;
+      std::string error;
+      EXPECT_TRUE(synth::render(s, r, error)) << e.path() << ": " << error;
+    }
     ++n;
   }
   EXPECT_GE(n, 8);
