@@ -34,7 +34,7 @@ if(EDGEGRASP_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 if(EDGEGRASP_BUILD_BENCHMARKS)
-  add_subdirectory(benchmarks)
+  add_subdirectory(tests/benchmarks)
 endif()
 
 # --- install + package config ---------------------------------------------------------
