@@ -7,9 +7,8 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
-PACKAGES=(cmake g++ make git pkg-config libpcl-dev libopencv-dev libeigen3-dev libyaml-cpp-dev
-          nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
-          clang-format-14 libopenni2-dev)
+# The Debian 12 packages, one a line (shared with .ci/run).
+mapfile -t PACKAGES < cmake/debian-packages.txt
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

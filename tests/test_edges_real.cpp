@@ -2,6 +2,7 @@
 // golden regressions on two stored clouds.
 #include "test_util.h"
 
+#include <edgegrasp/eval/scoring.h>
 #include <edgegrasp/filters/edge_label.h>
 #include <edgegrasp/filters/edge_params.h>
 #include <edgegrasp/io/cloud_io.h>
@@ -35,7 +36,7 @@ silhouetteStats(const io::Frame& f, const std::vector<std::uint32_t>& det)
   SilhouetteStats s;
   const int w = f.xyz.width, h = f.xyz.height;
   auto obj = [&](int u, int v) {
-    return test::objectOf(f.labels[static_cast<std::size_t>(v) * w + u]);
+    return eval::objectId(f.labels[static_cast<std::size_t>(v) * w + u]);
   };
   const int du4[4] = {1, 0, -1, 0}, dv4[4] = {0, 1, 0, -1};
   for (int v = 8; v < h - 8; ++v)

@@ -41,17 +41,6 @@ mosdFiles()
   return out;
 }
 
-/** Object id of an mOSD label: 0 invalid, 1 table, k >= 2 object. */
-inline int
-objectOf(std::uint32_t label)
-{
-  if (label == 0)
-    return 0;
-  if (label < 10)
-    return 1;
-  return static_cast<int>(label / 10);
-}
-
 /** A box resting on the table, seen obliquely (0.9 m away) or from nearly above. */
 inline synth::Scene
 boxScene(bool oblique, double width_x = 0.06, double yaw_deg = 20.0)

@@ -281,7 +281,7 @@ runLive(int argc, char** argv)
     if (!replay.empty() && files.empty())
       throw io::InputError("--replay: no .pcd files found");
     for (const std::string& f : files)
-      io::loadFrame(f); // bad frames are reported up front, by name, not mid-stream
+      io::checkPcdFile(f); // bad frames are reported up front, by name, not mid-stream
     LatestFrame slot;
     std::unique_ptr<pcl::Grabber> grabber;
     if (use_device) {

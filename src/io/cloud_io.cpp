@@ -33,6 +33,47 @@ fieldIndex(const pcl::PCLPointCloud2& c, const std::string& name)
   return -1;
 }
 
+} // namespace
+
+std::string
+tempPathFor(const std::string& path)
+{
+  const fs::path p(path);
+  const std::string name = "." + p.stem().string() + ".tmp" +
+                           std::to_string(::getpid()) + p.extension().string();
+  return (p.parent_path() / name).string();
+}
+
+void
+commitTemp(const std::string& tmp, const std::string& path)
+{
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw InputError(path + ": cannot write file (" + ec.message() + ")");
+  }
+}
+
+void
+writeFileAtomic(const std::string& path, const std::string& content)
+{
+  const std::string tmp = tempPathFor(path);
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out)
+      throw InputError(path + ": cannot write file (folder missing or not writable)");
+    out << content;
+    out.flush();
+    if (!out) {
+      out.close();
+      std::remove(tmp.c_str());
+      throw InputError(path + ": write failed (disk full?)");
+    }
+  }
+  commitTemp(tmp, path);
+}
+
 // PCL's PCDReader trusts the header: on a garbage or truncated file it can read past
 // the buffer and crash. Check the header and the body size here first, and say what is
 // wrong.
@@ -84,6 +125,10 @@ checkPcdFile(const std::string& path)
     throw InputError(path +
                      ": PCD header WIDTH, HEIGHT, SIZE or COUNT is not a number");
   }
+  if (height < 2)
+    throw InputError(path + ": cloud is not organized (HEIGHT " +
+                     std::to_string(height) + ", WIDTH " + std::to_string(width) +
+                     "); edgegrasp needs an organized depth frame");
   if (!h["POINTS"].empty() && h["POINTS"][0] != std::to_string(width * height))
     throw InputError(path + ": PCD header POINTS is not WIDTH x HEIGHT");
   const std::string data = h["DATA"][0];
@@ -108,47 +153,6 @@ checkPcdFile(const std::string& path)
     throw InputError(path +
                      ": PCD DATA must be ascii, binary or binary_compressed, got '" +
                      data + "'");
-}
-
-} // namespace
-
-std::string
-tempPathFor(const std::string& path)
-{
-  const fs::path p(path);
-  const std::string name = "." + p.stem().string() + ".tmp" +
-                           std::to_string(::getpid()) + p.extension().string();
-  return (p.parent_path() / name).string();
-}
-
-void
-commitTemp(const std::string& tmp, const std::string& path)
-{
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw InputError(path + ": cannot write file (" + ec.message() + ")");
-  }
-}
-
-void
-writeFileAtomic(const std::string& path, const std::string& content)
-{
-  const std::string tmp = tempPathFor(path);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out)
-      throw InputError(path + ": cannot write file (folder missing or not writable)");
-    out << content;
-    out.flush();
-    if (!out) {
-      out.close();
-      std::remove(tmp.c_str());
-      throw InputError(path + ": write failed (disk full?)");
-    }
-  }
-  commitTemp(tmp, path);
 }
 
 Frame
@@ -188,10 +192,6 @@ loadFrame(const std::string& path)
     if (k < 0 || c.fields[k].datatype != pcl::PCLPointField::FLOAT32)
       throw InputError(path + ": field '" + axis + "' missing or not float32");
   }
-  if (c.height < 2)
-    throw InputError(path + ": cloud is not organized (HEIGHT " +
-                     std::to_string(c.height) + ", WIDTH " + std::to_string(c.width) +
-                     "); edgegrasp needs an organized depth frame");
   if (static_cast<std::size_t>(c.row_step) * c.height > c.data.size() ||
       static_cast<std::size_t>(c.point_step) * c.width > c.row_step)
     throw InputError(path +

@@ -41,6 +41,12 @@ struct Frame {
 Frame
 loadFrame(const std::string& path);
 
+/** Check a PCD file's header and body size without reading the points (PCL's reader
+ * trusts the header and can crash on garbage). Throws InputError naming the file and
+ * the problem. */
+void
+checkPcdFile(const std::string& path);
+
 /** Write `frame.blob` plus a uint32 field `edge_label` as binary PCD, atomically. */
 void
 saveWithEdgeLabels(const Frame& frame, const std::vector<std::uint32_t>& edge_labels,
