@@ -43,6 +43,25 @@ add_library(edgegrasp_cli STATIC
 target_link_libraries(edgegrasp_cli PUBLIC edgegrasp_io PRIVATE CLI11::CLI11 opencv_imgproc)
 edgegrasp_target_defaults(edgegrasp_cli)
 
+# Grasp simulator on MuJoCo 2.2 (optional): worlds from scenes, trials, experiments.
+if(EDGEGRASP_SIM)
+  find_package(Threads REQUIRED)
+  add_library(edgegrasp_simulator STATIC
+    sim/physics_yaml.cpp
+    sim/world.cpp
+    sim/experiment.cpp
+    sim/report.cpp)
+  target_link_libraries(edgegrasp_simulator PUBLIC edgegrasp_io
+                                      PRIVATE mujoco::mujoco opencv_imgproc Threads::Threads)
+  edgegrasp_target_defaults(edgegrasp_simulator)
+  if(EDGEGRASP_BUILD_APPS)
+    add_library(edgegrasp_sim_cli STATIC cli/sim_cli.cpp)
+    target_link_libraries(edgegrasp_sim_cli PUBLIC edgegrasp_cli edgegrasp_simulator
+                                            PRIVATE CLI11::CLI11)
+    edgegrasp_target_defaults(edgegrasp_sim_cli)
+  endif()
+endif()
+
 install(TARGETS edgegrasp_core edgegrasp_io EXPORT edgegraspTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

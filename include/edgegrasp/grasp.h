@@ -93,6 +93,11 @@ struct Grasp {
   /** Distance between the contact points (object width at the grasp), metres. */
   double width_m = 0;
   Eigen::Vector3d pregrasp_position = Eigen::Vector3d::Zero();
+  /** Jaw opening for the pre-grasp pose and the approach (m): the widest opening up to
+   * max_opening_m at which the opened fingers and the palm, swept from the pre-grasp
+   * pose to the grasp pose, clear the observed points; at least width_m + 2·clearance.
+   */
+  double pregrasp_opening_m = 0;
   std::array<Contact, 2> contacts;
   /** Raw measurements behind the terms. */
   double plane_rms_m = 0;

@@ -78,6 +78,8 @@ struct PlannerParams {
   double collision_margin_m = 0.003;
   /** This many observed points inside a box make a collision. */
   int min_collision_points = 3;
+  /** The pre-grasp opening is searched from max_opening_m down in these steps (m). */
+  double pregrasp_opening_step_m = 0.0025;
 
   // --- ranking (step 12)
   struct Weights {

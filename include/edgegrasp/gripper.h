@@ -32,6 +32,9 @@ struct GripperProfile {
   double friction_coefficient = 0.5;
   /** Pre-grasp stand-off along −approach from the grasp position (m). */
   double pregrasp_backoff_m = 0.10;
+  /** Normal force each pad applies when closed on an object (N); the closing drive is
+   * force-limited to it (used by the simulator and written to the output). */
+  double grip_force_n = 20.0;
 
   /** Widest object the jaws close around: max opening less the clearance on both sides.
    */

@@ -298,24 +298,27 @@ pointsInBox(const OrganizedXYZ& xyz, const CameraIntrinsics& k,
   return count;
 }
 
-// Finger boxes at the final pose and the palm behind them, against observed points.
-// Points hidden behind observed surfaces cannot be checked from one view; this is what
-// a single depth frame can tell.
+// Finger boxes at the final pose and the palm behind them, against observed points,
+// with the jaws at `opening` (m) and every box stretched `sweep_m` back along the
+// approach (the volume it passes through from the pre-grasp pose). Points hidden behind
+// observed surfaces cannot be checked from one view; this is what a single depth frame
+// can tell.
 bool
 collides(const OrganizedXYZ& xyz, const CameraIntrinsics& k, const Grasp& g,
-         const GripperProfile& gr, const PlannerParams& p)
+         const GripperProfile& gr, const PlannerParams& p, double opening,
+         double sweep_m)
 {
   Eigen::Matrix3d R;
   R.col(0) = g.third;
   R.col(1) = g.closing;
   R.col(2) = g.approach;
   const double m = p.collision_margin_m;
-  const double half_open = 0.5 * g.width_m + gr.clearance_m;
+  const double half_open = 0.5 * opening;
   const double z_tip = gr.finger_insertion_m,
-               z_back = gr.finger_insertion_m - gr.finger_length_m;
+               z_back = gr.finger_insertion_m - gr.finger_length_m - sweep_m;
   const Eigen::Vector3d finger_half(0.5 * gr.finger_width_m - m,
                                     0.5 * gr.finger_thickness_m - m,
-                                    0.5 * gr.finger_length_m - m);
+                                    0.5 * (z_tip - z_back) - m);
   for (int s = -1; s <= 1; s += 2) {
     const Eigen::Vector3d c(0, s * (half_open + 0.5 * gr.finger_thickness_m),
                             0.5 * (z_tip + z_back));
@@ -323,10 +326,14 @@ collides(const OrganizedXYZ& xyz, const CameraIntrinsics& k, const Grasp& g,
         p.min_collision_points)
       return true;
   }
-  const Eigen::Vector3d palm_c(0, 0, z_back - 0.5 * gr.palm_thickness_m);
+  if (gr.palm_thickness_m <= 0)
+    return false;
+  const double palm_front = gr.finger_insertion_m - gr.finger_length_m;
+  const double palm_back = palm_front - gr.palm_thickness_m - sweep_m;
+  const Eigen::Vector3d palm_c(0, 0, 0.5 * (palm_front + palm_back));
   const Eigen::Vector3d palm_half(0.5 * gr.finger_width_m - m,
                                   half_open + gr.finger_thickness_m - m,
-                                  0.5 * gr.palm_thickness_m - m);
+                                  0.5 * (palm_front - palm_back) - m);
   return pointsInBox(xyz, k, R, g.position, palm_c, palm_half,
                      p.min_collision_points) >= p.min_collision_points;
 }
@@ -391,6 +398,8 @@ GripperProfile::validate() const
       << friction_coefficient;
   if (e.str().empty() && !(pregrasp_backoff_m >= 0 && pregrasp_backoff_m < 2))
     e << "gripper pregrasp_backoff_m must be in [0, 2) m, got " << pregrasp_backoff_m;
+  if (e.str().empty() && !(grip_force_n > 0 && std::isfinite(grip_force_n)))
+    e << "gripper grip_force_n must be a finite force > 0 N, got " << grip_force_n;
   return e.str();
 }
 
@@ -454,6 +463,8 @@ PlannerParams::validate() const
     return bad("interior_step_px", "in [1, 50] px");
   if (!(collision_margin_m >= 0) || min_collision_points < 1)
     return bad("collision_margin_m/min_collision_points", ">= 0 m / >= 1");
+  if (!(pregrasp_opening_step_m >= 1e-4 && pregrasp_opening_step_m <= 0.1))
+    return bad("pregrasp_opening_step_m", "in [0.0001, 0.1] m");
   const Weights& w = weights;
   if (w.plane_fit < 0 || w.segment_length < 0 || w.overlap < 0 ||
       w.friction_margin < 0 || w.width_margin < 0 || w.approach_angle < 0 ||
@@ -775,9 +786,20 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
       ct.segment_id = s.id;
       g.segment_length_m[k] = segmentLength3d(xyz, s);
     }
-    if (collides(xyz, out.camera, g, gripper_, p))
+    const double tight =
+        std::min(gripper_.max_opening_m, width + 2 * gripper_.clearance_m);
+    if (collides(xyz, out.camera, g, gripper_, p, tight, 0.0))
       continue;
     ++st.pass_collision;
+    // Pre-grasp opening: as wide as the jaws go while the opened fingers and the palm,
+    // on their way in from the pre-grasp pose, clear every observed point; a jaw opened
+    // only to the contact width plus clearance turns small pose errors into pushes.
+    g.pregrasp_opening_m = tight;
+    for (double o = gripper_.max_opening_m; o > tight; o -= p.pregrasp_opening_step_m)
+      if (!collides(xyz, out.camera, g, gripper_, p, o, gripper_.pregrasp_backoff_m)) {
+        g.pregrasp_opening_m = o;
+        break;
+      }
     g.plane_rms_m = rms;
     g.plane_inlier_ratio = ratio;
     g.friction_angle_deg = c.worst_angle_deg;

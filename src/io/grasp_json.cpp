@@ -40,6 +40,7 @@ graspToJson(const Grasp& g, int rank)
   j["third"] = arr(g.third);
   j["width_m"] = g.width_m;
   j["pregrasp_position"] = arr(g.pregrasp_position);
+  j["pregrasp_opening_m"] = g.pregrasp_opening_m;
   nlohmann::json contacts = nlohmann::json::array();
   for (const Contact& c : g.contacts)
     contacts.push_back({{"point", arr(c.point)},
@@ -71,7 +72,8 @@ planToJson(const PlanResult& r, const GripperProfile& gripper, const std::string
   j["gripper"] = {{"name", gripper.name},
                   {"min_opening_m", gripper.min_opening_m},
                   {"max_opening_m", gripper.max_opening_m},
-                  {"friction_coefficient", gripper.friction_coefficient}};
+                  {"friction_coefficient", gripper.friction_coefficient},
+                  {"grip_force_n", gripper.grip_force_n}};
   nlohmann::json gs = nlohmann::json::array();
   for (std::size_t k = 0; k < r.grasps.size(); ++k) {
     if (top > 0 && static_cast<int>(k) >= top)

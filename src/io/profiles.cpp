@@ -26,6 +26,7 @@ loadGripperProfile(const std::string& path)
   g.friction_coefficient =
       m.number("friction_coefficient", 0.01, 5, &d.friction_coefficient);
   g.pregrasp_backoff_m = m.number("pregrasp_backoff_m", 0, 1, &d.pregrasp_backoff_m);
+  g.grip_force_n = m.number("grip_force_n", 0.1, 1000, &d.grip_force_n);
   m.done();
   const std::string bad = g.validate();
   if (!bad.empty())

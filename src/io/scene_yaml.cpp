@@ -118,6 +118,8 @@ loadScene(const std::string& path)
     else
       throw InputError(o.where("type") + ": expected box, cylinder or sphere, got '" +
                        type + "'");
+    const double no_mass = 0.0;
+    p.mass_kg = o.number("mass_kg", 1e-3, 100, &no_mass);
     o.done();
     s.objects.push_back(p);
   }
@@ -158,17 +160,21 @@ saveScene(const synth::Scene& s, const std::string& path, const std::string& com
     << ", dropout_probability: " << n.dropout_probability << "}\n";
   y << "objects:\n";
   for (const synth::Primitive& p : s.objects) {
+    std::ostringstream mass;
+    mass.precision(10);
+    if (p.mass_kg > 0)
+      mass << ", mass_kg: " << p.mass_kg;
     y << "  - {type: ";
     if (p.type == synth::Primitive::Type::Box)
       y << "box, center: " << v3(p.center) << ", size: " << v3(p.size)
-        << ", yaw_deg: " << p.yaw_rad * 180.0 / M_PI << "}\n";
+        << ", yaw_deg: " << p.yaw_rad * 180.0 / M_PI << mass.str() << "}\n";
     else if (p.type == synth::Primitive::Type::Cylinder)
       y << "cylinder, center: " << v3(p.center) << ", radius: " << p.size.x()
         << ", height: " << p.size.z() << ", yaw_deg: " << p.yaw_rad * 180.0 / M_PI
-        << "}\n";
+        << mass.str() << "}\n";
     else
       y << "sphere, center: " << v3(p.center) << ", radius: " << p.size.x()
-        << ", yaw_deg: " << p.yaw_rad * 180.0 / M_PI << "}\n";
+        << ", yaw_deg: " << p.yaw_rad * 180.0 / M_PI << mass.str() << "}\n";
   }
   writeFileAtomic(path, y.str());
 }

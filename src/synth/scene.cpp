@@ -203,6 +203,22 @@ cameraRotation(const Scene& s)
 bool
 render(const Scene& s, Rendering& out, std::string& error)
 {
+  return renderWith(
+      s,
+      [&s](const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+        const Hit h = castRay(s, o, d, 1e-6);
+        RayHit r;
+        r.t = h.t;
+        r.surface = h.surface;
+        r.normal = h.normal;
+        return r;
+      },
+      out, error);
+}
+
+bool
+renderWith(const Scene& s, const RayCaster& cast, Rendering& out, std::string& error)
+{
   error = s.validate();
   if (!error.empty())
     return false;
@@ -227,7 +243,7 @@ render(const Scene& s, Rendering& out, std::string& error)
       const std::size_t i = static_cast<std::size_t>(v) * w + u;
       const Eigen::Vector3d ray_c((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);
       const Eigen::Vector3d d = r * ray_c;
-      const Hit hit = castRay(s, s.camera_position, d, 1e-6);
+      const RayHit hit = cast(s.camera_position, d);
       // Random draws happen for every pixel so that noise is a pure function of the
       // seed.
       const double g = gauss(rng), drop = uni(rng);
@@ -246,7 +262,7 @@ render(const Scene& s, Rendering& out, std::string& error)
         if (!missing && s.noise.projector_baseline_m > 0) {
           const Eigen::Vector3d to_p = p - projector;
           const double len = to_p.norm();
-          const Hit blocker = castRay(s, projector, to_p / len, 1e-6);
+          const RayHit blocker = cast(projector, to_p / len);
           if (blocker.t < len - 1e-4)
             missing = true;
         }

@@ -21,6 +21,9 @@ runPcd(int argc, char** argv);
 /** edgegrasp_eval DATASET_DIR -o REPORT_DIR [--gripper FILE] */
 int
 runEval(int argc, char** argv);
+/** edgegrasp_sim SCENES... -o DIR [--gripper FILE] [--physics FILE] [--modes ...] */
+int
+runSim(int argc, char** argv);
 /** edgegrasp_live (--replay DIR | --device ID) ... */
 int
 runLive(int argc, char** argv);

@@ -11,6 +11,8 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -29,6 +31,9 @@ struct Primitive {
   Eigen::Vector3d size = Eigen::Vector3d(0.05, 0.05, 0.05);
   /** Rotation about the world z axis (rad). */
   double yaw_rad = 0.0;
+  /** Mass for physics simulation (kg); 0 = from the physics profile's density for the
+   * kind. The renderer ignores it. */
+  double mass_kg = 0.0;
 };
 
 /** Kinect-like degradations, all seeded; off by default. */
@@ -84,6 +89,28 @@ struct Rendering {
 /** Camera pose: rotation camera→world (columns: optical x, y, z) for this scene. */
 Eigen::Matrix3d
 cameraRotation(const Scene& scene);
+
+/** The first surface a ray meets. */
+struct RayHit {
+  /** Ray parameter of the hit, in units of the direction's length; +inf = no hit. */
+  double t = std::numeric_limits<double>::infinity();
+  /** 8·(primitive index) + face as in Rendering::surface (table 0); −1 = no hit. */
+  int surface = -1;
+  /** Outward unit surface normal at the hit, world frame. */
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+};
+
+/** Casts a world-frame ray (origin, direction not necessarily unit). */
+using RayCaster =
+    std::function<RayHit(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir)>;
+
+/** Render with any geometry behind `cast` (the physics simulator's, for instance):
+ * camera, camera pose and noise come from `view`, whose objects are only validated.
+ * Labels follow the surface ids (0 → table, 8k + f → object k). Same noise as render().
+ */
+bool
+renderWith(const Scene& view, const RayCaster& cast, Rendering& out,
+           std::string& error);
 
 /** Ray-cast the scene. False + error when the scene is invalid. Deterministic for a
  * seed. */
