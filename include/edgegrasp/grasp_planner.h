@@ -59,7 +59,7 @@ struct PlannerParams {
   /** Mixed-pixel fix: search this far along the normal into the object (px). */
   int mixed_pixel_search_px = 5;
   /** Then step this many pixels further onto the object surface. */
-  int contact_inset_px = 1;
+  int contact_inset_px = 0;
   /** At least this fraction of a contact region's samples must give a valid 3D point.
    */
   float min_contact_valid_ratio = 0.5f;
@@ -80,6 +80,12 @@ struct PlannerParams {
   int min_collision_points = 3;
   /** The pre-grasp opening is searched from max_opening_m down in these steps (m). */
   double pregrasp_opening_step_m = 0.0025;
+  /** Finger insertion is searched from finger_length_m − insertion_palm_standoff_m
+   * down to the profile's finger_insertion_m in these steps (m); 0 keeps the profile's
+   * insertion. */
+  double insertion_step_m = 0.005;
+  /** The palm stays at least this far in front of the contacts (m). */
+  double insertion_palm_standoff_m = 0.01;
 
   // --- ranking (step 12)
   struct Weights {

@@ -36,12 +36,14 @@ struct GripperProfile {
    * force-limited to it (used by the simulator and written to the output). */
   double grip_force_n = 20.0;
 
-  /** Widest object the jaws close around: max opening less the clearance on both sides.
-   */
+  /** Widest object the jaws close around: the full opening less one clearance (half on
+   * each side). The rest of the clearance belongs to the pre-grasp opening, not to the
+   * object width. Measured in simulation (README): widths within 5 mm of the full
+   * opening held in 62 % of trials, 7–8 cm with an 8.5 cm gripper in 91 %. */
   double
   maxObjectWidth() const
   {
-    return max_opening_m - 2.0 * clearance_m;
+    return max_opening_m - clearance_m;
   }
 
   /** Empty when valid, otherwise one sentence naming the bad field. */

@@ -123,6 +123,9 @@ runSim(int argc, char** argv)
   app.add_option("--threads", opt.threads, "worker threads")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
+  app.add_flag("--fixed-insertion", opt.fixed_insertion,
+               "insert the fingers only the profile's finger_insertion_m, not the "
+               "grasp's planned insertion_m");
   app.add_flag("--no-overlays", no_overlays, "write no overlay pictures");
   try {
     app.parse(argc, argv);

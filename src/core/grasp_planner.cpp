@@ -306,7 +306,7 @@ pointsInBox(const OrganizedXYZ& xyz, const CameraIntrinsics& k,
 bool
 collides(const OrganizedXYZ& xyz, const CameraIntrinsics& k, const Grasp& g,
          const GripperProfile& gr, const PlannerParams& p, double opening,
-         double sweep_m)
+         double sweep_m, double insertion_m)
 {
   Eigen::Matrix3d R;
   R.col(0) = g.third;
@@ -314,8 +314,7 @@ collides(const OrganizedXYZ& xyz, const CameraIntrinsics& k, const Grasp& g,
   R.col(2) = g.approach;
   const double m = p.collision_margin_m;
   const double half_open = 0.5 * opening;
-  const double z_tip = gr.finger_insertion_m,
-               z_back = gr.finger_insertion_m - gr.finger_length_m - sweep_m;
+  const double z_tip = insertion_m, z_back = insertion_m - gr.finger_length_m - sweep_m;
   const Eigen::Vector3d finger_half(0.5 * gr.finger_width_m - m,
                                     0.5 * gr.finger_thickness_m - m,
                                     0.5 * (z_tip - z_back) - m);
@@ -328,7 +327,7 @@ collides(const OrganizedXYZ& xyz, const CameraIntrinsics& k, const Grasp& g,
   }
   if (gr.palm_thickness_m <= 0)
     return false;
-  const double palm_front = gr.finger_insertion_m - gr.finger_length_m;
+  const double palm_front = insertion_m - gr.finger_length_m;
   const double palm_back = palm_front - gr.palm_thickness_m - sweep_m;
   const Eigen::Vector3d palm_c(0, 0, 0.5 * (palm_front + palm_back));
   const Eigen::Vector3d palm_half(0.5 * gr.finger_width_m - m,
@@ -387,7 +386,7 @@ GripperProfile::validate() const
   pos(finger_thickness_m, "finger_thickness_m");
   pos(finger_length_m, "finger_length_m");
   if (e.str().empty() && !(maxObjectWidth() > min_opening_m))
-    e << "gripper max_opening_m − 2·clearance_m must exceed min_opening_m";
+    e << "gripper max_opening_m must exceed min_opening_m";
   if (e.str().empty() &&
       !(finger_insertion_m >= 0 && finger_insertion_m < finger_length_m))
     e << "gripper finger_insertion_m must be in [0, finger_length_m)";
@@ -465,6 +464,10 @@ PlannerParams::validate() const
     return bad("collision_margin_m/min_collision_points", ">= 0 m / >= 1");
   if (!(pregrasp_opening_step_m >= 1e-4 && pregrasp_opening_step_m <= 0.1))
     return bad("pregrasp_opening_step_m", "in [0.0001, 0.1] m");
+  if (!(insertion_step_m == 0 || (insertion_step_m >= 1e-4 && insertion_step_m <= 0.1)))
+    return bad("insertion_step_m", "0 or in [0.0001, 0.1] m");
+  if (!(insertion_palm_standoff_m >= 0 && insertion_palm_standoff_m < 1))
+    return bad("insertion_palm_standoff_m", "in [0, 1) m");
   const Weights& w = weights;
   if (w.plane_fit < 0 || w.segment_length < 0 || w.overlap < 0 ||
       w.friction_margin < 0 || w.width_margin < 0 || w.approach_angle < 0 ||
@@ -788,15 +791,26 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
     }
     const double tight =
         std::min(gripper_.max_opening_m, width + 2 * gripper_.clearance_m);
-    if (collides(xyz, out.camera, g, gripper_, p, tight, 0.0))
+    if (collides(xyz, out.camera, g, gripper_, p, tight, 0.0,
+                 gripper_.finger_insertion_m))
       continue;
     ++st.pass_collision;
+    // Insertion: as deep as the fingers and the palm stay clear of observed points.
+    g.insertion_m = gripper_.finger_insertion_m;
+    if (p.insertion_step_m > 0)
+      for (double ins = gripper_.finger_length_m - p.insertion_palm_standoff_m;
+           ins > gripper_.finger_insertion_m; ins -= p.insertion_step_m)
+        if (!collides(xyz, out.camera, g, gripper_, p, tight, 0.0, ins)) {
+          g.insertion_m = ins;
+          break;
+        }
     // Pre-grasp opening: as wide as the jaws go while the opened fingers and the palm,
     // on their way in from the pre-grasp pose, clear every observed point; a jaw opened
     // only to the contact width plus clearance turns small pose errors into pushes.
     g.pregrasp_opening_m = tight;
     for (double o = gripper_.max_opening_m; o > tight; o -= p.pregrasp_opening_step_m)
-      if (!collides(xyz, out.camera, g, gripper_, p, o, gripper_.pregrasp_backoff_m)) {
+      if (!collides(xyz, out.camera, g, gripper_, p, o, gripper_.pregrasp_backoff_m,
+                    g.insertion_m)) {
         g.pregrasp_opening_m = o;
         break;
       }

@@ -41,6 +41,7 @@ graspToJson(const Grasp& g, int rank)
   j["width_m"] = g.width_m;
   j["pregrasp_position"] = arr(g.pregrasp_position);
   j["pregrasp_opening_m"] = g.pregrasp_opening_m;
+  j["insertion_m"] = g.insertion_m;
   nlohmann::json contacts = nlohmann::json::array();
   for (const Contact& c : g.contacts)
     contacts.push_back({{"point", arr(c.point)},

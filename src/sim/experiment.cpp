@@ -1,5 +1,6 @@
 // The three simulated experiments: single objects, clutter clearing, robustness.
 #include <edgegrasp/eval/scoring.h>
+#include <edgegrasp/filters/edge_label.h>
 #include <edgegrasp/io/edge_image.h>
 #include <edgegrasp/io/overlay.h>
 #include <edgegrasp/sim/experiment.h>
@@ -143,19 +144,48 @@ targetOf(const synth::Rendering& frame, const Grasp& g)
   return a == b && a >= 2 ? a : 0;
 }
 
+// What a trial needs of a planned frame: the world, the grasp and its target.
+struct Attempt {
+  WorldState state;
+  Grasp grasp;
+  int rank = 1;
+  int target = 0;
+};
+
+Attempt
+attemptOf(const Planned& p, int rank)
+{
+  Attempt a;
+  a.state = p.state;
+  a.grasp = p.plan.grasps[rank - 1];
+  a.rank = rank;
+  a.target = targetOf(p.frame, a.grasp);
+  return a;
+}
+
 TrialRecord
-execute(const Planned& p, int rank, const GripperProfile& gr, const PhysicsProfile& ph,
+execute(const Attempt& a, const GripperProfile& gr, const PhysicsProfile& ph,
         const ExperimentOptions& opt, const Eigen::Vector3d& dt,
         const Eigen::Vector3d& drot_deg, WorldState* after)
 {
-  const Grasp& g = p.plan.grasps[rank - 1];
+  const Grasp& g = a.grasp;
   TrialRecord r;
-  r.rank = rank;
+  r.rank = a.rank;
   r.score = g.score;
   r.planned_width_m = g.width_m;
   r.pregrasp_opening_m = openingFor(g, gr, opt.opening);
-  HandGoal goal = handGoalFromGrasp(p.state.view, g.position, graspRotation(g),
-                                    r.pregrasp_opening_m, gr.pregrasp_backoff_m);
+  // The hand model has its tips finger_insertion_m past its origin: a deeper planned
+  // insertion moves the origin along the approach.
+  const double deeper =
+      opt.fixed_insertion ? 0.0 : g.insertion_m - gr.finger_insertion_m;
+  HandGoal goal =
+      handGoalFromGrasp(a.state.view, g.position + deeper * g.approach,
+                        graspRotation(g), r.pregrasp_opening_m, gr.pregrasp_backoff_m);
+  r.insertion_m = opt.fixed_insertion ? gr.finger_insertion_m : g.insertion_m;
+  r.approach_world = goal.rotation.col(2);
+  r.closing_world = goal.rotation.col(1);
+  r.contact_types = std::string(filters::edgeTypeName(g.contacts[0].edge_type)) + "+" +
+                    filters::edgeTypeName(g.contacts[1].edge_type);
   if (!dt.isZero() || !drot_deg.isZero()) {
     // Perturb about the grasp position: rotation about the world axes, then a shift.
     const Eigen::Matrix3d dR =
@@ -168,10 +198,9 @@ execute(const Planned& p, int rank, const GripperProfile& gr, const PhysicsProfi
     r.perturb_translation_m = dt;
     r.perturb_rotation_deg = drot_deg;
   }
-  const int target = targetOf(p.frame, g);
-  r.object_kind = targetKind(p.state, target);
+  r.object_kind = targetKind(a.state, a.target);
   std::string error;
-  if (!runTrial(p.state, target, goal, gr, ph, r.result, error, after))
+  if (!runTrial(a.state, a.target, goal, gr, ph, r.result, error, after))
     throw Failure(error);
   return r;
 }
@@ -217,6 +246,8 @@ runExperiment(const std::vector<SceneInput>& scenes, const GripperProfile& gr,
   if (error.empty())
     error = gr.validate();
   if (error.empty())
+    error = simulatorGripperProblem(gr, ph);
+  if (error.empty())
     error = pp.validate();
   if (error.empty() &&
       (opt.top_k < 1 || opt.poses < 1 || opt.perturbations < 0 || !(opt.sigma_m >= 0) ||
@@ -257,7 +288,7 @@ runExperiment(const std::vector<SceneInput>& scenes, const GripperProfile& gr,
       for (std::size_t k = 0; k < scenes[s].scene.objects.size(); ++k)
         for (int j = 0; j < opt.poses; ++j)
           units.push_back({s, static_cast<int>(k), j});
-    std::vector<Planned> robust_base(units.size());
+    std::vector<Attempt> robust_base(units.size());
     std::vector<char> has_rank1(units.size(), 0);
     if (opt.single || opt.robust) {
       const auto t0 = Clock::now();
@@ -289,8 +320,9 @@ runExperiment(const std::vector<SceneInput>& scenes, const GripperProfile& gr,
         const int k_max =
             std::min<int>(opt.top_k, static_cast<int>(pl.plan.grasps.size()));
         for (int rank = 1; rank <= k_max; ++rank) {
-          TrialRecord r = execute(pl, rank, gr, ph, opt, Eigen::Vector3d::Zero(),
-                                  Eigen::Vector3d::Zero(), nullptr);
+          TrialRecord r =
+              execute(attemptOf(pl, rank), gr, ph, opt, Eigen::Vector3d::Zero(),
+                      Eigen::Vector3d::Zero(), nullptr);
           r.mode = "single";
           r.scene = in.name;
           r.scene_kind = in.kind;
@@ -305,7 +337,7 @@ runExperiment(const std::vector<SceneInput>& scenes, const GripperProfile& gr,
           per[u] = std::move(executed);
         if (k_max > 0) {
           has_rank1[u] = 1;
-          robust_base[u] = std::move(pl);
+          robust_base[u] = attemptOf(pl, 1);
         }
         tick(in.name + " object " + std::to_string(un.object + 1));
       });
@@ -339,7 +371,7 @@ runExperiment(const std::vector<SceneInput>& scenes, const GripperProfile& gr,
         std::normal_distribution<double> gt(0.0, opt.sigma_m), ga(0.0, opt.sigma_deg);
         const Eigen::Vector3d dt(gt(rng), gt(rng), gt(rng));
         const Eigen::Vector3d da(ga(rng), ga(rng), ga(rng));
-        TrialRecord r = execute(robust_base[u], 1, gr, ph, opt, dt, da, nullptr);
+        TrialRecord r = execute(robust_base[u], gr, ph, opt, dt, da, nullptr);
         const SceneInput& in = scenes[un.scene];
         r.mode = "robust";
         r.scene = in.name;
@@ -399,8 +431,9 @@ runExperiment(const std::vector<SceneInput>& scenes, const GripperProfile& gr,
             break;
           }
           WorldState after;
-          TrialRecord r = execute(pl, 1, gr, ph, opt, Eigen::Vector3d::Zero(),
-                                  Eigen::Vector3d::Zero(), &after);
+          TrialRecord r =
+              execute(attemptOf(pl, 1), gr, ph, opt, Eigen::Vector3d::Zero(),
+                      Eigen::Vector3d::Zero(), &after);
           r.mode = "clutter";
           r.scene = in.name;
           r.scene_kind = in.kind;

@@ -240,6 +240,11 @@ trialToJson(const TrialRecord& t)
   j["planned_width_m"] = t.planned_width_m;
   j["closed_width_m"] = r.closed_width_m;
   j["pregrasp_opening_m"] = t.pregrasp_opening_m;
+  j["insertion_m"] = t.insertion_m;
+  j["approach_world"] = {t.approach_world.x(), t.approach_world.y(),
+                         t.approach_world.z()};
+  j["closing_world"] = {t.closing_world.x(), t.closing_world.y(), t.closing_world.z()};
+  j["contact_types"] = t.contact_types;
   j["reach_error_m"] = r.reach_error_m;
   j["pushed_m"] = r.pushed_m;
   j["lift_m"] = r.lift_m;

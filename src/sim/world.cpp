@@ -363,6 +363,8 @@ buildSim(const WorldState& st, const PhysicsProfile& ph, const GripperProfile* g
   error = ph.validate();
   if (error.empty() && gr)
     error = gr->validate();
+  if (error.empty() && gr)
+    error = simulatorGripperProblem(*gr, ph);
   if (!error.empty())
     return false;
   if (!sim.load(worldXml(st, ph, gr, goal), error))
@@ -498,6 +500,26 @@ PhysicsProfile::validate() const
   in(success_height_m, 0, lift_height_m, "success_height_m");
   in(pushed_m, 1e-4, 1, "pushed_m");
   in(knocked_deg, 1, 180, "knocked_deg");
+  return e.str();
+}
+
+std::string
+simulatorGripperProblem(const GripperProfile& g, const PhysicsProfile& ph)
+{
+  std::ostringstream e;
+  if (g.finger_thickness_m < 0.002 || g.finger_width_m < 0.002)
+    e << "gripper '" << g.name << "': fingers of " << g.finger_width_m * 1000 << " x "
+      << g.finger_thickness_m * 1000
+      << " mm are thinner than the simulator's 2 mm minimum (they would tunnel "
+         "through objects at its time step)";
+  else if (g.max_opening_m - g.min_opening_m < 0.002)
+    e << "gripper '" << g.name << "': " << (g.max_opening_m - g.min_opening_m) * 1000
+      << " mm of jaw travel is less than the simulator's 2 mm minimum";
+  else if (2.0 * g.friction_coefficient * g.grip_force_n < ph.max_mass_kg * kGravity)
+    e << "gripper '" << g.name << "': a grip of 2 pads x friction "
+      << g.friction_coefficient << " x " << g.grip_force_n
+      << " N cannot carry an object of the physics profile's max_mass_kg ("
+      << ph.max_mass_kg << " kg)";
   return e.str();
 }
 

@@ -50,6 +50,9 @@ struct ExperimentOptions {
    * contact width plus twice the clearance ("tight"), or fully ("full"). */
   enum class Opening { Planned, Tight, Full };
   Opening opening = Opening::Planned;
+  /** Insert the fingers only the profile's finger_insertion_m past the contacts instead
+   * of the grasp's planned insertion_m (to measure what the planned depth changes). */
+  bool fixed_insertion = false;
   /** Folder receiving overlay PNGs (first pose / first attempt of every scene); empty =
    * none. */
   std::string overlay_dir;
@@ -73,7 +76,12 @@ struct TrialRecord {
   int perturbation = -1;
   Eigen::Vector3d perturb_translation_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d perturb_rotation_deg = Eigen::Vector3d::Zero();
-  double planned_width_m = 0, pregrasp_opening_m = 0;
+  double planned_width_m = 0, pregrasp_opening_m = 0, insertion_m = 0;
+  /** The planned grasp's approach and closing axes in the world frame (z up). */
+  Eigen::Vector3d approach_world = Eigen::Vector3d::Zero();
+  Eigen::Vector3d closing_world = Eigen::Vector3d::Zero();
+  /** Edge types of the two contacts, e.g. "DD+CD_CONVEX". */
+  std::string contact_types;
   TrialResult result;
 };
 

@@ -56,6 +56,13 @@ bool
 renderState(const WorldState& state, const PhysicsProfile& physics,
             synth::Rendering& out, std::string& error);
 
+/** Empty when the simulator can build and drive this gripper, otherwise one sentence:
+ * fingers under 2 mm thick or wide (they tunnel through objects at a 2 ms step), under
+ * 2 mm of jaw travel, or a grip (2 pads · friction · grip force) that cannot carry an
+ * object of the physics profile's max_mass_kg. */
+std::string
+simulatorGripperProblem(const GripperProfile& gripper, const PhysicsProfile& physics);
+
 /** A grasp in the world frame, as the hand executes it. */
 struct HandGoal {
   /** Grasp position (midpoint of the contacts), world frame. */
