@@ -70,7 +70,7 @@ expectSchema(const nlohmann::json& j)
     EXPECT_LE(g.at("score").get<double>(), last); // best first
     last = g.at("score").get<double>();
     for (const char* k : {"plane_fit", "segment_length", "overlap", "friction_margin",
-                          "width_margin", "approach_angle"})
+                          "width_margin", "approach_angle", "jaw_margin"})
       EXPECT_TRUE(g.at("terms").contains(k)) << k;
     expectVector(g, "position", 3);
     expectVector(g, "orientation_xyzw", 4);

@@ -308,3 +308,73 @@ TEST(Intrinsics, RecoveredFromRenderedKinectOneFrame)
   for (std::size_t k = 0; k < a.grasps.size(); ++k)
     EXPECT_LT((a.grasps[k].position - b.grasps[k].position).norm(), 1e-9);
 }
+
+namespace {
+
+// The pre-grasp opening and the insertion depth: as wide and as deep as the observed
+// points allow, never narrower than the contact width plus clearance on both sides.
+TEST_F(Planner, PregraspOpeningAndInsertionAreCollisionFreeExtremes)
+{
+  GripperProfile robotiq;
+  robotiq.name = "robotiq_like";
+  robotiq.min_opening_m = 0.0;
+  robotiq.max_opening_m = 0.085;
+  robotiq.finger_width_m = 0.022;
+  robotiq.finger_thickness_m = 0.009;
+  robotiq.finger_length_m = 0.045;
+  robotiq.finger_insertion_m = 0.012;
+  robotiq.palm_thickness_m = 0.03;
+  plan(boxFromAbove(), robotiq);
+  ASSERT_FALSE(result_.grasps.empty()) << result_.stats.reason();
+  for (const Grasp& g : result_.grasps) {
+    EXPECT_GE(g.pregrasp_opening_m, g.width_m + 2 * robotiq.clearance_m - 1e-9);
+    EXPECT_LE(g.pregrasp_opening_m, robotiq.max_opening_m + 1e-9);
+    EXPECT_GE(g.insertion_m, robotiq.finger_insertion_m - 1e-9);
+    EXPECT_LE(g.insertion_m,
+              robotiq.finger_length_m - params_.insertion_palm_standoff_m + 1e-9);
+  }
+  // A lone 12 cm tall box: nothing beside it for the opened jaws to hit, and the
+  // fingers can go as deep as their length allows.
+  const Grasp& best = result_.grasps[0];
+  EXPECT_NEAR(best.pregrasp_opening_m, robotiq.max_opening_m, 1e-9);
+  EXPECT_NEAR(best.insertion_m,
+              robotiq.finger_length_m - params_.insertion_palm_standoff_m, 1e-9);
+
+  // Turned off, the insertion is the profile's.
+  params_.insertion_step_m = 0;
+  plan(boxFromAbove(), robotiq);
+  ASSERT_FALSE(result_.grasps.empty());
+  EXPECT_NEAR(result_.grasps[0].insertion_m, robotiq.finger_insertion_m, 1e-12);
+}
+
+TEST_F(Planner, PregraspOpeningNarrowsBesideANeighbour)
+{
+  // Box A (5 cm along x) with a box B 1.5 cm beside it along x: jaws closing along x
+  // cannot open to 8.5 cm (a finger would enter B), only to about 2·(2.5 + 1.5 − 0.9).
+  GripperProfile g;
+  g.min_opening_m = 0.0;
+  g.max_opening_m = 0.085;
+  g.finger_width_m = 0.022;
+  g.finger_thickness_m = 0.009;
+  g.finger_length_m = 0.045;
+  g.finger_insertion_m = 0.012;
+  g.palm_thickness_m = 0.03;
+  synth::Scene s = test::boxScene(false, 0.05, 0.0);
+  synth::Primitive b = s.objects[0];
+  b.center.x() = 0.025 + 0.015 + 0.025;
+  s.objects.push_back(b);
+  plan(s, g);
+  int checked = 0;
+  for (const Grasp& gr : result_.grasps) {
+    const Eigen::Vector3d closing = world_.dir(gr.closing);
+    const Eigen::Vector3d at = world_.point(gr.position);
+    if (std::fabs(closing.x()) < 0.95 || std::fabs(at.x()) > 0.01)
+      continue; // not across box A's 5 cm faces
+    ++checked;
+    EXPECT_LT(gr.pregrasp_opening_m, 0.075) << "opening " << gr.pregrasp_opening_m;
+    EXPECT_GE(gr.pregrasp_opening_m, gr.width_m + 2 * g.clearance_m - 1e-9);
+  }
+  EXPECT_GT(checked, 0) << result_.grasps.size() << " grasps, none across box A";
+}
+
+} // namespace

@@ -85,9 +85,9 @@ TEST(PlannerRealData, MosdScoreMeetsTheStatedFloor)
       scoreMosd(io::loadGripperProfile(test::sourceDir() +
                                        "/samples/grippers/unconstrained.yaml"),
                 false);
-  // Measured when the floor was set: Baxter 35.8 % detected at 100 % precision (most
-  // mOSD objects are wider than its 6 cm), unconstrained 81.9 % at 97.7 %.
-  EXPECT_GE(baxter.objectsDetected(), 0.33);
+  // Measured when the floor was set: Baxter 38.8 % detected at 100 % precision (most
+  // mOSD objects are wider than its 6.5 cm), unconstrained 80.6 % at 97.8 %.
+  EXPECT_GE(baxter.objectsDetected(), 0.36);
   EXPECT_GE(baxter.precision(), 0.97);
   EXPECT_GE(free.objectsDetected(), 0.78);
   EXPECT_GE(free.precision(), 0.95);

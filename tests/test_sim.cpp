@@ -68,16 +68,6 @@ planOn(const synth::Scene& scene, const GripperProfile& gripper,
   return w;
 }
 
-Eigen::Matrix3d
-rotationOf(const Grasp& g)
-{
-  Eigen::Matrix3d r;
-  r.col(0) = g.third;
-  r.col(1) = g.closing;
-  r.col(2) = g.approach;
-  return r;
-}
-
 sim::TrialResult
 execute(const PlannedWorld& w, const sim::HandGoal& goal, const GripperProfile& gripper,
         const sim::PhysicsProfile& ph, int target = 2)
@@ -168,7 +158,7 @@ protected:
     const Eigen::Matrix3d turn =
         Eigen::AngleAxisd(turn_deg * M_PI / 180.0, best_.approach).toRotationMatrix();
     return sim::handGoalFromGrasp(world_.state.view, best_.position + shift_cam,
-                                  turn * rotationOf(best_), best_.pregrasp_opening_m,
+                                  turn * best_.orientation.toRotationMatrix(), best_.pregrasp_opening_m,
                                   gripper_.pregrasp_backoff_m);
   }
   GripperProfile gripper_;

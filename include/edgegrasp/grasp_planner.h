@@ -90,7 +90,7 @@ struct PlannerParams {
   // --- ranking (step 12)
   struct Weights {
     double plane_fit = 1.0, segment_length = 1.0, overlap = 1.0, friction_margin = 1.0,
-           width_margin = 1.0, approach_angle = 1.0;
+           width_margin = 1.0, approach_angle = 1.0, jaw_margin = 1.0;
   } weights;
   /** A grasp within this distance (m) and 20° of closing axis of a better one is
    * dropped as a duplicate; 0 keeps all. */

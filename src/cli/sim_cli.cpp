@@ -182,14 +182,14 @@ runSim(int argc, char** argv)
     const nlohmann::json s = sim::summarize(result, opt, gripper, physics);
     std::cout << "edgegrasp_sim: " << result.trials.size() << " trials on "
               << scenes.size() << " scenes in "
-              << s["timing"]["wall_total_s"].get<double>() << " s; single rank 1 "
-              << s["single"]["rank1"]["successes"] << "/"
-              << s["single"]["rank1"]["trials"] << ", robust "
-              << s["robust"]["trials"]["successes"] << "/"
-              << s["robust"]["trials"]["trials"] << ", clutter attempts "
-              << s["clutter"]["attempts"]["successes"] << "/"
-              << s["clutter"]["attempts"]["trials"] << ", cleared "
-              << s["clutter"]["cleared"] << "/" << s["clutter"]["objects"]
+              << s.at("timing").at("wall_total_s").get<double>() << " s; single rank 1 "
+              << s.at("single").at("rank1").at("successes") << "/"
+              << s.at("single").at("rank1").at("trials") << ", robust "
+              << s.at("robust").at("trials").at("successes") << "/"
+              << s.at("robust").at("trials").at("trials") << ", clutter attempts "
+              << s.at("clutter").at("attempts").at("successes") << "/"
+              << s.at("clutter").at("attempts").at("trials") << ", cleared "
+              << s.at("clutter").at("cleared") << "/" << s.at("clutter").at("objects")
               << "; report in " << (fs::path(output) / "report.md").string() << "\n";
     return 0;
   } catch (const std::exception& e) {

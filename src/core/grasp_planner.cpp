@@ -471,8 +471,9 @@ PlannerParams::validate() const
   const Weights& w = weights;
   if (w.plane_fit < 0 || w.segment_length < 0 || w.overlap < 0 ||
       w.friction_margin < 0 || w.width_margin < 0 || w.approach_angle < 0 ||
+      w.jaw_margin < 0 ||
       w.plane_fit + w.segment_length + w.overlap + w.friction_margin + w.width_margin +
-              w.approach_angle <=
+              w.approach_angle + w.jaw_margin <=
           0)
     return bad("weights", ">= 0 with a positive sum");
   if (!(suppress_radius_m >= 0) || max_grasps < 0)
@@ -653,7 +654,8 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
   const double max_w = gripper_.maxObjectWidth(), min_w = gripper_.min_opening_m;
   const double wsum = p.weights.plane_fit + p.weights.segment_length +
                       p.weights.overlap + p.weights.friction_margin +
-                      p.weights.width_margin + p.weights.approach_angle;
+                      p.weights.width_margin + p.weights.approach_angle +
+                      p.weights.jaw_margin;
   for (const Candidate& c : cands) {
     const Segment& si = out.segments[c.i];
     const Segment& sj = out.segments[c.j];
@@ -829,12 +831,13 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
     tm.width_margin =
         clamp01(std::min(width - min_w, max_w - width) / (0.5 * (max_w - min_w)));
     tm.approach_angle = view;
+    tm.jaw_margin = clamp01((g.pregrasp_opening_m - width) / 0.03);
     const PlannerParams::Weights& w = p.weights;
-    g.score =
-        (w.plane_fit * tm.plane_fit + w.segment_length * tm.segment_length +
-         w.overlap * tm.overlap + w.friction_margin * tm.friction_margin +
-         w.width_margin * tm.width_margin + w.approach_angle * tm.approach_angle) /
-        wsum;
+    g.score = (w.plane_fit * tm.plane_fit + w.segment_length * tm.segment_length +
+               w.overlap * tm.overlap + w.friction_margin * tm.friction_margin +
+               w.width_margin * tm.width_margin + w.approach_angle * tm.approach_angle +
+               w.jaw_margin * tm.jaw_margin) /
+              wsum;
     grasps.push_back(g);
   }
   out.timing.geometry_ms = msSince(t);

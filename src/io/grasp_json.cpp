@@ -31,7 +31,8 @@ graspToJson(const Grasp& g, int rank)
                 {"overlap", g.terms.overlap},
                 {"friction_margin", g.terms.friction_margin},
                 {"width_margin", g.terms.width_margin},
-                {"approach_angle", g.terms.approach_angle}};
+                {"approach_angle", g.terms.approach_angle},
+                {"jaw_margin", g.terms.jaw_margin}};
   j["position"] = arr(g.position);
   j["orientation_xyzw"] = {g.orientation.x(), g.orientation.y(), g.orientation.z(),
                            g.orientation.w()};

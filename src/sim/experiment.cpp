@@ -101,16 +101,6 @@ openingFor(const Grasp& g, const GripperProfile& gr, ExperimentOptions::Opening 
   }
 }
 
-Eigen::Matrix3d
-graspRotation(const Grasp& g)
-{
-  Eigen::Matrix3d R;
-  R.col(0) = g.third;
-  R.col(1) = g.closing;
-  R.col(2) = g.approach;
-  return R;
-}
-
 // A settled, rendered and planned world.
 struct Planned {
   WorldState state;
@@ -180,7 +170,7 @@ execute(const Attempt& a, const GripperProfile& gr, const PhysicsProfile& ph,
       opt.fixed_insertion ? 0.0 : g.insertion_m - gr.finger_insertion_m;
   HandGoal goal =
       handGoalFromGrasp(a.state.view, g.position + deeper * g.approach,
-                        graspRotation(g), r.pregrasp_opening_m, gr.pregrasp_backoff_m);
+                        g.orientation.toRotationMatrix(), r.pregrasp_opening_m, gr.pregrasp_backoff_m);
   r.insertion_m = opt.fixed_insertion ? gr.finger_insertion_m : g.insertion_m;
   r.approach_world = goal.rotation.col(2);
   r.closing_world = goal.rotation.col(1);
@@ -407,6 +397,14 @@ runExperiment(const std::vector<SceneInput>& scenes, const GripperProfile& gr,
         run.scene = in.name;
         run.scene_kind = in.kind;
         run.objects = static_cast<int>(in.scene.objects.size());
+        for (const synth::Primitive& o : in.scene.objects) {
+          // A jaw closing vertically would need a finger under the object: horizontal
+          // spans only.
+          const double span = o.type == synth::Primitive::Type::Box
+                                  ? std::min(o.size.x(), o.size.y())
+                                  : 2 * o.size.x();
+          run.graspable += span >= gr.min_opening_m && span <= gr.maxObjectWidth();
+        }
         WorldState st = initialState(in.scene, ph);
         std::string err;
         if (!settle(st, ph, err))
@@ -427,6 +425,11 @@ runExperiment(const std::vector<SceneInput>& scenes, const GripperProfile& gr,
           if (pl.plan.grasps.empty()) {
             none[i].push_back(NoGrasp{"clutter", in.name, in.kind, "",
                                       pl.plan.stats.reason(), -1, 0, attempt});
+            // What the planner saw when it gave up, for the report's reader.
+            writeOverlay(opt,
+                         in.name + "_clutter_attempt" + std::to_string(attempt) +
+                             "_no_grasp",
+                         pl, {});
             run.ended = "no grasp";
             break;
           }

@@ -85,6 +85,8 @@ struct Tables {
   std::map<std::string, Tally> single_rank1_kind, single_topk_kind, robust_kind,
       clutter_kind;
   std::map<int, Tally> single_rank, clutter_count, score_bins;
+  /** Robustness by jaw margin: pre-grasp opening − planned width, in whole cm. */
+  std::map<int, Tally> robust_margin_cm;
   std::map<std::string, std::map<std::string, std::size_t>> failures; // mode → class
   std::map<std::string, std::size_t> grasp_robust_n;                  // per grasp
   std::map<std::string, double> grasp_robust_sum;
@@ -121,6 +123,10 @@ tabulate(const ExperimentResult& r)
     else if (tr.mode == "robust") {
       t.robust.add(ok);
       t.robust_kind[tr.object_kind].add(ok);
+      t.robust_margin_cm[std::min(3, static_cast<int>(
+                                         std::floor(100.0 * (tr.pregrasp_opening_m -
+                                                             tr.planned_width_m))))]
+          .add(ok);
       const std::string key = tr.scene + "/" + std::to_string(tr.object_index) + "/" +
                               std::to_string(tr.pose);
       ++t.grasp_robust_n[key];
@@ -302,17 +308,22 @@ summarize(const ExperimentResult& r, const ExperimentOptions& opt,
     mean_robust += kv.second / t.grasp_robust_n.at(kv.first);
   if (!t.grasp_robust_sum.empty())
     mean_robust /= t.grasp_robust_sum.size();
+  nlohmann::json by_margin = nlohmann::json::object();
+  for (const auto& kv : t.robust_margin_cm)
+    by_margin[std::to_string(kv.first)] = tallyJson(kv.second);
   j["robust"] = {{"trials", tallyJson(t.robust)},
                  {"by_kind", kinds(t.robust_kind)},
+                 {"by_jaw_margin_cm", by_margin},
                  {"grasps", t.grasp_robust_sum.size()},
                  {"mean_robust_success", mean_robust}};
-  std::size_t objects = 0, cleared = 0, lost = 0;
+  std::size_t objects = 0, cleared = 0, lost = 0, graspable = 0;
   std::map<std::string, std::pair<std::size_t, std::size_t>> cleared_kind;
   std::map<int, std::pair<std::size_t, std::size_t>> cleared_count;
   for (const ClutterRun& c : r.clutter) {
     objects += c.objects;
     cleared += c.cleared;
     lost += c.lost;
+    graspable += c.graspable;
     cleared_kind[c.scene_kind].first += c.cleared;
     cleared_kind[c.scene_kind].second += c.objects;
     cleared_count[c.objects].first += c.cleared;
@@ -334,9 +345,18 @@ summarize(const ExperimentResult& r, const ExperimentOptions& opt,
       {"objects", objects},
       {"cleared", cleared},
       {"cleared_share", objects ? static_cast<double>(cleared) / objects : 0.0},
+      {"graspable_objects", graspable},
+      {"cleared_share_of_graspable",
+       graspable ? static_cast<double>(cleared) / graspable : 0.0},
       {"lost_off_table", lost},
       {"by_scene_kind", clutter_kind},
       {"by_object_count", by_count}};
+  nlohmann::json no_grasp = nlohmann::json::object();
+  for (const NoGrasp& n : r.no_grasp) {
+    nlohmann::json& slot = no_grasp[n.mode][n.reason];
+    slot = slot.is_null() ? 1 : slot.get<int>() + 1;
+  }
+  j["no_grasp_reasons"] = no_grasp;
   nlohmann::json failures = nlohmann::json::object();
   for (const auto& mode : t.failures)
     for (const auto& kv : mode.second)
@@ -376,7 +396,7 @@ writeReport(const ExperimentResult& r, const ExperimentOptions& opt,
   md << "Gripper `" << gr.name << "` (" << gr.min_opening_m * 100 << "–"
      << gr.max_opening_m * 100 << " cm, μ " << gr.friction_coefficient << ", "
      << gr.grip_force_n << " N per pad), physics `" << ph.name << "`, seed " << opt.seed
-     << ", pre-grasp opening " << sum["options"]["opening"].get<std::string>()
+     << ", pre-grasp opening " << sum.at("options").at("opening").get<std::string>()
      << ".\n\n";
   md << "Protocol: settle → pre-grasp pose → straight approach → close → lift "
      << ph.lift_height_m * 100 << " cm → hold " << ph.hold_s
@@ -388,7 +408,7 @@ writeReport(const ExperimentResult& r, const ExperimentOptions& opt,
         "|\n|---|---|---|---|\n";
   md << "| rank 1 | " << tallyCell(t.single_rank1) << " |\n";
   md << "| top " << opt.top_k << " | " << tallyCell(t.single_topk) << " |\n\n";
-  md << "Object poses without any grasp: " << sum["single"]["poses_without_grasp"]
+  md << "Object poses without any grasp: " << sum.at("single").at("poses_without_grasp")
      << ".\n\n";
   md << "| object kind | rank 1 | k/n | interval | top " << opt.top_k
      << " | k/n | interval |\n|---|---|---|---|---|---|---|\n";
@@ -413,14 +433,22 @@ writeReport(const ExperimentResult& r, const ExperimentOptions& opt,
   md << "| all | " << tallyCell(t.robust) << " |\n";
   for (const auto& kv : t.robust_kind)
     md << "| " << kv.first << " | " << tallyCell(kv.second) << " |\n";
+  md << "\n| jaw margin (pre-grasp opening − width) | success | k/n | interval "
+        "|\n|---|---|---|---|\n";
+  for (const auto& kv : t.robust_margin_cm)
+    md << "| "
+       << (kv.first >= 3
+               ? std::string("≥ 3")
+               : std::to_string(kv.first) + "–" + std::to_string(kv.first + 1))
+       << " cm | " << tallyCell(kv.second) << " |\n";
   md << "\nMean robust success per grasp: "
-     << pct(sum["robust"]["mean_robust_success"].get<double>()) << " over "
-     << sum["robust"]["grasps"] << " grasps.\n\n";
+     << pct(sum.at("robust").at("mean_robust_success").get<double>()) << " over "
+     << sum.at("robust").at("grasps") << " grasps.\n\n";
   md << "## Clutter clearing (rank 1 each time, until clear or two failures in a "
         "row)\n\n";
   md << "| scene kind | success per attempt | k/n | interval | objects cleared |\n"
         "|---|---|---|---|---|\n";
-  for (const auto& kv : sum["clutter"]["by_scene_kind"].items()) {
+  for (const auto& kv : sum.at("clutter").at("by_scene_kind").items()) {
     Tally tl = t.clutter_kind.at(kv.key());
     md << "| " << kv.key() << " | " << tallyCell(tl) << " | " << kv.value()["cleared"]
        << "/" << kv.value()["objects"] << " |\n";
@@ -428,27 +456,39 @@ writeReport(const ExperimentResult& r, const ExperimentOptions& opt,
   md << "\n| objects in scene | success per attempt | k/n | interval | objects cleared "
         "|\n"
         "|---|---|---|---|---|\n";
-  for (const auto& kv : sum["clutter"]["by_object_count"].items()) {
-    Tally tl = t.clutter_count.at(std::stoi(kv.key()));
-    md << "| " << kv.key() << " | " << tallyCell(tl) << " | " << kv.value()["cleared"]
-       << "/" << kv.value()["objects"] << " |\n";
+  // In object-count order (the JSON object sorts its keys as text).
+  for (const auto& kv : t.clutter_count) {
+    const nlohmann::json& c =
+        sum.at("clutter").at("by_object_count").at(std::to_string(kv.first));
+    md << "| " << kv.first << " | " << tallyCell(kv.second) << " | " << c.at("cleared")
+       << "/" << c.at("objects") << " |\n";
   }
-  md << "| all | " << tallyCell(t.clutter) << " | " << sum["clutter"]["cleared"] << "/"
-     << sum["clutter"]["objects"] << " |\n\n";
-  md << "Objects that left the table without being lifted: "
-     << sum["clutter"]["lost_off_table"] << ".\n\n";
-  md << "## Failures by class\n\n| mode | class | trials |\n|---|---|---|\n";
+  md << "| all | " << tallyCell(t.clutter) << " | " << sum.at("clutter").at("cleared")
+     << "/" << sum.at("clutter").at("objects") << " |\n\n";
+  md << "Objects the gripper can span at all (a box's smaller horizontal extent, a "
+        "diameter within the opening range): "
+     << sum.at("clutter").at("graspable_objects") << "; cleared "
+     << pct(sum.at("clutter").at("cleared_share_of_graspable").get<double>())
+     << " of them. Objects that left the table without being lifted: "
+     << sum.at("clutter").at("lost_off_table") << ".\n\n";
+  md << "## Frames without a grasp, by the planner's reason\n\n| mode | reason | "
+        "frames "
+        "|\n|---|---|---|\n";
+  for (const auto& mode : sum.at("no_grasp_reasons").items())
+    for (const auto& kv : mode.value().items())
+      md << "| " << mode.key() << " | " << kv.key() << " | " << kv.value() << " |\n";
+  md << "\n## Failures by class\n\n| mode | class | trials |\n|---|---|---|\n";
   for (const auto& mode : t.failures)
     for (const auto& kv : mode.second)
       md << "| " << mode.first << " | " << kv.first << " | " << kv.second << " |\n";
-  const nlohmann::json& tm = sum["timing"];
+  const nlohmann::json& tm = sum.at("timing");
   md << "\n## Time\n\n"
-     << r.trials.size() << " trials in " << fixed(tm["wall_total_s"].get<double>(), 1)
-     << " s wall on " << opt.threads << " threads ("
-     << fixed(tm["trials_per_s"].get<double>(), 2) << " trials/s; single "
-     << fixed(r.wall_single_s, 1) << " s, robustness " << fixed(r.wall_robust_s, 1)
-     << " s, clutter " << fixed(r.wall_clutter_s, 1) << " s), "
-     << fixed(tm["simulated_s"].get<double>(), 0) << " s simulated.\n";
+     << r.trials.size() << " trials in "
+     << fixed(tm.at("wall_total_s").get<double>(), 1) << " s wall on " << opt.threads
+     << " threads (" << fixed(tm.at("trials_per_s").get<double>(), 2)
+     << " trials/s; single " << fixed(r.wall_single_s, 1) << " s, robustness "
+     << fixed(r.wall_robust_s, 1) << " s, clutter " << fixed(r.wall_clutter_s, 1)
+     << " s), " << fixed(tm.at("simulated_s").get<double>(), 0) << " s simulated.\n";
 
   const cv::Mat picture = scorePicture(t);
   io::writeFileAtomic((fs::path(dir) / "trials.jsonl").string(), lines.str());

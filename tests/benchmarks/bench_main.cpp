@@ -151,10 +151,10 @@ BENCHMARK(BM_EdgesPclOrganizedEdgeFromNormals)
 // The whole planner per frame (edges → grasps), default Baxter gripper, known
 // intrinsics.
 void
-BM_PipelineOurs(benchmark::State& state)
+pipeline(benchmark::State& state, const PlannerParams& params)
 {
   const Frame& f = frame(static_cast<int>(state.range(0)));
-  const GraspPlanner planner(PlannerParams{}, GripperProfile{});
+  const GraspPlanner planner(params, GripperProfile{});
   const CameraIntrinsics k = CameraIntrinsics::kinectV1();
   PlanResult r;
   std::string error;
@@ -175,7 +175,27 @@ BM_PipelineOurs(benchmark::State& state)
   state.counters["ranking_ms"] = ranking / n;
   state.counters["grasps"] = static_cast<double>(r.grasps.size());
 }
+
+void
+BM_PipelineOurs(benchmark::State& state)
+{
+  pipeline(state, PlannerParams{});
+}
 BENCHMARK(BM_PipelineOurs)->Apply(frameArgs)->Unit(benchmark::kMillisecond);
+
+// Baseline for the searches the simulator asked for: insertion fixed to the profile's,
+// pre-grasp opening not searched (one step from max straight to the tight opening).
+void
+BM_PipelineOursNoOpeningInsertionSearch(benchmark::State& state)
+{
+  PlannerParams p;
+  p.insertion_step_m = 0;
+  p.pregrasp_opening_step_m = 0.1;
+  pipeline(state, p);
+}
+BENCHMARK(BM_PipelineOursNoOpeningInsertionSearch)
+    ->Apply(frameArgs)
+    ->Unit(benchmark::kMillisecond);
 
 // --- Scaling on generated scenes
 // -------------------------------------------------------

@@ -95,6 +95,9 @@ struct NoGrasp {
 struct ClutterRun {
   std::string scene, scene_kind;
   int objects = 0, attempts = 0, successes = 0, cleared = 0, lost = 0;
+  /** Objects the gripper can span at all: a box's smaller horizontal extent, a
+   * cylinder's or sphere's diameter within [min_opening_m, maxObjectWidth()]. */
+  int graspable = 0;
   /** Why it ended: "table clear", "two failures in a row", "no grasp", "attempt limit".
    */
   std::string ended;
