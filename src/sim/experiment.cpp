@@ -6,6 +6,7 @@
 #include <edgegrasp/sim/experiment.h>
 
 #include <atomic>
+#include <chrono>
 #include <filesystem>
 #include <mutex>
 #include <random>
@@ -168,9 +169,9 @@ execute(const Attempt& a, const GripperProfile& gr, const PhysicsProfile& ph,
   // insertion moves the origin along the approach.
   const double deeper =
       opt.fixed_insertion ? 0.0 : g.insertion_m - gr.finger_insertion_m;
-  HandGoal goal =
-      handGoalFromGrasp(a.state.view, g.position + deeper * g.approach,
-                        g.orientation.toRotationMatrix(), r.pregrasp_opening_m, gr.pregrasp_backoff_m);
+  HandGoal goal = handGoalFromGrasp(a.state.view, g.position + deeper * g.approach,
+                                    g.orientation.toRotationMatrix(),
+                                    r.pregrasp_opening_m, gr.pregrasp_backoff_m);
   r.insertion_m = opt.fixed_insertion ? gr.finger_insertion_m : g.insertion_m;
   r.approach_world = goal.rotation.col(2);
   r.closing_world = goal.rotation.col(1);
