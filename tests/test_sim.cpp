@@ -158,7 +158,8 @@ protected:
     const Eigen::Matrix3d turn =
         Eigen::AngleAxisd(turn_deg * M_PI / 180.0, best_.approach).toRotationMatrix();
     return sim::handGoalFromGrasp(world_.state.view, best_.position + shift_cam,
-                                  turn * best_.orientation.toRotationMatrix(), best_.pregrasp_opening_m,
+                                  turn * best_.orientation.toRotationMatrix(),
+                                  best_.pregrasp_opening_m,
                                   gripper_.pregrasp_backoff_m);
   }
   GripperProfile gripper_;
@@ -257,7 +258,7 @@ TEST(SimNominal, TooHeavyForTheGripIsDropped)
       << sim::outcomeName(r.outcome);
 }
 
-TEST(SimExperiment, ShortRunIsReproducible)
+TEST(SimExperiment, ShortRunIsReproducibleWhateverTheThreadCount)
 {
   std::vector<sim::SceneInput> scenes;
   for (const char* name : {"box_oblique", "table_mixed"}) {
@@ -271,9 +272,11 @@ TEST(SimExperiment, ShortRunIsReproducible)
   opt.poses = 1;
   opt.top_k = 1;
   opt.perturbations = 2;
-  opt.threads = 2;
+  // One worker, then two: results are filled by index, so they must not differ.
   std::vector<std::string> runs[2];
-  for (auto& lines : runs) {
+  for (int k = 0; k < 2; ++k) {
+    std::vector<std::string>& lines = runs[k];
+    opt.threads = k + 1;
     sim::ExperimentResult r;
     std::string error;
     ASSERT_TRUE(sim::runExperiment(scenes, robotiq(), sim::PhysicsProfile{},
