@@ -354,6 +354,26 @@ TEST_F(SimCli, RunsTheShippedSceneAndWritesTheReport)
   EXPECT_NE(out_.find("report in"), std::string::npos);
 }
 
+TEST_F(SimCli, SavedFramesAreScoredByTheEvaluator)
+{
+  ASSERT_EQ(run(app("edgegrasp_sim") + " " + sampleFile("scenes/box_oblique.yaml") +
+                " -o " + path("out") + " --modes single --poses 1 --top 1 --frames " +
+                "--no-overlays --gripper " + sampleFile("grippers/robotiq_2f85.yaml")),
+            0)
+      << err_;
+  const std::string frame = path("out/frames/box_oblique_single_object1_pose0.pcd");
+  ASSERT_TRUE(std::filesystem::exists(frame));
+  ASSERT_EQ(
+      run(app("edgegrasp_eval") + " " + path("out/frames") + " -o " + path("eval")), 0)
+      << err_;
+  const nlohmann::json r =
+      nlohmann::json::parse(edgegrasp::test::slurp(path("eval/report.json")));
+  // The labelled box, scored like any labelled frame.
+  ASSERT_EQ(r.at("scenes").size(), 1u);
+  EXPECT_EQ(r.at("scenes")[0].at("objects").get<int>(), 1);
+  EXPECT_EQ(r.at("scenes")[0].at("objects_detected").get<int>(), 1);
+}
+
 TEST_F(SimCli, UnknownObjectKindIsOneLine)
 {
   const std::string f =

@@ -98,8 +98,8 @@ struct Grasp {
   Eigen::Vector3d pregrasp_position = Eigen::Vector3d::Zero();
   /** Jaw opening for the pre-grasp pose and the approach (m): the widest opening up to
    * max_opening_m at which the opened fingers and the palm, swept from the pre-grasp
-   * pose to the grasp pose, clear the observed points; at least width_m + 2·clearance.
-   */
+   * pose to the grasp pose, clear the observed points. When none does, width_m +
+   * 2·clearance, which is checked at the grasp pose only (not along the approach). */
   double pregrasp_opening_m = 0;
   /** How far the finger tips reach past the contacts along the approach (m): the
    * deepest of finger_insertion_m … finger_length_m − palm_standoff at which the

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <map>
 
 namespace edgegrasp {
 namespace cli {
@@ -43,9 +44,16 @@ loadScenes(const std::vector<std::string>& inputs)
       files.push_back(in);
   }
   std::vector<sim::SceneInput> scenes;
+  std::map<std::string, std::string> seen;
   for (const std::string& f : files) {
     sim::SceneInput s;
     s.name = fs::path(f).stem().string();
+    // Results, overlays and frames are named by the scene: two files of one name would
+    // overwrite each other.
+    const auto dup = seen.emplace(s.name, f);
+    if (!dup.second)
+      throw io::InputError(f + ": scene name '" + s.name + "' is also " +
+                           dup.first->second + "'s; give scenes distinct file names");
     s.kind = sim::sceneKindFromName(s.name);
     s.scene = io::loadScene(f);
     scenes.push_back(s);
@@ -95,7 +103,7 @@ runSim(int argc, char** argv)
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
   app.add_option("--poses", opt.poses, "single objects: poses per object")
-      ->check(CLI::Range(1, 36))
+      ->check(CLI::Range(1, 8))
       ->capture_default_str();
   app.add_option("--perturbations", opt.perturbations,
                  "robustness: perturbed runs of each rank-1 grasp")
@@ -127,6 +135,10 @@ runSim(int argc, char** argv)
                "insert the fingers only the profile's finger_insertion_m, not the "
                "grasp's planned insertion_m");
   app.add_flag("--no-overlays", no_overlays, "write no overlay pictures");
+  bool frames = false;
+  app.add_flag("--frames", frames,
+               "also write the pictured frames as labelled PCDs to DIR/frames (for "
+               "edgegrasp_eval)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -166,6 +178,10 @@ runSim(int argc, char** argv)
     if (!no_overlays) {
       opt.overlay_dir = (fs::path(output) / "overlays").string();
       checkWritableFolder(opt.overlay_dir);
+    }
+    if (frames) {
+      opt.frame_dir = (fs::path(output) / "frames").string();
+      checkWritableFolder(opt.frame_dir);
     }
     const bool tty = isatty(STDERR_FILENO);
     std::string phase;

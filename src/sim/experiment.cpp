@@ -1,6 +1,7 @@
 // The three simulated experiments: single objects, clutter clearing, robustness.
 #include <edgegrasp/eval/scoring.h>
 #include <edgegrasp/filters/edge_label.h>
+#include <edgegrasp/io/cloud_io.h>
 #include <edgegrasp/io/edge_image.h>
 #include <edgegrasp/io/overlay.h>
 #include <edgegrasp/sim/experiment.h>
@@ -44,21 +45,29 @@ restingHalfHeight(const synth::Primitive& p)
   return p.type == synth::Primitive::Type::Sphere ? p.size.x() : 0.5 * p.size.z();
 }
 
-// Run fn(i) for i in [0, n) on `threads` workers; the first exception is rethrown.
+// Run fn(i) for i in [0, n) on `threads` workers. After a failure no new unit starts;
+// the failure of the lowest index is rethrown as one line naming it (describe(i)), so
+// the message does not depend on thread timing.
 void
-parallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& fn)
+parallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& fn,
+            const std::function<std::string(std::size_t)>& describe)
 {
   std::atomic<std::size_t> next{0};
-  std::exception_ptr failure;
+  std::atomic<bool> failed{false};
   std::mutex failure_mutex;
+  std::size_t failure_index = n;
+  std::string failure;
   auto work = [&] {
-    for (std::size_t i = next++; i < n; i = next++) {
+    for (std::size_t i = next++; i < n && !failed; i = next++) {
       try {
         fn(i);
-      } catch (...) {
+      } catch (const std::exception& e) {
         std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure)
-          failure = std::current_exception();
+        failed = true;
+        if (i < failure_index) {
+          failure_index = i;
+          failure = describe(i) + ": " + e.what();
+        }
       }
     }
   };
@@ -69,8 +78,8 @@ parallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& 
   work();
   for (std::thread& th : pool)
     th.join();
-  if (failure)
-    std::rethrow_exception(failure);
+  if (failed)
+    throw std::runtime_error(failure);
 }
 
 struct Failure : std::runtime_error {
@@ -178,14 +187,17 @@ execute(const Attempt& a, const GripperProfile& gr, const PhysicsProfile& ph,
   r.contact_types = std::string(filters::edgeTypeName(g.contacts[0].edge_type)) + "+" +
                     filters::edgeTypeName(g.contacts[1].edge_type);
   if (!dt.isZero() || !drot_deg.isZero()) {
-    // Perturb about the grasp position: rotation about the world axes, then a shift.
+    // Perturb about the grasp position (the contacts' midpoint, not the hand origin
+    // that a deeper insertion moves): rotation about the world axes, then a shift.
     const Eigen::Matrix3d dR =
         (Eigen::AngleAxisd(drot_deg.z() * M_PI / 180, Eigen::Vector3d::UnitZ()) *
          Eigen::AngleAxisd(drot_deg.y() * M_PI / 180, Eigen::Vector3d::UnitY()) *
          Eigen::AngleAxisd(drot_deg.x() * M_PI / 180, Eigen::Vector3d::UnitX()))
             .toRotationMatrix();
+    const Eigen::Vector3d centre =
+        a.state.view.camera_position + synth::cameraRotation(a.state.view) * g.position;
     goal.rotation = dR * goal.rotation;
-    goal.position += dt;
+    goal.position = centre + dR * (goal.position - centre) + dt;
     r.perturb_translation_m = dt;
     r.perturb_rotation_deg = drot_deg;
   }
@@ -200,6 +212,10 @@ void
 writeOverlay(const ExperimentOptions& opt, const std::string& name, const Planned& p,
              const std::vector<TrialRecord>& executed)
 {
+  if (!opt.frame_dir.empty())
+    io::saveOrganized(
+        p.frame.xyz, &p.frame.labels,
+        (std::filesystem::path(opt.frame_dir) / (name + ".pcd")).string());
   if (opt.overlay_dir.empty())
     return;
   // Only the executed grasps, green when they held, red when not.
@@ -287,51 +303,58 @@ runExperiment(const std::vector<SceneInput>& scenes, const GripperProfile& gr,
       std::vector<std::vector<NoGrasp>> none(units.size());
       total = units.size();
       done = 0;
-      parallelFor(units.size(), opt.threads, [&](std::size_t u) {
-        const Unit& un = units[u];
-        const SceneInput& in = scenes[un.scene];
-        synth::Scene alone = in.scene;
-        synth::Primitive p = in.scene.objects[un.object];
-        p.yaw_rad += un.pose * 37.0 * M_PI / 180.0;
-        p.center += Eigen::Vector3d(0.04 * (un.pose % 2 ? 1 : -1) * ((un.pose + 1) / 2),
-                                    0.0, 0.0);
-        p.center.z() = in.scene.table_height_m + restingHalfHeight(p);
-        alone.objects = {p};
-        alone.noise.seed = in.scene.noise.seed + 7919u * (un.object + 1) + un.pose;
-        WorldState st = initialState(alone, ph);
-        Planned pl;
-        settleRenderPlan(st, ph, planner, pl, true);
-        std::vector<TrialRecord> executed;
-        if (pl.plan.grasps.empty()) {
-          NoGrasp ng{
-              "single",  in.name, in.kind, kindOf(p.type), pl.plan.stats.reason(),
-              un.object, un.pose, 0};
-          none[u].push_back(ng);
-        }
-        const int k_max =
-            std::min<int>(opt.top_k, static_cast<int>(pl.plan.grasps.size()));
-        for (int rank = 1; rank <= k_max; ++rank) {
-          TrialRecord r =
-              execute(attemptOf(pl, rank), gr, ph, opt, Eigen::Vector3d::Zero(),
-                      Eigen::Vector3d::Zero(), nullptr);
-          r.mode = "single";
-          r.scene = in.name;
-          r.scene_kind = in.kind;
-          r.scene_objects = static_cast<int>(in.scene.objects.size());
-          r.object_index = un.object;
-          r.pose = un.pose;
-          executed.push_back(r);
-        }
-        if (opt.single && un.object == 0 && un.pose == 0)
-          writeOverlay(opt, in.name + "_single_object1_pose0", pl, executed);
-        if (opt.single)
-          per[u] = std::move(executed);
-        if (k_max > 0) {
-          has_rank1[u] = 1;
-          robust_base[u] = attemptOf(pl, 1);
-        }
-        tick(in.name + " object " + std::to_string(un.object + 1));
-      });
+      parallelFor(
+          units.size(), opt.threads,
+          [&](std::size_t u) {
+            const Unit& un = units[u];
+            const SceneInput& in = scenes[un.scene];
+            synth::Scene alone = in.scene;
+            synth::Primitive p = in.scene.objects[un.object];
+            p.yaw_rad += un.pose * 37.0 * M_PI / 180.0;
+            p.center += Eigen::Vector3d(
+                0.04 * (un.pose % 2 ? 1 : -1) * ((un.pose + 1) / 2), 0.0, 0.0);
+            p.center.z() = in.scene.table_height_m + restingHalfHeight(p);
+            alone.objects = {p};
+            alone.noise.seed = in.scene.noise.seed + 7919u * (un.object + 1) + un.pose;
+            WorldState st = initialState(alone, ph);
+            Planned pl;
+            settleRenderPlan(st, ph, planner, pl, true);
+            std::vector<TrialRecord> executed;
+            if (pl.plan.grasps.empty()) {
+              NoGrasp ng{
+                  "single",  in.name, in.kind, kindOf(p.type), pl.plan.stats.reason(),
+                  un.object, un.pose, 0};
+              none[u].push_back(ng);
+            }
+            const int k_max =
+                std::min<int>(opt.top_k, static_cast<int>(pl.plan.grasps.size()));
+            for (int rank = 1; rank <= k_max; ++rank) {
+              TrialRecord r =
+                  execute(attemptOf(pl, rank), gr, ph, opt, Eigen::Vector3d::Zero(),
+                          Eigen::Vector3d::Zero(), nullptr);
+              r.mode = "single";
+              r.scene = in.name;
+              r.scene_kind = in.kind;
+              r.scene_objects = static_cast<int>(in.scene.objects.size());
+              r.object_index = un.object;
+              r.pose = un.pose;
+              executed.push_back(r);
+            }
+            if (opt.single && un.object == 0 && un.pose == 0)
+              writeOverlay(opt, in.name + "_single_object1_pose0", pl, executed);
+            if (opt.single)
+              per[u] = std::move(executed);
+            if (k_max > 0) {
+              has_rank1[u] = 1;
+              robust_base[u] = attemptOf(pl, 1);
+            }
+            tick(in.name + " object " + std::to_string(un.object + 1));
+          },
+          [&](std::size_t u) {
+            return scenes[units[u].scene].name + " object " +
+                   std::to_string(units[u].object + 1) + " pose " +
+                   std::to_string(units[u].pose);
+          });
       for (std::size_t u = 0; u < units.size(); ++u) {
         res.trials.insert(res.trials.end(), per[u].begin(), per[u].end());
         if (opt.single)
@@ -351,30 +374,38 @@ runExperiment(const std::vector<SceneInput>& scenes, const GripperProfile& gr,
       std::vector<TrialRecord> out(n);
       total = n;
       done = 0;
-      parallelFor(n, opt.threads, [&](std::size_t i) {
-        const std::size_t u = todo[i / opt.perturbations];
-        const int k = static_cast<int>(i % opt.perturbations);
-        const Unit& un = units[u];
-        std::mt19937 rng = rngFor(opt.seed, {static_cast<std::uint32_t>(un.scene),
-                                             static_cast<std::uint32_t>(un.object),
-                                             static_cast<std::uint32_t>(un.pose),
-                                             static_cast<std::uint32_t>(k)});
-        std::normal_distribution<double> gt(0.0, opt.sigma_m), ga(0.0, opt.sigma_deg);
-        const Eigen::Vector3d dt(gt(rng), gt(rng), gt(rng));
-        const Eigen::Vector3d da(ga(rng), ga(rng), ga(rng));
-        TrialRecord r = execute(robust_base[u], gr, ph, opt, dt, da, nullptr);
-        const SceneInput& in = scenes[un.scene];
-        r.mode = "robust";
-        r.scene = in.name;
-        r.scene_kind = in.kind;
-        r.scene_objects = static_cast<int>(in.scene.objects.size());
-        r.object_index = un.object;
-        r.pose = un.pose;
-        r.perturbation = k;
-        out[i] = r;
-        tick(in.name + " object " + std::to_string(un.object + 1) + " perturbation " +
-             std::to_string(k + 1));
-      });
+      parallelFor(
+          n, opt.threads,
+          [&](std::size_t i) {
+            const std::size_t u = todo[i / opt.perturbations];
+            const int k = static_cast<int>(i % opt.perturbations);
+            const Unit& un = units[u];
+            std::mt19937 rng = rngFor(opt.seed, {static_cast<std::uint32_t>(un.scene),
+                                                 static_cast<std::uint32_t>(un.object),
+                                                 static_cast<std::uint32_t>(un.pose),
+                                                 static_cast<std::uint32_t>(k)});
+            std::normal_distribution<double> gt(0.0, opt.sigma_m),
+                ga(0.0, opt.sigma_deg);
+            const Eigen::Vector3d dt(gt(rng), gt(rng), gt(rng));
+            const Eigen::Vector3d da(ga(rng), ga(rng), ga(rng));
+            TrialRecord r = execute(robust_base[u], gr, ph, opt, dt, da, nullptr);
+            const SceneInput& in = scenes[un.scene];
+            r.mode = "robust";
+            r.scene = in.name;
+            r.scene_kind = in.kind;
+            r.scene_objects = static_cast<int>(in.scene.objects.size());
+            r.object_index = un.object;
+            r.pose = un.pose;
+            r.perturbation = k;
+            out[i] = r;
+            tick(in.name + " object " + std::to_string(un.object + 1) +
+                 " perturbation " + std::to_string(k + 1));
+          },
+          [&](std::size_t i) {
+            const Unit& un = units[todo[i / opt.perturbations]];
+            return scenes[un.scene].name + " object " + std::to_string(un.object + 1) +
+                   " perturbation " + std::to_string(i % opt.perturbations + 1);
+          });
       res.trials.insert(res.trials.end(), out.begin(), out.end());
       res.wall_robust_s = since(t0);
     }
@@ -392,88 +423,93 @@ runExperiment(const std::vector<SceneInput>& scenes, const GripperProfile& gr,
       std::vector<ClutterRun> runs(todo.size());
       total = todo.size();
       done = 0;
-      parallelFor(todo.size(), opt.threads, [&](std::size_t i) {
-        const SceneInput& in = scenes[todo[i]];
-        ClutterRun& run = runs[i];
-        run.scene = in.name;
-        run.scene_kind = in.kind;
-        run.objects = static_cast<int>(in.scene.objects.size());
-        for (const synth::Primitive& o : in.scene.objects) {
-          // A jaw closing vertically would need a finger under the object: horizontal
-          // spans only.
-          const double span = o.type == synth::Primitive::Type::Box
-                                  ? std::min(o.size.x(), o.size.y())
-                                  : 2 * o.size.x();
-          run.graspable += span >= gr.min_opening_m && span <= gr.maxObjectWidth();
-        }
-        WorldState st = initialState(in.scene, ph);
-        std::string err;
-        if (!settle(st, ph, err))
-          throw Failure(in.name + ": " + err);
-        run.lost = run.objects - static_cast<int>(st.bodies.size());
-        int fails_in_row = 0;
-        const int limit = 2 * run.objects + 2;
-        run.ended = "attempt limit";
-        for (int attempt = 1; attempt <= limit; ++attempt) {
-          if (st.bodies.empty()) {
-            run.ended = "table clear";
-            break;
-          }
-          WorldState view_state = st;
-          view_state.view.noise.seed = in.scene.noise.seed + 104729u * attempt;
-          Planned pl;
-          settleRenderPlan(view_state, ph, planner, pl, false);
-          if (pl.plan.grasps.empty()) {
-            none[i].push_back(NoGrasp{"clutter", in.name, in.kind, "",
-                                      pl.plan.stats.reason(), -1, 0, attempt});
-            // What the planner saw when it gave up, for the report's reader.
-            writeOverlay(opt,
-                         in.name + "_clutter_attempt" + std::to_string(attempt) +
-                             "_no_grasp",
-                         pl, {});
-            run.ended = "no grasp";
-            break;
-          }
-          WorldState after;
-          TrialRecord r =
-              execute(attemptOf(pl, 1), gr, ph, opt, Eigen::Vector3d::Zero(),
-                      Eigen::Vector3d::Zero(), &after);
-          r.mode = "clutter";
-          r.scene = in.name;
-          r.scene_kind = in.kind;
-          r.scene_objects = run.objects;
-          r.attempt = attempt;
-          ++run.attempts;
-          if (attempt == 1)
-            writeOverlay(opt, in.name + "_clutter_attempt1", pl, {r});
-          const std::size_t before = st.bodies.size();
-          if (r.result.success)
-            ++run.successes;
-          if (r.result.lifted_object)
-            ++run.cleared;
-          per[i].push_back(r);
-          fails_in_row =
-              r.result.lifted_object == r.result.target_object && r.result.lifted_object
-                  ? 0
-                  : fails_in_row + 1;
-          st = after;
-          if (!settle(st, ph, err))
-            throw Failure(in.name + ": " + err);
-          // Bodies gone without being lifted fell off the table.
-          const int gone =
-              static_cast<int>(before) - static_cast<int>(st.bodies.size());
-          run.lost += std::max(0, gone - (r.result.lifted_object ? 1 : 0));
-          if (st.bodies.empty()) {
-            run.ended = "table clear";
-            break;
-          }
-          if (fails_in_row >= 2) {
-            run.ended = "two failures in a row";
-            break;
-          }
-        }
-        tick(in.name);
-      });
+      parallelFor(
+          todo.size(), opt.threads,
+          [&](std::size_t i) {
+            const SceneInput& in = scenes[todo[i]];
+            ClutterRun& run = runs[i];
+            run.scene = in.name;
+            run.scene_kind = in.kind;
+            run.objects = static_cast<int>(in.scene.objects.size());
+            for (const synth::Primitive& o : in.scene.objects) {
+              // A jaw closing vertically would need a finger under the object:
+              // horizontal spans only.
+              const double span = o.type == synth::Primitive::Type::Box
+                                      ? std::min(o.size.x(), o.size.y())
+                                      : 2 * o.size.x();
+              run.graspable += span >= gr.min_opening_m && span <= gr.maxObjectWidth();
+            }
+            WorldState st = initialState(in.scene, ph);
+            std::string err;
+            if (!settle(st, ph, err))
+              throw Failure(err);
+            run.lost = run.objects - static_cast<int>(st.bodies.size());
+            int fails_in_row = 0;
+            const int limit = 2 * run.objects + 2;
+            run.ended = "attempt limit";
+            for (int attempt = 1; attempt <= limit; ++attempt) {
+              if (st.bodies.empty()) {
+                run.ended = "table clear";
+                break;
+              }
+              WorldState view_state = st;
+              view_state.view.noise.seed = in.scene.noise.seed + 104729u * attempt;
+              Planned pl;
+              settleRenderPlan(view_state, ph, planner, pl, false);
+              if (pl.plan.grasps.empty()) {
+                none[i].push_back(NoGrasp{"clutter", in.name, in.kind, "",
+                                          pl.plan.stats.reason(), -1, 0, attempt});
+                // What the planner saw when it gave up, for the report's reader.
+                writeOverlay(opt,
+                             in.name + "_clutter_attempt" + std::to_string(attempt) +
+                                 "_no_grasp",
+                             pl, {});
+                run.ended = "no grasp";
+                break;
+              }
+              WorldState after;
+              TrialRecord r =
+                  execute(attemptOf(pl, 1), gr, ph, opt, Eigen::Vector3d::Zero(),
+                          Eigen::Vector3d::Zero(), &after);
+              r.mode = "clutter";
+              r.scene = in.name;
+              r.scene_kind = in.kind;
+              r.scene_objects = run.objects;
+              r.attempt = attempt;
+              ++run.attempts;
+              if (attempt == 1)
+                writeOverlay(opt, in.name + "_clutter_attempt1", pl, {r});
+              const std::size_t before = st.bodies.size();
+              if (r.result.success)
+                ++run.successes;
+              if (r.result.lifted_object)
+                ++run.cleared;
+              per[i].push_back(r);
+              fails_in_row = r.result.lifted_object == r.result.target_object &&
+                                     r.result.lifted_object
+                                 ? 0
+                                 : fails_in_row + 1;
+              st = after;
+              if (!settle(st, ph, err)) {
+                run.ended = "simulation diverged";
+                break;
+              }
+              // Bodies gone without being lifted fell off the table.
+              const int gone =
+                  static_cast<int>(before) - static_cast<int>(st.bodies.size());
+              run.lost += std::max(0, gone - (r.result.lifted_object ? 1 : 0));
+              if (st.bodies.empty()) {
+                run.ended = "table clear";
+                break;
+              }
+              if (fails_in_row >= 2) {
+                run.ended = "two failures in a row";
+                break;
+              }
+            }
+            tick(in.name);
+          },
+          [&](std::size_t i) { return scenes[todo[i]].name + " clutter clearing"; });
       for (std::size_t i = 0; i < todo.size(); ++i) {
         res.trials.insert(res.trials.end(), per[i].begin(), per[i].end());
         res.no_grasp.insert(res.no_grasp.end(), none[i].begin(), none[i].end());

@@ -79,8 +79,9 @@ volume(const synth::Primitive& p)
 }
 
 // Geometry of the hand in the grasp frame (x third, y closing, z approach), origin at
-// the grasp position when the hand has arrived: the same boxes the planner's collision
-// test uses.
+// the grasp position when the hand has arrived: the planner's collision boxes, except
+// that this palm spans the full opening (a real palm does not shrink with the jaws; the
+// planner's follows the opening).
 struct HandGeometry {
   double open_max, open_min, finger_z, palm_z;
   Eigen::Vector3d finger_half, palm_half;
@@ -151,7 +152,9 @@ struct Sim {
     }
     mj_deleteVFS(vfs.get());
     if (!m) {
-      error = std::string("MuJoCo rejected the simulated world: ") + msg;
+      std::string one_line(msg);
+      std::replace(one_line.begin(), one_line.end(), '\n', ' ');
+      error = "MuJoCo rejected the simulated world: " + one_line;
       return false;
     }
     d = mj_makeData(m);
@@ -357,6 +360,11 @@ worldXml(const WorldState& st, const PhysicsProfile& ph, const GripperProfile* g
 namespace {
 
 bool
+buildSimChecked(const WorldState& st, const PhysicsProfile& ph,
+                const GripperProfile* gr, const HandGoal* goal, Sim& sim,
+                std::string& error);
+
+bool
 buildSim(const WorldState& st, const PhysicsProfile& ph, const GripperProfile* gr,
          const HandGoal* goal, Sim& sim, std::string& error)
 {
@@ -367,6 +375,19 @@ buildSim(const WorldState& st, const PhysicsProfile& ph, const GripperProfile* g
     error = simulatorGripperProblem(*gr, ph);
   if (!error.empty())
     return false;
+  try {
+    return buildSimChecked(st, ph, gr, goal, sim, error);
+  } catch (const std::exception& e) {
+    error = e.what();
+    return false;
+  }
+}
+
+bool
+buildSimChecked(const WorldState& st, const PhysicsProfile& ph,
+                const GripperProfile* gr, const HandGoal* goal, Sim& sim,
+                std::string& error)
+{
   if (!sim.load(worldXml(st, ph, gr, goal), error))
     return false;
   for (const Body& b : st.bodies)
@@ -642,8 +663,8 @@ renderState(const WorldState& st, const PhysicsProfile& ph, synth::Rendering& ou
     hit.normal = R * n_local;
     return hit;
   };
-  // Labels and edges index objects by their original scene position: the view carries
-  // one placeholder per original object so validation and ids line up.
+  // Labels and edges take object ids from the ray hits (8·(index + 1) + face): the
+  // view's own object list is not needed.
   synth::Scene view = st.view;
   view.objects.clear();
   return synth::renderWith(view, cast, out, error);
@@ -675,6 +696,7 @@ outcomeName(Outcome o)
   case Outcome::WrongObject: return "wrong_object";
   case Outcome::KnockedNeighbours: return "knocked_neighbours";
   case Outcome::NoTarget: return "no_target";
+  case Outcome::Diverged: return "diverged";
   }
   return "unknown";
 }
@@ -705,7 +727,12 @@ runTrial(const WorldState& st, int target, const HandGoal& goal,
   for (int s = 0; s < 2; ++s)
     d->qpos[sim.finger_qpos[s]] = q_open;
   d->ctrl[sim.act_grip] = q_open;
-  mj_forward(m, d);
+  try {
+    mj_forward(m, d);
+  } catch (const std::exception& e) {
+    error = e.what();
+    return false;
+  }
 
   int target_k = -1;
   for (std::size_t k = 0; k < st.bodies.size(); ++k)
@@ -759,10 +786,16 @@ runTrial(const WorldState& st, int target, const HandGoal& goal,
             (sim.bodyPos(sim.body_of[target_k]) - start_pos[target_k]).norm();
         pushed = res.pushed_m > ph.pushed_m;
       }
-      // Close: the set point goes to fully closed; the drive saturates at the grip
-      // force.
-      d->ctrl[sim.act_grip] = travel;
+      // Close: the set point goes 1 cm past fully closed, so the drive saturates at the
+      // grip force whatever the object's width; keep closing while the fingers move.
+      d->ctrl[sim.act_grip] = travel + 0.01;
       ok = run(sim, ph.close_s);
+      for (double extra = 0; ok && extra < 5.0; extra += 0.1) {
+        const int dof = m->jnt_dofadr[m->body_jntadr[sim.finger_body[0]]];
+        if (std::fabs(d->qvel[dof]) < 1e-3)
+          break;
+        ok = run(sim, 0.1);
+      }
     }
     if (ok) {
       res.closed_width_m =
@@ -784,7 +817,7 @@ runTrial(const WorldState& st, int target, const HandGoal& goal,
   if (!ok) {
     // A diverged contact solve is reported as a failed trial, not an error: the grasp
     // drove the hand into something it could not resolve.
-    res.outcome = Outcome::BlockedApproach;
+    res.outcome = Outcome::Diverged;
     res.wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     if (after)
@@ -803,6 +836,8 @@ runTrial(const WorldState& st, int target, const HandGoal& goal,
     res.lift_m = sim.bodyPos(sim.body_of[target_k]).z() - start_pos[target_k].z();
   for (std::size_t k = 0; k < sim.body_of.size(); ++k)
     if (static_cast<int>(k) != target_k &&
+        st.bodies[k].shape.type !=
+            synth::Primitive::Type::Sphere && // rolls, not topples
         tiltDeg(start_quat[k], sim.bodyQuat(sim.body_of[k])) > ph.knocked_deg &&
         st.bodies[k].index + 2 != res.lifted_object)
       ++res.knocked_neighbours;

@@ -36,7 +36,8 @@ struct ExperimentOptions {
   bool single = true, clutter = true, robust = true;
   /** Single objects: grasps executed per object pose (ranks 1..top_k). */
   int top_k = 3;
-  /** Single objects: poses per object (turned by 37° and moved 4 cm per pose). */
+  /** Single objects: poses per object (turned by 37° and moved ±4 cm per pose; the CLI
+   * allows at most 8, which keeps every pose within 16 cm of the scene's). */
   int poses = 2;
   /** Robustness: perturbed executions of each single-object rank-1 grasp. */
   int perturbations = 5;
@@ -56,6 +57,9 @@ struct ExperimentOptions {
   /** Folder receiving overlay PNGs (first pose / first attempt of every scene); empty =
    * none. */
   std::string overlay_dir;
+  /** Folder receiving the same frames as labelled organized PCDs (mOSD labels), which
+   * edgegrasp_eval scores like any labelled set; empty = none. */
+  std::string frame_dir;
   /** Called after each finished unit of work (done, total, what). */
   std::function<void(std::size_t, std::size_t, const std::string&)> progress;
 };

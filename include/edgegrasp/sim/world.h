@@ -91,7 +91,8 @@ enum class Outcome {
   DroppedHold,       ///< held at the top of the lift, lost during the hold
   WrongObject,       ///< another object ended in the hand
   KnockedNeighbours, ///< the target was lifted but a neighbour was knocked over
-  NoTarget           ///< the grasp's contacts lie on no object (table or nothing)
+  NoTarget,          ///< the grasp's contacts lie on no object (table or nothing)
+  Diverged           ///< the contact solver diverged (the hand drove into something)
 };
 
 /** Stable snake_case name ("success", "pushed_approach", ...). */
