@@ -184,7 +184,6 @@ runSim(int argc, char** argv)
       checkWritableFolder(opt.frame_dir);
     }
     const bool tty = isatty(STDERR_FILENO);
-    std::string phase;
     opt.progress = [&](std::size_t done, std::size_t total, const std::string& what) {
       if (tty)
         progress(done, total, what);
