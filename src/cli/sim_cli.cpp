@@ -193,8 +193,7 @@ runSim(int argc, char** argv)
     if (!sim::runExperiment(scenes, gripper, physics, PlannerParams{}, opt, result,
                             error))
       throw io::InputError(error);
-    sim::writeReport(result, opt, gripper, physics, output);
-    const nlohmann::json s = sim::summarize(result, opt, gripper, physics);
+    const nlohmann::json s = sim::writeReport(result, opt, gripper, physics, output);
     std::cout << "edgegrasp_sim: " << result.trials.size() << " trials on "
               << scenes.size() << " scenes in "
               << s.at("timing").at("wall_total_s").get<double>() << " s; single rank 1 "

@@ -260,11 +260,13 @@ trialToJson(const TrialRecord& t)
   return j;
 }
 
+namespace {
+
 nlohmann::json
-summarize(const ExperimentResult& r, const ExperimentOptions& opt,
-          const GripperProfile& gr, const PhysicsProfile& ph)
+summarizeTables(const ExperimentResult& r, const Tables& t,
+                const ExperimentOptions& opt, const GripperProfile& gr,
+                const PhysicsProfile& ph)
 {
-  const Tables t = tabulate(r);
   nlohmann::json j;
   j["schema"] = "edgegrasp.sim_summary/1";
   j["gripper"] = gr.name;
@@ -375,7 +377,16 @@ summarize(const ExperimentResult& r, const ExperimentOptions& opt,
   return j;
 }
 
-void
+} // namespace
+
+nlohmann::json
+summarize(const ExperimentResult& r, const ExperimentOptions& opt,
+          const GripperProfile& gr, const PhysicsProfile& ph)
+{
+  return summarizeTables(r, tabulate(r), opt, gr, ph);
+}
+
+nlohmann::json
 writeReport(const ExperimentResult& r, const ExperimentOptions& opt,
             const GripperProfile& gr, const PhysicsProfile& ph, const std::string& dir)
 {
@@ -388,8 +399,8 @@ writeReport(const ExperimentResult& r, const ExperimentOptions& opt,
   std::ostringstream lines;
   for (const TrialRecord& t : r.trials)
     lines << trialToJson(t).dump() << "\n";
-  const nlohmann::json sum = summarize(r, opt, gr, ph);
   const Tables t = tabulate(r);
+  const nlohmann::json sum = summarizeTables(r, t, opt, gr, ph);
 
   std::ostringstream md;
   md << "# edgegrasp_sim report\n\n";
@@ -495,6 +506,7 @@ writeReport(const ExperimentResult& r, const ExperimentOptions& opt,
   io::writeFileAtomic((fs::path(dir) / "summary.json").string(), sum.dump(2) + "\n");
   io::writeFileAtomic((fs::path(dir) / "report.md").string(), md.str());
   io::writePng(picture, (fs::path(dir) / "success_vs_score.png").string());
+  return sum;
 }
 
 } // namespace sim

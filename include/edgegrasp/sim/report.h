@@ -29,9 +29,11 @@ nlohmann::json
 summarize(const ExperimentResult& r, const ExperimentOptions& opt,
           const GripperProfile& gripper, const PhysicsProfile& physics);
 
-/** trials.jsonl, summary.json, report.md, success_vs_score.png into `dir` (created).
- * Throws io::InputError when the folder cannot be written. */
-void
+/** trials.jsonl, summary.json, report.md, success_vs_score.png into `dir` (created);
+ * returns the summary it wrote. Throws io::InputError when the folder cannot be
+ * written.
+ */
+nlohmann::json
 writeReport(const ExperimentResult& r, const ExperimentOptions& opt,
             const GripperProfile& gripper, const PhysicsProfile& physics,
             const std::string& dir);
