@@ -86,6 +86,38 @@ struct Failure : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Reports finished units of the current phase to ExperimentOptions::progress.
+class Progress {
+public:
+  explicit Progress(const ExperimentOptions& opt) : opt_(opt) {}
+  void
+  start(std::size_t total)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    total_ = total;
+    done_ = 0;
+  }
+  void
+  tick(const std::string& what)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++done_;
+    if (opt_.progress)
+      opt_.progress(done_, total_, what);
+  }
+
+private:
+  const ExperimentOptions& opt_;
+  std::mutex mutex_;
+  std::size_t done_ = 0, total_ = 0;
+};
+
+double
+secondsSince(std::chrono::steady_clock::time_point t)
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
 // One deterministic generator per trial key.
 std::mt19937
 rngFor(std::uint32_t seed, std::initializer_list<std::uint32_t> key)
@@ -233,6 +265,121 @@ writeOverlay(const ExperimentOptions& opt, const std::string& name, const Planne
 
 } // namespace
 
+namespace {
+
+// Clutter clearing on every scene with enough objects: plan, execute rank 1, remove
+// what was lifted, re-settle, re-render, repeat.
+void
+runClutter(const std::vector<SceneInput>& scenes, const GripperProfile& gr,
+           const PhysicsProfile& ph, const GraspPlanner& planner,
+           const ExperimentOptions& opt, Progress& progress, ExperimentResult& res)
+{
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::size_t> todo;
+  for (std::size_t s = 0; s < scenes.size(); ++s)
+    if (static_cast<int>(scenes[s].scene.objects.size()) >= opt.clutter_min_objects)
+      todo.push_back(s);
+  std::vector<std::vector<TrialRecord>> per(todo.size());
+  std::vector<std::vector<NoGrasp>> none(todo.size());
+  std::vector<ClutterRun> runs(todo.size());
+  progress.start(todo.size());
+  parallelFor(
+      todo.size(), opt.threads,
+      [&](std::size_t i) {
+        const SceneInput& in = scenes[todo[i]];
+        ClutterRun& run = runs[i];
+        run.scene = in.name;
+        run.scene_kind = in.kind;
+        run.objects = static_cast<int>(in.scene.objects.size());
+        for (const synth::Primitive& o : in.scene.objects) {
+          // A jaw closing vertically would need a finger under the object:
+          // horizontal spans only.
+          const double span = o.type == synth::Primitive::Type::Box
+                                  ? std::min(o.size.x(), o.size.y())
+                                  : 2 * o.size.x();
+          run.graspable += span >= gr.min_opening_m && span <= gr.maxObjectWidth();
+        }
+        WorldState st = initialState(in.scene, ph);
+        std::string err;
+        if (!settle(st, ph, err))
+          throw Failure(err);
+        run.lost = run.objects - static_cast<int>(st.bodies.size());
+        int fails_in_row = 0;
+        const int limit = 2 * run.objects + 2;
+        run.ended = "attempt limit";
+        for (int attempt = 1; attempt <= limit; ++attempt) {
+          if (st.bodies.empty()) {
+            run.ended = "table clear";
+            break;
+          }
+          WorldState view_state = st;
+          view_state.view.noise.seed = in.scene.noise.seed + 104729u * attempt;
+          Planned pl;
+          settleRenderPlan(view_state, ph, planner, pl, false);
+          if (pl.plan.grasps.empty()) {
+            none[i].push_back(NoGrasp{"clutter", in.name, in.kind, "",
+                                      pl.plan.stats.reason(), -1, 0, attempt});
+            // What the planner saw when it gave up, for the report's reader.
+            writeOverlay(opt,
+                         in.name + "_clutter_attempt" + std::to_string(attempt) +
+                             "_no_grasp",
+                         pl, {});
+            run.ended = "no grasp";
+            break;
+          }
+          WorldState after;
+          TrialRecord r =
+              execute(attemptOf(pl, 1), gr, ph, opt, Eigen::Vector3d::Zero(),
+                      Eigen::Vector3d::Zero(), &after);
+          r.mode = "clutter";
+          r.scene = in.name;
+          r.scene_kind = in.kind;
+          r.scene_objects = run.objects;
+          r.attempt = attempt;
+          ++run.attempts;
+          if (attempt == 1)
+            writeOverlay(opt, in.name + "_clutter_attempt1", pl, {r});
+          const std::size_t before = st.bodies.size();
+          if (r.result.success)
+            ++run.successes;
+          if (r.result.lifted_object)
+            ++run.cleared;
+          per[i].push_back(r);
+          fails_in_row =
+              r.result.lifted_object == r.result.target_object && r.result.lifted_object
+                  ? 0
+                  : fails_in_row + 1;
+          st = after;
+          if (!settle(st, ph, err)) {
+            run.ended = "simulation diverged";
+            break;
+          }
+          // Bodies gone without being lifted fell off the table.
+          const int gone =
+              static_cast<int>(before) - static_cast<int>(st.bodies.size());
+          run.lost += std::max(0, gone - (r.result.lifted_object ? 1 : 0));
+          if (st.bodies.empty()) {
+            run.ended = "table clear";
+            break;
+          }
+          if (fails_in_row >= 2) {
+            run.ended = "two failures in a row";
+            break;
+          }
+        }
+        progress.tick(in.name);
+      },
+      [&](std::size_t i) { return scenes[todo[i]].name + " clutter clearing"; });
+  for (std::size_t i = 0; i < todo.size(); ++i) {
+    res.trials.insert(res.trials.end(), per[i].begin(), per[i].end());
+    res.no_grasp.insert(res.no_grasp.end(), none[i].begin(), none[i].end());
+    res.clutter.push_back(runs[i]);
+  }
+  res.wall_clutter_s = secondsSince(t0);
+}
+
+} // namespace
+
 std::string
 sceneKindFromName(const std::string& name)
 {
@@ -271,18 +418,7 @@ runExperiment(const std::vector<SceneInput>& scenes, const GripperProfile& gr,
     }
   }
   const GraspPlanner planner(pp, gr);
-  using Clock = std::chrono::steady_clock;
-  auto since = [](Clock::time_point t) {
-    return std::chrono::duration<double>(Clock::now() - t).count();
-  };
-  std::mutex progress_mutex;
-  std::size_t done = 0, total = 0;
-  auto tick = [&](const std::string& what) {
-    std::lock_guard<std::mutex> lock(progress_mutex);
-    ++done;
-    if (opt.progress)
-      opt.progress(done, total, what);
-  };
+  Progress progress(opt);
 
   try {
     // --- single objects: every object alone, at several poses, top-K grasps each.
@@ -298,11 +434,10 @@ runExperiment(const std::vector<SceneInput>& scenes, const GripperProfile& gr,
     std::vector<Attempt> robust_base(units.size());
     std::vector<char> has_rank1(units.size(), 0);
     if (opt.single || opt.robust) {
-      const auto t0 = Clock::now();
+      const auto t0 = std::chrono::steady_clock::now();
       std::vector<std::vector<TrialRecord>> per(units.size());
       std::vector<std::vector<NoGrasp>> none(units.size());
-      total = units.size();
-      done = 0;
+      progress.start(units.size());
       parallelFor(
           units.size(), opt.threads,
           [&](std::size_t u) {
@@ -348,7 +483,7 @@ runExperiment(const std::vector<SceneInput>& scenes, const GripperProfile& gr,
               has_rank1[u] = 1;
               robust_base[u] = attemptOf(pl, 1);
             }
-            tick(in.name + " object " + std::to_string(un.object + 1));
+            progress.tick(in.name + " object " + std::to_string(un.object + 1));
           },
           [&](std::size_t u) {
             return scenes[units[u].scene].name + " object " +
@@ -360,20 +495,19 @@ runExperiment(const std::vector<SceneInput>& scenes, const GripperProfile& gr,
         if (opt.single)
           res.no_grasp.insert(res.no_grasp.end(), none[u].begin(), none[u].end());
       }
-      res.wall_single_s = since(t0);
+      res.wall_single_s = secondsSince(t0);
     }
 
     // --- robustness: each single-object rank-1 grasp under seeded pose perturbations.
     if (opt.robust && opt.perturbations > 0) {
-      const auto t0 = Clock::now();
+      const auto t0 = std::chrono::steady_clock::now();
       std::vector<std::size_t> todo;
       for (std::size_t u = 0; u < units.size(); ++u)
         if (has_rank1[u])
           todo.push_back(u);
       const std::size_t n = todo.size() * opt.perturbations;
       std::vector<TrialRecord> out(n);
-      total = n;
-      done = 0;
+      progress.start(n);
       parallelFor(
           n, opt.threads,
           [&](std::size_t i) {
@@ -398,8 +532,8 @@ runExperiment(const std::vector<SceneInput>& scenes, const GripperProfile& gr,
             r.pose = un.pose;
             r.perturbation = k;
             out[i] = r;
-            tick(in.name + " object " + std::to_string(un.object + 1) +
-                 " perturbation " + std::to_string(k + 1));
+            progress.tick(in.name + " object " + std::to_string(un.object + 1) +
+                          " perturbation " + std::to_string(k + 1));
           },
           [&](std::size_t i) {
             const Unit& un = units[todo[i / opt.perturbations]];
@@ -407,116 +541,13 @@ runExperiment(const std::vector<SceneInput>& scenes, const GripperProfile& gr,
                    " perturbation " + std::to_string(i % opt.perturbations + 1);
           });
       res.trials.insert(res.trials.end(), out.begin(), out.end());
-      res.wall_robust_s = since(t0);
+      res.wall_robust_s = secondsSince(t0);
     }
     robust_base.clear();
 
     // --- clutter clearing: plan, execute rank 1, remove what was lifted, repeat.
-    if (opt.clutter) {
-      const auto t0 = Clock::now();
-      std::vector<std::size_t> todo;
-      for (std::size_t s = 0; s < scenes.size(); ++s)
-        if (static_cast<int>(scenes[s].scene.objects.size()) >= opt.clutter_min_objects)
-          todo.push_back(s);
-      std::vector<std::vector<TrialRecord>> per(todo.size());
-      std::vector<std::vector<NoGrasp>> none(todo.size());
-      std::vector<ClutterRun> runs(todo.size());
-      total = todo.size();
-      done = 0;
-      parallelFor(
-          todo.size(), opt.threads,
-          [&](std::size_t i) {
-            const SceneInput& in = scenes[todo[i]];
-            ClutterRun& run = runs[i];
-            run.scene = in.name;
-            run.scene_kind = in.kind;
-            run.objects = static_cast<int>(in.scene.objects.size());
-            for (const synth::Primitive& o : in.scene.objects) {
-              // A jaw closing vertically would need a finger under the object:
-              // horizontal spans only.
-              const double span = o.type == synth::Primitive::Type::Box
-                                      ? std::min(o.size.x(), o.size.y())
-                                      : 2 * o.size.x();
-              run.graspable += span >= gr.min_opening_m && span <= gr.maxObjectWidth();
-            }
-            WorldState st = initialState(in.scene, ph);
-            std::string err;
-            if (!settle(st, ph, err))
-              throw Failure(err);
-            run.lost = run.objects - static_cast<int>(st.bodies.size());
-            int fails_in_row = 0;
-            const int limit = 2 * run.objects + 2;
-            run.ended = "attempt limit";
-            for (int attempt = 1; attempt <= limit; ++attempt) {
-              if (st.bodies.empty()) {
-                run.ended = "table clear";
-                break;
-              }
-              WorldState view_state = st;
-              view_state.view.noise.seed = in.scene.noise.seed + 104729u * attempt;
-              Planned pl;
-              settleRenderPlan(view_state, ph, planner, pl, false);
-              if (pl.plan.grasps.empty()) {
-                none[i].push_back(NoGrasp{"clutter", in.name, in.kind, "",
-                                          pl.plan.stats.reason(), -1, 0, attempt});
-                // What the planner saw when it gave up, for the report's reader.
-                writeOverlay(opt,
-                             in.name + "_clutter_attempt" + std::to_string(attempt) +
-                                 "_no_grasp",
-                             pl, {});
-                run.ended = "no grasp";
-                break;
-              }
-              WorldState after;
-              TrialRecord r =
-                  execute(attemptOf(pl, 1), gr, ph, opt, Eigen::Vector3d::Zero(),
-                          Eigen::Vector3d::Zero(), &after);
-              r.mode = "clutter";
-              r.scene = in.name;
-              r.scene_kind = in.kind;
-              r.scene_objects = run.objects;
-              r.attempt = attempt;
-              ++run.attempts;
-              if (attempt == 1)
-                writeOverlay(opt, in.name + "_clutter_attempt1", pl, {r});
-              const std::size_t before = st.bodies.size();
-              if (r.result.success)
-                ++run.successes;
-              if (r.result.lifted_object)
-                ++run.cleared;
-              per[i].push_back(r);
-              fails_in_row = r.result.lifted_object == r.result.target_object &&
-                                     r.result.lifted_object
-                                 ? 0
-                                 : fails_in_row + 1;
-              st = after;
-              if (!settle(st, ph, err)) {
-                run.ended = "simulation diverged";
-                break;
-              }
-              // Bodies gone without being lifted fell off the table.
-              const int gone =
-                  static_cast<int>(before) - static_cast<int>(st.bodies.size());
-              run.lost += std::max(0, gone - (r.result.lifted_object ? 1 : 0));
-              if (st.bodies.empty()) {
-                run.ended = "table clear";
-                break;
-              }
-              if (fails_in_row >= 2) {
-                run.ended = "two failures in a row";
-                break;
-              }
-            }
-            tick(in.name);
-          },
-          [&](std::size_t i) { return scenes[todo[i]].name + " clutter clearing"; });
-      for (std::size_t i = 0; i < todo.size(); ++i) {
-        res.trials.insert(res.trials.end(), per[i].begin(), per[i].end());
-        res.no_grasp.insert(res.no_grasp.end(), none[i].begin(), none[i].end());
-        res.clutter.push_back(runs[i]);
-      }
-      res.wall_clutter_s = since(t0);
-    }
+    if (opt.clutter)
+      runClutter(scenes, gr, ph, planner, opt, progress, res);
   } catch (const std::exception& e) {
     error = e.what();
     res = ExperimentResult{};
