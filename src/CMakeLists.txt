@@ -1,8 +1,17 @@
 # Core library: camera model, synthetic scenes, grasp planner. No IO/visualization headers.
 add_library(edgegrasp_core
   core/camera.cpp
-  core/segments.cpp
+  core/gripper.cpp
   core/grasp_planner.cpp
+  core/planner/params.cpp
+  core/planner/segments.cpp
+  core/planner/pairs.cpp
+  core/planner/contacts.cpp
+  core/planner/interior.cpp
+  core/planner/approach_plane.cpp
+  core/planner/pose.cpp
+  core/planner/collision.cpp
+  core/planner/ranking.cpp
   synth/scene.cpp
   synth/benchmark_set.cpp
   eval/scoring.cpp)

@@ -280,9 +280,9 @@ TEST(PlannerInputs, RejectsBadGripperAndParameters)
   EXPECT_FALSE(GraspPlanner(PlannerParams{}, g).plan(xyz, nullptr, r, error));
   EXPECT_NE(error.find("max_opening_m"), std::string::npos) << error;
   PlannerParams p;
-  p.plane_min_inlier_ratio = 1.5;
+  p.plane.min_inlier_ratio = 1.5;
   EXPECT_FALSE(GraspPlanner(p, GripperProfile{}).plan(xyz, nullptr, r, error));
-  EXPECT_NE(error.find("plane_min_inlier_ratio"), std::string::npos) << error;
+  EXPECT_NE(error.find("plane.min_inlier_ratio"), std::string::npos) << error;
 }
 
 TEST(Intrinsics, RecoveredFromRenderedKinectOneFrame)
@@ -330,18 +330,19 @@ TEST_F(Planner, PregraspOpeningAndInsertionAreCollisionFreeExtremes)
     EXPECT_GE(g.pregrasp_opening_m, g.width_m + 2 * robotiq.clearance_m - 1e-9);
     EXPECT_LE(g.pregrasp_opening_m, robotiq.max_opening_m + 1e-9);
     EXPECT_GE(g.insertion_m, robotiq.finger_insertion_m - 1e-9);
-    EXPECT_LE(g.insertion_m,
-              robotiq.finger_length_m - params_.insertion_palm_standoff_m + 1e-9);
+    EXPECT_LE(g.insertion_m, robotiq.finger_length_m -
+                                 params_.collision.insertion_palm_standoff_m + 1e-9);
   }
   // A lone 12 cm tall box: nothing beside it for the opened jaws to hit, and the
   // fingers can go as deep as their length allows.
   const Grasp& best = result_.grasps[0];
   EXPECT_NEAR(best.pregrasp_opening_m, robotiq.max_opening_m, 1e-9);
   EXPECT_NEAR(best.insertion_m,
-              robotiq.finger_length_m - params_.insertion_palm_standoff_m, 1e-9);
+              robotiq.finger_length_m - params_.collision.insertion_palm_standoff_m,
+              1e-9);
 
   // Turned off, the insertion is the profile's.
-  params_.insertion_step_m = 0;
+  params_.collision.insertion_step_m = 0;
   plan(boxFromAbove(), robotiq);
   ASSERT_FALSE(result_.grasps.empty());
   EXPECT_NEAR(result_.grasps[0].insertion_m, robotiq.finger_insertion_m, 1e-12);

@@ -15,11 +15,8 @@
 
 namespace edgegrasp {
 
-/** Every tunable of the planner, with units; defaults from the authors' OSD set. */
-struct PlannerParams {
-  filters::EdgeParams edges;
-
-  // --- chains and segments (step 6)
+/** Step 6: edge chains → line segments. */
+struct SegmentParams {
   /** Edge pixels up to this far apart (px, Chebyshev) are linked into one chain. */
   int link_gap_px = 3;
   /** A chain is split until every piece lies within this distance of its chord (px). */
@@ -36,7 +33,13 @@ struct PlannerParams {
   /** DD segments whose pixels agree less than this on the object side are dropped. */
   float min_side_agreement = 0.6f;
 
-  // --- pair tests (step 8)
+  std::string
+  validate() const;
+};
+
+/** Step 8: image-space pair tests (angle, overlap, relative position, distance,
+ * friction). */
+struct PairParams {
   enum class AngleTest {
     FrictionCone,  ///< the joining line lies inside both friction cones (atan mu)
     FixedTolerance ///< the authors' test: segments antiparallel within
@@ -55,7 +58,12 @@ struct PlannerParams {
    */
   float max_pair_distance_px = 0.0f;
 
-  // --- contacts (step 9)
+  std::string
+  validate() const;
+};
+
+/** Step 9: contact regions and contact points. */
+struct ContactParams {
   /** Mixed-pixel fix: search this far along the normal into the object (px). */
   int mixed_pixel_search_px = 5;
   /** Then step this many pixels further onto the object surface. */
@@ -66,18 +74,31 @@ struct PlannerParams {
   /** A contact region longer than this in 3D is rejected (authors: 20 cm). */
   double max_contact_length_m = 0.20;
 
-  // --- approach plane (step 10)
-  double plane_inlier_m = 0.018;
-  double plane_min_inlier_ratio = 0.8;
+  std::string
+  validate() const;
+};
+
+/** Step 10: the surface between the contacts and the approach plane through it. */
+struct PlaneParams {
+  /** RANSAC inlier distance of PCL's SAC plane model (m). */
+  double inlier_m = 0.018;
+  /** At least this fraction of the sampled points must be inliers. */
+  double min_inlier_ratio = 0.8;
   int ransac_max_iterations = 200;
   /** Grid step (px) when sampling the region between the contact regions. */
   int interior_step_px = 3;
 
-  // --- collision (finger and palm boxes against observed points)
+  std::string
+  validate() const;
+};
+
+/** Step 11: finger and palm boxes against the observed points; pre-grasp opening and
+ * insertion searches. */
+struct CollisionParams {
   /** Boxes are shrunk by this margin before testing observed points (m). */
-  double collision_margin_m = 0.003;
+  double margin_m = 0.003;
   /** This many observed points inside a box make a collision. */
-  int min_collision_points = 3;
+  int min_points = 3;
   /** The pre-grasp opening is searched from max_opening_m down in these steps (m). */
   double pregrasp_opening_step_m = 0.0025;
   /** Finger insertion is searched from finger_length_m − insertion_palm_standoff_m
@@ -87,7 +108,12 @@ struct PlannerParams {
   /** The palm stays at least this far in front of the contacts (m). */
   double insertion_palm_standoff_m = 0.01;
 
-  // --- ranking (step 12)
+  std::string
+  validate() const;
+};
+
+/** Step 12: the explained score, ordering and duplicate suppression. */
+struct RankingParams {
   struct Weights {
     double plane_fit = 1.0, segment_length = 1.0, overlap = 1.0, friction_margin = 1.0,
            width_margin = 1.0, approach_angle = 1.0, jaw_margin = 1.0;
@@ -98,6 +124,22 @@ struct PlannerParams {
   /** Keep at most this many grasps; 0 = all. */
   int max_grasps = 0;
 
+  std::string
+  validate() const;
+};
+
+/** Every tunable of the planner, one slice per method stage, with units; defaults from
+ * the authors' OSD set where they give one. */
+struct PlannerParams {
+  filters::EdgeParams edges;
+  SegmentParams segments;
+  PairParams pairs;
+  ContactParams contacts;
+  PlaneParams plane;
+  CollisionParams collision;
+  RankingParams ranking;
+
+  /** Empty when valid, otherwise one sentence naming the first bad field. */
   std::string
   validate() const;
 };
@@ -147,12 +189,5 @@ private:
   GripperProfile gripper_;
   std::function<void()> hook_;
 };
-
-/** Chains → segments (exposed for tests and pictures). `labels` as from
- * filters::labelEdges. */
-void
-extractSegments(const filters::OrganizedXYZ& xyz,
-                const std::vector<std::uint32_t>& labels, const PlannerParams& params,
-                std::vector<Segment>& segments, std::size_t& chains);
 
 } // namespace edgegrasp

@@ -189,8 +189,8 @@ void
 BM_PipelineOursNoOpeningInsertionSearch(benchmark::State& state)
 {
   PlannerParams p;
-  p.insertion_step_m = 0;
-  p.pregrasp_opening_step_m = 0.1;
+  p.collision.insertion_step_m = 0;
+  p.collision.pregrasp_opening_step_m = 0.1;
   pipeline(state, p);
 }
 BENCHMARK(BM_PipelineOursNoOpeningInsertionSearch)

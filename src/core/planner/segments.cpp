@@ -1,7 +1,8 @@
 // Edge chains → line segments: linking with a gap tolerance, recursive max-deviation
-// split, merging of collinear neighbours, and the object side of DD segments.
+// split, merging of collinear neighbours, and the object side of DD segments (METHOD
+// step 6).
 #include <edgegrasp/filters/edge_label.h>
-#include <edgegrasp/grasp_planner.h>
+#include <edgegrasp/planner_stages.h>
 
 #include <Eigen/Eigenvalues>
 
@@ -203,7 +204,7 @@ pieceLength(const Piece& p)
 // short, or both DD with the same object side, or both convex CD; and the union stays
 // within the line tolerance.
 bool
-mayMerge(const Piece& a, const Piece& b, const PlannerParams& p)
+mayMerge(const Piece& a, const Piece& b, const SegmentParams& p)
 {
   if (a.type != b.type || pieceAngleDeg(a, b) > p.merge_angle_deg)
     return false;
@@ -225,9 +226,11 @@ mayMerge(const Piece& a, const Piece& b, const PlannerParams& p)
 
 } // namespace
 
+namespace stages {
+
 void
 extractSegments(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
-                const PlannerParams& p, std::vector<Segment>& segments,
+                const SegmentParams& p, std::vector<Segment>& segments,
                 std::size_t& n_chains)
 {
   segments.clear();
@@ -285,4 +288,33 @@ extractSegments(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& label
   }
 }
 
+std::vector<int>
+longSegments(const std::vector<Segment>& segments, const SegmentParams& params)
+{
+  std::vector<int> ids;
+  for (const Segment& s : segments)
+    if (s.lengthPx() >= params.min_segment_px)
+      ids.push_back(s.id);
+  return ids;
+}
+
+std::vector<float>
+segmentDepths(const OrganizedXYZ& xyz, const std::vector<Segment>& segments)
+{
+  std::vector<float> depth(segments.size(), 1.0f);
+  std::vector<float> zs;
+  for (const Segment& sg : segments) {
+    zs.clear();
+    for (int idx : sg.pixels)
+      if (xyz.finite(static_cast<std::size_t>(idx)))
+        zs.push_back(xyz.z[static_cast<std::size_t>(idx)]);
+    if (!zs.empty()) {
+      std::nth_element(zs.begin(), zs.begin() + zs.size() / 2, zs.end());
+      depth[sg.id] = zs[zs.size() / 2];
+    }
+  }
+  return depth;
+}
+
+} // namespace stages
 } // namespace edgegrasp

@@ -1,0 +1,189 @@
+/**
+ * \file planner_stages.h
+ * \brief The method stages behind GraspPlanner::plan (METHOD.md steps 6–12), one
+ * function each, for tests, pictures and callers that build their own pipeline.
+ *
+ * plan() is exactly: labelEdges → extractSegments → findPairs → for every pair
+ * (contactRegions → placeContacts → interiorContinuous → fitApproachPlane → graspPose
+ * → clearHand → scoreGrasp) → rankGrasps. No PCL header is included here.
+ */
+#pragma once
+
+#include <edgegrasp/camera.h>
+#include <edgegrasp/filters/organized_xyz.h>
+#include <edgegrasp/grasp.h>
+#include <edgegrasp/grasp_planner.h>
+#include <edgegrasp/gripper.h>
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace edgegrasp {
+namespace stages {
+
+// --- step 6: segments --------------------------------------------------------------
+
+/** Chains → segments. `labels` as from filters::labelEdges. */
+void
+extractSegments(const filters::OrganizedXYZ& xyz,
+                const std::vector<std::uint32_t>& labels, const SegmentParams& params,
+                std::vector<Segment>& segments, std::size_t& chains);
+
+/** Ids of the segments at least min_segment_px long, in id order. */
+std::vector<int>
+longSegments(const std::vector<Segment>& segments, const SegmentParams& params);
+
+/** Median valid depth of every segment's pixels (m), indexed by id; 1 m when none. */
+std::vector<float>
+segmentDepths(const filters::OrganizedXYZ& xyz, const std::vector<Segment>& segments);
+
+// --- step 8: pairs -----------------------------------------------------------------
+
+/** A segment pair that passed the image-space tests. */
+struct PairCandidate {
+  int i = -1, j = -1; ///< segment ids
+  /** The finger force direction on each segment (its normal, toward the other). */
+  Eigen::Vector2f n[2];
+  /** Contact region on each segment, in px along its fitted direction from p0. */
+  float lo[2] = {0, 0}, hi[2] = {0, 0};
+  /** Worst angle between the joining line and a contact normal (friction test), or
+   * the angle between the normals (fixed-tolerance test), degrees. */
+  float worst_angle_deg = 0;
+};
+
+/** Half-angle (deg) the pair must stay within: atan(mu) for the friction-cone test,
+ * angle_tolerance_deg for the fixed test. */
+double
+angleLimitDeg(const PairParams& params, const GripperProfile& gripper);
+
+/** All pairs of `ids` that pass the angle, overlap, relative-position, image-distance
+ * and friction tests; counts each pass in `stats`. `depth_m` from segmentDepths. */
+std::vector<PairCandidate>
+findPairs(const std::vector<Segment>& segments, const std::vector<int>& ids,
+          const std::vector<float>& depth_m, const CameraIntrinsics& camera,
+          const GripperProfile& gripper, const PairParams& params, PlanStats& stats);
+
+// --- step 9: contacts --------------------------------------------------------------
+
+/** The contact region of one segment of a pair, after the mixed-pixel fix. */
+struct ContactRegion {
+  /** Region pixels after the fix, ordered along the segment. */
+  std::vector<Eigen::Vector2i> pixels;
+  /** Their 3D points (valid ones only), metres. */
+  std::vector<Eigen::Vector3d> points;
+  /** Contact point: the mean, then (placeContacts) the point the closing jaw touches.
+   */
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  Eigen::Vector2d centre_px = Eigen::Vector2d::Zero();
+  /** First and last pixel: [u1, v1, u2, v2]. */
+  Eigen::Vector4d px_segment = Eigen::Vector4d::Zero();
+  /** 3D distance from the first to the last valid point (m). */
+  double length_m = 0;
+};
+
+/** METHOD step 9 mixed-pixel fix: from DD pixel (u, v), walk along the inward normal
+ * `n` to the strongest depth step and return the first pixel past it (plus the
+ * inset). Convex CD pixels (`dd` false) are on the surface already. */
+Eigen::Vector2i
+fixMixedPixel(const filters::OrganizedXYZ& xyz, int u, int v, const Eigen::Vector2f& n,
+              bool dd, const ContactParams& params);
+
+/** Both contact regions of `pair`; false when either has too few valid points or is
+ * longer than max_contact_length_m. */
+bool
+contactRegions(const filters::OrganizedXYZ& xyz, const std::vector<Segment>& segments,
+               const PairCandidate& pair, const ContactParams& params,
+               std::array<ContactRegion, 2>& regions);
+
+/** Moves each region's centre along the closing direction to the outermost points
+ * under the finger pad, where the closing jaw first touches; returns the width
+ * (centre 1 − centre 0 along that direction, m). */
+double
+placeContacts(std::array<ContactRegion, 2>& regions, const GripperProfile& gripper);
+
+// --- step 10: interior and approach plane -------------------------------------------
+
+/** The image quadrilateral between the two contact regions: a0→a1 on region 0 and
+ * b0→b1 on region 1, with b0 facing a0. */
+struct InteriorQuad {
+  Eigen::Vector2d a0, a1, b0, b1;
+};
+
+InteriorQuad
+interiorQuad(const std::array<ContactRegion, 2>& regions);
+
+/** True when the surface between the contacts is one continuous face: of five lines
+ * from region 0 to region 1, fewer than two cross a depth jump, a DD or concave CD
+ * label, or mostly missing depth. */
+bool
+interiorContinuous(const filters::OrganizedXYZ& xyz,
+                   const std::vector<std::uint32_t>& labels, const InteriorQuad& quad,
+                   const filters::EdgeParams& edges);
+
+/** Pixels the approach plane is fitted to: both regions and a grid (interior_step_px)
+ * over the quadrilateral, valid ones only, each once, sorted. */
+void
+approachPlanePixels(const filters::OrganizedXYZ& xyz,
+                    const std::array<ContactRegion, 2>& regions,
+                    const InteriorQuad& quad, const PlaneParams& params,
+                    std::vector<int>& pixels);
+
+/** A plane n·p + offset = 0 fitted by PCL's SAC plane model. */
+struct ApproachPlane {
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  double offset = 0;
+  double rms_m = 0; ///< RMS distance of the inliers
+  double inlier_ratio = 0;
+};
+
+/** RANSAC plane (fixed seed) through `pixels`, refined on its inliers; false when the
+ * points are (nearly) collinear or the inlier ratio is under min_inlier_ratio. */
+bool
+fitApproachPlane(const filters::OrganizedXYZ& xyz, const std::vector<int>& pixels,
+                 const PlaneParams& params, ApproachPlane& plane);
+
+// --- step 11: pose and collision -----------------------------------------------------
+
+/** The grasp frame from the contacts and the plane: position at the contacts'
+ * midpoint, approach along the plane normal away from the camera, closing from contact
+ * 0 to 1 within the plane; contacts, width, pre-grasp position and segment lengths
+ * filled in. False when the contacts lie along the approach (no closing direction). */
+bool
+graspPose(const filters::OrganizedXYZ& xyz, const std::vector<Segment>& segments,
+          const PairCandidate& pair, const std::array<ContactRegion, 2>& regions,
+          double width_m, const ApproachPlane& plane, const GripperProfile& gripper,
+          Grasp& grasp);
+
+/** True when at least min_points observed points fall inside a finger box or the palm
+ * box, with the jaws at `opening_m`, the tips `insertion_m` past the contacts and every
+ * box stretched `sweep_m` back along the approach. */
+bool
+collides(const filters::OrganizedXYZ& xyz, const CameraIntrinsics& camera,
+         const Grasp& grasp, const GripperProfile& gripper,
+         const CollisionParams& params, double opening_m, double sweep_m,
+         double insertion_m);
+
+/** Checks the hand at the grasp pose (jaws at width + 2·clearance, the profile's
+ * insertion) and returns false on collision; otherwise sets insertion_m (deepest clear)
+ * and pregrasp_opening_m (widest clear along the approach). */
+bool
+clearHand(const filters::OrganizedXYZ& xyz, const CameraIntrinsics& camera,
+          const GripperProfile& gripper, const CollisionParams& params, Grasp& grasp);
+
+// --- step 12: ranking --------------------------------------------------------------
+
+/** Fills the score terms and the weighted score from the grasp's measurements. */
+void
+scoreGrasp(const GripperProfile& gripper, double angle_limit_deg,
+           const PlaneParams& plane, const RankingParams& params, Grasp& grasp);
+
+/** Best first (ties by segment ids), duplicates suppressed, at most max_grasps. */
+void
+rankGrasps(std::vector<Grasp>& candidates, const RankingParams& params,
+           std::vector<Grasp>& ranked, std::size_t& suppressed);
+
+} // namespace stages
+} // namespace edgegrasp

@@ -1,0 +1,58 @@
+// Gripper profile checks and the unconstrained profile.
+#include <edgegrasp/gripper.h>
+
+#include <cmath>
+#include <sstream>
+
+namespace edgegrasp {
+
+std::string
+GripperProfile::validate() const
+{
+  std::ostringstream e;
+  auto pos = [&](double v, const char* f) {
+    if (!(v > 0 && std::isfinite(v)) && e.str().empty())
+      e << "gripper " << f << " must be a finite length > 0 m, got " << v;
+  };
+  if (!(min_opening_m >= 0 && std::isfinite(min_opening_m)))
+    e << "gripper min_opening_m must be >= 0 m, got " << min_opening_m;
+  pos(max_opening_m, "max_opening_m");
+  pos(finger_width_m, "finger_width_m");
+  pos(finger_thickness_m, "finger_thickness_m");
+  pos(finger_length_m, "finger_length_m");
+  if (e.str().empty() && !(maxObjectWidth() > min_opening_m))
+    e << "gripper max_opening_m must exceed min_opening_m";
+  if (e.str().empty() &&
+      !(finger_insertion_m >= 0 && finger_insertion_m < finger_length_m))
+    e << "gripper finger_insertion_m must be in [0, finger_length_m)";
+  if (e.str().empty() && !(clearance_m >= 0 && palm_thickness_m >= 0))
+    e << "gripper clearance_m and palm_thickness_m must be >= 0 m";
+  if (e.str().empty() && !(friction_coefficient > 0 && friction_coefficient < 10))
+    e << "gripper friction_coefficient must be in (0, 10), got "
+      << friction_coefficient;
+  if (e.str().empty() && !(pregrasp_backoff_m >= 0 && pregrasp_backoff_m < 2))
+    e << "gripper pregrasp_backoff_m must be in [0, 2) m, got " << pregrasp_backoff_m;
+  if (e.str().empty() && !(grip_force_n > 0 && std::isfinite(grip_force_n)))
+    e << "gripper grip_force_n must be a finite force > 0 N, got " << grip_force_n;
+  return e.str();
+}
+
+GripperProfile
+GripperProfile::unconstrained()
+{
+  GripperProfile g;
+  g.name = "unconstrained";
+  g.min_opening_m = 0.0;
+  g.max_opening_m = 0.30;
+  g.finger_width_m = 0.02;
+  g.finger_thickness_m = 0.005;
+  g.finger_length_m = 0.03;
+  g.finger_insertion_m = 0.005;
+  g.clearance_m = 0.002;
+  g.palm_thickness_m = 0.0;
+  g.friction_coefficient = 0.5;
+  g.pregrasp_backoff_m = 0.10;
+  return g;
+}
+
+} // namespace edgegrasp

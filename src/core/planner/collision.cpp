@@ -1,0 +1,130 @@
+// The hand against the observed points (METHOD step 11): finger and palm boxes at the
+// grasp pose and along the approach, the insertion depth and the pre-grasp opening.
+#include <edgegrasp/planner_stages.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace edgegrasp {
+namespace stages {
+
+using namespace edgegrasp::filters;
+
+namespace {
+
+// Observed points inside a box (grasp frame centre c, half extents h) of the grasp.
+int
+pointsInBox(const OrganizedXYZ& xyz, const CameraIntrinsics& k,
+            const Eigen::Matrix3d& R, const Eigen::Vector3d& origin,
+            const Eigen::Vector3d& c, const Eigen::Vector3d& h, int stop_at)
+{
+  if ((h.array() <= 0).any())
+    return 0;
+  double umin = 1e9, umax = -1e9, vmin = 1e9, vmax = -1e9;
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector3d l(c.x() + ((corner & 1) ? h.x() : -h.x()),
+                            c.y() + ((corner & 2) ? h.y() : -h.y()),
+                            c.z() + ((corner & 4) ? h.z() : -h.z()));
+    const Eigen::Vector3d pc = origin + R * l;
+    if (pc.z() < 0.05) {
+      umin = vmin = 0;
+      umax = k.width - 1;
+      vmax = k.height - 1;
+      break;
+    }
+    const double u = k.fx * pc.x() / pc.z() + k.cx, v = k.fy * pc.y() / pc.z() + k.cy;
+    umin = std::min(umin, u);
+    umax = std::max(umax, u);
+    vmin = std::min(vmin, v);
+    vmax = std::max(vmax, v);
+  }
+  const int u0 = std::max(0, static_cast<int>(std::floor(umin)));
+  const int u1 = std::min(xyz.width - 1, static_cast<int>(std::ceil(umax)));
+  const int v0 = std::max(0, static_cast<int>(std::floor(vmin)));
+  const int v1 = std::min(xyz.height - 1, static_cast<int>(std::ceil(vmax)));
+  int count = 0;
+  const Eigen::Matrix3d Rt = R.transpose();
+  for (int v = v0; v <= v1; ++v)
+    for (int u = u0; u <= u1; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * xyz.width + u;
+      if (!xyz.finite(i))
+        continue;
+      const Eigen::Vector3d l =
+          Rt * (Eigen::Vector3d(xyz.x[i], xyz.y[i], xyz.z[i]) - origin) - c;
+      if (std::fabs(l.x()) <= h.x() && std::fabs(l.y()) <= h.y() &&
+          std::fabs(l.z()) <= h.z() && ++count >= stop_at)
+        return count;
+    }
+  return count;
+}
+
+} // namespace
+
+// Points hidden behind observed surfaces cannot be checked from one view; this is what
+// a single depth frame can tell.
+bool
+collides(const OrganizedXYZ& xyz, const CameraIntrinsics& k, const Grasp& g,
+         const GripperProfile& gr, const CollisionParams& p, double opening,
+         double sweep_m, double insertion_m)
+{
+  Eigen::Matrix3d R;
+  R.col(0) = g.third;
+  R.col(1) = g.closing;
+  R.col(2) = g.approach;
+  const double m = p.margin_m;
+  const double half_open = 0.5 * opening;
+  const double z_tip = insertion_m, z_back = insertion_m - gr.finger_length_m - sweep_m;
+  const Eigen::Vector3d finger_half(0.5 * gr.finger_width_m - m,
+                                    0.5 * gr.finger_thickness_m - m,
+                                    0.5 * (z_tip - z_back) - m);
+  for (int s = -1; s <= 1; s += 2) {
+    const Eigen::Vector3d c(0, s * (half_open + 0.5 * gr.finger_thickness_m),
+                            0.5 * (z_tip + z_back));
+    if (pointsInBox(xyz, k, R, g.position, c, finger_half, p.min_points) >=
+        p.min_points)
+      return true;
+  }
+  if (gr.palm_thickness_m <= 0)
+    return false;
+  const double palm_front = insertion_m - gr.finger_length_m;
+  const double palm_back = palm_front - gr.palm_thickness_m - sweep_m;
+  const Eigen::Vector3d palm_c(0, 0, 0.5 * (palm_front + palm_back));
+  const Eigen::Vector3d palm_half(0.5 * gr.finger_width_m - m,
+                                  half_open + gr.finger_thickness_m - m,
+                                  0.5 * (palm_front - palm_back) - m);
+  return pointsInBox(xyz, k, R, g.position, palm_c, palm_half, p.min_points) >=
+         p.min_points;
+}
+
+bool
+clearHand(const OrganizedXYZ& xyz, const CameraIntrinsics& camera,
+          const GripperProfile& gripper, const CollisionParams& p, Grasp& g)
+{
+  const double tight =
+      std::min(gripper.max_opening_m, g.width_m + 2 * gripper.clearance_m);
+  if (collides(xyz, camera, g, gripper, p, tight, 0.0, gripper.finger_insertion_m))
+    return false;
+  // Insertion: as deep as the fingers and the palm stay clear of observed points.
+  g.insertion_m = gripper.finger_insertion_m;
+  if (p.insertion_step_m > 0)
+    for (double ins = gripper.finger_length_m - p.insertion_palm_standoff_m;
+         ins > gripper.finger_insertion_m; ins -= p.insertion_step_m)
+      if (!collides(xyz, camera, g, gripper, p, tight, 0.0, ins)) {
+        g.insertion_m = ins;
+        break;
+      }
+  // Pre-grasp opening: as wide as the jaws go while the opened fingers and the palm, on
+  // their way in from the pre-grasp pose, clear every observed point; a jaw opened only
+  // to the contact width plus clearance turns small pose errors into pushes.
+  g.pregrasp_opening_m = tight;
+  for (double o = gripper.max_opening_m; o > tight; o -= p.pregrasp_opening_step_m)
+    if (!collides(xyz, camera, g, gripper, p, o, gripper.pregrasp_backoff_m,
+                  g.insertion_m)) {
+      g.pregrasp_opening_m = o;
+      break;
+    }
+  return true;
+}
+
+} // namespace stages
+} // namespace edgegrasp

@@ -1,0 +1,111 @@
+// The surface between the contacts (METHOD step 10, first half): the quadrilateral the
+// fingers squeeze, the continuity test and the pixels the approach plane is fitted to.
+#include "frame_access.h"
+
+#include <edgegrasp/filters/edge_label.h>
+#include <edgegrasp/planner_stages.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace edgegrasp {
+namespace stages {
+
+using namespace edgegrasp::filters;
+using detail::validAt;
+
+InteriorQuad
+interiorQuad(const std::array<ContactRegion, 2>& r)
+{
+  InteriorQuad q;
+  q.a0 = Eigen::Vector2d(r[0].px_segment[0], r[0].px_segment[1]);
+  q.a1 = Eigen::Vector2d(r[0].px_segment[2], r[0].px_segment[3]);
+  // Pair the ends of region 1 with those of region 0 that they face.
+  q.b0 = Eigen::Vector2d(r[1].px_segment[0], r[1].px_segment[1]);
+  q.b1 = Eigen::Vector2d(r[1].px_segment[2], r[1].px_segment[3]);
+  if ((q.b0 - q.a0).norm() + (q.b1 - q.a1).norm() >
+      (q.b1 - q.a0).norm() + (q.b0 - q.a1).norm())
+    std::swap(q.b0, q.b1);
+  return q;
+}
+
+// Walk five lines from contact region 0 to region 1 and look, away from their ends, for
+// a depth jump, a DD or concave CD pixel, or mostly missing depth. Two objects side by
+// side or stacked, or an occluder between the contacts, break them; two of five broken
+// lines reject the pair.
+bool
+interiorContinuous(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
+                   const InteriorQuad& quad, const EdgeParams& edges)
+{
+  int broken = 0;
+  const double fractions[5] = {0.2, 0.35, 0.5, 0.65, 0.8};
+  for (double s : fractions) {
+    const Eigen::Vector2d e0 = quad.a0 + s * (quad.a1 - quad.a0),
+                          e1 = quad.b0 + s * (quad.b1 - quad.b0);
+    const int steps = static_cast<int>(std::ceil((e1 - e0).norm()));
+    int missing = 0, samples = 0;
+    float prev = NAN;
+    bool jump = false;
+    for (int k = 2; k <= steps - 2 && !jump; ++k) {
+      const Eigen::Vector2d q = e0 + (e1 - e0) * (static_cast<double>(k) / steps);
+      const int u = static_cast<int>(std::lround(q.x())),
+                v = static_cast<int>(std::lround(q.y()));
+      ++samples;
+      if (!validAt(xyz, u, v)) {
+        ++missing;
+        continue;
+      }
+      const std::size_t idx = static_cast<std::size_t>(v) * xyz.width + u;
+      const float z = xyz.z[idx];
+      // A concave crease or a depth edge between the contacts separates two surfaces
+      // (touching or stacked objects): not one face to squeeze.
+      if (labels[idx] & (EDGE_CD_CONCAVE | EDGE_DD | EDGE_DD_OCCLUDED)) {
+        jump = true;
+        break;
+      }
+      if (std::isfinite(prev)) {
+        const float t = std::max(edges.depth_jump_ratio * std::min(z, prev),
+                                 edges.depth_jump_min_m);
+        jump = std::fabs(z - prev) > t;
+      }
+      prev = z;
+    }
+    if (jump || (samples > 0 && 10 * missing > 3 * samples))
+      ++broken;
+  }
+  return broken < 2;
+}
+
+// Both contact regions and the surface between them, each pixel once (repeated points
+// make RANSAC draw degenerate samples).
+void
+approachPlanePixels(const OrganizedXYZ& xyz, const std::array<ContactRegion, 2>& r,
+                    const InteriorQuad& quad, const PlaneParams& p,
+                    std::vector<int>& plane_px)
+{
+  plane_px.clear();
+  for (const ContactRegion& rr : r)
+    for (const auto& q : rr.pixels)
+      if (validAt(xyz, q.x(), q.y()))
+        plane_px.push_back(q.y() * xyz.width + q.x());
+  const Eigen::Vector2d &a0 = quad.a0, &a1 = quad.a1, &b0 = quad.b0, &b1 = quad.b1;
+  const double along = std::max((a1 - a0).norm(), (b1 - b0).norm());
+  const double across = std::max((b0 - a0).norm(), (b1 - a1).norm());
+  const int na = std::max(1, static_cast<int>(along / p.interior_step_px));
+  const int nc = std::max(1, static_cast<int>(across / p.interior_step_px));
+  for (int ia = 0; ia <= na; ++ia)
+    for (int ic = 1; ic < nc; ++ic) {
+      const double s = static_cast<double>(ia) / na, q = static_cast<double>(ic) / nc;
+      const Eigen::Vector2d e0 = a0 + s * (a1 - a0), e1 = b0 + s * (b1 - b0);
+      const Eigen::Vector2d px = e0 + q * (e1 - e0);
+      const int u = static_cast<int>(std::lround(px.x())),
+                v = static_cast<int>(std::lround(px.y()));
+      if (validAt(xyz, u, v))
+        plane_px.push_back(v * xyz.width + u);
+    }
+  std::sort(plane_px.begin(), plane_px.end());
+  plane_px.erase(std::unique(plane_px.begin(), plane_px.end()), plane_px.end());
+}
+
+} // namespace stages
+} // namespace edgegrasp

@@ -1,0 +1,119 @@
+// Validation of the planner parameters, slice by slice.
+#include <edgegrasp/grasp_planner.h>
+
+#include <string>
+
+namespace edgegrasp {
+
+namespace {
+
+std::string
+bad(const char* slice, const char* field, const std::string& expected)
+{
+  return std::string("PlannerParams.") + slice + "." + field + " must be " + expected;
+}
+
+} // namespace
+
+std::string
+SegmentParams::validate() const
+{
+  if (link_gap_px < 1 || link_gap_px > 20)
+    return bad("segments", "link_gap_px", "in [1, 20] px");
+  if (!(line_tolerance_px > 0 && line_tolerance_px <= 50))
+    return bad("segments", "line_tolerance_px", "in (0, 50] px");
+  if (min_chain_px < 2)
+    return bad("segments", "min_chain_px", ">= 2 px");
+  if (!(merge_angle_deg >= 0 && merge_angle_deg < 90))
+    return bad("segments", "merge_angle_deg", "in [0, 90) deg");
+  if (!(min_segment_px >= 2))
+    return bad("segments", "min_segment_px", ">= 2 px");
+  if (!(min_side_agreement >= 0 && min_side_agreement <= 1))
+    return bad("segments", "min_side_agreement", "in [0, 1]");
+  return {};
+}
+
+std::string
+PairParams::validate() const
+{
+  if (!(angle_tolerance_deg > 0 && angle_tolerance_deg < 90))
+    return bad("pairs", "angle_tolerance_deg", "in (0, 90) deg");
+  if (!(min_overlap_px >= 1))
+    return bad("pairs", "min_overlap_px", ">= 1 px");
+  if (!(min_pair_distance_px >= 0 &&
+        (max_pair_distance_px == 0 || max_pair_distance_px > min_pair_distance_px)))
+    return bad("pairs", "min/max_pair_distance_px",
+               "0 <= min < max (max 0 = from the gripper)");
+  return {};
+}
+
+std::string
+ContactParams::validate() const
+{
+  if (mixed_pixel_search_px < 0 || mixed_pixel_search_px > 30 || contact_inset_px < 0 ||
+      contact_inset_px > 10)
+    return bad("contacts", "mixed_pixel_search_px/contact_inset_px",
+               "in [0, 30] / [0, 10] px");
+  if (!(min_contact_valid_ratio > 0 && min_contact_valid_ratio <= 1))
+    return bad("contacts", "min_contact_valid_ratio", "in (0, 1]");
+  if (!(max_contact_length_m > 0))
+    return bad("contacts", "max_contact_length_m", "> 0 m");
+  return {};
+}
+
+std::string
+PlaneParams::validate() const
+{
+  if (!(inlier_m > 0 && inlier_m < 1))
+    return bad("plane", "inlier_m", "in (0, 1) m");
+  if (!(min_inlier_ratio > 0 && min_inlier_ratio <= 1))
+    return bad("plane", "min_inlier_ratio", "in (0, 1]");
+  if (ransac_max_iterations < 1 || ransac_max_iterations > 100000)
+    return bad("plane", "ransac_max_iterations", "in [1, 100000]");
+  if (interior_step_px < 1 || interior_step_px > 50)
+    return bad("plane", "interior_step_px", "in [1, 50] px");
+  return {};
+}
+
+std::string
+CollisionParams::validate() const
+{
+  if (!(margin_m >= 0) || min_points < 1)
+    return bad("collision", "margin_m/min_points", ">= 0 m / >= 1");
+  if (!(pregrasp_opening_step_m >= 1e-4 && pregrasp_opening_step_m <= 0.1))
+    return bad("collision", "pregrasp_opening_step_m", "in [0.0001, 0.1] m");
+  if (!(insertion_step_m == 0 || (insertion_step_m >= 1e-4 && insertion_step_m <= 0.1)))
+    return bad("collision", "insertion_step_m", "0 or in [0.0001, 0.1] m");
+  if (!(insertion_palm_standoff_m >= 0 && insertion_palm_standoff_m < 1))
+    return bad("collision", "insertion_palm_standoff_m", "in [0, 1) m");
+  return {};
+}
+
+std::string
+RankingParams::validate() const
+{
+  const Weights& w = weights;
+  if (w.plane_fit < 0 || w.segment_length < 0 || w.overlap < 0 ||
+      w.friction_margin < 0 || w.width_margin < 0 || w.approach_angle < 0 ||
+      w.jaw_margin < 0 ||
+      w.plane_fit + w.segment_length + w.overlap + w.friction_margin + w.width_margin +
+              w.approach_angle + w.jaw_margin <=
+          0)
+    return bad("ranking", "weights", ">= 0 with a positive sum");
+  if (!(suppress_radius_m >= 0) || max_grasps < 0)
+    return bad("ranking", "suppress_radius_m/max_grasps", ">= 0");
+  return {};
+}
+
+std::string
+PlannerParams::validate() const
+{
+  for (const std::string& e :
+       {edges.validate(), segments.validate(), pairs.validate(), contacts.validate(),
+        plane.validate(), collision.validate(), ranking.validate()})
+    if (!e.empty())
+      return e;
+  return {};
+}
+
+} // namespace edgegrasp
