@@ -23,6 +23,7 @@ edgegrasp_add_test(test_edges SOURCES
   LIBS edgegrasp_core edgegrasp_filters)
 edgegrasp_add_test(test_edges_real SOURCES test_edges_real.cpp LIBS edgegrasp_io)
 edgegrasp_add_test(test_planner SOURCES test_planner.cpp LIBS edgegrasp_io)
+edgegrasp_add_test(test_planner_stages SOURCES test_planner_stages.cpp LIBS edgegrasp_io)
 edgegrasp_add_test(test_planner_real SOURCES test_planner_real.cpp LIBS edgegrasp_io)
 edgegrasp_add_test(test_profiles SOURCES test_profiles.cpp LIBS edgegrasp_io)
 edgegrasp_add_test(test_cli SOURCES test_cli.cpp LIBS edgegrasp_core nlohmann_json::nlohmann_json

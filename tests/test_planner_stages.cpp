@@ -1,0 +1,381 @@
+// Each planner stage on its own (planner_stages.h), on hand-built frames with known
+// answers.
+#include "test_util.h"
+
+#include <edgegrasp/filters/edge_label.h>
+#include <edgegrasp/filters/edge_params.h>
+#include <edgegrasp/planner_stages.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace edgegrasp;
+using namespace edgegrasp::stages;
+
+namespace {
+
+const CameraIntrinsics kCam = [] {
+  CameraIntrinsics k;
+  k.width = 160;
+  k.height = 120;
+  k.fx = k.fy = 400.0;
+  k.cx = 79.5;
+  k.cy = 59.5;
+  return k;
+}();
+
+// A frame seen by kCam with depth(u, v) per pixel (NaN = missing).
+template <typename DepthFn>
+filters::OrganizedXYZ
+frameFrom(DepthFn depth)
+{
+  filters::OrganizedXYZ xyz;
+  xyz.resize(kCam.width, kCam.height);
+  for (int v = 0; v < kCam.height; ++v)
+    for (int u = 0; u < kCam.width; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * kCam.width + u;
+      const float z = depth(u, v);
+      if (!std::isfinite(z))
+        continue;
+      xyz.z[i] = z;
+      xyz.x[i] = static_cast<float>((u - kCam.cx) / kCam.fx * z);
+      xyz.y[i] = static_cast<float>((v - kCam.cy) / kCam.fy * z);
+    }
+  return xyz;
+}
+
+Segment
+segment(int id, Eigen::Vector2f p0, Eigen::Vector2f p1, Eigen::Vector2f normal,
+        bool has_side = true)
+{
+  Segment s;
+  s.id = id;
+  s.edge_type = filters::EDGE_DD;
+  s.p0 = p0;
+  s.p1 = p1;
+  s.normal = normal;
+  s.has_side = has_side;
+  const int n = static_cast<int>(std::ceil((p1 - p0).norm()));
+  for (int k = 0; k <= n; ++k) {
+    const Eigen::Vector2f q = p0 + (p1 - p0) * (static_cast<float>(k) / n);
+    s.pixels.push_back(static_cast<int>(std::lround(q.y())) * kCam.width +
+                       static_cast<int>(std::lround(q.x())));
+  }
+  return s;
+}
+
+PairParams
+pairParams()
+{
+  return PairParams{};
+}
+
+} // namespace
+
+TEST(StageSegments, BoxTopGivesSidedSegmentsAndDepths)
+{
+  synth::Scene s = test::boxScene(false);
+  synth::Rendering r;
+  std::string error;
+  ASSERT_TRUE(synth::render(s, r, error)) << error;
+  std::vector<std::uint32_t> labels;
+  ASSERT_TRUE(filters::labelEdges(r.xyz, filters::EdgeParams{}, labels, error))
+      << error;
+  std::vector<Segment> segs;
+  std::size_t chains = 0;
+  extractSegments(r.xyz, labels, SegmentParams{}, segs, chains);
+  ASSERT_GE(chains, 1u);
+  const std::vector<int> longs = longSegments(segs, SegmentParams{});
+  int sided = 0;
+  for (int id : longs) {
+    EXPECT_GE(segs[id].lengthPx(), SegmentParams{}.min_segment_px);
+    sided += segs[id].edge_type == filters::EDGE_DD && segs[id].has_side;
+  }
+  EXPECT_GE(sided, 4) << "the box top's four outline sides";
+  SegmentParams strict;
+  strict.min_segment_px = 1000;
+  EXPECT_TRUE(longSegments(segs, strict).empty());
+  // The box top is 12 cm above the table, the camera 0.8 m above it.
+  const std::vector<float> depth = segmentDepths(r.xyz, segs);
+  ASSERT_EQ(depth.size(), segs.size());
+  int near_top = 0;
+  for (int id : longs)
+    near_top += std::fabs(depth[id] - 0.68f) < 0.03f;
+  EXPECT_GE(near_top, 4);
+}
+
+TEST(StagePairs, AntiparallelFacingSegmentsPairWithTheirOverlap)
+{
+  // Two vertical edges 40 px apart, object between them (normals face each other).
+  std::vector<Segment> segs = {
+      segment(0, {60, 30}, {60, 90}, {1, 0}),
+      segment(1, {100, 50}, {100, 110}, {-1, 0}),
+  };
+  const std::vector<float> depth = {0.7f, 0.7f};
+  PlanStats st;
+  const auto pairs =
+      findPairs(segs, {0, 1}, depth, kCam, GripperProfile{}, pairParams(), st);
+  ASSERT_EQ(pairs.size(), 1u);
+  EXPECT_EQ(st.pairs_tried, 1u);
+  EXPECT_EQ(st.pass_friction, 1u);
+  // Segment 0 runs v 30..90 and segment 1 v 50..110: they overlap over v 50..90.
+  EXPECT_NEAR(pairs[0].lo[0], 20.0f, 0.5f);
+  EXPECT_NEAR(pairs[0].hi[0], 60.0f, 0.5f);
+  EXPECT_NEAR(pairs[0].lo[1], 0.0f, 0.5f);
+  EXPECT_NEAR(pairs[0].hi[1], 40.0f, 0.5f);
+  EXPECT_NEAR(pairs[0].worst_angle_deg, 0.0f, 1e-3f);
+}
+
+TEST(StagePairs, EachTestRejectsWhatItShould)
+{
+  const GripperProfile gripper; // mu 0.5: cone half-angle 26.6 deg
+  const std::vector<float> depth = {0.7f, 0.7f};
+  auto count = [&](const std::vector<Segment>& segs, PlanStats& st) {
+    st = PlanStats{};
+    return findPairs(segs, {0, 1}, depth, kCam, gripper, pairParams(), st).size();
+  };
+  PlanStats st;
+  // Normals pointing away from each other: the object is outside, not between.
+  EXPECT_EQ(count({segment(0, {60, 30}, {60, 90}, {-1, 0}),
+                   segment(1, {100, 30}, {100, 90}, {1, 0})},
+                  st),
+            0u);
+  EXPECT_EQ(st.pass_overlap, 1u);
+  EXPECT_EQ(st.pass_relative, 0u);
+  // 70 deg apart: not parallel.
+  EXPECT_EQ(count({segment(0, {60, 30}, {60, 90}, {1, 0}),
+                   segment(1, {100, 40}, {100 + 56.4f, 40 + 20.5f}, {-0.342f, 0.94f})},
+                  st),
+            0u);
+  EXPECT_EQ(st.pass_angle, 0u);
+  // No overlap along the edges.
+  EXPECT_EQ(count({segment(0, {60, 5}, {60, 40}, {1, 0}),
+                   segment(1, {100, 60}, {100, 110}, {-1, 0})},
+                  st),
+            0u);
+  EXPECT_EQ(st.pass_overlap, 0u);
+  // Too far for a 7 cm gripper at 0.7 m (1.25 · 7 cm · 400 px / 0.7 m = 50 px).
+  EXPECT_EQ(count({segment(0, {20, 30}, {20, 90}, {1, 0}),
+                   segment(1, {140, 30}, {140, 90}, {-1, 0})},
+                  st),
+            0u);
+  EXPECT_EQ(st.pass_relative, 1u);
+  EXPECT_EQ(st.pass_image_distance, 0u);
+  // 45 deg apart (within twice the cone half-angle, so parallel enough), but the line
+  // between the contact regions is 30 deg off the tilted segment's normal: outside
+  // its friction cone.
+  const float c45 = 0.70710678f;
+  std::vector<Segment> tilted = {
+      segment(0, {60, 30}, {60, 90}, {1, 0}),
+      segment(1, {100, 40}, {100 + 40 * c45, 40 + 40 * c45}, {-c45, c45})};
+  const GripperProfile wide = GripperProfile::unconstrained();
+  st = PlanStats{};
+  EXPECT_TRUE(findPairs(tilted, {0, 1}, depth, kCam, wide, pairParams(), st).empty());
+  EXPECT_EQ(st.pass_image_distance, 1u);
+  EXPECT_EQ(st.pass_friction, 0u);
+  // The authors' fixed test bounds the angle between the normals instead: 45 > 25 deg.
+  PairParams fixed = pairParams();
+  fixed.angle_test = PairParams::AngleTest::FixedTolerance;
+  st = PlanStats{};
+  EXPECT_TRUE(findPairs(tilted, {0, 1}, depth, kCam, wide, fixed, st).empty());
+  fixed.angle_tolerance_deg = 50;
+  st = PlanStats{};
+  EXPECT_EQ(findPairs(tilted, {0, 1}, depth, kCam, wide, fixed, st).size(), 1u);
+}
+
+TEST(StageContacts, MixedPixelFixStepsOntoTheNearSurface)
+{
+  // Near surface (0.6 m) for u < 80, far (1.0 m) beyond; one mixed pixel at u = 80.
+  const auto xyz = frameFrom([](int u, int) {
+    return u < 80 ? 0.6f : u == 80 ? 0.85f : 1.0f;
+  });
+  // A DD pixel labelled on the mixed column, object side toward −u.
+  const Eigen::Vector2i q =
+      fixMixedPixel(xyz, 80, 60, Eigen::Vector2f(-1, 0), true, ContactParams{});
+  EXPECT_EQ(q.y(), 60);
+  EXPECT_LT(q.x(), 80);
+  EXPECT_FLOAT_EQ(xyz.z[static_cast<std::size_t>(q.y()) * xyz.width + q.x()], 0.6f);
+  // Convex CD pixels stay where they are.
+  EXPECT_EQ(fixMixedPixel(xyz, 80, 60, Eigen::Vector2f(-1, 0), false, ContactParams{}),
+            Eigen::Vector2i(80, 60));
+}
+
+TEST(StageContacts, ContactsOnAnArcAreItsOuterPointsNotItsChord)
+{
+  // Two rim arcs of a 7 cm cylinder seen from above, bulging outward: the jaws touch
+  // the outermost points, so the width is the diameter, not the chord distance.
+  const double r = 0.035;
+  std::array<ContactRegion, 2> regions;
+  for (int k = 0; k < 2; ++k) {
+    const double side = k == 0 ? -1.0 : 1.0;
+    for (int a = -10; a <= 10; ++a) {
+      const double phi = a * 2.0 * M_PI / 180.0; // ±20 deg of arc
+      regions[k].points.emplace_back(side * r * std::cos(phi), r * std::sin(phi), 0.7);
+    }
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& p : regions[k].points)
+      mean += p;
+    regions[k].centre = mean / regions[k].points.size();
+  }
+  const double chord = (regions[1].centre - regions[0].centre).norm();
+  GripperProfile g;
+  g.finger_width_m = 0.03;
+  const double width = placeContacts(regions, g);
+  EXPECT_LT(chord, 2 * r - 0.001);
+  EXPECT_NEAR(width, 2 * r, 0.0005);
+  EXPECT_NEAR((regions[1].centre - regions[0].centre).norm(), width, 1e-9);
+}
+
+TEST(StageInterior, FlatFaceIsContinuousAnEdgeBetweenBreaksIt)
+{
+  const auto xyz = frameFrom([](int, int) { return 0.7f; });
+  std::vector<std::uint32_t> labels(xyz.size(), 0u);
+  InteriorQuad q{{50, 40}, {50, 80}, {110, 40}, {110, 80}};
+  EXPECT_TRUE(interiorContinuous(xyz, labels, q, filters::EdgeParams{}));
+  for (int v = 0; v < xyz.height; ++v)
+    labels[static_cast<std::size_t>(v) * xyz.width + 80] = filters::EDGE_DD;
+  EXPECT_FALSE(interiorContinuous(xyz, labels, q, filters::EdgeParams{}));
+  // A depth step without labels breaks it too.
+  const auto step = frameFrom([](int u, int) { return u < 80 ? 0.7f : 0.8f; });
+  std::fill(labels.begin(), labels.end(), 0u);
+  EXPECT_FALSE(interiorContinuous(step, labels, q, filters::EdgeParams{}));
+}
+
+TEST(StagePlane, TiltedPlaneIsRecoveredAndALineIsNot)
+{
+  // z = 0.7 + 0.5·x (a plane tilted about the camera's y axis).
+  const auto xyz = frameFrom([](int u, int) {
+    const double xn = (u - kCam.cx) / kCam.fx;
+    return static_cast<float>(0.7 / (1.0 - 0.5 * xn));
+  });
+  std::vector<int> px;
+  for (int v = 40; v < 80; v += 2)
+    for (int u = 40; u < 120; u += 2)
+      px.push_back(v * xyz.width + u);
+  ApproachPlane plane;
+  ASSERT_TRUE(fitApproachPlane(xyz, px, PlaneParams{}, plane));
+  const Eigen::Vector3d expected = Eigen::Vector3d(-0.5, 0, 1).normalized();
+  EXPECT_GT(std::fabs(plane.normal.dot(expected)), 0.9999);
+  EXPECT_LT(plane.rms_m, 1e-4);
+  EXPECT_DOUBLE_EQ(plane.inlier_ratio, 1.0);
+  std::vector<int> line;
+  for (int u = 40; u < 120; ++u)
+    line.push_back(60 * xyz.width + u);
+  EXPECT_FALSE(fitApproachPlane(xyz, line, PlaneParams{}, plane));
+}
+
+TEST(StagePose, FrameFromContactsAndPlane)
+{
+  const auto xyz = frameFrom([](int, int) { return 0.7f; });
+  std::vector<Segment> segs = {segment(0, {60, 30}, {60, 90}, {1, 0}),
+                               segment(1, {100, 30}, {100, 90}, {-1, 0})};
+  PairCandidate pair;
+  pair.i = 0;
+  pair.j = 1;
+  std::array<ContactRegion, 2> r;
+  r[0].centre = Eigen::Vector3d(-0.03, 0, 0.7);
+  r[1].centre = Eigen::Vector3d(0.03, 0, 0.7);
+  r[0].length_m = 0.05;
+  r[1].length_m = 0.04;
+  ApproachPlane plane;
+  plane.normal = Eigen::Vector3d(0, 0, -1); // facing the camera: approach is flipped
+  Grasp g;
+  ASSERT_TRUE(graspPose(xyz, segs, pair, r, 0.06, plane, GripperProfile{}, g));
+  EXPECT_LT((g.approach - Eigen::Vector3d::UnitZ()).norm(), 1e-12);
+  EXPECT_LT((g.closing - Eigen::Vector3d::UnitX()).norm(), 1e-12);
+  EXPECT_LT((g.position - Eigen::Vector3d(0, 0, 0.7)).norm(), 1e-12);
+  EXPECT_DOUBLE_EQ(g.width_m, 0.06);
+  EXPECT_DOUBLE_EQ(g.overlap_m, 0.04);
+  EXPECT_EQ(g.contacts[1].segment_id, 1);
+  EXPECT_NEAR(g.segment_length_m[0], 60 * 0.7 / 400.0, 1e-3);
+  // Contacts one behind the other along the approach: no closing direction.
+  r[1].centre = Eigen::Vector3d(0.0, 0, 0.76);
+  r[0].centre = Eigen::Vector3d(0.0, 0, 0.7);
+  EXPECT_FALSE(graspPose(xyz, segs, pair, r, 0.06, plane, GripperProfile{}, g));
+}
+
+TEST(StageCollision, FingersIntoTheSurfaceCollideAboveItDoNot)
+{
+  const auto table = frameFrom([](int, int) { return 0.8f; });
+  Grasp g;
+  g.position = Eigen::Vector3d(0, 0, 0.79); // 1 cm above the table
+  g.approach = Eigen::Vector3d::UnitZ();
+  g.closing = Eigen::Vector3d::UnitX();
+  g.third = g.closing.cross(g.approach);
+  g.width_m = 0.04;
+  const GripperProfile gr;
+  const CollisionParams p;
+  // Tips 1.5 cm past the contacts: 5 mm into the table.
+  EXPECT_TRUE(collides(table, kCam, g, gr, p, 0.05, 0.0, 0.015));
+  EXPECT_FALSE(collides(table, kCam, g, gr, p, 0.05, 0.0, 0.005));
+  Grasp h = g;
+  EXPECT_FALSE(clearHand(table, kCam, gr, p, h));
+  // Higher up, the hand clears; the insertion search stops short of the table and the
+  // pre-grasp opening goes to the full opening (nothing beside the object).
+  g.position.z() = 0.70;
+  ASSERT_TRUE(clearHand(table, kCam, gr, p, g));
+  EXPECT_NEAR(g.insertion_m, gr.finger_length_m - p.insertion_palm_standoff_m, 1e-9);
+  EXPECT_DOUBLE_EQ(g.pregrasp_opening_m, gr.max_opening_m);
+  // 5 cm above the table, the tips (shrunk by the 3 mm margin) may reach 5 cm deep.
+  g.position.z() = 0.75;
+  ASSERT_TRUE(clearHand(table, kCam, gr, p, g));
+  EXPECT_NEAR(g.insertion_m, 0.05, 1e-9);
+}
+
+TEST(StageRanking, BestFirstDuplicatesSuppressedCapped)
+{
+  std::vector<Grasp> gs(4);
+  for (int k = 0; k < 4; ++k) {
+    gs[k].closing = Eigen::Vector3d::UnitX();
+    gs[k].position = Eigen::Vector3d(0.05 * k, 0, 0.7);
+    gs[k].score = 0.5 + 0.1 * k;
+    gs[k].contacts[0].segment_id = k;
+  }
+  gs[1].position = gs[3].position + Eigen::Vector3d(0.002, 0, 0); // duplicate of 3
+  std::vector<Grasp> out;
+  std::size_t suppressed = 0;
+  std::vector<Grasp> in = gs;
+  rankGrasps(in, RankingParams{}, out, suppressed);
+  ASSERT_EQ(out.size(), 3u);
+  EXPECT_EQ(suppressed, 1u);
+  EXPECT_EQ(out[0].contacts[0].segment_id, 3);
+  EXPECT_EQ(out[1].contacts[0].segment_id, 2);
+  EXPECT_EQ(out[2].contacts[0].segment_id, 0);
+  RankingParams capped;
+  capped.max_grasps = 2;
+  in = gs;
+  rankGrasps(in, capped, out, suppressed);
+  EXPECT_EQ(out.size(), 2u);
+}
+
+TEST(StageRanking, ScoreIsTheWeightedMeanOfItsTerms)
+{
+  Grasp g;
+  g.position = Eigen::Vector3d(0, 0, 0.7);
+  g.approach = Eigen::Vector3d::UnitZ();
+  g.width_m = 0.045;
+  g.pregrasp_opening_m = 0.07;
+  g.plane_rms_m = 0.009;
+  g.segment_length_m = {0.05, 0.01};
+  g.overlap_m = 0.01;
+  g.friction_angle_deg = 0;
+  const GripperProfile gr; // 2–7 cm, finger 2 cm, clearance 5 mm
+  RankingParams rp;
+  scoreGrasp(gr, 26.565, PlaneParams{}, rp, g);
+  EXPECT_NEAR(g.terms.plane_fit, 0.5, 1e-9);
+  EXPECT_NEAR(g.terms.segment_length, 0.5, 1e-9);
+  EXPECT_NEAR(g.terms.overlap, 0.5, 1e-9);
+  EXPECT_NEAR(g.terms.friction_margin, 1.0, 1e-9);
+  EXPECT_NEAR(g.terms.approach_angle, 1.0, 1e-9);
+  EXPECT_NEAR(g.terms.jaw_margin, 0.025 / 0.03, 1e-9);
+  const ScoreTerms& t = g.terms;
+  EXPECT_NEAR(g.score,
+              (t.plane_fit + t.segment_length + t.overlap + t.friction_margin +
+               t.width_margin + t.approach_angle + t.jaw_margin) /
+                  7.0,
+              1e-12);
+  rp.weights = RankingParams::Weights{1, 0, 0, 0, 0, 0, 0};
+  scoreGrasp(gr, 26.565, PlaneParams{}, rp, g);
+  EXPECT_NEAR(g.score, 0.5, 1e-12);
+}
