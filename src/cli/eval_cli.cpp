@@ -34,8 +34,33 @@ struct SceneRow {
   // Synthetic scenes with their YAML beside them: graspable face pairs and those found.
   bool has_faces = false;
   std::size_t faces = 0, faces_found = 0, free_faces = 0, free_faces_found = 0;
+  /** Width errors of the unconstrained run's valid grasps (m), by object kind. */
+  std::map<std::string, std::vector<double>> width_errors;
+  bool noisy = false;
   PlanTiming timing;
 };
+
+const char*
+kindName(synth::Primitive::Type t)
+{
+  switch (t) {
+  case synth::Primitive::Type::Box: return "box";
+  case synth::Primitive::Type::Cylinder: return "cylinder";
+  default: return "sphere";
+  }
+}
+
+double
+quantile(std::vector<double> v, double q)
+{
+  if (v.empty())
+    return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t at =
+      std::min(v.size() - 1,
+               static_cast<std::size_t>(std::ceil(q * v.size())) - (q > 0 ? 1 : 0));
+  return v[at];
+}
 
 double
 median(std::vector<double> v)
@@ -261,6 +286,10 @@ runEval(int argc, char** argv)
           row.free_faces = free_pairs.size();
           row.free_faces_found =
               synth::facePairsFound(scene, free_pairs, rf.grasps, objectsOf(sf));
+          row.noisy = scene.noise.enabled;
+          for (const synth::WidthError& e :
+               synth::widthErrors(scene, rf.grasps, objectsOf(sf)))
+            row.width_errors[kindName(e.type)].push_back(e.error_m);
         }
         rows.push_back(row);
         std::vector<bool> valid;
@@ -295,6 +324,23 @@ runEval(int argc, char** argv)
     std::vector<double> stage_ms;
     for (auto& v : st)
       stage_ms.push_back(median(v));
+    // Width error by object kind and noise (synthetic scenes, unconstrained run).
+    std::map<std::string, std::vector<double>> werr;
+    for (const SceneRow& r : rows)
+      for (const auto& kv : r.width_errors)
+        werr[kv.first + (r.noisy ? " noisy" : " clean")].insert(
+            werr[kv.first + (r.noisy ? " noisy" : " clean")].end(), kv.second.begin(),
+            kv.second.end());
+    nlohmann::json jw = nlohmann::json::object();
+    for (const auto& kv : werr) {
+      std::vector<double> abs_e;
+      for (double e : kv.second)
+        abs_e.push_back(std::fabs(e));
+      jw[kv.first] = {{"grasps", kv.second.size()},
+                      {"median_error_mm", 1e3 * median(kv.second)},
+                      {"median_abs_error_mm", 1e3 * median(abs_e)},
+                      {"p95_abs_error_mm", 1e3 * quantile(abs_e, 0.95)}};
+    }
 
     // report.json
     nlohmann::json j;
@@ -327,6 +373,8 @@ runEval(int argc, char** argv)
                         {"unconstrained_graspable_faces_found", r.free_faces_found},
                         {"ms", r.timing.total_ms}});
     j["scenes"] = scenes;
+    if (!werr.empty())
+      j["width_error"] = jw;
 
     // report.md
     std::ostringstream md;
@@ -356,6 +404,19 @@ runEval(int argc, char** argv)
          << total.faces << "), unconstrained "
          << pct(total.free_faces_found, total.free_faces) << " ("
          << total.free_faces_found << "/" << total.free_faces << ").\n\n";
+    if (!werr.empty()) {
+      md << "Width error (synthetic scenes, valid unconstrained grasps, `width_m` − "
+            "the "
+            "object's true extent along the closing axis):\n\n| object | grasps | "
+            "median | median "
+            "abs | 95th pct abs |\n|---|---|---|---|---|\n";
+      for (const auto& kv : jw.items())
+        md << "| " << kv.key() << " | " << kv.value()["grasps"].get<std::size_t>()
+           << " | " << kv.value()["median_error_mm"].get<double>() << " mm | "
+           << kv.value()["median_abs_error_mm"].get<double>() << " mm | "
+           << kv.value()["p95_abs_error_mm"].get<double>() << " mm |\n";
+      md << "\n";
+    }
     md << "## By category\n\n| category | scenes | objects | detected (gripper) | "
           "detected "
           "(unconstrained) | precision (gripper) | precision (unconstrained) | "

@@ -196,5 +196,42 @@ facePairsFound(const Scene& scene, const std::vector<FacePair>& pairs,
   return found;
 }
 
+double
+extentAlong(const Primitive& p, const Eigen::Vector3d& d)
+{
+  switch (p.type) {
+  case Primitive::Type::Box: {
+    const Eigen::Matrix3d B =
+        Eigen::AngleAxisd(p.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    double e = 0;
+    for (int a = 0; a < 3; ++a)
+      e += std::fabs(d.dot(B.col(a))) * p.size[a];
+    return e;
+  }
+  case Primitive::Type::Cylinder: {
+    const double dz = std::min(1.0, std::fabs(d.z()));
+    return 2 * p.size.x() * std::sqrt(1 - dz * dz) + p.size.z() * dz;
+  }
+  default: return 2 * p.size.x();
+  }
+}
+
+std::vector<WidthError>
+widthErrors(const Scene& scene, const std::vector<Grasp>& grasps,
+            const std::vector<int>& grasp_objects)
+{
+  const Eigen::Matrix3d R = cameraRotation(scene);
+  std::vector<WidthError> out;
+  for (std::size_t g = 0; g < grasps.size(); ++g) {
+    const int id = grasp_objects[g];
+    if (id < 2 || id - 2 >= static_cast<int>(scene.objects.size()))
+      continue;
+    const Primitive& p = scene.objects[static_cast<std::size_t>(id - 2)];
+    const Eigen::Vector3d closing = (R * grasps[g].closing).normalized();
+    out.push_back({id, p.type, grasps[g].width_m - extentAlong(p, closing)});
+  }
+  return out;
+}
+
 } // namespace synth
 } // namespace edgegrasp

@@ -46,5 +46,24 @@ std::size_t
 facePairsFound(const Scene& scene, const std::vector<FacePair>& pairs,
                const std::vector<Grasp>& grasps, const std::vector<int>& grasp_objects);
 
+/** Width error of one grasp against the geometry it closes on. */
+struct WidthError {
+  int object = 0;
+  Primitive::Type type = Primitive::Type::Box;
+  double error_m = 0; ///< width_m − true extent (negative: the grasp is short)
+};
+
+/** Extent of an object along unit direction `d` (world frame, m): the distance between
+ * the two jaw planes normal to `d` that touch it. */
+double
+extentAlong(const Primitive& p, const Eigen::Vector3d& d);
+
+/** For every grasp on an object of `scene` (grasp_objects[g] >= 2), width_m minus the
+ * object's extent along the grasp's closing axis: what a jaw closing along that axis
+ * really spans. */
+std::vector<WidthError>
+widthErrors(const Scene& scene, const std::vector<Grasp>& grasps,
+            const std::vector<int>& grasp_objects);
+
 } // namespace synth
 } // namespace edgegrasp
