@@ -191,13 +191,22 @@ TEST(StageContacts, MixedPixelFixStepsOntoTheNearSurface)
     return u < 80 ? 0.6f : u == 80 ? 0.85f : 1.0f;
   });
   // A DD pixel labelled on the mixed column, object side toward −u.
-  const Eigen::Vector2i q =
-      fixMixedPixel(xyz, 80, 60, Eigen::Vector2f(-1, 0), true, ContactParams{});
+  const Eigen::Vector2i q = fixMixedPixel(xyz, 80, 60, Eigen::Vector2f(-1, 0), true,
+                                          ContactParams{}, filters::EdgeParams{});
   EXPECT_EQ(q.y(), 60);
   EXPECT_LT(q.x(), 80);
   EXPECT_FLOAT_EQ(xyz.z[static_cast<std::size_t>(q.y()) * xyz.width + q.x()], 0.6f);
+  // Behind a shadow (no depth outside), small steps inside are surface noise: the DD
+  // pixel itself is the contact; a real discontinuity further in still counts.
+  const auto shadowed = frameFrom([](int u, int) {
+    return u < 78 ? 0.6f : u == 78 ? 0.603f : u < 81 ? 0.606f : NAN;
+  });
+  EXPECT_EQ(fixMixedPixel(shadowed, 80, 60, Eigen::Vector2f(-1, 0), true,
+                          ContactParams{}, filters::EdgeParams{}),
+            Eigen::Vector2i(80, 60));
   // Convex CD pixels stay where they are.
-  EXPECT_EQ(fixMixedPixel(xyz, 80, 60, Eigen::Vector2f(-1, 0), false, ContactParams{}),
+  EXPECT_EQ(fixMixedPixel(xyz, 80, 60, Eigen::Vector2f(-1, 0), false, ContactParams{},
+                          filters::EdgeParams{}),
             Eigen::Vector2i(80, 60));
 }
 
@@ -221,10 +230,16 @@ TEST(StageContacts, ContactsOnAnArcAreItsOuterPointsNotItsChord)
   const double chord = (regions[1].centre - regions[0].centre).norm();
   GripperProfile g;
   g.finger_width_m = 0.03;
-  const double width = placeContacts(regions, g);
+  const std::array<ContactRegion, 2> arcs = regions;
+  const Eigen::Vector3d closing = Eigen::Vector3d::UnitX();
+  const double width = placeContacts(regions, closing, {false, false}, kCam, g);
   EXPECT_LT(chord, 2 * r - 0.001);
   EXPECT_NEAR(width, 2 * r, 0.0005);
-  EXPECT_NEAR((regions[1].centre - regions[0].centre).norm(), width, 1e-9);
+  EXPECT_NEAR((regions[1].centre - regions[0].centre).dot(closing), width, 1e-12);
+  // DD contacts reach one pixel further out on each side (0.7 m / 400 px).
+  regions = arcs;
+  const double dd_width = placeContacts(regions, closing, {true, true}, kCam, g);
+  EXPECT_NEAR(dd_width - width, 2 * 0.7 / 400.0, 1e-9);
 }
 
 TEST(StageInterior, FlatFaceIsContinuousAnEdgeBetweenBreaksIt)
@@ -278,10 +293,16 @@ TEST(StagePose, FrameFromContactsAndPlane)
   r[1].centre = Eigen::Vector3d(0.03, 0, 0.7);
   r[0].length_m = 0.05;
   r[1].length_m = 0.04;
+  for (int k = 0; k < 2; ++k)
+    for (int t = 0; t <= 10; ++t)
+      r[k].points.push_back(r[k].centre + Eigen::Vector3d(0, 0.004 * (t - 5), 0));
   ApproachPlane plane;
   plane.normal = Eigen::Vector3d(0, 0, -1); // facing the camera: approach is flipped
+  Eigen::Vector3d closing;
+  ASSERT_TRUE(closingAxis(r, plane, ContactParams{}, 11.0, closing));
+  EXPECT_LT((closing - Eigen::Vector3d::UnitX()).norm(), 1e-12);
   Grasp g;
-  ASSERT_TRUE(graspPose(xyz, segs, pair, r, 0.06, plane, GripperProfile{}, g));
+  graspPose(xyz, segs, pair, r, 0.06, plane, closing, GripperProfile{}, g);
   EXPECT_LT((g.approach - Eigen::Vector3d::UnitZ()).norm(), 1e-12);
   EXPECT_LT((g.closing - Eigen::Vector3d::UnitX()).norm(), 1e-12);
   EXPECT_LT((g.position - Eigen::Vector3d(0, 0, 0.7)).norm(), 1e-12);
@@ -289,10 +310,28 @@ TEST(StagePose, FrameFromContactsAndPlane)
   EXPECT_DOUBLE_EQ(g.overlap_m, 0.04);
   EXPECT_EQ(g.contacts[1].segment_id, 1);
   EXPECT_NEAR(g.segment_length_m[0], 60 * 0.7 / 400.0, 1e-3);
+  // The closing axis is normal to the edges, not along the centres' offset: edges along
+  // y, contact 1 shifted along them, still close along x.
+  std::array<ContactRegion, 2> shifted = r;
+  for (auto& q : shifted[1].points)
+    q.y() += 0.01;
+  shifted[1].centre.y() += 0.01;
+  ASSERT_TRUE(closingAxis(shifted, plane, ContactParams{}, 11.0, closing));
+  EXPECT_LT((closing - Eigen::Vector3d::UnitX()).norm(), 1e-12);
+  // Straight edges 40 deg apart in 3D: more than twice an 11 deg friction cone.
+  std::array<ContactRegion, 2> skew = r;
+  for (int t = 0; t <= 10; ++t)
+    skew[1].points[t] =
+        skew[1].centre +
+        0.004 * (t - 5) *
+            Eigen::Vector3d(std::sin(40 * M_PI / 180), std::cos(40 * M_PI / 180), 0);
+  EXPECT_FALSE(closingAxis(skew, plane, ContactParams{}, 11.0, closing));
   // Contacts one behind the other along the approach: no closing direction.
-  r[1].centre = Eigen::Vector3d(0.0, 0, 0.76);
-  r[0].centre = Eigen::Vector3d(0.0, 0, 0.7);
-  EXPECT_FALSE(graspPose(xyz, segs, pair, r, 0.06, plane, GripperProfile{}, g));
+  std::array<ContactRegion, 2> stacked = r;
+  stacked[1].centre = Eigen::Vector3d(-0.03, 0, 0.76);
+  for (auto& q : stacked[1].points)
+    q += Eigen::Vector3d(-0.06, 0, 0.06);
+  EXPECT_FALSE(closingAxis(stacked, plane, ContactParams{}, 11.0, closing));
 }
 
 TEST(StageCollision, FingersIntoTheSurfaceCollideAboveItDoNot)

@@ -73,6 +73,13 @@ struct ContactParams {
   float min_contact_valid_ratio = 0.5f;
   /** A contact region longer than this in 3D is rejected (authors: 20 cm). */
   double max_contact_length_m = 0.20;
+  /** Two straight contact regions (each at least this long, nine in ten points within
+   * max(3 mm, 5 % of the length) of its chord) must run parallel in 3D within twice
+   * the friction cone half-angle, so that the closing axis, normal to their mean
+   * direction, lies inside both contacts' cones. The image-space test checks the same
+   * in 2D, where a vertical edge and a receding horizontal one can look parallel; their
+   * grasps had widths 3–7 cm off. Arcs (rims) are exempt. 0 disables the test. */
+  double min_straight_length_m = 0.01;
 
   std::string
   validate() const;

@@ -4,8 +4,9 @@
  * function each, for tests, pictures and callers that build their own pipeline.
  *
  * plan() is exactly: labelEdges → extractSegments → findPairs → for every pair
- * (contactRegions → placeContacts → interiorContinuous → fitApproachPlane → graspPose
- * → clearHand → scoreGrasp) → rankGrasps. No PCL header is included here.
+ * (contactRegions → centreDistance → interiorContinuous → fitApproachPlane →
+ * closingAxis → placeContacts → graspPose → clearHand → scoreGrasp) → rankGrasps. No
+ * PCL header is included here.
  */
 #pragma once
 
@@ -85,24 +86,36 @@ struct ContactRegion {
 };
 
 /** METHOD step 9 mixed-pixel fix: from DD pixel (u, v), walk along the inward normal
- * `n` to the strongest depth step and return the first pixel past it (plus the
- * inset). Convex CD pixels (`dd` false) are on the surface already. */
+ * `n` to the strongest depth step and return the first pixel past it (plus the inset).
+ * When the pixel outside has no depth (a shadow gap), only a step that passes `edges`'
+ * jump test counts; without one the pixel itself is the contact. Convex CD pixels (`dd`
+ * false) are on the surface already. */
 Eigen::Vector2i
 fixMixedPixel(const filters::OrganizedXYZ& xyz, int u, int v, const Eigen::Vector2f& n,
-              bool dd, const ContactParams& params);
+              bool dd, const ContactParams& params, const filters::EdgeParams& edges);
 
 /** Both contact regions of `pair`; false when either has too few valid points or is
  * longer than max_contact_length_m. */
 bool
 contactRegions(const filters::OrganizedXYZ& xyz, const std::vector<Segment>& segments,
                const PairCandidate& pair, const ContactParams& params,
-               std::array<ContactRegion, 2>& regions);
+               const filters::EdgeParams& edges, std::array<ContactRegion, 2>& regions);
 
-/** Moves each region's centre along the closing direction to the outermost points
- * under the finger pad, where the closing jaw first touches; returns the width
- * (centre 1 − centre 0 along that direction, m). */
+/** Distance between the two regions' centres (m): an upper bound of the width a jaw
+ * spans on a straight edge pair, for rejecting pairs before the plane fit. */
 double
-placeContacts(std::array<ContactRegion, 2>& regions, const GripperProfile& gripper);
+centreDistance(const std::array<ContactRegion, 2>& regions);
+
+/** Moves each region's centre along `closing` (unit, from region 0 toward region 1) to
+ * the outermost points under the finger pad (within half a finger width of the centre
+ * across the closing axis), where a jaw closing along that axis first touches; DD
+ * contacts also move one pixel's footprint outward (the silhouette lies beyond the
+ * last pixel centre that sees the object). Returns the width
+ * (centre 1 − centre 0)·closing (m). */
+double
+placeContacts(std::array<ContactRegion, 2>& regions, const Eigen::Vector3d& closing,
+              const std::array<bool, 2>& dd, const CameraIntrinsics& camera,
+              const GripperProfile& gripper);
 
 // --- step 10: interior and approach plane -------------------------------------------
 
@@ -145,17 +158,28 @@ bool
 fitApproachPlane(const filters::OrganizedXYZ& xyz, const std::vector<int>& pixels,
                  const PlaneParams& params, ApproachPlane& plane);
 
+/** The closing axis in the approach plane: perpendicular to the contact edges (the
+ * mean 3D direction of both regions, projected into the plane), pointing from region 0
+ * toward region 1. Jaw pads normal to it lie flat on the faces of a box and touch a
+ * rim at the ends of its diameter. False when it is undefined (the edges run along the
+ * approach, or the regions lie one behind the other) or when two straight regions are
+ * not parallel within 2·angle_limit_deg (angleLimitDeg: the friction cone). */
+bool
+closingAxis(const std::array<ContactRegion, 2>& regions, const ApproachPlane& plane,
+            const ContactParams& params, double angle_limit_deg,
+            Eigen::Vector3d& closing);
+
 // --- step 11: pose and collision -----------------------------------------------------
 
-/** The grasp frame from the contacts and the plane: position at the contacts'
- * midpoint, approach along the plane normal away from the camera, closing from contact
- * 0 to 1 within the plane; contacts, width, pre-grasp position and segment lengths
- * filled in. False when the contacts lie along the approach (no closing direction). */
-bool
+/** The grasp frame: position at the contacts' midpoint, approach along the plane
+ * normal away from the camera, the given closing axis (from closingAxis); contacts,
+ * width, pre-grasp position, segment lengths and the measurements behind the score
+ * filled in. */
+void
 graspPose(const filters::OrganizedXYZ& xyz, const std::vector<Segment>& segments,
           const PairCandidate& pair, const std::array<ContactRegion, 2>& regions,
-          double width_m, const ApproachPlane& plane, const GripperProfile& gripper,
-          Grasp& grasp);
+          double width_m, const ApproachPlane& plane, const Eigen::Vector3d& closing,
+          const GripperProfile& gripper, Grasp& grasp);
 
 /** True when at least min_points observed points fall inside a finger box or the palm
  * box, with the jaws at `opening_m`, the tips `insertion_m` past the contacts and every

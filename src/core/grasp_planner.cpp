@@ -39,9 +39,9 @@ PlanStats::reason() const
       {pass_image_distance, "no pair inside the image distance window"},
       {pass_friction, "no pair passes the friction-cone test"},
       {pass_contacts, "no pair has enough valid 3D contact points"},
-      {pass_width, "no pair fits the gripper opening range"},
       {pass_interior, "no pair has one continuous surface between its contacts"},
       {pass_plane, "no pair has an approach plane (RANSAC inlier ratio too low)"},
+      {pass_width, "no pair fits the gripper opening range"},
       {pass_collision, "every candidate collides with observed points"}};
   for (const auto& s : stages)
     if (s.first == 0)
@@ -138,13 +138,13 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
   std::vector<int> plane_px;
   std::array<stages::ContactRegion, 2> regions;
   for (const stages::PairCandidate& pair : pairs) {
-    if (!stages::contactRegions(xyz, out.segments, pair, p.contacts, regions))
+    if (!stages::contactRegions(xyz, out.segments, pair, p.contacts, p.edges, regions))
       continue;
     ++st.pass_contacts;
-    const double width = stages::placeContacts(regions, gripper_);
-    if (!(width >= min_w && width <= max_w))
+    // A jaw spans at most the centres' distance on straight edges (a little more on
+    // rims): pairs far wider than the gripper go before the plane fit.
+    if (stages::centreDistance(regions) > 1.2 * max_w + 0.01)
       continue;
-    ++st.pass_width;
     const stages::InteriorQuad quad = stages::interiorQuad(regions);
     if (!stages::interiorContinuous(xyz, out.edge_labels, quad, p.edges))
       continue;
@@ -154,9 +154,19 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
     if (!stages::fitApproachPlane(xyz, plane_px, p.plane, plane))
       continue;
     ++st.pass_plane;
-    Grasp g;
-    if (!stages::graspPose(xyz, out.segments, pair, regions, width, plane, gripper_, g))
+    Eigen::Vector3d closing;
+    if (!stages::closingAxis(regions, plane, p.contacts, phi_deg, closing))
       continue;
+    const std::array<bool, 2> dd = {out.segments[pair.i].edge_type == EDGE_DD,
+                                    out.segments[pair.j].edge_type == EDGE_DD};
+    const double width =
+        stages::placeContacts(regions, closing, dd, out.camera, gripper_);
+    if (!(width >= min_w && width <= max_w))
+      continue;
+    ++st.pass_width;
+    Grasp g;
+    stages::graspPose(xyz, out.segments, pair, regions, width, plane, closing, gripper_,
+                      g);
     if (!stages::clearHand(xyz, out.camera, gripper_, p.collision, g))
       continue;
     ++st.pass_collision;

@@ -21,7 +21,8 @@ namespace {
 
 bool
 buildRegion(const OrganizedXYZ& xyz, const Segment& s, const Eigen::Vector2f& n,
-            float lo, float hi, const ContactParams& p, ContactRegion& r)
+            float lo, float hi, const ContactParams& p, const EdgeParams& edges,
+            ContactRegion& r)
 {
   const Eigen::Vector2f d = s.direction();
   std::vector<std::pair<float, int>> picked;
@@ -39,7 +40,8 @@ buildRegion(const OrganizedXYZ& xyz, const Segment& s, const Eigen::Vector2f& n,
   Eigen::Vector2d sum_px = Eigen::Vector2d::Zero();
   for (const auto& tp : picked) {
     const int u = tp.second % xyz.width, v = tp.second / xyz.width;
-    const Eigen::Vector2i q = fixMixedPixel(xyz, u, v, n, s.edge_type == EDGE_DD, p);
+    const Eigen::Vector2i q =
+        fixMixedPixel(xyz, u, v, n, s.edge_type == EDGE_DD, p, edges);
     r.pixels.push_back(q);
     if (validAt(xyz, q.x(), q.y())) {
       r.points.push_back(pointAt(xyz, q.x(), q.y()));
@@ -64,23 +66,33 @@ buildRegion(const OrganizedXYZ& xyz, const Segment& s, const Eigen::Vector2f& n,
 
 // Walk along the inward normal from one pixel outside to `search` pixels inside, find
 // the strongest depth step between consecutive valid samples, and take the first pixel
-// past it (plus the inset) as the contact on the object surface.
+// past it (plus the inset) as the contact on the object surface. When the pixel just
+// outside has no depth (a shadow or a hole), the DD pixel is the first one on the
+// object unless a step further in is itself a discontinuity: smaller steps are depth
+// noise on its surface, not its boundary (in the synthetic noisy set, stepping over
+// them made widths 3–4 mm short).
 Eigen::Vector2i
 fixMixedPixel(const OrganizedXYZ& xyz, int u, int v, const Eigen::Vector2f& n, bool dd,
-              const ContactParams& p)
+              const ContactParams& p, const EdgeParams& edges)
 {
   if (!dd)
     return Eigen::Vector2i(u, v);
   float best = 0.0f;
   int best_k = 0;
   float prev_z = NAN;
+  bool gap_outside = false;
   for (int k = -1; k <= p.mixed_pixel_search_px; ++k) {
     const int uu = static_cast<int>(std::lround(u + k * n.x()));
     const int vv = static_cast<int>(std::lround(v + k * n.y()));
-    if (!validAt(xyz, uu, vv))
+    if (!validAt(xyz, uu, vv)) {
+      gap_outside |= k == -1;
       continue;
+    }
     const float z = xyz.z[static_cast<std::size_t>(vv) * xyz.width + uu];
-    if (std::isfinite(prev_z) && prev_z - z > best) {
+    const float need =
+        gap_outside ? std::max(edges.depth_jump_ratio * z, edges.depth_jump_min_m)
+                    : 0.0f;
+    if (std::isfinite(prev_z) && prev_z - z > best && prev_z - z > need) {
       best = prev_z - z;
       best_k = k;
     }
@@ -98,31 +110,38 @@ fixMixedPixel(const OrganizedXYZ& xyz, int u, int v, const Eigen::Vector2f& n, b
 
 bool
 contactRegions(const OrganizedXYZ& xyz, const std::vector<Segment>& segments,
-               const PairCandidate& c, const ContactParams& p,
+               const PairCandidate& c, const ContactParams& p, const EdgeParams& edges,
                std::array<ContactRegion, 2>& r)
 {
   r = {};
-  return buildRegion(xyz, segments[c.i], c.n[0], c.lo[0], c.hi[0], p, r[0]) &&
-         buildRegion(xyz, segments[c.j], c.n[1], c.lo[1], c.hi[1], p, r[1]) &&
+  return buildRegion(xyz, segments[c.i], c.n[0], c.lo[0], c.hi[0], p, edges, r[0]) &&
+         buildRegion(xyz, segments[c.j], c.n[1], c.lo[1], c.hi[1], p, edges, r[1]) &&
          r[0].length_m <= p.max_contact_length_m &&
          r[1].length_m <= p.max_contact_length_m;
 }
 
-// Each region's centre moves along the closing direction to the outermost points (10th
-// percentile) under the finger pad (within half a finger width of the centre). On a
-// straight edge this is the centre; on a rim arc it is the arc, not its chord.
 double
-placeContacts(std::array<ContactRegion, 2>& r, const GripperProfile& gripper)
+centreDistance(const std::array<ContactRegion, 2>& r)
 {
-  const Eigen::Vector3d dir = (r[1].centre - r[0].centre).normalized();
+  return (r[1].centre - r[0].centre).norm();
+}
+
+// Each region's centre moves along the closing axis to the outermost points (10th
+// percentile, robust to a stray pixel) under the finger pad. On a straight edge normal
+// to the axis this is the edge; on a rim arc it is the arc's apex, not its chord.
+double
+placeContacts(std::array<ContactRegion, 2>& r, const Eigen::Vector3d& closing,
+              const std::array<bool, 2>& dd, const CameraIntrinsics& camera,
+              const GripperProfile& gripper)
+{
   std::vector<double> proj;
   for (int k = 0; k < 2; ++k) {
     proj.clear();
     proj.reserve(r[k].points.size());
     for (const auto& q : r[k].points) {
       const Eigen::Vector3d d = q - r[k].centre;
-      if ((d - d.dot(dir) * dir).norm() <= 0.5 * gripper.finger_width_m)
-        proj.push_back(q.dot(dir));
+      if ((d - d.dot(closing) * closing).norm() <= 0.5 * gripper.finger_width_m)
+        proj.push_back(q.dot(closing));
     }
     if (proj.empty())
       continue;
@@ -132,9 +151,19 @@ placeContacts(std::array<ContactRegion, 2>& r, const GripperProfile& gripper)
     else
       std::nth_element(proj.begin(), proj.begin() + at, proj.end(),
                        std::greater<double>());
-    r[k].centre += (proj[at] - r[k].centre.dot(dir)) * dir;
+    double target = proj[at];
+    if (dd[k]) {
+      // One pixel at the contact's depth, in the closing axis' image-plane share: the
+      // silhouette lies beyond the last pixel centre that sees the object. Half a pixel
+      // (the mean offset of that centre) left the synthetic widths 1.8 mm short
+      // (median), one pixel 0.1–0.8 mm.
+      const double z = std::max(0.05, r[k].centre.z());
+      const double lateral = std::sqrt(std::max(0.0, 1.0 - closing.z() * closing.z()));
+      target += (k == 0 ? -1.0 : 1.0) * z / camera.fx * lateral;
+    }
+    r[k].centre += (target - r[k].centre.dot(closing)) * closing;
   }
-  return (r[1].centre - r[0].centre).dot(dir);
+  return (r[1].centre - r[0].centre).dot(closing);
 }
 
 } // namespace stages

@@ -58,6 +58,8 @@ ContactParams::validate() const
     return bad("contacts", "min_contact_valid_ratio", "in (0, 1]");
   if (!(max_contact_length_m > 0))
     return bad("contacts", "max_contact_length_m", "> 0 m");
+  if (!(min_straight_length_m >= 0))
+    return bad("contacts", "min_straight_length_m", ">= 0 m");
   return {};
 }
 

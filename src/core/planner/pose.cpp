@@ -34,23 +34,81 @@ segmentLength3d(const OrganizedXYZ& xyz, const Segment& s)
       .norm();
 }
 
+// Nine in ten points within max(3 mm, 5 % of its length) of the chord from the first
+// to the last: an edge, not an arc (mixed and noisy pixels may stray).
+bool
+isStraight(const std::vector<Eigen::Vector3d>& pts)
+{
+  const Eigen::Vector3d a = pts.front(), d = pts.back() - pts.front();
+  const double len = d.norm();
+  const Eigen::Vector3d u = d / len;
+  const double tol = std::max(0.003, 0.05 * len);
+  std::size_t off = 0;
+  for (const auto& q : pts) {
+    const Eigen::Vector3d w = q - a;
+    off += (w - w.dot(u) * u).norm() > tol;
+  }
+  return 10 * off <= pts.size();
+}
+
 } // namespace
 
 bool
+closingAxis(const std::array<ContactRegion, 2>& r, const ApproachPlane& plane,
+            const ContactParams& params, double angle_limit_deg,
+            Eigen::Vector3d& closing)
+{
+  const Eigen::Vector3d& n = plane.normal;
+  const Eigen::Vector3d across = r[1].centre - r[0].centre;
+  // Mean edge direction, each region's run (first to last point) oriented alike.
+  Eigen::Vector3d e = Eigen::Vector3d::Zero();
+  Eigen::Vector3d dirs[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  bool straight[2] = {false, false};
+  for (int k = 0; k < 2; ++k) {
+    const ContactRegion& rr = r[k];
+    if (rr.points.size() < 2)
+      continue;
+    Eigen::Vector3d d = rr.points.back() - rr.points.front();
+    if (e.dot(d) < 0)
+      d = -d;
+    e += d;
+    dirs[k] = d;
+    straight[k] = params.min_straight_length_m > 0 &&
+                  d.norm() >= params.min_straight_length_m && isStraight(rr.points);
+  }
+  if (straight[0] && straight[1] &&
+      std::fabs(dirs[0].normalized().dot(dirs[1].normalized())) <
+          std::cos(std::min(90.0, 2 * angle_limit_deg) * kDeg))
+    return false;
+  e -= e.dot(n) * n;
+  Eigen::Vector3d c;
+  if (e.norm() > 1e-3) {
+    c = n.cross(e.normalized());
+    if (c.dot(across) < 0)
+      c = -c;
+  }
+  else
+    c = across - across.dot(n) * n; // no edge direction (point-like regions)
+  // The axis must point across the pair: contacts one behind the other along the
+  // approach, or an axis that mostly runs along the edges, give no grasp.
+  const Eigen::Vector3d in_plane = across - across.dot(n) * n;
+  if (c.norm() < 1e-9 || in_plane.norm() < 0.3 * across.norm())
+    return false;
+  closing = c.normalized();
+  return closing.dot(in_plane.normalized()) > 0.5;
+}
+
+void
 graspPose(const OrganizedXYZ& xyz, const std::vector<Segment>& segments,
           const PairCandidate& pair, const std::array<ContactRegion, 2>& r,
-          double width, const ApproachPlane& plane, const GripperProfile& gripper,
-          Grasp& g)
+          double width, const ApproachPlane& plane, const Eigen::Vector3d& closing,
+          const GripperProfile& gripper, Grasp& g)
 {
   g = Grasp{};
   g.position = 0.5 * (r[0].centre + r[1].centre);
   g.approach =
       plane.normal.dot(g.position) > 0 ? plane.normal : Eigen::Vector3d(-plane.normal);
-  Eigen::Vector3d close = r[1].centre - r[0].centre;
-  close -= close.dot(g.approach) * g.approach;
-  if (close.norm() < 0.3 * width)
-    return false; // contacts lie along the approach: no closing direction in the plane
-  g.closing = close.normalized();
+  g.closing = closing;
   g.third = g.closing.cross(g.approach);
   Eigen::Matrix3d R;
   R.col(0) = g.third;
@@ -75,7 +133,6 @@ graspPose(const OrganizedXYZ& xyz, const std::vector<Segment>& segments,
   g.overlap_m = std::min(r[0].length_m, r[1].length_m);
   g.approach_angle_deg =
       std::acos(clamp01(g.approach.dot(g.position.normalized()))) / kDeg;
-  return true;
 }
 
 } // namespace stages
