@@ -2,6 +2,11 @@
 # explicitly instantiated for the common XYZ types (EDGEGRASP_NO_PRECOMPILE for others).
 add_library(edgegrasp_filters
   src/edge_params.cpp
+  src/label_edges.cpp
+  src/depth_discontinuity.cpp
+  src/curvature_discontinuity.cpp
+  src/edge_cleanup.cpp
+  src/edge_workspace.cpp
   src/organized_edge_labeler.cpp
   src/edge_type_filter.cpp)
 add_library(edgegrasp::filters ALIAS edgegrasp_filters)
@@ -15,3 +20,5 @@ edgegrasp_target_defaults(edgegrasp_filters)
 install(TARGETS edgegrasp_filters EXPORT edgegraspTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# The headers (impl/ and detail/ included) are installed by directory from the top-level
+# CMakeLists.txt; detail/edge_stages.h includes only installed headers.

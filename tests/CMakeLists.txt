@@ -21,6 +21,7 @@ edgegrasp_add_test(test_edges SOURCES
   test_edges_synthetic.cpp
   test_edges_inputs.cpp
   LIBS edgegrasp_core edgegrasp_filters)
+edgegrasp_add_test(test_edge_stages SOURCES test_edge_stages.cpp LIBS edgegrasp_filters)
 edgegrasp_add_test(test_edges_real SOURCES test_edges_real.cpp LIBS edgegrasp_io)
 edgegrasp_add_test(test_planner SOURCES test_planner.cpp LIBS edgegrasp_io)
 edgegrasp_add_test(test_planner_stages SOURCES test_planner_stages.cpp LIBS edgegrasp_io)

@@ -1,0 +1,141 @@
+/**
+ * \file edge_stages.h
+ * \brief Internal: the stages labelEdges() runs, in order, and the scratch buffers and
+ * image helpers they share. Declared here so tests can run one stage on a hand-built
+ * frame; applications call labelEdges() (edge_params.h) instead.
+ *
+ * Every stage works on the same row-major frame of width x height pixels. Buffers
+ * documented as "kept zero between calls" must be all zero (or of another size) on
+ * entry and are left all zero on return: resetting only the pixels a stage touched is
+ * what keeps a frame free of full-frame clears.
+ */
+#pragma once
+
+#include <edgegrasp/filters/edge_params.h>
+#include <edgegrasp/filters/organized_xyz.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace edgegrasp {
+namespace filters {
+namespace detail {
+
+/** 8-neighbour offsets, in (du, dv), by increasing angle atan2(dv, du) from +u. */
+inline constexpr int kDu8[8] = {1, 1, 0, -1, -1, -1, 0, 1};
+inline constexpr int kDv8[8] = {0, 1, 1, 1, 0, -1, -1, -1};
+/** 4-neighbour offsets: right, down, left, up. Bit k of a shadow mask is direction k.
+ */
+inline constexpr int kDu4[4] = {1, 0, -1, 0};
+inline constexpr int kDv4[4] = {0, 1, 0, -1};
+
+/** Smallest depth step (m) that counts as a discontinuity at depth z: PCL's
+ * scale-aware jump test. */
+inline float
+jumpThreshold(float z, const EdgeParams& p)
+{
+  return std::max(p.depth_jump_ratio * z, p.depth_jump_min_m);
+}
+
+/** Scratch buffers reused across calls on one thread: a 640x480 frame needs about 10 MB
+ * of them, and allocating (and page-faulting) that on every frame cost as much as the
+ * work. shadow_dirs, seen, cand (0) and bend_cos, fine_cos (2.0) are kept at those
+ * values between calls; the rest is overwritten before it is read. */
+struct Workspace {
+  std::vector<std::uint8_t> valid, blocked, near_block, near_smooth, tmp8, bend_dir,
+      convex, cand, shadow_dirs, seen;
+  std::vector<std::uint32_t> hit;
+  std::vector<std::size_t> edge_px, crease_px, dd_px;
+  std::vector<float> zs, tmpf, bend_cos, fine_cos, sx, sy;
+  std::vector<int> prefix;
+  std::vector<std::size_t> stack, comp;
+};
+
+/** The calling thread's Workspace, the one labelEdges() uses. */
+Workspace&
+workspace();
+
+/** Separable "any set within Chebyshev radius r" dilation of a byte mask (out = 0/1).
+ * Uses ws.tmp8 and ws.prefix. */
+void
+dilate(const std::vector<std::uint8_t>& in, int w, int h, int r,
+       std::vector<std::uint8_t>& out, Workspace& ws);
+
+/** Box mean of depth over a (2r+1)² window; invalid pixels count as 0, so only windows
+ * free of missing depth are exact (the crease stage reads no others). r <= 0 copies z.
+ * Uses ws.tmpf. */
+void
+boxSmooth(const std::vector<float>& z, const std::vector<std::uint8_t>& valid, int w,
+          int h, int r, std::vector<float>& out, Workspace& ws);
+
+// --- The stages, in the order labelEdges() runs them. --------------------------------
+
+/** Stage 1: array sizes, the 3 x 3 minimum and the parameters. False with `error` set
+ * when any is wrong. */
+bool
+checkInput(const OrganizedXYZ& xyz, const EdgeParams& p, std::string& error);
+
+/** Stage 2: valid[i] = 1 for pixels inside the ROI with finite x, y and depth within
+ * [min_depth_m, max_depth_m]. Returns how many are valid; `any_inf` tells whether some
+ * coordinate is infinite (an input error, see findInfinite()). */
+std::size_t
+markValid(const OrganizedXYZ& xyz, const EdgeParams& p,
+          std::vector<std::uint8_t>& valid, bool& any_inf);
+
+/** Stage 3: DD between valid 4-neighbours whose depths differ by more than
+ * jumpThreshold() of the nearer: EDGE_DD on the nearer pixel, EDGE_DD_OCCLUDED on the
+ * farther. `labels` holds one word per pixel. */
+void
+labelDepthJumps(const OrganizedXYZ& xyz, const EdgeParams& p,
+                const std::vector<std::uint8_t>& valid,
+                std::vector<std::uint32_t>& labels);
+
+/** Stage 4: every valid pixel beside missing depth. When the first valid pixel across
+ * the gap (within shadow_search_px) is farther by more than the jump threshold, the
+ * pixel is a shadowed DD (EDGE_DD | EDGE_SHADOW, bit k of shadow_dirs[i] set for 4-
+ * direction k); otherwise, unless it is already a DD, an EDGE_NAN_BOUNDARY.
+ * shadow_dirs is kept zero between calls: only assignObjectSide() clears it again. */
+void
+labelMissingDepth(const OrganizedXYZ& xyz, const EdgeParams& p,
+                  const std::vector<std::uint8_t>& valid,
+                  std::vector<std::uint32_t>& labels,
+                  std::vector<std::uint8_t>& shadow_dirs);
+
+/** Stage 5: object side of every DD pixel, pointing away from its farther valid
+ * 8-neighbours and its shadow gaps (edge_label.h); DD pixels lose any OCCLUDED or NaN
+ * boundary flag. Lists the DD pixels in dd_px and clears their shadow_dirs, leaving it
+ * all zero. */
+void
+assignObjectSide(const OrganizedXYZ& xyz, const EdgeParams& p,
+                 const std::vector<std::uint8_t>& valid,
+                 std::vector<std::uint32_t>& labels,
+                 std::vector<std::uint8_t>& shadow_dirs,
+                 std::vector<std::size_t>& dd_px);
+
+/** Stage 6: CD creases, EDGE_CD_CONVEX or EDGE_CD_CONCAVE, from the bend between 3D
+ * chords of the smoothed surface, tested only away from DD, occluded sides, NaN
+ * boundaries and missing depth (so labels must hold stages 3-5). Uses every crease
+ * buffer of ws and leaves cand, bend_cos and fine_cos at their between-call values. */
+void
+labelCreases(const OrganizedXYZ& xyz, const EdgeParams& p,
+             const std::vector<std::uint8_t>& valid, std::vector<std::uint32_t>& labels,
+             Workspace& ws);
+
+/** Stage 7: drop DD components (8-connected) below min_component_px, with their
+ * shadow and object-side bits, and CD components of one type (pixels within 2 px
+ * connected) below min_cd_component_px. Uses ws.edge_px, ws.stack, ws.comp and ws.seen
+ * (kept zero between calls). */
+void
+removeSmallComponents(std::vector<std::uint32_t>& labels, int w, int h,
+                      const EdgeParams& p, Workspace& ws);
+
+/** Stage 8: clear every label within border_px of the image border. */
+void
+clearBorder(std::vector<std::uint32_t>& labels, int w, int h, int border_px);
+
+} // namespace detail
+} // namespace filters
+} // namespace edgegrasp

@@ -1,0 +1,295 @@
+// Curvature discontinuities (CD): creases, from the bend angle between 3D chords of the
+// smoothed surface, convex or concave. Away from depth edges and gaps only.
+#include <edgegrasp/filters/detail/edge_stages.h>
+#include <edgegrasp/filters/edge_label.h>
+
+#include <cmath>
+
+namespace edgegrasp {
+namespace filters {
+namespace detail {
+
+namespace {
+
+// The four chord directions tested: along u, along v and the two diagonals. Opposite
+// directions give the same bend, so four cover all eight.
+constexpr int kDuDir[4] = {1, 0, 1, 1};
+constexpr int kDvDir[4] = {0, 1, 1, -1};
+
+/** The smoothed surface points, one array per coordinate (see smoothSurface). */
+struct Surface {
+  const float* x;
+  const float* y;
+  const float* z;
+};
+
+// Cosine of the bend at i between the chords i-off..i and i..i+off; 2 when a chord has
+// no length. is_convex is only written for real bends.
+inline float
+bendCos(const Surface& sp, std::size_t i, std::ptrdiff_t off, bool& is_convex)
+{
+  const std::size_t a = i - off, b = i + off;
+  const float ax = sp.x[a], ay = sp.y[a], az = sp.z[a];
+  const float px = sp.x[i], py = sp.y[i], pz = sp.z[i];
+  const float bx = sp.x[b], by = sp.y[b], bz = sp.z[b];
+  const float vax = px - ax, vay = py - ay, vaz = pz - az;
+  const float vbx = bx - px, vby = by - py, vbz = bz - pz;
+  const float na = vax * vax + vay * vay + vaz * vaz,
+              nb = vbx * vbx + vby * vby + vbz * vbz;
+  if (!(na > 0.0f && nb > 0.0f))
+    return 2.0f;
+  // Convex when the chord midpoint lies farther along the viewing ray than p.
+  is_convex = ((vbx - vax) * px + (vby - vay) * py + (vbz - vaz) * pz) > 0.0f;
+  return (vax * vbx + vay * vby + vaz * vbz) / std::sqrt(na * nb);
+}
+
+// A pixel is tested only when no DD, occluded side, NaN boundary or missing pixel lies
+// within s of it (near_block clear, so both chords lie on one surface), and its chord
+// ends only use smoothing windows (radius r) free of them too (near_smooth clear):
+// plain box sums are then exact.
+void
+markBlocked(const std::vector<std::uint8_t>& valid,
+            const std::vector<std::uint32_t>& labels, int w, int h, int s, int r,
+            Workspace& ws)
+{
+  const std::size_t n = valid.size();
+  ws.blocked.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    ws.blocked[i] =
+        !valid[i] || (labels[i] & (EDGE_DD | EDGE_DD_OCCLUDED | EDGE_NAN_BOUNDARY));
+  dilate(ws.blocked, w, h, s, ws.near_block, ws);
+  dilate(ws.blocked, w, h, r, ws.near_smooth, ws);
+  // Box windows are cut by the image border: those pixels are never chord ends either.
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u)
+      if (u < r || v < r || u >= w - r || v >= h - r)
+        ws.near_smooth[static_cast<std::size_t>(v) * w + u] = 1;
+}
+
+// Smoothed points: the measured ray scaled to the box-smoothed depth (0 where
+// unusable).
+void
+smoothSurface(const OrganizedXYZ& xyz, const std::vector<std::uint8_t>& valid, int r,
+              Workspace& ws)
+{
+  const std::size_t n = xyz.size();
+  const std::vector<float>& z = xyz.z;
+  boxSmooth(z, valid, xyz.width, xyz.height, r, ws.zs, ws);
+  ws.sx.resize(n);
+  ws.sy.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const float k = valid[i] ? ws.zs[i] / z[i] : 0.0f;
+    ws.sx[i] = valid[i] ? xyz.x[i] * k : 0.0f;
+    ws.sy[i] = valid[i] ? xyz.y[i] * k : 0.0f;
+  }
+}
+
+// Cheap pre-test, branch-free so it vectorizes: |a + b − 2p| / |b − a| >= tan(θ/2) for
+// any bend θ < 90°, so a direction below the low threshold is never a crease. Bit k of
+// ws.hit marks direction k; rows s..h-s-1, columns s..w-s-1 are written and only those
+// are read.
+void
+preTestBends(const Surface& sp, int w, int h, int s, float tan2,
+             const std::ptrdiff_t off_s[4], Workspace& ws)
+{
+  std::vector<std::uint32_t>& hit = ws.hit;
+  hit.resize(static_cast<std::size_t>(w) * h);
+  for (int v = s; v < h - s; ++v) {
+    const std::size_t row = static_cast<std::size_t>(v) * w;
+    for (int k = 0; k < 4; ++k) {
+      const std::ptrdiff_t off = off_s[k];
+      const std::uint32_t bit = 1u << k;
+      const float* __restrict xi = sp.x + row;
+      const float* __restrict yi = sp.y + row;
+      const float* __restrict zi = sp.z + row;
+      const float* __restrict xa = xi - off;
+      const float* __restrict ya = yi - off;
+      const float* __restrict za = zi - off;
+      const float* __restrict xb = xi + off;
+      const float* __restrict yb = yi + off;
+      const float* __restrict zb = zi + off;
+      std::uint32_t* __restrict hr = hit.data() + row;
+      for (int u = s; u < w - s; ++u) {
+        const float mx = xa[u] + xb[u] - 2.0f * xi[u];
+        const float my = ya[u] + yb[u] - 2.0f * yi[u];
+        const float mz = za[u] + zb[u] - 2.0f * zi[u];
+        const float cx = xb[u] - xa[u], cy = yb[u] - ya[u], cz = zb[u] - za[u];
+        const float lhs = mx * mx + my * my + mz * mz;
+        const float rhs = tan2 * (cx * cx + cy * cy + cz * cz);
+        const std::uint32_t b = lhs >= rhs ? bit : 0u;
+        hr[u] = k == 0 ? b : (hr[u] | b);
+      }
+    }
+  }
+}
+
+// Every unblocked pixel whose sharpest bend over step s reaches the low threshold
+// becomes a crease candidate (ws.crease_px) with that bend's cosine, direction and
+// convexity.
+void
+findCandidates(const Surface& sp, int w, int h, int s, float cos_low,
+               const std::ptrdiff_t off_s[4], Workspace& ws)
+{
+  ws.crease_px.clear();
+  for (int v = s; v < h - s; ++v)
+    for (int u = s; u < w - s; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      if (!ws.hit[i] || ws.near_block[i])
+        continue;
+      float best = 2.0f;
+      int best_k = 0;
+      bool best_convex = false;
+      for (int k = 0; k < 4; ++k) {
+        if (!(ws.hit[i] & (1u << k)))
+          continue;
+        const std::size_t a = i - off_s[k], b = i + off_s[k];
+        if (ws.near_smooth[a] || ws.near_smooth[b])
+          continue;
+        bool cv = false;
+        const float c = bendCos(sp, i, off_s[k], cv);
+        if (c < best) {
+          best = c;
+          best_k = k;
+          best_convex = cv;
+        }
+      }
+      if (best > cos_low)
+        continue;
+      ws.crease_px.push_back(i);
+      ws.bend_cos[i] = best;
+      ws.bend_dir[i] = static_cast<std::uint8_t>(best_k);
+      ws.convex[i] = best_convex;
+    }
+}
+
+// Candidates must be creases rather than smooth bends: a smooth surface (a cylinder
+// near its silhouette) bends about twice as much over twice the baseline, a crease
+// about as much. Survivors get ws.fine_cos, the bend over the finer step s/2, whose
+// response peaks within a pixel (for localization).
+void
+testScale(const Surface& sp, const EdgeParams& p, int w, int h, float cos_low,
+          const std::ptrdiff_t off_s[4], const std::ptrdiff_t off_1[4], Workspace& ws)
+{
+  const int s = p.crease_step_px;
+  const int s_fine = std::max(1, s / 2);
+  for (const std::size_t i : ws.crease_px) {
+    const int u = static_cast<int>(i % w), v = static_cast<int>(i / w);
+    const float c = ws.bend_cos[i];
+    if (c > cos_low)
+      continue;
+    const int k = ws.bend_dir[i];
+    const int ua = u - 2 * s * kDuDir[k], va = v - 2 * s * kDvDir[k];
+    const int ub = u + 2 * s * kDuDir[k], vb = v + 2 * s * kDvDir[k];
+    if (ua >= 0 && ub >= 0 && ua < w && ub < w && va >= 0 && vb >= 0 && va < h &&
+        vb < h) {
+      const std::size_t a = static_cast<std::size_t>(va) * w + ua;
+      const std::size_t b = static_cast<std::size_t>(vb) * w + ub;
+      if (!ws.near_smooth[a] && !ws.near_smooth[b]) {
+        bool cv;
+        const float c2 = bendCos(sp, i, 2 * off_s[k], cv);
+        if (c2 <= 1.0f) {
+          const float a1 = std::acos(std::max(-1.0f, c));
+          const float a2 = std::acos(std::max(-1.0f, c2));
+          if (a2 > p.crease_scale_ratio_max * a1)
+            continue;
+        }
+      }
+    }
+    bool cv;
+    const float cf = bendCos(sp, i, static_cast<std::ptrdiff_t>(s_fine) * off_1[k], cv);
+    // The same test at half the baseline, always available: a smooth bend halves.
+    if (cf <= 1.0f && s_fine < s) {
+      const float a1 = std::acos(std::max(-1.0f, c));
+      const float af = std::acos(std::max(-1.0f, cf));
+      if (af * p.crease_scale_ratio_max * static_cast<float>(s) / (2.0f * s_fine) < a1)
+        continue;
+    }
+    ws.fine_cos[i] = cf <= 1.0f ? cf : c;
+  }
+}
+
+// Non-maximum suppression across the crease, then hysteresis from the strong pixels
+// (bend beyond crease_angle_deg) through 8-connected weak ones. ws.cand: 1 weak, 2
+// strong.
+void
+suppressAndTrace(int w, int h, float cos_high, const std::ptrdiff_t off_1[4],
+                 std::vector<std::uint32_t>& labels, Workspace& ws)
+{
+  std::vector<std::size_t>& stack = ws.stack;
+  stack.clear();
+  for (const std::size_t i : ws.crease_px) {
+    const float c = ws.fine_cos[i];
+    if (c > 1.0f)
+      continue;
+    const std::ptrdiff_t off = off_1[ws.bend_dir[i]];
+    if (!(c <= ws.fine_cos[i + off] && c < ws.fine_cos[i - off]))
+      continue;
+    ws.cand[i] = ws.bend_cos[i] <= cos_high ? 2 : 1;
+    if (ws.cand[i] == 2)
+      stack.push_back(i);
+  }
+  while (!stack.empty()) {
+    const std::size_t i = stack.back();
+    stack.pop_back();
+    labels[i] |= ws.convex[i] ? EDGE_CD_CONVEX : EDGE_CD_CONCAVE;
+    const int u = static_cast<int>(i % w), v = static_cast<int>(i / w);
+    for (int k = 0; k < 8; ++k) {
+      const int uu = u + kDu8[k], vv = v + kDv8[k];
+      if (uu < 0 || vv < 0 || uu >= w || vv >= h)
+        continue;
+      const std::size_t j = static_cast<std::size_t>(vv) * w + uu;
+      if (ws.cand[j] == 1) {
+        ws.cand[j] = 2;
+        stack.push_back(j);
+      }
+    }
+  }
+}
+
+} // namespace
+
+void
+labelCreases(const OrganizedXYZ& xyz, const EdgeParams& p,
+             const std::vector<std::uint8_t>& valid, std::vector<std::uint32_t>& labels,
+             Workspace& ws)
+{
+  const int w = xyz.width, h = xyz.height;
+  const std::size_t n = xyz.size();
+  const int s = p.crease_step_px, r = p.smooth_radius_px;
+  markBlocked(valid, labels, w, h, s, r, ws);
+  smoothSurface(xyz, valid, r, ws);
+  // bend_cos, fine_cos and cand are kept at their defaults between calls: only the
+  // crease candidates are written, and they are reset at the end (saves ~4 MB of memset
+  // a frame).
+  if (ws.bend_cos.size() != n) {
+    ws.bend_cos.assign(n, 2.0f);
+    ws.fine_cos.assign(n, 2.0f);
+    ws.cand.assign(n, 0);
+  }
+  ws.bend_dir.resize(n);
+  ws.convex.resize(n);
+  // Pixel offsets of one chord (s steps) and of one step along each direction.
+  std::ptrdiff_t off_s[4], off_1[4];
+  for (int k = 0; k < 4; ++k) {
+    off_s[k] = static_cast<std::ptrdiff_t>(kDvDir[k]) * s * w + kDuDir[k] * s;
+    off_1[k] = static_cast<std::ptrdiff_t>(kDvDir[k]) * w + kDuDir[k];
+  }
+  const float deg = 3.14159265f / 180.0f;
+  const float cos_high = std::cos(p.crease_angle_deg * deg);
+  const float cos_low = std::cos(p.crease_low_angle_deg * deg);
+  const float tan_half_low = std::tan(0.5f * p.crease_low_angle_deg * deg);
+  const Surface sp{ws.sx.data(), ws.sy.data(), ws.zs.data()};
+  preTestBends(sp, w, h, s, tan_half_low * tan_half_low, off_s, ws);
+  findCandidates(sp, w, h, s, cos_low, off_s, ws);
+  testScale(sp, p, w, h, cos_low, off_s, off_1, ws);
+  suppressAndTrace(w, h, cos_high, off_1, labels, ws);
+  for (const std::size_t i : ws.crease_px) {
+    ws.bend_cos[i] = 2.0f;
+    ws.fine_cos[i] = 2.0f;
+    ws.cand[i] = 0;
+  }
+}
+
+} // namespace detail
+} // namespace filters
+} // namespace edgegrasp

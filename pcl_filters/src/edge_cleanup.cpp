@@ -1,0 +1,104 @@
+// Cleanup after labelling: drop specks (small components), then erase the border band.
+#include <edgegrasp/filters/detail/edge_stages.h>
+#include <edgegrasp/filters/edge_label.h>
+
+namespace edgegrasp {
+namespace filters {
+namespace detail {
+
+namespace {
+
+// Removes components of `type` with fewer than min_px pixels; pixels within Chebyshev
+// distance `reach` are connected (1 = 8-connectivity; 2 bridges one-pixel gaps).
+// `edge_px` lists every labelled pixel, so the scan never visits the (mostly empty)
+// rest of the frame. Marks visited pixels in `seen` with the type's bit.
+void
+removeComponentsOf(std::vector<std::uint32_t>& labels, int w, int h,
+                   const std::vector<std::size_t>& edge_px, std::uint32_t type,
+                   int min_px, int reach, Workspace& ws)
+{
+  if (min_px <= 1)
+    return;
+  std::vector<std::uint8_t>& seen = ws.seen;
+  std::vector<std::size_t>& stack = ws.stack;
+  std::vector<std::size_t>& comp = ws.comp;
+  const std::uint8_t mark = static_cast<std::uint8_t>(type & 0xFFu);
+  for (const std::size_t s : edge_px) {
+    if ((seen[s] & mark) || !(labels[s] & type))
+      continue;
+    stack.assign(1, s);
+    comp.clear();
+    seen[s] |= mark;
+    while (!stack.empty()) {
+      const std::size_t i = stack.back();
+      stack.pop_back();
+      comp.push_back(i);
+      const int u = static_cast<int>(i % w), v = static_cast<int>(i / w);
+      for (int dv = -reach; dv <= reach; ++dv)
+        for (int du = -reach; du <= reach; ++du) {
+          const int uu = u + du, vv = v + dv;
+          if (uu < 0 || vv < 0 || uu >= w || vv >= h)
+            continue;
+          const std::size_t j = static_cast<std::size_t>(vv) * w + uu;
+          if (!(seen[j] & mark) && (labels[j] & type)) {
+            seen[j] |= mark;
+            stack.push_back(j);
+          }
+        }
+    }
+    if (static_cast<int>(comp.size()) < min_px) {
+      // A dropped DD takes its shadow flag and object side with it.
+      std::uint32_t clear = type;
+      if (type == EDGE_DD)
+        clear |= EDGE_SHADOW | EDGE_SIDE_VALID | 0xFF00u;
+      for (std::size_t i : comp)
+        labels[i] &= ~clear;
+    }
+  }
+}
+
+} // namespace
+
+void
+removeSmallComponents(std::vector<std::uint32_t>& labels, int w, int h,
+                      const EdgeParams& p, Workspace& ws)
+{
+  const std::size_t n = labels.size();
+  std::vector<std::size_t>& edge_px = ws.edge_px;
+  edge_px.clear();
+  const std::uint32_t kinds = EDGE_DD | EDGE_CD_CONVEX | EDGE_CD_CONCAVE;
+  for (std::size_t i = 0; i < n; ++i)
+    if (labels[i] & kinds)
+      edge_px.push_back(i);
+  if (ws.seen.size() != n) // kept all-zero between calls (reset at edge_px below)
+    ws.seen.assign(n, 0);
+  removeComponentsOf(labels, w, h, edge_px, EDGE_DD, p.min_component_px, 1, ws);
+  // Creases are joined across one-pixel gaps (reach 2); depth edges only 8-connected.
+  removeComponentsOf(labels, w, h, edge_px, EDGE_CD_CONVEX, p.min_cd_component_px, 2,
+                     ws);
+  removeComponentsOf(labels, w, h, edge_px, EDGE_CD_CONCAVE, p.min_cd_component_px, 2,
+                     ws);
+  for (const std::size_t i : edge_px)
+    ws.seen[i] = 0;
+}
+
+void
+clearBorder(std::vector<std::uint32_t>& labels, int w, int h, int border_px)
+{
+  if (border_px <= 0)
+    return;
+  const int b = std::min(border_px, std::max(w, h));
+  for (int v = 0; v < h; ++v) {
+    std::uint32_t* row = &labels[static_cast<std::size_t>(v) * w];
+    if (v < b || v >= h - b) {
+      std::fill(row, row + w, 0u);
+      continue;
+    }
+    std::fill(row, row + std::min(b, w), 0u);
+    std::fill(row + std::max(0, w - b), row + w, 0u);
+  }
+}
+
+} // namespace detail
+} // namespace filters
+} // namespace edgegrasp

@@ -1,0 +1,94 @@
+// labelEdges(): the edge-labelling pipeline. Each stage lives in its own file
+// (depth_discontinuity.cpp, curvature_discontinuity.cpp, edge_cleanup.cpp) and is
+// declared, with the scratch buffers the stages share, in detail/edge_stages.h.
+#include <edgegrasp/filters/detail/edge_stages.h>
+#include <edgegrasp/filters/edge_params.h>
+
+#include <cmath>
+#include <sstream>
+
+namespace edgegrasp {
+namespace filters {
+
+namespace detail {
+
+bool
+checkInput(const OrganizedXYZ& xyz, const EdgeParams& p, std::string& error)
+{
+  const int w = xyz.width, h = xyz.height;
+  const std::size_t n = xyz.size();
+  if (w <= 0 || h <= 0 || xyz.x.size() != n || xyz.y.size() != n || xyz.z.size() != n) {
+    error = "x/y/z arrays do not match width x height";
+    return false;
+  }
+  if (w < 3 || h < 3) {
+    std::ostringstream s;
+    s << "organized frame of " << w << " x " << h
+      << " is too small: edge labelling needs at least 3 x 3 pixels";
+    error = s.str();
+    return false;
+  }
+  error = p.validate();
+  return error.empty();
+}
+
+std::size_t
+markValid(const OrganizedXYZ& xyz, const EdgeParams& p,
+          std::vector<std::uint8_t>& valid, bool& any_inf)
+{
+  const int w = xyz.width, h = xyz.height;
+  const int u_end = p.roi_width > 0 ? std::min(w, p.roi_u0 + p.roi_width) : w;
+  const int v_end = p.roi_height > 0 ? std::min(h, p.roi_v0 + p.roi_height) : h;
+  valid.resize(xyz.size());
+  const std::vector<float>& z = xyz.z;
+  std::size_t n_valid = 0;
+  any_inf = false;
+  for (int v = 0; v < h; ++v) {
+    const bool row_in = v >= p.roi_v0 && v < v_end;
+    for (int u = 0; u < w; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      const float x = xyz.x[i], y = xyz.y[i], zz = z[i];
+      // One finite test of the sum screens out the (rare) non-finite points cheaply.
+      if (!std::isfinite(x + y + zz))
+        any_inf |= std::isinf(x) || std::isinf(y) || std::isinf(zz);
+      const bool ok = row_in && u >= p.roi_u0 && u < u_end && std::isfinite(x) &&
+                      std::isfinite(y) && zz >= p.min_depth_m && zz <= p.max_depth_m;
+      valid[i] = ok;
+      n_valid += ok;
+    }
+  }
+  return n_valid;
+}
+
+} // namespace detail
+
+bool
+labelEdges(const OrganizedXYZ& xyz, const EdgeParams& p,
+           std::vector<std::uint32_t>& labels, std::string& error)
+{
+  labels.clear();
+  if (!detail::checkInput(xyz, p, error))
+    return false;
+  detail::Workspace& ws = detail::workspace();
+  bool any_inf = false;
+  const std::size_t n_valid = detail::markValid(xyz, p, ws.valid, any_inf);
+  if (any_inf) {
+    error = findInfinite(xyz);
+    return false;
+  }
+  labels.assign(xyz.size(), 0u);
+  if (n_valid == 0)
+    return true;
+  const int w = xyz.width, h = xyz.height;
+  // Depth discontinuities first: the crease test must stay clear of them.
+  detail::labelDepthJumps(xyz, p, ws.valid, labels);
+  detail::labelMissingDepth(xyz, p, ws.valid, labels, ws.shadow_dirs);
+  detail::assignObjectSide(xyz, p, ws.valid, labels, ws.shadow_dirs, ws.dd_px);
+  detail::labelCreases(xyz, p, ws.valid, labels, ws);
+  detail::removeSmallComponents(labels, w, h, p, ws);
+  detail::clearBorder(labels, w, h, p.border_px);
+  return true;
+}
+
+} // namespace filters
+} // namespace edgegrasp

@@ -1,0 +1,482 @@
+// The edge-labelling stages one at a time (detail/edge_stages.h), on small hand-built
+// frames whose answer is known: steps, gaps, roofs, valleys, specks, the border band.
+#include <edgegrasp/filters/detail/edge_stages.h>
+#include <edgegrasp/filters/edge_label.h>
+#include <edgegrasp/filters/edge_params.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+
+using namespace edgegrasp::filters;
+using namespace edgegrasp::filters::detail;
+
+namespace {
+
+constexpr float kFocal = 300.0f; // px
+const float kNan = std::numeric_limits<float>::quiet_NaN();
+
+// A w x h pinhole frame (principal point at the image centre) whose ray through pixel
+// (u, v) meets depth depth(u, v); NaN depth is missing.
+template <typename DepthFn>
+OrganizedXYZ
+makeFrame(int w, int h, DepthFn depth)
+{
+  OrganizedXYZ f;
+  f.resize(w, h);
+  const float cx = 0.5f * (w - 1), cy = 0.5f * (h - 1);
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const float z = depth(u, v);
+      if (!std::isfinite(z))
+        continue;
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      f.x[i] = (u - cx) * z / kFocal;
+      f.y[i] = (v - cy) * z / kFocal;
+      f.z[i] = z;
+    }
+  return f;
+}
+
+// Depth along the ray through column u of the surface Z = z0 + slope·|X - 0| about the
+// image's centre column: a roof (slope > 0, crease nearest the camera) or a valley
+// (slope < 0). Both halves are exact planes.
+float
+foldDepth(int u, int w, float z0, float slope)
+{
+  const float dx = (u - 0.5f * (w - 1)) / kFocal;
+  return z0 / (1.0f - slope * std::fabs(dx));
+}
+
+std::uint32_t
+at(const std::vector<std::uint32_t>& labels, int w, int u, int v)
+{
+  return labels[static_cast<std::size_t>(v) * w + u];
+}
+
+// Runs stages 2-5 (valid mask and every DD stage) the way labelEdges() does.
+void
+runDepthStages(const OrganizedXYZ& f, const EdgeParams& p, Workspace& ws,
+               std::vector<std::uint32_t>& labels)
+{
+  bool any_inf = true;
+  ASSERT_GT(markValid(f, p, ws.valid, any_inf), 0u);
+  ASSERT_FALSE(any_inf);
+  labels.assign(f.size(), 0u);
+  labelDepthJumps(f, p, ws.valid, labels);
+  labelMissingDepth(f, p, ws.valid, labels, ws.shadow_dirs);
+  assignObjectSide(f, p, ws.valid, labels, ws.shadow_dirs, ws.dd_px);
+}
+
+std::size_t
+countWith(const std::vector<std::uint32_t>& labels, std::uint32_t type)
+{
+  std::size_t n = 0;
+  for (const std::uint32_t l : labels)
+    n += (l & type) != 0;
+  return n;
+}
+
+bool
+allEqual(const std::vector<std::uint8_t>& buf, std::uint8_t value)
+{
+  for (const std::uint8_t b : buf)
+    if (b != value)
+      return false;
+  return true;
+}
+
+bool
+allEqual(const std::vector<float>& buf, float value)
+{
+  for (const float b : buf)
+    if (b != value)
+      return false;
+  return true;
+}
+
+} // namespace
+
+// --- Stages 1-2: input checks and the valid mask -------------------------------------
+
+TEST(EdgeStages, CheckInputRejectsMismatchedTinyFramesAndBadParameters)
+{
+  std::string error;
+  EdgeParams p;
+  OrganizedXYZ f = makeFrame(8, 6, [](int, int) { return 1.0f; });
+  EXPECT_TRUE(checkInput(f, p, error)) << error;
+  EXPECT_TRUE(error.empty());
+  f.z.pop_back();
+  EXPECT_FALSE(checkInput(f, p, error));
+  EXPECT_NE(error.find("do not match"), std::string::npos) << error;
+  EXPECT_FALSE(checkInput(makeFrame(2, 6, [](int, int) { return 1.0f; }), p, error));
+  EXPECT_NE(error.find("too small"), std::string::npos) << error;
+  p.crease_step_px = 0;
+  EXPECT_FALSE(checkInput(makeFrame(8, 6, [](int, int) { return 1.0f; }), p, error));
+  EXPECT_NE(error.find("crease_step_px"), std::string::npos) << error;
+}
+
+TEST(EdgeStages, ValidMaskKeepsRoiAndDepthWindowAndFlagsInfinity)
+{
+  // Depth 1 m except one NaN pixel and one pixel beyond max_depth_m.
+  OrganizedXYZ f = makeFrame(10, 8, [](int u, int v) {
+    return u == 2 && v == 3 ? kNan : (u == 7 && v == 4 ? 9.0f : 1.0f);
+  });
+  EdgeParams p;
+  p.roi_u0 = 1;
+  p.roi_v0 = 2;
+  p.roi_width = 8;  // u 1..8
+  p.roi_height = 4; // v 2..5
+  std::vector<std::uint8_t> valid;
+  bool any_inf = true;
+  EXPECT_EQ(markValid(f, p, valid, any_inf), 8u * 4u - 2u);
+  EXPECT_FALSE(any_inf);
+  ASSERT_EQ(valid.size(), f.size());
+  EXPECT_EQ(valid[3 * 10 + 1], 1);
+  EXPECT_EQ(valid[3 * 10 + 0], 0); // left of the ROI
+  EXPECT_EQ(valid[3 * 10 + 9], 0); // right of the ROI
+  EXPECT_EQ(valid[1 * 10 + 4], 0); // above the ROI
+  EXPECT_EQ(valid[6 * 10 + 4], 0); // below the ROI
+  EXPECT_EQ(valid[3 * 10 + 2], 0); // NaN
+  EXPECT_EQ(valid[4 * 10 + 7], 0); // too far
+  f.x[5] = std::numeric_limits<float>::infinity();
+  markValid(f, p, valid, any_inf);
+  EXPECT_TRUE(any_inf);
+}
+
+// --- Stages 3 and 5: depth jumps and the object side ---------------------------------
+
+TEST(EdgeStages, StepInUIsDepthEdgeOnTheNearSideWithObjectSideIntoIt)
+{
+  const int w = 40, h = 30;
+  // Near surface (1.0 m) left of column 20, far surface (1.3 m) from it on.
+  const OrganizedXYZ f =
+      makeFrame(w, h, [](int u, int) { return u < 20 ? 1.0f : 1.3f; });
+  const EdgeParams p;
+  Workspace ws;
+  std::vector<std::uint32_t> labels;
+  bool any_inf = false;
+  markValid(f, p, ws.valid, any_inf);
+  labels.assign(f.size(), 0u);
+  labelDepthJumps(f, p, ws.valid, labels);
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const std::uint32_t want =
+          u == 19 ? EDGE_DD : (u == 20 ? EDGE_DD_OCCLUDED : EDGE_NONE);
+      ASSERT_EQ(at(labels, w, u, v), want) << "u " << u << " v " << v;
+    }
+
+  labelMissingDepth(f, p, ws.valid, labels, ws.shadow_dirs); // no gap: no change
+  assignObjectSide(f, p, ws.valid, labels, ws.shadow_dirs, ws.dd_px);
+  EXPECT_EQ(ws.dd_px.size(), static_cast<std::size_t>(h));
+  for (int v = 1; v < h - 1; ++v) {
+    float du = 0, dv = 0;
+    ASSERT_TRUE(objectSide(at(labels, w, 19, v), du, dv)) << "v " << v;
+    EXPECT_LT(du, -0.99f) << "v " << v; // the near surface lies to the left
+    EXPECT_NEAR(dv, 0.0f, 0.03f) << "v " << v;
+    EXPECT_TRUE(at(labels, w, 20, v) & EDGE_DD_OCCLUDED); // far side keeps its flag
+    EXPECT_FALSE(at(labels, w, 20, v) & EDGE_SIDE_VALID);
+  }
+  EXPECT_TRUE(allEqual(ws.shadow_dirs, 0));
+}
+
+TEST(EdgeStages, StepInVPointsTheObjectSideDownIntoTheNearSurface)
+{
+  const int w = 30, h = 30;
+  // Far surface above row 12, near surface from row 12 down.
+  const OrganizedXYZ f =
+      makeFrame(w, h, [](int, int v) { return v < 12 ? 2.0f : 1.5f; });
+  Workspace ws;
+  std::vector<std::uint32_t> labels;
+  runDepthStages(f, EdgeParams{}, ws, labels);
+  EXPECT_EQ(countWith(labels, EDGE_DD), static_cast<std::size_t>(w));
+  for (int u = 1; u < w - 1; ++u) {
+    ASSERT_TRUE(at(labels, w, u, 12) & EDGE_DD) << "u " << u;
+    float du = 0, dv = 0;
+    ASSERT_TRUE(objectSide(at(labels, w, u, 12), du, dv));
+    EXPECT_GT(dv, 0.99f) << "u " << u;
+  }
+}
+
+TEST(EdgeStages, SlopeBelowTheJumpThresholdIsNoDepthEdge)
+{
+  // 1 cm per pixel at 1-1.3 m stays under max(2 % of z, 1 cm) everywhere.
+  const OrganizedXYZ f =
+      makeFrame(30, 20, [](int u, int) { return 1.0f + 0.0099f * u; });
+  Workspace ws;
+  std::vector<std::uint32_t> labels;
+  runDepthStages(f, EdgeParams{}, ws, labels);
+  EXPECT_EQ(countWith(labels, 0xFFFFFFFFu), 0u);
+}
+
+// --- Stage 4: missing depth
+// -----------------------------------------------------------
+
+TEST(EdgeStages, GapWithAFartherSurfaceAcrossIsAShadowedDepthEdge)
+{
+  const int w = 40, h = 20;
+  // Near surface, a 5 px gap (columns 15..19), then a farther surface.
+  const OrganizedXYZ f = makeFrame(
+      w, h, [](int u, int) { return u < 15 ? 1.0f : (u < 20 ? kNan : 1.5f); });
+  const EdgeParams p;
+  Workspace ws;
+  std::vector<std::uint32_t> labels;
+  bool any_inf = false;
+  markValid(f, p, ws.valid, any_inf);
+  labels.assign(f.size(), 0u);
+  labelDepthJumps(f, p, ws.valid, labels);
+  EXPECT_EQ(countWith(labels, 0xFFFFFFFFu), 0u); // no valid neighbours jump
+  labelMissingDepth(f, p, ws.valid, labels, ws.shadow_dirs);
+  for (int v = 0; v < h; ++v) {
+    const std::size_t i = static_cast<std::size_t>(v) * w + 14;
+    EXPECT_EQ(labels[i], EDGE_DD | EDGE_SHADOW) << "v " << v;
+    EXPECT_EQ(ws.shadow_dirs[i], 1u << 0) << "v " << v; // the gap is to the right
+    // Across the gap from the far side lies a nearer surface: not a shadow.
+    EXPECT_EQ(at(labels, w, 20, v), static_cast<std::uint32_t>(EDGE_NAN_BOUNDARY));
+  }
+  EXPECT_EQ(countWith(labels, 0xFFFFFFFFu), 2u * h);
+
+  assignObjectSide(f, p, ws.valid, labels, ws.shadow_dirs, ws.dd_px);
+  for (int v = 0; v < h; ++v) {
+    float du = 0, dv = 0;
+    ASSERT_TRUE(objectSide(at(labels, w, 14, v), du, dv)) << "v " << v;
+    EXPECT_LT(du, -0.99f); // away from the shadow
+  }
+  // The buffer is left zero for the next frame.
+  EXPECT_TRUE(allEqual(ws.shadow_dirs, 0));
+}
+
+TEST(EdgeStages, GapWithNothingFartherAcrossIsANanBoundary)
+{
+  const int w = 40, h = 20;
+  // Near surface, then missing depth up to the image border.
+  const OrganizedXYZ f =
+      makeFrame(w, h, [](int u, int) { return u < 15 ? 1.0f : kNan; });
+  Workspace ws;
+  std::vector<std::uint32_t> labels;
+  runDepthStages(f, EdgeParams{}, ws, labels);
+  EXPECT_EQ(countWith(labels, EDGE_DD), 0u);
+  for (int v = 0; v < h; ++v)
+    EXPECT_EQ(at(labels, w, 14, v), static_cast<std::uint32_t>(EDGE_NAN_BOUNDARY));
+  EXPECT_EQ(countWith(labels, 0xFFFFFFFFu), static_cast<std::size_t>(h));
+}
+
+TEST(EdgeStages, FartherSurfaceBeyondTheSearchDistanceIsANanBoundary)
+{
+  const int w = 40, h = 20;
+  const OrganizedXYZ f = makeFrame(
+      w, h, [](int u, int) { return u < 15 ? 1.0f : (u < 20 ? kNan : 1.5f); });
+  EdgeParams p;
+  p.shadow_search_px = 5; // the far surface is 6 px from column 14
+  Workspace ws;
+  std::vector<std::uint32_t> labels;
+  runDepthStages(f, p, ws, labels);
+  EXPECT_EQ(countWith(labels, EDGE_DD), 0u);
+  EXPECT_EQ(at(labels, w, 14, 10), static_cast<std::uint32_t>(EDGE_NAN_BOUNDARY));
+  p.shadow_search_px = 6;
+  runDepthStages(f, p, ws, labels);
+  EXPECT_EQ(at(labels, w, 14, 10) & EDGE_TYPE_MASK, EDGE_DD | EDGE_SHADOW);
+}
+
+// --- Stage 6: creases
+// -----------------------------------------------------------------
+
+class EdgeStagesCrease : public ::testing::Test {
+protected:
+  static constexpr int kW = 81, kH = 60;
+
+  // Runs every stage up to the creases on `f`; the folds below have no depth edge.
+  void
+  run(const OrganizedXYZ& f, bool has_dd = false)
+  {
+    runDepthStages(f, params_, ws_, labels_);
+    if (!has_dd) {
+      ASSERT_EQ(countWith(labels_, 0xFFFFFFFFu), 0u) << "unexpected depth edge";
+    }
+    labelCreases(f, params_, ws_.valid, labels_, ws_);
+    // The crease buffers are back at their between-call values.
+    EXPECT_TRUE(allEqual(ws_.cand, 0));
+    EXPECT_TRUE(allEqual(ws_.bend_cos, 2.0f));
+    EXPECT_TRUE(allEqual(ws_.fine_cos, 2.0f));
+  }
+  // Rows with a crease pixel of `type`; every such pixel must lie in column `u`.
+  int
+  rowsWithCreaseAt(int u, std::uint32_t type)
+  {
+    int rows = 0;
+    for (int v = 0; v < kH; ++v) {
+      bool row = false;
+      for (int uu = 0; uu < kW; ++uu)
+        if (at(labels_, kW, uu, v) & type) {
+          EXPECT_EQ(uu, u) << "crease pixel off the fold at v " << v;
+          row = true;
+        }
+      rows += row;
+    }
+    return rows;
+  }
+
+  EdgeParams params_;
+  Workspace ws_;
+  std::vector<std::uint32_t> labels_;
+};
+
+TEST_F(EdgeStagesCrease, RoofIsAConvexCreaseAlongTheFold)
+{
+  // Two planes at ±35° to the image plane meet in a ridge nearest the camera: a 70°
+  // bend.
+  run(makeFrame(kW, kH, [](int u, int) { return foldDepth(u, kW, 1.0f, 0.7f); }));
+  EXPECT_EQ(countWith(labels_, EDGE_CD_CONCAVE), 0u);
+  // One pixel in every tested row: rows s..h-s-1, where chords in all four directions
+  // stay inside the frame.
+  const int tested_rows = kH - 2 * params_.crease_step_px;
+  EXPECT_EQ(rowsWithCreaseAt(kW / 2, EDGE_CD_CONVEX), tested_rows);
+  EXPECT_EQ(countWith(labels_, EDGE_CD_CONVEX), static_cast<std::size_t>(tested_rows));
+}
+
+TEST_F(EdgeStagesCrease, ValleyIsAConcaveCreaseAlongTheFold)
+{
+  run(makeFrame(kW, kH, [](int u, int) { return foldDepth(u, kW, 1.0f, -0.7f); }));
+  EXPECT_EQ(countWith(labels_, EDGE_CD_CONVEX), 0u);
+  const int tested_rows = kH - 2 * params_.crease_step_px;
+  EXPECT_EQ(rowsWithCreaseAt(kW / 2, EDGE_CD_CONCAVE), tested_rows);
+  EXPECT_EQ(countWith(labels_, EDGE_CD_CONCAVE), static_cast<std::size_t>(tested_rows));
+}
+
+TEST_F(EdgeStagesCrease, TiltedPlaneHasNoCrease)
+{
+  run(makeFrame(kW, kH, [](int u, int v) {
+    const float dx = (u - 0.5f * (kW - 1)) / kFocal,
+                dy = (v - 0.5f * (kH - 1)) / kFocal;
+    return 1.0f / (1.0f - 0.5f * dx - 0.3f * dy); // Z = 1 + 0.5 X + 0.3 Y
+  }));
+  EXPECT_EQ(countWith(labels_, EDGE_CD_CONVEX | EDGE_CD_CONCAVE), 0u);
+}
+
+TEST_F(EdgeStagesCrease, FoldGentlerThanTheLowAngleHasNoCrease)
+{
+  // A 2·atan(0.15) ≈ 17° fold stays below crease_low_angle_deg (22°).
+  run(makeFrame(kW, kH, [](int u, int) { return foldDepth(u, kW, 1.0f, 0.15f); }));
+  EXPECT_EQ(countWith(labels_, EDGE_CD_CONVEX | EDGE_CD_CONCAVE), 0u);
+}
+
+TEST_F(EdgeStagesCrease, SmoothBendIsRejectedByTheScaleTest)
+{
+  // A parabolic trough bends everywhere: about 45° over the 5 px baseline at its
+  // bottom, a seed by angle alone, but about 80° over twice the baseline (ratio 1.8).
+  const auto trough = [](int u, int) {
+    const float x = (u - 0.5f * (kW - 1)) / kFocal;
+    return 1.0f + 25.0f * x * x;
+  };
+  run(makeFrame(kW, kH, trough));
+  EXPECT_EQ(countWith(labels_, EDGE_CD_CONVEX | EDGE_CD_CONCAVE), 0u);
+  // Without the scale test (the largest ratio allowed) the same surface is creased.
+  params_.crease_scale_ratio_max = 2.5f;
+  run(makeFrame(kW, kH, trough));
+  EXPECT_GT(countWith(labels_, EDGE_CD_CONVEX | EDGE_CD_CONCAVE), 0u);
+}
+
+TEST_F(EdgeStagesCrease, CreaseNextToADepthEdgeIsNotTested)
+{
+  // The roof, with its ridge column and everything right of it pushed 0.5 m back: a DD
+  // now runs along the fold, and no chord may straddle it.
+  run(makeFrame(kW, kH,
+                [](int u, int v) {
+                  return foldDepth(u, kW, 1.0f, 0.7f) + (u >= kW / 2 ? 0.5f : 0.0f);
+                }),
+      true);
+  EXPECT_GT(countWith(labels_, EDGE_DD), 0u);
+  EXPECT_EQ(countWith(labels_, EDGE_CD_CONVEX | EDGE_CD_CONCAVE), 0u);
+}
+
+// The pipeline is exactly the stages in order, on a frame with every kind of edge.
+TEST_F(EdgeStagesCrease, LabelEdgesRunsTheStagesInOrder)
+{
+  const OrganizedXYZ f = makeFrame(kW, kH, [](int u, int v) {
+    if (u >= 60 && u < 64)
+      return kNan; // a gap with a farther surface across: shadow
+    if (u >= 64)
+      return 1.6f;
+    if (v >= 45 && u < 20)
+      return 1.4f; // a step down: DD
+    return foldDepth(u, kW, 1.0f, 0.7f);
+  });
+  std::vector<std::uint32_t> pipeline;
+  std::string error;
+  ASSERT_TRUE(labelEdges(f, params_, pipeline, error)) << error;
+
+  std::vector<std::uint32_t> staged;
+  runDepthStages(f, params_, ws_, staged);
+  labelCreases(f, params_, ws_.valid, staged, ws_);
+  removeSmallComponents(staged, kW, kH, params_, ws_);
+  clearBorder(staged, kW, kH, params_.border_px);
+  EXPECT_EQ(pipeline, staged);
+  EXPECT_GT(countWith(staged, EDGE_SHADOW), 0u);
+  EXPECT_GT(countWith(staged, EDGE_DD), countWith(staged, EDGE_SHADOW));
+  EXPECT_GT(countWith(staged, EDGE_CD_CONVEX), 0u);
+}
+
+// --- Stages 7-8: cleanup ------------------------------------------------------------
+
+TEST(EdgeStages, SmallComponentsAreRemovedPerType)
+{
+  const int w = 40, h = 30;
+  std::vector<std::uint32_t> labels(static_cast<std::size_t>(w) * h, 0u);
+  auto set = [&](int u0, int u1, int v, std::uint32_t l) {
+    for (int u = u0; u <= u1; ++u)
+      labels[static_cast<std::size_t>(v) * w + u] = l;
+  };
+  const std::uint32_t dd_side = withObjectSide(EDGE_DD | EDGE_SHADOW, -1.0f, 0.0f);
+  set(2, 4, 2, dd_side);              // 3 px DD speck: dropped with side and shadow
+  set(2, 11, 6, EDGE_DD);             // 10 px DD line: kept
+  set(2, 5, 10, EDGE_DD);             // two 4 px DD runs a pixel apart: DD is only
+  set(7, 10, 10, EDGE_DD);            // 8-connected, so both are dropped
+  set(2, 8, 16, EDGE_CD_CONVEX);      // two 7 px convex runs a pixel apart: CD
+  set(10, 16, 16, EDGE_CD_CONVEX);    // bridges the gap, 14 px >= 12: kept
+  set(2, 8, 17, EDGE_CD_CONCAVE);     // 7 px concave beside them: its own type, dropped
+  set(20, 26, 24, EDGE_CD_CONVEX);    // isolated 7 px convex run: dropped
+  set(30, 31, 24, EDGE_NAN_BOUNDARY); // not an edge kind that is filtered
+  Workspace ws;
+  removeSmallComponents(labels, w, h, EdgeParams{}, ws);
+  for (int u = 2; u <= 4; ++u)
+    EXPECT_EQ(at(labels, w, u, 2), 0u) << "u " << u;
+  for (int u = 2; u <= 11; ++u)
+    EXPECT_EQ(at(labels, w, u, 6), static_cast<std::uint32_t>(EDGE_DD)) << "u " << u;
+  EXPECT_EQ(at(labels, w, 3, 10), 0u);
+  EXPECT_EQ(at(labels, w, 8, 10), 0u);
+  EXPECT_EQ(at(labels, w, 2, 16), static_cast<std::uint32_t>(EDGE_CD_CONVEX));
+  EXPECT_EQ(at(labels, w, 16, 16), static_cast<std::uint32_t>(EDGE_CD_CONVEX));
+  EXPECT_EQ(at(labels, w, 5, 17), 0u);
+  EXPECT_EQ(at(labels, w, 23, 24), 0u);
+  EXPECT_EQ(at(labels, w, 30, 24), static_cast<std::uint32_t>(EDGE_NAN_BOUNDARY));
+  EXPECT_EQ(countWith(labels, 0xFFFFFFFFu), 10u + 14u + 2u);
+  EXPECT_TRUE(allEqual(ws.seen, 0)); // left zero for the next frame
+
+  // Minimum sizes of 0 or 1 px keep even a single pixel.
+  EdgeParams keep;
+  keep.min_component_px = 1;
+  keep.min_cd_component_px = 0;
+  set(2, 2, 28, EDGE_DD);
+  set(20, 20, 28, EDGE_CD_CONCAVE);
+  const std::vector<std::uint32_t> before = labels;
+  removeSmallComponents(labels, w, h, keep, ws);
+  EXPECT_EQ(labels, before);
+}
+
+TEST(EdgeStages, BorderBandIsCleared)
+{
+  const int w = 20, h = 16;
+  std::vector<std::uint32_t> labels(static_cast<std::size_t>(w) * h, EDGE_DD);
+  clearBorder(labels, w, h, 0);
+  EXPECT_EQ(countWith(labels, EDGE_DD), labels.size());
+  clearBorder(labels, w, h, 3);
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const bool inside = u >= 3 && v >= 3 && u < w - 3 && v < h - 3;
+      EXPECT_EQ(at(labels, w, u, v), inside ? EDGE_DD : 0u) << u << ", " << v;
+    }
+  clearBorder(labels, w, h, 1000); // wider than the frame
+  EXPECT_EQ(countWith(labels, 0xFFFFFFFFu), 0u);
+}
