@@ -4,6 +4,7 @@ add_library(edgegrasp_core
   core/gripper.cpp
   core/grasp_planner.cpp
   core/planner/params.cpp
+  core/planner/support.cpp
   core/planner/segments.cpp
   core/planner/pairs.cpp
   core/planner/contacts.cpp

@@ -125,7 +125,7 @@ struct PlanStats {
   std::size_t pairs_tried = 0, pass_angle = 0, pass_overlap = 0, pass_relative = 0,
               pass_image_distance = 0, pass_friction = 0, pass_contacts = 0,
               pass_width = 0, pass_interior = 0, pass_plane = 0, pass_collision = 0,
-              grasps = 0, suppressed = 0;
+              pass_support = 0, pass_workspace = 0, grasps = 0, suppressed = 0;
   /** The first stage that left nothing, or empty when grasps were found. */
   std::string
   reason() const;
@@ -136,9 +136,19 @@ struct PlanTiming {
          total_ms = 0;
 };
 
+/** The plane the objects stand on, in the camera frame: n·p + offset = 0, n toward the
+ * camera. */
+struct SupportInfo {
+  bool found = false;
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  double offset = 0;
+  double inlier_ratio = 0;
+};
+
 struct PlanResult {
   /** Best first. */
   std::vector<Grasp> grasps;
+  SupportInfo support;
   PlanStats stats;
   PlanTiming timing;
   CameraIntrinsics camera;

@@ -135,10 +135,40 @@ struct RankingParams {
   validate() const;
 };
 
+/** The support (the table under the objects) and the workspace: no grasp whose two
+ * contacts both lie on the support, none outside the workspace. */
+struct SceneParams {
+  /** Find the support plane: PCL's SAC plane model (RANSAC) on a grid sample of the
+   * frame, the largest plane, with more of the remaining points on the camera's side
+   * than behind it. */
+  bool support_plane = true;
+  /** Grid step of the sample (px). */
+  int support_sample_step_px = 6;
+  /** RANSAC inlier distance (m) at 1 m depth (at the sample's median depth it is this
+   * times z², as Kinect-class axial noise grows), never below support_min_distance_m.
+   */
+  double support_distance_m = 0.01;
+  double support_min_distance_m = 0.008;
+  /** The plane must hold at least this fraction of the sampled points. */
+  double support_min_inlier_ratio = 0.15;
+  int support_ransac_iterations = 300;
+  /** A contact within this many inlier distances (at its depth) of the support plane
+   * is on it. */
+  double on_support_factor = 1.0;
+  /** Workspace: grasp positions with depth outside [min, max] (m) are dropped; 0 = no
+   * limit. Off by default, like GPD's workspace. */
+  double workspace_min_depth_m = 0.0;
+  double workspace_max_depth_m = 0.0;
+
+  std::string
+  validate() const;
+};
+
 /** Every tunable of the planner, one slice per method stage, with units; defaults from
  * the authors' OSD set where they give one. */
 struct PlannerParams {
   filters::EdgeParams edges;
+  SceneParams scene;
   SegmentParams segments;
   PairParams pairs;
   ContactParams contacts;

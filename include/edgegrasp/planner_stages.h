@@ -25,6 +25,42 @@
 namespace edgegrasp {
 namespace stages {
 
+// --- the scene: support plane and workspace ---------------------------------------
+
+/** The plane the objects stand on, n·p + offset = 0 with n toward the camera. */
+struct SupportPlane {
+  bool found = false;
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  double offset = 0;
+  double inlier_ratio = 0; ///< of the sampled points
+
+  /** Signed distance of p (m), positive on the camera's side. */
+  double
+  distance(const Eigen::Vector3d& p) const
+  {
+    return normal.dot(p) + offset;
+  }
+};
+
+/** RANSAC (fixed seed) on a grid sample of the frame; the largest plane counts as the
+ * support when at least support_min_inlier_ratio of the sample lies on it and more of
+ * the rest lies on the camera's side than behind it (a table, not a wall beside the
+ * objects). */
+SupportPlane
+findSupportPlane(const filters::OrganizedXYZ& xyz, const SceneParams& params);
+
+/** Inlier distance at the depth of p: support_distance_m · z², floored. */
+double
+supportTolerance(const Eigen::Vector3d& p, const SceneParams& params);
+
+/** True when both contacts of `grasp` lie on the support plane. */
+bool
+onSupport(const Grasp& grasp, const SupportPlane& support, const SceneParams& params);
+
+/** True when the grasp position lies inside the workspace depth range. */
+bool
+inWorkspace(const Grasp& grasp, const SceneParams& params);
+
 // --- step 6: segments --------------------------------------------------------------
 
 /** Chains → segments. `labels` as from filters::labelEdges. */

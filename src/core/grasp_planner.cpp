@@ -42,6 +42,8 @@ PlanStats::reason() const
       {pass_interior, "no pair has one continuous surface between its contacts"},
       {pass_plane, "no pair has an approach plane (RANSAC inlier ratio too low)"},
       {pass_width, "no pair fits the gripper opening range"},
+      {pass_support, "every candidate has both contacts on the support plane"},
+      {pass_workspace, "every candidate lies outside the workspace"},
       {pass_collision, "every candidate collides with observed points"}};
   for (const auto& s : stages)
     if (s.first == 0)
@@ -132,6 +134,11 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
 
   // --- geometry per pair (steps 9–11): contacts, width, interior, plane, pose, hand
   t = Clock::now();
+  const stages::SupportPlane support = stages::findSupportPlane(xyz, p.scene);
+  out.support.found = support.found;
+  out.support.normal = support.normal;
+  out.support.offset = support.offset;
+  out.support.inlier_ratio = support.inlier_ratio;
   const double phi_deg = stages::angleLimitDeg(p.pairs, gripper_);
   const double max_w = gripper_.maxObjectWidth(), min_w = gripper_.min_opening_m;
   std::vector<Grasp> grasps;
@@ -167,6 +174,13 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
     Grasp g;
     stages::graspPose(xyz, out.segments, pair, regions, width, plane, closing, gripper_,
                       g);
+    // Both contacts on the table: a crease or noise on the support, not an object.
+    if (stages::onSupport(g, support, p.scene))
+      continue;
+    ++st.pass_support;
+    if (!stages::inWorkspace(g, p.scene))
+      continue;
+    ++st.pass_workspace;
     if (!stages::clearHand(xyz, out.camera, gripper_, p.collision, g))
       continue;
     ++st.pass_collision;

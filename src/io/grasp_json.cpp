@@ -101,9 +101,18 @@ planToJson(const PlanResult& r, const GripperProfile& gripper, const std::string
                 {"pass_interior", s.pass_interior},
                 {"pass_plane", s.pass_plane},
                 {"pass_collision", s.pass_collision},
+                {"pass_support", s.pass_support},
+                {"pass_workspace", s.pass_workspace},
                 {"suppressed", s.suppressed},
                 {"grasps", s.grasps}};
   j["reason"] = s.reason();
+  if (r.support.found)
+    j["support_plane"] = {
+        {"normal", {r.support.normal.x(), r.support.normal.y(), r.support.normal.z()}},
+        {"offset_m", r.support.offset},
+        {"inlier_ratio", r.support.inlier_ratio}};
+  else
+    j["support_plane"] = nullptr;
   j["timing_ms"] = {
       {"edges", r.timing.edges_ms},     {"segments", r.timing.segments_ms},
       {"pairs", r.timing.pairs_ms},     {"geometry", r.timing.geometry_ms},

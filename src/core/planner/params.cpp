@@ -16,6 +16,27 @@ bad(const char* slice, const char* field, const std::string& expected)
 } // namespace
 
 std::string
+SceneParams::validate() const
+{
+  if (support_sample_step_px < 1 || support_sample_step_px > 64)
+    return bad("scene", "support_sample_step_px", "in [1, 64] px");
+  if (!(support_distance_m > 0 && support_distance_m < 0.5) ||
+      !(support_min_distance_m >= 0 && support_min_distance_m < 0.5))
+    return bad("scene", "support_distance_m/support_min_distance_m", "in (0, 0.5) m");
+  if (!(support_min_inlier_ratio > 0 && support_min_inlier_ratio <= 1))
+    return bad("scene", "support_min_inlier_ratio", "in (0, 1]");
+  if (support_ransac_iterations < 1 || support_ransac_iterations > 100000)
+    return bad("scene", "support_ransac_iterations", "in [1, 100000]");
+  if (!(on_support_factor > 0 && on_support_factor < 10))
+    return bad("scene", "on_support_factor", "in (0, 10)");
+  if (!(workspace_min_depth_m >= 0 && workspace_max_depth_m >= 0) ||
+      (workspace_max_depth_m > 0 && !(workspace_max_depth_m > workspace_min_depth_m)))
+    return bad("scene", "workspace_min_depth_m/workspace_max_depth_m",
+               ">= 0 m with max > min (0 = no limit)");
+  return {};
+}
+
+std::string
 SegmentParams::validate() const
 {
   if (link_gap_px < 1 || link_gap_px > 20)
@@ -110,9 +131,9 @@ RankingParams::validate() const
 std::string
 PlannerParams::validate() const
 {
-  for (const std::string& e :
-       {edges.validate(), segments.validate(), pairs.validate(), contacts.validate(),
-        plane.validate(), collision.validate(), ranking.validate()})
+  for (const std::string& e : {edges.validate(), scene.validate(), segments.validate(),
+                               pairs.validate(), contacts.validate(), plane.validate(),
+                               collision.validate(), ranking.validate()})
     if (!e.empty())
       return e;
   return {};
