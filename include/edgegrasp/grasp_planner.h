@@ -139,8 +139,8 @@ struct RankingParams {
  * contacts both lie on the support, none outside the workspace. */
 struct SceneParams {
   /** Find the support plane: PCL's SAC plane model (RANSAC) on a grid sample of the
-   * frame, the largest plane, with more of the remaining points on the camera's side
-   * than behind it. */
+   * frame, the largest plane, with something standing on it (1 % of the sample on the
+   * camera's side). */
   bool support_plane = true;
   /** Grid step of the sample (px). */
   int support_sample_step_px = 6;

@@ -43,9 +43,8 @@ struct SupportPlane {
 };
 
 /** RANSAC (fixed seed) on a grid sample of the frame; the largest plane counts as the
- * support when at least support_min_inlier_ratio of the sample lies on it and more of
- * the rest lies on the camera's side than behind it (a table, not a wall beside the
- * objects). */
+ * support when at least support_min_inlier_ratio of the sample lies on it and at least
+ * 1 % of the sample stands in front of it (on the camera's side). */
 SupportPlane
 findSupportPlane(const filters::OrganizedXYZ& xyz, const SceneParams& params);
 

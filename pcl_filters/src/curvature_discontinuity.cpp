@@ -3,6 +3,7 @@
 #include <edgegrasp/filters/detail/edge_stages.h>
 #include <edgegrasp/filters/edge_label.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace edgegrasp {
@@ -123,11 +124,27 @@ preTestBends(const Surface& sp, int w, int h, int s, float tan2,
   }
 }
 
+// Depth noise of σ = noise_m · z² (Kinect-class sensors: axial noise grows with z²) at
+// the three chord ends bends two chords of length L by about 2·atan(σ / L): at range
+// the chords are longer but the noise grows faster, and flat surfaces show creases that
+// are not there. A bend counts only beyond that.
+inline bool
+aboveNoise(const Surface& sp, std::size_t i, std::ptrdiff_t off, float bend_cos,
+           float noise_m)
+{
+  const std::size_t a = i - off;
+  const float dx = sp.x[i] - sp.x[a], dy = sp.y[i] - sp.y[a], dz = sp.z[i] - sp.z[a];
+  const float len = std::sqrt(dx * dx + dy * dy + dz * dz);
+  const float z = sp.z[i];
+  const float floor_rad = 2.0f * std::atan(noise_m * z * z / std::max(len, 1e-6f));
+  return std::acos(std::max(-1.0f, std::min(1.0f, bend_cos))) > floor_rad;
+}
+
 // Every unblocked pixel whose sharpest bend over step s reaches the low threshold
 // becomes a crease candidate (ws.crease_px) with that bend's cosine, direction and
 // convexity.
 void
-findCandidates(const Surface& sp, int w, int h, int s, float cos_low,
+findCandidates(const Surface& sp, int w, int h, int s, float cos_low, float noise_m,
                const std::ptrdiff_t off_s[4], Workspace& ws)
 {
   ws.crease_px.clear();
@@ -154,6 +171,8 @@ findCandidates(const Surface& sp, int w, int h, int s, float cos_low,
         }
       }
       if (best > cos_low)
+        continue;
+      if (noise_m > 0.0f && !aboveNoise(sp, i, off_s[best_k], best, noise_m))
         continue;
       ws.crease_px.push_back(i);
       ws.bend_cos[i] = best;
@@ -280,7 +299,7 @@ labelCreases(const OrganizedXYZ& xyz, const EdgeParams& p,
   const float tan_half_low = std::tan(0.5f * p.crease_low_angle_deg * deg);
   const Surface sp{ws.sx.data(), ws.sy.data(), ws.zs.data()};
   preTestBends(sp, w, h, s, tan_half_low * tan_half_low, off_s, ws);
-  findCandidates(sp, w, h, s, cos_low, off_s, ws);
+  findCandidates(sp, w, h, s, cos_low, p.crease_noise_m, off_s, ws);
   testScale(sp, p, w, h, cos_low, off_s, off_1, ws);
   suppressAndTrace(w, h, cos_high, off_1, labels, ws);
   for (const std::size_t i : ws.crease_px) {

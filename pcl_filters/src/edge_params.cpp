@@ -49,6 +49,8 @@ EdgeParams::validate() const
                       crease_low_angle_deg);
   if (!(crease_scale_ratio_max >= 1.0f && crease_scale_ratio_max <= 2.5f))
     return fieldError("crease_scale_ratio_max", "in [1, 2.5]", crease_scale_ratio_max);
+  if (!(crease_noise_m >= 0.0f && crease_noise_m < 0.1f))
+    return fieldError("crease_noise_m", "in [0, 0.1) m", crease_noise_m);
   if (min_component_px < 0 || min_component_px > 100000)
     return fieldError("min_component_px", "in [0, 100000] px", min_component_px);
   if (min_cd_component_px < 0 || min_cd_component_px > 100000)

@@ -67,17 +67,12 @@ findSupportPlane(const filters::OrganizedXYZ& xyz, const SceneParams& params)
     n = -n;
     d = -d;
   }
-  // A support has the objects in front of it (on the camera's side); a wall beside
-  // the scene has much of the scene behind it.
-  std::size_t front = 0, behind = 0;
-  for (const auto& q : *pts) {
-    const double s = n.dot(Eigen::Vector3d(q.x, q.y, q.z)) + d;
-    if (s > tol)
-      ++front;
-    else if (s < -tol)
-      ++behind;
-  }
-  if (front <= behind)
+  // A support has something standing on it, on the camera's side. Points behind it are
+  // no objection: the room beyond a table's far edge lies below its extended plane.
+  std::size_t front = 0;
+  for (const auto& q : *pts)
+    front += n.dot(Eigen::Vector3d(q.x, q.y, q.z)) + d > 2 * tol;
+  if (front * 100 < pts->size())
     return out;
   out.found = true;
   out.normal = n;

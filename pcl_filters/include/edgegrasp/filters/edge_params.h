@@ -49,6 +49,11 @@ struct EdgeParams {
    * seen near its silhouette) about twice as much. Candidates whose bend over 2·step
    * exceeds this ratio times the bend over step are smooth, not CD. */
   float crease_scale_ratio_max = 1.5f;
+  /** Depth noise after smoothing at 1 m (m), growing as z²: a bend counts as a crease
+   * only when it exceeds the bend this noise gives two chords, 2·atan(σ(z) / chord).
+   * 0 = off. Kinect v1's disparity steps are 2.9 mm at 1 m; see README for the value's
+   * measurement. */
+  float crease_noise_m = 0.002f;
   /** DD components (8-connected) with fewer pixels are removed. */
   int min_component_px = 6;
   /** CD components (8-connected, same type) with fewer pixels are removed: depth
