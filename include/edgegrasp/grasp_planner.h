@@ -94,6 +94,12 @@ struct PlaneParams {
   int ransac_max_iterations = 200;
   /** Grid step (px) when sampling the region between the contact regions. */
   int interior_step_px = 3;
+  /** Accept pairs whose interior is broken only by something in front of the face (an
+   * object on top of or in front of the target; Interior::Occluded), leaving the
+   * collision test to decide. Off: on the 62 mOSD scenes it found 79.3 % instead of
+   * 78.0 % of the objects unconstrained at 96.9 % instead of 98.8 % precision, and no
+   * more with the Robotiq 2F-85 or Baxter profiles (their palms meet the occluder). */
+  bool accept_occluded_interior = false;
 
   std::string
   validate() const;

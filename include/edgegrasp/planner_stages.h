@@ -4,7 +4,7 @@
  * function each, for tests, pictures and callers that build their own pipeline.
  *
  * plan() is exactly: labelEdges → extractSegments → findPairs → for every pair
- * (contactRegions → centreDistance → interiorContinuous → fitApproachPlane →
+ * (contactRegions → centreDistance → interiorContinuity → fitApproachPlane →
  * closingAxis → placeContacts → graspPose → clearHand → scoreGrasp) → rankGrasps. No
  * PCL header is included here.
  */
@@ -163,21 +163,39 @@ struct InteriorQuad {
 InteriorQuad
 interiorQuad(const std::array<ContactRegion, 2>& regions);
 
-/** True when the surface between the contacts is one continuous face: of five lines
- * from region 0 to region 1, fewer than two cross a depth jump, a DD or concave CD
- * label, or mostly missing depth. */
+/** What lies between the contacts. */
+enum class Interior {
+  Continuous, ///< one face: fewer than two of five lines are broken
+  Occluded,   ///< broken only by something in front of the face (an object on top)
+  Broken      ///< a gap, a crease or an edge: two surfaces, not one to squeeze
+};
+
+/** Five lines from region 0 to region 1, each broken by a depth jump, a DD or concave
+ * CD label, or mostly missing depth (away from its ends). A broken line is occluded
+ * when nothing on it lies behind the depth interpolated between its ends, something
+ * lies in front by more than the jump threshold with the face showing on both sides
+ * of it, and every edge on the face is within four samples of that occluder. */
+Interior
+interiorContinuity(const filters::OrganizedXYZ& xyz,
+                   const std::vector<std::uint32_t>& labels, const InteriorQuad& quad,
+                   const filters::EdgeParams& edges);
+
+/** interiorContinuity(...) == Interior::Continuous. */
 bool
 interiorContinuous(const filters::OrganizedXYZ& xyz,
                    const std::vector<std::uint32_t>& labels, const InteriorQuad& quad,
                    const filters::EdgeParams& edges);
 
 /** Pixels the approach plane is fitted to: both regions and a grid (interior_step_px)
- * over the quadrilateral, valid ones only, each once, sorted. */
+ * over the quadrilateral, valid ones only, each once, sorted. With `skip_nearer`, grid
+ * pixels nearer than the depth interpolated across the quadrilateral by more than its
+ * jump threshold are left out (an occluded interior: the occluder is not the face). */
 void
 approachPlanePixels(const filters::OrganizedXYZ& xyz,
                     const std::array<ContactRegion, 2>& regions,
                     const InteriorQuad& quad, const PlaneParams& params,
-                    std::vector<int>& pixels);
+                    std::vector<int>& pixels,
+                    const filters::EdgeParams* skip_nearer = nullptr);
 
 /** A plane n·p + offset = 0 fitted by PCL's SAC plane model. */
 struct ApproachPlane {

@@ -153,10 +153,15 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
     if (stages::centreDistance(regions) > 1.2 * max_w + 0.01)
       continue;
     const stages::InteriorQuad quad = stages::interiorQuad(regions);
-    if (!stages::interiorContinuous(xyz, out.edge_labels, quad, p.edges))
+    const stages::Interior interior =
+        stages::interiorContinuity(xyz, out.edge_labels, quad, p.edges);
+    if (interior == stages::Interior::Broken ||
+        (interior == stages::Interior::Occluded && !p.plane.accept_occluded_interior))
       continue;
     ++st.pass_interior;
-    stages::approachPlanePixels(xyz, regions, quad, p.plane, plane_px);
+    stages::approachPlanePixels(xyz, regions, quad, p.plane, plane_px,
+                                interior == stages::Interior::Occluded ? &p.edges
+                                                                       : nullptr);
     stages::ApproachPlane plane;
     if (!stages::fitApproachPlane(xyz, plane_px, p.plane, plane))
       continue;

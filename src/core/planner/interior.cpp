@@ -29,15 +29,100 @@ interiorQuad(const std::array<ContactRegion, 2>& r)
   return q;
 }
 
+namespace {
+
+float
+depthNear(const OrganizedXYZ& xyz, const Eigen::Vector2d& from,
+          const Eigen::Vector2d& to)
+{
+  const int steps = static_cast<int>(std::ceil((to - from).norm()));
+  for (int k = 0; k <= std::min(3, steps); ++k) {
+    const Eigen::Vector2d q = from + (to - from) * (static_cast<double>(k) / steps);
+    const int u = static_cast<int>(std::lround(q.x())),
+              v = static_cast<int>(std::lround(q.y()));
+    if (validAt(xyz, u, v))
+      return xyz.z[static_cast<std::size_t>(v) * xyz.width + u];
+  }
+  return NAN;
+}
+
+// A broken line whose breaks all come from something nearer than the surface between
+// its ends (an object on top of the target, or in front of it): the depth expected
+// between the ends is their linear interpolation; no sample lies behind it (a gap
+// between two objects), some lie in front by more than the jump threshold (the
+// occluder), the face shows on both sides of it, and every depth edge or concave
+// crease on the face lies within kOccluderReach samples of the occluder (its own
+// outline and foot).
+bool
+occludedOnly(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
+             const Eigen::Vector2d& e0, const Eigen::Vector2d& e1,
+             const EdgeParams& edges)
+{
+  constexpr int kOccluderReach = 4;
+  const float z0 = depthNear(xyz, e0, e1), z1 = depthNear(xyz, e1, e0);
+  if (!std::isfinite(z0) || !std::isfinite(z1))
+    return false;
+  const int steps = static_cast<int>(std::ceil((e1 - e0).norm()));
+  std::vector<int> occluder, edges_at, surface;
+  int missing = 0, samples = 0;
+  for (int k = 2; k <= steps - 2; ++k) {
+    const double f = static_cast<double>(k) / steps;
+    const Eigen::Vector2d q = e0 + (e1 - e0) * f;
+    const int u = static_cast<int>(std::lround(q.x())),
+              v = static_cast<int>(std::lround(q.y()));
+    ++samples;
+    if (!validAt(xyz, u, v)) {
+      ++missing;
+      continue;
+    }
+    const std::size_t idx = static_cast<std::size_t>(v) * xyz.width + u;
+    const float z = xyz.z[idx];
+    const float ref = static_cast<float>(z0 + f * (z1 - z0));
+    const float t = std::max(edges.depth_jump_ratio * ref, edges.depth_jump_min_m);
+    if (z > ref + t)
+      return false; // behind the surface: a gap, not an occluder
+    if (z < ref - t)
+      occluder.push_back(k);
+    else if (labels[idx] & (EDGE_CD_CONCAVE | EDGE_DD))
+      edges_at.push_back(k);
+    else
+      surface.push_back(k);
+  }
+  if (occluder.empty() || 2 * missing > samples)
+    return false;
+  // The face shows on both sides of the occluder: two objects side by side, one taller,
+  // look like an occluder reaching one end.
+  constexpr int kSurfaceEachSide = 3;
+  const int first = occluder.front(), last = occluder.back();
+  int before = 0, after = 0;
+  for (const int k : surface) {
+    before += k < first;
+    after += k > last;
+  }
+  if (before < kSurfaceEachSide || after < kSurfaceEachSide)
+    return false;
+  for (const int k : edges_at) {
+    bool near = false;
+    for (const int o : occluder)
+      near |= std::abs(o - k) <= kOccluderReach;
+    if (!near)
+      return false;
+  }
+  return true;
+}
+
+} // namespace
+
 // Walk five lines from contact region 0 to region 1 and look, away from their ends, for
 // a depth jump, a DD or concave CD pixel, or mostly missing depth. Two objects side by
 // side or stacked, or an occluder between the contacts, break them; two of five broken
-// lines reject the pair.
-bool
-interiorContinuous(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
+// lines reject the pair, unless every broken line is broken only by something in front
+// of the surface (Occluded: the hand may still fit, the collision test decides).
+Interior
+interiorContinuity(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
                    const InteriorQuad& quad, const EdgeParams& edges)
 {
-  int broken = 0;
+  int broken = 0, occluded = 0;
   const double fractions[5] = {0.2, 0.35, 0.5, 0.65, 0.8};
   for (double s : fractions) {
     const Eigen::Vector2d e0 = quad.a0 + s * (quad.a1 - quad.a0),
@@ -70,10 +155,21 @@ interiorContinuous(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& la
       }
       prev = z;
     }
-    if (jump || (samples > 0 && 10 * missing > 3 * samples))
+    if (jump || (samples > 0 && 10 * missing > 3 * samples)) {
       ++broken;
+      occluded += occludedOnly(xyz, labels, e0, e1, edges);
+    }
   }
-  return broken < 2;
+  if (broken < 2)
+    return Interior::Continuous;
+  return occluded == broken ? Interior::Occluded : Interior::Broken;
+}
+
+bool
+interiorContinuous(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
+                   const InteriorQuad& quad, const EdgeParams& edges)
+{
+  return interiorContinuity(xyz, labels, quad, edges) == Interior::Continuous;
 }
 
 // Both contact regions and the surface between them, each pixel once (repeated points
@@ -81,7 +177,7 @@ interiorContinuous(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& la
 void
 approachPlanePixels(const OrganizedXYZ& xyz, const std::array<ContactRegion, 2>& r,
                     const InteriorQuad& quad, const PlaneParams& p,
-                    std::vector<int>& plane_px)
+                    std::vector<int>& plane_px, const EdgeParams* skip_nearer)
 {
   plane_px.clear();
   for (const ContactRegion& rr : r)
@@ -93,16 +189,28 @@ approachPlanePixels(const OrganizedXYZ& xyz, const std::array<ContactRegion, 2>&
   const double across = std::max((b0 - a0).norm(), (b1 - a1).norm());
   const int na = std::max(1, static_cast<int>(along / p.interior_step_px));
   const int nc = std::max(1, static_cast<int>(across / p.interior_step_px));
-  for (int ia = 0; ia <= na; ++ia)
+  for (int ia = 0; ia <= na; ++ia) {
+    const double s = static_cast<double>(ia) / na;
+    const Eigen::Vector2d e0 = a0 + s * (a1 - a0), e1 = b0 + s * (b1 - b0);
+    const float z0 = skip_nearer ? depthNear(xyz, e0, e1) : NAN;
+    const float z1 = skip_nearer ? depthNear(xyz, e1, e0) : NAN;
     for (int ic = 1; ic < nc; ++ic) {
-      const double s = static_cast<double>(ia) / na, q = static_cast<double>(ic) / nc;
-      const Eigen::Vector2d e0 = a0 + s * (a1 - a0), e1 = b0 + s * (b1 - b0);
+      const double q = static_cast<double>(ic) / nc;
       const Eigen::Vector2d px = e0 + q * (e1 - e0);
       const int u = static_cast<int>(std::lround(px.x())),
                 v = static_cast<int>(std::lround(px.y()));
-      if (validAt(xyz, u, v))
-        plane_px.push_back(v * xyz.width + u);
+      if (!validAt(xyz, u, v))
+        continue;
+      if (skip_nearer && std::isfinite(z0) && std::isfinite(z1)) {
+        const float ref = static_cast<float>(z0 + q * (z1 - z0));
+        const float t = std::max(skip_nearer->depth_jump_ratio * ref,
+                                 skip_nearer->depth_jump_min_m);
+        if (xyz.z[static_cast<std::size_t>(v) * xyz.width + u] < ref - t)
+          continue; // the occluder, not the surface between the contacts
+      }
+      plane_px.push_back(v * xyz.width + u);
     }
+  }
   std::sort(plane_px.begin(), plane_px.end());
   plane_px.erase(std::unique(plane_px.begin(), plane_px.end()), plane_px.end());
 }
