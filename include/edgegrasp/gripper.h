@@ -36,14 +36,17 @@ struct GripperProfile {
    * force-limited to it (used by the simulator and written to the output). */
   double grip_force_n = 20.0;
 
-  /** Widest object the jaws close around: the full opening less one clearance (half on
-   * each side). The rest of the clearance belongs to the pre-grasp opening, not to the
-   * object width. Measured in simulation (README): widths within 5 mm of the full
-   * opening held in 62 % of trials, 7–8 cm with an 8.5 cm gripper in 91 %. */
+  /** Widest object the jaws close around: the full opening. The clearance belongs to
+   * the pre-grasp opening (and the jaw_margin score term, which ranks such grasps
+   * low), not to the object width: with exact widths, an object up to the full opening
+   * fits when the approach is exact. Measured in simulation (README): widths within 5
+   * mm of the full opening held in 62 % of perturbed trials, 7–8 cm with an 8.5 cm
+   * gripper in 91 %. On mOSD, max_opening − clearance found 53.0 % (Robotiq) and 35.3 %
+   * (Baxter) of the objects, the full opening 56.0 % and 39.2 %, at 100 % precision. */
   double
   maxObjectWidth() const
   {
-    return max_opening_m - clearance_m;
+    return max_opening_m;
   }
 
   /** Empty when valid, otherwise one sentence naming the bad field. */
