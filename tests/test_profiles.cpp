@@ -158,7 +158,7 @@ TEST_F(Profiles, MissingNameAndBrokenYamlAreErrors)
 TEST_F(Profiles, InconsistentGripperIsAnError)
 {
   const std::string f =
-      write("g7.yaml", "name: g\nmin_opening_m: 0.05\nmax_opening_m: 0.055\n");
+      write("g7.yaml", "name: g\nmin_opening_m: 0.05\nmax_opening_m: 0.05\n");
   expectError([&] { io::loadGripperProfile(f); }, f, "", "must exceed min_opening_m");
 }
 
