@@ -5,11 +5,13 @@
 #include <edgegrasp/filters/edge_label.h>
 #include <edgegrasp/grasp_planner.h>
 #include <edgegrasp/io/grasp_json.h>
+#include <edgegrasp/synth/benchmark_set.h>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 
 using namespace edgegrasp;
 
@@ -379,3 +381,53 @@ TEST_F(Planner, PregraspOpeningNarrowsBesideANeighbour)
 }
 
 } // namespace
+
+// Widths on the synthetic benchmark set (samples/scenes/bench, generated in-process):
+// width_m against each object's true extent along the grasp's closing axis, for every
+// valid unconstrained grasp, by object kind and noise; and width_m is exactly
+// (contact 1 − contact 0)·closing.
+TEST(PlannerWidths, SyntheticSetWidthsAreExact)
+{
+  const GripperProfile free = GripperProfile::unconstrained();
+  const GraspPlanner planner(PlannerParams{}, free);
+  std::map<std::string, std::vector<double>> abs_err;
+  for (const synth::NamedScene& ns : synth::benchmarkSet()) {
+    synth::Rendering r;
+    std::string error;
+    ASSERT_TRUE(synth::render(ns.scene, r, error)) << ns.name << ": " << error;
+    PlanResult res;
+    ASSERT_TRUE(planner.plan(r.xyz, &ns.scene.camera, res, error)) << error;
+    const eval::SceneScore s =
+        eval::scoreScene(r.labels, r.xyz.width, r.xyz.height, res.grasps, free);
+    std::vector<int> objects;
+    for (const auto& v : s.verdicts)
+      objects.push_back(v.valid ? v.object[0] : -1);
+    for (const Grasp& g : res.grasps)
+      EXPECT_NEAR(g.width_m, (g.contacts[1].point - g.contacts[0].point).dot(g.closing),
+                  1e-9)
+          << ns.name;
+    for (const synth::WidthError& e :
+         synth::widthErrors(ns.scene, res.grasps, objects)) {
+      const char* kind = e.type == synth::Primitive::Type::Box        ? "box"
+                         : e.type == synth::Primitive::Type::Cylinder ? "cylinder"
+                                                                      : "sphere";
+      abs_err[std::string(kind) + (ns.scene.noise.enabled ? " noisy" : " clean")]
+          .push_back(std::fabs(e.error_m));
+    }
+  }
+  ASSERT_EQ(abs_err.size(), 6u);
+  for (auto& kv : abs_err) {
+    std::vector<double>& v = kv.second;
+    std::sort(v.begin(), v.end());
+    const double median = v[v.size() / 2], p95 = v[(v.size() * 95) / 100];
+    std::printf(
+        "[ metric   ] width %s: %zu grasps, median |error| %.2f mm, 95th pct %.2f "
+        "mm\n",
+        kv.first.c_str(), v.size(), 1e3 * median, 1e3 * p95);
+    // Measured when set: median 1.1–1.6 mm clean, 1.5–2.1 mm noisy; the 95th percentile
+    // (6–21 mm) comes from grasps closing obliquely across a box's corner region.
+    const bool noisy = kv.first.find("noisy") != std::string::npos;
+    EXPECT_LE(median, noisy ? 0.0025 : 0.0018) << kv.first;
+    EXPECT_LE(p95, 0.025) << kv.first;
+  }
+}

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <map>
 
 using namespace edgegrasp;
 
@@ -36,6 +37,9 @@ TEST(PlannerRealData, MosdIntrinsicsAreTheOpenNIDefault)
 
 namespace {
 
+/** Grasps with both contacts on the table (mOSD label 1), per gripper name. */
+std::map<std::string, std::size_t> table_grasps;
+
 eval::Totals
 scoreMosd(const GripperProfile& gripper, bool print)
 {
@@ -44,6 +48,8 @@ scoreMosd(const GripperProfile& gripper, bool print)
   const CameraIntrinsics k = CameraIntrinsics::kinectV1();
   eval::Totals totals;
   std::vector<double> ms;
+  std::size_t& on_table = table_grasps[gripper.name];
+  on_table = 0;
   if (print)
     std::printf("[ table    ] %-10s %7s %6s %6s %8s %7s\n", "scene", "objects",
                 "grasps", "valid", "detected", "ms");
@@ -55,6 +61,8 @@ scoreMosd(const GripperProfile& gripper, bool print)
     const eval::SceneScore s =
         eval::scoreScene(f.labels, f.xyz.width, f.xyz.height, r.grasps, gripper);
     totals.add(s);
+    for (const eval::Verdict& v : s.verdicts)
+      on_table += v.object[0] == 1 && v.object[1] == 1;
     ms.push_back(r.timing.total_ms);
     if (print)
       std::printf("[ table    ] %-10s %7zu %6zu %6zu %8zu %7.1f\n",
@@ -64,10 +72,12 @@ scoreMosd(const GripperProfile& gripper, bool print)
   std::sort(ms.begin(), ms.end());
   std::printf(
       "[ metric   ] mOSD %zu scenes, gripper %s: objects detected %.1f %% (%zu/%zu), "
-      "precision %.1f %% (%zu/%zu), %.2f grasps/scene, median %.1f ms/frame\n",
+      "precision %.1f %% (%zu/%zu), %.2f grasps/scene, median %.1f ms/frame, %zu with "
+      "both contacts on the table\n",
       totals.scenes, gripper.name.c_str(), 100 * totals.objectsDetected(),
       totals.detected, totals.objects, 100 * totals.precision(), totals.valid,
-      totals.grasps, totals.graspsPerScene(), ms.empty() ? 0.0 : ms[ms.size() / 2]);
+      totals.grasps, totals.graspsPerScene(), ms.empty() ? 0.0 : ms[ms.size() / 2],
+      on_table);
   return totals;
 }
 
@@ -81,14 +91,23 @@ TEST(PlannerRealData, MosdScoreMeetsTheStatedFloor)
       scoreMosd(io::loadGripperProfile(test::sourceDir() +
                                        "/samples/grippers/baxter_parallel.yaml"),
                 true);
+  const eval::Totals robotiq = scoreMosd(
+      io::loadGripperProfile(test::sourceDir() + "/samples/grippers/robotiq_2f85.yaml"),
+      false);
   const eval::Totals free =
       scoreMosd(io::loadGripperProfile(test::sourceDir() +
                                        "/samples/grippers/unconstrained.yaml"),
                 false);
-  // Measured when the floor was set: Baxter 38.8 % detected at 100 % precision (most
-  // mOSD objects are wider than its 6.5 cm), unconstrained 80.6 % at 97.8 %.
-  EXPECT_GE(baxter.objectsDetected(), 0.36);
-  EXPECT_GE(baxter.precision(), 0.97);
+  // Measured when the floors were set: Baxter 39.2 % detected at 100 % precision (most
+  // mOSD objects are wider than its 7 cm), Robotiq 2F-85 56.0 % at 100 %, unconstrained
+  // 78.0 % at 98.8 %.
+  EXPECT_GE(baxter.objectsDetected(), 0.38);
+  EXPECT_GE(baxter.precision(), 0.98);
+  EXPECT_GE(robotiq.objectsDetected(), 0.55);
+  EXPECT_GE(robotiq.precision(), 0.98);
   EXPECT_GE(free.objectsDetected(), 0.78);
-  EXPECT_GE(free.precision(), 0.95);
+  EXPECT_GE(free.precision(), 0.97);
+  // The support plane: no grasp has both contacts on the table.
+  for (const auto& kv : table_grasps)
+    EXPECT_EQ(kv.second, 0u) << kv.first;
 }
