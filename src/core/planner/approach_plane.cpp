@@ -1,12 +1,10 @@
 // The approach plane (METHOD step 10): PCL's SAC plane model with RANSAC through the
 // contact regions and the surface between them.
+#include "plane_ransac.h"
+
 #include <edgegrasp/planner_stages.h>
 
 #include <Eigen/Eigenvalues>
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
-#include <pcl/sample_consensus/ransac.h>
-#include <pcl/sample_consensus/sac_model_plane.h>
 
 #include <cmath>
 
@@ -14,27 +12,6 @@ namespace edgegrasp {
 namespace stages {
 
 namespace {
-
-// PCL's plane model, minus its error print for collinear samples: the rows of an
-// organized cloud of a plane are exact 3D lines, so RANSAC draws collinear triples
-// routinely, and rejecting them is normal operation, not an error.
-class QuietPlaneModel : public pcl::SampleConsensusModelPlane<pcl::PointXYZ> {
-public:
-  using pcl::SampleConsensusModelPlane<pcl::PointXYZ>::SampleConsensusModelPlane;
-
-protected:
-  bool
-  isSampleGood(const pcl::Indices& samples) const override
-  {
-    if (samples.size() != sample_size_)
-      return false;
-    const Eigen::Vector3f p0 = (*input_)[samples[0]].getVector3fMap();
-    const Eigen::Vector3f p1 = (*input_)[samples[1]].getVector3fMap();
-    const Eigen::Vector3f p2 = (*input_)[samples[2]].getVector3fMap();
-    return (p1 - p0).cross(p2 - p0).stableNorm() >=
-           Eigen::NumTraits<float>::dummy_precision();
-  }
-};
 
 // True when the points span no plane (second principal spread under 2 mm): RANSAC would
 // only draw degenerate samples.
@@ -57,6 +34,36 @@ nearlyCollinear(const pcl::PointCloud<pcl::PointXYZ>& pts)
 
 } // namespace
 
+namespace detail {
+
+bool
+ransacPlane(const pcl::PointCloud<pcl::PointXYZ>::Ptr& pts, double inlier_m,
+            int max_iterations, RansacPlane& fit)
+{
+  pcl::SampleConsensusModelPlane<pcl::PointXYZ>::Ptr model(new QuietPlaneModel(pts));
+  pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, inlier_m);
+  ransac.setMaxIterations(max_iterations);
+  if (!ransac.computeModel())
+    return false;
+  ransac.getInliers(fit.inliers);
+  fit.refined = false;
+  if (fit.inliers.size() < 3)
+    return true;
+  Eigen::VectorXf coeff, refined;
+  ransac.getModelCoefficients(coeff);
+  model->optimizeModelCoefficients(fit.inliers, coeff, refined);
+  const Eigen::Vector3d n(refined[0], refined[1], refined[2]);
+  const double nn = n.norm();
+  if (!(nn > 1e-9))
+    return true;
+  fit.normal = n / nn;
+  fit.offset = refined[3] / nn;
+  fit.refined = true;
+  return true;
+}
+
+} // namespace detail
+
 bool
 fitApproachPlane(const filters::OrganizedXYZ& xyz, const std::vector<int>& pixels,
                  const PlaneParams& p, ApproachPlane& plane)
@@ -67,25 +74,15 @@ fitApproachPlane(const filters::OrganizedXYZ& xyz, const std::vector<int>& pixel
     pts->push_back(pcl::PointXYZ(xyz.x[idx], xyz.y[idx], xyz.z[idx]));
   if (pts->size() < 3 || nearlyCollinear(*pts))
     return false;
-  pcl::SampleConsensusModelPlane<pcl::PointXYZ>::Ptr model(new QuietPlaneModel(pts));
-  pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, p.inlier_m);
-  ransac.setMaxIterations(p.ransac_max_iterations);
-  if (!ransac.computeModel())
+  detail::RansacPlane fit;
+  if (!detail::ransacPlane(pts, p.inlier_m, p.ransac_max_iterations, fit))
     return false;
-  pcl::Indices inliers;
-  ransac.getInliers(inliers);
+  const pcl::Indices& inliers = fit.inliers;
   const double ratio = static_cast<double>(inliers.size()) / pts->size();
-  if (ratio < p.min_inlier_ratio || inliers.size() < 3)
+  if (ratio < p.min_inlier_ratio || inliers.size() < 3 || !fit.refined)
     return false;
-  Eigen::VectorXf coeff, refined;
-  ransac.getModelCoefficients(coeff);
-  model->optimizeModelCoefficients(inliers, coeff, refined);
-  Eigen::Vector3d normal(refined[0], refined[1], refined[2]);
-  if (!(normal.norm() > 1e-9))
-    return false;
-  const double nn = normal.norm();
-  normal /= nn;
-  const double d0 = refined[3] / nn;
+  const Eigen::Vector3d normal = fit.normal;
+  const double d0 = fit.offset;
   double ss = 0;
   for (const auto idx : inliers) {
     const auto& q = (*pts)[idx];

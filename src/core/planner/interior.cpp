@@ -31,6 +31,17 @@ interiorQuad(const std::array<ContactRegion, 2>& r)
 
 namespace {
 
+// Sample k of `steps` on the line e0 → e1: its pixel index, or -1 when it has no depth.
+long
+sampleAt(const OrganizedXYZ& xyz, const Eigen::Vector2d& e0, const Eigen::Vector2d& e1,
+         int k, int steps)
+{
+  const Eigen::Vector2d q = e0 + (e1 - e0) * (static_cast<double>(k) / steps);
+  const int u = static_cast<int>(std::lround(q.x())),
+            v = static_cast<int>(std::lround(q.y()));
+  return validAt(xyz, u, v) ? static_cast<long>(v) * xyz.width + u : -1;
+}
+
 float
 depthNear(const OrganizedXYZ& xyz, const Eigen::Vector2d& from,
           const Eigen::Vector2d& to)
@@ -67,15 +78,13 @@ occludedOnly(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
   int missing = 0, samples = 0;
   for (int k = 2; k <= steps - 2; ++k) {
     const double f = static_cast<double>(k) / steps;
-    const Eigen::Vector2d q = e0 + (e1 - e0) * f;
-    const int u = static_cast<int>(std::lround(q.x())),
-              v = static_cast<int>(std::lround(q.y()));
     ++samples;
-    if (!validAt(xyz, u, v)) {
+    const long at = sampleAt(xyz, e0, e1, k, steps);
+    if (at < 0) {
       ++missing;
       continue;
     }
-    const std::size_t idx = static_cast<std::size_t>(v) * xyz.width + u;
+    const std::size_t idx = static_cast<std::size_t>(at);
     const float z = xyz.z[idx];
     const float ref = static_cast<float>(z0 + f * (z1 - z0));
     const float t = std::max(edges.depth_jump_ratio * ref, edges.depth_jump_min_m);
@@ -132,15 +141,13 @@ interiorContinuity(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& la
     float prev = NAN;
     bool jump = false;
     for (int k = 2; k <= steps - 2 && !jump; ++k) {
-      const Eigen::Vector2d q = e0 + (e1 - e0) * (static_cast<double>(k) / steps);
-      const int u = static_cast<int>(std::lround(q.x())),
-                v = static_cast<int>(std::lround(q.y()));
       ++samples;
-      if (!validAt(xyz, u, v)) {
+      const long at = sampleAt(xyz, e0, e1, k, steps);
+      if (at < 0) {
         ++missing;
         continue;
       }
-      const std::size_t idx = static_cast<std::size_t>(v) * xyz.width + u;
+      const std::size_t idx = static_cast<std::size_t>(at);
       const float z = xyz.z[idx];
       // A concave crease or a depth edge between the contacts separates two surfaces
       // (touching or stacked objects): not one face to squeeze.

@@ -1,11 +1,8 @@
 // The scene around the objects: the support plane (PCL's SAC plane model on a grid
 // sample of the frame) and the workspace limits.
-#include <edgegrasp/planner_stages.h>
+#include "plane_ransac.h"
 
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
-#include <pcl/sample_consensus/ransac.h>
-#include <pcl/sample_consensus/sac_model_plane.h>
+#include <edgegrasp/planner_stages.h>
 
 #include <cmath>
 
@@ -44,25 +41,14 @@ findSupportPlane(const filters::OrganizedXYZ& xyz, const SceneParams& params)
   const double zm = zs[zs.size() / 2];
   const double tol =
       std::max(params.support_min_distance_m, params.support_distance_m * zm * zm);
-  pcl::SampleConsensusModelPlane<pcl::PointXYZ>::Ptr model(
-      new pcl::SampleConsensusModelPlane<pcl::PointXYZ>(pts));
-  pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, tol);
-  ransac.setMaxIterations(params.support_ransac_iterations);
-  if (!ransac.computeModel())
+  detail::RansacPlane fit;
+  if (!detail::ransacPlane(pts, tol, params.support_ransac_iterations, fit))
     return out;
-  pcl::Indices inliers;
-  ransac.getInliers(inliers);
-  const double ratio = static_cast<double>(inliers.size()) / pts->size();
-  if (ratio < params.support_min_inlier_ratio || inliers.size() < 3)
+  const double ratio = static_cast<double>(fit.inliers.size()) / pts->size();
+  if (ratio < params.support_min_inlier_ratio || fit.inliers.size() < 3 || !fit.refined)
     return out;
-  Eigen::VectorXf coeff, refined;
-  ransac.getModelCoefficients(coeff);
-  model->optimizeModelCoefficients(inliers, coeff, refined);
-  Eigen::Vector3d n(refined[0], refined[1], refined[2]);
-  if (!(n.norm() > 1e-9))
-    return out;
-  double d = refined[3] / n.norm();
-  n.normalize();
+  Eigen::Vector3d n = fit.normal;
+  double d = fit.offset;
   if (d < 0) { // the camera (origin) on the positive side
     n = -n;
     d = -d;
