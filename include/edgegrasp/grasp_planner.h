@@ -149,7 +149,7 @@ struct SceneParams {
    * camera's side). */
   bool support_plane = true;
   /** Grid step of the sample (px). */
-  int support_sample_step_px = 6;
+  int support_sample_step_px = 10;
   /** RANSAC inlier distance (m) at 1 m depth (at the sample's median depth it is this
    * times z², as Kinect-class axial noise grows), never below support_min_distance_m.
    */
@@ -157,7 +157,7 @@ struct SceneParams {
   double support_min_distance_m = 0.008;
   /** The plane must hold at least this fraction of the sampled points. */
   double support_min_inlier_ratio = 0.15;
-  int support_ransac_iterations = 300;
+  int support_ransac_iterations = 200;
   /** A contact within this many inlier distances (at its depth) of the support plane
    * is on it. */
   double on_support_factor = 1.0;
