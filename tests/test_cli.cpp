@@ -11,6 +11,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -112,6 +113,36 @@ TEST_F(Cli, PcdAppWritesJsonFollowingTheSchemaAndAnOverlay)
   ASSERT_EQ(
       run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("t.json") + " --top 1"), 0);
   EXPECT_LE(nlohmann::json::parse(slurp(path("t.json"))).at("grasps").size(), 1u);
+}
+
+// --workspace-depth keeps grasps whose position lies in the depth range, and nothing
+// else; a reversed range is one error line and no output.
+TEST_F(Cli, WorkspaceDepthKeepsOnlyGraspsInRange)
+{
+  const std::string pcd = sample("table_mixed");
+  ASSERT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("all.json")), 0)
+      << err_;
+  const nlohmann::json all = nlohmann::json::parse(slurp(path("all.json")));
+  ASSERT_GE(all.at("grasps").size(), 2u);
+  std::vector<double> depths;
+  for (const auto& g : all.at("grasps"))
+    depths.push_back(g.at("position")[2].get<double>());
+  std::sort(depths.begin(), depths.end());
+  const double cut = 0.5 * (depths.front() + depths.back());
+  ASSERT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("near.json") +
+                " --workspace-depth 0 " + std::to_string(cut)),
+            0)
+      << err_;
+  const nlohmann::json near = nlohmann::json::parse(slurp(path("near.json")));
+  EXPECT_FALSE(near.at("grasps").empty());
+  EXPECT_LT(near.at("grasps").size(), all.at("grasps").size());
+  for (const auto& g : near.at("grasps"))
+    EXPECT_LE(g.at("position")[2].get<double>(), cut);
+  EXPECT_NE(run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("bad.json") +
+                " --workspace-depth 2 1"),
+            0);
+  expectOneLineError("--workspace-depth");
+  EXPECT_FALSE(fs::exists(path("bad.json")));
 }
 
 TEST_F(Cli, SameInputTwiceGivesTheSameGrasps)

@@ -64,6 +64,12 @@ runPcd(int argc, char** argv)
   app.add_option(
       "--overlay", overlay,
       "PNG picture of edges and numbered grasps (a folder for folder input)");
+  std::vector<double> depth_range;
+  app.add_option(
+         "--workspace-depth", depth_range,
+         "MIN MAX: keep only grasps whose position lies at a depth in [MIN, MAX] m "
+         "(default: no limit)")
+      ->expected(2);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -73,6 +79,15 @@ runPcd(int argc, char** argv)
     const GripperProfile gripper = gripperOrDefault(gripper_path);
     const auto camera = cameraOrNone(camera_path);
     PlannerParams params;
+    if (!depth_range.empty()) {
+      params.scene.workspace_min_depth_m = depth_range[0];
+      params.scene.workspace_max_depth_m = depth_range[1];
+      const std::string e = params.scene.validate();
+      if (!e.empty())
+        throw io::InputError("--workspace-depth " + std::to_string(depth_range[0]) +
+                             " " + std::to_string(depth_range[1]) +
+                             ": expected 0 <= MIN < MAX metres");
+    }
     const GraspPlanner planner(params, gripper);
     std::error_code ec;
     if (!fs::is_directory(input, ec)) {
