@@ -12,7 +12,8 @@ function(edgegrasp_add_test name)
   target_compile_definitions(${name} PRIVATE
     EDGEGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     EDGEGRASP_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
-    EDGEGRASP_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    EDGEGRASP_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    $<$<BOOL:${EDGEGRASP_SANITIZE}>:EDGEGRASP_SANITIZED>)
   edgegrasp_target_defaults(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endfunction()

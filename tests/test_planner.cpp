@@ -391,7 +391,17 @@ TEST(PlannerWidths, SyntheticSetWidthsAreExact)
   const GripperProfile free = GripperProfile::unconstrained();
   const GraspPlanner planner(PlannerParams{}, free);
   std::map<std::string, std::vector<double>> abs_err;
-  for (const synth::NamedScene& ns : synth::benchmarkSet()) {
+#ifdef EDGEGRASP_SANITIZED
+  // Rendering 48 scenes in a Debug + ASan build takes over 15 minutes: there, six
+  // scenes check memory safety and the exact-width identity; the accuracy bounds below
+  // are asserted by the Release run.
+  constexpr std::size_t kEvery = 8;
+#else
+  constexpr std::size_t kEvery = 1;
+#endif
+  const std::vector<synth::NamedScene> set = synth::benchmarkSet();
+  for (std::size_t k = 0; k < set.size(); k += kEvery) {
+    const synth::NamedScene& ns = set[k];
     synth::Rendering r;
     std::string error;
     ASSERT_TRUE(synth::render(ns.scene, r, error)) << ns.name << ": " << error;
@@ -415,6 +425,9 @@ TEST(PlannerWidths, SyntheticSetWidthsAreExact)
           .push_back(std::fabs(e.error_m));
     }
   }
+  if (kEvery > 1)
+    GTEST_SKIP() << "accuracy bounds are asserted in the Release build only (sanitizer "
+                    "build: six scenes, exactness only)";
   ASSERT_EQ(abs_err.size(), 6u);
   for (auto& kv : abs_err) {
     std::vector<double>& v = kv.second;

@@ -124,8 +124,9 @@ struct PlanStats {
   std::size_t chains = 0, segments = 0, long_segments = 0;
   std::size_t pairs_tried = 0, pass_angle = 0, pass_overlap = 0, pass_relative = 0,
               pass_image_distance = 0, pass_friction = 0, pass_contacts = 0,
-              pass_width = 0, pass_interior = 0, pass_plane = 0, pass_collision = 0,
-              pass_support = 0, pass_workspace = 0, grasps = 0, suppressed = 0;
+              pass_width = 0, pass_interior = 0, pass_plane = 0, pass_closing = 0,
+              pass_collision = 0, pass_support = 0, pass_workspace = 0, grasps = 0,
+              suppressed = 0;
   /** The first stage that left nothing, or empty when grasps were found. */
   std::string
   reason() const;

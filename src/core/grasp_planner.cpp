@@ -41,6 +41,9 @@ PlanStats::reason() const
       {pass_contacts, "no pair has enough valid 3D contact points"},
       {pass_interior, "no pair has one continuous surface between its contacts"},
       {pass_plane, "no pair has an approach plane (RANSAC inlier ratio too low)"},
+      {pass_closing,
+       "no pair has a closing axis across its contacts (edges not parallel "
+       "in 3D within the friction cones, or one behind the other)"},
       {pass_width, "no pair fits the gripper opening range"},
       {pass_support, "every candidate has both contacts on the support plane"},
       {pass_workspace, "every candidate lies outside the workspace"},
@@ -169,6 +172,7 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
     Eigen::Vector3d closing;
     if (!stages::closingAxis(regions, plane, p.contacts, phi_deg, closing))
       continue;
+    ++st.pass_closing;
     const std::array<bool, 2> dd = {out.segments[pair.i].edge_type == EDGE_DD,
                                     out.segments[pair.j].edge_type == EDGE_DD};
     const double width =

@@ -97,6 +97,7 @@ planToJson(const PlanResult& r, const GripperProfile& gripper, const std::string
                 {"pass_image_distance", s.pass_image_distance},
                 {"pass_friction", s.pass_friction},
                 {"pass_contacts", s.pass_contacts},
+                {"pass_closing", s.pass_closing},
                 {"pass_width", s.pass_width},
                 {"pass_interior", s.pass_interior},
                 {"pass_plane", s.pass_plane},
