@@ -100,7 +100,7 @@ TEST(PlannerRealData, MosdScoreMeetsTheStatedFloor)
                 false);
   // Measured when the floors were set: Baxter 39.2 % detected at 100 % precision (most
   // mOSD objects are wider than its 7 cm), Robotiq 2F-85 56.0 % at 100 %, unconstrained
-  // 78.0 % at 98.8 %.
+  // 78.9 % at 98.8 %.
   EXPECT_GE(baxter.objectsDetected(), 0.38);
   EXPECT_GE(baxter.precision(), 0.98);
   EXPECT_GE(robotiq.objectsDetected(), 0.55);
