@@ -93,7 +93,7 @@ struct Grasp {
   Eigen::Vector3d approach = Eigen::Vector3d::UnitZ();
   Eigen::Vector3d closing = Eigen::Vector3d::UnitY();
   Eigen::Vector3d third = Eigen::Vector3d::UnitX();
-  /** Distance between the contact points (object width at the grasp), metres. */
+  /** Jaw separation at contact: (contact 1 − contact 0)·closing, metres. */
   double width_m = 0;
   Eigen::Vector3d pregrasp_position = Eigen::Vector3d::Zero();
   /** Jaw opening for the pre-grasp pose and the approach (m): the widest opening up to
