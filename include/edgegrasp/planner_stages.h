@@ -3,10 +3,11 @@
  * \brief The method stages behind GraspPlanner::plan (METHOD.md steps 6–12), one
  * function each, for tests, pictures and callers that build their own pipeline.
  *
- * plan() is exactly: labelEdges → extractSegments → findPairs → for every pair
- * (contactRegions → centreDistance → interiorContinuity → fitApproachPlane →
- * closingAxis → placeContacts → graspPose → clearHand → scoreGrasp) → rankGrasps. No
- * PCL header is included here.
+ * plan() is exactly: labelEdges → extractSegments → findPairs → findSupportPlane → for
+ * every pair (contactRegions → centreDistance → interiorContinuity →
+ * approachPlanePixels → fitApproachPlane → closingAxis → placeContacts → graspPose →
+ * onSupport → inWorkspace → clearHand → scoreGrasp) → rankGrasps. No PCL header is
+ * included here.
  */
 #pragma once
 
