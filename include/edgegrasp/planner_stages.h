@@ -171,7 +171,10 @@ enum class Interior {
   Broken      ///< a gap, a crease or an edge: two surfaces, not one to squeeze
 };
 
-/** Five lines from region 0 to region 1, each broken by a depth jump, a DD or concave
+/** With `tell_occluded` false, broken lines are not walked again to tell an occluder
+ * apart: the result is Continuous or Broken.
+ *
+ * Five lines from region 0 to region 1, each broken by a depth jump, a DD or concave
  * CD label, or mostly missing depth (away from its ends). A broken line is occluded
  * when nothing on it lies behind the depth interpolated between its ends, something
  * lies in front by more than the jump threshold with the face showing on both sides
@@ -179,7 +182,7 @@ enum class Interior {
 Interior
 interiorContinuity(const filters::OrganizedXYZ& xyz,
                    const std::vector<std::uint32_t>& labels, const InteriorQuad& quad,
-                   const filters::EdgeParams& edges);
+                   const filters::EdgeParams& edges, bool tell_occluded = true);
 
 /** interiorContinuity(...) == Interior::Continuous. */
 bool

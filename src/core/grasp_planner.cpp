@@ -21,6 +21,49 @@ msSince(Clock::time_point t)
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
 }
 
+// The frame's shape and the intrinsics to plan with: the profile's, checked against
+// the frame, or recovered from the cloud.
+bool
+frameCamera(const OrganizedXYZ& xyz, const CameraIntrinsics* camera, PlanResult& out,
+            std::string& error)
+{
+  if (xyz.width < 3 || xyz.height < 3 || xyz.x.size() != xyz.size() ||
+      xyz.y.size() != xyz.size() || xyz.z.size() != xyz.size()) {
+    error = "frame of " + std::to_string(xyz.width) + " x " +
+            std::to_string(xyz.height) +
+            " is not an organized depth frame of at least 3 x 3";
+    return false;
+  }
+  if (camera) {
+    error = camera->validate();
+    if (error.empty() && (camera->width != xyz.width || camera->height != xyz.height)) {
+      std::ostringstream s;
+      s << "camera profile is " << camera->width << " x " << camera->height
+        << " but the frame is " << xyz.width << " x " << xyz.height;
+      error = s.str();
+    }
+    if (!error.empty())
+      return false;
+    out.camera = *camera;
+    out.camera_source = "profile";
+  }
+  else {
+    IntrinsicsFit fit;
+    if (!estimateIntrinsics(xyz, fit, error)) {
+      // An empty frame is not an error: it simply has no grasp.
+      if (error.find("fewer than 16") == std::string::npos)
+        return false;
+      error.clear();
+      fit.intrinsics.width = xyz.width;
+      fit.intrinsics.height = xyz.height;
+    }
+    out.camera = fit.intrinsics;
+    out.camera_source = "estimated";
+    out.camera_rms_px = fit.rms_px;
+  }
+  return true;
+}
+
 } // namespace
 
 std::string
@@ -73,40 +116,8 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
     error = gripper_.validate();
   if (!error.empty())
     return false;
-  if (xyz.width < 3 || xyz.height < 3 || xyz.x.size() != xyz.size() ||
-      xyz.y.size() != xyz.size() || xyz.z.size() != xyz.size()) {
-    error = "frame of " + std::to_string(xyz.width) + " x " +
-            std::to_string(xyz.height) +
-            " is not an organized depth frame of at least 3 x 3";
+  if (!frameCamera(xyz, camera, out, error))
     return false;
-  }
-  if (camera) {
-    error = camera->validate();
-    if (error.empty() && (camera->width != xyz.width || camera->height != xyz.height)) {
-      std::ostringstream s;
-      s << "camera profile is " << camera->width << " x " << camera->height
-        << " but the frame is " << xyz.width << " x " << xyz.height;
-      error = s.str();
-    }
-    if (!error.empty())
-      return false;
-    out.camera = *camera;
-    out.camera_source = "profile";
-  }
-  else {
-    IntrinsicsFit fit;
-    if (!estimateIntrinsics(xyz, fit, error)) {
-      // An empty frame is not an error: it simply has no grasp.
-      if (error.find("fewer than 16") == std::string::npos)
-        return false;
-      error.clear();
-      fit.intrinsics.width = xyz.width;
-      fit.intrinsics.height = xyz.height;
-    }
-    out.camera = fit.intrinsics;
-    out.camera_source = "estimated";
-    out.camera_rms_px = fit.rms_px;
-  }
 
   // --- edges (steps 1–5)
   auto t = Clock::now();
@@ -156,10 +167,9 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
     if (stages::centreDistance(regions) > 1.2 * max_w + 0.01)
       continue;
     const stages::InteriorQuad quad = stages::interiorQuad(regions);
-    const stages::Interior interior =
-        stages::interiorContinuity(xyz, out.edge_labels, quad, p.edges);
-    if (interior == stages::Interior::Broken ||
-        (interior == stages::Interior::Occluded && !p.plane.accept_occluded_interior))
+    const stages::Interior interior = stages::interiorContinuity(
+        xyz, out.edge_labels, quad, p.edges, p.plane.accept_occluded_interior);
+    if (interior == stages::Interior::Broken)
       continue;
     ++st.pass_interior;
     stages::approachPlanePixels(xyz, regions, quad, p.plane, plane_px,

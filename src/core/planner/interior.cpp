@@ -129,7 +129,8 @@ occludedOnly(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
 // of the surface (Occluded: the hand may still fit, the collision test decides).
 Interior
 interiorContinuity(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
-                   const InteriorQuad& quad, const EdgeParams& edges)
+                   const InteriorQuad& quad, const EdgeParams& edges,
+                   bool tell_occluded)
 {
   int broken = 0, occluded = 0;
   const double fractions[5] = {0.2, 0.35, 0.5, 0.65, 0.8};
@@ -164,7 +165,7 @@ interiorContinuity(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& la
     }
     if (jump || (samples > 0 && 10 * missing > 3 * samples)) {
       ++broken;
-      occluded += occludedOnly(xyz, labels, e0, e1, edges);
+      occluded += tell_occluded && occludedOnly(xyz, labels, e0, e1, edges);
     }
   }
   if (broken < 2)
@@ -176,7 +177,7 @@ bool
 interiorContinuous(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
                    const InteriorQuad& quad, const EdgeParams& edges)
 {
-  return interiorContinuity(xyz, labels, quad, edges) == Interior::Continuous;
+  return interiorContinuity(xyz, labels, quad, edges, false) == Interior::Continuous;
 }
 
 // Both contact regions and the surface between them, each pixel once (repeated points
