@@ -30,6 +30,7 @@ add_library(edgegrasp_io
   io/strict_yaml.cpp
   io/scene_yaml.cpp
   io/cloud_io.cpp
+  io/pcd_format.cpp
   io/edge_image.cpp
   io/profiles.cpp
   io/grasp_json.cpp

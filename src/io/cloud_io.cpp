@@ -1,6 +1,7 @@
 #include <edgegrasp/filters/edge_params.h>
 #include <edgegrasp/io/cloud_io.h>
 #include <edgegrasp/io/config_error.h>
+#include <edgegrasp/io/pcd_format.h>
 
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/common/io.h>
@@ -10,10 +11,13 @@
 
 #include <unistd.h>
 
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -74,145 +78,101 @@ writeFileAtomic(const std::string& path, const std::string& content)
   commitTemp(tmp, path);
 }
 
-// PCL's PCDReader trusts the header: on a garbage or truncated file it can read past
-// the buffer and crash. Check the header and the body size here first, and say what is
-// wrong.
+namespace {
+
+constexpr std::size_t kMaxPcdFileBytes = std::size_t(4) << 30;
+
+// The file's first `max_bytes` (all of it when `whole` and it is not larger), or an
+// InputError with the system's reason.
+std::string
+readFile(const std::string& path, std::size_t max_bytes, bool whole)
+{
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(path, ec)) && !fs::exists(path, ec))
+    throw InputError(path + ": no such file");
+  if (!fs::exists(path, ec))
+    throw InputError(path + ": dangling symbolic link");
+  if (fs::is_directory(path, ec))
+    throw InputError(path + ": is a directory, not a PCD file");
+  if (!fs::is_regular_file(path, ec))
+    throw InputError(path + ": not a regular file (a device, FIFO or socket)");
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f)
+    throw InputError(path + ": cannot open file (" + std::strerror(errno) + ")");
+  std::string bytes;
+  char buf[1 << 16];
+  std::size_t got = 0;
+  while ((got = std::fread(buf, 1, sizeof buf, f)) > 0) {
+    if (bytes.size() + got > max_bytes) {
+      if (!whole) {
+        bytes.append(buf, max_bytes - bytes.size());
+        break;
+      }
+      std::fclose(f);
+      throw InputError(path + ": larger than " + std::to_string(max_bytes >> 20) +
+                       " MiB; not a depth frame edgegrasp reads");
+    }
+    bytes.append(buf, got);
+  }
+  const bool bad = std::ferror(f) != 0;
+  const int err = errno;
+  std::fclose(f);
+  if (bad)
+    throw InputError(path + ": read error (" + std::strerror(err) + ")");
+  return bytes;
+}
+
+} // namespace
+
 void
 checkPcdFile(const std::string& path)
 {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw InputError(path + ": cannot open file");
-  std::map<std::string, std::vector<std::string>> h;
-  std::string line;
-  std::streamoff body = -1;
-  int lines = 0;
-  while (std::getline(in, line) && ++lines < 64) {
-    if (!line.empty() && line.back() == '\r')
-      line.pop_back();
-    if (line.empty() || line[0] == '#')
-      continue;
-    std::istringstream ls(line);
-    std::string key, v;
-    ls >> key;
-    std::vector<std::string> values;
-    while (ls >> v)
-      values.push_back(v);
-    h[key] = values;
-    if (key == "DATA") {
-      body = in.tellg();
-      break;
-    }
-  }
-  if (body < 0)
-    throw InputError(path + ": not a PCD file (no DATA line in the header)");
-  for (const char* k : {"FIELDS", "SIZE", "TYPE", "WIDTH", "HEIGHT", "DATA"})
-    if (h[k].empty())
-      throw InputError(path + ": PCD header field " + k + " missing");
-  const std::size_t nf = h["FIELDS"].size();
-  if (h["SIZE"].size() != nf || h["TYPE"].size() != nf ||
-      (!h["COUNT"].empty() && h["COUNT"].size() != nf))
-    throw InputError(path +
-                     ": PCD header FIELDS, SIZE, TYPE and COUNT disagree in length");
-  std::size_t width = 0, height = 0, point_bytes = 0;
-  try {
-    width = std::stoul(h["WIDTH"][0]);
-    height = std::stoul(h["HEIGHT"][0]);
-    for (std::size_t k = 0; k < nf; ++k)
-      point_bytes += std::stoul(h["SIZE"][k]) *
-                     (h["COUNT"].empty() ? 1 : std::stoul(h["COUNT"][k]));
-  } catch (...) {
-    throw InputError(path +
-                     ": PCD header WIDTH, HEIGHT, SIZE or COUNT is not a number");
-  }
-  if (height < 2)
-    throw InputError(path + ": cloud is not organized (HEIGHT " +
-                     std::to_string(height) + ", WIDTH " + std::to_string(width) +
-                     "); edgegrasp needs an organized depth frame");
-  if (!h["POINTS"].empty() && h["POINTS"][0] != std::to_string(width * height))
-    throw InputError(path + ": PCD header POINTS is not WIDTH x HEIGHT");
-  const std::string data = h["DATA"][0];
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  const std::streamoff left = size - body;
-  if (data == "binary") {
-    if (static_cast<std::size_t>(left) < width * height * point_bytes)
-      throw InputError(path + ": truncated PCD: " + std::to_string(left) +
-                       " bytes of binary data, " +
-                       std::to_string(width * height * point_bytes) + " expected");
-  }
-  else if (data == "binary_compressed") {
-    std::uint32_t sizes[2] = {0, 0};
-    in.seekg(body);
-    if (left < 8 || !in.read(reinterpret_cast<char*>(sizes), 8) ||
-        static_cast<std::streamoff>(sizes[0]) > left - 8 ||
-        sizes[1] != width * height * point_bytes)
-      throw InputError(path + ": truncated or corrupt binary_compressed PCD data");
-  }
-  else if (data != "ascii")
-    throw InputError(path +
-                     ": PCD DATA must be ascii, binary or binary_compressed, got '" +
-                     data + "'");
+  const std::string head = readFile(path, kMaxPcdHeaderBytes, false);
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(path, ec);
+  parsePcdHeader(path, head.data(), head.size(), ec ? head.size() : size);
 }
 
 Frame
-loadFrame(const std::string& path)
+frameFromPcd(const std::string& name, const char* bytes, std::size_t n)
 {
   Frame f;
-  f.path = path;
-  std::error_code ec;
-  if (!fs::exists(path, ec))
-    throw InputError(path + ": no such file");
-  if (!fs::is_regular_file(path, ec))
-    throw InputError(path + ": not a regular file");
-  checkPcdFile(path);
+  f.path = name;
   f.blob = std::make_shared<pcl::PCLPointCloud2>();
-  pcl::PCDReader reader;
-  Eigen::Vector4f origin;
-  Eigen::Quaternionf orientation;
-  int version = 0;
-  // PCL prints its own diagnostics for corrupt files; the thrown message is the one
-  // that counts for the caller.
-  const pcl::console::VERBOSITY_LEVEL old = pcl::console::getVerbosityLevel();
-  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
-  int rc = -1;
-  try {
-    rc = reader.read(path, *f.blob, origin, orientation, version);
-  } catch (const std::exception& e) {
-    pcl::console::setVerbosityLevel(old);
-    throw InputError(path + ": not a readable PCD file (" + e.what() + ")");
-  }
-  pcl::console::setVerbosityLevel(old);
-  if (rc < 0)
-    throw InputError(path +
-                     ": not a readable PCD file (corrupt, truncated or wrong format)");
+  decodePcd(name, bytes, n, *f.blob);
   const pcl::PCLPointCloud2& c = *f.blob;
-  for (const char* axis : {"x", "y", "z"}) {
-    const int k = fieldIndex(c, axis);
-    if (k < 0 || c.fields[k].datatype != pcl::PCLPointField::FLOAT32)
-      throw InputError(path + ": field '" + axis + "' missing or not float32");
+  int xyz_k[3];
+  const char* axes[3] = {"x", "y", "z"};
+  for (int a = 0; a < 3; ++a) {
+    xyz_k[a] = fieldIndex(c, axes[a]);
+    if (xyz_k[a] < 0 || c.fields[xyz_k[a]].datatype != pcl::PCLPointField::FLOAT32 ||
+        c.fields[xyz_k[a]].count != 1)
+      throw InputError(name + ": field '" + axes[a] +
+                       "' missing or not one float32 (SIZE 4, TYPE F, COUNT 1)");
   }
-  if (static_cast<std::size_t>(c.row_step) * c.height > c.data.size() ||
-      static_cast<std::size_t>(c.point_step) * c.width > c.row_step)
-    throw InputError(path +
-                     ": point data shorter than WIDTH x HEIGHT (truncated file)");
-  pcl::PointCloud<pcl::PointXYZ> xyz;
-  pcl::fromPCLPointCloud2(c, xyz);
-  filters::toOrganizedXYZ(xyz, f.xyz);
+  f.xyz.resize(static_cast<int>(c.width), static_cast<int>(c.height));
+  const std::size_t n_pts = f.xyz.size();
+  std::vector<float>* dst[3] = {&f.xyz.x, &f.xyz.y, &f.xyz.z};
+  bool dense = true;
+  for (int a = 0; a < 3; ++a) {
+    const std::size_t off = c.fields[xyz_k[a]].offset;
+    float* out = dst[a]->data();
+    for (std::size_t i = 0; i < n_pts; ++i) {
+      std::memcpy(&out[i], &c.data[i * c.point_step + off], 4);
+      dense = dense && !std::isnan(out[i]);
+    }
+  }
+  f.blob->is_dense = dense;
   const std::string inf = filters::findInfinite(f.xyz);
   if (!inf.empty())
-    throw InputError(path + ": " + inf);
-  const std::size_t n = f.xyz.size();
+    throw InputError(name + ": " + inf);
   const int lk = fieldIndex(c, "label");
   if (lk >= 0 && c.fields[lk].datatype == pcl::PCLPointField::UINT32) {
     f.has_labels = true;
-    f.labels.resize(n);
+    f.labels.resize(n_pts);
     const std::size_t off = c.fields[lk].offset;
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t row = i / c.width, col = i % c.width;
-      std::memcpy(&f.labels[i], &c.data[row * c.row_step + col * c.point_step + off],
-                  4);
-    }
+    for (std::size_t i = 0; i < n_pts; ++i)
+      std::memcpy(&f.labels[i], &c.data[i * c.point_step + off], 4);
   }
   int ck = fieldIndex(c, "rgba");
   if (ck < 0)
@@ -221,16 +181,25 @@ loadFrame(const std::string& path)
       (c.fields[ck].datatype == pcl::PCLPointField::UINT32 ||
        c.fields[ck].datatype == pcl::PCLPointField::FLOAT32)) {
     f.has_rgb = true;
-    f.rgb.resize(n);
+    f.rgb.resize(n_pts);
     const std::size_t off = c.fields[ck].offset;
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t row = i / c.width, col = i % c.width;
+    for (std::size_t i = 0; i < n_pts; ++i) {
       std::uint32_t v;
-      std::memcpy(&v, &c.data[row * c.row_step + col * c.point_step + off], 4);
+      std::memcpy(&v, &c.data[i * c.point_step + off], 4);
       f.rgb[i] = v & 0x00FFFFFFu;
     }
   }
   return f;
+}
+
+Frame
+loadFrame(const std::string& path)
+{
+  // Header first (cheap, and sizes are checked against the file before the body is
+  // read), then the whole file.
+  checkPcdFile(path);
+  const std::string bytes = readFile(path, kMaxPcdFileBytes, true);
+  return frameFromPcd(path, bytes.data(), bytes.size());
 }
 
 namespace {

@@ -8,6 +8,7 @@
 
 #include <edgegrasp/filters/organized_xyz.h>
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -35,15 +36,20 @@ struct Frame {
   std::shared_ptr<pcl::PCLPointCloud2> blob;
 };
 
-/** Read an organized PCD. Throws InputError naming the file on: missing or unreadable
- * file, corrupt or truncated data, no x/y/z float fields, height 1 (unorganized), or
- * inf values. */
+/** Read an organized PCD with edgegrasp's own reader (io/pcd_format.h; PCL's reader
+ * never sees the file). Throws InputError naming the file on: missing, special or
+ * unreadable file, a header outside the PCD v0.7 grammar, corrupt or truncated data,
+ * no x/y/z float fields, height 1 (unorganized), or inf values. */
 Frame
 loadFrame(const std::string& path);
 
-/** Check a PCD file's header and body size without reading the points (PCL's reader
- * trusts the header and can crash on garbage). Throws InputError naming the file and
- * the problem. */
+/** The same from a whole PCD file held in memory; `name` is used in messages. */
+Frame
+frameFromPcd(const std::string& name, const char* bytes, std::size_t n);
+
+/** Check a PCD file's header against the strict v0.7 grammar, and the body size it
+ * announces against the file's size, without reading the points. Throws InputError
+ * naming the file and the line or field. */
 void
 checkPcdFile(const std::string& path);
 

@@ -1,0 +1,411 @@
+// edgegrasp's own PCD reader: the same clouds as PCL's reader on every good file, and
+// one clear error (file, line, field) on every malformed one that crashed, hung or
+// fooled PCL's reader before.
+#include "test_util.h"
+
+#include <edgegrasp/io/cloud_io.h>
+#include <edgegrasp/io/config_error.h>
+#include <edgegrasp/io/pcd_format.h>
+
+#include <gtest/gtest.h>
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/io/pcd_io.h>
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+using namespace edgegrasp;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A valid 3x3 binary frame: the reproducers of the hostile-input table change it.
+std::string
+header(const std::string& fields = "x y z", const std::string& size = "4 4 4",
+       const std::string& type = "F F F", const std::string& count = "1 1 1",
+       const std::string& width = "3", const std::string& height = "3",
+       const std::string& data = "binary", const std::string& extra = "")
+{
+  return "VERSION 0.7\nFIELDS " + fields + "\nSIZE " + size + "\nTYPE " + type +
+         "\nCOUNT " + count + "\nWIDTH " + width + "\nHEIGHT " + height + "\n" + extra +
+         "POINTS 9\nDATA " + data + "\n";
+}
+
+std::string
+body(int points = 9, int floats = 3)
+{
+  std::string b(static_cast<std::size_t>(points * floats * 4), '\0');
+  for (int i = 0; i < points * floats; ++i) {
+    const float v = 0.5f + 0.01f * static_cast<float>(i);
+    std::memcpy(&b[static_cast<std::size_t>(i) * 4], &v, 4);
+  }
+  return b;
+}
+
+// The InputError message for these bytes, or "" when they load.
+std::string
+errorOf(const std::string& bytes)
+{
+  try {
+    io::frameFromPcd("in.pcd", bytes.data(), bytes.size());
+  } catch (const io::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+#define EXPECT_REFUSED(bytes, text)                            \
+  do {                                                         \
+    const std::string err_ = errorOf(bytes);                   \
+    EXPECT_NE(err_.find("in.pcd"), std::string::npos) << err_; \
+    EXPECT_NE(err_.find(text), std::string::npos) << err_;     \
+    EXPECT_EQ(err_.find('\n'), std::string::npos) << err_;     \
+  } while (0)
+
+void
+expectSameCloud(const pcl::PCLPointCloud2& ours, const pcl::PCLPointCloud2& pcls,
+                const std::string& what)
+{
+  ASSERT_EQ(ours.width, pcls.width) << what;
+  ASSERT_EQ(ours.height, pcls.height) << what;
+  ASSERT_EQ(ours.point_step, pcls.point_step) << what;
+  ASSERT_EQ(ours.fields.size(), pcls.fields.size()) << what;
+  for (std::size_t k = 0; k < ours.fields.size(); ++k) {
+    EXPECT_EQ(ours.fields[k].name, pcls.fields[k].name) << what;
+    EXPECT_EQ(ours.fields[k].offset, pcls.fields[k].offset) << what;
+    EXPECT_EQ(ours.fields[k].datatype, pcls.fields[k].datatype) << what;
+    EXPECT_EQ(ours.fields[k].count, pcls.fields[k].count) << what;
+  }
+  ASSERT_EQ(ours.data.size(), pcls.data.size()) << what;
+  // NaN bit patterns may differ between an ascii "nan" and a binary one: compare
+  // values field by field.
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < ours.data.size(); i += 4) {
+    float a, b;
+    std::memcpy(&a, &ours.data[i], std::min<std::size_t>(4, ours.data.size() - i));
+    std::memcpy(&b, &pcls.data[i], std::min<std::size_t>(4, pcls.data.size() - i));
+    if (std::memcmp(&ours.data[i], &pcls.data[i],
+                    std::min<std::size_t>(4, ours.data.size() - i)) != 0 &&
+        !(std::isnan(a) && std::isnan(b)))
+      ++differ;
+  }
+  EXPECT_EQ(differ, 0u) << what;
+}
+
+class PcdReaderFiles : public ::testing::Test {
+protected:
+  void
+  SetUp() override
+  {
+    dir_ = fs::temp_directory_path() /
+           ("edgegrasp_pcd_reader_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void
+  TearDown() override
+  {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  std::string
+  path(const std::string& name) const
+  {
+    return (dir_ / name).string();
+  }
+  fs::path dir_;
+};
+
+} // namespace
+
+TEST(PcdReader, ReadsTheValidReproducerBase)
+{
+  const std::string good = header() + body();
+  ASSERT_EQ(errorOf(good), "");
+  const io::Frame f = io::frameFromPcd("in.pcd", good.data(), good.size());
+  EXPECT_EQ(f.xyz.width, 3);
+  EXPECT_EQ(f.xyz.height, 3);
+  EXPECT_FLOAT_EQ(f.xyz.z[8], 0.5f + 0.01f * 26);
+}
+
+// Row 1: an unknown keyword before FIELDS crashed PCL's reader.
+TEST(PcdReader, UnknownKeywordIsNamedWithItsLine)
+{
+  std::string bad = header();
+  bad.insert(bad.find("FIELDS"), "FOO 1\n");
+  EXPECT_REFUSED(bad + body(), "line 2: unknown keyword 'FOO'");
+  // Row 12: an unknown keyword after FIELDS too.
+  bad = header();
+  bad.insert(bad.find("SIZE"), "BAR\n");
+  EXPECT_REFUSED(bad + body(), "line 3: unknown keyword 'BAR'");
+}
+
+// Rows 2, 2b, 2c: a negative COUNT wrapped around the size check (crash, hang, silent
+// success in ascii).
+TEST(PcdReader, NegativeCountIsRefused)
+{
+  EXPECT_REFUSED(header("x y z", "4 4 4", "F F F", "1 1 -1") + body(),
+                 "COUNT of field 'z' is '-1'");
+  EXPECT_REFUSED(header("x y z a b", "4 4 4 4 4", "F F F F F", "1 1 1 -1 1") +
+                     body(9, 5),
+                 "COUNT of field 'a' is '-1'");
+  EXPECT_REFUSED(header("x y z", "4 4 4", "F F F", "1 1 -1", "3", "3", "ascii") +
+                     "1 2 3\n",
+                 "COUNT of field 'z'");
+  EXPECT_REFUSED(header("x y z", "4 4 4", "F F F", "1 1 0") + body(),
+                 "COUNT of field 'z' is '0'");
+}
+
+// Row 3: a second SIZE line after TYPE overflowed a heap buffer in PCL.
+TEST(PcdReader, RepeatedOrReorderedKeywordIsRefused)
+{
+  std::string bad = header();
+  bad.insert(bad.find("COUNT"), "SIZE 1 1 1\n");
+  EXPECT_REFUSED(bad + body(), "SIZE appears a second time");
+  bad = "VERSION 0.7\nFIELDS x y z\nTYPE F F F\nSIZE 4 4 4\nWIDTH 3\nHEIGHT 3\nDATA "
+        "binary\n";
+  EXPECT_REFUSED(bad + body(), "TYPE before SIZE");
+  bad = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nHEIGHT 3\nWIDTH 3\nDATA "
+        "binary\n";
+  EXPECT_REFUSED(bad + body(), "WIDTH comes after HEIGHT");
+}
+
+// Rows 12 and 14: WIDTH 0, negative, fractional, missing POINTS is fine, comments are
+// fine.
+TEST(PcdReader, WidthAndHeightMustBePositiveIntegers)
+{
+  EXPECT_REFUSED(header("x y z", "4 4 4", "F F F", "1 1 1", "0") + body(),
+                 "WIDTH is '0'; a positive integer expected");
+  EXPECT_REFUSED(header("x y z", "4 4 4", "F F F", "1 1 1", "-3") + body(),
+                 "WIDTH is '-3'");
+  EXPECT_REFUSED(header("x y z", "4 4 4", "F F F", "1 1 1", "64.5") + body(),
+                 "WIDTH is '64.5'");
+  EXPECT_REFUSED(
+      header("x y z", "4 4 4", "F F F", "1 1 1", "3", "99999999999999999999") + body(),
+      "HEIGHT is '99999999999999999999'");
+  EXPECT_REFUSED(header("x y z", "4 4 4", "F F F", "1 1 1", "9", "1") + body(),
+                 "not organized (HEIGHT 1, WIDTH 9)");
+  std::string no_points = header();
+  no_points.erase(no_points.find("POINTS"), std::string("POINTS 9\n").size());
+  EXPECT_EQ(errorOf(no_points + body()), "");
+  std::string comments;
+  for (int i = 0; i < 70; ++i)
+    comments += "# comment line " + std::to_string(i) + "\n";
+  EXPECT_EQ(errorOf(comments + header() + body()), "");
+  EXPECT_REFUSED(header("x y z", "4 4 4", "F F F", "1 1 1", "3", "3", "binary") +
+                     body(8),
+                 "truncated PCD");
+}
+
+TEST(PcdReader, FieldListMustBeConsistent)
+{
+  EXPECT_REFUSED(header("x y z", "4 4") + body(), "SIZE has 2 values, FIELDS names 3");
+  EXPECT_REFUSED(header("x y z", "4 4 3") + body(), "SIZE of field 'z' is '3'");
+  EXPECT_REFUSED(header("x y z", "4 4 2", "F F F") + body(), "floats have SIZE 4 or 8");
+  EXPECT_REFUSED(header("x y z", "4 4 4", "F F Q") + body(),
+                 "TYPE of field 'z' is 'Q'");
+  EXPECT_REFUSED(header("x y x") + body(), "field 'x' is listed twice");
+  EXPECT_REFUSED(header("x y w") + body(), "field 'z' missing");
+  EXPECT_REFUSED(header("x y z", "4 4 8", "F F F") + body(9, 4),
+                 "field 'z' missing or not");
+  EXPECT_REFUSED(header("x y z", "4 4 4", "F F F", "1 1 1", "3", "3", "binary_zip") +
+                     body(),
+                 "DATA must be ascii, binary or binary_compressed");
+  EXPECT_REFUSED("this is not a point cloud\n", "not a PCD file");
+  EXPECT_REFUSED(std::string(300, '\x07'), "not a PCD file");
+}
+
+// Rows 13 and 13b: the ascii body is checked token by token, and its size before any
+// allocation.
+TEST(PcdReader, AsciiBodyIsCheckedTokenByToken)
+{
+  const std::string h = header("x y z", "4 4 4", "F F F", "1 1 1", "3", "3", "ascii");
+  std::string rows;
+  for (int i = 0; i < 9; ++i)
+    rows += "0.1 0.2 " + std::to_string(0.5 + 0.01 * i) + "\n";
+  ASSERT_EQ(errorOf(h + rows), "");
+  std::string garbage = rows;
+  garbage.replace(garbage.find("0.2"), 3, "abc");
+  EXPECT_REFUSED(h + garbage,
+                 "ascii point 1 (line 10), field 'y': 'abc' is not a number");
+  std::string short_line = rows;
+  short_line.replace(short_line.find("0.1 0.2 "), 8, "0.1 ");
+  EXPECT_REFUSED(h + short_line, "ascii point 1 (line 10): 2 values, 3 expected");
+  EXPECT_REFUSED(h + rows + "0.1 0.2 0.3\n", "data after the last of the 9 points");
+  EXPECT_REFUSED(h + rows.substr(0, rows.size() - 3), "ends inside this point");
+  EXPECT_REFUSED(h + rows.substr(0, rows.rfind("0.1")),
+                 "8 points, the header announces 9");
+  // Integer fields are range-checked.
+  const std::string hl =
+      header("x y z label", "4 4 4 1", "F F F U", "1 1 1 1", "3", "3", "ascii");
+  std::string labelled;
+  for (int i = 0; i < 9; ++i)
+    labelled += "0.1 0.2 0.5 " + std::string(i == 4 ? "256" : "7") + "\n";
+  EXPECT_REFUSED(hl + labelled, "field 'label': '256' is not a 8-bit unsigned integer");
+  // 5000 x 5000 announced by a tiny file: refused at once, nothing allocated.
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_REFUSED("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                 "WIDTH 5000\nHEIGHT 5000\nPOINTS 25000000\nDATA ascii\n" +
+                     rows,
+                 "truncated ascii PCD");
+  EXPECT_LT(
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+      1.0);
+}
+
+TEST(PcdReader, CompressedBodyIsCheckedBeforeUnpacking)
+{
+  const std::string h =
+      header("x y z", "4 4 4", "F F F", "1 1 1", "3", "3", "binary_compressed");
+  std::string sizes(8, '\0');
+  const std::uint32_t s[2] = {1u << 30, 108};
+  std::memcpy(&sizes[0], s, 8);
+  EXPECT_REFUSED(h + sizes + "abc", "1073741824 compressed bytes announced, 3 present");
+  const std::uint32_t huge[2] = {4, 108u * 1000};
+  std::memcpy(&sizes[0], huge, 8);
+  EXPECT_REFUSED(h + sizes + "abcd", "unpacks to 108000 bytes, the header needs 108");
+  // A back reference before the start of the output.
+  const std::uint32_t ok[2] = {3, 108};
+  std::memcpy(&sizes[0], ok, 8);
+  EXPECT_REFUSED(h + sizes + std::string("\xe0\x10\x00", 3),
+                 "corrupt binary_compressed");
+  EXPECT_REFUSED(h + std::string(5, '\0'), "no size words");
+}
+
+TEST(PcdReader, LzfRefusesEveryOutOfBoundsStream)
+{
+  unsigned char out[16];
+  const unsigned char literal[] = {2, 'a', 'b', 'c'};
+  EXPECT_TRUE(io::lzfDecompress(literal, 4, out, 3));
+  EXPECT_FALSE(io::lzfDecompress(literal, 4, out, 2));  // output too small
+  EXPECT_FALSE(io::lzfDecompress(literal, 3, out, 3));  // literal cut short
+  const unsigned char backref[] = {0, 'a', 0x20, 0x00}; // 'a' then 3 more 'a'
+  EXPECT_TRUE(io::lzfDecompress(backref, 4, out, 4));
+  EXPECT_EQ(std::string(reinterpret_cast<char*>(out), 4), "aaaa");
+  const unsigned char far[] = {0, 'a', 0x20, 0x05}; // 6 back: before the start
+  EXPECT_FALSE(io::lzfDecompress(far, 4, out, 4));
+  const unsigned char cut[] = {0, 'a', 0xe0}; // long back reference without its bytes
+  EXPECT_FALSE(io::lzfDecompress(cut, 3, out, 16));
+}
+
+// Random byte flips of a good file: every outcome is a load or an InputError.
+TEST(PcdReader, MutatedFilesLoadOrFailCleanly)
+{
+  const std::string good =
+      header("x y z label", "4 4 4 4", "F F F U", "1 1 1 1") + body(9, 4);
+  std::mt19937 rng(7);
+  int refused = 0;
+  for (int k = 0; k < 3000; ++k) {
+    std::string m = good;
+    const int flips = 1 + static_cast<int>(rng() % 4);
+    for (int i = 0; i < flips; ++i)
+      m[rng() % m.size()] = static_cast<char>(rng() % 256);
+    if (rng() % 4 == 0)
+      m.resize(rng() % m.size());
+    refused += !errorOf(m).empty();
+  }
+  EXPECT_GT(refused, 100);
+}
+
+TEST_F(PcdReaderFiles, SameCloudsAsPclForEveryEncodingAndType)
+{
+  pcl::PCLPointCloud2 c;
+  c.width = 5;
+  c.height = 4;
+  const std::pair<const char*, std::uint8_t> types[] = {
+      {"x", pcl::PCLPointField::FLOAT32},  {"y", pcl::PCLPointField::FLOAT32},
+      {"z", pcl::PCLPointField::FLOAT32},  {"i8", pcl::PCLPointField::INT8},
+      {"u16", pcl::PCLPointField::UINT16}, {"i32", pcl::PCLPointField::INT32},
+      {"d", pcl::PCLPointField::FLOAT64},  {"label", pcl::PCLPointField::UINT32}};
+  std::uint32_t off = 0;
+  for (const auto& t : types) {
+    pcl::PCLPointField f;
+    f.name = t.first;
+    f.datatype = t.second;
+    f.count = std::string(t.first) == "u16" ? 3 : 1;
+    f.offset = off;
+    off += f.count * static_cast<std::uint32_t>(pcl::getFieldSize(t.second));
+    c.fields.push_back(f);
+  }
+  c.point_step = off;
+  c.row_step = off * c.width;
+  c.data.resize(static_cast<std::size_t>(c.row_step) * c.height);
+  std::mt19937 rng(3);
+  for (std::size_t i = 0; i < c.width * c.height; ++i) {
+    std::uint8_t* p = &c.data[i * c.point_step];
+    for (std::uint32_t b = 0; b < c.point_step; ++b)
+      p[b] = static_cast<std::uint8_t>(rng());
+    const float xyz[3] = {0.01f * static_cast<float>(i), -0.02f * static_cast<float>(i),
+                          i == 7 ? NAN : 0.5f + 0.001f * static_cast<float>(i)};
+    std::memcpy(p, xyz, 12);
+    const double d = 1.0 / (1.0 + static_cast<double>(i));
+    std::memcpy(p + c.fields[6].offset, &d, 8);
+  }
+  pcl::PCDWriter w;
+  ASSERT_EQ(w.writeASCII(path("a.pcd"), c, Eigen::Vector4f::Zero(),
+                         Eigen::Quaternionf::Identity(), 12),
+            0);
+  ASSERT_EQ(w.writeBinary(path("b.pcd"), c), 0);
+  ASSERT_EQ(w.writeBinaryCompressed(path("c.pcd"), c), 0);
+  for (const char* name : {"a.pcd", "b.pcd", "c.pcd"}) {
+    pcl::PCLPointCloud2 theirs;
+    ASSERT_EQ(pcl::io::loadPCDFile(path(name), theirs), 0) << name;
+    const io::Frame f = io::loadFrame(path(name));
+    expectSameCloud(*f.blob, theirs, name);
+    EXPECT_TRUE(std::isnan(f.xyz.z[7])) << name;
+    EXPECT_FLOAT_EQ(f.xyz.x[3], 0.03f) << name;
+  }
+}
+
+TEST(PcdReaderShared, SameCloudsAsPclOnEverySharedFile)
+{
+  const std::string d = test::sharedDataDir();
+  if (d.empty())
+    GTEST_SKIP() << "../shared/data is absent: PCL comparison on real files skipped";
+  std::size_t n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(d)) {
+    if (e.path().extension() != ".pcd")
+      continue;
+    pcl::PCLPointCloud2 theirs;
+    ASSERT_EQ(pcl::io::loadPCDFile(e.path().string(), theirs), 0) << e.path();
+    const io::Frame f = io::loadFrame(e.path().string());
+    expectSameCloud(*f.blob, theirs, e.path().string());
+    ++n;
+  }
+  EXPECT_GT(n, 60u);
+}
+
+TEST_F(PcdReaderFiles, SpecialFilesAreNamed)
+{
+  EXPECT_THROW(io::loadFrame(path("none.pcd")), io::InputError);
+  fs::create_directory(path("dir.pcd"));
+  try {
+    io::loadFrame(path("dir.pcd"));
+    ADD_FAILURE() << "a directory loaded";
+  } catch (const io::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos)
+        << e.what();
+  }
+  fs::create_symlink(path("gone.pcd"), path("dangling.pcd"));
+  try {
+    io::loadFrame(path("dangling.pcd"));
+    ADD_FAILURE() << "a dangling link loaded";
+  } catch (const io::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("dangling"), std::string::npos) << e.what();
+  }
+  ASSERT_EQ(::mkfifo(path("fifo.pcd").c_str(), 0600), 0);
+  try {
+    io::loadFrame(path("fifo.pcd"));
+    ADD_FAILURE() << "a FIFO loaded";
+  } catch (const io::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos)
+        << e.what();
+  }
+}
