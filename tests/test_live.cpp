@@ -1,5 +1,5 @@
-// The live capture app, driven through PCL's PCDGrabber with recorded and generated
-// frames (the same callback as the camera), plus the no-device and hardware paths.
+// The live capture app, driven by its replay source with recorded and generated frames
+// (the same one-frame slot as the camera), plus the no-device and hardware paths.
 #include "process_fixture.h"
 #include "test_util.h"
 
@@ -130,6 +130,53 @@ TEST_F(Live, ReplaysAGeneratedSequenceIncludingAnEmptyFrame)
   EXPECT_TRUE(empty_seen);
 }
 
+// A corrupt frame in the middle of a replay is reported by name and skipped; the later
+// frames keep their own file names and the replay ends (exit 1: not every frame
+// loaded).
+TEST_F(Live, CorruptFrameIsReportedSkippedAndTheReplayEnds)
+{
+  const std::string seq = generatedSequence();
+  std::string bad = slurp(path("seq/frame1.pcd"));
+  bad = bad.substr(0, bad.find("DATA")) + "DATA binary_compressed\n" +
+        std::string("\x20\x00\x00\x00\x00\xb0\x04\x00garbage", 15);
+  std::ofstream(path("seq/frame1b.pcd"), std::ios::binary) << bad;
+  EXPECT_EQ(run("timeout 60 " + app("edgegrasp_live") + " --replay " + seq +
+                " --fps 8 --headless --lines " + path("l.jsonl")),
+            1)
+      << err_;
+  EXPECT_NE(err_.find("replay frame 3 of 5 skipped: " + path("seq/frame1b.pcd")),
+            std::string::npos)
+      << err_;
+  EXPECT_EQ(err_.find("stalled"), std::string::npos) << err_;
+  const std::vector<json> ls = lines(path("l.jsonl"));
+  checkReplay(ls, 4);
+  EXPECT_EQ(ls.back().at("summary").at("unreadable_frames"), 1);
+  for (const json& l : ls) {
+    if (l.contains("source")) {
+      EXPECT_EQ(l.at("source").get<std::string>().find("frame1b"), std::string::npos);
+    }
+  }
+}
+
+// Headless without --lines and -o: stdout is the JSON-lines stream, and the chosen
+// grasp is one more line in it, not a pretty-printed document.
+TEST_F(Live, HeadlessStdoutStaysJsonLines)
+{
+  const std::string seq = generatedSequence();
+  ASSERT_EQ(run(app("edgegrasp_live") + " --replay " + seq + " --fps 8 --headless"), 0)
+      << err_;
+  std::istringstream in(out_);
+  std::string l;
+  int chosen = 0, n = 0;
+  while (std::getline(in, l)) {
+    const json j = json::parse(l); // throws on a line that is not one JSON document
+    chosen += j.contains("chosen");
+    ++n;
+  }
+  EXPECT_EQ(chosen, 1);
+  EXPECT_GE(n, 3);
+}
+
 TEST_F(Live, SlowPlannerDropsFramesAndKeepsMemoryBounded)
 {
   const std::string seq = generatedSequence();
@@ -217,7 +264,11 @@ TEST_F(Live, BadArgumentsGiveOneLine)
   EXPECT_NE(err_.find("none: no such file"), std::string::npos) << err_;
   EXPECT_EQ(
       run(app("edgegrasp_live") + " --replay " + path("x") + " --fps 0 --headless"), 1);
-  EXPECT_NE(err_.find("--fps must be > 0"), std::string::npos) << err_;
+  EXPECT_NE(err_.find("--fps must be a number > 0"), std::string::npos) << err_;
+  EXPECT_EQ(
+      run(app("edgegrasp_live") + " --replay " + path("x") + " --fps inf --headless"),
+      1);
+  EXPECT_NE(err_.find("--fps must be a number > 0"), std::string::npos) << err_;
   EXPECT_EQ(run("env -u DISPLAY " + app("edgegrasp_live") + " --replay " + path("x")),
             1);
   EXPECT_NE(err_.find("no display available"), std::string::npos) << err_;

@@ -12,13 +12,13 @@
 #include <opencv2/highgui.hpp>
 #include <opencv2/imgproc.hpp>
 #include <pcl/io/openni2_grabber.h>
-#include <pcl/io/pcd_grabber.h>
 #include <pcl/point_types.h>
 
 #include <sys/resource.h>
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <csignal>
 #include <cstdio>
@@ -52,14 +52,16 @@ onSignal(int)
 // bounded.
 class LatestFrame {
 public:
+  /** `source`: index of the replayed file, 0 for a device. */
   void
-  push(const CloudXYZ::ConstPtr& cloud)
+  push(const CloudXYZ::ConstPtr& cloud, std::size_t source = 0)
   {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (fresh_)
         ++dropped_;
       cloud_ = cloud;
+      source_ = source;
       seq_ = captured_++;
       fresh_ = true;
     }
@@ -68,7 +70,8 @@ public:
 
   /** Waits up to `timeout` for a frame the planner has not seen; false on timeout. */
   bool
-  take(filters::OrganizedXYZ& xyz, std::size_t& seq, std::chrono::milliseconds timeout)
+  take(filters::OrganizedXYZ& xyz, std::size_t& seq, std::size_t& source,
+       std::chrono::milliseconds timeout)
   {
     CloudXYZ::ConstPtr cloud;
     {
@@ -77,6 +80,7 @@ public:
         return false;
       cloud = cloud_;
       seq = seq_;
+      source = source_;
       fresh_ = false;
     }
     filters::toOrganizedXYZ(*cloud,
@@ -107,8 +111,92 @@ private:
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   CloudXYZ::ConstPtr cloud_;
-  std::size_t captured_ = 0, dropped_ = 0, seq_ = 0;
+  std::size_t captured_ = 0, dropped_ = 0, seq_ = 0, source_ = 0;
   bool fresh_ = false;
+};
+
+// Recorded frames at a fixed rate, read by edgegrasp's own PCD reader on a thread of
+// their own. A frame that does not load is reported by name and skipped; the sequence
+// goes on and ends (or loops) as if it had not been there.
+class ReplaySource {
+public:
+  ReplaySource(std::vector<std::string> files, double fps, bool loop, LatestFrame& slot)
+  : files_(std::move(files)), period_(1.0 / fps), loop_(loop), slot_(slot)
+  {}
+  ~ReplaySource()
+  {
+    stop();
+  }
+  void
+  start()
+  {
+    thread_ = std::thread([this] { run(); });
+  }
+  void
+  stop()
+  {
+    stop_ = true;
+    if (thread_.joinable())
+      thread_.join();
+  }
+  /** Every frame was offered (no loop), or stop() was called. */
+  bool
+  done() const
+  {
+    return done_;
+  }
+  std::size_t
+  skipped() const
+  {
+    return skipped_;
+  }
+
+private:
+  void
+  run()
+  {
+    auto next = Clock::now();
+    bool any_good = false;
+    do {
+      for (std::size_t k = 0; k < files_.size() && !stop_; ++k) {
+        while (!stop_ && Clock::now() < next)
+          std::this_thread::sleep_for(std::min<Clock::duration>(
+              next - Clock::now(), std::chrono::milliseconds(20)));
+        if (stop_)
+          break;
+        next += std::chrono::duration_cast<Clock::duration>(
+            std::chrono::duration<double>(period_));
+        auto cloud = std::make_shared<CloudXYZ>();
+        try {
+          const io::Frame f = io::loadFrame(files_[k]);
+          cloud->width = static_cast<std::uint32_t>(f.xyz.width);
+          cloud->height = static_cast<std::uint32_t>(f.xyz.height);
+          cloud->is_dense = false;
+          cloud->resize(f.xyz.size());
+          for (std::size_t i = 0; i < f.xyz.size(); ++i)
+            (*cloud)[i] = pcl::PointXYZ(f.xyz.x[i], f.xyz.y[i], f.xyz.z[i]);
+        } catch (const std::exception& e) {
+          ++skipped_;
+          std::cerr << "edgegrasp_live: replay frame " << k + 1 << " of "
+                    << files_.size() << " skipped: " << e.what() << "\n";
+          continue;
+        }
+        any_good = true;
+        slot_.push(cloud, k);
+      }
+    } while (loop_ && any_good && !stop_);
+    if (loop_ && !any_good && !stop_)
+      std::cerr << "edgegrasp_live: no replay frame loads; the loop ends\n";
+    done_ = true;
+  }
+
+  std::vector<std::string> files_;
+  double period_;
+  bool loop_;
+  LatestFrame& slot_;
+  std::thread thread_;
+  std::atomic<bool> stop_{false}, done_{false};
+  std::atomic<std::size_t> skipped_{0};
 };
 
 struct Latency {
@@ -249,8 +337,9 @@ runLive(int argc, char** argv)
   std::signal(SIGTERM, onSignal);
   g_interrupted = false;
   try {
-    if (!(fps > 0.0f))
-      throw io::InputError("--fps must be > 0 (PCL's PCDGrabber cannot run at 0 fps)");
+    if (!(fps > 0.0f) || !std::isfinite(fps) || fps > 1000.0f)
+      throw io::InputError("--fps must be a number > 0 and <= 1000, got " +
+                           std::to_string(fps));
     const bool use_device = live || !dev->empty();
     if (replay.empty() && !use_device)
       throw io::InputError(
@@ -280,10 +369,9 @@ runLive(int argc, char** argv)
     }
     if (!replay.empty() && files.empty())
       throw io::InputError("--replay: no .pcd files found");
-    for (const std::string& f : files)
-      io::checkPcdFile(f); // bad frames are reported up front, by name, not mid-stream
     LatestFrame slot;
     std::unique_ptr<pcl::Grabber> grabber;
+    std::unique_ptr<ReplaySource> replayer;
     if (use_device) {
       try {
         auto g = std::make_unique<pcl::io::OpenNI2Grabber>(device);
@@ -300,16 +388,8 @@ runLive(int argc, char** argv)
         return 2;
       }
     }
-    else {
-      // XYZ only: colour is never used for planning, and frames without it stay quiet.
-      auto g = std::make_unique<pcl::PCDGrabber<pcl::PointXYZ>>(files, fps, loop);
-      std::function<void(const CloudXYZ::ConstPtr&)> cb =
-          [&slot](const CloudXYZ::ConstPtr& c) {
-            slot.push(c);
-          };
-      g->registerCallback(cb);
-      grabber = std::move(g);
-    }
+    else
+      replayer = std::make_unique<ReplaySource>(files, fps, loop, slot);
 
     std::ofstream lines_file;
     if (!lines_path.empty()) {
@@ -325,7 +405,10 @@ runLive(int argc, char** argv)
       cv::setMouseCallback(window, onMouse, &click);
     }
 
-    grabber->start();
+    if (grabber)
+      grabber->start();
+    else
+      replayer->start();
     const auto t0 = Clock::now();
     auto last_frame = t0, last_report = t0;
     std::size_t processed = 0;
@@ -354,9 +437,9 @@ runLive(int argc, char** argv)
         window_latency = Latency{};
         last_report = now;
       }
-      std::size_t seq = 0;
-      if (!slot.take(xyz, seq, std::chrono::milliseconds(50))) {
-        if (!use_device && !loop && slot.captured() >= files.size() && !slot.pending())
+      std::size_t seq = 0, source_k = 0;
+      if (!slot.take(xyz, seq, source_k, std::chrono::milliseconds(50))) {
+        if (replayer && replayer->done() && !slot.pending())
           break; // the replay is over and every frame was processed or dropped
         const double idle =
             std::chrono::duration<double>(Clock::now() - last_frame).count();
@@ -384,7 +467,7 @@ runLive(int argc, char** argv)
       ++processed;
       latency.add(result.timing);
       window_latency.add(result.timing);
-      const std::string source = files.empty() ? "device" : files[seq % files.size()];
+      const std::string source = files.empty() ? "device" : files[source_k];
       if (headless) {
         nlohmann::json line;
         line["frame"] = seq;
@@ -445,7 +528,10 @@ runLive(int argc, char** argv)
         }
       }
     }
-    grabber->stop();
+    if (grabber)
+      grabber->stop();
+    else
+      replayer->stop();
     if (!headless)
       cv::destroyAllWindows();
 
@@ -461,7 +547,17 @@ runLive(int argc, char** argv)
         {"elapsed_s", elapsed},
         {"mean_latency_ms", latency.json()},
         {"peak_rss_mb", peakRssKb() / 1024.0},
-        {"interrupted", g_interrupted.load()}};
+        {"interrupted", g_interrupted.load()},
+        {"unreadable_frames", replayer ? replayer->skipped() : 0}};
+    if (replayer && replayer->skipped() > 0 && rc == 0)
+      rc = 1; // frames were skipped: the run finished, but not with every frame
+    if (!chosen.is_null())
+      chosen["live_summary"] = summary;
+    // Without -o and --lines the JSON-lines stream is stdout: the chosen grasp goes
+    // into it as one more line, not as a pretty-printed document.
+    const bool chosen_in_stream = headless && lines_path.empty() && output.empty();
+    if (chosen_in_stream && !chosen.is_null())
+      lines << nlohmann::json({{"chosen", chosen}}).dump() << "\n";
     if (headless)
       lines << nlohmann::json({{"summary", summary}}).dump() << "\n";
     std::cerr << std::fixed << std::setprecision(2) << "[live] done: captured "
@@ -470,8 +566,7 @@ runLive(int argc, char** argv)
               << summary["processed_fps"].get<double>() << " processed fps, "
               << latency.text() << ", peak RSS " << summary["peak_rss_mb"].get<double>()
               << " MB\n";
-    if (!chosen.is_null()) {
-      chosen["live_summary"] = summary;
+    if (!chosen.is_null() && !chosen_in_stream) {
       const std::string text = io::dumpJson(chosen);
       if (output.empty())
         std::cout << text;
