@@ -31,6 +31,7 @@ add_library(edgegrasp_io
   io/scene_yaml.cpp
   io/cloud_io.cpp
   io/pcd_format.cpp
+  io/output_files.cpp
   io/edge_image.cpp
   io/profiles.cpp
   io/grasp_json.cpp

@@ -4,6 +4,7 @@
 #include <edgegrasp/io/cloud_io.h>
 #include <edgegrasp/io/config_error.h>
 #include <edgegrasp/io/edge_image.h>
+#include <edgegrasp/io/output_files.h>
 
 #include <CLI/CLI.hpp>
 
@@ -38,7 +39,11 @@ runEdges(int argc, char** argv)
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  io::installTempCleanup();
   try {
+    io::checkOutputFile(out_path, "-o");
+    if (!png_path.empty())
+      io::checkOutputFile(png_path, "--png");
     const io::Frame frame = io::loadFrame(in_path);
     std::vector<std::uint32_t> labels;
     std::string error;
@@ -48,9 +53,11 @@ runEdges(int argc, char** argv)
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
             .count();
-    io::saveWithEdgeLabels(frame, labels, out_path);
+    io::OutputSet out; // the PCD and the picture appear together or not at all
+    io::saveWithEdgeLabels(frame, labels, out_path, out);
     if (!png_path.empty())
-      io::writePng(io::renderEdgeImage(frame.xyz, labels, ticks), png_path);
+      io::writePng(io::renderEdgeImage(frame.xyz, labels, ticks), png_path, out);
+    out.commit();
     std::size_t count[5] = {0, 0, 0, 0, 0};
     for (std::uint32_t l : labels)
       for (std::uint32_t t :

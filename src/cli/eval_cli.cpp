@@ -5,6 +5,7 @@
 #include <edgegrasp/io/cloud_io.h>
 #include <edgegrasp/io/config_error.h>
 #include <edgegrasp/io/edge_image.h>
+#include <edgegrasp/io/output_files.h>
 #include <edgegrasp/io/overlay.h>
 #include <edgegrasp/io/scene_yaml.h>
 #include <edgegrasp/synth/benchmark_set.h>
@@ -214,6 +215,7 @@ runEval(int argc, char** argv)
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  io::installTempCleanup();
   try {
     const GripperProfile gripper = gripperOrDefault(gripper_path);
     const GripperProfile free = GripperProfile::unconstrained();
@@ -225,11 +227,7 @@ runEval(int argc, char** argv)
     const std::vector<std::string> files = findPcdFiles(dataset);
     if (files.empty())
       throw io::InputError(dataset + ": no .pcd files in folder");
-    std::error_code ec;
-    fs::create_directories(fs::path(out_dir) / "overlays", ec);
-    if (ec)
-      throw io::InputError(out_dir + ": cannot create report folder (" + ec.message() +
-                           ")");
+    makeOutputFolder(out_dir, "-o");
 
     std::vector<SceneRow> rows;
     std::size_t failed = 0;
@@ -295,10 +293,8 @@ runEval(int argc, char** argv)
         std::vector<bool> valid;
         for (const auto& v : s.verdicts)
           valid.push_back(v.valid);
-        fs::path png = fs::path(out_dir) / "overlays" / files[k];
-        png.replace_extension(".png");
-        fs::create_directories(png.parent_path(), ec);
-        io::writePng(io::renderOverlay(f.xyz, r, 0, &valid), png.string());
+        io::writePng(io::renderOverlay(f.xyz, r, 0, &valid),
+                     io::outputUnder(out_dir, fs::path("overlays") / files[k], ".png"));
       } catch (const std::exception& e) {
         ++failed;
         std::cerr << "\nedgegrasp_eval: skipped " << e.what() << "\n";
@@ -444,9 +440,11 @@ runEval(int argc, char** argv)
     md << "\nPictures: `overlays/` (valid grasps green, invalid red), `summary.png`.\n";
 
     const cv::Mat plot = summaryPlot(cats, stage_ms, gripper.name);
-    io::writeFileAtomic((fs::path(out_dir) / "report.json").string(), j.dump(2) + "\n");
-    io::writeFileAtomic((fs::path(out_dir) / "report.md").string(), md.str());
-    io::writePng(plot, (fs::path(out_dir) / "summary.png").string());
+    io::OutputSet report; // the three report files appear together
+    report.writeText((fs::path(out_dir) / "report.json").string(), j.dump(2) + "\n");
+    report.writeText((fs::path(out_dir) / "report.md").string(), md.str());
+    io::writePng(plot, (fs::path(out_dir) / "summary.png").string(), report);
+    report.commit();
     std::cout << "scored " << rows.size() << " scenes (" << failed
               << " skipped): objects "
               << "detected " << pct(total.detected, total.objects) << " (unconstrained "

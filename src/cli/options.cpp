@@ -30,14 +30,32 @@ findPcdFiles(const std::string& dir)
 {
   std::vector<std::string> out;
   std::error_code ec;
+  // Names are taken lexically from inside the folder, never through links (a link's
+  // target may lie anywhere), and every entry named *.pcd is listed, whatever it is:
+  // a dangling link, a FIFO or a folder gets its own error from the reader instead of
+  // being passed over in silence.
   for (fs::recursive_directory_iterator it(dir, ec), end; !ec && it != end;
        it.increment(ec))
-    if (it->is_regular_file() && it->path().extension() == ".pcd")
-      out.push_back(fs::relative(it->path(), dir).string());
+    if (it->path().extension() == ".pcd")
+      out.push_back(it->path().lexically_relative(dir).string());
   if (ec)
     throw io::InputError(dir + ": cannot list folder (" + ec.message() + ")");
   std::sort(out.begin(), out.end());
   return out;
+}
+
+void
+makeOutputFolder(const std::string& dir, const std::string& what)
+{
+  if (dir.empty())
+    throw io::InputError(what + " '': an empty output folder name");
+  std::error_code ec;
+  const fs::file_status st = fs::status(dir, ec);
+  if (fs::exists(st) && !fs::is_directory(st))
+    throw io::InputError(what + " " + dir + ": exists and is not a folder");
+  if (!fs::exists(st) && !fs::create_directories(dir, ec) && ec)
+    throw io::InputError(what + " " + dir + ": cannot create folder (" + ec.message() +
+                         ")");
 }
 
 void

@@ -5,6 +5,7 @@
 #include <edgegrasp/io/config_error.h>
 #include <edgegrasp/io/edge_image.h>
 #include <edgegrasp/io/grasp_json.h>
+#include <edgegrasp/io/output_files.h>
 #include <edgegrasp/io/overlay.h>
 
 #include <CLI/CLI.hpp>
@@ -31,13 +32,11 @@ processOne(const GraspPlanner& planner, const CameraIntrinsics* camera,
   std::string error;
   if (!planner.plan(frame.xyz, camera, r, error))
     throw io::InputError(in + ": " + error);
-  const std::string text = io::dumpJson(io::planToJson(r, planner.gripper(), in, top));
-  cv::Mat overlay;
+  io::OutputSet out; // the JSON and the picture appear together or not at all
+  out.writeText(out_json, io::dumpJson(io::planToJson(r, planner.gripper(), in, top)));
   if (!out_png.empty())
-    overlay = io::renderOverlay(frame.xyz, r, top);
-  io::writeFileAtomic(out_json, text);
-  if (!out_png.empty())
-    io::writePng(overlay, out_png);
+    io::writePng(io::renderOverlay(frame.xyz, r, top), out_png, out);
+  out.commit();
   return r.grasps.size();
 }
 
@@ -75,6 +74,7 @@ runPcd(int argc, char** argv)
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  io::installTempCleanup();
   try {
     const GripperProfile gripper = gripperOrDefault(gripper_path);
     const auto camera = cameraOrNone(camera_path);
@@ -91,6 +91,9 @@ runPcd(int argc, char** argv)
     const GraspPlanner planner(params, gripper);
     std::error_code ec;
     if (!fs::is_directory(input, ec)) {
+      io::checkOutputFile(output, "-o");
+      if (!overlay.empty())
+        io::checkOutputFile(overlay, "--overlay");
       const std::size_t n =
           processOne(planner, camera.get(), input, output, overlay, top);
       std::cout << "wrote " << output << " (" << n << " grasps)";
@@ -102,22 +105,19 @@ runPcd(int argc, char** argv)
     const std::vector<std::string> files = findPcdFiles(input);
     if (files.empty())
       throw io::InputError(input + ": no .pcd files in folder");
+    makeOutputFolder(output, "-o");
+    if (!overlay.empty())
+      makeOutputFolder(overlay, "--overlay");
     std::size_t failed = 0, grasps = 0;
     for (std::size_t k = 0; k < files.size(); ++k) {
       progress(k, files.size(), files[k]);
       const fs::path rel(files[k]);
-      fs::path json = fs::path(output) / rel;
-      json.replace_extension(".json");
-      fs::path png;
-      if (!overlay.empty()) {
-        png = fs::path(overlay) / rel;
-        png.replace_extension(".png");
-        fs::create_directories(png.parent_path(), ec);
-      }
-      fs::create_directories(json.parent_path(), ec);
       try {
+        const std::string json = io::outputUnder(output, rel, ".json");
+        const std::string png =
+            overlay.empty() ? std::string() : io::outputUnder(overlay, rel, ".png");
         grasps += processOne(planner, camera.get(), (fs::path(input) / rel).string(),
-                             json.string(), png.string(), top);
+                             json, png, top);
       } catch (const std::exception& e) {
         ++failed;
         std::cerr << "\nedgegrasp_pcd: skipped " << e.what() << "\n";

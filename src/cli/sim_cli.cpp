@@ -1,6 +1,7 @@
 #include <edgegrasp/cli/cli.h>
 #include <edgegrasp/cli/options.h>
 #include <edgegrasp/io/config_error.h>
+#include <edgegrasp/io/output_files.h>
 #include <edgegrasp/io/scene_yaml.h>
 #include <edgegrasp/sim/report.h>
 
@@ -139,6 +140,7 @@ runSim(int argc, char** argv)
   app.add_flag("--frames", frames,
                "also write the pictured frames as labelled PCDs to DIR/frames (for "
                "edgegrasp_eval)");
+  io::installTempCleanup();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,8 +1,10 @@
 #include <edgegrasp/cli/cli.h>
+#include <edgegrasp/cli/options.h>
 #include <edgegrasp/filters/edge_label.h>
 #include <edgegrasp/io/cloud_io.h>
 #include <edgegrasp/io/config_error.h>
 #include <edgegrasp/io/edge_image.h>
+#include <edgegrasp/io/output_files.h>
 #include <edgegrasp/io/scene_yaml.h>
 #include <edgegrasp/synth/benchmark_set.h>
 #include <edgegrasp/synth/scene.h>
@@ -41,10 +43,10 @@ runSynth(int argc, char** argv)
     return app.exit(e);
   }
   namespace fs = std::filesystem;
+  io::installTempCleanup();
   try {
     if (!set_dir.empty()) {
-      std::error_code ec;
-      fs::create_directories(set_dir, ec);
+      makeOutputFolder(set_dir, "--write-benchmark-set");
       const auto set = synth::benchmarkSet();
       for (const auto& ns : set)
         io::saveScene(ns.scene, (fs::path(set_dir) / (ns.name + ".yaml")).string(),
@@ -60,9 +62,12 @@ runSynth(int argc, char** argv)
     const bool many = scenes.size() > 1 || fs::is_directory(out_path);
     if (many && !gt_path.empty())
       throw io::InputError("--gt-edges needs a single scene");
-    if (many) {
-      std::error_code ec;
-      fs::create_directories(out_path, ec);
+    if (many)
+      makeOutputFolder(out_path, "-o");
+    else {
+      io::checkOutputFile(out_path, "-o");
+      if (!gt_path.empty())
+        io::checkOutputFile(gt_path, "--gt-edges");
     }
     for (const std::string& scene_path : scenes) {
       synth::Scene scene = io::loadScene(scene_path);
@@ -75,12 +80,14 @@ runSynth(int argc, char** argv)
       const std::string stem = fs::path(scene_path).stem().string();
       const std::string pcd =
           many ? (fs::path(out_path) / (stem + ".pcd")).string() : out_path;
-      io::saveOrganized(r.xyz, &r.labels, pcd);
+      io::OutputSet out; // the cloud and its ground truth appear together
+      io::saveOrganized(r.xyz, &r.labels, pcd, out);
+      if (!gt_path.empty())
+        io::writePng(io::renderEdgeImage(r.xyz, r.gt_edges, true), gt_path, out);
+      out.commit();
       if (many)
         io::saveScene(scene, (fs::path(out_path) / (stem + ".yaml")).string(),
                       "ground truth of " + stem + ".pcd");
-      if (!gt_path.empty())
-        io::writePng(io::renderEdgeImage(r.xyz, r.gt_edges, true), gt_path);
       std::cout << "wrote " << pcd << " (" << r.xyz.width << " x " << r.xyz.height
                 << ", " << scene.objects.size() << " objects)\n";
     }

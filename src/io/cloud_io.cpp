@@ -1,12 +1,12 @@
 #include <edgegrasp/filters/edge_params.h>
 #include <edgegrasp/io/cloud_io.h>
 #include <edgegrasp/io/config_error.h>
+#include <edgegrasp/io/output_files.h>
 #include <edgegrasp/io/pcd_format.h>
 
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/common/io.h>
 #include <pcl/conversions.h>
-#include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 
 #include <unistd.h>
@@ -39,43 +39,12 @@ fieldIndex(const pcl::PCLPointCloud2& c, const std::string& name)
 
 } // namespace
 
-std::string
-tempPathFor(const std::string& path)
-{
-  const fs::path p(path);
-  const std::string name = "." + p.stem().string() + ".tmp" +
-                           std::to_string(::getpid()) + p.extension().string();
-  return (p.parent_path() / name).string();
-}
-
-void
-commitTemp(const std::string& tmp, const std::string& path)
-{
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw InputError(path + ": cannot write file (" + ec.message() + ")");
-  }
-}
-
 void
 writeFileAtomic(const std::string& path, const std::string& content)
 {
-  const std::string tmp = tempPathFor(path);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out)
-      throw InputError(path + ": cannot write file (folder missing or not writable)");
-    out << content;
-    out.flush();
-    if (!out) {
-      out.close();
-      std::remove(tmp.c_str());
-      throw InputError(path + ": write failed (disk full?)");
-    }
-  }
-  commitTemp(tmp, path);
+  OutputSet set;
+  set.writeText(path, content);
+  set.commit();
 }
 
 namespace {
@@ -203,28 +172,55 @@ loadFrame(const std::string& path)
 }
 
 namespace {
-void
-savePcdAtomic(const pcl::PCLPointCloud2& cloud, const std::string& path)
+
+char
+pcdType(std::uint8_t datatype, int& size)
 {
-  const std::string tmp = tempPathFor(path);
-  pcl::PCDWriter writer;
-  int rc = -1;
-  try {
-    rc = writer.writeBinary(tmp, cloud);
-  } catch (const std::exception& e) {
-    rc = -1;
+  using T = pcl::PCLPointField;
+  switch (datatype) {
+  case T::INT8: size = 1; return 'I';
+  case T::UINT8: size = 1; return 'U';
+  case T::INT16: size = 2; return 'I';
+  case T::UINT16: size = 2; return 'U';
+  case T::INT32: size = 4; return 'I';
+  case T::UINT32: size = 4; return 'U';
+  case T::INT64: size = 8; return 'I';
+  case T::UINT64: size = 8; return 'U';
+  case T::FLOAT64: size = 8; return 'F';
+  default: size = 4; return 'F';
   }
-  if (rc < 0) {
-    std::remove(tmp.c_str());
-    throw InputError(path + ": cannot write PCD file (folder missing or not writable)");
-  }
-  commitTemp(tmp, path);
 }
+
+// A packed cloud as binary PCD v0.7, in memory.
+std::string
+binaryPcd(const pcl::PCLPointCloud2& c)
+{
+  std::ostringstream h;
+  h << "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS";
+  for (const auto& f : c.fields)
+    h << " " << f.name;
+  std::ostringstream size, type, count;
+  for (const auto& f : c.fields) {
+    int bytes = 4;
+    const char t = pcdType(f.datatype, bytes);
+    size << " " << bytes;
+    type << " " << t;
+    count << " " << f.count;
+  }
+  h << "\nSIZE" << size.str() << "\nTYPE" << type.str() << "\nCOUNT" << count.str()
+    << "\nWIDTH " << c.width << "\nHEIGHT " << c.height
+    << "\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS "
+    << static_cast<std::size_t>(c.width) * c.height << "\nDATA binary\n";
+  std::string out = h.str();
+  out.append(reinterpret_cast<const char*>(c.data.data()), c.data.size());
+  return out;
+}
+
 } // namespace
 
 void
 saveWithEdgeLabels(const Frame& frame, const std::vector<std::uint32_t>& edge_labels,
-                   const std::string& path)
+                   const std::string& path, OutputSet& set)
 {
   if (!frame.blob || edge_labels.size() != frame.xyz.size())
     throw InputError(path + ": internal error: edge labels do not match the frame");
@@ -254,12 +250,13 @@ saveWithEdgeLabels(const Frame& frame, const std::vector<std::uint32_t>& edge_la
     std::memcpy(dst, &in.data[row * in.row_step + col * in.point_step], in.point_step);
     std::memcpy(dst + in.point_step, &edge_labels[i], 4);
   }
-  savePcdAtomic(out, path);
+  set.writeText(path, binaryPcd(out));
 }
 
 void
 saveOrganized(const filters::OrganizedXYZ& xyz,
-              const std::vector<std::uint32_t>* labels, const std::string& path)
+              const std::vector<std::uint32_t>* labels, const std::string& path,
+              OutputSet& set)
 {
   // Written field by field so that no padding fields ("_") reach the file.
   pcl::PCLPointCloud2 out;
@@ -287,7 +284,25 @@ saveOrganized(const filters::OrganizedXYZ& xyz,
     if (labels)
       std::memcpy(dst + 12, &(*labels)[i], 4);
   }
-  savePcdAtomic(out, path);
+  set.writeText(path, binaryPcd(out));
+}
+
+void
+saveWithEdgeLabels(const Frame& frame, const std::vector<std::uint32_t>& edge_labels,
+                   const std::string& path)
+{
+  OutputSet set;
+  saveWithEdgeLabels(frame, edge_labels, path, set);
+  set.commit();
+}
+
+void
+saveOrganized(const filters::OrganizedXYZ& xyz,
+              const std::vector<std::uint32_t>* labels, const std::string& path)
+{
+  OutputSet set;
+  saveOrganized(xyz, labels, path, set);
+  set.commit();
 }
 
 } // namespace io

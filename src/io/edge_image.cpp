@@ -2,6 +2,7 @@
 #include <edgegrasp/io/cloud_io.h>
 #include <edgegrasp/io/config_error.h>
 #include <edgegrasp/io/edge_image.h>
+#include <edgegrasp/io/output_files.h>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -9,11 +10,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 namespace edgegrasp {
 namespace io {
 
 using namespace edgegrasp::filters;
+namespace fs = std::filesystem;
 
 cv::Mat
 renderEdgeImage(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
@@ -66,22 +69,29 @@ renderEdgeImage(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& label
 }
 
 void
-writePng(const cv::Mat& image, const std::string& path)
+writePng(const cv::Mat& image, const std::string& path, OutputSet& set)
 {
-  const std::string tmp = tempPathFor(path);
+  const std::string tmp = set.reserve(path);
   bool ok = false;
   try {
     ok = cv::imwrite(tmp, image);
   } catch (const cv::Exception&) {
     ok = false;
   }
-  if (!ok) {
-    std::remove(tmp.c_str());
-    throw InputError(path +
-                     ": cannot write PNG (folder missing or not writable, or the "
-                     "name does not end in .png)");
-  }
-  commitTemp(tmp, path);
+  if (!ok)
+    throw InputError(path + ": cannot write PNG (" +
+                     (fs::path(path).extension() != ".png"
+                          ? std::string("the name does not end in .png")
+                          : "encoder failed or disk full") +
+                     ")");
+}
+
+void
+writePng(const cv::Mat& image, const std::string& path)
+{
+  OutputSet set;
+  writePng(image, path, set);
+  set.commit();
 }
 
 } // namespace io

@@ -2,6 +2,7 @@
 #include <edgegrasp/io/cloud_io.h>
 #include <edgegrasp/io/config_error.h>
 #include <edgegrasp/io/edge_image.h>
+#include <edgegrasp/io/output_files.h>
 #include <edgegrasp/sim/report.h>
 
 #include <opencv2/imgproc.hpp>
@@ -502,9 +503,11 @@ writeReport(const ExperimentResult& r, const ExperimentOptions& opt,
      << " s), " << fixed(tm.at("simulated_s").get<double>(), 0) << " s simulated.\n";
 
   const cv::Mat picture = scorePicture(t);
-  io::writeFileAtomic((fs::path(dir) / "trials.jsonl").string(), lines.str());
-  io::writeFileAtomic((fs::path(dir) / "summary.json").string(), sum.dump(2) + "\n");
-  io::writeFileAtomic((fs::path(dir) / "report.md").string(), md.str());
+  io::OutputSet out; // the three files appear together
+  out.writeText((fs::path(dir) / "trials.jsonl").string(), lines.str());
+  out.writeText((fs::path(dir) / "summary.json").string(), sum.dump(2) + "\n");
+  out.writeText((fs::path(dir) / "report.md").string(), md.str());
+  out.commit();
   io::writePng(picture, (fs::path(dir) / "success_vs_score.png").string());
   return sum;
 }

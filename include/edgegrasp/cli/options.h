@@ -25,11 +25,17 @@ gripperOrDefault(const std::string& path);
 std::unique_ptr<CameraIntrinsics>
 cameraOrNone(const std::string& path);
 
-/** Every .pcd below `dir`, sorted, as paths relative to it. */
+/** Every entry named *.pcd below `dir` (files, links, and anything else so named: the
+ * reader names what is wrong with it), sorted, as lexical paths relative to `dir`. */
 std::vector<std::string>
 findPcdFiles(const std::string& dir);
 
 /** "\r[=====>    ] k/n name" on stderr; a newline at the end. */
+/** Create the output folder `dir` when missing; InputError naming the option `what`
+ * when the name is empty or something other than a folder is there. */
+void
+makeOutputFolder(const std::string& dir, const std::string& what);
+
 void
 progress(std::size_t done, std::size_t total, const std::string& name);
 

@@ -21,6 +21,8 @@ struct PCLPointCloud2;
 namespace edgegrasp {
 namespace io {
 
+class OutputSet;
+
 /** One organized frame as read from disk. */
 struct Frame {
   std::string path;
@@ -57,26 +59,26 @@ checkPcdFile(const std::string& path);
 void
 saveWithEdgeLabels(const Frame& frame, const std::vector<std::uint32_t>& edge_labels,
                    const std::string& path);
+/** The same, as one file of `set` (placed when the set is committed). */
+void
+saveWithEdgeLabels(const Frame& frame, const std::vector<std::uint32_t>& edge_labels,
+                   const std::string& path, OutputSet& set);
 
 /** Write an organized XYZ cloud (optionally with an mOSD `label` field) as binary PCD.
  */
 void
 saveOrganized(const filters::OrganizedXYZ& xyz,
               const std::vector<std::uint32_t>* labels, const std::string& path);
+/** The same, as one file of `set`. */
+void
+saveOrganized(const filters::OrganizedXYZ& xyz,
+              const std::vector<std::uint32_t>* labels, const std::string& path,
+              OutputSet& set);
 
-/** Write text to `path` atomically. Throws InputError when the folder is not writable.
- */
+/** Write text to `path` atomically (io/output_files.h: special files and links are
+ * refused, errors carry the system's reason). */
 void
 writeFileAtomic(const std::string& path, const std::string& content);
-
-/** Temp path in the same folder as `path`, keeping its extension (codecs look at it).
- */
-std::string
-tempPathFor(const std::string& path);
-
-/** rename(tmp, path), removing tmp and throwing InputError on failure. */
-void
-commitTemp(const std::string& tmp, const std::string& path);
 
 } // namespace io
 } // namespace edgegrasp

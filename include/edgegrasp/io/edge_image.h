@@ -19,6 +19,8 @@
 namespace edgegrasp {
 namespace io {
 
+class OutputSet;
+
 /** BGR picture of the labels over the depth image. */
 cv::Mat
 renderEdgeImage(const filters::OrganizedXYZ& xyz,
@@ -27,6 +29,9 @@ renderEdgeImage(const filters::OrganizedXYZ& xyz,
 /** Write a PNG atomically; throws InputError naming the file on failure. */
 void
 writePng(const cv::Mat& image, const std::string& path);
+/** The same, as one file of `set` (placed when the set is committed). */
+void
+writePng(const cv::Mat& image, const std::string& path, OutputSet& set);
 
 } // namespace io
 } // namespace edgegrasp

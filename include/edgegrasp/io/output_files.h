@@ -1,0 +1,75 @@
+/**
+ * \file output_files.h
+ * \brief Where outputs may go, and writing them so that a failed or interrupted run
+ * leaves none of them: each file is written to a hidden temp beside its final name and
+ * renamed only when every file of the set was written. Temps are removed when the set
+ * is dropped, and on SIGINT/SIGTERM once installTempCleanup() is in place.
+ */
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace edgegrasp {
+namespace io {
+
+/**
+ * Refuse `path` as an output file unless nothing or a regular file is there and its
+ * folder exists: an empty name, a directory, a device, FIFO, socket or symbolic link
+ * (rename would replace the link, not write through it) each get their own message.
+ * `what` names the option in the message ("-o", "--overlay"); may be empty.
+ */
+void
+checkOutputFile(const std::string& path, const std::string& what = "");
+
+/**
+ * `root`/`rel` with the extension `ext` (".json"): `rel` must be relative and free of
+ * `..`; no folder between `root` and the file may be a symbolic link (so the file is
+ * inside `root` whatever the input folder's links are). Creates the folders. Throws
+ * InputError naming the path.
+ */
+std::string
+outputUnder(const std::string& root, const std::filesystem::path& rel,
+            const std::string& ext);
+
+/** Output files written together: none of them appears unless all of them were
+ * written. */
+class OutputSet {
+public:
+  OutputSet() = default;
+  OutputSet(const OutputSet&) = delete;
+  OutputSet&
+  operator=(const OutputSet&) = delete;
+  /** Removes every temp that was not committed. */
+  ~OutputSet();
+
+  /** A temp path beside `path` (same extension: image codecs look at it) for the
+   * caller to write; checks `path` with checkOutputFile first. */
+  std::string
+  reserve(const std::string& path);
+
+  /** Write `content` to the temp of `path`. Throws InputError with the system's reason
+   * (disk full, permission denied). */
+  void
+  writeText(const std::string& path, const std::string& content);
+
+  /** Rename every temp onto its final name. When one rename fails, the files this set
+   * already placed are removed again and InputError is thrown. */
+  void
+  commit();
+
+private:
+  std::vector<std::pair<std::string, std::string>> files_; ///< (temp, final)
+  bool committed_ = false;
+};
+
+/** Install SIGINT/SIGTERM handlers that remove every temp file still registered and
+ * then end the process by the same signal. For the batch programs; the live program
+ * handles the signals itself and finishes its last write. */
+void
+installTempCleanup();
+
+} // namespace io
+} // namespace edgegrasp

@@ -1,0 +1,227 @@
+// Hostile input and output paths, run through the programs as a user (or an attacker)
+// would: outputs never leave -o, never replace special files or links, a failed run
+// leaves none of its outputs, and every error is one line with the real reason.
+#include "process_fixture.h"
+#include "test_util.h"
+
+#include <gtest/gtest.h>
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using edgegrasp::test::app;
+using edgegrasp::test::slurp;
+
+class HostileIo : public edgegrasp::test::ProcessTest {
+protected:
+  // A small generated scene, made once per test.
+  std::string
+  sample(const std::string& name = "box_top")
+  {
+    const std::string pcd = path(name + ".pcd");
+    if (!fs::exists(pcd)) {
+      EXPECT_EQ(run(app("edgegrasp_synth") + " " + edgegrasp::test::sourceDir() +
+                    "/samples/scenes/" + name + ".yaml -o " + pcd),
+                0)
+          << err_;
+    }
+    return pcd;
+  }
+  void
+  expectOneLineError(const std::string& needle)
+  {
+    EXPECT_EQ(std::count(err_.begin(), err_.end(), '\n'), 1) << err_;
+    EXPECT_NE(err_.find(needle), std::string::npos) << err_;
+  }
+  // Every path below the test folder, with its kind and size, links not followed.
+  std::map<std::string, std::string>
+  snapshot()
+  {
+    std::map<std::string, std::string> out;
+    for (const auto& e : fs::recursive_directory_iterator(dir_)) {
+      const std::string p = e.path().lexically_relative(dir_).string();
+      if (p == "stdout.txt" || p == "stderr.txt")
+        continue;
+      const fs::file_status s = e.symlink_status();
+      out[p] = fs::is_symlink(s) ? "link " + fs::read_symlink(e.path()).string()
+               : fs::is_regular_file(s)
+                   ? "file " + std::to_string(fs::file_size(e.path()))
+                   : "other";
+    }
+    return out;
+  }
+  // Hidden temp files (".<name>.tmp<pid>_<n>.<ext>") anywhere below the test folder.
+  std::vector<std::string>
+  leftoverTemps()
+  {
+    std::vector<std::string> out;
+    for (const auto& e : fs::recursive_directory_iterator(dir_)) {
+      const std::string n = e.path().filename().string();
+      if (n.size() > 1 && n[0] == '.' && n.find(".tmp") != std::string::npos)
+        out.push_back(e.path().string());
+    }
+    return out;
+  }
+};
+
+} // namespace
+
+// Row 5: /dev/full, a FIFO and a symlink as -o are refused and stay what they were.
+TEST_F(HostileIo, SpecialFilesAndLinksAsOutputAreRefusedAndKept)
+{
+  const std::string pcd = sample();
+  struct stat before {};
+  ASSERT_EQ(::stat("/dev/full", &before), 0);
+  EXPECT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o /dev/full"), 1);
+  expectOneLineError("-o /dev/full: is a device, FIFO or socket");
+  struct stat after {};
+  ASSERT_EQ(::stat("/dev/full", &after), 0);
+  EXPECT_TRUE(S_ISCHR(after.st_mode));
+
+  ASSERT_EQ(::mkfifo(path("fifo.json").c_str(), 0600), 0);
+  EXPECT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("fifo.json")), 1);
+  expectOneLineError("is a device, FIFO or socket");
+  EXPECT_TRUE(fs::is_fifo(path("fifo.json")));
+
+  std::ofstream(path("target.json")) << "keep me\n";
+  fs::create_symlink(path("target.json"), path("link.json"));
+  EXPECT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("link.json")), 1);
+  expectOneLineError("is a symbolic link; refusing to replace it");
+  EXPECT_TRUE(fs::is_symlink(path("link.json")));
+  EXPECT_EQ(slurp(path("target.json")), "keep me\n");
+
+  // The same guard covers the other programs' outputs.
+  EXPECT_EQ(run(app("edgegrasp_edges") + " " + pcd + " -o " + path("link.json")), 1);
+  expectOneLineError("is a symbolic link");
+  EXPECT_EQ(run(app("edgegrasp_synth") + " " + edgegrasp::test::sourceDir() +
+                "/samples/scenes/box_top.yaml -o " + path("fifo.json")),
+            1);
+  expectOneLineError("is a device, FIFO or socket");
+  EXPECT_EQ(slurp(path("target.json")), "keep me\n");
+}
+
+// Row 9: a directory or an empty name as -o; the message carries the real reason.
+TEST_F(HostileIo, DirectoryOrEmptyOutputNameIsNamed)
+{
+  const std::string pcd = sample();
+  fs::create_directory(path("d"));
+  EXPECT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("d")), 1);
+  expectOneLineError("-o " + path("d") + ": is a directory");
+  EXPECT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o ''"), 1);
+  expectOneLineError("-o '': an empty output name");
+  EXPECT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("nowhere/x.json")), 1);
+  expectOneLineError("folder " + path("nowhere") + " does not exist (No such file");
+  EXPECT_EQ(err_.find("Success"), std::string::npos) << err_;
+}
+
+// Row 8: an output that cannot be written means no output at all.
+TEST_F(HostileIo, OneUnwritableOutputMeansNoOutputAtAll)
+{
+  const std::string pcd = sample();
+  EXPECT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("g.json") +
+                " --overlay " + path("missing/g.png")),
+            1);
+  expectOneLineError("--overlay " + path("missing/g.png"));
+  EXPECT_FALSE(fs::exists(path("g.json")));
+  EXPECT_EQ(run(app("edgegrasp_edges") + " " + pcd + " -o " + path("e.pcd") +
+                " --png " + path("missing/e.png")),
+            1);
+  expectOneLineError("--png " + path("missing/e.png"));
+  EXPECT_FALSE(fs::exists(path("e.pcd")));
+  // A picture name the encoder refuses: found only while writing, and the JSON written
+  // beside it is removed again.
+  EXPECT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("g.json") +
+                " --overlay " + path("g.notapicture")),
+            1);
+  expectOneLineError("the name does not end in .png");
+  EXPECT_FALSE(fs::exists(path("g.json")));
+  EXPECT_TRUE(leftoverTemps().empty());
+}
+
+// Row 6 and the goal: links and odd names in the input folder, links planted in the
+// output folder; nothing is written outside -o and every link gets its own output.
+TEST_F(HostileIo, BatchOutputsNeverLeaveTheOutputFolder)
+{
+  const std::string pcd = sample();
+  fs::create_directories(path("elsewhere/deep"));
+  fs::copy_file(pcd, path("elsewhere/deep/real.pcd"));
+  fs::create_directories(path("in/sub"));
+  fs::create_symlink("../elsewhere/deep/real.pcd", path("in/a.pcd"));
+  fs::create_symlink("../elsewhere/deep/real.pcd", path("in/b.pcd"));
+  fs::create_symlink("../../elsewhere/deep/real.pcd", path("in/sub/c.pcd"));
+  fs::copy_file(pcd, path("in/..odd...pcd"));
+  fs::create_directories(path("out"));
+  fs::create_directories(path("trap"));
+  fs::create_symlink(path("trap"), path("out/sub")); // a planted link in -o
+  const auto before = snapshot();
+  EXPECT_EQ(run(app("edgegrasp_pcd") + " " + path("in") + " -o " + path("out") +
+                " --overlay " + path("pics")),
+            1);
+  EXPECT_TRUE(fs::exists(path("out/a.json")));
+  EXPECT_TRUE(fs::exists(path("out/b.json"))); // two links, two outputs
+  EXPECT_TRUE(fs::exists(path("out/..odd...json")));
+  EXPECT_TRUE(fs::is_empty(path("trap")));
+  EXPECT_NE(err_.find("out/sub: a symbolic link inside the output folder"),
+            std::string::npos)
+      << err_;
+  const auto after = snapshot();
+  for (const auto& [p, kind] : after) {
+    const bool inside = p.rfind("out/", 0) == 0 || p.rfind("pics/", 0) == 0 ||
+                        p == "out" || p == "pics";
+    if (!inside) {
+      ASSERT_TRUE(before.count(p)) << p << " was written outside -o and --overlay";
+      EXPECT_EQ(before.at(p), kind) << p << " changed";
+    }
+  }
+  EXPECT_TRUE(leftoverTemps().empty());
+}
+
+// Row 18: entries named *.pcd that are not files are reported, not passed over.
+TEST_F(HostileIo, BatchReportsDanglingLinksFifosAndFoldersNamedPcd)
+{
+  const std::string pcd = sample();
+  fs::create_directories(path("in/x.pcd"));
+  fs::copy_file(pcd, path("in/good.pcd"));
+  fs::create_symlink(path("gone.pcd"), path("in/dangling.pcd"));
+  ASSERT_EQ(::mkfifo(path("in/fifo.pcd").c_str(), 0600), 0);
+  EXPECT_EQ(run("timeout 60 " + app("edgegrasp_pcd") + " " + path("in") + " -o " +
+                path("out")),
+            1);
+  EXPECT_NE(err_.find("dangling.pcd: dangling symbolic link"), std::string::npos)
+      << err_;
+  EXPECT_NE(err_.find("fifo.pcd: not a regular file"), std::string::npos) << err_;
+  EXPECT_NE(err_.find("x.pcd: is a directory"), std::string::npos) << err_;
+  EXPECT_NE(out_.find("processed 1/4 files, 3 failed"), std::string::npos) << out_;
+  EXPECT_TRUE(fs::exists(path("out/good.json")));
+}
+
+// Row 7: SIGTERM at any moment of a batch run with pictures leaves no temp files.
+TEST_F(HostileIo, TerminatedBatchLeavesNoTempFiles)
+{
+  const std::string pcd = sample("table_mixed");
+  fs::create_directories(path("in"));
+  for (int k = 0; k < 12; ++k)
+    fs::copy_file(pcd, path("in/f" + std::to_string(k) + ".pcd"));
+  // The hook holds each file's written temps 400 ms before placing them: most kills
+  // land while temps are on disk.
+  for (const char* delay : {"0.3", "0.6", "0.9", "1.4", "1.9"}) {
+    run(std::string("EDGEGRASP_TEST_HOLD_TEMPS_MS=400 timeout -s TERM ") + delay + " " +
+        app("edgegrasp_pcd") + " " + path("in") + " -o " + path("out") + " --overlay " +
+        path("pics"));
+    EXPECT_TRUE(leftoverTemps().empty()) << "after SIGTERM at " << delay << " s";
+  }
+  // Every JSON that exists is whole (placed by rename).
+  for (const auto& e : fs::directory_iterator(path("out")))
+    EXPECT_NE(slurp(e.path().string()).find("\"schema\""), std::string::npos)
+        << e.path();
+}
