@@ -199,7 +199,7 @@ TEST_F(Cli, BadProfileFailsNamingFileAndKey)
   EXPECT_NE(run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("o.json") +
                 " --gripper " + path("g.yaml")),
             0);
-  expectOneLineError("g.yaml: key 'finger_colour': unknown key");
+  expectOneLineError("g.yaml: line 3, key 'finger_colour': unknown key");
   EXPECT_FALSE(fs::exists(path("o.json")));
   std::ofstream(path("c.yaml")) << "name: c\npreset: kinect_one\n";
   EXPECT_NE(run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("o.json") +

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <random>
 
 using namespace edgegrasp;
 
@@ -269,6 +270,51 @@ TEST(PlannerInputs, RejectsCameraProfileOfAnotherSize)
   std::string error;
   EXPECT_FALSE(GraspPlanner(PlannerParams{}, GripperProfile{}).plan(xyz, &k, r, error));
   EXPECT_NE(error.find("640 x 480"), std::string::npos) << error;
+}
+
+// Hostile-input row 16: the camera block says where the intrinsics came from, and an
+// estimate or a profile that does not fit the cloud is refused.
+TEST(PlannerInputs, CameraSourceIsHonest)
+{
+  const GraspPlanner planner(PlannerParams{}, GripperProfile{});
+  PlanResult r;
+  std::string error;
+  filters::OrganizedXYZ few;
+  few.resize(64, 48);
+  for (int i = 0; i < 10; ++i) {
+    few.x[i * 7] = 0.01f * i;
+    few.y[i * 7] = 0.0f;
+    few.z[i * 7] = 1.0f;
+  }
+  ASSERT_TRUE(planner.plan(few, nullptr, r, error)) << error;
+  EXPECT_EQ(r.camera_source, "default");
+  EXPECT_TRUE(std::isnan(r.camera_rms_px));
+  EXPECT_TRUE(r.grasps.empty());
+
+  filters::OrganizedXYZ noise;
+  noise.resize(64, 48);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> uni(-1.0f, 1.0f);
+  for (std::size_t i = 0; i < noise.size(); ++i) {
+    noise.x[i] = uni(rng);
+    noise.y[i] = uni(rng);
+    noise.z[i] = 1.5f + uni(rng);
+  }
+  EXPECT_FALSE(planner.plan(noise, nullptr, r, error));
+  EXPECT_NE(error.find("do not follow one pinhole camera"), std::string::npos) << error;
+
+  synth::Scene s = test::boxScene(true);
+  synth::Rendering ren;
+  ASSERT_TRUE(synth::render(s, ren, error)) << error;
+  CameraIntrinsics k = CameraIntrinsics::kinectV1();
+  ASSERT_TRUE(planner.plan(ren.xyz, &k, r, error)) << error;
+  EXPECT_EQ(r.camera_source, "profile");
+  k.fx = k.fy = 600.0; // another lens
+  EXPECT_FALSE(planner.plan(ren.xyz, &k, r, error));
+  EXPECT_NE(error.find("camera profile does not describe this cloud"),
+            std::string::npos)
+      << error;
+  EXPECT_NE(error.find("fx 525"), std::string::npos) << error;
 }
 
 TEST(PlannerInputs, RejectsBadGripperAndParameters)

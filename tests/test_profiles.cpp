@@ -10,6 +10,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <random>
+#include <sstream>
 
 using namespace edgegrasp;
 namespace fs = std::filesystem;
@@ -152,7 +155,7 @@ TEST_F(Profiles, MissingNameAndBrokenYamlAreErrors)
   const std::string b = write("g6.yaml", "name: [unclosed\n");
   expectError([&] { io::loadGripperProfile(b); }, b, "line", "invalid YAML");
   expectError([&] { io::loadGripperProfile("/nonexistent/g.yaml"); },
-              "/nonexistent/g.yaml", "", "cannot open");
+              "/nonexistent/g.yaml", "", "no such file");
 }
 
 TEST_F(Profiles, InconsistentGripperIsAnError)
@@ -184,4 +187,83 @@ TEST_F(Profiles, SceneErrorsNameTheObjectKey)
                        "objects:\n  - {type: cone, center: [0, 0, 0.05]}\n");
   expectError([&] { io::loadScene(g); }, g, "objects[0].type",
               "box, cylinder or sphere");
+}
+
+// Hostile-input rows 10, 11 and 17: every YAML problem is an InputError naming the file
+// and the line or key.
+TEST_F(Profiles, NonScalarKeysSecondDocumentsAndFoldersAreNamed)
+{
+  expectError([&] { io::loadGripperProfile(write("k.yaml", "name: g\n[a, b]: 1\n")); },
+              "k.yaml", "line 2", "a key that is a sequence; keys are plain names");
+  expectError([&] { io::loadGripperProfile(write("k2.yaml", "name: g\n{a: 1}: 1\n")); },
+              "k2.yaml", "line 2", "a key that is a mapping");
+  expectError(
+      [&] {
+        io::loadCameraProfile(
+            write("d.yaml", "name: c\npreset: kinect_v1\n---\nname: x\n"));
+      },
+      "d.yaml", "line 3", "a second YAML document");
+  const fs::path dir =
+      fs::temp_directory_path() /
+      ("edgegrasp_profiles_dir_" + std::to_string(::getpid()) + ".yaml");
+  fs::create_directories(dir);
+  expectError([&] { io::loadGripperProfile(dir.string()); }, dir.string(), "",
+              "is a directory");
+  fs::remove(dir);
+  expectError(
+      [&] {
+        io::loadCameraProfile(
+            write("pf.yaml", "name: c\npreset: kinect_v1\nfx: 500\n"));
+      },
+      "pf.yaml", "key 'preset'", "and key 'fx' conflict");
+  expectError([&] { io::parseScene("s.yaml", "camera: {preset: kinect_v1, cx: 3}\n"); },
+              "s.yaml", "key 'camera.preset'", "and key 'cx' conflict");
+  // Line numbers reach nested keys too.
+  expectError(
+      [&] { io::parseGripperProfile("g.yaml", "name: g\n\nmax_opening_m: x\n"); },
+      "g.yaml", "line 3, key 'max_opening_m'", "expected a number");
+}
+
+// Row 16: camera profiles are range-checked.
+TEST_F(Profiles, ImplausibleCameraProfilesAreRefused)
+{
+  const std::string base = "name: c\nwidth: 640\nheight: 480\nfy: 525\ncy: 239.5\n";
+  expectError([&] { io::parseCameraProfile("c.yaml", base + "fx: 525\ncx: 5000\n"); },
+              "c.yaml", "", "principal point (cx 5000, cy 239.5) lies outside");
+  expectError([&] { io::parseCameraProfile("c.yaml", base + "fx: 1.75\ncx: 320\n"); },
+              "c.yaml", "", "fx / fy is");
+  EXPECT_NO_THROW(io::parseCameraProfile("c.yaml", base + "fx: 525\ncx: 319.5\n"));
+}
+
+// Random edits of a good profile and scene: a result or an InputError, nothing else.
+TEST_F(Profiles, MutatedYamlLoadsOrFailsCleanly)
+{
+  const std::string root = test::sourceDir() + "/samples";
+  std::string texts[2];
+  for (int k = 0; k < 2; ++k) {
+    std::ifstream in(k == 0 ? root + "/grippers/robotiq_2f85.yaml"
+                            : root + "/scenes/table_mixed.yaml");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    texts[k] = ss.str();
+  }
+  std::mt19937 rng(11);
+  const char alphabet[] = "[]{}:,-?&*!|>'\"#%@` \n\t0.5e-x";
+  int refused = 0;
+  for (int i = 0; i < 3000; ++i) {
+    std::string t = texts[i % 2];
+    const int edits = 1 + static_cast<int>(rng() % 3);
+    for (int e = 0; e < edits; ++e)
+      t[rng() % t.size()] = alphabet[rng() % (sizeof(alphabet) - 1)];
+    try {
+      if (i % 2 == 0)
+        io::parseGripperProfile("m.yaml", t);
+      else
+        io::parseScene("m.yaml", t);
+    } catch (const io::InputError& e) {
+      ++refused;
+      EXPECT_NE(std::string(e.what()).find("m.yaml"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_GT(refused, 300);
 }

@@ -41,13 +41,24 @@ struct IntrinsicsFit {
   std::size_t points_used = 0;
 };
 
+/** Largest RMS reprojection residual (px) of an accepted intrinsics estimate: a cloud
+ * that a pinhole camera made fits to well under 0.01 px. */
+constexpr double kMaxIntrinsicsRmsPx = 1.0;
+
 /**
  * Recover fx, cx (from u = fx·x/z + cx) and fy, cy (from v) by linear least squares
- * over every valid point. Fails (false + error) with fewer than 16 valid points, or
- * when the points do not spread over at least 2 columns and 2 rows.
+ * over every valid point. Fails (false + error) with fewer than 16 valid points, when
+ * the points do not spread over at least 2 columns and 2 rows, when the fit leaves more
+ * than kMaxIntrinsicsRmsPx, or when the result fails CameraIntrinsics::validate().
  */
 bool
 estimateIntrinsics(const filters::OrganizedXYZ& xyz, IntrinsicsFit& fit,
                    std::string& error);
+
+/** Median distance (px) between each valid point's projection with `k` and its own
+ * pixel, over a grid of about 60 x 60 samples; `points` receives the sample count. */
+double
+profileMedianResidualPx(const filters::OrganizedXYZ& xyz, const CameraIntrinsics& k,
+                        std::size_t& points);
 
 } // namespace edgegrasp

@@ -153,8 +153,9 @@ struct PlanResult {
   PlanStats stats;
   PlanTiming timing;
   CameraIntrinsics camera;
-  /** "profile" or "estimated" (from the cloud), with the fit residual when estimated.
-   */
+  /** "profile" (checked against the cloud), "estimated" (from the cloud, with the fit
+   * residual), or "default" (fewer than 16 valid points: nothing to estimate from; the
+   * Kinect v1 defaults stand in and rms is NaN, null in JSON). */
   std::string camera_source;
   double camera_rms_px = 0;
   /** Edge labels (filters::EdgeType words) and segments, for pictures and debugging. */

@@ -1,7 +1,9 @@
 #include <edgegrasp/camera.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 namespace edgegrasp {
 
@@ -31,6 +33,12 @@ CameraIntrinsics::validate() const
     s << "camera fy must be a finite focal length > 0 px, got " << fy;
   else if (!std::isfinite(cx) || !std::isfinite(cy))
     s << "camera cx/cy must be finite";
+  else if (cx < 0 || cx > width || cy < 0 || cy > height)
+    s << "camera principal point (cx " << cx << ", cy " << cy << ") lies outside the "
+      << width << " x " << height << " image";
+  else if (fx / fy < 0.75 || fx / fy > 1.0 / 0.75)
+    s << "camera fx / fy is " << fx / fy << " (fx " << fx << ", fy " << fy
+      << "); a depth camera's pixels are close to square (0.75 to 1.33)";
   return s.str();
 }
 
@@ -47,6 +55,28 @@ fitLine(double srr, double sr, double sa, double sra, double n, double& f, doubl
   return true;
 }
 } // namespace
+
+double
+profileMedianResidualPx(const filters::OrganizedXYZ& xyz, const CameraIntrinsics& k,
+                        std::size_t& points)
+{
+  std::vector<double> r;
+  const int step = std::max(1, std::min(xyz.width, xyz.height) / 60);
+  for (int v = 0; v < xyz.height; v += step)
+    for (int u = 0; u < xyz.width; u += step) {
+      const std::size_t i = static_cast<std::size_t>(v) * xyz.width + u;
+      if (!xyz.finite(i) || !(xyz.z[i] > 0.0f))
+        continue;
+      const double du = k.fx * xyz.x[i] / xyz.z[i] + k.cx - u;
+      const double dv = k.fy * xyz.y[i] / xyz.z[i] + k.cy - v;
+      r.push_back(std::sqrt(du * du + dv * dv));
+    }
+  points = r.size();
+  if (r.empty())
+    return 0.0;
+  std::nth_element(r.begin(), r.begin() + static_cast<long>(r.size() / 2), r.end());
+  return r[r.size() / 2];
+}
 
 bool
 estimateIntrinsics(const filters::OrganizedXYZ& xyz, IntrinsicsFit& fit,
@@ -96,6 +126,14 @@ estimateIntrinsics(const filters::OrganizedXYZ& xyz, IntrinsicsFit& fit,
   fit.intrinsics = k;
   fit.rms_px = std::sqrt(ss / n);
   fit.points_used = static_cast<std::size_t>(n);
+  if (!(fit.rms_px <= kMaxIntrinsicsRmsPx)) {
+    std::ostringstream e;
+    e << "cannot recover intrinsics: the points do not follow one pinhole camera (rms "
+      << fit.rms_px << " px over " << fit.points_used << " points, at most "
+      << kMaxIntrinsicsRmsPx << " accepted); give a camera profile";
+    error = e.str();
+    return false;
+  }
   const std::string bad = k.validate();
   if (!bad.empty()) {
     error = "recovered intrinsics are not plausible: " + bad;

@@ -44,6 +44,24 @@ frameCamera(const OrganizedXYZ& xyz, const CameraIntrinsics* camera, PlanResult&
     }
     if (!error.empty())
       return false;
+    // The profile must describe this cloud: its projection lands each point on its own
+    // pixel (checked where the cloud has enough points to tell).
+    std::size_t points = 0;
+    const double miss = profileMedianResidualPx(xyz, *camera, points);
+    if (points >= 16 && miss > kMaxIntrinsicsRmsPx) {
+      std::ostringstream s;
+      s << "camera profile does not describe this cloud: it projects the points a "
+           "median "
+        << miss << " px away from their pixels";
+      IntrinsicsFit fit;
+      std::string ignored;
+      if (estimateIntrinsics(xyz, fit, ignored))
+        s << " (the cloud itself fits fx " << fit.intrinsics.fx << ", fy "
+          << fit.intrinsics.fy << ", cx " << fit.intrinsics.cx << ", cy "
+          << fit.intrinsics.cy << ")";
+      error = s.str();
+      return false;
+    }
     out.camera = *camera;
     out.camera_source = "profile";
   }
@@ -53,9 +71,15 @@ frameCamera(const OrganizedXYZ& xyz, const CameraIntrinsics* camera, PlanResult&
       // An empty frame is not an error: it simply has no grasp.
       if (error.find("fewer than 16") == std::string::npos)
         return false;
+      // Too few points to estimate anything: the Kinect defaults stand in, and the
+      // result says so.
       error.clear();
-      fit.intrinsics.width = xyz.width;
-      fit.intrinsics.height = xyz.height;
+      out.camera = fit.intrinsics;
+      out.camera.width = xyz.width;
+      out.camera.height = xyz.height;
+      out.camera_source = "default";
+      out.camera_rms_px = NAN;
+      return true;
     }
     out.camera = fit.intrinsics;
     out.camera_source = "estimated";

@@ -1,6 +1,8 @@
 #include <edgegrasp/filters/edge_label.h>
 #include <edgegrasp/io/grasp_json.h>
 
+#include <cmath>
+
 namespace edgegrasp {
 namespace io {
 
@@ -67,10 +69,16 @@ planToJson(const PlanResult& r, const GripperProfile& gripper, const std::string
   nlohmann::json j;
   j["schema"] = "edgegrasp.grasps/1";
   j["input"] = input;
-  j["camera"] = {{"width", r.camera.width},   {"height", r.camera.height},
-                 {"fx", r.camera.fx},         {"fy", r.camera.fy},
-                 {"cx", r.camera.cx},         {"cy", r.camera.cy},
-                 {"source", r.camera_source}, {"rms_px", r.camera_rms_px}};
+  j["camera"] = {{"width", r.camera.width},
+                 {"height", r.camera.height},
+                 {"fx", r.camera.fx},
+                 {"fy", r.camera.fy},
+                 {"cx", r.camera.cx},
+                 {"cy", r.camera.cy},
+                 {"source", r.camera_source},
+                 {"rms_px", std::isfinite(r.camera_rms_px)
+                                ? nlohmann::json(r.camera_rms_px)
+                                : nlohmann::json(nullptr)}};
   j["gripper"] = {{"name", gripper.name},
                   {"min_opening_m", gripper.min_opening_m},
                   {"max_opening_m", gripper.max_opening_m},

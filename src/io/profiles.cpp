@@ -7,10 +7,12 @@ namespace io {
 CameraIntrinsics
 readCameraMap(StrictMap& cam); // scene_yaml.cpp
 
+namespace {
+
 GripperProfile
-loadGripperProfile(const std::string& path)
+gripperFrom(const YAML::Node& root, const std::string& path)
 {
-  StrictMap m(loadYamlFile(path), path, "");
+  StrictMap m(root, path, "");
   GripperProfile g;
   const GripperProfile d;
   g.name = m.text("name");
@@ -35,16 +37,15 @@ loadGripperProfile(const std::string& path)
 }
 
 CameraIntrinsics
-loadCameraProfile(const std::string& path)
+cameraFrom(const YAML::Node& root, const std::string& path)
 {
-  YAML::Node root = loadYamlFile(path);
   StrictMap m(root, path, "");
   m.text("name");
   // The remaining keys are the camera mapping itself; read them from a copy without
   // `name`.
   YAML::Node rest(YAML::NodeType::Map);
   for (const auto& kv : root)
-    if (kv.first.as<std::string>() != "name")
+    if (kv.first.Scalar() != "name")
       rest[kv.first] = kv.second;
   StrictMap cam(rest, path, "");
   const CameraIntrinsics k = readCameraMap(cam);
@@ -52,6 +53,32 @@ loadCameraProfile(const std::string& path)
   if (!bad.empty())
     throw InputError(path + ": " + bad);
   return k;
+}
+
+} // namespace
+
+GripperProfile
+loadGripperProfile(const std::string& path)
+{
+  return gripperFrom(loadYamlFile(path), path);
+}
+
+GripperProfile
+parseGripperProfile(const std::string& name, const std::string& text)
+{
+  return gripperFrom(parseYamlText(name, text), name);
+}
+
+CameraIntrinsics
+loadCameraProfile(const std::string& path)
+{
+  return cameraFrom(loadYamlFile(path), path);
+}
+
+CameraIntrinsics
+parseCameraProfile(const std::string& name, const std::string& text)
+{
+  return cameraFrom(parseYamlText(name, text), name);
 }
 
 } // namespace io

@@ -30,6 +30,11 @@ CameraIntrinsics
 readCameraMap(StrictMap& cam)
 {
   if (cam.has("preset")) {
+    for (const char* k : {"width", "height", "fx", "fy", "cx", "cy"})
+      if (cam.has(k))
+        throw InputError(cam.where("preset") + " and key '" + k +
+                         "' conflict: give either preset or all of width, height, fx, "
+                         "fy, cx and cy");
     const std::string preset = cam.text("preset");
     cam.done();
     if (preset == "kinect_v1")
@@ -50,10 +55,11 @@ readCameraMap(StrictMap& cam)
   return k;
 }
 
+namespace {
 synth::Scene
-loadScene(const std::string& path)
+sceneFrom(const YAML::Node& node, const std::string& path)
 {
-  StrictMap root(loadYamlFile(path), path, "");
+  StrictMap root(node, path, "");
   synth::Scene s;
   {
     StrictMap cam = root.map("camera");
@@ -128,6 +134,19 @@ loadScene(const std::string& path)
   if (!bad.empty())
     throw InputError(path + ": " + bad);
   return s;
+}
+} // namespace
+
+synth::Scene
+loadScene(const std::string& path)
+{
+  return sceneFrom(loadYamlFile(path), path);
+}
+
+synth::Scene
+parseScene(const std::string& name, const std::string& text)
+{
+  return sceneFrom(parseYamlText(name, text), name);
 }
 
 void

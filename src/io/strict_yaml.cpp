@@ -1,6 +1,9 @@
 #include <edgegrasp/io/strict_yaml.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -25,18 +28,61 @@ scalarText(const YAML::Node& n)
 YAML::Node
 loadYamlFile(const std::string& path)
 {
-  std::ifstream in(path);
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(path, ec))
+    throw InputError(path + ": no such file");
+  if (fs::is_directory(path, ec))
+    throw InputError(path + ": is a directory, not a YAML file");
+  if (!fs::is_regular_file(path, ec))
+    throw InputError(path + ": not a regular file (a device, FIFO or socket)");
+  if (fs::file_size(path, ec) > kMaxYamlBytes)
+    throw InputError(path + ": larger than " + std::to_string(kMaxYamlBytes >> 10) +
+                     " KiB; not a profile or scene file");
+  std::ifstream in(path, std::ios::binary);
   if (!in)
-    throw InputError(path + ": cannot open file");
-  try {
-    YAML::Node root = YAML::LoadFile(path);
-    if (!root.IsMap())
-      throw InputError(path + ": expected a YAML mapping at the top level");
-    return root;
-  } catch (const YAML::Exception& e) {
-    throw InputError(path + ": invalid YAML at line " +
-                     std::to_string(e.mark.line + 1) + ": " + e.msg);
+    throw InputError(path + ": cannot open file (" + std::strerror(errno) + ")");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parseYamlText(path, text.str());
+}
+
+YAML::Node
+parseYamlText(const std::string& name, const std::string& text)
+{
+  // One document: a document marker ("---" or "...", at the start of a line) after the
+  // first content line starts another. Checked on the text, because yaml-cpp's LoadAll
+  // loops without end, allocating, on some malformed input (a stray ',' line).
+  std::size_t pos = 0, line = 0;
+  bool content = false;
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos)
+      end = text.size();
+    const std::string l = text.substr(pos, end - pos);
+    ++line;
+    pos = end + 1;
+    const bool marker = (l.rfind("---", 0) == 0 || l.rfind("...", 0) == 0) &&
+                        (l.size() == 3 || l[3] == ' ' || l[3] == '\t' || l[3] == '\r');
+    if (marker && content)
+      throw InputError(name + ": line " + std::to_string(line) +
+                       ": a second YAML document; one document per file expected");
+    const std::size_t first = l.find_first_not_of(" \t\r");
+    if (!marker && first != std::string::npos && l[first] != '#' && l[0] != '%')
+      content = true;
   }
+  YAML::Node doc;
+  try {
+    doc = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(name + ": invalid YAML at line " +
+                     std::to_string(e.mark.line + 1) + ": " + e.msg);
+  } catch (const std::exception& e) {
+    throw InputError(name + ": invalid YAML: " + e.what());
+  }
+  if (!doc.IsMap())
+    throw InputError(name + ": expected a YAML mapping at the top level");
+  return doc;
 }
 
 StrictMap::StrictMap(const YAML::Node& node, std::string file, std::string path)
@@ -47,7 +93,12 @@ StrictMap::StrictMap(const YAML::Node& node, std::string file, std::string path)
                      scalarText(node_));
   std::set<std::string> seen;
   for (const auto& kv : node_) {
-    const std::string k = kv.first.as<std::string>();
+    if (!kv.first.IsScalar())
+      throw InputError(file_ + ": line " + std::to_string(kv.first.Mark().line + 1) +
+                       ": a key that is " + scalarText(kv.first) +
+                       (path_.empty() ? std::string() : " in '" + path_ + "'") +
+                       "; keys are plain names");
+    const std::string k = kv.first.Scalar();
     if (!seen.insert(k).second)
       throw InputError(where(k) + ": duplicate key");
   }
@@ -56,14 +107,21 @@ StrictMap::StrictMap(const YAML::Node& node, std::string file, std::string path)
 std::string
 StrictMap::where(const std::string& key) const
 {
-  return file_ + ": key '" + (path_.empty() ? key : path_ + "." + key) + "'";
+  std::string line;
+  for (const auto& kv : node_)
+    if (kv.first.Scalar() == key && kv.first.Mark().line >= 0) {
+      line = " line " + std::to_string(kv.first.Mark().line + 1) + ",";
+      break;
+    }
+  return file_ + ":" + line + " key '" + (path_.empty() ? key : path_ + "." + key) +
+         "'";
 }
 
 bool
 StrictMap::has(const std::string& key) const
 {
   for (const auto& kv : node_)
-    if (kv.first.as<std::string>() == key)
+    if (kv.first.Scalar() == key)
       return true;
   return false;
 }
@@ -73,7 +131,7 @@ StrictMap::find(const std::string& key, bool required)
 {
   read_.insert(key);
   for (auto it = node_.begin(); it != node_.end(); ++it)
-    if (it->first.as<std::string>() == key)
+    if (it->first.Scalar() == key)
       return it->second;
   if (required)
     throw InputError(where(key) + ": missing (required)");
@@ -216,7 +274,7 @@ void
 StrictMap::done() const
 {
   for (const auto& kv : node_) {
-    const std::string k = kv.first.as<std::string>();
+    const std::string k = kv.first.Scalar();
     if (!read_.count(k))
       throw InputError(where(k) + ": unknown key");
   }

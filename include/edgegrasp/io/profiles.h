@@ -38,5 +38,11 @@ loadGripperProfile(const std::string& path);
 CameraIntrinsics
 loadCameraProfile(const std::string& path);
 
+/** The same from YAML text in memory; `name` stands for the file in messages. */
+GripperProfile
+parseGripperProfile(const std::string& name, const std::string& text);
+CameraIntrinsics
+parseCameraProfile(const std::string& name, const std::string& text);
+
 } // namespace io
 } // namespace edgegrasp

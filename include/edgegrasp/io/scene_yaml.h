@@ -27,6 +27,10 @@ namespace io {
 synth::Scene
 loadScene(const std::string& path);
 
+/** The same from YAML text in memory; `name` stands for the file in messages. */
+synth::Scene
+parseScene(const std::string& name, const std::string& text);
+
 /** Write a scene in the format loadScene reads (atomically); loadScene(saveScene(s)) ==
  * s up to the printed precision (1e-9). */
 void

@@ -10,6 +10,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cstddef>
 #include <optional>
 #include <set>
 #include <string>
@@ -71,10 +72,18 @@ private:
   std::set<std::string> read_;
 };
 
-/** Load a YAML file whose top level is a mapping; InputError names the file on failure.
- */
+/** Largest YAML file read (bytes): profiles and scenes are a few hundred. */
+constexpr std::size_t kMaxYamlBytes = 1 << 20;
+
+/** Load a YAML file whose top level is a mapping (one document). InputError names the
+ * file, and the line where there is one: a missing, special or oversized file, invalid
+ * YAML, a second document. */
 YAML::Node
 loadYamlFile(const std::string& path);
+
+/** The same from text in memory; `name` is used in messages. */
+YAML::Node
+parseYamlText(const std::string& name, const std::string& text);
 
 } // namespace io
 } // namespace edgegrasp
