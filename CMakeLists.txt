@@ -8,6 +8,11 @@ option(EDGEGRASP_BUILD_BENCHMARKS "Build the google-benchmark binary" ON)
 option(EDGEGRASP_KINECT "Build the live capture app against PCL's OpenNI2 grabber" ON)
 option(EDGEGRASP_SIM "Build the MuJoCo grasp simulator (edgegrasp_sim) when MuJoCo is found" ON)
 option(EDGEGRASP_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(EDGEGRASP_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang; ASan + UBSan)" OFF)
+if(EDGEGRASP_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "EDGEGRASP_FUZZ needs clang (libFuzzer): configure with "
+                      "-DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14")
+endif()
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   message(STATUS "No build type given; building RelWithDebInfo (override with -DCMAKE_BUILD_TYPE)")
@@ -45,6 +50,9 @@ if(EDGEGRASP_BUILD_TESTS)
 endif()
 if(EDGEGRASP_BUILD_BENCHMARKS)
   add_subdirectory(tests/benchmarks)
+endif()
+if(EDGEGRASP_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # --- install + package config ---------------------------------------------------------

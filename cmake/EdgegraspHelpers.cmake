@@ -8,7 +8,14 @@ function(edgegrasp_target_defaults target)
   target_compile_features(${target} PUBLIC cxx_std_17)
   set_target_properties(${target} PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter)
-  if(EDGEGRASP_SANITIZE)
+  if(EDGEGRASP_FUZZ)
+    # Coverage for libFuzzer plus ASan + UBSan, every finding fatal (see EDGEGRASP_SANITIZE
+    # for the Eigen malloc define).
+    target_compile_definitions(${target} PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link,address,undefined
+                                             -fno-omit-frame-pointer -fno-sanitize-recover=all)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  elseif(EDGEGRASP_SANITIZE)
     # Under ASan Eigen switches to its own aligned malloc, while Debian's libpcl (built
     # without ASan) frees Eigen buffers with plain free(): keep both on glibc's 16-byte
     # aligned malloc.

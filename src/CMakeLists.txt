@@ -39,7 +39,7 @@ add_library(edgegrasp_io
 add_library(edgegrasp::io ALIAS edgegrasp_io)
 target_link_libraries(edgegrasp_io PUBLIC edgegrasp_core yaml-cpp opencv_core
                                           nlohmann_json::nlohmann_json
-                                   PRIVATE pcl_io opencv_imgproc opencv_imgcodecs)
+                                   PRIVATE pcl_common opencv_imgproc opencv_imgcodecs)
 target_include_directories(edgegrasp_io SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 set_target_properties(edgegrasp_io PROPERTIES EXPORT_NAME io)
 edgegrasp_target_defaults(edgegrasp_io)

@@ -224,6 +224,19 @@ TEST_F(Profiles, NonScalarKeysSecondDocumentsAndFoldersAreNamed)
       "g.yaml", "line 3, key 'max_opening_m'", "expected a number");
 }
 
+// Found by fuzzing: yaml-cpp's multi-document loader allocates without end on a stray
+// ',' line (24 GB before the OOM killer); one document is read, and fast.
+TEST_F(Profiles, StrayFlowEntryLineIsAnErrorNotAnEndlessAllocation)
+{
+  expectError([&] { io::parseGripperProfile("c.yaml", ",\n"); }, "c.yaml", "",
+              "expected a YAML mapping");
+  expectError(
+      [&] {
+        io::parseGripperProfile("c.yaml", "# a comment\n, 22 mm pads.\nname: g\n");
+      },
+      "c.yaml", "", "");
+}
+
 // Row 16: camera profiles are range-checked.
 TEST_F(Profiles, ImplausibleCameraProfilesAreRefused)
 {

@@ -9,6 +9,8 @@
 #include <pcl/conversions.h>
 #include <pcl/point_types.h>
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -51,9 +53,15 @@ namespace {
 
 constexpr std::size_t kMaxPcdFileBytes = std::size_t(4) << 30;
 
-// The file's first `max_bytes` (all of it when `whole` and it is not larger), or an
-// InputError with the system's reason.
-std::string
+struct FileBytes {
+  std::unique_ptr<char[]> data; // not zero-filled: every byte is read from the file
+  std::size_t size = 0;
+};
+
+// The file's first `max_bytes` (all of it when `whole`; larger is then an error), or an
+// InputError with the system's reason. Opened without blocking and checked to be a
+// regular file on the open descriptor, so a FIFO swapped in cannot hang the read.
+FileBytes
 readFile(const std::string& path, std::size_t max_bytes, bool whole)
 {
   std::error_code ec;
@@ -63,32 +71,38 @@ readFile(const std::string& path, std::size_t max_bytes, bool whole)
     throw InputError(path + ": dangling symbolic link");
   if (fs::is_directory(path, ec))
     throw InputError(path + ": is a directory, not a PCD file");
-  if (!fs::is_regular_file(path, ec))
-    throw InputError(path + ": not a regular file (a device, FIFO or socket)");
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f)
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0)
     throw InputError(path + ": cannot open file (" + std::strerror(errno) + ")");
-  std::string bytes;
-  char buf[1 << 16];
-  std::size_t got = 0;
-  while ((got = std::fread(buf, 1, sizeof buf, f)) > 0) {
-    if (bytes.size() + got > max_bytes) {
-      if (!whole) {
-        bytes.append(buf, max_bytes - bytes.size());
-        break;
-      }
-      std::fclose(f);
-      throw InputError(path + ": larger than " + std::to_string(max_bytes >> 20) +
-                       " MiB; not a depth frame edgegrasp reads");
-    }
-    bytes.append(buf, got);
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    throw InputError(path + ": not a regular file (a device, FIFO or socket)");
   }
-  const bool bad = std::ferror(f) != 0;
-  const int err = errno;
-  std::fclose(f);
-  if (bad)
-    throw InputError(path + ": read error (" + std::strerror(err) + ")");
-  return bytes;
+  const std::size_t file_size = static_cast<std::size_t>(st.st_size);
+  if (whole && file_size > max_bytes) {
+    ::close(fd);
+    throw InputError(path + ": larger than " + std::to_string(max_bytes >> 20) +
+                     " MiB; not a depth frame edgegrasp reads");
+  }
+  FileBytes out;
+  const std::size_t want = std::min(file_size, max_bytes);
+  out.data.reset(new char[want + 1]);
+  while (out.size < want) {
+    const ssize_t n = ::read(fd, out.data.get() + out.size, want - out.size);
+    if (n < 0 && errno == EINTR)
+      continue;
+    if (n < 0) {
+      const int err = errno;
+      ::close(fd);
+      throw InputError(path + ": read error (" + std::strerror(err) + ")");
+    }
+    if (n == 0)
+      break; // the file shrank while being read: what is there is decoded and checked
+    out.size += static_cast<std::size_t>(n);
+  }
+  ::close(fd);
+  return out;
 }
 
 } // namespace
@@ -96,10 +110,10 @@ readFile(const std::string& path, std::size_t max_bytes, bool whole)
 void
 checkPcdFile(const std::string& path)
 {
-  const std::string head = readFile(path, kMaxPcdHeaderBytes, false);
+  const FileBytes head = readFile(path, kMaxPcdHeaderBytes, false);
   std::error_code ec;
   const std::uintmax_t size = fs::file_size(path, ec);
-  parsePcdHeader(path, head.data(), head.size(), ec ? head.size() : size);
+  parsePcdHeader(path, head.data.get(), head.size, ec ? head.size : size);
 }
 
 Frame
@@ -164,11 +178,10 @@ frameFromPcd(const std::string& name, const char* bytes, std::size_t n)
 Frame
 loadFrame(const std::string& path)
 {
-  // Header first (cheap, and sizes are checked against the file before the body is
-  // read), then the whole file.
-  checkPcdFile(path);
-  const std::string bytes = readFile(path, kMaxPcdFileBytes, true);
-  return frameFromPcd(path, bytes.data(), bytes.size());
+  // decodePcd checks the header and every size against the bytes read before it
+  // allocates anything for the points.
+  const FileBytes bytes = readFile(path, kMaxPcdFileBytes, true);
+  return frameFromPcd(path, bytes.data.get(), bytes.size);
 }
 
 namespace {

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <set>
 #include <string_view>
 
@@ -244,8 +245,13 @@ lzfDecompress(const unsigned char* in, std::size_t in_n, unsigned char* out,
       len += 2;
       if (back > op || len > out_n - op)
         return false;
-      for (std::size_t k = 0; k < len; ++k, ++op) // may overlap: byte by byte
-        out[op] = out[op - back];
+      if (back >= len) { // source and destination do not overlap
+        std::memcpy(out + op, out + op - back, len);
+        op += len;
+      }
+      else
+        for (std::size_t k = 0; k < len; ++k, ++op) // overlapping run: byte by byte
+          out[op] = out[op - back];
     }
   }
   return op == out_n;
@@ -506,11 +512,11 @@ decodePcd(const std::string& name, const char* bytes, std::size_t n,
       throw InputError(name +
                        ": corrupt binary_compressed PCD: " + std::to_string(sizes[0]) +
                        " compressed bytes cannot unpack to " + std::to_string(body));
-    std::vector<unsigned char> soa(body);
+    std::unique_ptr<unsigned char[]> soa(new unsigned char[body]); // all overwritten
     data.resize(body);
     if (!lzfDecompress(reinterpret_cast<const unsigned char*>(bytes) + h.body_offset +
                            8,
-                       sizes[0], soa.data(), body))
+                       sizes[0], soa.get(), body))
       throw InputError(name +
                        ": corrupt binary_compressed PCD data (LZF stream does not "
                        "unpack to " +

@@ -78,6 +78,47 @@ frameArgs(benchmark::internal::Benchmark* b)
     b->Arg(k);
 }
 
+// Reading a frame from disk: edgegrasp's strict reader against PCL's, same file (mOSD
+// binary_compressed; skipped without the shared data).
+std::string
+pcdPath(int k)
+{
+  return dataDir() + "/mosd/" + frameNames()[k] + ".pcd";
+}
+
+void
+BM_ReadPcdOurs(benchmark::State& state)
+{
+  const std::string path = pcdPath(static_cast<int>(state.range(0)));
+  if (!std::filesystem::exists(path)) {
+    state.SkipWithError("../shared/data absent");
+    return;
+  }
+  for (auto _ : state) {
+    const io::Frame f = io::loadFrame(path);
+    benchmark::DoNotOptimize(f.xyz.z.data());
+  }
+}
+BENCHMARK(BM_ReadPcdOurs)->Apply(frameArgs)->Unit(benchmark::kMillisecond);
+
+void
+BM_ReadPcdPcl(benchmark::State& state)
+{
+  const std::string path = pcdPath(static_cast<int>(state.range(0)));
+  if (!std::filesystem::exists(path)) {
+    state.SkipWithError("../shared/data absent");
+    return;
+  }
+  for (auto _ : state) {
+    pcl::PCLPointCloud2 blob;
+    pcl::io::loadPCDFile(path, blob);
+    pcl::PointCloud<pcl::PointXYZ> xyz;
+    pcl::fromPCLPointCloud2(blob, xyz);
+    benchmark::DoNotOptimize(xyz.data());
+  }
+}
+BENCHMARK(BM_ReadPcdPcl)->Apply(frameArgs)->Unit(benchmark::kMillisecond);
+
 // Ours: DD with object side + CD with convex/concave, one call.
 void
 BM_EdgesOurs(benchmark::State& state)
