@@ -14,6 +14,8 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -224,4 +226,123 @@ TEST_F(HostileIo, TerminatedBatchLeavesNoTempFiles)
   for (const auto& e : fs::directory_iterator(path("out")))
     EXPECT_NE(slurp(e.path().string()).find("\"schema\""), std::string::npos)
         << e.path();
+}
+
+namespace {
+
+// The reproducers of the hostile-input table: a valid 3x3 binary header and a 108-byte
+// body, changed as each row says; the text each error must carry.
+struct Reproducer {
+  const char* name;
+  std::string bytes;
+  const char* expect;
+};
+
+std::vector<Reproducer>
+pcdReproducers()
+{
+  const auto head = [](const std::string& count, const std::string& extra_before_fields,
+                       const std::string& data) {
+    return "VERSION 0.7\n" + extra_before_fields +
+           "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n" + "COUNT " + count +
+           "\nWIDTH 3\nHEIGHT 3\nPOINTS 9\nDATA " + data + "\n";
+  };
+  const std::string body(108, '\x01');
+  std::string second_size = head("1 1 1", "", "binary");
+  second_size.insert(second_size.find("COUNT"), "SIZE 1 1 1\n");
+  std::string width0 = head("1 1 1", "", "binary");
+  width0.replace(width0.find("WIDTH 3"), 7, "WIDTH 0");
+  std::string frac = head("1 1 1", "", "binary");
+  frac.replace(frac.find("WIDTH 3"), 7, "WIDTH 64.5");
+  std::string after_fields = head("1 1 1", "", "binary");
+  after_fields.insert(after_fields.find("SIZE"), "BAR 2\n");
+  std::string ascii = head("1 1 1", "", "ascii");
+  std::string rows;
+  for (int i = 0; i < 9; ++i)
+    rows += "0.1 0.2 0.9\n";
+  std::string garbage = rows;
+  garbage.replace(garbage.find("0.2"), 3, "x#y");
+  return {
+      {"unknown_keyword", head("1 1 1", "FOO\n", "binary") + body,
+       "unknown keyword 'FOO'"},
+      {"negative_count", head("1 1 -1", "", "binary") + body,
+       "COUNT of field 'z' is '-1'"},
+      {"negative_count_5",
+       "VERSION 0.7\nFIELDS x y z a b\nSIZE 4 4 4 4 4\nTYPE F F F F F\n"
+       "COUNT 1 1 1 -1 1\nWIDTH 3\nHEIGHT 3\nPOINTS 9\nDATA binary\n" +
+           std::string(180, '\x01'),
+       "COUNT of field 'a' is '-1'"},
+      {"negative_count_ascii", head("1 1 -1", "", "ascii") + rows,
+       "COUNT of field 'z'"},
+      {"second_size", second_size + body, "SIZE appears a second time"},
+      {"keyword_after_fields", after_fields + body, "unknown keyword 'BAR'"},
+      {"width_zero", width0 + body, "WIDTH is '0'"},
+      {"width_fraction", frac + body, "WIDTH is '64.5'"},
+      {"ascii_garbage", ascii + garbage, "field 'y': 'x#y' is not a number"},
+      {"ascii_short", ascii + rows.substr(0, rows.size() - 4),
+       "ends inside this point"},
+      {"ascii_extra", ascii + rows + "1 2 3\n", "data after the last of the 9 points"},
+      {"ascii_huge",
+       "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+       "WIDTH 5000\nHEIGHT 5000\nPOINTS 25000000\nDATA ascii\n" +
+           rows,
+       "truncated ascii PCD"},
+  };
+}
+
+} // namespace
+
+// Every PCD row of the table, through the program: one line naming the file and the
+// field, exit 1, no output; in a batch, each bad file skipped and the good one done.
+TEST_F(HostileIo, EveryMalformedPcdIsOneLineNoOutputAndSkippedInABatch)
+{
+  const std::string good = sample();
+  fs::create_directories(path("batch"));
+  fs::copy_file(good, path("batch/good.pcd"));
+  const auto cases = pcdReproducers();
+  for (const Reproducer& r : cases) {
+    const std::string in = path(std::string(r.name) + ".pcd");
+    std::ofstream(in, std::ios::binary) << r.bytes;
+    std::ofstream(path("batch/" + std::string(r.name) + ".pcd"), std::ios::binary)
+        << r.bytes;
+    EXPECT_EQ(run("timeout 60 " + app("edgegrasp_pcd") + " " + in + " -o " +
+                  path("out.json")),
+              1)
+        << r.name;
+    expectOneLineError(in + ": ");
+    EXPECT_NE(err_.find(r.expect), std::string::npos) << r.name << ": " << err_;
+    EXPECT_FALSE(fs::exists(path("out.json"))) << r.name;
+    EXPECT_EQ(run("timeout 60 " + app("edgegrasp_edges") + " " + in + " -o " +
+                  path("out.pcd")),
+              1)
+        << r.name;
+    EXPECT_FALSE(fs::exists(path("out.pcd"))) << r.name;
+  }
+  EXPECT_EQ(run("timeout 120 " + app("edgegrasp_pcd") + " " + path("batch") + " -o " +
+                path("bout")),
+            1);
+  for (const Reproducer& r : cases) {
+    EXPECT_NE(err_.find(std::string(r.name) + ".pcd: "), std::string::npos) << r.name;
+    EXPECT_FALSE(fs::exists(path("bout/" + std::string(r.name) + ".json"))) << r.name;
+  }
+  EXPECT_TRUE(fs::exists(path("bout/good.json")));
+  EXPECT_NE(out_.find("processed 1/" + std::to_string(cases.size() + 1) + " files"),
+            std::string::npos)
+      << out_;
+}
+
+// Row 11: a directory as a profile.
+TEST_F(HostileIo, DirectoryAsProfileIsOneLine)
+{
+  const std::string pcd = sample();
+  fs::create_directories(path("g.yaml"));
+  EXPECT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("o.json") +
+                " --gripper " + path("g.yaml")),
+            1);
+  expectOneLineError(path("g.yaml") + ": is a directory");
+  EXPECT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("o.json") +
+                " --camera " + path("g.yaml")),
+            1);
+  expectOneLineError(path("g.yaml") + ": is a directory");
+  EXPECT_FALSE(fs::exists(path("o.json")));
 }
