@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -62,6 +63,27 @@ protected:
   path(const std::string& name) const
   {
     return (dir_ / name).string();
+  }
+  /** samples/scenes/<name>.yaml rendered by edgegrasp_synth into this test's folder
+   * (once per test). */
+  std::string
+  sample(const std::string& name = "box_top")
+  {
+    const std::string pcd = path(name + ".pcd");
+    if (!std::filesystem::exists(pcd)) {
+      EXPECT_EQ(run(app("edgegrasp_synth") + " " + EDGEGRASP_SOURCE_DIR +
+                    "/samples/scenes/" + name + ".yaml -o " + pcd),
+                0)
+          << err_;
+    }
+    return pcd;
+  }
+  /** A failure printed exactly one line, containing `needle`. */
+  void
+  expectOneLineError(const std::string& needle)
+  {
+    EXPECT_EQ(std::count(err_.begin(), err_.end(), '\n'), 1) << err_;
+    EXPECT_NE(err_.find(needle), std::string::npos) << err_;
   }
   std::filesystem::path dir_;
   std::string out_, err_;

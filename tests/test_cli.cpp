@@ -24,26 +24,7 @@ namespace {
 using edgegrasp::test::app;
 using edgegrasp::test::slurp;
 
-class Cli : public edgegrasp::test::ProcessTest {
-protected:
-  std::string
-  sample(const std::string& name = "box_top")
-  {
-    const std::string pcd = path(name + ".pcd");
-    EXPECT_EQ(run(app("edgegrasp_synth") + " " + edgegrasp::test::sourceDir() +
-                  "/samples/scenes/" + name + ".yaml -o " + pcd),
-              0)
-        << err_;
-    return pcd;
-  }
-  // A failure prints exactly one line naming the problem.
-  void
-  expectOneLineError(const std::string& needle)
-  {
-    EXPECT_EQ(std::count(err_.begin(), err_.end(), '\n'), 1) << err_;
-    EXPECT_NE(err_.find(needle), std::string::npos) << err_;
-  }
-};
+using Cli = edgegrasp::test::ProcessTest;
 
 void
 expectVector(const nlohmann::json& j, const char* key, std::size_t n)

@@ -26,25 +26,6 @@ using edgegrasp::test::slurp;
 
 class HostileIo : public edgegrasp::test::ProcessTest {
 protected:
-  // A small generated scene, made once per test.
-  std::string
-  sample(const std::string& name = "box_top")
-  {
-    const std::string pcd = path(name + ".pcd");
-    if (!fs::exists(pcd)) {
-      EXPECT_EQ(run(app("edgegrasp_synth") + " " + edgegrasp::test::sourceDir() +
-                    "/samples/scenes/" + name + ".yaml -o " + pcd),
-                0)
-          << err_;
-    }
-    return pcd;
-  }
-  void
-  expectOneLineError(const std::string& needle)
-  {
-    EXPECT_EQ(std::count(err_.begin(), err_.end(), '\n'), 1) << err_;
-    EXPECT_NE(err_.find(needle), std::string::npos) << err_;
-  }
   // Every path below the test folder, with its kind and size, links not followed.
   std::map<std::string, std::string>
   snapshot()
