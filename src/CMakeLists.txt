@@ -32,6 +32,7 @@ add_library(edgegrasp_io
   io/cloud_io.cpp
   io/pcd_format.cpp
   io/output_files.cpp
+  io/read_file.cpp
   io/edge_image.cpp
   io/profiles.cpp
   io/grasp_json.cpp

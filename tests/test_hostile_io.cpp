@@ -4,6 +4,8 @@
 #include "process_fixture.h"
 #include "test_util.h"
 
+#include <edgegrasp/io/output_files.h>
+
 #include <gtest/gtest.h>
 
 #include <sys/stat.h>
@@ -326,4 +328,37 @@ TEST_F(HostileIo, DirectoryAsProfileIsOneLine)
             1);
   expectOneLineError(path("g.yaml") + ": is a directory");
   EXPECT_FALSE(fs::exists(path("o.json")));
+}
+
+// From a red-team pass: a temp name that could be guessed let a planted link redirect
+// the write outside -o. Temps are now unpredictable and created exclusively, never
+// through a link.
+TEST_F(HostileIo, PlantedTempLinkIsNeverWrittenThrough)
+{
+  fs::create_directories(path("t"));
+  std::ofstream(path("victim")) << "keep\n";
+  for (int n = 0; n < 4; ++n)
+    fs::create_symlink(path("victim"), path("t/.out.tmp" + std::to_string(::getpid()) +
+                                            "_" + std::to_string(n) + ".json"));
+  edgegrasp::io::OutputSet set;
+  set.writeText(path("t/out.json"), "{}\n");
+  set.commit();
+  EXPECT_EQ(slurp(path("victim")), "keep\n");
+  EXPECT_FALSE(fs::is_symlink(path("t/out.json")));
+  EXPECT_EQ(slurp(path("t/out.json")), "{}\n");
+}
+
+TEST_F(HostileIo, SynthRefusesTwoScenesOfOneName)
+{
+  fs::create_directories(path("a"));
+  fs::create_directories(path("b"));
+  const std::string scene =
+      edgegrasp::test::sourceDir() + "/samples/scenes/box_top.yaml";
+  fs::copy_file(scene, path("a/box.yaml"));
+  fs::copy_file(scene, path("b/box.yaml"));
+  EXPECT_EQ(run(app("edgegrasp_synth") + " " + path("a/box.yaml") + " " +
+                path("b/box.yaml") + " -o " + path("out")),
+            1);
+  expectOneLineError("scene name 'box' is also");
+  EXPECT_FALSE(fs::exists(path("out/box.pcd")));
 }

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <pcl/io/openni2_grabber.h>
 
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -272,4 +273,29 @@ TEST_F(Live, BadArgumentsGiveOneLine)
   EXPECT_EQ(run("env -u DISPLAY " + app("edgegrasp_live") + " --replay " + path("x")),
             1);
   EXPECT_NE(err_.find("no display available"), std::string::npos) << err_;
+}
+
+// Hostile outputs of the live app, refused before the session starts.
+TEST_F(Live, RefusesSpecialOutputsBeforeTheSession)
+{
+  const std::string pcd = sample();
+  ASSERT_EQ(::mkfifo(path("lines.fifo").c_str(), 0600), 0);
+  EXPECT_EQ(run("timeout 20 " + app("edgegrasp_live") + " --replay " + pcd +
+                " --headless --lines " + path("lines.fifo")),
+            1);
+  expectOneLineError("--lines " + path("lines.fifo") + ": is a device, FIFO or socket");
+  fs::create_directories(path("chosen.json"));
+  EXPECT_EQ(run("timeout 20 " + app("edgegrasp_live") + " --replay " + pcd +
+                " --headless --lines " + path("l.jsonl") + " -o " +
+                path("chosen.json")),
+            1);
+  expectOneLineError("-o " + path("chosen.json") + ": is a directory");
+  EXPECT_FALSE(fs::exists(path("l.jsonl")));
+  // A FIFO named directly as a replay frame is skipped in its turn; the replay ends.
+  ASSERT_EQ(::mkfifo(path("frame.pcd").c_str(), 0600), 0);
+  EXPECT_EQ(run("timeout 20 " + app("edgegrasp_live") + " --replay " + pcd + " " +
+                path("frame.pcd") + " --fps 8 --headless --lines " + path("l2.jsonl")),
+            1);
+  EXPECT_NE(err_.find("frame.pcd: not a regular file"), std::string::npos) << err_;
+  EXPECT_NE(slurp(path("l2.jsonl")).find("\"summary\""), std::string::npos);
 }

@@ -280,3 +280,18 @@ TEST_F(Profiles, MutatedYamlLoadsOrFailsCleanly)
   }
   EXPECT_GT(refused, 300);
 }
+
+// From a red-team pass: content on the '---' line is a document of its own, and a
+// duplicate key is named at its second occurrence.
+TEST_F(Profiles, SecondDocumentOnItsMarkerLineAndDuplicateLines)
+{
+  expectError(
+      [&] {
+        io::parseGripperProfile("m.yaml",
+                                "--- {name: g1}\n--- {name: x, max_opening_m: 1}\n");
+      },
+      "m.yaml", "line 2", "a second YAML document");
+  EXPECT_NO_THROW(io::parseGripperProfile("m.yaml", "--- {name: g1}\n"));
+  expectError([&] { io::parseGripperProfile("m.yaml", "\"name\": x\nname: y\n"); },
+              "m.yaml", "line 2, key 'name'", "duplicate key");
+}

@@ -20,6 +20,9 @@ struct CameraIntrinsics {
   double fy = 525.0;
   double cx = 319.5;
   double cy = 239.5;
+  /** Metres per unit of this camera's 16-bit depth images (io::loadDepthImage): 0.001
+   * for Kinect and RealSense millimetre PNGs, 0.0002 for the TUM RGB-D benchmark. */
+  double depth_unit_m = 0.001;
 
   /** Kinect v1 / OpenNI default at 640x480 (f = 525, mOSD's exact model). */
   static CameraIntrinsics

@@ -1,4 +1,5 @@
 #include <edgegrasp/cli/cli.h>
+#include <edgegrasp/cli/options.h>
 #include <edgegrasp/filters/edge_label.h>
 #include <edgegrasp/filters/edge_params.h>
 #include <edgegrasp/io/cloud_io.h>
@@ -21,7 +22,12 @@ runEdges(int argc, char** argv)
   std::string in_path, out_path, png_path;
   bool ticks = false;
   filters::EdgeParams p;
-  app.add_option("input", in_path, "organized PCD")->required();
+  std::string camera_path;
+  app.add_option("input", in_path,
+                 "organized PCD, or a 16-bit depth .png with --camera")
+      ->required();
+  app.add_option("--camera", camera_path,
+                 "camera profile YAML (needed for depth .png input)");
   app.add_option("-o,--output", out_path,
                  "PCD to write: the input plus a uint32 edge_label "
                  "field (see edge_label.h)")
@@ -44,7 +50,8 @@ runEdges(int argc, char** argv)
     io::checkOutputFile(out_path, "-o");
     if (!png_path.empty())
       io::checkOutputFile(png_path, "--png");
-    const io::Frame frame = io::loadFrame(in_path);
+    const auto camera = cameraOrNone(camera_path);
+    const io::Frame frame = loadInput(in_path, camera.get());
     std::vector<std::uint32_t> labels;
     std::string error;
     const auto t0 = std::chrono::steady_clock::now();

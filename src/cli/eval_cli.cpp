@@ -289,12 +289,12 @@ runEval(int argc, char** argv)
                synth::widthErrors(scene, rf.grasps, objectsOf(sf)))
             row.width_errors[kindName(e.type)].push_back(e.error_m);
         }
-        rows.push_back(row);
         std::vector<bool> valid;
         for (const auto& v : s.verdicts)
           valid.push_back(v.valid);
         io::writePng(io::renderOverlay(f.xyz, r, 0, &valid),
                      io::outputUnder(out_dir, fs::path("overlays") / files[k], ".png"));
+        rows.push_back(row); // scored only once its picture is written too
       } catch (const std::exception& e) {
         ++failed;
         std::cerr << "\nedgegrasp_eval: skipped " << e.what() << "\n";

@@ -6,6 +6,7 @@
 #include <edgegrasp/io/cloud_io.h>
 #include <edgegrasp/io/config_error.h>
 #include <edgegrasp/io/grasp_json.h>
+#include <edgegrasp/io/output_files.h>
 #include <edgegrasp/io/overlay.h>
 
 #include <CLI/CLI.hpp>
@@ -346,6 +347,8 @@ runLive(int argc, char** argv)
           "give a source: --replay DIR|FILES, or --device ID / --live");
     if (!headless && !std::getenv("DISPLAY"))
       throw io::InputError("no display available (DISPLAY is not set): use --headless");
+    if (!output.empty())
+      io::checkOutputFile(output, "-o"); // now, not after the session
     const GripperProfile gripper = gripperOrDefault(gripper_path);
     const auto camera = cameraOrNone(camera_path);
     GraspPlanner planner(PlannerParams{}, gripper);
@@ -362,7 +365,10 @@ runLive(int argc, char** argv)
           files.push_back((std::filesystem::path(r) / f).string());
       }
       else {
-        if (!std::filesystem::is_regular_file(r))
+        // Only a name that is not there at all stops the run here; a dangling link, a
+        // FIFO or a bad file is reported and skipped when its turn comes.
+        std::error_code ec;
+        if (!std::filesystem::exists(std::filesystem::symlink_status(r, ec)))
           throw io::InputError(r + ": no such file");
         files.push_back(r);
       }
@@ -393,6 +399,7 @@ runLive(int argc, char** argv)
 
     std::ofstream lines_file;
     if (!lines_path.empty()) {
+      io::checkOutputFile(lines_path, "--lines"); // no FIFO (it would block), no link
       lines_file.open(lines_path, std::ios::trunc);
       if (!lines_file)
         throw io::InputError(lines_path + ": cannot write file");

@@ -25,6 +25,17 @@ cameraOrNone(const std::string& path)
   return std::make_unique<CameraIntrinsics>(io::loadCameraProfile(path));
 }
 
+io::Frame
+loadInput(const std::string& path, const CameraIntrinsics* camera)
+{
+  if (!io::isDepthImagePath(path))
+    return io::loadFrame(path);
+  if (!camera)
+    throw io::InputError(path + ": a depth image needs --camera (a profile with its "
+                                "intrinsics and depth_unit_m)");
+  return io::loadDepthImage(path, *camera);
+}
+
 std::vector<std::string>
 findPcdFiles(const std::string& dir)
 {

@@ -27,7 +27,7 @@ processOne(const GraspPlanner& planner, const CameraIntrinsics* camera,
            const std::string& in, const std::string& out_json,
            const std::string& out_png, int top)
 {
-  const io::Frame frame = io::loadFrame(in);
+  const io::Frame frame = loadInput(in, camera);
   PlanResult r;
   std::string error;
   if (!planner.plan(frame.xyz, camera, r, error))
@@ -48,7 +48,10 @@ runPcd(int argc, char** argv)
   CLI::App app{"Plan ranked 6D parallel-gripper grasps on organized PCD files."};
   std::string input, output, gripper_path, camera_path, overlay;
   int top = 0;
-  app.add_option("input", input, "a .pcd file, or a folder searched recursively")
+  app.add_option(
+         "input", input,
+         "a .pcd file, a 16-bit depth .png (with --camera), or a folder searched "
+         "recursively for .pcd files")
       ->required();
   app.add_option(
          "-o,--output", output,

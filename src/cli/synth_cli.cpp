@@ -13,6 +13,7 @@
 
 #include <filesystem>
 #include <iostream>
+#include <map>
 
 namespace edgegrasp {
 namespace cli {
@@ -69,6 +70,14 @@ runSynth(int argc, char** argv)
       if (!gt_path.empty())
         io::checkOutputFile(gt_path, "--gt-edges");
     }
+    std::map<std::string, std::string> stems; // outputs are named by the scene's stem
+    for (const std::string& scene_path : scenes) {
+      const auto dup = stems.emplace(fs::path(scene_path).stem().string(), scene_path);
+      if (many && !dup.second)
+        throw io::InputError(scene_path + ": scene name '" + dup.first->first +
+                             "' is also " + dup.first->second +
+                             "'s; give scenes distinct file names");
+    }
     for (const std::string& scene_path : scenes) {
       synth::Scene scene = io::loadScene(scene_path);
       if (seed >= 0)
@@ -84,10 +93,10 @@ runSynth(int argc, char** argv)
       io::saveOrganized(r.xyz, &r.labels, pcd, out);
       if (!gt_path.empty())
         io::writePng(io::renderEdgeImage(r.xyz, r.gt_edges, true), gt_path, out);
-      out.commit();
       if (many)
         io::saveScene(scene, (fs::path(out_path) / (stem + ".yaml")).string(),
-                      "ground truth of " + stem + ".pcd");
+                      "ground truth of " + stem + ".pcd", out);
+      out.commit();
       std::cout << "wrote " << pcd << " (" << r.xyz.width << " x " << r.xyz.height
                 << ", " << scene.objects.size() << " objects)\n";
     }

@@ -33,6 +33,8 @@ CameraIntrinsics::validate() const
     s << "camera fy must be a finite focal length > 0 px, got " << fy;
   else if (!std::isfinite(cx) || !std::isfinite(cy))
     s << "camera cx/cy must be finite";
+  else if (!(depth_unit_m > 0 && depth_unit_m <= 0.1))
+    s << "camera depth_unit_m must be in (0, 0.1] m, got " << depth_unit_m;
   else if (cx < 0 || cx > width || cy < 0 || cy > height)
     s << "camera principal point (cx " << cx << ", cy " << cy << ") lies outside the "
       << width << " x " << height << " image";

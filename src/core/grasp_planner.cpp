@@ -74,9 +74,13 @@ frameCamera(const OrganizedXYZ& xyz, const CameraIntrinsics* camera, PlanResult&
       // Too few points to estimate anything: the Kinect defaults stand in, and the
       // result says so.
       error.clear();
-      out.camera = fit.intrinsics;
+      out.camera = CameraIntrinsics::kinectV1(); // its field of view, at this size
+      out.camera.fx *= xyz.width / 640.0;
+      out.camera.fy = out.camera.fx;
       out.camera.width = xyz.width;
       out.camera.height = xyz.height;
+      out.camera.cx = 0.5 * (xyz.width - 1);
+      out.camera.cy = 0.5 * (xyz.height - 1);
       out.camera_source = "default";
       out.camera_rms_px = NAN;
       return true;

@@ -1,19 +1,21 @@
+#include "read_file.h"
+
 #include <edgegrasp/filters/edge_params.h>
 #include <edgegrasp/io/cloud_io.h>
 #include <edgegrasp/io/config_error.h>
 #include <edgegrasp/io/output_files.h>
 #include <edgegrasp/io/pcd_format.h>
 
+#include <opencv2/imgcodecs.hpp>
 #include <pcl/PCLPointCloud2.h>
-#include <pcl/common/io.h>
-#include <pcl/conversions.h>
-#include <pcl/point_types.h>
 
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -53,64 +55,12 @@ namespace {
 
 constexpr std::size_t kMaxPcdFileBytes = std::size_t(4) << 30;
 
-struct FileBytes {
-  std::unique_ptr<char[]> data; // not zero-filled: every byte is read from the file
-  std::size_t size = 0;
-};
-
-// The file's first `max_bytes` (all of it when `whole`; larger is then an error), or an
-// InputError with the system's reason. Opened without blocking and checked to be a
-// regular file on the open descriptor, so a FIFO swapped in cannot hang the read.
-FileBytes
-readFile(const std::string& path, std::size_t max_bytes, bool whole)
-{
-  std::error_code ec;
-  if (!fs::exists(fs::symlink_status(path, ec)) && !fs::exists(path, ec))
-    throw InputError(path + ": no such file");
-  if (!fs::exists(path, ec))
-    throw InputError(path + ": dangling symbolic link");
-  if (fs::is_directory(path, ec))
-    throw InputError(path + ": is a directory, not a PCD file");
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0)
-    throw InputError(path + ": cannot open file (" + std::strerror(errno) + ")");
-  struct stat st {};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-    ::close(fd);
-    throw InputError(path + ": not a regular file (a device, FIFO or socket)");
-  }
-  const std::size_t file_size = static_cast<std::size_t>(st.st_size);
-  if (whole && file_size > max_bytes) {
-    ::close(fd);
-    throw InputError(path + ": larger than " + std::to_string(max_bytes >> 20) +
-                     " MiB; not a depth frame edgegrasp reads");
-  }
-  FileBytes out;
-  const std::size_t want = std::min(file_size, max_bytes);
-  out.data.reset(new char[want + 1]);
-  while (out.size < want) {
-    const ssize_t n = ::read(fd, out.data.get() + out.size, want - out.size);
-    if (n < 0 && errno == EINTR)
-      continue;
-    if (n < 0) {
-      const int err = errno;
-      ::close(fd);
-      throw InputError(path + ": read error (" + std::strerror(err) + ")");
-    }
-    if (n == 0)
-      break; // the file shrank while being read: what is there is decoded and checked
-    out.size += static_cast<std::size_t>(n);
-  }
-  ::close(fd);
-  return out;
-}
-
 } // namespace
 
 void
 checkPcdFile(const std::string& path)
 {
-  const FileBytes head = readFile(path, kMaxPcdHeaderBytes, false);
+  const FileBytes head = readRegularFile(path, kMaxPcdHeaderBytes, false);
   std::error_code ec;
   const std::uintmax_t size = fs::file_size(path, ec);
   parsePcdHeader(path, head.data.get(), head.size, ec ? head.size : size);
@@ -180,8 +130,84 @@ loadFrame(const std::string& path)
 {
   // decodePcd checks the header and every size against the bytes read before it
   // allocates anything for the points.
-  const FileBytes bytes = readFile(path, kMaxPcdFileBytes, true);
+  const FileBytes bytes = readRegularFile(path, kMaxPcdFileBytes, true);
   return frameFromPcd(path, bytes.data.get(), bytes.size);
+}
+
+Frame
+loadDepthImage(const std::string& path, const CameraIntrinsics& camera)
+{
+  const std::string bad = camera.validate();
+  if (!bad.empty())
+    throw InputError(path + ": " + bad);
+  const FileBytes bytes = readRegularFile(path, kMaxPcdFileBytes, true);
+  cv::Mat depth;
+  try {
+    const cv::Mat raw(1, static_cast<int>(std::min<std::size_t>(bytes.size, INT32_MAX)),
+                      CV_8UC1, bytes.data.get());
+    depth = cv::imdecode(raw, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
+  } catch (const cv::Exception&) {
+    depth.release();
+  }
+  if (depth.empty())
+    throw InputError(path + ": not a readable image (corrupt, truncated or not a PNG)");
+  if (depth.type() != CV_16UC1)
+    throw InputError(path + ": not a 16-bit single-channel depth image (got " +
+                     std::to_string(depth.channels()) + " channel(s) of " +
+                     std::to_string(8 * depth.elemSize1()) +
+                     " bits); a colour image given as depth?");
+  if (depth.cols != camera.width || depth.rows != camera.height)
+    throw InputError(path + ": depth image is " + std::to_string(depth.cols) + " x " +
+                     std::to_string(depth.rows) + " but the camera profile is " +
+                     std::to_string(camera.width) + " x " +
+                     std::to_string(camera.height));
+  Frame f;
+  f.path = path;
+  f.xyz.resize(depth.cols, depth.rows);
+  for (int v = 0; v < depth.rows; ++v) {
+    const std::uint16_t* row = depth.ptr<std::uint16_t>(v);
+    for (int u = 0; u < depth.cols; ++u) {
+      if (row[u] == 0)
+        continue; // no measurement
+      const std::size_t i = static_cast<std::size_t>(v) * depth.cols + u;
+      const double z = row[u] * camera.depth_unit_m;
+      f.xyz.x[i] = static_cast<float>((u - camera.cx) * z / camera.fx);
+      f.xyz.y[i] = static_cast<float>((v - camera.cy) * z / camera.fy);
+      f.xyz.z[i] = static_cast<float>(z);
+    }
+  }
+  // An organized XYZ blob, so that writers extending the frame (edge labels) work on
+  // depth images as on PCD files.
+  f.blob = std::make_shared<pcl::PCLPointCloud2>();
+  pcl::PCLPointCloud2& c = *f.blob;
+  c.width = static_cast<std::uint32_t>(depth.cols);
+  c.height = static_cast<std::uint32_t>(depth.rows);
+  for (int k = 0; k < 3; ++k) {
+    pcl::PCLPointField pf;
+    pf.name = std::string(1, "xyz"[k]);
+    pf.offset = static_cast<std::uint32_t>(4 * k);
+    pf.datatype = pcl::PCLPointField::FLOAT32;
+    pf.count = 1;
+    c.fields.push_back(pf);
+  }
+  c.point_step = 12;
+  c.row_step = 12 * c.width;
+  c.data.resize(static_cast<std::size_t>(c.row_step) * c.height);
+  for (std::size_t i = 0; i < f.xyz.size(); ++i) {
+    std::memcpy(&c.data[12 * i], &f.xyz.x[i], 4);
+    std::memcpy(&c.data[12 * i + 4], &f.xyz.y[i], 4);
+    std::memcpy(&c.data[12 * i + 8], &f.xyz.z[i], 4);
+  }
+  return f;
+}
+
+bool
+isDepthImagePath(const std::string& path)
+{
+  std::string ext = fs::path(path).extension().string();
+  for (char& ch : ext)
+    ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return ext == ".png";
 }
 
 namespace {

@@ -71,19 +71,20 @@ renderEdgeImage(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& label
 void
 writePng(const cv::Mat& image, const std::string& path, OutputSet& set)
 {
-  const std::string tmp = set.reserve(path);
+  if (fs::path(path).extension() != ".png")
+    throw InputError(path + ": cannot write PNG (the name does not end in .png)");
+  // Encoded in memory and written by the set (an exclusive temp, never a name the
+  // encoder opens itself).
+  std::vector<unsigned char> png;
   bool ok = false;
   try {
-    ok = cv::imwrite(tmp, image);
+    ok = cv::imencode(".png", image, png);
   } catch (const cv::Exception&) {
     ok = false;
   }
   if (!ok)
-    throw InputError(path + ": cannot write PNG (" +
-                     (fs::path(path).extension() != ".png"
-                          ? std::string("the name does not end in .png")
-                          : "encoder failed or disk full") +
-                     ")");
+    throw InputError(path + ": cannot write PNG (the encoder failed)");
+  set.writeBytes(path, reinterpret_cast<const char*>(png.data()), png.size());
 }
 
 void

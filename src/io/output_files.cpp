@@ -2,6 +2,8 @@
 #include <edgegrasp/io/output_files.h>
 
 #include <fcntl.h>
+#include <pthread.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -10,9 +12,11 @@
 #include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
+#include <random>
 #include <thread>
 
 namespace edgegrasp {
@@ -31,19 +35,20 @@ struct TempSlot {
 std::array<TempSlot, 64> g_temps;
 std::mutex g_temps_mutex;
 
-int
+// A temp that cannot be registered could outlive a signal: refuse to write it.
+void
 registerTemp(const std::string& path)
 {
   std::lock_guard<std::mutex> lock(g_temps_mutex);
-  if (path.size() >= sizeof(g_temps[0].path))
-    return -1;
-  for (std::size_t k = 0; k < g_temps.size(); ++k)
-    if (g_temps[k].used.load() == 0) {
-      std::memcpy(g_temps[k].path, path.c_str(), path.size() + 1);
-      g_temps[k].used.store(1);
-      return static_cast<int>(k);
-    }
-  return -1;
+  if (path.size() < sizeof(g_temps[0].path))
+    for (TempSlot& t : g_temps)
+      if (t.used.load() == 0) {
+        std::memcpy(t.path, path.c_str(), path.size() + 1);
+        t.used.store(1);
+        return;
+      }
+  throw InputError(path + ": too many output files open at once (at most " +
+                   std::to_string(g_temps.size()) + ")");
 }
 
 void
@@ -65,16 +70,47 @@ removeTempsAndDie(int sig)
   std::raise(sig);
 }
 
+// A hidden name beside `path` that nobody can guess in advance (it is created with
+// O_EXCL | O_NOFOLLOW anyway: a planted file or link makes the write fail, never
+// redirects it).
 std::string
 tempBeside(const std::string& path)
 {
-  static std::atomic<unsigned> counter{0};
+  static std::mutex m;
+  static std::mt19937_64 rng{std::random_device{}() ^
+                             static_cast<std::uint64_t>(::getpid()) << 32};
+  std::uint64_t r;
+  {
+    std::lock_guard<std::mutex> lock(m);
+    r = rng();
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(r));
   const fs::path p(path);
-  const std::string name = "." + p.stem().string() + ".tmp" +
-                           std::to_string(::getpid()) + "_" +
-                           std::to_string(counter++) + p.extension().string();
+  const std::string name =
+      "." + p.stem().string() + ".tmp" + hex + p.extension().string();
   return (p.parent_path() / name).string();
 }
+
+// SIGINT and SIGTERM held back while a set is placed, so that it is placed whole.
+class SignalsHeld {
+public:
+  SignalsHeld()
+  {
+    sigset_t s;
+    sigemptyset(&s);
+    sigaddset(&s, SIGINT);
+    sigaddset(&s, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &s, &old_);
+  }
+  ~SignalsHeld()
+  {
+    pthread_sigmask(SIG_SETMASK, &old_, nullptr);
+  }
+
+private:
+  sigset_t old_;
+};
 
 std::string
 prefix(const std::string& what)
@@ -161,8 +197,14 @@ OutputSet::~OutputSet()
   }
 }
 
-std::string
-OutputSet::reserve(const std::string& path)
+void
+OutputSet::writeText(const std::string& path, const std::string& content)
+{
+  writeBytes(path, content.data(), content.size());
+}
+
+void
+OutputSet::writeBytes(const std::string& path, const char* data, std::size_t size)
 {
   checkOutputFile(path);
   for (const auto& f : files_)
@@ -171,19 +213,13 @@ OutputSet::reserve(const std::string& path)
   const std::string tmp = tempBeside(path);
   registerTemp(tmp);
   files_.emplace_back(tmp, path);
-  return tmp;
-}
-
-void
-OutputSet::writeText(const std::string& path, const std::string& content)
-{
-  const std::string tmp = reserve(path);
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const int fd =
+      ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (fd < 0)
     throw InputError(path + ": cannot write file (" + std::strerror(errno) + ")");
   std::size_t done = 0;
-  while (done < content.size()) {
-    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+  while (done < size) {
+    const ssize_t n = ::write(fd, data + done, size - done);
     if (n < 0 && errno == EINTR)
       continue;
     if (n <= 0) {
@@ -205,6 +241,7 @@ OutputSet::commit()
   static const char* hold = std::getenv("EDGEGRASP_TEST_HOLD_TEMPS_MS");
   if (hold)
     std::this_thread::sleep_for(std::chrono::milliseconds(std::atoi(hold)));
+  const SignalsHeld held; // a signal now takes effect once the set is placed
   std::vector<std::string> placed;
   for (const auto& f : files_) {
     if (::rename(f.first.c_str(), f.second.c_str()) != 0) {
@@ -222,8 +259,13 @@ OutputSet::commit()
 void
 installTempCleanup()
 {
-  std::signal(SIGINT, removeTempsAndDie);
-  std::signal(SIGTERM, removeTempsAndDie);
+  // A signal the caller ignores (a background job's SIGINT) stays ignored.
+  for (const int sig : {SIGINT, SIGTERM}) {
+    struct sigaction old {};
+    if (::sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN)
+      continue;
+    std::signal(sig, removeTempsAndDie);
+  }
 }
 
 } // namespace io

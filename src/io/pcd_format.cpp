@@ -452,6 +452,10 @@ parsePcdHeader(const std::string& name, const char* bytes, std::size_t n,
                      std::to_string(h.height) + " points is more than the " +
                      std::to_string(kMaxPcdPoints) + " edgegrasp reads");
   const std::size_t body = h.points() * h.point_bytes;
+  if (body > kMaxPcdBodyBytes)
+    throw InputError(name + ": " + std::to_string(h.points()) + " points of " +
+                     std::to_string(h.point_bytes) + " bytes are more than the " +
+                     std::to_string(kMaxPcdBodyBytes >> 20) + " MiB edgegrasp reads");
   const std::size_t left = file_size - std::min(file_size, h.body_offset);
   switch (h.data) {
   case PcdHeader::Data::Binary:

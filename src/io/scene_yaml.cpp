@@ -1,4 +1,5 @@
 #include <edgegrasp/io/cloud_io.h>
+#include <edgegrasp/io/output_files.h>
 #include <edgegrasp/io/scene_yaml.h>
 #include <edgegrasp/io/strict_yaml.h>
 
@@ -25,9 +26,21 @@ vec3(StrictMap& m, const std::string& key, double lim)
 
 CameraIntrinsics
 readCameraMap(StrictMap& cam);
+static CameraIntrinsics
+readIntrinsicsMap(StrictMap& cam);
 
 CameraIntrinsics
 readCameraMap(StrictMap& cam)
+{
+  const double unit0 = 0.001;
+  const double unit = cam.number("depth_unit_m", 1e-6, 0.1, &unit0);
+  CameraIntrinsics k = readIntrinsicsMap(cam);
+  k.depth_unit_m = unit;
+  return k;
+}
+
+static CameraIntrinsics
+readIntrinsicsMap(StrictMap& cam)
 {
   if (cam.has("preset")) {
     for (const char* k : {"width", "height", "fx", "fy", "cx", "cy"})
@@ -150,7 +163,8 @@ parseScene(const std::string& name, const std::string& text)
 }
 
 void
-saveScene(const synth::Scene& s, const std::string& path, const std::string& comment)
+saveScene(const synth::Scene& s, const std::string& path, const std::string& comment,
+          OutputSet& set)
 {
   std::ostringstream y;
   y.precision(10);
@@ -195,7 +209,15 @@ saveScene(const synth::Scene& s, const std::string& path, const std::string& com
       y << "sphere, center: " << v3(p.center) << ", radius: " << p.size.x()
         << ", yaw_deg: " << p.yaw_rad * 180.0 / M_PI << mass.str() << "}\n";
   }
-  writeFileAtomic(path, y.str());
+  set.writeText(path, y.str());
+}
+
+void
+saveScene(const synth::Scene& s, const std::string& path, const std::string& comment)
+{
+  OutputSet set;
+  saveScene(s, path, comment, set);
+  set.commit();
 }
 
 } // namespace io

@@ -1,3 +1,5 @@
+#include "read_file.h"
+
 #include <edgegrasp/io/strict_yaml.h>
 
 #include <cerrno>
@@ -28,23 +30,8 @@ scalarText(const YAML::Node& n)
 YAML::Node
 loadYamlFile(const std::string& path)
 {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::exists(path, ec))
-    throw InputError(path + ": no such file");
-  if (fs::is_directory(path, ec))
-    throw InputError(path + ": is a directory, not a YAML file");
-  if (!fs::is_regular_file(path, ec))
-    throw InputError(path + ": not a regular file (a device, FIFO or socket)");
-  if (fs::file_size(path, ec) > kMaxYamlBytes)
-    throw InputError(path + ": larger than " + std::to_string(kMaxYamlBytes >> 10) +
-                     " KiB; not a profile or scene file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw InputError(path + ": cannot open file (" + std::strerror(errno) + ")");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parseYamlText(path, text.str());
+  const FileBytes bytes = readRegularFile(path, kMaxYamlBytes, true);
+  return parseYamlText(path, std::string(bytes.data.get(), bytes.size));
 }
 
 YAML::Node
@@ -67,8 +54,9 @@ parseYamlText(const std::string& name, const std::string& text)
     if (marker && content)
       throw InputError(name + ": line " + std::to_string(line) +
                        ": a second YAML document; one document per file expected");
-    const std::size_t first = l.find_first_not_of(" \t\r");
-    if (!marker && first != std::string::npos && l[first] != '#' && l[0] != '%')
+    // Content may follow the marker on its own line ("--- {a: 1}").
+    const std::size_t first = l.find_first_not_of(" \t\r", marker ? 3 : 0);
+    if (first != std::string::npos && l[first] != '#' && (marker || l[0] != '%'))
       content = true;
   }
   YAML::Node doc;
@@ -100,7 +88,9 @@ StrictMap::StrictMap(const YAML::Node& node, std::string file, std::string path)
                        "; keys are plain names");
     const std::string k = kv.first.Scalar();
     if (!seen.insert(k).second)
-      throw InputError(where(k) + ": duplicate key");
+      throw InputError(file_ + ": line " + std::to_string(kv.first.Mark().line + 1) +
+                       ", key '" + (path_.empty() ? k : path_ + "." + k) +
+                       "': duplicate key");
   }
 }
 

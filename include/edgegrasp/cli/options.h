@@ -7,6 +7,7 @@
 
 #include <edgegrasp/camera.h>
 #include <edgegrasp/gripper.h>
+#include <edgegrasp/io/cloud_io.h>
 
 #include <cstddef>
 #include <memory>
@@ -24,6 +25,11 @@ gripperOrDefault(const std::string& path);
  */
 std::unique_ptr<CameraIntrinsics>
 cameraOrNone(const std::string& path);
+
+/** The frame in `path`: an organized PCD, or a 16-bit depth PNG turned into one with
+ * `camera` (required for PNG input; InputError naming the file otherwise). */
+io::Frame
+loadInput(const std::string& path, const CameraIntrinsics* camera);
 
 /** Every entry named *.pcd below `dir` (files, links, and anything else so named: the
  * reader names what is wrong with it), sorted, as lexical paths relative to `dir`. */

@@ -6,6 +6,7 @@
  */
 #pragma once
 
+#include <edgegrasp/camera.h>
 #include <edgegrasp/filters/organized_xyz.h>
 
 #include <cstddef>
@@ -44,6 +45,17 @@ struct Frame {
  * no x/y/z float fields, height 1 (unorganized), or inf values. */
 Frame
 loadFrame(const std::string& path);
+
+/** A 16-bit single-channel depth image (PNG; 0 = no depth) turned into an organized
+ * frame with `camera` (its intrinsics and depth_unit_m; the image must have its size).
+ * Throws InputError naming the file: unreadable, not 16-bit single-channel (a colour
+ * image), or of another size. */
+Frame
+loadDepthImage(const std::string& path, const CameraIntrinsics& camera);
+
+/** True when `path` names a depth image (.png) rather than a PCD file. */
+bool
+isDepthImagePath(const std::string& path);
 
 /** The same from a whole PCD file held in memory; `name` is used in messages. */
 Frame

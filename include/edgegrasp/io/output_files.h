@@ -7,6 +7,7 @@
  */
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <string>
 #include <utility>
@@ -45,18 +46,17 @@ public:
   /** Removes every temp that was not committed. */
   ~OutputSet();
 
-  /** A temp path beside `path` (same extension: image codecs look at it) for the
-   * caller to write; checks `path` with checkOutputFile first. */
-  std::string
-  reserve(const std::string& path);
-
-  /** Write `content` to the temp of `path`. Throws InputError with the system's reason
-   * (disk full, permission denied). */
+  /** Write `content` to a new hidden temp beside `path` (after checkOutputFile(path));
+   * throws InputError with the system's reason (disk full, permission denied). */
   void
   writeText(const std::string& path, const std::string& content);
+  /** The same for bytes. */
+  void
+  writeBytes(const std::string& path, const char* data, std::size_t size);
 
-  /** Rename every temp onto its final name. When one rename fails, the files this set
-   * already placed are removed again and InputError is thrown. */
+  /** Rename every temp onto its final name, with SIGINT/SIGTERM held back until the
+   * set is placed. When one rename fails, the files this set already placed are removed
+   * again and InputError is thrown. */
   void
   commit();
 

@@ -46,6 +46,9 @@ struct PcdHeader {
 /** Largest frame accepted (points): more than any depth camera delivers (8K is 33 M).
  */
 constexpr std::size_t kMaxPcdPoints = std::size_t(1) << 26;
+/** Largest point data accepted (bytes, decoded): a 4K frame of 32-byte points is 265
+ * MiB. Bounds the memory a small binary_compressed file can claim. */
+constexpr std::size_t kMaxPcdBodyBytes = std::size_t(1) << 30;
 /** Largest header accepted (bytes), comments included. */
 constexpr std::size_t kMaxPcdHeaderBytes = 1 << 20;
 

@@ -23,6 +23,8 @@
 namespace edgegrasp {
 namespace io {
 
+class OutputSet;
+
 /** Throws InputError naming file and key on any problem. */
 synth::Scene
 loadScene(const std::string& path);
@@ -36,6 +38,10 @@ parseScene(const std::string& name, const std::string& text);
 void
 saveScene(const synth::Scene& scene, const std::string& path,
           const std::string& comment);
+/** The same, as one file of `set`. */
+void
+saveScene(const synth::Scene& scene, const std::string& path,
+          const std::string& comment, OutputSet& set);
 
 } // namespace io
 } // namespace edgegrasp
