@@ -52,6 +52,7 @@ if(EDGEGRASP_SIM AND EDGEGRASP_BUILD_APPS)
   edgegrasp_add_test(test_sim SOURCES test_sim.cpp LIBS edgegrasp_simulator)
   add_dependencies(test_sim edgegrasp_sim)
 endif()
-edgegrasp_add_test(test_pcd_reader SOURCES test_pcd_reader.cpp LIBS edgegrasp_io pcl_io)
+edgegrasp_add_test(test_pcd_reader SOURCES test_pcd_reader.cpp LIBS edgegrasp_io pcl_io
+                   opencv_imgcodecs)
 edgegrasp_add_test(test_hostile_io SOURCES test_hostile_io.cpp LIBS edgegrasp_io)
 add_dependencies(test_hostile_io edgegrasp_synth edgegrasp_edges edgegrasp_pcd edgegrasp_eval)

@@ -6,8 +6,11 @@
 #include <edgegrasp/io/cloud_io.h>
 #include <edgegrasp/io/config_error.h>
 #include <edgegrasp/io/pcd_format.h>
+#include <edgegrasp/synth/scene.h>
 
 #include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/io/pcd_io.h>
 
@@ -408,4 +411,58 @@ TEST_F(PcdReaderFiles, SpecialFilesAreNamed)
     EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos)
         << e.what();
   }
+}
+
+// Depth images (16-bit PNG + camera profile) become the same organized frame the camera
+// would have given, to the image's millimetre quantization.
+TEST_F(PcdReaderFiles, DepthPngGivesTheProjectedFrame)
+{
+  synth::Scene s = test::boxScene(true);
+  synth::Rendering r;
+  std::string error;
+  ASSERT_TRUE(synth::render(s, r, error)) << error;
+  cv::Mat depth(r.xyz.height, r.xyz.width, CV_16UC1, cv::Scalar(0));
+  for (int v = 0; v < r.xyz.height; ++v)
+    for (int u = 0; u < r.xyz.width; ++u) {
+      const float z = r.xyz.z[static_cast<std::size_t>(v) * r.xyz.width + u];
+      if (std::isfinite(z))
+        depth.at<std::uint16_t>(v, u) =
+            static_cast<std::uint16_t>(std::lround(z * 1000));
+    }
+  ASSERT_TRUE(cv::imwrite(path("d.png"), depth));
+  const CameraIntrinsics k = CameraIntrinsics::kinectV1();
+  const io::Frame f = io::loadDepthImage(path("d.png"), k);
+  std::size_t compared = 0;
+  for (std::size_t i = 0; i < f.xyz.size(); ++i) {
+    ASSERT_EQ(std::isfinite(f.xyz.z[i]), std::isfinite(r.xyz.z[i])) << i;
+    if (!std::isfinite(r.xyz.z[i]))
+      continue;
+    EXPECT_NEAR(f.xyz.z[i], r.xyz.z[i], 0.0005) << i;
+    EXPECT_NEAR(f.xyz.x[i], r.xyz.x[i], 0.0005) << i;
+    ++compared;
+  }
+  EXPECT_GT(compared, 100000u);
+  // A colour picture, another size, a broken file: each named.
+  cv::Mat colour(480, 640, CV_8UC3, cv::Scalar(1, 2, 3));
+  ASSERT_TRUE(cv::imwrite(path("c.png"), colour));
+  EXPECT_THROW(
+      try { io::loadDepthImage(path("c.png"), k); } catch (const io::InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("not a 16-bit single-channel"),
+                  std::string::npos)
+            << e.what();
+        throw;
+      },
+      io::InputError);
+  CameraIntrinsics one = CameraIntrinsics::kinectOne();
+  EXPECT_THROW(
+      try { io::loadDepthImage(path("d.png"), one); } catch (const io::InputError& e) {
+        EXPECT_NE(
+            std::string(e.what()).find("640 x 480 but the camera profile is 512 x 424"),
+            std::string::npos)
+            << e.what();
+        throw;
+      },
+      io::InputError);
+  std::ofstream(path("broken.png"), std::ios::binary) << "\x89PNG\r\n\x1a\n garbage";
+  EXPECT_THROW(io::loadDepthImage(path("broken.png"), k), io::InputError);
 }
