@@ -312,6 +312,14 @@ TEST_F(HostileIo, EveryMalformedPcdIsOneLineNoOutputAndSkippedInABatch)
   EXPECT_NE(out_.find("processed 1/" + std::to_string(cases.size() + 1) + " files"),
             std::string::npos)
       << out_;
+  // A bad file deeper down leaves no empty folders in the output.
+  fs::create_directories(path("deep/a/b"));
+  std::ofstream(path("deep/a/b/bad.pcd")) << "garbage\n";
+  EXPECT_EQ(run(app("edgegrasp_pcd") + " " + path("deep") + " -o " + path("dout") +
+                " --overlay " + path("dpng")),
+            1);
+  EXPECT_FALSE(fs::exists(path("dout/a")));
+  EXPECT_FALSE(fs::exists(path("dpng/a")));
 }
 
 // Row 11: a directory as a profile.

@@ -11,7 +11,9 @@
 #include <CLI/CLI.hpp>
 
 #include <filesystem>
+#include <functional>
 #include <iostream>
+#include <utility>
 
 namespace edgegrasp {
 namespace cli {
@@ -23,15 +25,18 @@ namespace {
 // Plans one file and writes its JSON (and overlay); throws InputError on any failure,
 // having written nothing.
 std::size_t
+// `outputs` names the JSON and the picture ("" = none); it is asked only once the
+// input has been planned, so that a bad input leaves no folders behind either.
 processOne(const GraspPlanner& planner, const CameraIntrinsics* camera,
-           const std::string& in, const std::string& out_json,
-           const std::string& out_png, int top)
+           const std::string& in,
+           const std::function<std::pair<std::string, std::string>()>& outputs, int top)
 {
   const io::Frame frame = loadInput(in, camera);
   PlanResult r;
   std::string error;
   if (!planner.plan(frame.xyz, camera, r, error))
     throw io::InputError(in + ": " + error);
+  const auto [out_json, out_png] = outputs();
   io::OutputSet out; // the JSON and the picture appear together or not at all
   out.writeText(out_json, io::dumpJson(io::planToJson(r, planner.gripper(), in, top)));
   if (!out_png.empty())
@@ -97,8 +102,9 @@ runPcd(int argc, char** argv)
       io::checkOutputFile(output, "-o");
       if (!overlay.empty())
         io::checkOutputFile(overlay, "--overlay");
-      const std::size_t n =
-          processOne(planner, camera.get(), input, output, overlay, top);
+      const std::size_t n = processOne(
+          planner, camera.get(), input, [&] { return std::make_pair(output, overlay); },
+          top);
       std::cout << "wrote " << output << " (" << n << " grasps)";
       if (!overlay.empty())
         std::cout << ", overlay " << overlay;
@@ -116,11 +122,13 @@ runPcd(int argc, char** argv)
       progress(k, files.size(), files[k]);
       const fs::path rel(files[k]);
       try {
-        const std::string json = io::outputUnder(output, rel, ".json");
-        const std::string png =
-            overlay.empty() ? std::string() : io::outputUnder(overlay, rel, ".png");
+        const auto names = [&] {
+          return std::make_pair(
+              io::outputUnder(output, rel, ".json"),
+              overlay.empty() ? std::string() : io::outputUnder(overlay, rel, ".png"));
+        };
         grasps += processOne(planner, camera.get(), (fs::path(input) / rel).string(),
-                             json, png, top);
+                             names, top);
       } catch (const std::exception& e) {
         ++failed;
         std::cerr << "\nedgegrasp_pcd: skipped " << e.what() << "\n";
