@@ -15,7 +15,8 @@ add_library(edgegrasp_core
   core/planner/ranking.cpp
   synth/scene.cpp
   synth/benchmark_set.cpp
-  eval/scoring.cpp)
+  eval/scoring.cpp
+  eval/pseudo_objects.cpp)
 add_library(edgegrasp::core ALIAS edgegrasp_core)
 target_include_directories(edgegrasp_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>

@@ -1,7 +1,15 @@
 // METHOD.md's scoring on hand-made label images and grasps.
+#include "test_util.h"
+
+#include <edgegrasp/eval/pseudo_objects.h>
 #include <edgegrasp/eval/scoring.h>
+#include <edgegrasp/io/scene_yaml.h>
+#include <edgegrasp/synth/scene.h>
 
 #include <gtest/gtest.h>
+
+#include <map>
+#include <set>
 
 using namespace edgegrasp;
 
@@ -98,4 +106,53 @@ TEST(ScoringCategories, FollowTheOsdNumbering)
   EXPECT_EQ(eval::mosdCategory("test/test43.pcd"), "mixed");
   EXPECT_EQ(eval::mosdCategory("test60.pcd"), "complex");
   EXPECT_EQ(eval::mosdCategory("scene.pcd"), "other");
+}
+
+// Unlabelled scoring: the regions standing on the support plane are the objects. On the
+// README sample (five separate objects on a table, Kinect noise) each region is one
+// object and each object one region; with no support there is nothing to score.
+TEST(PseudoObjects, RegionsOnTheSupportAreTheObjects)
+{
+  const synth::Scene s =
+      io::loadScene(test::sourceDir() + "/samples/scenes/table_mixed.yaml");
+  synth::Rendering r;
+  std::string error;
+  ASSERT_TRUE(synth::render(s, r, error)) << error;
+  const eval::PseudoObjects p = eval::pseudoObjects(r.xyz, SceneParams{});
+  ASSERT_TRUE(p.support_found);
+  EXPECT_EQ(p.regions, static_cast<int>(s.objects.size()));
+  // Each region lies on one true object (labels 20, 30, ... from the renderer).
+  std::map<std::uint32_t, std::map<std::uint32_t, std::size_t>> overlap;
+  std::size_t table_ok = 0, table_n = 0;
+  for (std::size_t i = 0; i < p.labels.size(); ++i) {
+    if (p.labels[i] >= 20)
+      ++overlap[p.labels[i]][r.labels[i]];
+    if (r.labels[i] == 1) {
+      ++table_n;
+      table_ok += p.labels[i] == 1;
+    }
+  }
+  std::set<std::uint32_t> truths;
+  for (const auto& [region, counts] : overlap) {
+    std::size_t total = 0, best = 0;
+    std::uint32_t best_label = 0;
+    for (const auto& [truth, c] : counts) {
+      total += c;
+      if (c > best) {
+        best = c;
+        best_label = truth;
+      }
+    }
+    EXPECT_GT(static_cast<double>(best) / total, 0.95) << "region " << region;
+    EXPECT_GE(best_label, 20u);
+    truths.insert(best_label);
+  }
+  EXPECT_EQ(truths.size(), s.objects.size());
+  EXPECT_GT(static_cast<double>(table_ok) / table_n, 0.9);
+
+  filters::OrganizedXYZ empty;
+  empty.resize(64, 48);
+  const eval::PseudoObjects none = eval::pseudoObjects(empty, SceneParams{});
+  EXPECT_FALSE(none.support_found);
+  EXPECT_EQ(none.regions, 0);
 }

@@ -1,5 +1,6 @@
 #include <edgegrasp/cli/cli.h>
 #include <edgegrasp/cli/options.h>
+#include <edgegrasp/eval/pseudo_objects.h>
 #include <edgegrasp/eval/scoring.h>
 #include <edgegrasp/grasp_planner.h>
 #include <edgegrasp/io/cloud_io.h>
@@ -193,6 +194,31 @@ summaryPlot(const std::map<std::string, Group>& cats,
   return img;
 }
 
+// Unlabelled scoring: the support grey, each region its own colour, the rest dark.
+cv::Mat
+regionPicture(const filters::OrganizedXYZ& xyz, const eval::PseudoObjects& p)
+{
+  cv::Mat img(xyz.height, xyz.width, CV_8UC3, cv::Scalar(20, 20, 20));
+  for (int v = 0; v < xyz.height; ++v)
+    for (int u = 0; u < xyz.width; ++u) {
+      const std::uint32_t l = p.labels[static_cast<std::size_t>(v) * xyz.width + u];
+      if (l == 0)
+        continue;
+      if (l == 1) {
+        img.at<cv::Vec3b>(v, u) = cv::Vec3b(110, 110, 110);
+        continue;
+      }
+      const unsigned k = l / 10;
+      img.at<cv::Vec3b>(v, u) =
+          cv::Vec3b(static_cast<unsigned char>(60 + (k * 97) % 196),
+                    static_cast<unsigned char>(60 + (k * 57) % 196),
+                    static_cast<unsigned char>(60 + (k * 151) % 196));
+    }
+  cv::putText(img, std::to_string(p.regions) + " regions on the support", {8, 18},
+              cv::FONT_HERSHEY_SIMPLEX, 0.5, {255, 255, 255}, 1, cv::LINE_AA);
+  return img;
+}
+
 } // namespace
 
 int
@@ -209,7 +235,14 @@ runEval(int argc, char** argv)
   app.add_option("--gripper", gripper_path,
                  "gripper profile YAML (default: Baxter 2–7 cm)");
   app.add_option("--camera", camera_path,
-                 "camera profile YAML (default: intrinsics recovered from each cloud)");
+                 "camera profile YAML (default: intrinsics recovered from each cloud; "
+                 "needed for depth .png frames)");
+  bool unlabelled = false;
+  app.add_flag(
+      "--unlabelled", unlabelled,
+      "frames without labels: score against the regions standing on the support "
+      "plane (pictures in regions/); depth PNGs named *depth*.png are read too "
+      "when --camera is given");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -224,7 +257,12 @@ runEval(int argc, char** argv)
     const GraspPlanner planner(params, gripper), free_planner(params, free);
     if (!fs::is_directory(dataset))
       throw io::InputError(dataset + ": not a folder");
-    const std::vector<std::string> files = findPcdFiles(dataset);
+    std::vector<std::string> files = findPcdFiles(dataset);
+    if (unlabelled && camera) {
+      const std::vector<std::string> pngs = findDepthPngFiles(dataset);
+      files.insert(files.end(), pngs.begin(), pngs.end());
+      std::sort(files.begin(), files.end());
+    }
     if (files.empty())
       throw io::InputError(dataset + ": no .pcd files in folder");
     makeOutputFolder(out_dir, "-o");
@@ -234,19 +272,26 @@ runEval(int argc, char** argv)
     for (std::size_t k = 0; k < files.size(); ++k) {
       progress(k, files.size(), files[k]);
       try {
-        const io::Frame f = io::loadFrame((fs::path(dataset) / files[k]).string());
-        if (!f.has_labels)
+        const io::Frame f =
+            loadInput((fs::path(dataset) / files[k]).string(), camera.get());
+        eval::PseudoObjects pseudo;
+        if (unlabelled)
+          pseudo = eval::pseudoObjects(f.xyz, params.scene);
+        else if (!f.has_labels)
           throw io::InputError(
-              f.path + ": no 'label' field (mOSD label scheme) to score against");
+              f.path + ": no 'label' field (mOSD label scheme) to score against; "
+                       "--unlabelled scores against the regions on the support");
+        const std::vector<std::uint32_t>& labels =
+            unlabelled ? pseudo.labels : f.labels;
         PlanResult r, rf;
         std::string error;
         if (!planner.plan(f.xyz, camera.get(), r, error) ||
             !free_planner.plan(f.xyz, camera.get(), rf, error))
           throw io::InputError(f.path + ": " + error);
         const eval::SceneScore s =
-            eval::scoreScene(f.labels, f.xyz.width, f.xyz.height, r.grasps, gripper);
+            eval::scoreScene(labels, f.xyz.width, f.xyz.height, r.grasps, gripper);
         const eval::SceneScore sf =
-            eval::scoreScene(f.labels, f.xyz.width, f.xyz.height, rf.grasps, free);
+            eval::scoreScene(labels, f.xyz.width, f.xyz.height, rf.grasps, free);
         SceneRow row;
         row.name = files[k];
         row.category = eval::mosdCategory(files[k]);
@@ -276,8 +321,8 @@ runEval(int argc, char** argv)
               ids.push_back(v.valid ? v.object[0] : -1);
             return ids;
           };
-          const auto pairs = synth::graspableFacePairs(scene, f.labels, gripper);
-          const auto free_pairs = synth::graspableFacePairs(scene, f.labels, free);
+          const auto pairs = synth::graspableFacePairs(scene, labels, gripper);
+          const auto free_pairs = synth::graspableFacePairs(scene, labels, free);
           row.has_faces = true;
           row.faces = pairs.size();
           row.faces_found = synth::facePairsFound(scene, pairs, r.grasps, objectsOf(s));
@@ -294,6 +339,10 @@ runEval(int argc, char** argv)
           valid.push_back(v.valid);
         io::writePng(io::renderOverlay(f.xyz, r, 0, &valid),
                      io::outputUnder(out_dir, fs::path("overlays") / files[k], ".png"));
+        if (unlabelled)
+          io::writePng(
+              regionPicture(f.xyz, pseudo),
+              io::outputUnder(out_dir, fs::path("regions") / files[k], ".png"));
         rows.push_back(row); // scored only once its picture is written too
       } catch (const std::exception& e) {
         ++failed;

@@ -55,6 +55,23 @@ findPcdFiles(const std::string& dir)
   return out;
 }
 
+std::vector<std::string>
+findDepthPngFiles(const std::string& dir)
+{
+  std::vector<std::string> out;
+  std::error_code ec;
+  for (fs::recursive_directory_iterator it(dir, ec), end; !ec && it != end;
+       it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (it->path().extension() == ".png" && name.find("depth") != std::string::npos)
+      out.push_back(it->path().lexically_relative(dir).string());
+  }
+  if (ec)
+    throw io::InputError(dir + ": cannot list folder (" + ec.message() + ")");
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 void
 makeOutputFolder(const std::string& dir, const std::string& what)
 {

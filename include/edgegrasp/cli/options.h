@@ -37,6 +37,11 @@ std::vector<std::string>
 findPcdFiles(const std::string& dir);
 
 /** "\r[=====>    ] k/n name" on stderr; a newline at the end. */
+/** Every *.png below `dir` with "depth" in its name (depth images beside colour ones),
+ * sorted, as lexical paths relative to `dir`. */
+std::vector<std::string>
+findDepthPngFiles(const std::string& dir);
+
 /** Create the output folder `dir` when missing; InputError naming the option `what`
  * when the name is empty or something other than a folder is there. */
 void
