@@ -57,15 +57,6 @@ constexpr std::size_t kMaxPcdFileBytes = std::size_t(4) << 30;
 
 } // namespace
 
-void
-checkPcdFile(const std::string& path)
-{
-  const FileBytes head = readRegularFile(path, kMaxPcdHeaderBytes, false);
-  std::error_code ec;
-  const std::uintmax_t size = fs::file_size(path, ec);
-  parsePcdHeader(path, head.data.get(), head.size, ec ? head.size : size);
-}
-
 Frame
 frameFromPcd(const std::string& name, const char* bytes, std::size_t n)
 {

@@ -61,12 +61,6 @@ isDepthImagePath(const std::string& path);
 Frame
 frameFromPcd(const std::string& name, const char* bytes, std::size_t n);
 
-/** Check a PCD file's header against the strict v0.7 grammar, and the body size it
- * announces against the file's size, without reading the points. Throws InputError
- * naming the file and the line or field. */
-void
-checkPcdFile(const std::string& path);
-
 /** Write `frame.blob` plus a uint32 field `edge_label` as binary PCD, atomically. */
 void
 saveWithEdgeLabels(const Frame& frame, const std::vector<std::uint32_t>& edge_labels,
