@@ -1,6 +1,7 @@
 # Core library: camera model, synthetic scenes, grasp planner. No IO/visualization headers.
 add_library(edgegrasp_core
   core/camera.cpp
+  core/sensor.cpp
   core/gripper.cpp
   core/grasp_planner.cpp
   core/planner/params.cpp

@@ -28,6 +28,7 @@ edgegrasp_add_test(test_planner SOURCES test_planner.cpp LIBS edgegrasp_io)
 edgegrasp_add_test(test_planner_stages SOURCES test_planner_stages.cpp LIBS edgegrasp_io)
 edgegrasp_add_test(test_planner_real SOURCES test_planner_real.cpp LIBS edgegrasp_io)
 edgegrasp_add_test(test_profiles SOURCES test_profiles.cpp LIBS edgegrasp_io)
+edgegrasp_add_test(test_sensor SOURCES test_sensor.cpp LIBS edgegrasp_io)
 edgegrasp_add_test(test_cli SOURCES test_cli.cpp LIBS edgegrasp_core nlohmann_json::nlohmann_json
                    opencv_imgcodecs opencv_imgproc opencv_core)
 # The CLI tests run the programs themselves.

@@ -206,7 +206,12 @@ TEST(PlannerFriction, HigherFrictionAdmitsTheTrapezoidPair)
       xyz.y[i] = static_cast<float>((v - cy) * z / f);
       xyz.z[i] = static_cast<float>(z);
     }
-  CameraIntrinsics k{w, h, f, f, cx, cy};
+  CameraIntrinsics k;
+  k.width = w;
+  k.height = h;
+  k.fx = k.fy = f;
+  k.cx = cx;
+  k.cy = cy;
   PlannerParams params;
   params.edges.border_px = 2;
   std::string error;

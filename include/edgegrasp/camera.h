@@ -6,6 +6,7 @@
 #pragma once
 
 #include <edgegrasp/filters/organized_xyz.h>
+#include <edgegrasp/sensor.h>
 
 #include <string>
 
@@ -23,6 +24,9 @@ struct CameraIntrinsics {
   /** Metres per unit of this camera's 16-bit depth images (io::loadDepthImage): 0.001
    * for Kinect and RealSense millimetre PNGs, 0.0002 for the TUM RGB-D benchmark. */
   double depth_unit_m = 0.001;
+  /** The depth sensor behind these intrinsics, from a camera profile's `sensor` block;
+   * unspecified in the presets and in intrinsics recovered from a cloud. */
+  SensorModel sensor;
 
   /** Kinect v1 / OpenNI default at 640x480 (f = 525, mOSD's exact model). */
   static CameraIntrinsics

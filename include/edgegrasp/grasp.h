@@ -127,6 +127,8 @@ struct PlanStats {
               pass_width = 0, pass_interior = 0, pass_plane = 0, pass_closing = 0,
               pass_collision = 0, pass_support = 0, pass_workspace = 0, grasps = 0,
               suppressed = 0;
+  /** Pixels the sensor pre-filter removed (prefilterDepth()). */
+  std::size_t flying_pixels = 0, speckle_pixels = 0;
   /** The first stage that left nothing, or empty when grasps were found. */
   std::string
   reason() const;

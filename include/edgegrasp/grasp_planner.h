@@ -146,7 +146,9 @@ struct RankingParams {
 struct SceneParams {
   /** Find the support plane: PCL's SAC plane model (RANSAC) on a grid sample of the
    * frame, the largest plane, with something standing on it (1 % of the sample on the
-   * camera's side). */
+   * camera's side) — or, when the points in front of it hold a plane of their own that
+   * is parallel (10°), at least 10 cm nearer the camera and as large as
+   * support_min_inlier_ratio, that one (a table standing on the floor). */
   bool support_plane = true;
   /** Grid step of the sample (px). */
   int support_sample_step_px = 10;
@@ -173,6 +175,10 @@ struct SceneParams {
 /** Every tunable of the planner, one slice per method stage, with units; defaults from
  * the authors' OSD set where they give one. */
 struct PlannerParams {
+  /** The sensor that made the frames, when the camera given to plan() names none: its
+   * noise model sets the edge thresholds and pre-filters the depth (applySensor(),
+   * prefilterDepth()). Unspecified (the default) uses `edges` as given. */
+  SensorModel sensor;
   filters::EdgeParams edges;
   SceneParams scene;
   SegmentParams segments;

@@ -53,7 +53,8 @@ findSupportPlane(const filters::OrganizedXYZ& xyz, const SceneParams& params);
 double
 supportTolerance(const Eigen::Vector3d& p, const SceneParams& params);
 
-/** True when both contacts of `grasp` lie on the support plane. */
+/** True when both contacts of `grasp` lie on the support plane or beneath it (behind
+ * it as the camera sees it: the floor beyond a table's edge). */
 bool
 onSupport(const Grasp& grasp, const SupportPlane& support, const SceneParams& params);
 

@@ -124,19 +124,19 @@ preTestBends(const Surface& sp, int w, int h, int s, float tan2,
   }
 }
 
-// Depth noise of σ = noise_m · z² (Kinect-class sensors: axial noise grows with z²) at
-// the three chord ends bends two chords of length L by about 2·atan(σ / L): at range
-// the chords are longer but the noise grows faster, and flat surfaces show creases that
-// are not there. A bend counts only beyond that.
+// Depth noise σ(z) (the sensor's model; triangulating sensors' grows with z²) at the
+// three chord ends bends two chords of length L by about 2·atan(σ / L): at range the
+// chords are longer but the noise grows faster, and flat surfaces show creases that are
+// not there. A bend counts only beyond crease_noise_sigmas times that.
 inline bool
 aboveNoise(const Surface& sp, std::size_t i, std::ptrdiff_t off, float bend_cos,
-           float noise_m)
+           const EdgeParams& p)
 {
   const std::size_t a = i - off;
   const float dx = sp.x[i] - sp.x[a], dy = sp.y[i] - sp.y[a], dz = sp.z[i] - sp.z[a];
   const float len = std::sqrt(dx * dx + dy * dy + dz * dz);
-  const float z = sp.z[i];
-  const float floor_rad = 2.0f * std::atan(noise_m * z * z / std::max(len, 1e-6f));
+  const float sigma = p.noiseSigma(sp.z[i]) * p.crease_noise_sigmas;
+  const float floor_rad = 2.0f * std::atan(sigma / std::max(len, 1e-6f));
   return std::acos(std::max(-1.0f, std::min(1.0f, bend_cos))) > floor_rad;
 }
 
@@ -144,8 +144,8 @@ aboveNoise(const Surface& sp, std::size_t i, std::ptrdiff_t off, float bend_cos,
 // becomes a crease candidate (ws.crease_px) with that bend's cosine, direction and
 // convexity.
 void
-findCandidates(const Surface& sp, int w, int h, int s, float cos_low, float noise_m,
-               const std::ptrdiff_t off_s[4], Workspace& ws)
+findCandidates(const Surface& sp, int w, int h, int s, float cos_low,
+               const EdgeParams& p, const std::ptrdiff_t off_s[4], Workspace& ws)
 {
   ws.crease_px.clear();
   for (int v = s; v < h - s; ++v)
@@ -172,7 +172,7 @@ findCandidates(const Surface& sp, int w, int h, int s, float cos_low, float nois
       }
       if (best > cos_low)
         continue;
-      if (noise_m > 0.0f && !aboveNoise(sp, i, off_s[best_k], best, noise_m))
+      if (p.crease_noise_sigmas > 0.0f && !aboveNoise(sp, i, off_s[best_k], best, p))
         continue;
       ws.crease_px.push_back(i);
       ws.bend_cos[i] = best;
@@ -299,7 +299,7 @@ labelCreases(const OrganizedXYZ& xyz, const EdgeParams& p,
   const float tan_half_low = std::tan(0.5f * p.crease_low_angle_deg * deg);
   const Surface sp{ws.sx.data(), ws.sy.data(), ws.zs.data()};
   preTestBends(sp, w, h, s, tan_half_low * tan_half_low, off_s, ws);
-  findCandidates(sp, w, h, s, cos_low, p.crease_noise_m, off_s, ws);
+  findCandidates(sp, w, h, s, cos_low, p, off_s, ws);
   testScale(sp, p, w, h, cos_low, off_s, off_1, ws);
   suppressAndTrace(w, h, cos_high, off_1, labels, ws);
   for (const std::size_t i : ws.crease_px) {

@@ -49,8 +49,16 @@ EdgeParams::validate() const
                       crease_low_angle_deg);
   if (!(crease_scale_ratio_max >= 1.0f && crease_scale_ratio_max <= 2.5f))
     return fieldError("crease_scale_ratio_max", "in [1, 2.5]", crease_scale_ratio_max);
-  if (!(crease_noise_m >= 0.0f && crease_noise_m < 0.1f))
-    return fieldError("crease_noise_m", "in [0, 0.1) m", crease_noise_m);
+  if (!(noise_sigma_const_m >= 0.0f && noise_sigma_const_m < 0.1f))
+    return fieldError("noise_sigma_const_m", "in [0, 0.1) m", noise_sigma_const_m);
+  if (!(noise_sigma_quad_m >= 0.0f && noise_sigma_quad_m < 0.1f))
+    return fieldError("noise_sigma_quad_m", "in [0, 0.1) m", noise_sigma_quad_m);
+  if (!(noise_step_quad_m >= 0.0f && noise_step_quad_m < 0.1f))
+    return fieldError("noise_step_quad_m", "in [0, 0.1) m", noise_step_quad_m);
+  if (!(crease_noise_sigmas >= 0.0f && crease_noise_sigmas <= 10.0f))
+    return fieldError("crease_noise_sigmas", "in [0, 10]", crease_noise_sigmas);
+  if (!(dd_noise_sigmas >= 0.0f && dd_noise_sigmas <= 10.0f))
+    return fieldError("dd_noise_sigmas", "in [0, 10]", dd_noise_sigmas);
   if (min_component_px < 0 || min_component_px > 100000)
     return fieldError("min_component_px", "in [0, 100000] px", min_component_px);
   if (min_cd_component_px < 0 || min_cd_component_px > 100000)

@@ -6,3 +6,5 @@ fx: 525.0
 fy: 525.0
 cx: 319.5
 cy: 239.5
+# Structured light: its noise model sets the edge thresholds (include/edgegrasp/sensor.h).
+sensor: {preset: kinect_v1}

@@ -9,3 +9,6 @@ fy: 613.173
 cx: 322.549
 cy: 248.158
 depth_unit_m: 0.001
+# Active stereo. The noise follows the depth imager (f = 384 px at 640x480, 50 mm
+# baseline), not the colour camera the depth was aligned to.
+sensor: {preset: realsense_d435}

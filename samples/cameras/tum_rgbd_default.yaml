@@ -8,3 +8,4 @@ fy: 525.0
 cx: 319.5
 cy: 239.5
 depth_unit_m: 0.0002
+sensor: {preset: kinect_v1}

@@ -237,6 +237,8 @@ runEval(int argc, char** argv)
   app.add_option("--camera", camera_path,
                  "camera profile YAML (default: intrinsics recovered from each cloud; "
                  "needed for depth .png frames)");
+  std::string sensor_name;
+  app.add_option("--sensor", sensor_name, sensorOptionHelp());
   bool unlabelled = false;
   app.add_flag(
       "--unlabelled", unlabelled,
@@ -253,7 +255,8 @@ runEval(int argc, char** argv)
     const GripperProfile gripper = gripperOrDefault(gripper_path);
     const GripperProfile free = GripperProfile::unconstrained();
     const auto camera = cameraOrNone(camera_path);
-    const PlannerParams params;
+    PlannerParams params;
+    params.sensor = sensorOption(sensor_name, camera.get());
     const GraspPlanner planner(params, gripper), free_planner(params, free);
     if (!fs::is_directory(dataset))
       throw io::InputError(dataset + ": not a folder");

@@ -306,6 +306,8 @@ runLive(int argc, char** argv)
                  "gripper profile YAML (default: Baxter 2–7 cm)");
   app.add_option("--camera", camera_path,
                  "camera profile YAML (default: recovered per frame)");
+  std::string sensor_name;
+  app.add_option("--sensor", sensor_name, sensorOptionHelp());
   app.add_option("-o,--output", output,
                  "file receiving the chosen grasp (default: stdout)");
   app.add_flag("--headless", headless, "no window: one JSON line per processed frame");
@@ -351,7 +353,9 @@ runLive(int argc, char** argv)
       io::checkOutputFile(output, "-o"); // now, not after the session
     const GripperProfile gripper = gripperOrDefault(gripper_path);
     const auto camera = cameraOrNone(camera_path);
-    GraspPlanner planner(PlannerParams{}, gripper);
+    PlannerParams params;
+    params.sensor = sensorOption(sensor_name, camera.get());
+    GraspPlanner planner(params, gripper);
     if (slow_ms > 0)
       planner.setPlanHook([slow_ms] {
         std::this_thread::sleep_for(std::chrono::milliseconds(slow_ms));

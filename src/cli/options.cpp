@@ -25,6 +25,31 @@ cameraOrNone(const std::string& path)
   return std::make_unique<CameraIntrinsics>(io::loadCameraProfile(path));
 }
 
+SensorModel
+sensorOption(const std::string& name, const CameraIntrinsics* camera)
+{
+  SensorModel s;
+  if (name.empty())
+    return s;
+  if (!SensorModel::preset(name, s))
+    throw io::InputError("--sensor: expected one of " +
+                         std::string(SensorModel::presetNames()) + ", got '" + name +
+                         "'");
+  if (camera && camera->sensor.kind != SensorModel::Kind::Unspecified)
+    throw io::InputError("--sensor " + name + " and the camera profile's sensor (" +
+                         camera->sensor.name + ") conflict: give one of them");
+  return s;
+}
+
+std::string
+sensorOptionHelp()
+{
+  return std::string("depth sensor whose noise model sets the edge thresholds and "
+                     "pre-filter (") +
+         SensorModel::presetNames() +
+         "); default: the camera profile's sensor block, else none";
+}
+
 io::Frame
 loadInput(const std::string& path, const CameraIntrinsics* camera)
 {

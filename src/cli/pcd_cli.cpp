@@ -66,6 +66,8 @@ runPcd(int argc, char** argv)
                  "gripper profile YAML (default: Baxter 2–7 cm)");
   app.add_option("--camera", camera_path,
                  "camera profile YAML (default: intrinsics recovered from the cloud)");
+  std::string sensor_name;
+  app.add_option("--sensor", sensor_name, sensorOptionHelp());
   app.add_option("--top", top, "keep the best N grasps (0 = all)")
       ->check(CLI::NonNegativeNumber);
   app.add_option(
@@ -87,6 +89,7 @@ runPcd(int argc, char** argv)
     const GripperProfile gripper = gripperOrDefault(gripper_path);
     const auto camera = cameraOrNone(camera_path);
     PlannerParams params;
+    params.sensor = sensorOption(sensor_name, camera.get());
     if (!depth_range.empty()) {
       params.scene.workspace_min_depth_m = depth_range[0];
       params.scene.workspace_max_depth_m = depth_range[1];

@@ -36,6 +36,12 @@ runSynth(int argc, char** argv)
                  "also write the ground-truth edge picture (one scene)");
   app.add_option("--seed", seed, "override the noise seed")
       ->check(CLI::NonNegativeNumber);
+  std::string sensor_name;
+  app.add_option("--sensor", sensor_name,
+                 std::string("render every scene with this sensor's noise (") +
+                     SensorModel::presetNames() + "); turns the noise on")
+      ->check(CLI::IsMember(
+          {"kinect_v1", "kinect_one", "realsense_d415", "realsense_d435"}));
   app.add_option("--write-benchmark-set", set_dir,
                  "write the synthetic benchmark scene list (YAML) into this folder");
   try {
@@ -82,6 +88,10 @@ runSynth(int argc, char** argv)
       synth::Scene scene = io::loadScene(scene_path);
       if (seed >= 0)
         scene.noise.seed = static_cast<std::uint32_t>(seed);
+      if (!sensor_name.empty()) {
+        SensorModel::preset(sensor_name, scene.camera.sensor);
+        scene.noise.enabled = true;
+      }
       synth::Rendering r;
       std::string error;
       if (!synth::render(scene, r, error))

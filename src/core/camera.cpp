@@ -10,13 +10,25 @@ namespace edgegrasp {
 CameraIntrinsics
 CameraIntrinsics::kinectV1()
 {
-  return CameraIntrinsics{640, 480, 525.0, 525.0, 319.5, 239.5};
+  CameraIntrinsics k;
+  k.width = 640;
+  k.height = 480;
+  k.fx = k.fy = 525.0;
+  k.cx = 319.5;
+  k.cy = 239.5;
+  return k;
 }
 
 CameraIntrinsics
 CameraIntrinsics::kinectOne()
 {
-  return CameraIntrinsics{512, 424, 365.5, 365.5, 255.5, 211.5};
+  CameraIntrinsics k;
+  k.width = 512;
+  k.height = 424;
+  k.fx = k.fy = 365.5;
+  k.cx = 255.5;
+  k.cy = 211.5;
+  return k;
 }
 
 std::string
@@ -41,6 +53,8 @@ CameraIntrinsics::validate() const
   else if (fx / fy < 0.75 || fx / fy > 1.0 / 0.75)
     s << "camera fx / fy is " << fx / fy << " (fx " << fx << ", fy " << fy
       << "); a depth camera's pixels are close to square (0.75 to 1.33)";
+  else
+    s << sensor.validate();
   return s.str();
 }
 

@@ -116,7 +116,8 @@ PlanStats::reason() const
        "no pair has a closing axis across its contacts (edges not parallel "
        "in 3D within the friction cones, or one behind the other)"},
       {pass_width, "no pair fits the gripper opening range"},
-      {pass_support, "every candidate has both contacts on the support plane"},
+      {pass_support,
+       "every candidate has both contacts on or beneath the support plane"},
       {pass_workspace, "every candidate lies outside the workspace"},
       {pass_collision, "every candidate collides with observed points"}};
   for (const auto& s : stages)
@@ -147,11 +148,28 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
   if (!frameCamera(xyz, camera, out, error))
     return false;
 
-  // --- edges (steps 1–5)
+  // --- the sensor: thresholds from its noise, its artefacts removed
   auto t = Clock::now();
-  if (!labelEdges(xyz, p.edges, out.edge_labels, error))
-    return false;
+  const SensorModel& sensor =
+      camera && camera->sensor.kind != SensorModel::Kind::Unspecified ? camera->sensor
+                                                                      : p.sensor;
+  out.camera.sensor = sensor;
+  const filters::EdgeParams edges = applySensor(sensor, p.edges);
   PlanStats& st = out.stats;
+  OrganizedXYZ filtered;
+  const bool prefilter = sensor.kind == SensorModel::Kind::TimeOfFlight ||
+                         sensor.kind == SensorModel::Kind::ActiveStereo;
+  if (prefilter) {
+    filtered = xyz;
+    const PrefilterCounts removed = prefilterDepth(sensor, edges, filtered);
+    st.flying_pixels = removed.flying;
+    st.speckle_pixels = removed.speckle;
+  }
+  const OrganizedXYZ& frame = prefilter ? filtered : xyz;
+
+  // --- edges (steps 1–5)
+  if (!labelEdges(frame, edges, out.edge_labels, error))
+    return false;
   for (std::uint32_t l : out.edge_labels) {
     st.dd_pixels += (l & EDGE_DD) != 0;
     st.cd_convex_pixels += (l & EDGE_CD_CONVEX) != 0;
@@ -161,7 +179,7 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
 
   // --- segments (step 6)
   t = Clock::now();
-  stages::extractSegments(xyz, out.edge_labels, p.segments, out.segments, st.chains);
+  stages::extractSegments(frame, out.edge_labels, p.segments, out.segments, st.chains);
   st.segments = out.segments.size();
   const std::vector<int> longs = stages::longSegments(out.segments, p.segments);
   st.long_segments = longs.size();
@@ -170,13 +188,13 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
   // --- pairs (steps 7–8, image space)
   t = Clock::now();
   const std::vector<stages::PairCandidate> pairs =
-      stages::findPairs(out.segments, longs, stages::segmentDepths(xyz, out.segments),
+      stages::findPairs(out.segments, longs, stages::segmentDepths(frame, out.segments),
                         out.camera, gripper_, p.pairs, st);
   out.timing.pairs_ms = msSince(t);
 
   // --- geometry per pair (steps 9–11): contacts, width, interior, plane, pose, hand
   t = Clock::now();
-  const stages::SupportPlane support = stages::findSupportPlane(xyz, p.scene);
+  const stages::SupportPlane support = stages::findSupportPlane(frame, p.scene);
   out.support.found = support.found;
   out.support.normal = support.normal;
   out.support.offset = support.offset;
@@ -187,7 +205,7 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
   std::vector<int> plane_px;
   std::array<stages::ContactRegion, 2> regions;
   for (const stages::PairCandidate& pair : pairs) {
-    if (!stages::contactRegions(xyz, out.segments, pair, p.contacts, p.edges, regions))
+    if (!stages::contactRegions(frame, out.segments, pair, p.contacts, edges, regions))
       continue;
     ++st.pass_contacts;
     // A jaw spans at most the centres' distance on straight edges (a little more on
@@ -196,15 +214,15 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
       continue;
     const stages::InteriorQuad quad = stages::interiorQuad(regions);
     const stages::Interior interior = stages::interiorContinuity(
-        xyz, out.edge_labels, quad, p.edges, p.plane.accept_occluded_interior);
+        frame, out.edge_labels, quad, edges, p.plane.accept_occluded_interior);
     if (interior == stages::Interior::Broken)
       continue;
     ++st.pass_interior;
-    stages::approachPlanePixels(xyz, regions, quad, p.plane, plane_px,
-                                interior == stages::Interior::Occluded ? &p.edges
+    stages::approachPlanePixels(frame, regions, quad, p.plane, plane_px,
+                                interior == stages::Interior::Occluded ? &edges
                                                                        : nullptr);
     stages::ApproachPlane plane;
-    if (!stages::fitApproachPlane(xyz, plane_px, p.plane, plane))
+    if (!stages::fitApproachPlane(frame, plane_px, p.plane, plane))
       continue;
     ++st.pass_plane;
     Eigen::Vector3d closing;
@@ -219,16 +237,17 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
       continue;
     ++st.pass_width;
     Grasp g;
-    stages::graspPose(xyz, out.segments, pair, regions, width, plane, closing, gripper_,
-                      g);
-    // Both contacts on the table: a crease or noise on the support, not an object.
+    stages::graspPose(frame, out.segments, pair, regions, width, plane, closing,
+                      gripper_, g);
+    // Both contacts on the table (a crease or noise on the support, not an object) or
+    // beneath it (the floor beyond its edge).
     if (stages::onSupport(g, support, p.scene))
       continue;
     ++st.pass_support;
     if (!stages::inWorkspace(g, p.scene))
       continue;
     ++st.pass_workspace;
-    if (!stages::clearHand(xyz, out.camera, gripper_, p.collision, g))
+    if (!stages::clearHand(frame, out.camera, gripper_, p.collision, g))
       continue;
     ++st.pass_collision;
     stages::scoreGrasp(gripper_, phi_deg, p.plane, p.ranking, g);

@@ -29,13 +29,65 @@ readCameraMap(StrictMap& cam);
 static CameraIntrinsics
 readIntrinsicsMap(StrictMap& cam);
 
+static SensorModel
+readSensorMap(StrictMap& m)
+{
+  SensorModel s;
+  if (m.has("preset")) {
+    for (const char* k :
+         {"kind", "baseline_m", "focal_px", "disparity_sigma_px", "disparity_step_px",
+          "tof_sigma_m", "tof_sigma_quad_m", "min_range_m", "max_range_m"})
+      if (m.has(k))
+        throw InputError(m.where("preset") + " and key '" + k +
+                         "' conflict: give either preset or kind with its parameters");
+    const std::string name = m.text("preset");
+    m.done();
+    if (!SensorModel::preset(name, s))
+      throw InputError(m.where("preset") + ": expected one of " +
+                       SensorModel::presetNames() + ", got '" + name + "'");
+    return s;
+  }
+  const std::string kind = m.text("kind");
+  if (!SensorModel::parseKind(kind, s.kind))
+    throw InputError(m.where("kind") +
+                     ": expected structured_light, active_stereo or time_of_flight, "
+                     "got '" +
+                     kind + "'");
+  s.name = kind;
+  if (s.kind == SensorModel::Kind::TimeOfFlight) {
+    const double zero = 0.0;
+    s.tof_sigma_m = m.number("tof_sigma_m", 0, 0.05, &zero);
+    s.tof_sigma_quad_m = m.number("tof_sigma_quad_m", 0, 0.05, &zero);
+  }
+  else {
+    const double zero = 0.0;
+    s.baseline_m = m.number("baseline_m", 0.001, 1);
+    s.focal_px = m.number("focal_px", 10, 1e5);
+    s.disparity_sigma_px = m.number("disparity_sigma_px", 1e-6, 5);
+    s.disparity_step_px = m.number("disparity_step_px", 0, 5, &zero);
+  }
+  s.min_range_m = m.number("min_range_m", 0, 100);
+  s.max_range_m = m.number("max_range_m", 0, 100);
+  m.done();
+  const std::string bad = s.validate();
+  if (!bad.empty())
+    throw InputError(m.where("kind") + ": " + bad);
+  return s;
+}
+
 CameraIntrinsics
 readCameraMap(StrictMap& cam)
 {
   const double unit0 = 0.001;
   const double unit = cam.number("depth_unit_m", 1e-6, 0.1, &unit0);
+  SensorModel sensor;
+  if (cam.has("sensor")) {
+    StrictMap sm = cam.map("sensor");
+    sensor = readSensorMap(sm);
+  }
   CameraIntrinsics k = readIntrinsicsMap(cam);
   k.depth_unit_m = unit;
+  k.sensor = sensor;
   return k;
 }
 
@@ -178,7 +230,22 @@ saveScene(const synth::Scene& s, const std::string& path, const std::string& com
     y << "# " << comment << "\n";
   const CameraIntrinsics& k = s.camera;
   y << "camera: {width: " << k.width << ", height: " << k.height << ", fx: " << k.fx
-    << ", fy: " << k.fy << ", cx: " << k.cx << ", cy: " << k.cy << "}\n";
+    << ", fy: " << k.fy << ", cx: " << k.cx << ", cy: " << k.cy;
+  const SensorModel& m = k.sensor;
+  if (m.kind == SensorModel::Kind::TimeOfFlight)
+    y << ", sensor: {kind: " << SensorModel::kindName(m.kind)
+      << ", tof_sigma_m: " << m.tof_sigma_m
+      << ", tof_sigma_quad_m: " << m.tof_sigma_quad_m
+      << ", min_range_m: " << m.min_range_m << ", max_range_m: " << m.max_range_m
+      << "}";
+  else if (m.kind != SensorModel::Kind::Unspecified)
+    y << ", sensor: {kind: " << SensorModel::kindName(m.kind)
+      << ", baseline_m: " << m.baseline_m << ", focal_px: " << m.focal_px
+      << ", disparity_sigma_px: " << m.disparity_sigma_px
+      << ", disparity_step_px: " << m.disparity_step_px
+      << ", min_range_m: " << m.min_range_m << ", max_range_m: " << m.max_range_m
+      << "}";
+  y << "}\n";
   y << "camera_pose: {position: " << v3(s.camera_position)
     << ", look_at: " << v3(s.look_at) << "}\n";
   y << "table: {enabled: " << (s.table ? "true" : "false")

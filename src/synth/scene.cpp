@@ -216,6 +216,122 @@ render(const Scene& s, Rendering& out, std::string& error)
       out, error);
 }
 
+namespace {
+
+void
+setDepth(const CameraIntrinsics& k, std::size_t i, double z, Rendering& out)
+{
+  const int u = static_cast<int>(i % k.width), v = static_cast<int>(i / k.width);
+  out.xyz.x[i] = static_cast<float>((u - k.cx) / k.fx * z);
+  out.xyz.y[i] = static_cast<float>((v - k.cy) / k.fy * z);
+  out.xyz.z[i] = static_cast<float>(z);
+}
+
+void
+dropPixel(std::size_t i, Rendering& out)
+{
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  out.xyz.x[i] = out.xyz.y[i] = out.xyz.z[i] = nan;
+  out.labels[i] = 0;
+}
+
+// What a named sensor adds beyond per-pixel noise, from its own seeded stream:
+// time of flight — flying pixels (the pixel beside a jump, on the far side, returns a
+// blend of both depths) and multipath (depth lengthened by up to 4 mm within 6 px of a
+// concave crease); active stereo — holes beside jumps (half the far-side pixels) and
+// speckles (3x3 islands of wrong depth, 8 σ off, on 1 pixel in 5000).
+void
+sensorArtefacts(const Scene& s, const std::vector<double>& exact_z, Rendering& out)
+{
+  using filters::EDGE_CD_CONCAVE;
+  const CameraIntrinsics& k = s.camera;
+  const SensorModel& sensor = k.sensor;
+  const int w = k.width, h = k.height;
+  const std::size_t n = static_cast<std::size_t>(w) * h;
+  std::mt19937 rng(s.noise.seed * 2654435761u + 97u);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  auto valid = [&](std::size_t i) {
+    return std::isfinite(out.xyz.z[i]);
+  };
+  // Far-side pixels beside a jump of the exact depth, 4-neighbourhood.
+  std::vector<std::size_t> far_side;
+  std::vector<double> near_z;
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      if (!std::isfinite(exact_z[i]))
+        continue;
+      double nearest = exact_z[i];
+      const int du[4] = {1, -1, 0, 0}, dv[4] = {0, 0, 1, -1};
+      for (int q = 0; q < 4; ++q) {
+        const int uu = u + du[q], vv = v + dv[q];
+        if (uu < 0 || vv < 0 || uu >= w || vv >= h)
+          continue;
+        const double zj = exact_z[static_cast<std::size_t>(vv) * w + uu];
+        if (std::isfinite(zj) && exact_z[i] - zj > std::max(0.02 * zj, 0.01))
+          nearest = std::min(nearest, zj);
+      }
+      if (nearest < exact_z[i]) {
+        far_side.push_back(i);
+        near_z.push_back(nearest);
+      }
+    }
+  if (sensor.kind == SensorModel::Kind::TimeOfFlight) {
+    for (std::size_t m = 0; m < far_side.size(); ++m) {
+      const std::size_t i = far_side[m];
+      const double a = uni(rng), p = uni(rng);
+      if (p < 0.6 && valid(i))
+        setDepth(k, i, near_z[m] + (0.1 + 0.8 * a) * (exact_z[i] - near_z[m]), out);
+    }
+    constexpr int kReach = 6;
+    constexpr double kBias = 0.004;
+    std::vector<double> bias(n, 0.0);
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u) {
+        if (!(out.gt_edges[static_cast<std::size_t>(v) * w + u] & EDGE_CD_CONCAVE))
+          continue;
+        for (int dv = -kReach; dv <= kReach; ++dv)
+          for (int du = -kReach; du <= kReach; ++du) {
+            const int uu = u + du, vv = v + dv;
+            if (uu < 0 || vv < 0 || uu >= w || vv >= h)
+              continue;
+            const double d = std::sqrt(double(du * du + dv * dv));
+            if (d > kReach)
+              continue;
+            double& b = bias[static_cast<std::size_t>(vv) * w + uu];
+            b = std::max(b, kBias * (1.0 - d / kReach));
+          }
+      }
+    for (std::size_t i = 0; i < n; ++i)
+      if (bias[i] > 0 && valid(i))
+        setDepth(k, i, out.xyz.z[i] + bias[i], out);
+    return;
+  }
+  if (sensor.kind != SensorModel::Kind::ActiveStereo)
+    return;
+  for (std::size_t i : far_side)
+    if (uni(rng) < 0.5)
+      dropPixel(i, out);
+  for (int v = 1; v + 1 < h; ++v)
+    for (int u = 1; u + 1 < w; ++u) {
+      if (uni(rng) >= 2e-4)
+        continue;
+      const std::size_t c = static_cast<std::size_t>(v) * w + u;
+      if (!valid(c))
+        continue;
+      const double off = 8.0 * sensor.axialSigma(out.xyz.z[c]) * gauss(rng);
+      for (int dv = -1; dv <= 1; ++dv)
+        for (int du = -1; du <= 1; ++du) {
+          const std::size_t i = static_cast<std::size_t>(v + dv) * w + (u + du);
+          if (valid(i))
+            setDepth(k, i, out.xyz.z[i] + off, out);
+        }
+    }
+}
+
+} // namespace
+
 bool
 renderWith(const Scene& s, const RayCaster& cast, Rendering& out, std::string& error)
 {
@@ -230,8 +346,16 @@ renderWith(const Scene& s, const RayCaster& cast, Rendering& out, std::string& e
   out.gt_edges.assign(n, 0);
   out.surface.assign(n, -1);
   const Eigen::Matrix3d r = cameraRotation(s);
-  const Eigen::Vector3d projector =
-      s.camera_position + s.noise.projector_baseline_m * r.col(0);
+  // Unspecified sensor: the Kinect v1 model of `noise`. A named one: its own σ(z) and
+  // steps; triangulating sensors' second viewpoint (projector or second imager) at
+  // their baseline, none for time of flight.
+  const SensorModel& sensor = k.sensor;
+  const bool modelled = sensor.kind != SensorModel::Kind::Unspecified;
+  const double baseline = !modelled ? s.noise.projector_baseline_m
+                          : sensor.kind == SensorModel::Kind::TimeOfFlight
+                              ? 0.0
+                              : sensor.baseline_m;
+  const Eigen::Vector3d projector = s.camera_position + baseline * r.col(0);
   std::mt19937 rng(s.noise.seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
   std::uniform_real_distribution<double> uni(0.0, 1.0);
@@ -259,7 +383,7 @@ renderWith(const Scene& s, const RayCaster& cast, Rendering& out, std::string& e
         bool missing = drop < s.noise.dropout_probability;
         if (std::fabs(hit.normal.dot(d.normalized())) < cos_graze)
           missing = true;
-        if (!missing && s.noise.projector_baseline_m > 0) {
+        if (!missing && baseline > 0) {
           const Eigen::Vector3d to_p = p - projector;
           const double len = to_p.norm();
           const RayHit blocker = cast(projector, to_p / len);
@@ -270,12 +394,21 @@ renderWith(const Scene& s, const RayCaster& cast, Rendering& out, std::string& e
           out.labels[i] = 0;
           continue;
         }
-        const double sigma =
-            s.noise.axial_scale * (0.0012 + 0.0019 * (z - 0.4) * (z - 0.4));
-        z += sigma * g;
-        if (s.noise.inverse_depth_step > 0) {
-          const double q = s.noise.inverse_depth_step;
-          z = 1.0 / (std::round(1.0 / (z * q)) * q);
+        if (!modelled) {
+          const double sigma =
+              s.noise.axial_scale * (0.0012 + 0.0019 * (z - 0.4) * (z - 0.4));
+          z += sigma * g;
+          if (s.noise.inverse_depth_step > 0) {
+            const double q = s.noise.inverse_depth_step;
+            z = 1.0 / (std::round(1.0 / (z * q)) * q);
+          }
+        }
+        else {
+          z += s.noise.axial_scale * sensor.axialSigma(z) * g;
+          // Disparity steps: inverse depth quantized in steps of δd/(f·b).
+          const double q = sensor.depthStep(1.0);
+          if (q > 0)
+            z = 1.0 / (std::round(1.0 / (z * q)) * q);
         }
       }
       out.xyz.x[i] = static_cast<float>(ray_c.x() * z);
@@ -324,6 +457,8 @@ renderWith(const Scene& s, const RayCaster& cast, Rendering& out, std::string& e
   for (std::size_t i = 0; i < n; ++i)
     if (out.gt_edges[i] & EDGE_DD)
       out.gt_edges[i] = withObjectSide(EDGE_DD, su[i], sv[i]);
+  if (s.noise.enabled && modelled)
+    sensorArtefacts(s, exact_z, out);
   return true;
 }
 

@@ -253,8 +253,11 @@ sizedScene(int width)
   synth::Scene s = io::loadScene(std::string(EDGEGRASP_SOURCE_DIR) +
                                  "/samples/scenes/table_mixed.yaml");
   const double k = width / 640.0;
-  s.camera = CameraIntrinsics{width,     width * 3 / 4,     525.0 * k,
-                              525.0 * k, (width - 1) / 2.0, (width * 3 / 4 - 1) / 2.0};
+  s.camera.width = width;
+  s.camera.height = width * 3 / 4;
+  s.camera.fx = s.camera.fy = 525.0 * k;
+  s.camera.cx = (width - 1) / 2.0;
+  s.camera.cy = (width * 3 / 4 - 1) / 2.0;
   synth::Rendering r;
   std::string e;
   synth::render(s, r, e);

@@ -26,6 +26,16 @@ gripperOrDefault(const std::string& path);
 std::unique_ptr<CameraIntrinsics>
 cameraOrNone(const std::string& path);
 
+/** The sensor named by a --sensor option (a SensorModel preset), unspecified when
+ * `name` is empty. InputError for an unknown name, or when `camera` (a loaded profile)
+ * names a sensor of its own. */
+SensorModel
+sensorOption(const std::string& name, const CameraIntrinsics* camera);
+
+/** "sensor preset whose noise sets the edge thresholds (kinect_v1, ...)". */
+std::string
+sensorOptionHelp();
+
 /** The frame in `path`: an organized PCD, or a 16-bit depth PNG turned into one with
  * `camera` (required for PNG input; InputError naming the file otherwise). */
 io::Frame

@@ -89,9 +89,7 @@ fixMixedPixel(const OrganizedXYZ& xyz, int u, int v, const Eigen::Vector2f& n, b
       continue;
     }
     const float z = xyz.z[static_cast<std::size_t>(vv) * xyz.width + uu];
-    const float need =
-        gap_outside ? std::max(edges.depth_jump_ratio * z, edges.depth_jump_min_m)
-                    : 0.0f;
+    const float need = gap_outside ? edges.jumpThreshold(z) : 0.0f;
     if (std::isfinite(prev_z) && prev_z - z > best && prev_z - z > need) {
       best = prev_z - z;
       best_k = k;

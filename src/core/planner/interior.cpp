@@ -87,7 +87,7 @@ occludedOnly(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
     const std::size_t idx = static_cast<std::size_t>(at);
     const float z = xyz.z[idx];
     const float ref = static_cast<float>(z0 + f * (z1 - z0));
-    const float t = std::max(edges.depth_jump_ratio * ref, edges.depth_jump_min_m);
+    const float t = edges.jumpThreshold(ref);
     if (z > ref + t)
       return false; // behind the surface: a gap, not an occluder
     if (z < ref - t)
@@ -157,8 +157,7 @@ interiorContinuity(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& la
         break;
       }
       if (std::isfinite(prev)) {
-        const float t = std::max(edges.depth_jump_ratio * std::min(z, prev),
-                                 edges.depth_jump_min_m);
+        const float t = edges.jumpThreshold(std::min(z, prev));
         jump = std::fabs(z - prev) > t;
       }
       prev = z;
@@ -211,8 +210,7 @@ approachPlanePixels(const OrganizedXYZ& xyz, const std::array<ContactRegion, 2>&
         continue;
       if (skip_nearer && std::isfinite(z0) && std::isfinite(z1)) {
         const float ref = static_cast<float>(z0 + q * (z1 - z0));
-        const float t = std::max(skip_nearer->depth_jump_ratio * ref,
-                                 skip_nearer->depth_jump_min_m);
+        const float t = skip_nearer->jumpThreshold(ref);
         if (xyz.z[static_cast<std::size_t>(v) * xyz.width + u] < ref - t)
           continue; // the occluder, not the surface between the contacts
       }

@@ -131,9 +131,10 @@ RankingParams::validate() const
 std::string
 PlannerParams::validate() const
 {
-  for (const std::string& e : {edges.validate(), scene.validate(), segments.validate(),
-                               pairs.validate(), contacts.validate(), plane.validate(),
-                               collision.validate(), ranking.validate()})
+  for (const std::string& e :
+       {sensor.validate(), edges.validate(), scene.validate(), segments.validate(),
+        pairs.validate(), contacts.validate(), plane.validate(), collision.validate(),
+        ranking.validate()})
     if (!e.empty())
       return e;
   return {};

@@ -55,15 +55,44 @@ findSupportPlane(const filters::OrganizedXYZ& xyz, const SceneParams& params)
   }
   // A support has something standing on it, on the camera's side. Points behind it are
   // no objection: the room beyond a table's far edge lies below its extended plane.
-  std::size_t front = 0;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr front(new pcl::PointCloud<pcl::PointXYZ>);
   for (const auto& q : *pts)
-    front += n.dot(Eigen::Vector3d(q.x, q.y, q.z)) + d > 2 * tol;
-  if (front * 100 < pts->size())
+    if (n.dot(Eigen::Vector3d(q.x, q.y, q.z)) + d > 2 * tol)
+      front->push_back(q);
+  if (front->size() * 100 < pts->size())
     return out;
+  double found_ratio = ratio;
+  // A table standing on a larger floor: the objects stand on the table, a plane
+  // parallel to the floor (within 10°), at least 10 cm in front of it, that holds
+  // support_min_inlier_ratio of the sample itself.
+  detail::RansacPlane top;
+  if (front->size() >= 50 &&
+      detail::ransacPlane(front, tol, params.support_ransac_iterations, top) &&
+      top.refined &&
+      static_cast<double>(top.inliers.size()) / pts->size() >=
+          params.support_min_inlier_ratio) {
+    Eigen::Vector3d tn = top.normal;
+    double td = top.offset;
+    if (td < 0) {
+      tn = -tn;
+      td = -td;
+    }
+    Eigen::Vector3d c = Eigen::Vector3d::Zero(); // the top plane's inlier centroid
+    for (const auto idx : top.inliers) {
+      const auto& q = (*front)[static_cast<std::size_t>(idx)];
+      c += Eigen::Vector3d(q.x, q.y, q.z);
+    }
+    c /= static_cast<double>(top.inliers.size());
+    if (tn.dot(n) > std::cos(10.0 * M_PI / 180.0) && n.dot(c) + d > 0.10) {
+      n = tn;
+      d = td;
+      found_ratio = static_cast<double>(top.inliers.size()) / pts->size();
+    }
+  }
   out.found = true;
   out.normal = n;
   out.offset = d;
-  out.inlier_ratio = ratio;
+  out.inlier_ratio = found_ratio;
   return out;
 }
 
@@ -72,8 +101,9 @@ onSupport(const Grasp& g, const SupportPlane& support, const SceneParams& params
 {
   if (!support.found)
     return false;
+  // Behind the plane is beneath the support: the floor beyond a table's edge.
   for (const Contact& c : g.contacts)
-    if (std::fabs(support.distance(c.point)) >
+    if (support.distance(c.point) >
         params.on_support_factor * supportTolerance(c.point, params))
       return false;
   return true;

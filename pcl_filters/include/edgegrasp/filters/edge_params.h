@@ -29,7 +29,8 @@ struct EdgeParams {
   int roi_width = 0;
   int roi_height = 0;
   /** A depth jump between 4-neighbours is a DD when it exceeds
-   * max(depth_jump_ratio * z, depth_jump_min_m), z the nearer depth. */
+   * max(depth_jump_ratio * z, depth_jump_min_m), z the nearer depth (and the noise
+   * floor of dd_noise_sigmas; see jumpThreshold()). */
   float depth_jump_ratio = 0.02f;
   float depth_jump_min_m = 0.01f;
   /** How far (px) to look across missing depth for a farther surface: a valid pixel
@@ -49,11 +50,21 @@ struct EdgeParams {
    * seen near its silhouette) about twice as much. Candidates whose bend over 2·step
    * exceeds this ratio times the bend over step are smooth, not CD. */
   float crease_scale_ratio_max = 1.5f;
-  /** Depth noise after smoothing at 1 m (m), growing as z²: a bend counts as a crease
-   * only when it exceeds the bend this noise gives two chords, 2·atan(σ(z) / chord).
-   * 0 = off. Kinect v1's disparity steps are 2.9 mm at 1 m; see README for the value's
-   * measurement. */
-  float crease_noise_m = 0.002f;
+  /** The sensor's depth noise, one pixel: σ(z) = noise_sigma_const_m +
+   * noise_sigma_quad_m·z² (m, z in m), and its depth quantization step
+   * noise_step_quad_m·z². The defaults are a Kinect v1's σ (2 mm at 1 m, growing as
+   * z²); edgegrasp::applySensor() sets all three from a sensor model. */
+  float noise_sigma_const_m = 0.0f;
+  float noise_sigma_quad_m = 0.002f;
+  float noise_step_quad_m = 0.0f;
+  /** A bend counts as a crease only when it exceeds the bend crease_noise_sigmas·σ(z)
+   * gives two chords, 2·atan(crease_noise_sigmas·σ(z) / chord). 0 = off. See README for
+   * the measurement behind 1. */
+  float crease_noise_sigmas = 1.0f;
+  /** A DD jump must also exceed dd_noise_sigmas·√2·σ(z) + one quantization step (the
+   * noise of the difference of two neighbours). 0 = off (the default: the relative
+   * threshold alone, as tuned on Kinect v1 frames); applySensor() sets 3. */
+  float dd_noise_sigmas = 0.0f;
   /** DD components (8-connected) with fewer pixels are removed. */
   int min_component_px = 6;
   /** CD components (8-connected, same type) with fewer pixels are removed: depth
@@ -64,6 +75,28 @@ struct EdgeParams {
    * expected. */
   std::string
   validate() const;
+
+  /** One pixel's depth noise σ(z) (m). */
+  float
+  noiseSigma(float z) const
+  {
+    return noise_sigma_const_m + noise_sigma_quad_m * z * z;
+  }
+
+  /** Smallest depth step (m) between 4-neighbours that counts as a discontinuity at
+   * depth z (the nearer of the two): PCL's scale-aware jump test, with the sensor's
+   * noise floor when dd_noise_sigmas > 0. */
+  float
+  jumpThreshold(float z) const
+  {
+    const float r = depth_jump_ratio * z;
+    const float t = r < depth_jump_min_m ? depth_jump_min_m : r; // std::max(r, min)
+    if (!(dd_noise_sigmas > 0.0f))
+      return t;
+    const float floor =
+        dd_noise_sigmas * 1.41421356f * noiseSigma(z) + noise_step_quad_m * z * z;
+    return t < floor ? floor : t;
+  }
 };
 
 /** Label every pixel of an organized frame. `labels` gets one `EdgeType`-coded word per

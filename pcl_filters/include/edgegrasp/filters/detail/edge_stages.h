@@ -37,7 +37,7 @@ inline constexpr int kDv4[4] = {0, 1, 0, -1};
 inline float
 jumpThreshold(float z, const EdgeParams& p)
 {
-  return std::max(p.depth_jump_ratio * z, p.depth_jump_min_m);
+  return p.jumpThreshold(z);
 }
 
 /** Scratch buffers reused across calls on one thread: a 640x480 frame needs about 10 MB

@@ -1,0 +1,134 @@
+/**
+ * \file sensor.h
+ * \brief What kind of depth sensor made a frame, and how noisy its depth is: the
+ * thresholds of the edge labelling follow from it (applySensor()).
+ */
+#pragma once
+
+#include <edgegrasp/filters/edge_params.h>
+
+#include <cstddef>
+#include <string>
+
+namespace edgegrasp {
+
+/**
+ * Depth noise model of one sensor kind.
+ *
+ * Triangulating sensors (structured light, active stereo) measure a disparity d = f·b/z
+ * with noise σd and a quantization step δd (px), so depth noise and depth steps grow as
+ * z²: σz = z²·σd/(f·b), Δz = z²·δd/(f·b), with f the depth imager's focal length (px,
+ * at the resolution the depth is computed) and b the baseline (m). Time-of-flight
+ * sensors measure phase: σz = tof_sigma_m + tof_sigma_quad_m·z², nearly flat over the
+ * table-top range, but pixels straddling a depth jump return a depth between the two
+ * surfaces (flying pixels) and light bouncing in concave corners lengthens the depth
+ * there (multipath).
+ */
+struct SensorModel {
+  enum class Kind {
+    Unspecified,     ///< unknown sensor: the edge parameters are used as given
+    StructuredLight, ///< Kinect v1, Asus Xtion, PrimeSense Carmine
+    ActiveStereo,    ///< Intel RealSense D4xx
+    TimeOfFlight     ///< Kinect One (v2), Azure Kinect
+  };
+  Kind kind = Kind::Unspecified;
+  /** Preset or profile name (kinect_v1, ...), empty when unspecified. */
+  std::string name;
+
+  /** Triangulating sensors: baseline (m), depth-imager focal length (px), disparity
+   * noise and quantization step (px). */
+  double baseline_m = 0.0;
+  double focal_px = 0.0;
+  double disparity_sigma_px = 0.0;
+  double disparity_step_px = 0.0;
+
+  /** Time of flight: σz(z) = tof_sigma_m + tof_sigma_quad_m·z² (m, z in m). */
+  double tof_sigma_m = 0.0;
+  double tof_sigma_quad_m = 0.0;
+
+  /** The range the sensor measures well (m); the edge labelling treats depth beyond
+   * max_range_m as missing. */
+  double min_range_m = 0.0;
+  double max_range_m = 0.0;
+
+  /** One pixel's axial depth noise (m) at depth z; 0 when unspecified. */
+  double
+  axialSigma(double z) const;
+  /** Depth quantization step (m) at depth z; 0 when the sensor has none worth
+   * modelling. */
+  double
+  depthStep(double z) const;
+
+  /** Empty when valid, else one sentence naming the bad field. */
+  std::string
+  validate() const;
+
+  /** Kinect v1: structured light, b = 7.5 cm, f = 580 px, σd = 0.087 px (2.0 mm at 1
+   * m), 1/8 px disparity steps (2.9 mm at 1 m), 0.5–4.5 m. */
+  static SensorModel
+  kinectV1();
+  /** Kinect One: time of flight, σz = 1.2 mm + 0.3 mm·z² (1.5 mm at 1 m), 0.5–4.5 m. */
+  static SensorModel
+  kinectOne();
+  /** RealSense D415: active stereo, b = 55 mm, f = 1000 px (1280x720 depth, the
+   * datasheet's 65° field of view), σd = 0.08 px (1.5 mm at 1 m), 0.3–3 m. */
+  static SensorModel
+  realsenseD415();
+  /** RealSense D435: active stereo, b = 50 mm, f = 384 px (640x480 depth), σd = 0.08 px
+   * (4.2 mm at 1 m), 0.3–3 m. */
+  static SensorModel
+  realsenseD435();
+  /** The preset called `name` (kinect_v1, kinect_one, realsense_d415, realsense_d435);
+   * false when there is none. */
+  static bool
+  preset(const std::string& name, SensorModel& out);
+  /** "kinect_v1, kinect_one, realsense_d415, realsense_d435". */
+  static const char*
+  presetNames();
+
+  static const char*
+  kindName(Kind kind);
+  /** structured_light, active_stereo, time_of_flight; false for anything else. */
+  static bool
+  parseKind(const std::string& text, Kind& kind);
+};
+
+/** A DD jump between 4-neighbours must exceed this many σ of their difference
+ * (√2·σ(z)) plus one quantization step, on top of the relative and absolute jump
+ * thresholds (filters::EdgeParams::dd_noise_sigmas). */
+constexpr float kDdNoiseSigmas = 3.0f;
+
+/**
+ * Edge parameters for frames of `sensor`: the depth noise model (used by the crease and
+ * DD tests), the DD noise floor of kDdNoiseSigmas, and the far end of the depth window
+ * cut to the sensor's range. An unspecified sensor leaves `edges` as it is.
+ */
+filters::EdgeParams
+applySensor(const SensorModel& sensor, filters::EdgeParams edges);
+
+/** What prefilterDepth() removed. */
+struct PrefilterCounts {
+  /** Time of flight: pixels between the two sides of a depth jump. */
+  std::size_t flying = 0;
+  /** Active stereo: pixels of small islands cut off by depth jumps all round. */
+  std::size_t speckle = 0;
+};
+
+/**
+ * The sensor's own artefacts, removed in place before edge labelling (set to NaN, so
+ * the DD test sees the jump across them): flying pixels of time-of-flight sensors (a
+ * pixel whose depth lies between its two neighbours along a row, column or diagonal, at
+ * one or two pixels, more than the jump threshold from each) and speckles of stereo
+ * sensors (4-connected islands of fewer than kMaxSpecklePx·(w·h)/(640·480) pixels
+ * whose every border step is a depth jump, as cv::filterSpeckles finds them in
+ * disparity). Structured light and unspecified sensors: nothing. `edges` gives the
+ * jump threshold (use applySensor()'s).
+ */
+PrefilterCounts
+prefilterDepth(const SensorModel& sensor, const filters::EdgeParams& edges,
+               filters::OrganizedXYZ& xyz);
+
+/** Largest stereo speckle (px) at 640x480; scaled with the image area. */
+constexpr int kMaxSpecklePx = 60;
+
+} // namespace edgegrasp

@@ -1,0 +1,375 @@
+// Sensor noise models: the thresholds they give the edge labelling, the pre-filters for
+// time-of-flight and stereo artefacts, profiles in YAML, and the renderer's
+// per-sensor noise.
+#include "test_util.h"
+
+#include <edgegrasp/filters/edge_label.h>
+#include <edgegrasp/grasp_planner.h>
+#include <edgegrasp/io/config_error.h>
+#include <edgegrasp/io/profiles.h>
+#include <edgegrasp/sensor.h>
+#include <edgegrasp/synth/scene.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+using namespace edgegrasp;
+using filters::EdgeParams;
+using filters::OrganizedXYZ;
+
+namespace {
+
+// A fronto-parallel plane at depth z seen by a 525 px pinhole, with optional noise.
+OrganizedXYZ
+plane(int w, int h, float z, float sigma = 0.0f, unsigned seed = 1)
+{
+  OrganizedXYZ xyz;
+  xyz.resize(w, h);
+  std::mt19937 rng(seed);
+  std::normal_distribution<float> g(0.0f, 1.0f);
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      const float zz = z + sigma * g(rng);
+      xyz.x[i] = (u - 0.5f * w) / 525.0f * zz;
+      xyz.y[i] = (v - 0.5f * h) / 525.0f * zz;
+      xyz.z[i] = zz;
+    }
+  return xyz;
+}
+
+void
+setDepth(OrganizedXYZ& xyz, int u, int v, float z)
+{
+  const std::size_t i = static_cast<std::size_t>(v) * xyz.width + u;
+  xyz.x[i] = (u - 0.5f * xyz.width) / 525.0f * z;
+  xyz.y[i] = (v - 0.5f * xyz.height) / 525.0f * z;
+  xyz.z[i] = z;
+}
+
+std::size_t
+countDd(const OrganizedXYZ& xyz, const EdgeParams& p)
+{
+  std::vector<std::uint32_t> labels;
+  std::string error;
+  EXPECT_TRUE(filters::labelEdges(xyz, p, labels, error)) << error;
+  std::size_t n = 0;
+  for (std::uint32_t l : labels)
+    n += (l & filters::EDGE_DD) != 0;
+  return n;
+}
+
+} // namespace
+
+TEST(SensorModel, PresetsAreValidWithTheirDocumentedNoise)
+{
+  for (const char* name :
+       {"kinect_v1", "kinect_one", "realsense_d415", "realsense_d435"}) {
+    SensorModel s;
+    ASSERT_TRUE(SensorModel::preset(name, s)) << name;
+    EXPECT_EQ(s.validate(), "") << name;
+    EXPECT_EQ(s.name, name);
+  }
+  EXPECT_NEAR(SensorModel::kinectV1().axialSigma(1.0), 0.0020, 1e-5);
+  EXPECT_NEAR(SensorModel::kinectV1().depthStep(1.0), 0.00287, 1e-5);
+  EXPECT_NEAR(SensorModel::kinectV1().axialSigma(2.0), 4 * 0.0020, 1e-5);
+  EXPECT_NEAR(SensorModel::kinectOne().axialSigma(1.0), 0.0015, 1e-6);
+  EXPECT_NEAR(SensorModel::realsenseD435().axialSigma(1.0), 0.00417, 1e-5);
+  EXPECT_NEAR(SensorModel::realsenseD415().axialSigma(1.0), 0.00145, 1e-5);
+  EXPECT_EQ(SensorModel().axialSigma(1.0), 0.0);
+  SensorModel none;
+  EXPECT_FALSE(SensorModel::preset("kinect_v3", none));
+}
+
+TEST(SensorModel, InvalidFieldsAreNamed)
+{
+  SensorModel s = SensorModel::realsenseD435();
+  s.baseline_m = 0;
+  EXPECT_NE(s.validate().find("baseline_m"), std::string::npos);
+  s = SensorModel::kinectOne();
+  s.tof_sigma_m = s.tof_sigma_quad_m = 0;
+  EXPECT_NE(s.validate().find("tof_sigma_m"), std::string::npos);
+  s = SensorModel::kinectV1();
+  s.max_range_m = 0.2;
+  EXPECT_NE(s.validate().find("max_range_m"), std::string::npos);
+  PlannerParams p;
+  p.sensor = s;
+  EXPECT_NE(p.validate().find("max_range_m"), std::string::npos);
+}
+
+TEST(ApplySensor, UnspecifiedKeepsTheParametersAndNamedSensorsSetTheirNoise)
+{
+  const EdgeParams base;
+  const EdgeParams same = applySensor(SensorModel{}, base);
+  EXPECT_EQ(same.noise_sigma_quad_m, base.noise_sigma_quad_m);
+  EXPECT_EQ(same.dd_noise_sigmas, 0.0f);
+  EXPECT_EQ(same.max_depth_m, base.max_depth_m);
+  for (float z : {0.5f, 1.0f, 3.0f, 7.0f})
+    EXPECT_EQ(same.jumpThreshold(z), std::max(0.02f * z, 0.01f));
+
+  // Kinect v1: the default crease noise (2 mm at 1 m), and a DD floor that only
+  // matters beyond about 1.7 m, where the relative threshold is below the noise.
+  const EdgeParams k1 = applySensor(SensorModel::kinectV1(), base);
+  EXPECT_NEAR(k1.noise_sigma_quad_m, base.noise_sigma_quad_m, 1e-7);
+  EXPECT_EQ(k1.dd_noise_sigmas, kDdNoiseSigmas);
+  EXPECT_FLOAT_EQ(k1.jumpThreshold(1.0f), 0.02f);
+  EXPECT_GT(k1.jumpThreshold(3.0f), 0.02f * 3.0f * 1.5f);
+  EXPECT_FLOAT_EQ(k1.max_depth_m, 4.5f);
+  EXPECT_FLOAT_EQ(k1.min_depth_m, base.min_depth_m);
+
+  // RealSense D435: twice the Kinect's noise; the floor takes over at about 1 m.
+  const EdgeParams d435 = applySensor(SensorModel::realsenseD435(), base);
+  EXPECT_NEAR(d435.noiseSigma(1.0f), 0.00417f, 1e-5f);
+  EXPECT_GT(d435.jumpThreshold(2.5f), 0.10f); // 5 cm by the relative test
+  EXPECT_FLOAT_EQ(d435.max_depth_m, 3.0f);
+
+  // Time of flight: a constant term.
+  const EdgeParams tof = applySensor(SensorModel::kinectOne(), base);
+  EXPECT_NEAR(tof.noiseSigma(0.0f), 0.0012f, 1e-7f);
+  EXPECT_NEAR(tof.noiseSigma(1.0f), 0.0015f, 1e-7f);
+  EXPECT_EQ(tof.validate(), "");
+}
+
+TEST(ApplySensor, StereoNoiseAtRangeGivesNoDdWithTheModelAndManyWithout)
+{
+  // A plane at 2.5 m with a D435's noise there (26 mm): the relative 5 cm threshold
+  // takes noise for jumps, the model's floor does not.
+  const SensorModel d435 = SensorModel::realsenseD435();
+  const OrganizedXYZ xyz =
+      plane(160, 120, 2.5f, static_cast<float>(d435.axialSigma(2.5)), 7);
+  EdgeParams base;
+  base.noise_sigma_quad_m = 0.0f; // count the DD test alone
+  EdgeParams modelled = applySensor(d435, base);
+  modelled.crease_noise_sigmas = 0.0f;
+  const std::size_t without = countDd(xyz, base);
+  const std::size_t with = countDd(xyz, modelled);
+  EXPECT_GT(without, 1000u);
+  EXPECT_LT(with * 20, without) << with << " vs " << without;
+}
+
+TEST(Prefilter, FlyingPixelsBetweenTwoSurfacesAreRemoved)
+{
+  // Left half at 1.0 m, right half at 1.5 m, and a column of pixels at 1.25 m between:
+  // what a time-of-flight pixel straddling the jump returns.
+  OrganizedXYZ xyz = plane(40, 30, 1.0f);
+  for (int v = 0; v < 30; ++v)
+    for (int u = 21; u < 40; ++u)
+      setDepth(xyz, u, v, 1.5f);
+  for (int v = 0; v < 30; ++v)
+    setDepth(xyz, 20, v, v % 2 ? 1.25f : 1.1f);
+  const SensorModel tof = SensorModel::kinectOne();
+  const EdgeParams e = applySensor(tof, EdgeParams{});
+  OrganizedXYZ f = xyz;
+  const PrefilterCounts c = prefilterDepth(tof, e, f);
+  EXPECT_EQ(c.flying, 30u);
+  EXPECT_EQ(c.speckle, 0u);
+  for (int v = 0; v < 30; ++v) {
+    EXPECT_FALSE(f.finite(static_cast<std::size_t>(v) * 40 + 20)) << v;
+    EXPECT_TRUE(f.finite(static_cast<std::size_t>(v) * 40 + 19)) << v;
+    EXPECT_TRUE(f.finite(static_cast<std::size_t>(v) * 40 + 21)) << v;
+  }
+  // Stereo and structured light leave the column alone.
+  OrganizedXYZ g = xyz;
+  EXPECT_EQ(prefilterDepth(SensorModel::kinectV1(), e, g).flying, 0u);
+  EXPECT_EQ(g.z, xyz.z);
+}
+
+TEST(Prefilter, NoisyPlaneAndSlantedPlaneLoseNoPixel)
+{
+  const SensorModel tof = SensorModel::kinectOne();
+  const EdgeParams e = applySensor(tof, EdgeParams{});
+  OrganizedXYZ f = plane(80, 60, 1.2f, static_cast<float>(tof.axialSigma(1.2)), 3);
+  EXPECT_EQ(prefilterDepth(tof, e, f).flying, 0u);
+  OrganizedXYZ slant = plane(80, 60, 1.0f);
+  for (int v = 0; v < 60; ++v)
+    for (int u = 0; u < 80; ++u)
+      setDepth(slant, u, v, 0.8f + 0.005f * u);
+  const SensorModel d435 = SensorModel::realsenseD435();
+  const EdgeParams es = applySensor(d435, EdgeParams{});
+  OrganizedXYZ s2 = slant;
+  EXPECT_EQ(prefilterDepth(tof, e, slant).flying, 0u);
+  EXPECT_EQ(prefilterDepth(d435, es, s2).speckle, 0u);
+}
+
+TEST(Prefilter, StereoSpecklesGoAndObjectsStay)
+{
+  // A 3x3 island 10 cm in front of a plane at 1 m is a speckle; a 20x20 one is an
+  // object (and so is anything joined to the plane without a jump).
+  OrganizedXYZ xyz = plane(640, 480, 1.0f);
+  for (int v = 10; v < 13; ++v)
+    for (int u = 10; u < 13; ++u)
+      setDepth(xyz, u, v, 0.9f);
+  for (int v = 50; v < 70; ++v)
+    for (int u = 80; u < 100; ++u)
+      setDepth(xyz, u, v, 0.9f);
+  const SensorModel d435 = SensorModel::realsenseD435();
+  const EdgeParams e = applySensor(d435, EdgeParams{});
+  const PrefilterCounts c = prefilterDepth(d435, e, xyz);
+  EXPECT_EQ(c.speckle, 9u);
+  EXPECT_FALSE(xyz.finite(11 * 640 + 11));
+  EXPECT_TRUE(xyz.finite(60 * 640 + 90));
+  EXPECT_TRUE(xyz.finite(100 * 640 + 100));
+}
+
+TEST(SensorProfiles, SensorBlocksParseStrictly)
+{
+  const CameraIntrinsics k = io::parseCameraProfile(
+      "cam.yaml", "name: c\npreset: kinect_one\nsensor: {preset: kinect_one}\n");
+  EXPECT_EQ(k.sensor.kind, SensorModel::Kind::TimeOfFlight);
+  EXPECT_EQ(k.width, 512);
+
+  const CameraIntrinsics s = io::parseCameraProfile(
+      "cam.yaml", "name: c\npreset: kinect_v1\nsensor: {kind: active_stereo, "
+                  "baseline_m: 0.05, focal_px: 400, disparity_sigma_px: 0.1, "
+                  "min_range_m: 0.2, max_range_m: 2.5}\n");
+  EXPECT_EQ(s.sensor.kind, SensorModel::Kind::ActiveStereo);
+  EXPECT_NEAR(s.sensor.axialSigma(1.0), 0.1 / (400 * 0.05), 1e-12);
+  EXPECT_DOUBLE_EQ(s.sensor.max_range_m, 2.5);
+
+  const std::pair<const char*, const char*> bad[] = {
+      {"sensor: {preset: kinect_v3}", "kinect_v3"},
+      {"sensor: {preset: kinect_v1, max_range_m: 3}", "conflict"},
+      {"sensor: {kind: sonar, min_range_m: 0, max_range_m: 1}", "sonar"},
+      {"sensor: {kind: time_of_flight, tof_sigma_m: 0.001, baseline_m: 0.05, "
+       "min_range_m: 0.5, max_range_m: 4}",
+       "baseline_m"},
+      {"sensor: {kind: active_stereo, baseline_m: 0.05, focal_px: 400, "
+       "disparity_sigma_px: 0.1, min_range_m: 2, max_range_m: 1}",
+       "max_range_m"},
+      {"sensor: {kind: active_stereo, focal_px: 400, disparity_sigma_px: 0.1, "
+       "min_range_m: 0, max_range_m: 3}",
+       "baseline_m"},
+      {"sensor: 3", "sensor"}};
+  for (const auto& b : bad) {
+    try {
+      io::parseCameraProfile("cam.yaml", std::string("name: c\npreset: kinect_v1\n") +
+                                             b.first + "\n");
+      ADD_FAILURE() << "accepted " << b.first;
+    } catch (const io::InputError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("cam.yaml"), std::string::npos) << m;
+      EXPECT_NE(m.find(b.second), std::string::npos) << b.first << " -> " << m;
+    }
+  }
+}
+
+TEST(SensorProfiles, ShippedProfilesNameTheirSensors)
+{
+  const std::string dir = test::sourceDir() + "/samples/cameras/";
+  const std::pair<const char*, SensorModel::Kind> want[] = {
+      {"kinect_v1.yaml", SensorModel::Kind::StructuredLight},
+      {"kinect_one.yaml", SensorModel::Kind::TimeOfFlight},
+      {"realsense_d435_640x480.yaml", SensorModel::Kind::ActiveStereo},
+      {"realsense_d415_1280x720.yaml", SensorModel::Kind::ActiveStereo},
+      {"tum_rgbd_default.yaml", SensorModel::Kind::StructuredLight}};
+  for (const auto& w : want)
+    EXPECT_EQ(io::loadCameraProfile(dir + w.first).sensor.kind, w.second) << w.first;
+}
+
+namespace {
+
+synth::Scene
+boxScene(const SensorModel& sensor)
+{
+  synth::Scene s;
+  s.camera_position = Eigen::Vector3d(0.0, -0.5, 0.6);
+  s.look_at = Eigen::Vector3d(0.0, 0.0, 0.03);
+  synth::Primitive box;
+  box.center = Eigen::Vector3d(0.0, 0.0, 0.04);
+  box.size = Eigen::Vector3d(0.06, 0.06, 0.08);
+  s.objects.push_back(box);
+  s.camera.sensor = sensor;
+  s.noise.enabled = true;
+  s.noise.seed = 5;
+  return s;
+}
+
+// Pixels whose depth lies more than 1 cm from the exact render: between surfaces.
+std::size_t
+offSurface(const synth::Rendering& noisy, const synth::Rendering& exact)
+{
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < noisy.xyz.z.size(); ++i)
+    if (noisy.xyz.finite(i) && exact.xyz.finite(i) &&
+        std::fabs(noisy.xyz.z[i] - exact.xyz.z[i]) > 0.01f)
+      ++n;
+  return n;
+}
+
+} // namespace
+
+TEST(SensorRendering, EachSensorRendersItsOwnArtefacts)
+{
+  synth::Scene clean = boxScene(SensorModel{});
+  clean.noise.enabled = false;
+  synth::Rendering exact, tof, stereo, sl;
+  std::string error;
+  ASSERT_TRUE(synth::render(clean, exact, error)) << error;
+  ASSERT_TRUE(synth::render(boxScene(SensorModel::kinectOne()), tof, error)) << error;
+  ASSERT_TRUE(synth::render(boxScene(SensorModel::realsenseD435()), stereo, error))
+      << error;
+  ASSERT_TRUE(synth::render(boxScene(SensorModel::kinectV1()), sl, error)) << error;
+  // Time of flight: flying pixels along the silhouette, no shadow (no second
+  // viewpoint).
+  EXPECT_GT(offSurface(tof, exact), 30u);
+  std::size_t valid_exact = 0, valid_tof = 0, valid_stereo = 0;
+  for (std::size_t i = 0; i < exact.xyz.z.size(); ++i) {
+    valid_exact += exact.xyz.finite(i);
+    valid_tof += tof.xyz.finite(i);
+    valid_stereo += stereo.xyz.finite(i);
+  }
+  // Only the random dropout (0.1 %) and grazing faces go missing.
+  EXPECT_GT(valid_tof, valid_exact * 98 / 100);
+  // Stereo: holes beside jumps and the second imager's occlusion.
+  EXPECT_LT(valid_stereo + 200, valid_tof);
+  // The planner's pre-filter takes the flying pixels back out.
+  const EdgeParams e = applySensor(SensorModel::kinectOne(), EdgeParams{});
+  OrganizedXYZ f = tof.xyz;
+  const PrefilterCounts c = prefilterDepth(SensorModel::kinectOne(), e, f);
+  EXPECT_GT(c.flying, offSurface(tof, exact) / 2);
+  synth::Rendering filtered = tof;
+  filtered.xyz = f;
+  EXPECT_LT(offSurface(filtered, exact) * 3, offSurface(tof, exact));
+}
+
+TEST(SensorRendering, UnspecifiedSensorKeepsTheKinectModelAndNamedOnesAreSeeded)
+{
+  // The unspecified sensor is the renderer's original Kinect model: the structured
+  // light preset is close to it but not the same numbers.
+  synth::Rendering a, b, c;
+  std::string error;
+  ASSERT_TRUE(synth::render(boxScene(SensorModel{}), a, error));
+  ASSERT_TRUE(synth::render(boxScene(SensorModel::realsenseD435()), b, error));
+  ASSERT_TRUE(synth::render(boxScene(SensorModel::realsenseD435()), c, error));
+  EXPECT_NE(a.xyz.z, b.xyz.z);
+  EXPECT_EQ(b.xyz.z.size(), c.xyz.z.size());
+  for (std::size_t i = 0; i < b.xyz.z.size(); ++i)
+    ASSERT_TRUE(b.xyz.z[i] == c.xyz.z[i] ||
+                (std::isnan(b.xyz.z[i]) && std::isnan(c.xyz.z[i])))
+        << i;
+}
+
+TEST(SensorPlanner, TheCameraSensorWinsAndTheStatsCountThePrefilter)
+{
+  synth::Rendering tof;
+  std::string error;
+  ASSERT_TRUE(synth::render(boxScene(SensorModel::kinectOne()), tof, error)) << error;
+  const GripperProfile g = GripperProfile::unconstrained();
+  PlanResult r;
+  PlannerParams p;
+  const CameraIntrinsics plain = CameraIntrinsics::kinectV1();
+  ASSERT_TRUE(GraspPlanner(p, g).plan(tof.xyz, &plain, r, error)) << error;
+  EXPECT_EQ(r.stats.flying_pixels, 0u);
+  p.sensor = SensorModel::kinectOne();
+  ASSERT_TRUE(GraspPlanner(p, g).plan(tof.xyz, &plain, r, error)) << error;
+  EXPECT_GT(r.stats.flying_pixels, 30u);
+  EXPECT_EQ(r.camera.sensor.name, "kinect_one");
+  CameraIntrinsics stereo = plain;
+  stereo.sensor = SensorModel::realsenseD435();
+  ASSERT_TRUE(GraspPlanner(p, g).plan(tof.xyz, &stereo, r, error)) << error;
+  EXPECT_EQ(r.stats.flying_pixels, 0u);
+  EXPECT_EQ(r.camera.sensor.name, "realsense_d435");
+}
