@@ -418,3 +418,69 @@ TEST(StageRanking, ScoreIsTheWeightedMeanOfItsTerms)
   scoreGrasp(gr, 26.565, PlaneParams{}, rp, g);
   EXPECT_NEAR(g.score, 0.5, 1e-12);
 }
+
+namespace {
+
+// Depth along pixel (u, v)'s ray to the plane n·p + d = 0.
+float
+planeDepth(const Eigen::Vector3d& n, double d, int u, int v)
+{
+  const Eigen::Vector3d r((u - kCam.cx) / kCam.fx, (v - kCam.cy) / kCam.fy, 1.0);
+  return static_cast<float>(-d / n.dot(r));
+}
+
+// A camera 1.5 m above a floor, tilted down; optionally a table 40 cm above the floor
+// (36 % of the image) with a box 10 cm tall on it, else the box on the floor.
+filters::OrganizedXYZ
+roomFrame(bool table)
+{
+  const Eigen::Vector3d n(0.0, -0.6, -0.8);
+  return frameFrom([&](int u, int v) {
+    const bool on_table = table && u >= 30 && u < 130 && v >= 30 && v < 100;
+    const bool box = u >= 60 && u < 90 && v >= 45 && v < 65;
+    const double top = table ? 1.1 : 1.5;
+    if (box)
+      return planeDepth(n, top - 0.1, u, v);
+    return planeDepth(n, on_table ? 1.1 : 1.5, u, v);
+  });
+}
+
+} // namespace
+
+TEST(StageSupport, TheTableIsTheSupportNotTheLargerFloorUnderIt)
+{
+  const SceneParams params;
+  const SupportPlane floor_only = findSupportPlane(roomFrame(false), params);
+  ASSERT_TRUE(floor_only.found);
+  EXPECT_NEAR(floor_only.offset, 1.5, 0.01);
+  const SupportPlane table = findSupportPlane(roomFrame(true), params);
+  ASSERT_TRUE(table.found);
+  EXPECT_NEAR(table.offset, 1.1, 0.01);
+  EXPECT_GT(table.normal.dot(Eigen::Vector3d(0.0, -0.6, -0.8)), 0.999);
+  EXPECT_NEAR(table.inlier_ratio, 0.30, 0.08); // the table without the box
+}
+
+TEST(StageSupport, ContactsOnOrBeneathTheSupportAreOnItAboveAreNot)
+{
+  SupportPlane s;
+  s.found = true;
+  s.normal = Eigen::Vector3d(0.0, -0.6, -0.8);
+  s.offset = 1.1;
+  const SceneParams params;
+  // Points at signed distance h from the plane (positive towards the camera).
+  auto at = [&](double h, double x) -> Eigen::Vector3d {
+    return Eigen::Vector3d(x, 0.0, 0.0) + (-s.offset + h) * s.normal;
+  };
+  Grasp g;
+  g.contacts[0].point = at(0.0, -0.03);
+  g.contacts[1].point = at(0.002, 0.03);
+  EXPECT_TRUE(onSupport(g, s, params)); // a crease on the table
+  g.contacts[1].point = at(-0.30, 0.03);
+  g.contacts[0].point = at(-0.35, -0.03);
+  EXPECT_TRUE(onSupport(g, s, params)); // the floor beyond the table's edge
+  g.contacts[1].point = at(0.05, 0.03);
+  EXPECT_FALSE(onSupport(g, s, params)); // one contact on an object
+  s.found = false;
+  g.contacts[1].point = at(0.0, 0.03);
+  EXPECT_FALSE(onSupport(g, s, params));
+}

@@ -164,9 +164,9 @@ TEST(Prefilter, FlyingPixelsBetweenTwoSurfacesAreRemoved)
   const EdgeParams e = applySensor(tof, EdgeParams{});
   OrganizedXYZ f = xyz;
   const PrefilterCounts c = prefilterDepth(tof, e, f);
-  EXPECT_EQ(c.flying, 30u);
+  EXPECT_EQ(c.flying, 26u); // all but the 2-pixel frame border
   EXPECT_EQ(c.speckle, 0u);
-  for (int v = 0; v < 30; ++v) {
+  for (int v = 2; v < 28; ++v) {
     EXPECT_FALSE(f.finite(static_cast<std::size_t>(v) * 40 + 20)) << v;
     EXPECT_TRUE(f.finite(static_cast<std::size_t>(v) * 40 + 19)) << v;
     EXPECT_TRUE(f.finite(static_cast<std::size_t>(v) * 40 + 21)) << v;

@@ -118,7 +118,8 @@ struct PrefilterCounts {
  * The sensor's own artefacts, removed in place before edge labelling (set to NaN, so
  * the DD test sees the jump across them): flying pixels of time-of-flight sensors (a
  * pixel whose depth lies between its two neighbours along a row, column or diagonal, at
- * one or two pixels, more than the jump threshold from each) and speckles of stereo
+ * one or two pixels, more than the jump threshold from each; not in the 2-pixel frame
+ * border) and speckles of stereo
  * sensors (4-connected islands of fewer than kMaxSpecklePx·(w·h)/(640·480) pixels
  * whose every border step is a depth jump, as cv::filterSpeckles finds them in
  * disparity). Structured light and unspecified sensors: nothing. `edges` gives the

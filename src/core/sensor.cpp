@@ -195,43 +195,47 @@ namespace {
 using filters::EdgeParams;
 using filters::OrganizedXYZ;
 
-float
-depthAt(const OrganizedXYZ& xyz, int u, int v)
+// Depths with every invalid pixel as NaN (x or y not finite counts as invalid too).
+std::vector<float>
+validDepths(const OrganizedXYZ& xyz)
 {
-  if (u < 0 || v < 0 || u >= xyz.width || v >= xyz.height)
-    return std::numeric_limits<float>::quiet_NaN();
-  const std::size_t i = static_cast<std::size_t>(v) * xyz.width + u;
-  return xyz.finite(i) ? xyz.z[i] : std::numeric_limits<float>::quiet_NaN();
+  std::vector<float> z(xyz.z);
+  for (std::size_t i = 0; i < z.size(); ++i)
+    if (!xyz.finite(i))
+      z[i] = std::numeric_limits<float>::quiet_NaN();
+  return z;
 }
 
-// A pixel separated by a depth jump from both sides along one of 4 axes, with the sides
-// at one or two pixels: the depth of a ToF pixel that saw both surfaces.
-bool
-flying(const OrganizedXYZ& xyz, const EdgeParams& edges, int u, int v, float z)
-{
-  static constexpr int kAxes[4][2] = {{1, 0}, {0, 1}, {1, 1}, {1, -1}};
-  for (const auto& a : kAxes)
-    for (int r = 1; r <= 2; ++r) {
-      const float za = depthAt(xyz, u - r * a[0], v - r * a[1]);
-      const float zb = depthAt(xyz, u + r * a[0], v + r * a[1]);
-      if (!std::isfinite(za) || !std::isfinite(zb))
-        continue;
-      // A jump on both sides of the pixel: it belongs to neither surface.
-      const float lo = std::min(za, zb), hi = std::max(za, zb);
-      if (z - lo > edges.jumpThreshold(lo) && hi - z > edges.jumpThreshold(z))
-        return true;
-    }
-  return false;
-}
-
+// Flying pixels: a pixel separated by a depth jump from both sides along a row, column
+// or diagonal, with the sides at one or two pixels — the depth of a ToF pixel that saw
+// both surfaces. The 2-pixel frame border is left as it is.
 std::size_t
 removeFlyingPixels(const EdgeParams& edges, OrganizedXYZ& xyz)
 {
+  const int w = xyz.width, h = xyz.height;
+  const std::vector<float> z = validDepths(xyz);
+  const std::ptrdiff_t axes[4] = {1, w, w + 1, w - 1};
+  // Both steps exceed the jump threshold, which is never below depth_jump_min_m nor
+  // depth_jump_ratio·z: a cheap first test.
+  const float min_jump = std::max(edges.depth_jump_min_m, 1e-6f);
   std::vector<std::size_t> drop;
-  for (int v = 0; v < xyz.height; ++v)
-    for (int u = 0; u < xyz.width; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * xyz.width + u;
-      if (xyz.finite(i) && flying(xyz, edges, u, v, xyz.z[i]))
+  for (int v = 2; v < h - 2; ++v)
+    for (int u = 2; u < w - 2; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      const float zi = z[i];
+      if (!(zi > 0.0f))
+        continue;
+      bool fly = false;
+      for (int k = 0; k < 4 && !fly; ++k)
+        for (std::ptrdiff_t r = 1; r <= 2 && !fly; ++r) {
+          const float za = z[i - r * axes[k]], zb = z[i + r * axes[k]];
+          const float lo = za < zb ? za : zb, hi = za < zb ? zb : za;
+          // NaN on either side fails both comparisons.
+          if (!(zi - lo > min_jump && hi - zi > min_jump))
+            continue;
+          fly = zi - lo > edges.jumpThreshold(lo) && hi - zi > edges.jumpThreshold(zi);
+        }
+      if (fly)
         drop.push_back(i);
     }
   const float nan = std::numeric_limits<float>::quiet_NaN();
@@ -240,48 +244,64 @@ removeFlyingPixels(const EdgeParams& edges, OrganizedXYZ& xyz)
   return drop.size();
 }
 
-// 4-connected regions of valid pixels whose neighbour steps stay under the jump
+// 4-connected regions of valid pixels whose neighbour steps stay within the jump
 // threshold; regions under max_px pixels are cleared.
 std::size_t
 removeSpeckles(const EdgeParams& edges, int max_px, OrganizedXYZ& xyz)
 {
   const int w = xyz.width, h = xyz.height;
   const std::size_t n = static_cast<std::size_t>(w) * h;
+  const std::vector<float> z = validDepths(xyz);
+  // Joined to the right / below: no jump between the two (both valid).
+  std::vector<std::uint8_t> join(n, 0);
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      const float zi = z[i];
+      if (!(zi > 0.0f))
+        continue;
+      std::uint8_t j = 0;
+      if (u + 1 < w &&
+          std::fabs(z[i + 1] - zi) <= edges.jumpThreshold(std::min(zi, z[i + 1])))
+        j |= 1;
+      if (v + 1 < h &&
+          std::fabs(z[i + w] - zi) <= edges.jumpThreshold(std::min(zi, z[i + w])))
+        j |= 2;
+      join[i] = j;
+    }
   std::vector<std::uint8_t> seen(n, 0);
   std::vector<std::size_t> stack, region;
   std::size_t removed = 0;
   const float nan = std::numeric_limits<float>::quiet_NaN();
   for (std::size_t s = 0; s < n; ++s) {
-    if (seen[s] || !xyz.finite(s))
+    if (seen[s] || !(z[s] > 0.0f))
       continue;
     seen[s] = 1;
     stack.assign(1, s);
     region.clear();
-    bool small = true;
+    std::size_t size = 0;
     while (!stack.empty()) {
       const std::size_t i = stack.back();
       stack.pop_back();
-      if (small) {
+      if (++size < static_cast<std::size_t>(max_px))
         region.push_back(i);
-        small = static_cast<int>(region.size()) < max_px;
-      }
-      const int u = static_cast<int>(i % w), v = static_cast<int>(i / w);
-      const int du[4] = {1, -1, 0, 0}, dv[4] = {0, 0, 1, -1};
-      for (int k = 0; k < 4; ++k) {
-        const int uu = u + du[k], vv = v + dv[k];
-        if (uu < 0 || vv < 0 || uu >= w || vv >= h)
-          continue;
-        const std::size_t j = static_cast<std::size_t>(vv) * w + uu;
-        if (seen[j] || !xyz.finite(j))
-          continue;
-        if (std::fabs(xyz.z[j] - xyz.z[i]) >
-            edges.jumpThreshold(std::min(xyz.z[i], xyz.z[j])))
-          continue;
-        seen[j] = 1;
-        stack.push_back(j);
-      }
+      auto visit = [&](std::size_t j) {
+        if (!seen[j]) {
+          seen[j] = 1;
+          stack.push_back(j);
+        }
+      };
+      if (join[i] & 1)
+        visit(i + 1);
+      if (join[i] & 2)
+        visit(i + w);
+      const int u = static_cast<int>(i % w);
+      if (u > 0 && (join[i - 1] & 1))
+        visit(i - 1);
+      if (i >= static_cast<std::size_t>(w) && (join[i - w] & 2))
+        visit(i - w);
     }
-    if (!small)
+    if (size >= static_cast<std::size_t>(max_px))
       continue;
     for (std::size_t i : region)
       xyz.x[i] = xyz.y[i] = xyz.z[i] = nan;

@@ -224,6 +224,46 @@ BM_PipelineOurs(benchmark::State& state)
 }
 BENCHMARK(BM_PipelineOurs)->Apply(frameArgs)->Unit(benchmark::kMillisecond);
 
+// The same pipeline with a sensor model: thresholds from its noise and, for time of
+// flight and stereo, its pre-filter (a copy of the frame and one pass over it). Compare
+// with BM_PipelineOurs on the same frame.
+void
+BM_PipelineOursSensor(benchmark::State& state)
+{
+  static const char* const names[] = {"kinect_v1", "kinect_one", "realsense_d435"};
+  const char* name = names[state.range(1)];
+  PlannerParams p;
+  SensorModel::preset(name, p.sensor);
+  state.SetLabel(name);
+  pipeline(state, p);
+}
+BENCHMARK(BM_PipelineOursSensor)
+    ->ArgsProduct({{0, 1, 2, 3, 4}, {0, 1, 2}})
+    ->Unit(benchmark::kMillisecond);
+
+// The pre-filter alone (a copy of the frame, then flying pixels for time of flight,
+// speckles for stereo).
+void
+BM_SensorPrefilter(benchmark::State& state)
+{
+  const Frame& f = frame(static_cast<int>(state.range(0)));
+  const SensorModel s =
+      state.range(1) == 0 ? SensorModel::kinectOne() : SensorModel::realsenseD435();
+  state.SetLabel(s.name);
+  const filters::EdgeParams e = applySensor(s, filters::EdgeParams{});
+  std::size_t removed = 0;
+  for (auto _ : state) {
+    filters::OrganizedXYZ xyz = f.xyz;
+    const PrefilterCounts c = prefilterDepth(s, e, xyz);
+    removed = c.flying + c.speckle;
+    benchmark::DoNotOptimize(xyz.z.data());
+  }
+  state.counters["removed_px"] = static_cast<double>(removed);
+}
+BENCHMARK(BM_SensorPrefilter)
+    ->ArgsProduct({{0, 1, 2, 3, 4}, {0, 1}})
+    ->Unit(benchmark::kMillisecond);
+
 // Baseline for the searches the simulator asked for: insertion fixed to the profile's,
 // pre-grasp opening not searched (one step from max straight to the tight opening).
 void
