@@ -40,10 +40,11 @@ void
 expectSchema(const nlohmann::json& j)
 {
   EXPECT_EQ(j.at("schema"), "edgegrasp.grasps/1");
-  for (const char* k : {"fx", "fy", "cx", "cy", "width", "height", "source"})
+  for (const char* k : {"fx", "fy", "cx", "cy", "width", "height", "source", "sensor"})
     EXPECT_TRUE(j.at("camera").contains(k)) << k;
-  for (const char* k : {"pairs_tried", "pass_angle", "pass_overlap", "pass_friction",
-                        "pass_width", "pass_plane", "pass_collision", "grasps"})
+  for (const char* k :
+       {"pairs_tried", "pass_angle", "pass_overlap", "pass_friction", "pass_width",
+        "pass_plane", "pass_collision", "grasps", "flying_pixels", "speckle_pixels"})
     EXPECT_TRUE(j.at("stats").contains(k)) << k;
   for (const char* k : {"edges", "segments", "pairs", "geometry", "ranking", "total"})
     EXPECT_TRUE(j.at("timing_ms").contains(k)) << k;
@@ -222,6 +223,44 @@ TEST_F(Cli, EdgesAppJoinsTheEdgeLabelFieldAndDrawsThePicture)
       run(app("edgegrasp_edges") + " " + path("none.pcd") + " -o " + path("x.pcd")), 0);
   expectOneLineError("none.pcd");
   EXPECT_FALSE(fs::exists(path("x.pcd")));
+}
+
+TEST_F(Cli, SensorOptionNamesTheModelAndRefusesConflictsAndUnknownNames)
+{
+  const std::string pcd = sample("box_oblique");
+  const std::string cameras = std::string(EDGEGRASP_SOURCE_DIR) + "/samples/cameras/";
+  ASSERT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("s.json") +
+                " --sensor kinect_one"),
+            0)
+      << err_;
+  const nlohmann::json j = nlohmann::json::parse(slurp(path("s.json")));
+  EXPECT_EQ(j.at("camera").at("sensor"), "kinect_one");
+  EXPECT_EQ(j.at("camera").at("source"), "estimated");
+  ASSERT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("p.json") +
+                " --camera " + cameras + "kinect_v1.yaml"),
+            0)
+      << err_;
+  EXPECT_EQ(nlohmann::json::parse(slurp(path("p.json"))).at("camera").at("sensor"),
+            "kinect_v1");
+  ASSERT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("n.json")), 0) << err_;
+  EXPECT_TRUE(
+      nlohmann::json::parse(slurp(path("n.json"))).at("camera").at("sensor").is_null());
+  for (const std::string& prog :
+       {"edgegrasp_pcd", "edgegrasp_edges", "edgegrasp_eval"}) {
+    const std::string out = path(prog + "_x");
+    EXPECT_EQ(run(app(prog) + " " + pcd + " -o " + out + " --camera " + cameras +
+                  "kinect_v1.yaml --sensor realsense_d435"),
+              1)
+        << prog;
+    if (prog != "edgegrasp_eval") // eval needs a folder; the camera is read first
+      expectOneLineError("conflict");
+    EXPECT_FALSE(fs::exists(out)) << prog;
+  }
+  EXPECT_NE(run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("u.json") +
+                " --sensor kinect_v3"),
+            0);
+  expectOneLineError("kinect_v3");
+  EXPECT_FALSE(fs::exists(path("u.json")));
 }
 
 TEST_F(Cli, EvalReportTotalsMatchItsSceneRows)

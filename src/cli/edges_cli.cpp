@@ -32,6 +32,10 @@ runEdges(int argc, char** argv)
                  "PCD to write: the input plus a uint32 edge_label "
                  "field (see edge_label.h)")
       ->required();
+  std::string sensor_name;
+  app.add_option("--sensor", sensor_name,
+                 sensorOptionHelp() +
+                     "; the output cloud is then the pre-filtered one");
   app.add_option("--png", png_path, "also write a colour picture of the edge map");
   app.add_flag("--ticks", ticks, "draw object-side ticks on DD edges in the picture");
   app.add_option("--depth-jump-ratio", p.depth_jump_ratio,
@@ -51,10 +55,18 @@ runEdges(int argc, char** argv)
     if (!png_path.empty())
       io::checkOutputFile(png_path, "--png");
     const auto camera = cameraOrNone(camera_path);
-    const io::Frame frame = loadInput(in_path, camera.get());
+    io::Frame frame = loadInput(in_path, camera.get());
+    const SensorModel chosen = sensorOption(sensor_name, camera.get());
+    const SensorModel& sensor =
+        camera && camera->sensor.kind != SensorModel::Kind::Unspecified ? camera->sensor
+                                                                        : chosen;
+    p = applySensor(sensor, p);
+    std::string error = sensor.validate().empty() ? p.validate() : sensor.validate();
+    if (!error.empty())
+      throw io::InputError(error);
     std::vector<std::uint32_t> labels;
-    std::string error;
     const auto t0 = std::chrono::steady_clock::now();
+    prefilterDepth(sensor, p, frame.xyz);
     if (!filters::labelEdges(frame.xyz, p, labels, error))
       throw io::InputError(in_path + ": " + error);
     const double ms =

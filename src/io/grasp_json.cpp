@@ -78,7 +78,10 @@ planToJson(const PlanResult& r, const GripperProfile& gripper, const std::string
                  {"source", r.camera_source},
                  {"rms_px", std::isfinite(r.camera_rms_px)
                                 ? nlohmann::json(r.camera_rms_px)
-                                : nlohmann::json(nullptr)}};
+                                : nlohmann::json(nullptr)},
+                 {"sensor", r.camera.sensor.kind == SensorModel::Kind::Unspecified
+                                ? nlohmann::json(nullptr)
+                                : nlohmann::json(r.camera.sensor.name)}};
   j["gripper"] = {{"name", gripper.name},
                   {"min_opening_m", gripper.min_opening_m},
                   {"max_opening_m", gripper.max_opening_m},
@@ -112,6 +115,8 @@ planToJson(const PlanResult& r, const GripperProfile& gripper, const std::string
                 {"pass_collision", s.pass_collision},
                 {"pass_support", s.pass_support},
                 {"pass_workspace", s.pass_workspace},
+                {"flying_pixels", s.flying_pixels},
+                {"speckle_pixels", s.speckle_pixels},
                 {"suppressed", s.suppressed},
                 {"grasps", s.grasps}};
   j["reason"] = s.reason();
