@@ -120,6 +120,15 @@ TEST(ApplySensor, UnspecifiedKeepsTheParametersAndNamedSensorsSetTheirNoise)
   EXPECT_FLOAT_EQ(k1.max_depth_m, 4.5f);
   EXPECT_FLOAT_EQ(k1.min_depth_m, base.min_depth_m);
 
+  // The crease baseline: a Kinect v1 seen at 525 px keeps the default 5 px; a D435
+  // aligned to a 613 px colour camera needs 13 px before its noise bends chords less
+  // than the continuation angle; the ToF sensor's low noise keeps 5.
+  EXPECT_EQ(applySensor(SensorModel::kinectV1(), base, 525.0).crease_step_px, 5);
+  EXPECT_EQ(applySensor(SensorModel::realsenseD435(), base, 612.9).crease_step_px, 13);
+  EXPECT_EQ(applySensor(SensorModel::kinectOne(), base, 365.5).crease_step_px, 5);
+  EXPECT_EQ(applySensor(SensorModel{}, base, 612.9).crease_step_px,
+            base.crease_step_px);
+
   // RealSense D435: twice the Kinect's noise; the floor takes over at about 1 m.
   const EdgeParams d435 = applySensor(SensorModel::realsenseD435(), base);
   EXPECT_NEAR(d435.noiseSigma(1.0f), 0.00417f, 1e-5f);
@@ -333,6 +342,39 @@ TEST(SensorRendering, EachSensorRendersItsOwnArtefacts)
   synth::Rendering filtered = tof;
   filtered.xyz = f;
   EXPECT_LT(offSurface(filtered, exact) * 3, offSurface(tof, exact));
+}
+
+TEST(SensorRendering, TriangulationNoiseIsCorrelatedOverTheMatchingWindow)
+{
+  // A plane facing the camera, noise only: neighbouring pixels' errors agree for a
+  // block-matching sensor, not for time of flight.
+  auto neighbourCorrelation = [](const SensorModel& sensor) {
+    synth::Scene s;
+    s.camera_position = Eigen::Vector3d(0.0, 0.0, 1.0);
+    s.look_at = Eigen::Vector3d(0.0, 0.05, 0.0);
+    s.camera.sensor = sensor;
+    s.noise.enabled = true;
+    s.noise.dropout_probability = 0.0;
+    synth::Scene clean = s;
+    clean.noise.enabled = false;
+    synth::Rendering a, b;
+    std::string error;
+    EXPECT_TRUE(synth::render(s, a, error)) << error;
+    EXPECT_TRUE(synth::render(clean, b, error)) << error;
+    double sxy = 0, sxx = 0;
+    for (int v = 100; v < 380; ++v)
+      for (int u = 100; u < 540; ++u) {
+        const std::size_t i = static_cast<std::size_t>(v) * 640 + u;
+        const double e0 = a.xyz.z[i] - b.xyz.z[i], e1 = a.xyz.z[i + 1] - b.xyz.z[i + 1];
+        sxy += e0 * e1;
+        sxx += e0 * e0;
+      }
+    return sxy / sxx;
+  };
+  SensorModel d435 = SensorModel::realsenseD435();
+  d435.disparity_step_px = 0.0;
+  EXPECT_GT(neighbourCorrelation(d435), 0.7);
+  EXPECT_LT(std::fabs(neighbourCorrelation(SensorModel::kinectOne())), 0.1);
 }
 
 TEST(SensorRendering, UnspecifiedSensorKeepsTheKinectModelAndNamedOnesAreSeeded)

@@ -46,6 +46,12 @@ struct SensorModel {
   double tof_sigma_m = 0.0;
   double tof_sigma_quad_m = 0.0;
 
+  /** Triangulating sensors match blocks of this many pixels (at the depth imager's
+   * resolution): their depth noise is correlated over about that width, so smoothing
+   * does not reduce it. The renderer correlates its noise over it; 0 = independent
+   * pixels. */
+  double correlation_px = 0.0;
+
   /** The range the sensor measures well (m); the edge labelling treats depth beyond
    * max_range_m as missing. */
   double min_range_m = 0.0;
@@ -99,12 +105,19 @@ struct SensorModel {
 constexpr float kDdNoiseSigmas = 3.0f;
 
 /**
- * Edge parameters for frames of `sensor`: the depth noise model (used by the crease and
- * DD tests), the DD noise floor of kDdNoiseSigmas, and the far end of the depth window
- * cut to the sensor's range. An unspecified sensor leaves `edges` as it is.
+ * Edge parameters for frames of `sensor` seen with focal length `image_focal_px` (the
+ * frame's own pixels; 0 = the sensor's focal_px, or 525 when it has none): the depth
+ * noise model (used by the crease and DD tests), the DD noise floor of kDdNoiseSigmas,
+ * the far end of the depth window cut to the sensor's range, and the crease baseline:
+ * long enough that noise of σ(1 m) at the three chord ends of a frame at 1 m bends the
+ * chords by less than the continuation angle, 2·atan(σ/chord) ≤ crease_low_angle_deg
+ * (never shorter than the given crease_step_px; a Kinect v1 at f = 525 px gives its 5
+ * px, a D435 aligned to 613 px colour 13 px). An unspecified sensor leaves `edges` as
+ * it is.
  */
 filters::EdgeParams
-applySensor(const SensorModel& sensor, filters::EdgeParams edges);
+applySensor(const SensorModel& sensor, filters::EdgeParams edges,
+            double image_focal_px = 0.0);
 
 /** What prefilterDepth() removed. */
 struct PrefilterCounts {

@@ -60,7 +60,7 @@ runEdges(int argc, char** argv)
     const SensorModel& sensor =
         camera && camera->sensor.kind != SensorModel::Kind::Unspecified ? camera->sensor
                                                                         : chosen;
-    p = applySensor(sensor, p);
+    p = applySensor(sensor, p, camera ? camera->fx : 0.0);
     std::string error = sensor.validate().empty() ? p.validate() : sensor.validate();
     if (!error.empty())
       throw io::InputError(error);

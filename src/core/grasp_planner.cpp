@@ -154,7 +154,7 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
       camera && camera->sensor.kind != SensorModel::Kind::Unspecified ? camera->sensor
                                                                       : p.sensor;
   out.camera.sensor = sensor;
-  const filters::EdgeParams edges = applySensor(sensor, p.edges);
+  const filters::EdgeParams edges = applySensor(sensor, p.edges, out.camera.fx);
   PlanStats& st = out.stats;
   OrganizedXYZ filtered;
   const bool prefilter = sensor.kind == SensorModel::Kind::TimeOfFlight ||

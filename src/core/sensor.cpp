@@ -53,6 +53,8 @@ SensorModel::validate() const
       s << "sensor disparity_sigma_px must be in (0, 5] px, got " << disparity_sigma_px;
     else if (!(disparity_step_px >= 0.0 && disparity_step_px <= 5.0))
       s << "sensor disparity_step_px must be in [0, 5] px, got " << disparity_step_px;
+    else if (!(correlation_px >= 0.0 && correlation_px <= 50.0))
+      s << "sensor correlation_px must be in [0, 50] px, got " << correlation_px;
   }
   else if (!(tof_sigma_m >= 0.0 && tof_sigma_m <= 0.05))
     s << "sensor tof_sigma_m must be in [0, 0.05] m, got " << tof_sigma_m;
@@ -80,6 +82,7 @@ SensorModel::kinectV1()
   s.focal_px = 580.0;
   s.disparity_sigma_px = 0.087;
   s.disparity_step_px = 0.125;
+  s.correlation_px = 9.0;
   s.min_range_m = 0.5;
   s.max_range_m = 4.5;
   return s;
@@ -107,6 +110,7 @@ SensorModel::realsenseD415()
   s.baseline_m = 0.055;
   s.focal_px = 1000.0;
   s.disparity_sigma_px = 0.08;
+  s.correlation_px = 7.0;
   s.min_range_m = 0.3;
   s.max_range_m = 3.0;
   return s;
@@ -121,6 +125,7 @@ SensorModel::realsenseD435()
   s.baseline_m = 0.050;
   s.focal_px = 384.0;
   s.disparity_sigma_px = 0.08;
+  s.correlation_px = 7.0;
   s.min_range_m = 0.3;
   s.max_range_m = 3.0;
   return s;
@@ -172,7 +177,7 @@ SensorModel::parseKind(const std::string& text, Kind& kind)
 }
 
 filters::EdgeParams
-applySensor(const SensorModel& sensor, filters::EdgeParams edges)
+applySensor(const SensorModel& sensor, filters::EdgeParams edges, double image_focal_px)
 {
   if (sensor.kind == SensorModel::Kind::Unspecified)
     return edges;
@@ -182,6 +187,15 @@ applySensor(const SensorModel& sensor, filters::EdgeParams edges)
   edges.noise_sigma_quad_m = float(sensor.axialSigma(1.0) - edges.noise_sigma_const_m);
   edges.noise_step_quad_m = float(sensor.depthStep(1.0));
   edges.dd_noise_sigmas = kDdNoiseSigmas;
+  // Chord at 1 m: step·(1 m)/f. Noise σ(1 m) bends it by 2·atan(σ/chord).
+  const double f = image_focal_px > 0    ? image_focal_px
+                   : sensor.focal_px > 0 ? sensor.focal_px
+                                         : 525.0;
+  const double half_low = 0.5 * edges.crease_low_angle_deg * M_PI / 180.0;
+  const double step = sensor.axialSigma(1.0) * f / std::tan(half_low);
+  if (std::isfinite(step))
+    edges.crease_step_px = std::max(
+        edges.crease_step_px, static_cast<int>(std::lround(std::min(step, 50.0))));
   // Beyond the range the noise outgrows any threshold (the far floor's false DD
   // stripes); nearer than the minimum a sensor returns nothing or real surfaces, so the
   // minimum stays the caller's.

@@ -34,9 +34,9 @@ readSensorMap(StrictMap& m)
 {
   SensorModel s;
   if (m.has("preset")) {
-    for (const char* k :
-         {"kind", "baseline_m", "focal_px", "disparity_sigma_px", "disparity_step_px",
-          "tof_sigma_m", "tof_sigma_quad_m", "min_range_m", "max_range_m"})
+    for (const char* k : {"kind", "baseline_m", "focal_px", "disparity_sigma_px",
+                          "disparity_step_px", "correlation_px", "tof_sigma_m",
+                          "tof_sigma_quad_m", "min_range_m", "max_range_m"})
       if (m.has(k))
         throw InputError(m.where("preset") + " and key '" + k +
                          "' conflict: give either preset or kind with its parameters");
@@ -65,6 +65,7 @@ readSensorMap(StrictMap& m)
     s.focal_px = m.number("focal_px", 10, 1e5);
     s.disparity_sigma_px = m.number("disparity_sigma_px", 1e-6, 5);
     s.disparity_step_px = m.number("disparity_step_px", 0, 5, &zero);
+    s.correlation_px = m.number("correlation_px", 0, 50, &zero);
   }
   s.min_range_m = m.number("min_range_m", 0, 100);
   s.max_range_m = m.number("max_range_m", 0, 100);
@@ -243,8 +244,8 @@ saveScene(const synth::Scene& s, const std::string& path, const std::string& com
       << ", baseline_m: " << m.baseline_m << ", focal_px: " << m.focal_px
       << ", disparity_sigma_px: " << m.disparity_sigma_px
       << ", disparity_step_px: " << m.disparity_step_px
-      << ", min_range_m: " << m.min_range_m << ", max_range_m: " << m.max_range_m
-      << "}";
+      << ", correlation_px: " << m.correlation_px << ", min_range_m: " << m.min_range_m
+      << ", max_range_m: " << m.max_range_m << "}";
   y << "}\n";
   y << "camera_pose: {position: " << v3(s.camera_position)
     << ", look_at: " << v3(s.look_at) << "}\n";

@@ -218,6 +218,54 @@ render(const Scene& s, Rendering& out, std::string& error)
 
 namespace {
 
+// Unit-variance Gaussian noise per pixel from its own seeded stream, averaged over
+// the sensor's matching window (correlation_px at the depth imager's focal length, in
+// this camera's pixels) and rescaled: neighbouring pixels share most of their noise, as
+// block matching gives it. Independent pixels when the window is under 2 px.
+std::vector<double>
+correlatedNoise(const Scene& s)
+{
+  const CameraIntrinsics& k = s.camera;
+  const int w = k.width, h = k.height;
+  const std::size_t n = static_cast<std::size_t>(w) * h;
+  std::mt19937 rng(s.noise.seed * 2246822519u + 13u);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::vector<double> g(n);
+  for (double& x : g)
+    x = gauss(rng);
+  const SensorModel& m = k.sensor;
+  const double scale = m.focal_px > 0 ? k.fx / m.focal_px : 1.0;
+  const int r = static_cast<int>(std::lround(0.5 * (m.correlation_px * scale - 1.0)));
+  if (r < 1)
+    return g;
+  // Box sums of side 2r+1 (rows, then columns) over the root of their count:
+  // variance 1.
+  std::vector<double> tmp(n, 0.0), out(n, 0.0);
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      double sum = 0;
+      int cnt = 0;
+      for (int d = -r; d <= r; ++d)
+        if (u + d >= 0 && u + d < w) {
+          sum += g[static_cast<std::size_t>(v) * w + u + d];
+          ++cnt;
+        }
+      tmp[static_cast<std::size_t>(v) * w + u] = sum / std::sqrt(double(cnt));
+    }
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      double sum = 0;
+      int cnt = 0;
+      for (int d = -r; d <= r; ++d)
+        if (v + d >= 0 && v + d < h) {
+          sum += tmp[static_cast<std::size_t>(v + d) * w + u];
+          ++cnt;
+        }
+      out[static_cast<std::size_t>(v) * w + u] = sum / std::sqrt(double(cnt));
+    }
+  return out;
+}
+
 void
 setDepth(const CameraIntrinsics& k, std::size_t i, double z, Rendering& out)
 {
@@ -361,6 +409,8 @@ renderWith(const Scene& s, const RayCaster& cast, Rendering& out, std::string& e
   std::uniform_real_distribution<double> uni(0.0, 1.0);
   const double cos_graze = std::cos(s.noise.grazing_limit_deg * M_PI / 180.0);
   std::vector<double> exact_z(n, std::numeric_limits<double>::quiet_NaN());
+  const std::vector<double> field =
+      modelled && s.noise.enabled ? correlatedNoise(s) : std::vector<double>();
 
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u) {
@@ -404,7 +454,7 @@ renderWith(const Scene& s, const RayCaster& cast, Rendering& out, std::string& e
           }
         }
         else {
-          z += s.noise.axial_scale * sensor.axialSigma(z) * g;
+          z += s.noise.axial_scale * sensor.axialSigma(z) * field[i];
           // Disparity steps: inverse depth quantized in steps of δd/(f·b).
           const double q = sensor.depthStep(1.0);
           if (q > 0)
