@@ -92,6 +92,29 @@ frameCamera(const OrganizedXYZ& xyz, const CameraIntrinsics* camera, PlanResult&
   return true;
 }
 
+// The sensor behind the frame (the camera's, else the parameters'), the edge parameters
+// its noise gives, and the frame to plan on: `xyz`, or `filtered` when the sensor has
+// artefacts to remove (counted in out.stats).
+const OrganizedXYZ&
+sensorFrame(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
+            const PlannerParams& p, PlanResult& out, filters::EdgeParams& edges,
+            OrganizedXYZ& filtered)
+{
+  const SensorModel& sensor =
+      camera && camera->sensor.kind != SensorModel::Kind::Unspecified ? camera->sensor
+                                                                      : p.sensor;
+  out.camera.sensor = sensor;
+  edges = applySensor(sensor, p.edges, out.camera.fx);
+  if (sensor.kind != SensorModel::Kind::TimeOfFlight &&
+      sensor.kind != SensorModel::Kind::ActiveStereo)
+    return xyz;
+  filtered = xyz;
+  const PrefilterCounts removed = prefilterDepth(sensor, edges, filtered);
+  out.stats.flying_pixels = removed.flying;
+  out.stats.speckle_pixels = removed.speckle;
+  return filtered;
+}
+
 } // namespace
 
 std::string
@@ -150,22 +173,10 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
 
   // --- the sensor: thresholds from its noise, its artefacts removed
   auto t = Clock::now();
-  const SensorModel& sensor =
-      camera && camera->sensor.kind != SensorModel::Kind::Unspecified ? camera->sensor
-                                                                      : p.sensor;
-  out.camera.sensor = sensor;
-  const filters::EdgeParams edges = applySensor(sensor, p.edges, out.camera.fx);
-  PlanStats& st = out.stats;
+  filters::EdgeParams edges;
   OrganizedXYZ filtered;
-  const bool prefilter = sensor.kind == SensorModel::Kind::TimeOfFlight ||
-                         sensor.kind == SensorModel::Kind::ActiveStereo;
-  if (prefilter) {
-    filtered = xyz;
-    const PrefilterCounts removed = prefilterDepth(sensor, edges, filtered);
-    st.flying_pixels = removed.flying;
-    st.speckle_pixels = removed.speckle;
-  }
-  const OrganizedXYZ& frame = prefilter ? filtered : xyz;
+  const OrganizedXYZ& frame = sensorFrame(xyz, camera, p, out, edges, filtered);
+  PlanStats& st = out.stats;
 
   // --- edges (steps 1–5)
   if (!labelEdges(frame, edges, out.edge_labels, error))

@@ -238,32 +238,22 @@ correlatedNoise(const Scene& s)
   const int r = static_cast<int>(std::lround(0.5 * (m.correlation_px * scale - 1.0)));
   if (r < 1)
     return g;
-  // Box sums of side 2r+1 (rows, then columns) over the root of their count:
-  // variance 1.
-  std::vector<double> tmp(n, 0.0), out(n, 0.0);
-  for (int v = 0; v < h; ++v)
-    for (int u = 0; u < w; ++u) {
+  // Box sums of side 2r+1 over the root of their count (variance 1): rows, then
+  // columns.
+  auto boxPass = [&](const std::vector<double>& in, int stride, int len, int along) {
+    std::vector<double> res(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const int pos = static_cast<int>(along == 0 ? i % w : i / w);
       double sum = 0;
       int cnt = 0;
-      for (int d = -r; d <= r; ++d)
-        if (u + d >= 0 && u + d < w) {
-          sum += g[static_cast<std::size_t>(v) * w + u + d];
-          ++cnt;
-        }
-      tmp[static_cast<std::size_t>(v) * w + u] = sum / std::sqrt(double(cnt));
+      for (int d = std::max(-r, -pos); d <= std::min(r, len - 1 - pos); ++d, ++cnt)
+        sum +=
+            in[static_cast<std::size_t>(static_cast<std::ptrdiff_t>(i) + d * stride)];
+      res[i] = sum / std::sqrt(double(cnt));
     }
-  for (int v = 0; v < h; ++v)
-    for (int u = 0; u < w; ++u) {
-      double sum = 0;
-      int cnt = 0;
-      for (int d = -r; d <= r; ++d)
-        if (v + d >= 0 && v + d < h) {
-          sum += tmp[static_cast<std::size_t>(v + d) * w + u];
-          ++cnt;
-        }
-      out[static_cast<std::size_t>(v) * w + u] = sum / std::sqrt(double(cnt));
-    }
-  return out;
+    return res;
+  };
+  return boxPass(boxPass(g, 1, w, 0), w, h, 1);
 }
 
 void
