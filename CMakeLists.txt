@@ -6,6 +6,7 @@ option(EDGEGRASP_BUILD_APPS "Build the command-line applications" ON)
 option(EDGEGRASP_BUILD_TESTS "Build the unit and regression tests" ON)
 option(EDGEGRASP_BUILD_BENCHMARKS "Build the google-benchmark binary" ON)
 option(EDGEGRASP_KINECT "Build the live capture app against PCL's OpenNI2 grabber" ON)
+option(EDGEGRASP_FREENECT2 "Build the Kinect One grabber (edgegrasp_live --kinect2) when libfreenect2 >= 0.2 is found" ON)
 option(EDGEGRASP_SIM "Build the MuJoCo grasp simulator (edgegrasp_sim) when MuJoCo is found" ON)
 option(EDGEGRASP_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(EDGEGRASP_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang; ASan + UBSan)" OFF)
@@ -36,6 +37,23 @@ if(EDGEGRASP_SIM)
   else()
     message(STATUS "edgegrasp: MuJoCo not found (libmujoco-dev): building without edgegrasp_sim")
     set(EDGEGRASP_SIM OFF)
+  endif()
+endif()
+if(EDGEGRASP_KINECT AND EDGEGRASP_FREENECT2)
+  # libfreenect2 installs a config file with variables only (it reports 0.2.0 for the
+  # 0.2.1 release too); wrap them in a target. Point CMake at it with
+  # -Dfreenect2_DIR=PREFIX/lib/cmake/freenect2 or CMAKE_PREFIX_PATH.
+  find_package(freenect2 0.2 CONFIG QUIET)
+  if(freenect2_FOUND AND freenect2_LIBRARIES AND freenect2_INCLUDE_DIRS)
+    add_library(edgegrasp_freenect2 INTERFACE IMPORTED)
+    target_include_directories(edgegrasp_freenect2 SYSTEM INTERFACE ${freenect2_INCLUDE_DIRS})
+    target_link_libraries(edgegrasp_freenect2 INTERFACE ${freenect2_LIBRARIES})
+    message(STATUS "edgegrasp: building the Kinect One grabber on libfreenect2 "
+                   "${freenect2_VERSION} (${freenect2_LIBRARIES})")
+  else()
+    message(STATUS "edgegrasp: libfreenect2 not found: built without Kinect One support "
+                   "(README, Kinect One)")
+    set(EDGEGRASP_FREENECT2 OFF)
   endif()
 endif()
 

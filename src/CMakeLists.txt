@@ -37,6 +37,7 @@ add_library(edgegrasp_io
   io/read_file.cpp
   io/edge_image.cpp
   io/profiles.cpp
+  io/depth_frame.cpp
   io/grasp_json.cpp
   io/overlay.cpp)
 add_library(edgegrasp::io ALIAS edgegrasp_io)
@@ -84,9 +85,17 @@ install(TARGETS edgegrasp_core edgegrasp_io EXPORT edgegraspTargets
 # The live capture front end: PCL grabbers (OpenNI2, PCD replay) and an OpenCV window.
 if(EDGEGRASP_KINECT AND EDGEGRASP_BUILD_APPS)
   find_package(OpenCV 4 REQUIRED COMPONENTS highgui)
-  add_library(edgegrasp_live_cli STATIC cli/live_cli.cpp)
+  # The Kinect One grabber: always built (it refuses to construct without libfreenect2).
+  add_library(edgegrasp_kinect2 STATIC io/kinect2_grabber.cpp)
+  target_link_libraries(edgegrasp_kinect2 PUBLIC edgegrasp_io pcl_io)
+  if(EDGEGRASP_FREENECT2)
+    target_link_libraries(edgegrasp_kinect2 PRIVATE edgegrasp_freenect2)
+    target_compile_definitions(edgegrasp_kinect2 PRIVATE EDGEGRASP_HAVE_FREENECT2)
+  endif()
+  edgegrasp_target_defaults(edgegrasp_kinect2)
+  add_library(edgegrasp_live_cli STATIC cli/live_cli.cpp cli/frame_recorder.cpp)
   target_link_libraries(edgegrasp_live_cli PUBLIC edgegrasp_cli PRIVATE CLI11::CLI11 pcl_io
-                                              opencv_highgui opencv_imgproc)
+                                              edgegrasp_kinect2 opencv_highgui opencv_imgproc)
   edgegrasp_target_defaults(edgegrasp_live_cli)
   if(EDGEGRASP_SANITIZE)
     # PCL's grabber headers pull in the OpenNI 1 SDK header XnCppWrapper.h, whose

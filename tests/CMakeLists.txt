@@ -29,6 +29,7 @@ edgegrasp_add_test(test_planner_stages SOURCES test_planner_stages.cpp LIBS edge
 edgegrasp_add_test(test_planner_real SOURCES test_planner_real.cpp LIBS edgegrasp_io)
 edgegrasp_add_test(test_profiles SOURCES test_profiles.cpp LIBS edgegrasp_io)
 edgegrasp_add_test(test_sensor SOURCES test_sensor.cpp LIBS edgegrasp_io)
+edgegrasp_add_test(test_depth_frame SOURCES test_depth_frame.cpp LIBS edgegrasp_io opencv_calib3d)
 edgegrasp_add_test(test_cli SOURCES test_cli.cpp LIBS edgegrasp_core nlohmann_json::nlohmann_json
                    opencv_imgcodecs opencv_imgproc opencv_core)
 # The CLI tests run the programs themselves.
@@ -45,7 +46,7 @@ if(NOT EDGEGRASP_SANITIZE)
                        PASS_REGULAR_EXPRESSION "reachable edge points [1-9]")
 endif()
 if(EDGEGRASP_KINECT AND EDGEGRASP_BUILD_APPS)
-  edgegrasp_add_test(test_live SOURCES test_live.cpp LIBS edgegrasp_io pcl_io)
+  edgegrasp_add_test(test_live SOURCES test_live.cpp LIBS edgegrasp_io edgegrasp_kinect2 pcl_io)
   add_dependencies(test_live edgegrasp_live edgegrasp_pcd)
 endif()
 edgegrasp_add_test(test_scoring SOURCES test_scoring.cpp LIBS edgegrasp_io)

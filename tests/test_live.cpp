@@ -4,6 +4,8 @@
 #include "test_util.h"
 
 #include <edgegrasp/io/cloud_io.h>
+#include <edgegrasp/io/kinect2_grabber.h>
+#include <edgegrasp/io/profiles.h>
 #include <edgegrasp/synth/scene.h>
 
 #include <gtest/gtest.h>
@@ -63,7 +65,8 @@ protected:
   // Every frame processed or dropped, one line per processed frame, selections matching
   // the pcd app on the same file.
   void
-  checkReplay(const std::vector<json>& ls, std::size_t frames)
+  checkReplay(const std::vector<json>& ls, std::size_t frames,
+              const std::string& pcd_args = "")
   {
     ASSERT_FALSE(ls.empty());
     const json& summary = ls.back().at("summary");
@@ -79,7 +82,8 @@ protected:
         continue;
       const std::string src = l.at("source");
       const std::string out = path("pcd" + std::to_string(k) + ".json");
-      ASSERT_EQ(run(app("edgegrasp_pcd") + " " + src + " -o " + out), 0) << err_;
+      ASSERT_EQ(run(app("edgegrasp_pcd") + " " + src + " -o " + out + pcd_args), 0)
+          << err_;
       const json ref = json::parse(slurp(out));
       ASSERT_FALSE(ref.at("grasps").empty());
       EXPECT_EQ(l.at("selected").at("position"), ref.at("grasps")[0].at("position"))
@@ -298,4 +302,147 @@ TEST_F(Live, RefusesSpecialOutputsBeforeTheSession)
             1);
   EXPECT_NE(err_.find("frame.pcd: not a regular file"), std::string::npos) << err_;
   EXPECT_NE(slurp(path("l2.jsonl")).find("\"summary\""), std::string::npos);
+}
+
+// --record keeps every captured frame, point for point, with the camera it was taken
+// with; the folder replays (camera.yaml picked up) to the grasps edgegrasp_pcd finds on
+// the recorded files.
+TEST_F(Live, RecordedSessionReplaysToTheSameGrasps)
+{
+  const std::string seq = generatedSequence();
+  const std::string cam =
+      std::string(EDGEGRASP_SOURCE_DIR) + "/samples/cameras/kinect_v1.yaml";
+  ASSERT_EQ(run(app("edgegrasp_live") + " --replay " + seq +
+                " --fps 4 --headless --lines " + path("l.jsonl") + " --camera " + cam +
+                " --record " + path("rec")),
+            0)
+      << err_;
+  EXPECT_NE(err_.find("recorded 4 frames into " + path("rec")), std::string::npos)
+      << err_;
+  const json summary = lines(path("l.jsonl")).back().at("summary");
+  EXPECT_EQ(summary.at("recorded").at("frames"), 4);
+  EXPECT_EQ(summary.at("recorded").at("failed"), 0);
+  // The frames, in capture order, equal their sources (NaN where they have NaN).
+  for (int k = 0; k < 4; ++k) {
+    const auto a =
+        edgegrasp::io::loadFrame(path("seq/frame" + std::to_string(k) + ".pcd"));
+    const auto b = edgegrasp::io::loadFrame(
+        path("rec/frame_00000" + std::to_string(k + 1) + ".pcd"));
+    ASSERT_EQ(a.xyz.size(), b.xyz.size());
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < a.xyz.size(); ++i)
+      differ += !(a.xyz.z[i] == b.xyz.z[i] ||
+                  (std::isnan(a.xyz.z[i]) && std::isnan(b.xyz.z[i]))) ||
+                !(a.xyz.x[i] == b.xyz.x[i] ||
+                  (std::isnan(a.xyz.x[i]) && std::isnan(b.xyz.x[i])));
+    EXPECT_EQ(differ, 0u) << "frame " << k;
+    EXPECT_NE(slurp(path("rec/frame_00000" + std::to_string(k + 1) + ".pcd"))
+                  .find("DATA binary_compressed"),
+              std::string::npos);
+  }
+  const edgegrasp::CameraIntrinsics k =
+      edgegrasp::io::loadCameraProfile(path("rec/camera.yaml"));
+  const edgegrasp::CameraIntrinsics ref = edgegrasp::io::loadCameraProfile(cam);
+  EXPECT_EQ(k.width, ref.width);
+  EXPECT_EQ(k.fx, ref.fx);
+  EXPECT_EQ(k.cx, ref.cx);
+  EXPECT_EQ(k.cy, ref.cy);
+  EXPECT_EQ(k.sensor.name, ref.sensor.name);
+  // Replay of the recording: its camera.yaml is used, and the grasps are
+  // edgegrasp_pcd's.
+  ASSERT_EQ(run(app("edgegrasp_live") + " --replay " + path("rec") +
+                " --fps 4 --headless --lines " + path("r.jsonl")),
+            0)
+      << err_;
+  EXPECT_NE(err_.find("camera: " + path("rec") + "/camera.yaml"), std::string::npos)
+      << err_;
+  checkReplay(lines(path("r.jsonl")), 4, " --camera " + path("rec/camera.yaml"));
+}
+
+// Without a camera profile the recording's camera.yaml holds the intrinsics recovered
+// from the first planned frame; --record-max bounds the count, and a folder holding a
+// recording is refused.
+TEST_F(Live, RecordingIsBoundedAndNeverMixesSessions)
+{
+  const std::string seq = generatedSequence();
+  ASSERT_EQ(run(app("edgegrasp_live") + " --replay " + seq +
+                " --loop --fps 20 --duration 2 --record-max 3 --headless --lines " +
+                path("l.jsonl") + " --record " + path("rec")),
+            0)
+      << err_;
+  std::size_t pcds = 0;
+  for (const auto& e : fs::directory_iterator(path("rec")))
+    pcds += e.path().extension() == ".pcd";
+  EXPECT_EQ(pcds, 3u);
+  const edgegrasp::CameraIntrinsics k =
+      edgegrasp::io::loadCameraProfile(path("rec/camera.yaml"));
+  EXPECT_NEAR(k.fx, 525.0, 0.01); // the generated frames' camera
+  EXPECT_NEAR(k.cx, 319.5, 0.01);
+  EXPECT_NE(slurp(path("rec/camera.yaml")).find("recovered from frame"),
+            std::string::npos);
+
+  EXPECT_EQ(run(app("edgegrasp_live") + " --replay " + seq + " --headless --lines " +
+                path("l2.jsonl") + " --record " + path("rec")),
+            1);
+  expectOneLineError(path("rec") + ": already holds a recording");
+  EXPECT_FALSE(fs::exists(path("l2.jsonl")));
+  std::ofstream(path("file")) << "x";
+  EXPECT_EQ(run(app("edgegrasp_live") + " --replay " + seq + " --headless --record " +
+                path("file")),
+            1);
+  expectOneLineError(path("file") + ": --record expects a folder");
+  EXPECT_EQ(run(app("edgegrasp_live") + " --replay " + seq + " --headless --record " +
+                path("r2") + " --record-fps -1"),
+            1);
+  expectOneLineError("--record-fps must be >= 0");
+}
+
+// --kinect2 without a device: one line on stderr, nothing on stdout (libfreenect2's own
+// log goes to stderr), exit 2; in a build without libfreenect2, one line saying so.
+TEST_F(Live, Kinect2WithoutADeviceSaysSoInOneLine)
+{
+  if (!edgegrasp::io::Kinect2Grabber::available()) {
+    EXPECT_EQ(run(app("edgegrasp_live") + " --kinect2 --headless"), 1);
+    expectOneLineError("built without Kinect One support");
+    return;
+  }
+  try {
+    edgegrasp::io::Kinect2Grabber probe({});
+    GTEST_SKIP() << "a Kinect One is connected; the no-device path cannot be tested";
+  } catch (const edgegrasp::io::Kinect2Error& e) {
+    EXPECT_NE(std::string(e.what()).find("no Kinect One found"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(run(app("edgegrasp_live") + " --kinect2 --headless"), 2);
+  expectOneLineError("no Kinect One found");
+  EXPECT_TRUE(out_.empty()) << out_;
+  EXPECT_EQ(run(app("edgegrasp_live") + " --kinect2 0123456789 --headless --record " +
+                path("rec")),
+            2);
+  expectOneLineError("no Kinect One found");
+  EXPECT_EQ(
+      run(app("edgegrasp_live") + " --kinect2 --kinect2-pipeline vulkan --headless"),
+      1);
+  expectOneLineError("--kinect2-pipeline: expected cpu, opengl or opencl");
+  EXPECT_EQ(run(app("edgegrasp_live") + " --kinect2 --live --headless"), 108);
+}
+
+TEST_F(Live, Kinect2DeviceStreamsWithItsOwnIntrinsics)
+{
+  try {
+    edgegrasp::io::Kinect2Grabber probe({});
+  } catch (const std::exception& e) {
+    GTEST_SKIP() << "no Kinect One (" << e.what() << ")";
+  }
+  ASSERT_EQ(run(app("edgegrasp_live") + " --kinect2 --headless --duration 3 --lines " +
+                path("l.jsonl") + " --record " + path("rec") + " --record-max 5"),
+            0)
+      << err_;
+  EXPECT_GT(
+      lines(path("l.jsonl")).back().at("summary").at("captured").get<std::size_t>(),
+      0u);
+  const edgegrasp::CameraIntrinsics k =
+      edgegrasp::io::loadCameraProfile(path("rec/camera.yaml"));
+  EXPECT_EQ(k.width, 512);
+  EXPECT_EQ(k.height, 424);
 }

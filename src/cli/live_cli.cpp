@@ -1,13 +1,18 @@
-// edgegrasp_live: grasps on a live OpenNI2 camera or on replayed PCD frames, latest
-// frame only, with the user picking the grasp (window) or a rank (headless).
+// edgegrasp_live: grasps on a live camera (OpenNI2, or a Kinect One on libfreenect2) or
+// on replayed PCD frames, latest frame only, with the user picking the grasp (window)
+// or a rank (headless); optionally recording what the camera sees.
+#include "frame_recorder.h"
+
 #include <edgegrasp/cli/cli.h>
 #include <edgegrasp/cli/options.h>
 #include <edgegrasp/grasp_planner.h>
 #include <edgegrasp/io/cloud_io.h>
 #include <edgegrasp/io/config_error.h>
 #include <edgegrasp/io/grasp_json.h>
+#include <edgegrasp/io/kinect2_grabber.h>
 #include <edgegrasp/io/output_files.h>
 #include <edgegrasp/io/overlay.h>
+#include <edgegrasp/io/profiles.h>
 
 #include <CLI/CLI.hpp>
 #include <opencv2/highgui.hpp>
@@ -53,10 +58,19 @@ onSignal(int)
 // bounded.
 class LatestFrame {
 public:
+  /** Sees every frame before it enters the slot (the recorder), on the source's thread.
+   */
+  void
+  setTap(std::function<void(const CloudXYZ::ConstPtr&)> tap)
+  {
+    tap_ = std::move(tap);
+  }
   /** `source`: index of the replayed file, 0 for a device. */
   void
   push(const CloudXYZ::ConstPtr& cloud, std::size_t source = 0)
   {
+    if (tap_)
+      tap_(cloud);
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (fresh_)
@@ -109,6 +123,7 @@ public:
   }
 
 private:
+  std::function<void(const CloudXYZ::ConstPtr&)> tap_;
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   CloudXYZ::ConstPtr cloud_;
@@ -285,8 +300,10 @@ int
 runLive(int argc, char** argv)
 {
   CLI::App app{
-      "Plan grasps on a live OpenNI2 camera (Kinect v1, Xtion, Kinect One through an "
-      "OpenNI2 driver) or on replayed PCD frames; pick one and write it as JSON."};
+      "Plan grasps on a live camera (OpenNI2: Kinect v1, Xtion, ...; a Kinect One on "
+      "libfreenect2 with --kinect2) or on replayed PCD frames; pick one and write it "
+      "as "
+      "JSON. --record keeps what the camera saw as a replayable set."};
   std::string device, gripper_path, camera_path, output, lines_path;
   std::vector<std::string> replay;
   float fps = 30.0f;
@@ -296,7 +313,31 @@ runLive(int argc, char** argv)
   auto* dev =
       app.add_option("--device", device,
                      "OpenNI2 device: empty = first, '#N' = N-th, or a URI/serial");
-  app.add_flag("--live", live, "use the first OpenNI2 device (same as --device '')");
+  auto* live_flag = app.add_flag("--live", live,
+                                 "use the first OpenNI2 device (same as --device '')");
+  std::string kinect2_serial, kinect2_pipeline = "cpu";
+  auto* k2 =
+      app.add_option("--kinect2", kinect2_serial,
+                     "Kinect One on libfreenect2: the first one, or the one with "
+                     "this serial; intrinsics and lens model from the device")
+          ->expected(0, 1);
+  app.add_option(
+         "--kinect2-pipeline", kinect2_pipeline,
+         "libfreenect2 depth decoder: cpu, or opengl / opencl when libfreenect2 "
+         "was built with them")
+      ->capture_default_str();
+  std::string record_dir;
+  double record_fps = 0.0;
+  std::size_t record_max = 300;
+  app.add_option("--record", record_dir,
+                 "write the captured frames (binary-compressed PCD) and their "
+                 "camera.yaml into this new folder, replayable with --replay");
+  app.add_option("--record-fps", record_fps,
+                 "frames per second recorded (0 = every captured frame)")
+      ->capture_default_str();
+  app.add_option("--record-max", record_max,
+                 "the recording stops after this many frames")
+      ->capture_default_str();
   auto* rep =
       app.add_option("--replay", replay, "a folder of .pcd frames, or .pcd files");
   app.add_option("--fps", fps, "replay rate (frames per second, > 0)")
@@ -331,6 +372,7 @@ runLive(int argc, char** argv)
                  "test hook: sleep this long in every planning call")
       ->check(CLI::NonNegativeNumber);
   dev->excludes(rep);
+  k2->excludes(dev)->excludes(rep)->excludes(live_flag);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -343,18 +385,46 @@ runLive(int argc, char** argv)
     if (!(fps > 0.0f) || !std::isfinite(fps) || fps > 1000.0f)
       throw io::InputError("--fps must be a number > 0 and <= 1000, got " +
                            std::to_string(fps));
+    const bool use_kinect2 = k2->count() > 0;
     const bool use_device = live || !dev->empty();
-    if (replay.empty() && !use_device)
+    if (replay.empty() && !use_device && !use_kinect2)
       throw io::InputError(
-          "give a source: --replay DIR|FILES, or --device ID / --live");
+          "give a source: --replay DIR|FILES, --device ID / --live, or --kinect2");
+    io::Kinect2Grabber::Pipeline pipeline = io::Kinect2Grabber::Pipeline::Cpu;
+    if (!io::Kinect2Grabber::parsePipeline(kinect2_pipeline, pipeline))
+      throw io::InputError("--kinect2-pipeline: expected cpu, opengl or opencl, got '" +
+                           kinect2_pipeline + "'");
+    if (use_kinect2 && !io::Kinect2Grabber::available())
+      throw io::InputError(
+          "--kinect2: built without Kinect One support (libfreenect2 "
+          "was not found when edgegrasp was configured; README, Kinect "
+          "One)");
+    if (use_kinect2 &&
+        (", " + io::Kinect2Grabber::pipelinesAvailable() + ",")
+                .find(", " + kinect2_pipeline + ",") == std::string::npos)
+      throw io::InputError("--kinect2-pipeline " + kinect2_pipeline +
+                           ": libfreenect2 was built without it; available: " +
+                           io::Kinect2Grabber::pipelinesAvailable());
     if (!headless && !std::getenv("DISPLAY"))
       throw io::InputError("no display available (DISPLAY is not set): use --headless");
     if (!output.empty())
       io::checkOutputFile(output, "-o"); // now, not after the session
     const GripperProfile gripper = gripperOrDefault(gripper_path);
-    const auto camera = cameraOrNone(camera_path);
+    // A recorded folder replays with the camera it was recorded with.
+    if (camera_path.empty() && replay.size() == 1 &&
+        std::filesystem::is_directory(replay[0]) &&
+        std::filesystem::is_regular_file(std::filesystem::path(replay[0]) /
+                                         "camera.yaml")) {
+      camera_path = (std::filesystem::path(replay[0]) / "camera.yaml").string();
+      std::cerr << "[live] camera: " << camera_path << " (the recording's)\n";
+    }
+    auto camera = cameraOrNone(camera_path);
     PlannerParams params;
     params.sensor = sensorOption(sensor_name, camera.get());
+    std::unique_ptr<FrameRecorder> recorder;
+    if (!record_dir.empty())
+      recorder = std::make_unique<FrameRecorder>(
+          FrameRecorder::Options{record_dir, record_fps, record_max});
     GraspPlanner planner(params, gripper);
     if (slow_ms > 0)
       planner.setPlanHook([slow_ms] {
@@ -380,15 +450,34 @@ runLive(int argc, char** argv)
     if (!replay.empty() && files.empty())
       throw io::InputError("--replay: no .pcd files found");
     LatestFrame slot;
+    if (recorder)
+      slot.setTap([&recorder](const CloudXYZ::ConstPtr& c) { recorder->offer(c); });
     std::unique_ptr<pcl::Grabber> grabber;
+    io::Kinect2Grabber* kinect2 = nullptr;
     std::unique_ptr<ReplaySource> replayer;
-    if (use_device) {
+    std::function<void(const CloudXYZ::ConstPtr&)> cb =
+        [&slot](const CloudXYZ::ConstPtr& c) {
+          slot.push(c);
+        };
+    if (use_kinect2) {
+      try {
+        io::Kinect2Grabber::Options o;
+        o.serial = kinect2_serial;
+        o.pipeline = pipeline;
+        auto g = std::make_unique<io::Kinect2Grabber>(o);
+        g->registerCallback(cb);
+        kinect2 = g.get();
+        grabber = std::move(g);
+      } catch (const io::Kinect2Error& e) {
+        std::cerr << "edgegrasp_live: " << e.what() << "\n";
+        return 2;
+      }
+    }
+    else if (use_device) {
       try {
         auto g = std::make_unique<pcl::io::OpenNI2Grabber>(device);
-        std::function<void(const CloudXYZ::ConstPtr&)> cb =
-            [&slot](const CloudXYZ::ConstPtr& c) {
-              slot.push(c);
-            };
+        if (camera) // else PCL assumes a Kinect v1 field of view
+          g->setDepthCameraIntrinsics(camera->fx, camera->fy, camera->cx, camera->cy);
         g->registerCallback(cb);
         grabber = std::move(g);
       } catch (const std::exception& e) {
@@ -416,10 +505,36 @@ runLive(int argc, char** argv)
       cv::setMouseCallback(window, onMouse, &click);
     }
 
-    if (grabber)
+    if (kinect2) {
+      try {
+        kinect2->start();
+      } catch (const io::Kinect2Error& e) {
+        std::cerr << "edgegrasp_live: " << e.what() << "\n";
+        return 2;
+      }
+      if (camera)
+        std::cerr << "[live] Kinect One " << kinect2->serial() << ": using "
+                  << camera_path << " instead of the device's intrinsics\n";
+      else {
+        camera = std::make_unique<CameraIntrinsics>(kinect2->intrinsics());
+        if (params.sensor.kind != SensorModel::Kind::Unspecified)
+          camera->sensor = params.sensor; // --sensor overrides the device's model
+        const io::DepthLens lens = kinect2->lens();
+        std::cerr << "[live] Kinect One " << kinect2->serial() << ": fx " << camera->fx
+                  << ", fy " << camera->fy << ", cx " << camera->cx << ", cy "
+                  << camera->cy << " (factory; lens k1 " << lens.k1 << ", k2 "
+                  << lens.k2 << ", k3 " << lens.k3 << " undistorted)\n";
+      }
+    }
+    else if (grabber)
       grabber->start();
     else
       replayer->start();
+    if (recorder && camera)
+      recorder->setCamera(*camera, kinect2 && camera_path.empty()
+                                       ? "Kinect One " + kinect2->serial() +
+                                             " factory intrinsics"
+                                       : camera_path);
     const auto t0 = Clock::now();
     auto last_frame = t0, last_report = t0;
     std::size_t processed = 0;
@@ -476,9 +591,14 @@ runLive(int argc, char** argv)
         continue;
       }
       ++processed;
+      if (recorder && !camera)
+        recorder->setCamera(result.camera,
+                            "intrinsics recovered from frame " + std::to_string(seq));
       latency.add(result.timing);
       window_latency.add(result.timing);
-      const std::string source = files.empty() ? "device" : files[source_k];
+      const std::string source = !files.empty() ? files[source_k]
+                                 : kinect2      ? "kinect2:" + kinect2->serial()
+                                                : "device";
       if (headless) {
         nlohmann::json line;
         line["frame"] = seq;
@@ -543,6 +663,12 @@ runLive(int argc, char** argv)
       grabber->stop();
     else
       replayer->stop();
+    if (recorder) {
+      recorder->stop();
+      std::cerr << "[live] recorded " << recorder->written() << " frames into "
+                << recorder->dir() << " (" << recorder->dropped()
+                << " dropped while writing, " << recorder->failed() << " failed)\n";
+    }
     if (!headless)
       cv::destroyAllWindows();
 
@@ -560,6 +686,13 @@ runLive(int argc, char** argv)
         {"peak_rss_mb", peakRssKb() / 1024.0},
         {"interrupted", g_interrupted.load()},
         {"unreadable_frames", replayer ? replayer->skipped() : 0}};
+    if (recorder)
+      summary["recorded"] = {{"dir", recorder->dir()},
+                             {"frames", recorder->written()},
+                             {"dropped", recorder->dropped()},
+                             {"failed", recorder->failed()}};
+    if (recorder && recorder->failed() > 0 && rc == 0)
+      rc = 1; // the run finished, but the recording is incomplete
     if (replayer && replayer->skipped() > 0 && rc == 0)
       rc = 1; // frames were skipped: the run finished, but not with every frame
     if (!chosen.is_null())

@@ -1,6 +1,8 @@
 #include <edgegrasp/io/profiles.h>
 #include <edgegrasp/io/strict_yaml.h>
 
+#include <sstream>
+
 namespace edgegrasp {
 namespace io {
 
@@ -79,6 +81,81 @@ CameraIntrinsics
 parseCameraProfile(const std::string& name, const std::string& text)
 {
   return cameraFrom(parseYamlText(name, text), name);
+}
+
+namespace {
+
+bool
+isPreset(const SensorModel& m)
+{
+  SensorModel p;
+  if (m.kind == SensorModel::Kind::Unspecified || !SensorModel::preset(m.name, p))
+    return false;
+  return p.kind == m.kind && p.baseline_m == m.baseline_m && p.focal_px == m.focal_px &&
+         p.disparity_sigma_px == m.disparity_sigma_px &&
+         p.disparity_step_px == m.disparity_step_px &&
+         p.correlation_px == m.correlation_px && p.tof_sigma_m == m.tof_sigma_m &&
+         p.tof_sigma_quad_m == m.tof_sigma_quad_m && p.min_range_m == m.min_range_m &&
+         p.max_range_m == m.max_range_m;
+}
+
+} // namespace
+
+std::string
+cameraFlowMap(const CameraIntrinsics& k)
+{
+  std::ostringstream y;
+  y.precision(10);
+  y << "{width: " << k.width << ", height: " << k.height << ", fx: " << k.fx
+    << ", fy: " << k.fy << ", cx: " << k.cx << ", cy: " << k.cy;
+  if (k.depth_unit_m != 0.001)
+    y << ", depth_unit_m: " << k.depth_unit_m;
+  const SensorModel& m = k.sensor;
+  if (isPreset(m))
+    y << ", sensor: {preset: " << m.name << "}";
+  else if (m.kind == SensorModel::Kind::TimeOfFlight)
+    y << ", sensor: {kind: " << SensorModel::kindName(m.kind)
+      << ", tof_sigma_m: " << m.tof_sigma_m
+      << ", tof_sigma_quad_m: " << m.tof_sigma_quad_m
+      << ", min_range_m: " << m.min_range_m << ", max_range_m: " << m.max_range_m
+      << "}";
+  else if (m.kind != SensorModel::Kind::Unspecified)
+    y << ", sensor: {kind: " << SensorModel::kindName(m.kind)
+      << ", baseline_m: " << m.baseline_m << ", focal_px: " << m.focal_px
+      << ", disparity_sigma_px: " << m.disparity_sigma_px
+      << ", disparity_step_px: " << m.disparity_step_px
+      << ", correlation_px: " << m.correlation_px << ", min_range_m: " << m.min_range_m
+      << ", max_range_m: " << m.max_range_m << "}";
+  y << "}";
+  return y.str();
+}
+
+std::string
+cameraProfileText(const CameraIntrinsics& camera, const std::string& name,
+                  const std::string& comment)
+{
+  std::string flow = cameraFlowMap(camera);
+  // The profile is the flow map's keys at the top level, one a line.
+  flow = flow.substr(1, flow.size() - 2);
+  std::ostringstream y;
+  if (!comment.empty())
+    y << "# " << comment << "\n";
+  y << "name: " << name << "\n";
+  std::size_t depth = 0, start = 0;
+  for (std::size_t i = 0; i <= flow.size(); ++i) {
+    const char c = i < flow.size() ? flow[i] : ',';
+    if (c == '{')
+      ++depth;
+    else if (c == '}')
+      --depth;
+    else if (c == ',' && depth == 0) {
+      std::string item = flow.substr(start, i - start);
+      item.erase(0, item.find_first_not_of(' '));
+      y << item << "\n";
+      start = i + 1;
+    }
+  }
+  return y.str();
 }
 
 } // namespace io

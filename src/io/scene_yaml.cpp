@@ -1,5 +1,6 @@
 #include <edgegrasp/io/cloud_io.h>
 #include <edgegrasp/io/output_files.h>
+#include <edgegrasp/io/profiles.h>
 #include <edgegrasp/io/scene_yaml.h>
 #include <edgegrasp/io/strict_yaml.h>
 
@@ -229,24 +230,7 @@ saveScene(const synth::Scene& s, const std::string& path, const std::string& com
   };
   if (!comment.empty())
     y << "# " << comment << "\n";
-  const CameraIntrinsics& k = s.camera;
-  y << "camera: {width: " << k.width << ", height: " << k.height << ", fx: " << k.fx
-    << ", fy: " << k.fy << ", cx: " << k.cx << ", cy: " << k.cy;
-  const SensorModel& m = k.sensor;
-  if (m.kind == SensorModel::Kind::TimeOfFlight)
-    y << ", sensor: {kind: " << SensorModel::kindName(m.kind)
-      << ", tof_sigma_m: " << m.tof_sigma_m
-      << ", tof_sigma_quad_m: " << m.tof_sigma_quad_m
-      << ", min_range_m: " << m.min_range_m << ", max_range_m: " << m.max_range_m
-      << "}";
-  else if (m.kind != SensorModel::Kind::Unspecified)
-    y << ", sensor: {kind: " << SensorModel::kindName(m.kind)
-      << ", baseline_m: " << m.baseline_m << ", focal_px: " << m.focal_px
-      << ", disparity_sigma_px: " << m.disparity_sigma_px
-      << ", disparity_step_px: " << m.disparity_step_px
-      << ", correlation_px: " << m.correlation_px << ", min_range_m: " << m.min_range_m
-      << ", max_range_m: " << m.max_range_m << "}";
-  y << "}\n";
+  y << "camera: " << cameraFlowMap(s.camera) << "\n";
   y << "camera_pose: {position: " << v3(s.camera_position)
     << ", look_at: " << v3(s.look_at) << "}\n";
   y << "table: {enabled: " << (s.table ? "true" : "false")

@@ -44,5 +44,15 @@ parseGripperProfile(const std::string& name, const std::string& text);
 CameraIntrinsics
 parseCameraProfile(const std::string& name, const std::string& text);
 
+/** `camera` as one YAML flow mapping (width, height, fx, fy, cx, cy, depth_unit_m when
+ * not 0.001, and the sensor block), printed with 10 significant digits. */
+std::string
+cameraFlowMap(const CameraIntrinsics& camera);
+/** A camera profile that loadCameraProfile reads back to `camera` (to 10 digits):
+ * `# comment`, `name`, then the keys of cameraFlowMap. */
+std::string
+cameraProfileText(const CameraIntrinsics& camera, const std::string& name,
+                  const std::string& comment);
+
 } // namespace io
 } // namespace edgegrasp
