@@ -420,6 +420,7 @@ TEST_F(Live, Kinect2WithoutADeviceSaysSoInOneLine)
                 path("rec")),
             2);
   expectOneLineError("no Kinect One found");
+  EXPECT_FALSE(fs::exists(path("rec"))); // nothing recorded, no folder left
   EXPECT_EQ(
       run(app("edgegrasp_live") + " --kinect2 --kinect2-pipeline vulkan --headless"),
       1);

@@ -295,3 +295,46 @@ TEST_F(Profiles, SecondDocumentOnItsMarkerLineAndDuplicateLines)
   expectError([&] { io::parseGripperProfile("m.yaml", "\"name\": x\nname: y\n"); },
               "m.yaml", "line 2, key 'name'", "duplicate key");
 }
+
+// The camera profile edgegrasp writes (edgegrasp_live --record) reads back to the same
+// camera: every shipped profile, a recovered one without a sensor, and sensors that are
+// not presets.
+TEST_F(Profiles, WrittenCameraProfilesReadBackToTheSameCamera)
+{
+  std::vector<CameraIntrinsics> cams;
+  for (const auto& e : std::filesystem::directory_iterator(
+           std::string(EDGEGRASP_SOURCE_DIR) + "/samples/cameras"))
+    cams.push_back(io::loadCameraProfile(e.path().string()));
+  ASSERT_GE(cams.size(), 5u);
+  CameraIntrinsics odd;
+  odd.width = 512;
+  odd.height = 424;
+  odd.fx = 365.4561234;
+  odd.fy = 365.1234567;
+  odd.cx = 256.1209876;
+  odd.cy = 205.3951234;
+  odd.depth_unit_m = 0.0002;
+  cams.push_back(odd);
+  odd.sensor = SensorModel::kinectOne();
+  odd.sensor.tof_sigma_m = 0.002; // no longer the preset: written with its parameters
+  cams.push_back(odd);
+  odd.sensor = SensorModel::realsenseD435();
+  odd.sensor.correlation_px = 5;
+  cams.push_back(odd);
+  for (const CameraIntrinsics& k : cams) {
+    const std::string text = io::cameraProfileText(k, "recorded", "a comment");
+    const CameraIntrinsics b = io::parseCameraProfile("written.yaml", text);
+    EXPECT_EQ(b.width, k.width) << text;
+    EXPECT_EQ(b.height, k.height) << text;
+    EXPECT_NEAR(b.fx, k.fx, 1e-7) << text;
+    EXPECT_NEAR(b.fy, k.fy, 1e-7) << text;
+    EXPECT_NEAR(b.cx, k.cx, 1e-7) << text;
+    EXPECT_NEAR(b.cy, k.cy, 1e-7) << text;
+    EXPECT_EQ(b.depth_unit_m, k.depth_unit_m) << text;
+    EXPECT_EQ(b.sensor.kind, k.sensor.kind) << text;
+    EXPECT_NEAR(b.sensor.tof_sigma_m, k.sensor.tof_sigma_m, 1e-12) << text;
+    EXPECT_NEAR(b.sensor.baseline_m, k.sensor.baseline_m, 1e-12) << text;
+    EXPECT_NEAR(b.sensor.correlation_px, k.sensor.correlation_px, 1e-12) << text;
+    EXPECT_NEAR(b.sensor.max_range_m, k.sensor.max_range_m, 1e-12) << text;
+  }
+}

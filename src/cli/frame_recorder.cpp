@@ -38,8 +38,11 @@ FrameRecorder::FrameRecorder(const Options& options) : options_(options)
         d + ": --record folder is a symbolic link; give the folder itself");
   if (fs::exists(st) && !fs::is_directory(st))
     throw io::InputError(d + ": --record expects a folder, this is a file");
-  if (!fs::exists(st) && !fs::create_directories(d, ec))
-    throw io::InputError(d + ": cannot create the --record folder: " + ec.message());
+  if (!fs::exists(st)) {
+    if (!fs::create_directories(d, ec))
+      throw io::InputError(d + ": cannot create the --record folder: " + ec.message());
+    created_ = true;
+  }
   for (const auto& e : fs::directory_iterator(d, ec)) {
     const std::string n = e.path().filename().string();
     if (n == "camera.yaml" ||
@@ -55,6 +58,11 @@ FrameRecorder::FrameRecorder(const Options& options) : options_(options)
 FrameRecorder::~FrameRecorder()
 {
   stop();
+  // A session that recorded nothing (no device, an early error) leaves no folder
+  // behind.
+  std::error_code ec;
+  if (created_ && written_ == 0 && fs::is_empty(options_.dir, ec))
+    fs::remove(options_.dir, ec);
 }
 
 void

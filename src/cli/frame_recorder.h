@@ -28,7 +28,8 @@ public:
   };
 
   /** Checks and creates `dir` (throws io::InputError naming it): a folder that already
-   * holds frame_*.pcd or camera.yaml is refused, so sessions never mix. */
+   * holds frame_*.pcd or camera.yaml is refused, so sessions never mix. A folder
+   * created here is removed again by the destructor when no frame was written. */
   explicit FrameRecorder(const Options& options);
   ~FrameRecorder();
 
@@ -80,6 +81,8 @@ private:
   double last_kept_s_ = -1e300;
   bool stop_ = false;
   bool have_camera_ = false, camera_written_ = false;
+  bool created_ =
+      false; ///< the folder is ours: removed again when nothing was recorded
   CameraIntrinsics camera_;
   std::string camera_origin_;
   std::atomic<std::size_t> written_{0}, dropped_{0}, failed_{0};

@@ -138,8 +138,13 @@ cameraProfileText(const CameraIntrinsics& camera, const std::string& name,
   // The profile is the flow map's keys at the top level, one a line.
   flow = flow.substr(1, flow.size() - 2);
   std::ostringstream y;
-  if (!comment.empty())
-    y << "# " << comment << "\n";
+  if (!comment.empty()) {
+    std::string c = comment; // one comment line, whatever the text holds
+    for (char& ch : c)
+      if (ch == '\n' || ch == '\r')
+        ch = ' ';
+    y << "# " << c << "\n";
+  }
   y << "name: " << name << "\n";
   std::size_t depth = 0, start = 0;
   for (std::size_t i = 0; i <= flow.size(); ++i) {

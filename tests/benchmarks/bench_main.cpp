@@ -5,6 +5,7 @@
 #include <edgegrasp/filters/edge_params.h>
 #include <edgegrasp/grasp_planner.h>
 #include <edgegrasp/io/cloud_io.h>
+#include <edgegrasp/io/depth_frame.h>
 #include <edgegrasp/io/scene_yaml.h>
 #include <edgegrasp/synth/benchmark_set.h>
 #include <edgegrasp/synth/scene.h>
@@ -15,6 +16,7 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -364,6 +366,95 @@ BENCHMARK(BM_PipelineOursObjectCount)
     ->Arg(9)
     ->Arg(16)
     ->Unit(benchmark::kMillisecond);
+
+// --- Kinect One (512x424)
+// -------------------------------------------------------------
+
+// The README sample scene seen by a Kinect One (its intrinsics and time-of-flight
+// noise), delivered as the device does: millimetres, mirrored left-right.
+struct KinectOneFrame {
+  io::DepthLens lens;
+  std::vector<float> raw_mm;
+};
+
+const KinectOneFrame&
+kinectOneFrame()
+{
+  static KinectOneFrame f = [] {
+    synth::Scene s = io::loadScene(std::string(EDGEGRASP_SOURCE_DIR) +
+                                   "/samples/scenes/table_mixed.yaml");
+    s.camera = CameraIntrinsics::kinectOne();
+    SensorModel::preset("kinect_one", s.camera.sensor);
+    synth::Rendering r;
+    std::string e;
+    synth::render(s, r, e);
+    KinectOneFrame out;
+    out.lens.mirrored = true;
+    out.lens.cx = (s.camera.width - 1) - s.camera.cx; // the device's mirrored image
+    out.lens.cy = s.camera.cy;
+    out.lens.fx = s.camera.fx;
+    out.lens.fy = s.camera.fy;
+    out.raw_mm.assign(r.xyz.size(), 0.0f);
+    for (int v = 0; v < r.xyz.height; ++v)
+      for (int u = 0; u < r.xyz.width; ++u) {
+        const float z = r.xyz.z[static_cast<std::size_t>(v) * r.xyz.width + u];
+        out.raw_mm[static_cast<std::size_t>(v) * r.xyz.width + (r.xyz.width - 1 - u)] =
+            std::isfinite(z) ? 1000.0f * z : 0.0f;
+      }
+    return out;
+  }();
+  return f;
+}
+
+// A device frame to an organized pcl::PointXYZ cloud, as Kinect2Grabber does per frame
+// (arg 1: with the factory lens undistortion of a typical device; 0: without).
+void
+BM_Kinect2Convert(benchmark::State& state)
+{
+  const KinectOneFrame& f = kinectOneFrame();
+  io::DepthLens lens = f.lens;
+  if (state.range(0)) {
+    lens.k1 = 0.0905;
+    lens.k2 = -0.268;
+    lens.k3 = 0.0951;
+  }
+  const io::DepthFrameConverter conv(lens, 0.5, 4.5, state.range(0) != 0);
+  pcl::PointCloud<pcl::PointXYZ> cloud(512, 424);
+  for (auto _ : state) {
+    conv.convertInterleaved(f.raw_mm.data(), 512, 424, &cloud[0].x, 4);
+    benchmark::DoNotOptimize(cloud[0].x);
+  }
+}
+BENCHMARK(BM_Kinect2Convert)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The planner on the Kinect One frame (its intrinsics and sensor model, Baxter
+// gripper): what --kinect2 spends per frame after the conversion; the camera delivers
+// one every 33.3 ms. Compare with BM_PipelineOursImageSize/640 (the same scene at
+// 640x480).
+void
+BM_PipelineKinectOne512x424(benchmark::State& state)
+{
+  const KinectOneFrame& f = kinectOneFrame();
+  const io::DepthFrameConverter conv(f.lens, 0.5, 4.5, false);
+  filters::OrganizedXYZ xyz;
+  conv.convert(f.raw_mm.data(), 512, 424, xyz);
+  CameraIntrinsics k = conv.intrinsics();
+  SensorModel::preset("kinect_one", k.sensor);
+  const GraspPlanner planner(PlannerParams{}, GripperProfile{});
+  PlanResult r;
+  std::string error;
+  double edges = 0, total = 0;
+  for (auto _ : state) {
+    planner.plan(xyz, &k, r, error);
+    edges += r.timing.edges_ms;
+    total += r.timing.total_ms;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["edges_ms"] = edges / n;
+  state.counters["total_ms"] = total / n;
+  state.counters["grasps"] = static_cast<double>(r.grasps.size());
+}
+BENCHMARK(BM_PipelineKinectOne512x424)->Unit(benchmark::kMillisecond);
 
 } // namespace
 
