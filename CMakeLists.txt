@@ -75,7 +75,9 @@ endif()
 
 # --- install + package config ---------------------------------------------------------
 include(CMakePackageConfigHelpers)
-install(DIRECTORY include/edgegrasp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The Kinect One grabber belongs to the live app (its library is not installed).
+install(DIRECTORY include/edgegrasp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        PATTERN kinect2_grabber.h EXCLUDE)
 install(DIRECTORY pcl_filters/include/edgegrasp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT edgegraspTargets NAMESPACE edgegrasp::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/edgegrasp)

@@ -5,8 +5,8 @@
 #   cmake/build-libfreenect2.sh SOURCE_DIR PREFIX
 # Needs libusb-1.0-0-dev and libturbojpeg0-dev (cmake/debian-packages-kinect2.txt).
 set -euo pipefail
-src=$1
-prefix=$2
+src=$(realpath "$1")
+prefix=$(realpath -m "$2") # absolute: it is written into the installed config file
 work="$prefix/.build"
 rm -rf "$work"
 # -DENABLE_CUDA=OFF matters: a CUDA toolkit found on the machine fails the configure.

@@ -312,8 +312,8 @@ TEST_F(Live, RecordedSessionReplaysToTheSameGrasps)
   const std::string seq = generatedSequence();
   const std::string cam =
       std::string(EDGEGRASP_SOURCE_DIR) + "/samples/cameras/kinect_v1.yaml";
-  ASSERT_EQ(run(app("edgegrasp_live") + " --replay " + seq +
-                " --fps 4 --headless --lines " + path("l.jsonl") + " --camera " + cam +
+  ASSERT_EQ(run("timeout 120 " + app("edgegrasp_live") + " --replay " + seq +
+                " --fps 3 --headless --lines " + path("l.jsonl") + " --camera " + cam +
                 " --record " + path("rec")),
             0)
       << err_;
@@ -350,7 +350,7 @@ TEST_F(Live, RecordedSessionReplaysToTheSameGrasps)
   EXPECT_EQ(k.sensor.name, ref.sensor.name);
   // Replay of the recording: its camera.yaml is used, and the grasps are
   // edgegrasp_pcd's.
-  ASSERT_EQ(run(app("edgegrasp_live") + " --replay " + path("rec") +
+  ASSERT_EQ(run("timeout 120 " + app("edgegrasp_live") + " --replay " + path("rec") +
                 " --fps 4 --headless --lines " + path("r.jsonl")),
             0)
       << err_;
@@ -360,13 +360,28 @@ TEST_F(Live, RecordedSessionReplaysToTheSameGrasps)
 }
 
 // Without a camera profile the recording's camera.yaml holds the intrinsics recovered
-// from the first planned frame; --record-max bounds the count, and a folder holding a
-// recording is refused.
+// from the first frame that allows a fit (not the stand-in defaults of an empty one);
+// --record-max bounds the count, and a folder holding a recording is refused.
 TEST_F(Live, RecordingIsBoundedAndNeverMixesSessions)
 {
-  const std::string seq = generatedSequence();
-  ASSERT_EQ(run(app("edgegrasp_live") + " --replay " + seq +
-                " --loop --fps 20 --duration 2 --record-max 3 --headless --lines " +
+  // An empty frame first, then a box seen by a camera unlike Kinect v1's defaults.
+  fs::create_directories(path("seq"));
+  edgegrasp::filters::OrganizedXYZ empty;
+  empty.resize(560, 420);
+  edgegrasp::io::saveOrganized(empty, nullptr, path("seq/a.pcd"));
+  edgegrasp::synth::Scene s = edgegrasp::test::boxScene(false, 0.05, 0.0);
+  s.camera.width = 560;
+  s.camera.height = 420;
+  s.camera.fx = s.camera.fy = 470.0;
+  s.camera.cx = 281.25;
+  s.camera.cy = 205.5;
+  edgegrasp::synth::Rendering r;
+  std::string error;
+  ASSERT_TRUE(edgegrasp::synth::render(s, r, error)) << error;
+  edgegrasp::io::saveOrganized(r.xyz, nullptr, path("seq/b.pcd"));
+  const std::string seq = path("seq");
+  ASSERT_EQ(run("timeout 120 " + app("edgegrasp_live") + " --replay " + seq +
+                " --loop --fps 10 --duration 3 --record-max 3 --headless --lines " +
                 path("l.jsonl") + " --record " + path("rec")),
             0)
       << err_;
@@ -376,8 +391,10 @@ TEST_F(Live, RecordingIsBoundedAndNeverMixesSessions)
   EXPECT_EQ(pcds, 3u);
   const edgegrasp::CameraIntrinsics k =
       edgegrasp::io::loadCameraProfile(path("rec/camera.yaml"));
-  EXPECT_NEAR(k.fx, 525.0, 0.01); // the generated frames' camera
-  EXPECT_NEAR(k.cx, 319.5, 0.01);
+  EXPECT_EQ(k.width, 560);
+  EXPECT_NEAR(k.fx, 470.0, 0.01); // the box frame's camera
+  EXPECT_NEAR(k.cx, 281.25, 0.01);
+  EXPECT_NEAR(k.cy, 205.5, 0.01);
   EXPECT_NE(slurp(path("rec/camera.yaml")).find("recovered from frame"),
             std::string::npos);
 
@@ -397,8 +414,23 @@ TEST_F(Live, RecordingIsBoundedAndNeverMixesSessions)
   expectOneLineError("--record-fps must be >= 0");
 }
 
-// --kinect2 without a device: one line on stderr, nothing on stdout (libfreenect2's own
-// log goes to stderr), exit 2; in a build without libfreenect2, one line saying so.
+// Options that contradict --kinect2, refused in one line whether or not the build has
+// libfreenect2.
+TEST_F(Live, Kinect2RefusesAnotherCameraProfile)
+{
+  EXPECT_EQ(run(app("edgegrasp_live") + " --kinect2 --headless --camera " +
+                std::string(EDGEGRASP_SOURCE_DIR) + "/samples/cameras/kinect_one.yaml"),
+            1);
+  expectOneLineError("--kinect2");
+  EXPECT_EQ(run(app("edgegrasp_live") + " --kinect2 --live --headless"), 108);
+  EXPECT_EQ(
+      run(app("edgegrasp_live") + " --mirrored --replay " + path("x") + " --headless"),
+      108);
+}
+
+// --kinect2 without a device: our one line ends stderr (libfreenect2 may log its own
+// errors before it), nothing on stdout (its log goes to stderr), exit 2; in a build
+// without libfreenect2, one line saying so.
 TEST_F(Live, Kinect2WithoutADeviceSaysSoInOneLine)
 {
   if (!edgegrasp::io::Kinect2Grabber::available()) {
@@ -413,19 +445,27 @@ TEST_F(Live, Kinect2WithoutADeviceSaysSoInOneLine)
     EXPECT_NE(std::string(e.what()).find("no Kinect One found"), std::string::npos)
         << e.what();
   }
-  EXPECT_EQ(run(app("edgegrasp_live") + " --kinect2 --headless"), 2);
-  expectOneLineError("no Kinect One found");
+  const auto lastLine = [this] {
+    std::string e = err_;
+    while (!e.empty() && e.back() == '\n')
+      e.pop_back();
+    const std::size_t nl = e.rfind('\n');
+    return nl == std::string::npos ? e : e.substr(nl + 1);
+  };
+  EXPECT_EQ(run("timeout 60 " + app("edgegrasp_live") + " --kinect2 --headless"), 2);
+  EXPECT_NE(lastLine().find("edgegrasp_live: no Kinect One found"), std::string::npos)
+      << err_;
   EXPECT_TRUE(out_.empty()) << out_;
-  EXPECT_EQ(run(app("edgegrasp_live") + " --kinect2 0123456789 --headless --record " +
-                path("rec")),
+  EXPECT_EQ(run("timeout 60 " + app("edgegrasp_live") +
+                " --kinect2 0123456789 --headless --record " + path("rec")),
             2);
-  expectOneLineError("no Kinect One found");
+  EXPECT_NE(lastLine().find("edgegrasp_live: no Kinect One found"), std::string::npos)
+      << err_;
   EXPECT_FALSE(fs::exists(path("rec"))); // nothing recorded, no folder left
   EXPECT_EQ(
       run(app("edgegrasp_live") + " --kinect2 --kinect2-pipeline vulkan --headless"),
       1);
   expectOneLineError("--kinect2-pipeline: expected cpu, opengl or opencl");
-  EXPECT_EQ(run(app("edgegrasp_live") + " --kinect2 --live --headless"), 108);
 }
 
 TEST_F(Live, Kinect2DeviceStreamsWithItsOwnIntrinsics)
@@ -435,8 +475,9 @@ TEST_F(Live, Kinect2DeviceStreamsWithItsOwnIntrinsics)
   } catch (const std::exception& e) {
     GTEST_SKIP() << "no Kinect One (" << e.what() << ")";
   }
-  ASSERT_EQ(run(app("edgegrasp_live") + " --kinect2 --headless --duration 3 --lines " +
-                path("l.jsonl") + " --record " + path("rec") + " --record-max 5"),
+  ASSERT_EQ(run("timeout 120 " + app("edgegrasp_live") +
+                " --kinect2 --headless --duration 3 --lines " + path("l.jsonl") +
+                " --record " + path("rec") + " --record-max 5"),
             0)
       << err_;
   EXPECT_GT(

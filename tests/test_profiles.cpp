@@ -332,6 +332,18 @@ TEST_F(Profiles, WrittenCameraProfilesReadBackToTheSameCamera)
     EXPECT_NEAR(b.cy, k.cy, 1e-7) << text;
     EXPECT_EQ(b.depth_unit_m, k.depth_unit_m) << text;
     EXPECT_EQ(b.sensor.kind, k.sensor.kind) << text;
+    // A preset is written by name; any other sensor by kind, which then names it.
+    const bool by_name = text.find("preset:") != std::string::npos ||
+                         k.sensor.kind == SensorModel::Kind::Unspecified;
+    EXPECT_EQ(b.sensor.name,
+              by_name ? k.sensor.name : SensorModel::kindName(k.sensor.kind))
+        << text;
+    EXPECT_NEAR(b.sensor.focal_px, k.sensor.focal_px, 1e-9) << text;
+    EXPECT_NEAR(b.sensor.disparity_sigma_px, k.sensor.disparity_sigma_px, 1e-12)
+        << text;
+    EXPECT_NEAR(b.sensor.disparity_step_px, k.sensor.disparity_step_px, 1e-12) << text;
+    EXPECT_NEAR(b.sensor.tof_sigma_quad_m, k.sensor.tof_sigma_quad_m, 1e-12) << text;
+    EXPECT_NEAR(b.sensor.min_range_m, k.sensor.min_range_m, 1e-12) << text;
     EXPECT_NEAR(b.sensor.tof_sigma_m, k.sensor.tof_sigma_m, 1e-12) << text;
     EXPECT_NEAR(b.sensor.baseline_m, k.sensor.baseline_m, 1e-12) << text;
     EXPECT_NEAR(b.sensor.correlation_px, k.sensor.correlation_px, 1e-12) << text;

@@ -46,7 +46,8 @@ FrameRecorder::FrameRecorder(const Options& options) : options_(options)
   for (const auto& e : fs::directory_iterator(d, ec)) {
     const std::string n = e.path().filename().string();
     if (n == "camera.yaml" ||
-        (n.rfind("frame_", 0) == 0 && e.path().extension() == ".pcd"))
+        ((n.rfind("frame_", 0) == 0 || n.rfind(".frame_", 0) == 0) &&
+         e.path().extension() == ".pcd"))
       throw io::InputError(d + ": already holds a recording (" + n +
                            "); give an empty or new --record folder");
   }

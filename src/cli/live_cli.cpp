@@ -215,6 +215,39 @@ private:
   std::atomic<std::size_t> skipped_{0};
 };
 
+// A mirrored device frame (column u shows what lies at column W−1−u, x negated) as the
+// right-handed cloud the planner expects.
+CloudXYZ::ConstPtr
+unmirrored(const CloudXYZ& in)
+{
+  auto out = std::make_shared<CloudXYZ>(in.width, in.height);
+  out->header = in.header;
+  out->is_dense = in.is_dense;
+  for (std::uint32_t v = 0; v < in.height; ++v)
+    for (std::uint32_t u = 0; u < in.width; ++u) {
+      const pcl::PointXYZ& p = in(in.width - 1 - u, v);
+      (*out)(u, v) = pcl::PointXYZ(-p.x, p.y, p.z);
+    }
+  return out;
+}
+
+// A folder edgegrasp_live --record wrote: camera.yaml beside frame_*.pcd files.
+bool
+isRecording(const std::string& dir)
+{
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec) ||
+      !fs::is_regular_file(fs::path(dir) / "camera.yaml", ec))
+    return false;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind("frame_", 0) == 0 && e.path().extension() == ".pcd")
+      return true;
+  }
+  return false;
+}
+
 struct Latency {
   double edges = 0, segments = 0, pairs = 0, geometry = 0, ranking = 0, total = 0;
   std::size_t n = 0;
@@ -315,6 +348,11 @@ runLive(int argc, char** argv)
                      "OpenNI2 device: empty = first, '#N' = N-th, or a URI/serial");
   auto* live_flag = app.add_flag("--live", live,
                                  "use the first OpenNI2 device (same as --device '')");
+  bool mirrored = false;
+  auto* mirror_flag = app.add_flag(
+      "--mirrored", mirrored,
+      "OpenNI2: the device delivers mirrored images (libfreenect2's OpenNI2 driver): "
+      "flip each frame left-right into a right-handed cloud");
   std::string kinect2_serial, kinect2_pipeline = "cpu";
   auto* k2 =
       app.add_option("--kinect2", kinect2_serial,
@@ -372,7 +410,8 @@ runLive(int argc, char** argv)
                  "test hook: sleep this long in every planning call")
       ->check(CLI::NonNegativeNumber);
   dev->excludes(rep);
-  k2->excludes(dev)->excludes(rep)->excludes(live_flag);
+  k2->excludes(dev)->excludes(rep)->excludes(live_flag)->excludes(mirror_flag);
+  mirror_flag->excludes(rep);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -410,17 +449,22 @@ runLive(int argc, char** argv)
     if (!output.empty())
       io::checkOutputFile(output, "-o"); // now, not after the session
     const GripperProfile gripper = gripperOrDefault(gripper_path);
-    // A recorded folder replays with the camera it was recorded with.
-    if (camera_path.empty() && replay.size() == 1 &&
-        std::filesystem::is_directory(replay[0]) &&
-        std::filesystem::is_regular_file(std::filesystem::path(replay[0]) /
-                                         "camera.yaml")) {
+    if (use_kinect2 && !camera_path.empty())
+      throw io::InputError("--kinect2 takes its intrinsics and lens model from the "
+                           "device; --camera is for OpenNI2 devices and replays");
+    // A folder that edgegrasp_live recorded replays with the camera it was recorded
+    // with; an explicit --sensor still wins over that profile's sensor block.
+    bool recorded_camera = false;
+    if (camera_path.empty() && replay.size() == 1 && isRecording(replay[0])) {
       camera_path = (std::filesystem::path(replay[0]) / "camera.yaml").string();
+      recorded_camera = true;
       std::cerr << "[live] camera: " << camera_path << " (the recording's)\n";
     }
     auto camera = cameraOrNone(camera_path);
     PlannerParams params;
-    params.sensor = sensorOption(sensor_name, camera.get());
+    params.sensor = sensorOption(sensor_name, recorded_camera ? nullptr : camera.get());
+    if (recorded_camera && !sensor_name.empty())
+      camera->sensor = params.sensor;
     std::unique_ptr<FrameRecorder> recorder;
     if (!record_dir.empty())
       recorder = std::make_unique<FrameRecorder>(
@@ -477,7 +521,13 @@ runLive(int argc, char** argv)
       try {
         auto g = std::make_unique<pcl::io::OpenNI2Grabber>(device);
         if (camera) // else PCL assumes a Kinect v1 field of view
-          g->setDepthCameraIntrinsics(camera->fx, camera->fy, camera->cx, camera->cy);
+          g->setDepthCameraIntrinsics(
+              camera->fx, camera->fy,
+              mirrored ? (camera->width - 1) - camera->cx : camera->cx, camera->cy);
+        if (mirrored)
+          cb = [&slot](const CloudXYZ::ConstPtr& c) {
+            slot.push(unmirrored(*c));
+          };
         g->registerCallback(cb);
         grabber = std::move(g);
       } catch (const std::exception& e) {
@@ -512,29 +562,23 @@ runLive(int argc, char** argv)
         std::cerr << "edgegrasp_live: " << e.what() << "\n";
         return 2;
       }
-      if (camera)
-        std::cerr << "[live] Kinect One " << kinect2->serial() << ": using "
-                  << camera_path << " instead of the device's intrinsics\n";
-      else {
-        camera = std::make_unique<CameraIntrinsics>(kinect2->intrinsics());
-        if (params.sensor.kind != SensorModel::Kind::Unspecified)
-          camera->sensor = params.sensor; // --sensor overrides the device's model
-        const io::DepthLens lens = kinect2->lens();
-        std::cerr << "[live] Kinect One " << kinect2->serial() << ": fx " << camera->fx
-                  << ", fy " << camera->fy << ", cx " << camera->cx << ", cy "
-                  << camera->cy << " (factory; lens k1 " << lens.k1 << ", k2 "
-                  << lens.k2 << ", k3 " << lens.k3 << " undistorted)\n";
-      }
+      camera = std::make_unique<CameraIntrinsics>(kinect2->intrinsics());
+      if (params.sensor.kind != SensorModel::Kind::Unspecified)
+        camera->sensor = params.sensor; // --sensor overrides the device's model
+      const io::DepthLens lens = kinect2->lens();
+      std::cerr << "[live] Kinect One " << kinect2->serial() << ": fx " << camera->fx
+                << ", fy " << camera->fy << ", cx " << camera->cx << ", cy "
+                << camera->cy << " (factory; lens k1 " << lens.k1 << ", k2 " << lens.k2
+                << ", k3 " << lens.k3 << " undistorted)\n";
     }
     else if (grabber)
       grabber->start();
     else
       replayer->start();
     if (recorder && camera)
-      recorder->setCamera(*camera, kinect2 && camera_path.empty()
-                                       ? "Kinect One " + kinect2->serial() +
-                                             " factory intrinsics"
-                                       : camera_path);
+      recorder->setCamera(*camera, kinect2 ? "Kinect One " + kinect2->serial() +
+                                                 " factory intrinsics"
+                                           : camera_path);
     const auto t0 = Clock::now();
     auto last_frame = t0, last_report = t0;
     std::size_t processed = 0;
@@ -591,7 +635,8 @@ runLive(int argc, char** argv)
         continue;
       }
       ++processed;
-      if (recorder && !camera)
+      // Only a real fit: an empty first frame gets stand-in defaults.
+      if (recorder && !camera && result.camera_source == "estimated")
         recorder->setCamera(result.camera,
                             "intrinsics recovered from frame " + std::to_string(seq));
       latency.add(result.timing);

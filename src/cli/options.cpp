@@ -72,7 +72,10 @@ findPcdFiles(const std::string& dir)
   // being passed over in silence.
   for (fs::recursive_directory_iterator it(dir, ec), end; !ec && it != end;
        it.increment(ec))
-    if (it->path().extension() == ".pcd")
+    // Hidden names are skipped: the temps of an interrupted write (ours are
+    // ".NAME.tmp....pcd") are no frames.
+    if (it->path().extension() == ".pcd" &&
+        it->path().filename().string().rfind('.', 0) != 0)
       out.push_back(it->path().lexically_relative(dir).string());
   if (ec)
     throw io::InputError(dir + ": cannot list folder (" + ec.message() + ")");

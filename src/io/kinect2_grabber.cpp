@@ -2,6 +2,7 @@
 // keeps its interface and refuses to construct.
 #include <edgegrasp/io/kinect2_grabber.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <iostream>
@@ -96,7 +97,8 @@ public:
   {
     if (level > level_)
       return; // libfreenect2 hands every message to the logger
-    std::cerr << "[kinect2] " << level2str(level) << ": " << message << "\n";
+    // One write per line: messages come from libfreenect2's several threads.
+    std::cerr << ("[kinect2] " + level2str(level) + ": " + message + "\n");
   }
 };
 
@@ -144,25 +146,40 @@ struct Kinect2Grabber::Impl : public libfreenect2::FrameListener {
   std::unique_ptr<libfreenect2::Freenect2> context;
   libfreenect2::Freenect2Device* device = nullptr; // owned; closed and deleted last
   std::string serial;
-  bool running = false;
+  std::atomic<bool> running{false};
   boost::signals2::signal<Callback>* signal = nullptr;
 
   mutable std::mutex mutex; // guards converter (set by start(), read per frame)
   std::shared_ptr<const DepthFrameConverter> converter;
-  std::once_flag bad_frame_reported;
+  std::once_flag bad_frame_reported, error_reported;
 
   bool
   onNewFrame(libfreenect2::Frame::Type type, libfreenect2::Frame* frame) override
   {
+    // Runs on libfreenect2's decoding thread: nothing may escape it (std::terminate).
+    try {
+      deliver(type, frame);
+    } catch (const std::exception& e) {
+      std::call_once(error_reported, [&] {
+        std::cerr << ("[kinect2] error: a depth frame was dropped: " +
+                      std::string(e.what()) + "\n");
+      });
+    }
+    return false; // libfreenect2 keeps (and reuses) its buffer
+  }
+
+  void
+  deliver(libfreenect2::Frame::Type type, libfreenect2::Frame* frame)
+  {
     if (type != libfreenect2::Frame::Depth || !frame)
-      return false; // IR frames are not used; libfreenect2 keeps its buffer
+      return; // IR frames are not used
     std::shared_ptr<const DepthFrameConverter> conv;
     {
       std::lock_guard<std::mutex> lock(mutex);
       conv = converter;
     }
     if (!conv || !signal || signal->num_slots() == 0)
-      return false;
+      return;
     const DepthLens& lens = conv->lens();
     if (frame->bytes_per_pixel != 4 || frame->width != std::size_t(lens.width) ||
         frame->height != std::size_t(lens.height)) {
@@ -172,7 +189,7 @@ struct Kinect2Grabber::Impl : public libfreenect2::FrameListener {
                   << " bytes are dropped (expected " << lens.width << "x" << lens.height
                   << "x4)\n";
       });
-      return false;
+      return;
     }
     auto cloud = std::make_shared<Cloud>();
     cloud->width = static_cast<std::uint32_t>(lens.width);
@@ -189,7 +206,6 @@ struct Kinect2Grabber::Impl : public libfreenect2::FrameListener {
     cloud->header.seq = frame->sequence;
     cloud->header.frame_id = "kinect2_" + serial + "_depth_optical_frame";
     (*signal)(cloud);
-    return false;
   }
 };
 

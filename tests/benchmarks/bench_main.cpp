@@ -17,6 +17,7 @@
 #include <pcl/point_types.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -387,7 +388,11 @@ kinectOneFrame()
     SensorModel::preset("kinect_one", s.camera.sensor);
     synth::Rendering r;
     std::string e;
-    synth::render(s, r, e);
+    if (!synth::render(s, r, e) || r.xyz.width != 512 || r.xyz.height != 424) {
+      std::fprintf(stderr, "edgegrasp_bench: Kinect One frame not rendered: %s\n",
+                   e.c_str());
+      std::exit(1);
+    }
     KinectOneFrame out;
     out.lens.mirrored = true;
     out.lens.cx = (s.camera.width - 1) - s.camera.cx; // the device's mirrored image
@@ -427,10 +432,10 @@ BM_Kinect2Convert(benchmark::State& state)
 }
 BENCHMARK(BM_Kinect2Convert)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
-// The planner on the Kinect One frame (its intrinsics and sensor model, Baxter
-// gripper): what --kinect2 spends per frame after the conversion; the camera delivers
-// one every 33.3 ms. Compare with BM_PipelineOursImageSize/640 (the same scene at
-// 640x480).
+// The planner on the Kinect One frame (its intrinsics and sensor model, the default
+// Baxter gripper): what --kinect2 spends per frame after the conversion; the camera
+// delivers one every 33.3 ms. For scale: BM_PipelineOursImageSize/640 is the same scene
+// at 640x480 (intrinsics recovered per frame, no sensor model).
 void
 BM_PipelineKinectOne512x424(benchmark::State& state)
 {
