@@ -29,6 +29,8 @@ edgegrasp_add_test(test_planner_stages SOURCES test_planner_stages.cpp LIBS edge
 edgegrasp_add_test(test_planner_real SOURCES test_planner_real.cpp LIBS edgegrasp_io)
 edgegrasp_add_test(test_profiles SOURCES test_profiles.cpp LIBS edgegrasp_io)
 edgegrasp_add_test(test_sensor SOURCES test_sensor.cpp LIBS edgegrasp_io)
+edgegrasp_add_test(test_robot SOURCES test_robot.cpp LIBS edgegrasp_io)
+add_dependencies(test_robot edgegrasp_synth edgegrasp_pcd)
 edgegrasp_add_test(test_depth_frame SOURCES test_depth_frame.cpp LIBS edgegrasp_io opencv_calib3d)
 edgegrasp_add_test(test_cli SOURCES test_cli.cpp LIBS edgegrasp_core nlohmann_json::nlohmann_json
                    opencv_imgcodecs opencv_imgproc opencv_core)
@@ -58,3 +60,12 @@ edgegrasp_add_test(test_pcd_reader SOURCES test_pcd_reader.cpp LIBS edgegrasp_io
                    opencv_imgcodecs)
 edgegrasp_add_test(test_hostile_io SOURCES test_hostile_io.cpp LIBS edgegrasp_io)
 add_dependencies(test_hostile_io edgegrasp_synth edgegrasp_edges edgegrasp_pcd edgegrasp_eval)
+
+# The Python module: pytest with Debian's interpreter, against the programs of this build.
+if(TARGET edgegrasp_python AND EDGEGRASP_BUILD_APPS)
+  add_test(NAME Python.Module
+           COMMAND ${EDGEGRASP_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(Python.Module PROPERTIES TIMEOUT 900 ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;EDGEGRASP_BIN=${PROJECT_BINARY_DIR}/apps;EDGEGRASP_SOURCE_DIR=${PROJECT_SOURCE_DIR};EDGEGRASP_SHARED_DATA=${PROJECT_SOURCE_DIR}/../shared/data")
+endif()

@@ -348,6 +348,8 @@ TEST_F(Live, RecordedSessionReplaysToTheSameGrasps)
   EXPECT_EQ(k.cx, ref.cx);
   EXPECT_EQ(k.cy, ref.cy);
   EXPECT_EQ(k.sensor.name, ref.sensor.name);
+  // A temp an interrupted write would leave is no frame of the recording.
+  std::ofstream(path("rec/.frame_000005.tmp0123456789abcdef.pcd")) << "partial";
   // Replay of the recording: its camera.yaml is used, and the grasps are
   // edgegrasp_pcd's.
   ASSERT_EQ(run("timeout 120 " + app("edgegrasp_live") + " --replay " + path("rec") +

@@ -9,6 +9,7 @@
 #include <edgegrasp/filters/edge_params.h>
 #include <edgegrasp/grasp.h>
 #include <edgegrasp/gripper.h>
+#include <edgegrasp/robot.h>
 
 #include <functional>
 #include <string>
@@ -167,6 +168,9 @@ struct SceneParams {
    * limit. Off by default, like GPD's workspace. */
   double workspace_min_depth_m = 0.0;
   double workspace_max_depth_m = 0.0;
+  /** The robot cell (robot.h): with has_workspace, grasp positions outside its box
+   * (robot base frame) are dropped too. */
+  Extrinsics robot;
 
   std::string
   validate() const;

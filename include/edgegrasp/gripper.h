@@ -4,6 +4,7 @@
  */
 #pragma once
 
+#include <array>
 #include <string>
 
 namespace edgegrasp {
@@ -35,6 +36,14 @@ struct GripperProfile {
   /** Normal force each pad applies when closed on an object (N); the closing drive is
    * force-limited to it (used by the simulator and written to the output). */
   double grip_force_n = 20.0;
+  /** The tool centre point (robot.h): on the approach axis, this far behind the finger
+   * tips toward the palm (m); 0 = between the finger tips. */
+  double tcp_from_tip_m = 0.0;
+  /** The TCP frame in the grasp frame (x, y, z, w; unit): identity keeps z along the
+   * approach and y along the closing direction. */
+  std::array<double, 4> tcp_rotation_xyzw = {0.0, 0.0, 0.0, 1.0};
+  /** Lift after closing (m), straight up (robot.h, liftDirection()). */
+  double lift_m = 0.10;
 
   /** Widest object the jaws close around: the full opening. The clearance belongs to
    * the pre-grasp opening (and the jaw_margin score term, which ranks such grasps

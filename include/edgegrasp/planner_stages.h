@@ -58,7 +58,8 @@ supportTolerance(const Eigen::Vector3d& p, const SceneParams& params);
 bool
 onSupport(const Grasp& grasp, const SupportPlane& support, const SceneParams& params);
 
-/** True when the grasp position lies inside the workspace depth range. */
+/** True when the grasp position lies inside the workspace depth range and, with the
+ * robot cell's box, inside that box (base frame). */
 bool
 inWorkspace(const Grasp& grasp, const SceneParams& params);
 

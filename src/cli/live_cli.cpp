@@ -387,6 +387,10 @@ runLive(int argc, char** argv)
                  "camera profile YAML (default: recovered per frame)");
   std::string sensor_name;
   app.add_option("--sensor", sensor_name, sensorOptionHelp());
+  std::string extrinsics_path;
+  app.add_option("--extrinsics", extrinsics_path,
+                 "camera pose in the robot base frame (YAML, optional workspace box): "
+                 "every TCP pose in the base frame too");
   app.add_option("-o,--output", output,
                  "file receiving the chosen grasp (default: stdout)");
   app.add_flag("--headless", headless, "no window: one JSON line per processed frame");
@@ -465,6 +469,11 @@ runLive(int argc, char** argv)
     params.sensor = sensorOption(sensor_name, recorded_camera ? nullptr : camera.get());
     if (recorded_camera && !sensor_name.empty())
       camera->sensor = params.sensor;
+    std::unique_ptr<Extrinsics> extrinsics;
+    if (!extrinsics_path.empty()) {
+      extrinsics = std::make_unique<Extrinsics>(io::loadExtrinsics(extrinsics_path));
+      params.scene.robot = *extrinsics; // its workspace box, when it has one
+    }
     std::unique_ptr<FrameRecorder> recorder;
     if (!record_dir.empty())
       recorder = std::make_unique<FrameRecorder>(
@@ -656,9 +665,11 @@ runLive(int argc, char** argv)
         if (static_cast<int>(result.grasps.size()) >= select_rank) {
           line["selected"] =
               io::graspToJson(result.grasps[select_rank - 1], select_rank);
+          line["selected"]["robot"] = io::robotToJson(
+              result.grasps[select_rank - 1], result, gripper, extrinsics.get());
           PlanResult one = result;
           one.grasps = {result.grasps[select_rank - 1]};
-          chosen = io::planToJson(one, gripper, source, 0);
+          chosen = io::planToJson(one, gripper, source, 0, extrinsics.get());
           chosen["grasps"][0]["rank"] = select_rank;
           chosen["frame"] = seq;
         }
@@ -697,7 +708,7 @@ runLive(int argc, char** argv)
                  highlighted < static_cast<int>(result.grasps.size())) {
           PlanResult one = result;
           one.grasps = {result.grasps[highlighted]};
-          chosen = io::planToJson(one, gripper, source, 0);
+          chosen = io::planToJson(one, gripper, source, 0, extrinsics.get());
           chosen["grasps"][0]["rank"] = highlighted + 1;
           chosen["frame"] = seq;
           confirmed = true;

@@ -1,5 +1,6 @@
 #include <edgegrasp/cli/options.h>
 #include <edgegrasp/io/config_error.h>
+#include <edgegrasp/io/output_files.h>
 #include <edgegrasp/io/profiles.h>
 
 #include <algorithm>
@@ -72,10 +73,10 @@ findPcdFiles(const std::string& dir)
   // being passed over in silence.
   for (fs::recursive_directory_iterator it(dir, ec), end; !ec && it != end;
        it.increment(ec))
-    // Hidden names are skipped: the temps of an interrupted write (ours are
-    // ".NAME.tmp....pcd") are no frames.
+    // The temps an interrupted write of ours leaves (".NAME.tmp<hex>.pcd") are no
+    // frames.
     if (it->path().extension() == ".pcd" &&
-        it->path().filename().string().rfind('.', 0) != 0)
+        !io::isTempName(it->path().filename().string()))
       out.push_back(it->path().lexically_relative(dir).string());
   if (ec)
     throw io::InputError(dir + ": cannot list folder (" + ec.message() + ")");

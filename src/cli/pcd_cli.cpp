@@ -7,12 +7,14 @@
 #include <edgegrasp/io/grasp_json.h>
 #include <edgegrasp/io/output_files.h>
 #include <edgegrasp/io/overlay.h>
+#include <edgegrasp/io/profiles.h>
 
 #include <CLI/CLI.hpp>
 
 #include <filesystem>
 #include <functional>
 #include <iostream>
+#include <memory>
 #include <utility>
 
 namespace edgegrasp {
@@ -29,7 +31,8 @@ std::size_t
 // input has been planned, so that a bad input leaves no folders behind either.
 processOne(const GraspPlanner& planner, const CameraIntrinsics* camera,
            const std::string& in,
-           const std::function<std::pair<std::string, std::string>()>& outputs, int top)
+           const std::function<std::pair<std::string, std::string>()>& outputs, int top,
+           const Extrinsics* extrinsics)
 {
   const io::Frame frame = loadInput(in, camera);
   PlanResult r;
@@ -38,7 +41,8 @@ processOne(const GraspPlanner& planner, const CameraIntrinsics* camera,
     throw io::InputError(in + ": " + error);
   const auto [out_json, out_png] = outputs();
   io::OutputSet out; // the JSON and the picture appear together or not at all
-  out.writeText(out_json, io::dumpJson(io::planToJson(r, planner.gripper(), in, top)));
+  out.writeText(out_json, io::dumpJson(io::planToJson(r, planner.gripper(), in, top,
+                                                      extrinsics)));
   if (!out_png.empty())
     io::writePng(io::renderOverlay(frame.xyz, r, top), out_png, out);
   out.commit();
@@ -73,6 +77,10 @@ runPcd(int argc, char** argv)
   app.add_option(
       "--overlay", overlay,
       "PNG picture of edges and numbered grasps (a folder for folder input)");
+  std::string extrinsics_path;
+  app.add_option("--extrinsics", extrinsics_path,
+                 "camera pose in the robot base frame (YAML, optional workspace box): "
+                 "the JSON gets every TCP pose in the base frame too");
   std::vector<double> depth_range;
   app.add_option(
          "--workspace-depth", depth_range,
@@ -90,6 +98,11 @@ runPcd(int argc, char** argv)
     const auto camera = cameraOrNone(camera_path);
     PlannerParams params;
     params.sensor = sensorOption(sensor_name, camera.get());
+    std::unique_ptr<Extrinsics> extrinsics;
+    if (!extrinsics_path.empty()) {
+      extrinsics = std::make_unique<Extrinsics>(io::loadExtrinsics(extrinsics_path));
+      params.scene.robot = *extrinsics; // its workspace box, when it has one
+    }
     if (!depth_range.empty()) {
       params.scene.workspace_min_depth_m = depth_range[0];
       params.scene.workspace_max_depth_m = depth_range[1];
@@ -107,7 +120,7 @@ runPcd(int argc, char** argv)
         io::checkOutputFile(overlay, "--overlay");
       const std::size_t n = processOne(
           planner, camera.get(), input, [&] { return std::make_pair(output, overlay); },
-          top);
+          top, extrinsics.get());
       std::cout << "wrote " << output << " (" << n << " grasps)";
       if (!overlay.empty())
         std::cout << ", overlay " << overlay;
@@ -131,7 +144,7 @@ runPcd(int argc, char** argv)
               overlay.empty() ? std::string() : io::outputUnder(overlay, rel, ".png"));
         };
         grasps += processOne(planner, camera.get(), (fs::path(input) / rel).string(),
-                             names, top);
+                             names, top, extrinsics.get());
       } catch (const std::exception& e) {
         ++failed;
         std::cerr << "\nedgegrasp_pcd: skipped " << e.what() << "\n";

@@ -34,6 +34,16 @@ GripperProfile::validate() const
     e << "gripper pregrasp_backoff_m must be in [0, 2) m, got " << pregrasp_backoff_m;
   if (e.str().empty() && !(grip_force_n > 0 && std::isfinite(grip_force_n)))
     e << "gripper grip_force_n must be a finite force > 0 N, got " << grip_force_n;
+  if (e.str().empty() && !(tcp_from_tip_m >= 0 && tcp_from_tip_m <= 1))
+    e << "gripper tcp_from_tip_m must be in [0, 1] m, got " << tcp_from_tip_m;
+  if (e.str().empty() && !(lift_m >= 0 && lift_m <= 1))
+    e << "gripper lift_m must be in [0, 1] m, got " << lift_m;
+  if (e.str().empty()) {
+    const auto& q = tcp_rotation_xyzw;
+    const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    if (!(std::abs(n - 1.0) <= 1e-3))
+      e << "gripper tcp_rotation_xyzw must be a unit quaternion (norm " << n << ")";
+  }
   return e.str();
 }
 

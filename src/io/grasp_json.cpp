@@ -18,7 +18,54 @@ arr(const V& v)
   return a;
 }
 
+nlohmann::json
+poseJson(const Pose& p)
+{
+  return {
+      {"position", arr(p.position)},
+      {"orientation_xyzw",
+       {p.orientation.x(), p.orientation.y(), p.orientation.z(), p.orientation.w()}}};
+}
+
+nlohmann::json
+posesJson(const RobotPoses& r)
+{
+  return {{"pregrasp", poseJson(r.pregrasp)},
+          {"grasp", poseJson(r.grasp)},
+          {"lift", poseJson(r.lift)}};
+}
+
 } // namespace
+
+nlohmann::json
+robotToJson(const Grasp& g, const PlanResult& r, const GripperProfile& gripper,
+            const Extrinsics* extrinsics)
+{
+  const Eigen::Vector3d up = liftDirection(g, r.support, extrinsics);
+  const RobotPoses cam = robotPoses(g, gripper, up);
+  nlohmann::json j;
+  j["pregrasp_opening_m"] = g.pregrasp_opening_m;
+  j["close_to_width_m"] = g.width_m;
+  j["grip_force_n"] = gripper.grip_force_n;
+  j["lift_direction_camera"] = arr(up);
+  j["camera"] = posesJson(cam);
+  if (extrinsics) {
+    RobotPoses base;
+    base.pregrasp = extrinsics->toBase(cam.pregrasp);
+    base.grasp = extrinsics->toBase(cam.grasp);
+    base.lift = extrinsics->toBase(cam.lift);
+    nlohmann::json b = posesJson(base);
+    b["frame"] = extrinsics->parent_frame;
+    b["contacts"] = {arr(extrinsics->pointToBase(g.contacts[0].point)),
+                     arr(extrinsics->pointToBase(g.contacts[1].point))};
+    b["approach"] = arr(extrinsics->directionToBase(g.approach));
+    b["closing"] = arr(extrinsics->directionToBase(g.closing));
+    j["base"] = b;
+  }
+  else
+    j["base"] = nullptr;
+  return j;
+}
 
 nlohmann::json
 graspToJson(const Grasp& g, int rank)
@@ -64,7 +111,7 @@ graspToJson(const Grasp& g, int rank)
 
 nlohmann::json
 planToJson(const PlanResult& r, const GripperProfile& gripper, const std::string& input,
-           int top)
+           int top, const Extrinsics* extrinsics)
 {
   nlohmann::json j;
   j["schema"] = "edgegrasp.grasps/1";
@@ -82,16 +129,45 @@ planToJson(const PlanResult& r, const GripperProfile& gripper, const std::string
                  {"sensor", r.camera.sensor.kind == SensorModel::Kind::Unspecified
                                 ? nlohmann::json(nullptr)
                                 : nlohmann::json(r.camera.sensor.name)}};
+  // Every profile value a controller (or a re-run) needs.
   j["gripper"] = {{"name", gripper.name},
                   {"min_opening_m", gripper.min_opening_m},
                   {"max_opening_m", gripper.max_opening_m},
+                  {"finger_width_m", gripper.finger_width_m},
+                  {"finger_thickness_m", gripper.finger_thickness_m},
+                  {"finger_length_m", gripper.finger_length_m},
+                  {"finger_insertion_m", gripper.finger_insertion_m},
+                  {"clearance_m", gripper.clearance_m},
+                  {"palm_thickness_m", gripper.palm_thickness_m},
                   {"friction_coefficient", gripper.friction_coefficient},
-                  {"grip_force_n", gripper.grip_force_n}};
+                  {"pregrasp_backoff_m", gripper.pregrasp_backoff_m},
+                  {"grip_force_n", gripper.grip_force_n},
+                  {"tcp_from_tip_m", gripper.tcp_from_tip_m},
+                  {"tcp_rotation_xyzw",
+                   {gripper.tcp_rotation_xyzw[0], gripper.tcp_rotation_xyzw[1],
+                    gripper.tcp_rotation_xyzw[2], gripper.tcp_rotation_xyzw[3]}},
+                  {"lift_m", gripper.lift_m}};
+  if (extrinsics) {
+    const Extrinsics& x = *extrinsics;
+    j["extrinsics"] = {
+        {"parent_frame", x.parent_frame},
+        {"child_frame", x.child_frame},
+        {"translation_m", arr(x.translation)},
+        {"rotation_xyzw",
+         {x.rotation.x(), x.rotation.y(), x.rotation.z(), x.rotation.w()}},
+        {"workspace", x.has_workspace ? nlohmann::json({{"min", arr(x.workspace_min)},
+                                                        {"max", arr(x.workspace_max)}})
+                                      : nlohmann::json(nullptr)}};
+  }
+  else
+    j["extrinsics"] = nullptr;
   nlohmann::json gs = nlohmann::json::array();
   for (std::size_t k = 0; k < r.grasps.size(); ++k) {
     if (top > 0 && static_cast<int>(k) >= top)
       break;
-    gs.push_back(graspToJson(r.grasps[k], static_cast<int>(k) + 1));
+    nlohmann::json g = graspToJson(r.grasps[k], static_cast<int>(k) + 1);
+    g["robot"] = robotToJson(r.grasps[k], r, gripper, extrinsics);
+    gs.push_back(g);
   }
   j["grasps"] = gs;
   const PlanStats& s = r.stats;

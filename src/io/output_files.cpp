@@ -9,6 +9,7 @@
 
 #include <array>
 #include <atomic>
+#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
@@ -119,6 +120,21 @@ prefix(const std::string& what)
 }
 
 } // namespace
+
+bool
+isTempName(const std::string& filename)
+{
+  const fs::path p(filename);
+  const std::string stem = p.stem().string(); // ".STEM.tmp0123456789abcdef"
+  const std::size_t at = stem.rfind(".tmp");
+  if (stem.size() < 2 || stem[0] != '.' || at == std::string::npos || at == 0 ||
+      stem.size() - at != 4 + 16)
+    return false;
+  for (std::size_t k = at + 4; k < stem.size(); ++k)
+    if (!std::isxdigit(static_cast<unsigned char>(stem[k])))
+      return false;
+  return true;
+}
 
 void
 checkOutputFile(const std::string& path, const std::string& what)

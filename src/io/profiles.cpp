@@ -1,7 +1,9 @@
 #include <edgegrasp/io/profiles.h>
 #include <edgegrasp/io/strict_yaml.h>
 
+#include <cmath>
 #include <sstream>
+#include <vector>
 
 namespace edgegrasp {
 namespace io {
@@ -31,6 +33,18 @@ gripperFrom(const YAML::Node& root, const std::string& path)
       m.number("friction_coefficient", 0.01, 5, &d.friction_coefficient);
   g.pregrasp_backoff_m = m.number("pregrasp_backoff_m", 0, 1, &d.pregrasp_backoff_m);
   g.grip_force_n = m.number("grip_force_n", 0.1, 1000, &d.grip_force_n);
+  g.tcp_from_tip_m = m.number("tcp_from_tip_m", 0, 1, &d.tcp_from_tip_m);
+  g.lift_m = m.number("lift_m", 0, 1, &d.lift_m);
+  if (m.has("tcp_rotation_xyzw")) {
+    const std::vector<double> q = m.numbers("tcp_rotation_xyzw", 4);
+    const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    if (!(std::abs(n - 1.0) <= 1e-3))
+      throw InputError(m.where("tcp_rotation_xyzw") +
+                       ": expected a unit quaternion [x, y, z, w], its norm is " +
+                       std::to_string(n));
+    for (int k = 0; k < 4; ++k)
+      g.tcp_rotation_xyzw[k] = q[k] / n;
+  }
   m.done();
   const std::string bad = g.validate();
   if (!bad.empty())
@@ -57,7 +71,55 @@ cameraFrom(const YAML::Node& root, const std::string& path)
   return k;
 }
 
+Extrinsics
+extrinsicsFrom(const YAML::Node& root, const std::string& path)
+{
+  StrictMap m(root, path, "");
+  Extrinsics x;
+  const Extrinsics d;
+  x.parent_frame = m.text("parent_frame", &d.parent_frame);
+  x.child_frame = m.text("child_frame", &d.child_frame);
+  const std::vector<double> t = m.numbers("translation_m", 3);
+  x.translation = Eigen::Vector3d(t[0], t[1], t[2]);
+  if (x.translation.norm() > 100.0)
+    throw InputError(m.where("translation_m") + ": expected within 100 m of the base");
+  const std::vector<double> q = m.numbers("rotation_xyzw", 4);
+  const Eigen::Quaterniond r(q[3], q[0], q[1], q[2]);
+  if (!(std::abs(r.norm() - 1.0) <= 1e-3))
+    throw InputError(m.where("rotation_xyzw") +
+                     ": expected a unit quaternion [x, y, z, w], its norm is " +
+                     std::to_string(r.norm()));
+  x.rotation = r.normalized();
+  if (m.has("workspace")) {
+    StrictMap w = m.map("workspace");
+    const std::vector<double> lo = w.numbers("min", 3), hi = w.numbers("max", 3);
+    w.done();
+    x.has_workspace = true;
+    x.workspace_min = Eigen::Vector3d(lo[0], lo[1], lo[2]);
+    x.workspace_max = Eigen::Vector3d(hi[0], hi[1], hi[2]);
+    if (!(x.workspace_max.array() > x.workspace_min.array()).all())
+      throw InputError(m.where("workspace") + ": max must exceed min on every axis");
+  }
+  m.done();
+  const std::string bad = x.validate();
+  if (!bad.empty())
+    throw InputError(path + ": " + bad);
+  return x;
+}
+
 } // namespace
+
+Extrinsics
+loadExtrinsics(const std::string& path)
+{
+  return extrinsicsFrom(loadYamlFile(path), path);
+}
+
+Extrinsics
+parseExtrinsics(const std::string& name, const std::string& text)
+{
+  return extrinsicsFrom(parseYamlText(name, text), name);
+}
 
 GripperProfile
 loadGripperProfile(const std::string& path)

@@ -7,6 +7,7 @@
 
 #include <edgegrasp/grasp.h>
 #include <edgegrasp/gripper.h>
+#include <edgegrasp/robot.h>
 
 #include <nlohmann/json.hpp>
 
@@ -19,10 +20,19 @@ namespace io {
 nlohmann::json
 graspToJson(const Grasp& g, int rank);
 
-/** The whole document for one input; `top` > 0 keeps only the best `top` grasps. */
+/** What a controller executes for grasp `g` of `r` (robot.h): TCP poses for the
+ * approach, the grasp and the lift in the camera frame, and in the base frame when
+ * `extrinsics` is given (else "base" is null), with the jaw openings. */
+nlohmann::json
+robotToJson(const Grasp& g, const PlanResult& r, const GripperProfile& gripper,
+            const Extrinsics* extrinsics);
+
+/** The whole document for one input; `top` > 0 keeps only the best `top` grasps. Each
+ * grasp carries its "robot" block; `extrinsics` adds the base-frame poses and the
+ * document's "extrinsics" block. */
 nlohmann::json
 planToJson(const PlanResult& r, const GripperProfile& gripper, const std::string& input,
-           int top);
+           int top, const Extrinsics* extrinsics = nullptr);
 
 /** Stable text form (2-space indent, keys in insertion order, trailing newline). */
 std::string

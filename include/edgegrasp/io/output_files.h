@@ -25,6 +25,11 @@ namespace io {
 void
 checkOutputFile(const std::string& path, const std::string& what = "");
 
+/** True for the name of a temp file this module writes before the rename
+ * (".STEM.tmp<16 hex digits>EXT"), which an interrupted write may leave behind. */
+bool
+isTempName(const std::string& filename);
+
 /**
  * `root`/`rel` with the extension `ext` (".json"): `rel` must be relative and free of
  * `..`; no folder between `root` and the file may be a symbolic link (so the file is

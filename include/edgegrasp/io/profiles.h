@@ -24,6 +24,7 @@
 
 #include <edgegrasp/camera.h>
 #include <edgegrasp/gripper.h>
+#include <edgegrasp/robot.h>
 
 #include <string>
 
@@ -43,6 +44,24 @@ GripperProfile
 parseGripperProfile(const std::string& name, const std::string& text);
 CameraIntrinsics
 parseCameraProfile(const std::string& name, const std::string& text);
+
+/**
+ * Camera extrinsics (the camera optical frame in the robot base frame) and an optional
+ * workspace box in the base frame:
+ * \code{.yaml}
+ * parent_frame: base_link                  # optional, default base_link
+ * child_frame: camera_depth_optical_frame  # optional
+ * translation_m: [0.45, 0.0, 0.80]         # camera origin in the base frame
+ * rotation_xyzw: [0.0, 0.924, -0.383, 0.0] # camera axes in the base frame (unit)
+ * workspace: {min: [0.2, -0.4, -0.05], max: [0.9, 0.4, 0.5]}  # optional (m)
+ * \endcode
+ * A quaternion whose norm is off 1 by more than 1e-3 is refused (not silently
+ * normalized): it is a typo, not a rounding.
+ */
+Extrinsics
+loadExtrinsics(const std::string& path);
+Extrinsics
+parseExtrinsics(const std::string& name, const std::string& text);
 
 /** `camera` as one YAML flow mapping (width, height, fx, fy, cx, cy, depth_unit_m when
  * not 0.001, and the sensor block), printed with 10 significant digits. */

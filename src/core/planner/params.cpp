@@ -29,6 +29,8 @@ SceneParams::validate() const
     return bad("scene", "support_ransac_iterations", "in [1, 100000]");
   if (!(on_support_factor > 0 && on_support_factor < 10))
     return bad("scene", "on_support_factor", "in (0, 10)");
+  if (!robot.validate().empty())
+    return "PlannerParams.scene.robot: " + robot.validate();
   if (!(workspace_min_depth_m >= 0 && workspace_max_depth_m >= 0) ||
       (workspace_max_depth_m > 0 && !(workspace_max_depth_m > workspace_min_depth_m)))
     return bad("scene", "workspace_min_depth_m/workspace_max_depth_m",

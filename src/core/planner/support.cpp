@@ -114,7 +114,8 @@ inWorkspace(const Grasp& g, const SceneParams& params)
 {
   const double z = g.position.z();
   return z >= params.workspace_min_depth_m &&
-         (params.workspace_max_depth_m <= 0 || z <= params.workspace_max_depth_m);
+         (params.workspace_max_depth_m <= 0 || z <= params.workspace_max_depth_m) &&
+         params.robot.inWorkspace(g.position);
 }
 
 } // namespace stages

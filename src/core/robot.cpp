@@ -1,0 +1,63 @@
+// TCP poses of a grasp and the camera-to-base transform (include/edgegrasp/robot.h).
+#include <edgegrasp/robot.h>
+
+#include <cmath>
+#include <sstream>
+
+namespace edgegrasp {
+
+bool
+Extrinsics::inWorkspace(const Eigen::Vector3d& camera_point) const
+{
+  if (!has_workspace)
+    return true;
+  const Eigen::Vector3d p = pointToBase(camera_point);
+  return (p.array() >= workspace_min.array()).all() &&
+         (p.array() <= workspace_max.array()).all();
+}
+
+std::string
+Extrinsics::validate() const
+{
+  std::ostringstream e;
+  if (parent_frame.empty() || child_frame.empty())
+    e << "extrinsics parent_frame and child_frame must be named";
+  else if (!translation.allFinite() || translation.norm() > 100.0)
+    e << "extrinsics translation_m must be finite and within 100 m of the base";
+  else if (!rotation.coeffs().allFinite() || std::abs(rotation.norm() - 1.0) > 1e-6)
+    e << "extrinsics rotation must be a unit quaternion";
+  else if (has_workspace && !(workspace_min.allFinite() && workspace_max.allFinite() &&
+                              (workspace_max.array() > workspace_min.array()).all()))
+    e << "extrinsics workspace max must exceed min on every axis";
+  return e.str();
+}
+
+RobotPoses
+robotPoses(const Grasp& g, const GripperProfile& gripper,
+           const Eigen::Vector3d& lift_dir)
+{
+  const Eigen::Quaterniond tcp_turn(
+      gripper.tcp_rotation_xyzw[3], gripper.tcp_rotation_xyzw[0],
+      gripper.tcp_rotation_xyzw[1], gripper.tcp_rotation_xyzw[2]);
+  const Eigen::Quaterniond q = (g.orientation * tcp_turn.normalized()).normalized();
+  RobotPoses r;
+  r.grasp.position = g.position + (g.insertion_m - gripper.tcp_from_tip_m) * g.approach;
+  r.grasp.orientation = q;
+  r.pregrasp.position = r.grasp.position - gripper.pregrasp_backoff_m * g.approach;
+  r.pregrasp.orientation = q;
+  r.lift.position = r.grasp.position + gripper.lift_m * lift_dir.normalized();
+  r.lift.orientation = q;
+  return r;
+}
+
+Eigen::Vector3d
+liftDirection(const Grasp& g, const SupportInfo& support, const Extrinsics* extrinsics)
+{
+  if (extrinsics)
+    return extrinsics->rotation.conjugate() * Eigen::Vector3d::UnitZ();
+  if (support.found)
+    return support.normal.normalized(); // toward the camera: away from the table
+  return -g.approach;
+}
+
+} // namespace edgegrasp

@@ -1,0 +1,352 @@
+// The Python module `edgegrasp`: numpy frames in, the JSON document's grasps out, the
+// same core as the programs (no planning logic here).
+#include "embedded_profiles.h"
+
+#include <edgegrasp/filters/edge_label.h>
+#include <edgegrasp/filters/edge_params.h>
+#include <edgegrasp/grasp_planner.h>
+#include <edgegrasp/io/cloud_io.h>
+#include <edgegrasp/io/config_error.h>
+#include <edgegrasp/io/grasp_json.h>
+#include <edgegrasp/io/profiles.h>
+#include <edgegrasp/sensor.h>
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+namespace py = pybind11;
+using namespace edgegrasp;
+
+namespace {
+
+using FloatArray = py::array_t<float, py::array::c_style | py::array::forcecast>;
+
+// An HxWx3 array as the planner's structure of arrays. A C-contiguous float32 array is
+// read in place (ensure() returns it as it is); anything else is converted once.
+filters::OrganizedXYZ
+toXyz(const py::handle& points)
+{
+  if (!py::isinstance<py::array>(points))
+    throw py::value_error("points: expected a numpy array of shape (H, W, 3), got " +
+                          std::string(py::str(py::type::of(points))));
+  const FloatArray a = FloatArray::ensure(points);
+  if (!a)
+    throw py::value_error("points: expected numbers convertible to float32");
+  if (a.ndim() != 3 || a.shape(2) != 3)
+    throw py::value_error("points: expected shape (H, W, 3), got " +
+                          std::string(py::str(py::getattr(points, "shape"))));
+  if (a.shape(0) < 1 || a.shape(1) < 1 || a.shape(0) > 16384 || a.shape(1) > 16384)
+    throw py::value_error("points: expected 1..16384 rows and columns, got " +
+                          std::string(py::str(py::getattr(points, "shape"))));
+  filters::OrganizedXYZ xyz;
+  xyz.width = static_cast<int>(a.shape(1));
+  xyz.height = static_cast<int>(a.shape(0));
+  const std::size_t n = xyz.size();
+  xyz.x.resize(n);
+  xyz.y.resize(n);
+  xyz.z.resize(n);
+  const float* p = a.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    xyz.x[i] = p[3 * i];
+    xyz.y[i] = p[3 * i + 1];
+    xyz.z[i] = p[3 * i + 2];
+  }
+  return xyz;
+}
+
+// A dict as the JSON text of a profile (JSON is YAML): the strict readers then check
+// every key and value as they do for files.
+std::string
+dictText(const py::dict& d, const std::string& what)
+{
+  py::dict copy;
+  for (const auto& kv : d) {
+    if (!py::isinstance<py::str>(kv.first))
+      throw py::value_error(what + ": keys must be strings, got " +
+                            std::string(py::str(kv.first)));
+    copy[kv.first] = kv.second;
+  }
+  if (!copy.contains("name"))
+    copy["name"] = what;
+  try {
+    return py::module_::import("json").attr("dumps")(copy).cast<std::string>();
+  } catch (const py::error_already_set& e) {
+    throw py::value_error(what + ": values must be numbers, strings or lists (" +
+                          std::string(e.what()) + ")");
+  }
+}
+
+std::string
+names(const std::map<std::string, std::string>& m)
+{
+  std::string s;
+  for (const auto& kv : m)
+    s += (s.empty() ? "" : ", ") + kv.first;
+  return s;
+}
+
+GripperProfile
+gripperFrom(const py::handle& g)
+{
+  if (g.is_none())
+    return GripperProfile{};
+  if (py::isinstance<py::dict>(g))
+    return io::parseGripperProfile("gripper dict",
+                                   dictText(g.cast<py::dict>(), "gripper"));
+  if (!py::isinstance<py::str>(g))
+    throw py::value_error(
+        "gripper: expected None, a profile name, a YAML path or a dict");
+  const std::string s = g.cast<std::string>();
+  const auto& shipped = python::embeddedGrippers();
+  const auto it = shipped.find(s);
+  if (it != shipped.end())
+    return io::parseGripperProfile(s, it->second);
+  if (std::filesystem::exists(s))
+    return io::loadGripperProfile(s);
+  throw py::key_error("gripper '" + s + "': neither a shipped profile (" +
+                      names(shipped) + ") nor a file");
+}
+
+// None → intrinsics recovered from the frame.
+std::unique_ptr<CameraIntrinsics>
+cameraFrom(const py::handle& c)
+{
+  if (c.is_none())
+    return nullptr;
+  if (py::isinstance<py::dict>(c))
+    return std::make_unique<CameraIntrinsics>(
+        io::parseCameraProfile("camera dict", dictText(c.cast<py::dict>(), "camera")));
+  if (!py::isinstance<py::str>(c))
+    throw py::value_error(
+        "camera: expected None, a profile name, a YAML path or a dict");
+  const std::string s = c.cast<std::string>();
+  const auto& shipped = python::embeddedCameras();
+  const auto it = shipped.find(s);
+  if (it != shipped.end())
+    return std::make_unique<CameraIntrinsics>(io::parseCameraProfile(s, it->second));
+  if (std::filesystem::exists(s))
+    return std::make_unique<CameraIntrinsics>(io::loadCameraProfile(s));
+  throw py::key_error("camera '" + s + "': neither a shipped profile (" +
+                      names(shipped) + ") nor a file");
+}
+
+std::unique_ptr<Extrinsics>
+extrinsicsFrom(const py::handle& x)
+{
+  if (x.is_none())
+    return nullptr;
+  if (py::isinstance<py::dict>(x)) {
+    py::dict d = x.cast<py::dict>();
+    std::string text = dictText(d, "extrinsics");
+    // The extrinsics reader has no `name` key: drop the one dictText adds.
+    if (!d.contains("name")) {
+      py::dict t = py::module_::import("json").attr("loads")(text);
+      t.attr("pop")("name");
+      text = py::module_::import("json").attr("dumps")(t).cast<std::string>();
+    }
+    return std::make_unique<Extrinsics>(io::parseExtrinsics("extrinsics dict", text));
+  }
+  if (py::isinstance<py::str>(x))
+    return std::make_unique<Extrinsics>(io::loadExtrinsics(x.cast<std::string>()));
+  throw py::value_error("extrinsics: expected None, a YAML path or a dict");
+}
+
+SensorModel
+sensorFrom(const py::handle& s)
+{
+  SensorModel m;
+  if (s.is_none())
+    return m;
+  const std::string name = py::str(s);
+  if (!SensorModel::preset(name, m))
+    throw py::key_error("sensor '" + name + "': expected one of " +
+                        SensorModel::presetNames());
+  return m;
+}
+
+// The JSON document as Python objects: lists of numbers become float64 numpy arrays.
+py::object
+toPython(const nlohmann::json& j)
+{
+  switch (j.type()) {
+  case nlohmann::json::value_t::null: return py::none();
+  case nlohmann::json::value_t::boolean: return py::bool_(j.get<bool>());
+  case nlohmann::json::value_t::number_integer:
+  case nlohmann::json::value_t::number_unsigned: return py::int_(j.get<long long>());
+  case nlohmann::json::value_t::number_float: return py::float_(j.get<double>());
+  case nlohmann::json::value_t::string: return py::str(j.get<std::string>());
+  case nlohmann::json::value_t::array: {
+    bool numbers = !j.empty();
+    for (const auto& e : j)
+      numbers = numbers && e.is_number();
+    if (numbers) {
+      py::array_t<double> a(static_cast<py::ssize_t>(j.size()));
+      auto w = a.mutable_unchecked<1>();
+      for (std::size_t k = 0; k < j.size(); ++k)
+        w(static_cast<py::ssize_t>(k)) = j[k].get<double>();
+      return std::move(a);
+    }
+    py::list l;
+    for (const auto& e : j)
+      l.append(toPython(e));
+    return std::move(l);
+  }
+  case nlohmann::json::value_t::object: {
+    py::dict d;
+    for (auto it = j.begin(); it != j.end(); ++it)
+      d[py::str(it.key())] = toPython(it.value());
+    return std::move(d);
+  }
+  default: return py::none();
+  }
+}
+
+py::object
+plan(const py::handle& points, const py::handle& camera, const py::handle& gripper,
+     const py::handle& sensor, const py::handle& extrinsics, int top, bool full)
+{
+  if (top < 0)
+    throw py::value_error("top: expected >= 0 (0 = every grasp), got " +
+                          std::to_string(top));
+  const filters::OrganizedXYZ xyz = toXyz(points);
+  const GripperProfile g = gripperFrom(gripper);
+  const auto cam = cameraFrom(camera);
+  const auto ext = extrinsicsFrom(extrinsics);
+  PlannerParams params;
+  params.sensor = sensorFrom(sensor);
+  if (ext)
+    params.scene.robot = *ext;
+  const GraspPlanner planner(params, g);
+  PlanResult r;
+  std::string error;
+  bool ok = false;
+  {
+    py::gil_scoped_release free; // the planner touches no Python object
+    ok = planner.plan(xyz, cam.get(), r, error);
+  }
+  if (!ok)
+    throw py::value_error(error);
+  const nlohmann::json doc = io::planToJson(r, g, "<numpy>", top, ext.get());
+  return full ? toPython(doc) : toPython(doc.at("grasps"));
+}
+
+py::array_t<std::uint32_t>
+labelEdges(const py::handle& points, const py::handle& sensor)
+{
+  filters::OrganizedXYZ xyz = toXyz(points);
+  const SensorModel m = sensorFrom(sensor);
+  const filters::EdgeParams p = applySensor(m, filters::EdgeParams{}, 0.0);
+  std::vector<std::uint32_t> labels;
+  std::string error;
+  bool ok = false;
+  {
+    py::gil_scoped_release free;
+    prefilterDepth(m, p, xyz);
+    ok = filters::labelEdges(xyz, p, labels, error);
+  }
+  if (!ok)
+    throw py::value_error(error);
+  py::array_t<std::uint32_t> out({xyz.height, xyz.width});
+  std::copy(labels.begin(), labels.end(), out.mutable_data());
+  return out;
+}
+
+py::array_t<float>
+loadPcd(const std::string& path)
+{
+  const io::Frame f = io::loadFrame(path);
+  py::array_t<float> out({f.xyz.height, f.xyz.width, 3});
+  float* o = out.mutable_data();
+  for (std::size_t i = 0; i < f.xyz.size(); ++i) {
+    o[3 * i] = f.xyz.x[i];
+    o[3 * i + 1] = f.xyz.y[i];
+    o[3 * i + 2] = f.xyz.z[i];
+  }
+  return out;
+}
+
+} // namespace
+
+PYBIND11_MODULE(edgegrasp, m)
+{
+  m.doc() =
+      "edgegrasp: ranked 6D parallel-gripper grasps from one organized depth "
+      "frame (depth-edge method of Jabalameli et al. 2019), the same core as the "
+      "edgegrasp_* programs. Units: metres; camera optical frame (x right, y down, "
+      "z forward).";
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p)
+        std::rethrow_exception(p);
+    } catch (const io::InputError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const std::invalid_argument& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+  m.def("plan", &plan, py::arg("points"), py::arg("camera") = py::none(),
+        py::arg("gripper") = py::none(), py::arg("sensor") = py::none(),
+        py::arg("extrinsics") = py::none(), py::arg("top") = 0, py::arg("full") = false,
+        R"doc(Plan grasps on one organized frame.
+
+points: numpy array (H, W, 3) of x, y, z in metres, NaN = no depth; a C-contiguous
+  float32 array is read in place, anything else is converted once.
+camera: None (intrinsics recovered from the points), a shipped profile name
+  (profile_names()["cameras"]), a YAML path, or a dict of the profile's keys
+  (width, height, fx, fy, cx, cy[, sensor]).
+gripper: None (Baxter 2-7 cm), a shipped profile name (profile_names()["grippers"]),
+  a YAML path, or a dict of the profile's keys.
+sensor: None or a sensor preset name (sensor_names()), when the camera names none.
+extrinsics: None, a YAML path or a dict (translation_m, rotation_xyzw[, parent_frame,
+  child_frame, workspace]): every TCP pose also in the robot base frame.
+top: keep the best `top` grasps (0 = all). full: return the whole document (camera,
+  gripper, stats, reason, support plane, timing) instead of the grasp list.
+
+Returns the grasps best first, each a dict of the JSON document's fields (README,
+"Output JSON") with vectors as float64 numpy arrays. Raises ValueError (bad input, with
+the reason) or KeyError (an unknown profile or sensor name). The GIL is released while
+planning.)doc");
+  m.def("label_edges", &labelEdges, py::arg("points"), py::arg("sensor") = py::none(),
+        R"doc(Edge labels of an organized frame: an (H, W) uint32 array of EDGE_* bits
+(EDGE_DD on the object side of depth discontinuities, EDGE_DD_OCCLUDED, EDGE_CD_CONVEX,
+EDGE_CD_CONCAVE, EDGE_NAN_BOUNDARY; EDGE_SIDE_VALID marks a measured object side).)doc");
+  m.def("load_pcd", &loadPcd, py::arg("path"),
+        "An organized PCD file as an (H, W, 3) float32 array (edgegrasp's strict "
+        "reader; ValueError naming the file and field when it is not readable).");
+  m.def(
+      "profile_names",
+      [] {
+        py::dict d;
+        py::list g, c;
+        for (const auto& kv : python::embeddedGrippers())
+          g.append(kv.first);
+        for (const auto& kv : python::embeddedCameras())
+          c.append(kv.first);
+        d["grippers"] = g;
+        d["cameras"] = c;
+        return d;
+      },
+      "The profiles shipped with edgegrasp (samples/), usable by name.");
+  m.def(
+      "sensor_names", [] { return std::string(SensorModel::presetNames()); },
+      "The sensor presets, comma-separated.");
+  m.attr("EDGE_DD") = py::int_(static_cast<std::uint32_t>(filters::EDGE_DD));
+  m.attr("EDGE_DD_OCCLUDED") =
+      py::int_(static_cast<std::uint32_t>(filters::EDGE_DD_OCCLUDED));
+  m.attr("EDGE_CD_CONVEX") =
+      py::int_(static_cast<std::uint32_t>(filters::EDGE_CD_CONVEX));
+  m.attr("EDGE_CD_CONCAVE") =
+      py::int_(static_cast<std::uint32_t>(filters::EDGE_CD_CONCAVE));
+  m.attr("EDGE_NAN_BOUNDARY") =
+      py::int_(static_cast<std::uint32_t>(filters::EDGE_NAN_BOUNDARY));
+  m.attr("EDGE_SHADOW") = py::int_(static_cast<std::uint32_t>(filters::EDGE_SHADOW));
+  m.attr("EDGE_TYPE_MASK") =
+      py::int_(static_cast<std::uint32_t>(filters::EDGE_TYPE_MASK));
+  m.attr("EDGE_SIDE_VALID") =
+      py::int_(static_cast<std::uint32_t>(filters::EDGE_SIDE_VALID));
+  m.attr("__version__") = EDGEGRASP_VERSION;
+}

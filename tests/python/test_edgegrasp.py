@@ -1,0 +1,157 @@
+"""The Python module against the programs of the same build: equal grasps on the same
+frame, shapes and dtypes, errors with the C++ reason, profiles by name, the GIL."""
+import json
+import os
+import subprocess
+import sys
+import threading
+
+import numpy as np
+import pytest
+
+import edgegrasp
+
+BIN = os.environ["EDGEGRASP_BIN"]
+SRC = os.environ["EDGEGRASP_SOURCE_DIR"]
+
+
+@pytest.fixture(scope="module")
+def frame(tmp_path_factory):
+    """The README sample scene rendered by edgegrasp_synth, and its grasps by edgegrasp_pcd."""
+    d = tmp_path_factory.mktemp("frame")
+    pcd = str(d / "table_mixed.pcd")
+    subprocess.run([os.path.join(BIN, "edgegrasp_synth"),
+                    os.path.join(SRC, "samples/scenes/table_mixed.yaml"), "-o", pcd],
+                   check=True, capture_output=True)
+    out = str(d / "grasps.json")
+    subprocess.run([os.path.join(BIN, "edgegrasp_pcd"), pcd, "-o", out, "--gripper",
+                    os.path.join(SRC, "samples/grippers/robotiq_2f85.yaml"), "--camera",
+                    os.path.join(SRC, "samples/cameras/kinect_v1.yaml")],
+                   check=True, capture_output=True)
+    with open(out) as f:
+        ref = json.load(f)
+    return pcd, ref
+
+
+def test_plan_equals_the_pcd_program_on_the_same_frame(frame):
+    pcd, ref = frame
+    points = edgegrasp.load_pcd(pcd)
+    assert points.dtype == np.float32 and points.shape == (480, 640, 3)
+    grasps = edgegrasp.plan(points, camera="kinect_v1", gripper="robotiq_2f85")
+    assert len(grasps) == len(ref["grasps"]) > 0
+    for g, r in zip(grasps, ref["grasps"]):
+        assert g["rank"] == r["rank"]
+        assert isinstance(g["position"], np.ndarray) and g["position"].dtype == np.float64
+        np.testing.assert_array_equal(g["position"], r["position"])
+        np.testing.assert_array_equal(g["orientation_xyzw"], r["orientation_xyzw"])
+        assert g["width_m"] == r["width_m"] and g["score"] == r["score"]
+        np.testing.assert_array_equal(g["robot"]["camera"]["grasp"]["position"],
+                                      r["robot"]["camera"]["grasp"]["position"])
+        assert [c["edge_type"] for c in g["contacts"]] == [c["edge_type"] for c in r["contacts"]]
+
+
+def test_any_layout_or_dtype_gives_the_same_grasps(frame):
+    pcd, _ = frame
+    points = edgegrasp.load_pcd(pcd)
+    a = edgegrasp.plan(points, camera="kinect_v1")
+    b = edgegrasp.plan(points.astype(np.float64), camera="kinect_v1")  # converted once
+    f = np.asfortranarray(points)
+    assert not f.flags["C_CONTIGUOUS"]
+    c = edgegrasp.plan(f, camera="kinect_v1")
+    assert len(a) == len(b) == len(c) > 0
+    for x, y, z in zip(a, b, c):
+        np.testing.assert_array_equal(x["position"], y["position"])
+        np.testing.assert_array_equal(x["position"], z["position"])
+
+
+def test_full_document_top_and_dict_profiles(frame):
+    pcd, ref = frame
+    points = edgegrasp.load_pcd(pcd)
+    doc = edgegrasp.plan(points, camera={"width": 640, "height": 480, "fx": 525, "fy": 525,
+                                         "cx": 319.5, "cy": 239.5},
+                         gripper={"name": "robotiq_2f85", "max_opening_m": 0.085,
+                                  "min_opening_m": 0.0, "finger_width_m": 0.022},
+                         top=2, full=True)
+    assert doc["schema"] == "edgegrasp.grasps/1"
+    assert len(doc["grasps"]) <= 2 and doc["camera"]["source"] == "profile"
+    assert doc["gripper"]["max_opening_m"] == 0.085 and doc["extrinsics"] is None
+    assert set(doc["stats"]) == set(ref["stats"])
+    names = edgegrasp.profile_names()
+    assert "robotiq_2f85" in names["grippers"] and "kinect_v1" in names["cameras"]
+
+
+def test_extrinsics_give_base_frame_poses(frame):
+    pcd, _ = frame
+    points = edgegrasp.load_pcd(pcd)
+    ext = {"translation_m": [0.5, 0.0, 0.8],
+           "rotation_xyzw": [0.7071067811865476, -0.7071067811865476, 0.0, 0.0]}
+    g = edgegrasp.plan(points, camera="kinect_v1", extrinsics=ext)[0]
+    r = np.array([[0, -1, 0], [-1, 0, 0], [0, 0, -1]], dtype=float)
+    cam = g["robot"]["camera"]["grasp"]["position"]
+    np.testing.assert_allclose(g["robot"]["base"]["grasp"]["position"],
+                               r @ cam + np.array([0.5, 0.0, 0.8]), atol=1e-12)
+    assert g["robot"]["base"]["frame"] == "base_link"
+
+
+def test_label_edges_matches_the_edges_program(frame, tmp_path):
+    pcd, _ = frame
+    labels = edgegrasp.label_edges(edgegrasp.load_pcd(pcd))
+    assert labels.dtype == np.uint32 and labels.shape == (480, 640)
+    out = str(tmp_path / "edges.pcd")
+    run = subprocess.run([os.path.join(BIN, "edgegrasp_edges"), pcd, "-o", out],
+                         check=True, capture_output=True, text=True)
+    dd = int(np.count_nonzero(labels & edgegrasp.EDGE_DD))
+    concave = int(np.count_nonzero(labels & edgegrasp.EDGE_CD_CONCAVE))
+    assert dd > 100 and concave > 0
+    # The program reports its per-type pixel counts: the module's must be the same.
+    assert f": DD {dd}, " in run.stdout, run.stdout
+    assert f", CD concave {concave}, " in run.stdout, run.stdout
+
+
+def test_bad_input_raises_with_the_reason():
+    with pytest.raises(ValueError, match=r"shape \(H, W, 3\)"):
+        edgegrasp.plan(np.zeros((10, 10), dtype=np.float32))
+    with pytest.raises(ValueError, match="numpy array"):
+        edgegrasp.plan([[1, 2, 3]])
+    with pytest.raises(KeyError, match="robotiq_2f85"):  # the message lists the shipped ones
+        edgegrasp.plan(np.zeros((8, 8, 3), np.float32), gripper="no_such_gripper")
+    with pytest.raises(KeyError, match="kinect_v1"):
+        edgegrasp.plan(np.zeros((8, 8, 3), np.float32), sensor="lidar")
+    with pytest.raises(ValueError, match="max_opening_m"):
+        edgegrasp.plan(np.zeros((8, 8, 3), np.float32), gripper={"max_opening_m": "wide"})
+    with pytest.raises(ValueError, match="rotation_xyzw"):
+        edgegrasp.plan(np.zeros((8, 8, 3), np.float32),
+                       extrinsics={"translation_m": [0, 0, 0], "rotation_xyzw": [0, 0, 0, 2]})
+    with pytest.raises(ValueError, match="nowhere.pcd"):
+        edgegrasp.load_pcd("/nowhere.pcd")
+    # A frame without depth is not an error: no grasp, with the reason.
+    doc = edgegrasp.plan(np.full((48, 64, 3), np.nan, np.float32), full=True)
+    assert doc["grasps"] == [] and doc["reason"]
+
+
+def test_the_gil_is_released_while_planning(frame):
+    """With a switch interval far longer than the three calls take, a spinning Python
+    thread gets the GIL from the main thread only while plan() has released it."""
+    pcd, _ = frame
+    points = edgegrasp.load_pcd(pcd)
+    count = [0]
+    stop = threading.Event()
+
+    def spin():
+        while not stop.is_set():
+            count[0] += 1
+
+    old = sys.getswitchinterval()
+    t = threading.Thread(target=spin)
+    t.start()
+    try:
+        sys.setswitchinterval(0.5)
+        before = count[0]
+        for _ in range(3):
+            edgegrasp.plan(points, camera="kinect_v1")
+        during = count[0] - before
+    finally:
+        sys.setswitchinterval(old)
+        stop.set()
+        t.join()
+    assert during > 0
