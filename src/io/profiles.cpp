@@ -90,7 +90,8 @@ extrinsicsFrom(const YAML::Node& root, const std::string& path)
                      ": expected a unit quaternion [x, y, z, w], its norm is " +
                      std::to_string(r.norm()));
   x.rotation = r.normalized();
-  if (m.has("workspace")) {
+  // `workspace: null` (as edgegrasp's JSON writes it) is no workspace.
+  if (m.has("workspace") && !m.isNull("workspace")) {
     StrictMap w = m.map("workspace");
     const std::vector<double> lo = w.numbers("min", 3), hi = w.numbers("max", 3);
     w.done();

@@ -116,6 +116,15 @@ StrictMap::has(const std::string& key) const
   return false;
 }
 
+bool
+StrictMap::isNull(const std::string& key)
+{
+  if (!has(key))
+    return false;
+  const std::optional<YAML::Node> n = find(key, false);
+  return n && n->IsNull();
+}
+
 std::optional<YAML::Node>
 StrictMap::find(const std::string& key, bool required)
 {

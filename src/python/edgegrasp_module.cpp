@@ -73,20 +73,57 @@ dictText(const py::dict& d, const std::string& what)
   if (!copy.contains("name"))
     copy["name"] = what;
   try {
-    return py::module_::import("json").attr("dumps")(copy).cast<std::string>();
+    // numpy arrays and scalars (a document's own blocks, T[:3, 3]) as plain lists and
+    // numbers; text as UTF-8, not as \u escapes.
+    py::dict kw;
+    kw["default"] = py::cpp_function([](const py::handle& o) -> py::object {
+      if (py::hasattr(o, "tolist"))
+        return o.attr("tolist")();
+      throw py::type_error("not a number, string or list: " + std::string(py::repr(o)));
+    });
+    kw["ensure_ascii"] = false;
+    return py::module_::import("json").attr("dumps")(copy, **kw).cast<std::string>();
   } catch (const py::error_already_set& e) {
     throw py::value_error(what + ": values must be numbers, strings or lists (" +
                           std::string(e.what()) + ")");
   }
 }
 
-std::string
-names(const std::map<std::string, std::string>& m)
+// str or os.PathLike as a path string; anything else is not a path.
+bool
+pathText(const py::handle& o, std::string& out)
 {
-  std::string s;
-  for (const auto& kv : m)
-    s += (s.empty() ? "" : ", ") + kv.first;
-  return s;
+  if (py::isinstance<py::str>(o)) {
+    out = o.cast<std::string>();
+    return true;
+  }
+  if (py::hasattr(o, "__fspath__")) {
+    out = py::str(py::module_::import("os").attr("fspath")(o)).cast<std::string>();
+    return true;
+  }
+  return false;
+}
+
+// A shipped profile's name, else a file; a string that names neither is a KeyError
+// when it could be a name, a ValueError when it is clearly a path.
+template <typename T, typename Parse, typename Load>
+T
+profileFrom(const std::string& s, const std::map<std::string, std::string>& shipped,
+            const char* what, Parse parse, Load load)
+{
+  const auto it = shipped.find(s);
+  if (it != shipped.end())
+    return parse(s, it->second);
+  std::error_code ec;
+  if (std::filesystem::exists(s, ec))
+    return load(s);
+  std::string list;
+  for (const auto& kv : shipped)
+    list += (list.empty() ? "" : ", ") + kv.first;
+  if (s.find('/') != std::string::npos || s.find('.') != std::string::npos)
+    throw py::value_error(std::string(what) + " " + s + ": no such file");
+  throw py::key_error(std::string(what) + " '" + s + "' is not a shipped profile (" +
+                      list + ") nor a file");
 }
 
 GripperProfile
@@ -97,18 +134,16 @@ gripperFrom(const py::handle& g)
   if (py::isinstance<py::dict>(g))
     return io::parseGripperProfile("gripper dict",
                                    dictText(g.cast<py::dict>(), "gripper"));
-  if (!py::isinstance<py::str>(g))
+  std::string s;
+  if (!pathText(g, s))
     throw py::value_error(
         "gripper: expected None, a profile name, a YAML path or a dict");
-  const std::string s = g.cast<std::string>();
-  const auto& shipped = python::embeddedGrippers();
-  const auto it = shipped.find(s);
-  if (it != shipped.end())
-    return io::parseGripperProfile(s, it->second);
-  if (std::filesystem::exists(s))
-    return io::loadGripperProfile(s);
-  throw py::key_error("gripper '" + s + "': neither a shipped profile (" +
-                      names(shipped) + ") nor a file");
+  return profileFrom<GripperProfile>(
+      s, python::embeddedGrippers(), "gripper",
+      [](const std::string& n, const std::string& t) {
+        return io::parseGripperProfile(n, t);
+      },
+      [](const std::string& f) { return io::loadGripperProfile(f); });
 }
 
 // None → intrinsics recovered from the frame.
@@ -120,18 +155,16 @@ cameraFrom(const py::handle& c)
   if (py::isinstance<py::dict>(c))
     return std::make_unique<CameraIntrinsics>(
         io::parseCameraProfile("camera dict", dictText(c.cast<py::dict>(), "camera")));
-  if (!py::isinstance<py::str>(c))
+  std::string s;
+  if (!pathText(c, s))
     throw py::value_error(
         "camera: expected None, a profile name, a YAML path or a dict");
-  const std::string s = c.cast<std::string>();
-  const auto& shipped = python::embeddedCameras();
-  const auto it = shipped.find(s);
-  if (it != shipped.end())
-    return std::make_unique<CameraIntrinsics>(io::parseCameraProfile(s, it->second));
-  if (std::filesystem::exists(s))
-    return std::make_unique<CameraIntrinsics>(io::loadCameraProfile(s));
-  throw py::key_error("camera '" + s + "': neither a shipped profile (" +
-                      names(shipped) + ") nor a file");
+  return std::make_unique<CameraIntrinsics>(profileFrom<CameraIntrinsics>(
+      s, python::embeddedCameras(), "camera",
+      [](const std::string& n, const std::string& t) {
+        return io::parseCameraProfile(n, t);
+      },
+      [](const std::string& f) { return io::loadCameraProfile(f); }));
 }
 
 std::unique_ptr<Extrinsics>
@@ -150,18 +183,27 @@ extrinsicsFrom(const py::handle& x)
     }
     return std::make_unique<Extrinsics>(io::parseExtrinsics("extrinsics dict", text));
   }
-  if (py::isinstance<py::str>(x))
-    return std::make_unique<Extrinsics>(io::loadExtrinsics(x.cast<std::string>()));
+  std::string path;
+  if (pathText(x, path))
+    return std::make_unique<Extrinsics>(io::loadExtrinsics(path));
   throw py::value_error("extrinsics: expected None, a YAML path or a dict");
 }
 
+// The --sensor rule of the programs: a camera profile that names its sensor and a
+// sensor argument conflict.
 SensorModel
-sensorFrom(const py::handle& s)
+sensorFrom(const py::handle& s, const CameraIntrinsics* camera)
 {
   SensorModel m;
   if (s.is_none())
     return m;
-  const std::string name = py::str(s);
+  if (!py::isinstance<py::str>(s))
+    throw py::value_error("sensor: expected None or a preset name (" +
+                          std::string(SensorModel::presetNames()) + ")");
+  const std::string name = s.cast<std::string>();
+  if (camera && camera->sensor.kind != SensorModel::Kind::Unspecified)
+    throw py::value_error("sensor '" + name + "' conflicts with the camera profile's " +
+                          "sensor '" + camera->sensor.name + "': give one of them");
   if (!SensorModel::preset(name, m))
     throw py::key_error("sensor '" + name + "': expected one of " +
                         SensorModel::presetNames());
@@ -217,7 +259,7 @@ plan(const py::handle& points, const py::handle& camera, const py::handle& gripp
   const auto cam = cameraFrom(camera);
   const auto ext = extrinsicsFrom(extrinsics);
   PlannerParams params;
-  params.sensor = sensorFrom(sensor);
+  params.sensor = sensorFrom(sensor, cam.get());
   if (ext)
     params.scene.robot = *ext;
   const GraspPlanner planner(params, g);
@@ -235,11 +277,17 @@ plan(const py::handle& points, const py::handle& camera, const py::handle& gripp
 }
 
 py::array_t<std::uint32_t>
-labelEdges(const py::handle& points, const py::handle& sensor)
+labelEdges(const py::handle& points, const py::handle& camera, const py::handle& sensor)
 {
   filters::OrganizedXYZ xyz = toXyz(points);
-  const SensorModel m = sensorFrom(sensor);
-  const filters::EdgeParams p = applySensor(m, filters::EdgeParams{}, 0.0);
+  const auto cam = cameraFrom(camera);
+  // As edgegrasp_edges: the camera's own sensor, else the one named; the camera's focal
+  // length scales the sensor's thresholds.
+  const SensorModel m = cam && cam->sensor.kind != SensorModel::Kind::Unspecified
+                            ? cam->sensor
+                            : sensorFrom(sensor, cam.get());
+  const filters::EdgeParams p =
+      applySensor(m, filters::EdgeParams{}, cam ? cam->fx : 0.0);
   std::vector<std::uint32_t> labels;
   std::string error;
   bool ok = false;
@@ -256,8 +304,11 @@ labelEdges(const py::handle& points, const py::handle& sensor)
 }
 
 py::array_t<float>
-loadPcd(const std::string& path)
+loadPcd(const py::handle& p)
 {
+  std::string path;
+  if (!pathText(p, path))
+    throw py::value_error("load_pcd: expected a path (str or os.PathLike)");
   const io::Frame f = io::loadFrame(path);
   py::array_t<float> out({f.xyz.height, f.xyz.width, 3});
   float* o = out.mutable_data();
@@ -294,13 +345,15 @@ PYBIND11_MODULE(edgegrasp, m)
         R"doc(Plan grasps on one organized frame.
 
 points: numpy array (H, W, 3) of x, y, z in metres, NaN = no depth; a C-contiguous
-  float32 array is read in place, anything else is converted once.
+  float32 array is read directly into the planner's own layout, any other dtype or
+  order is converted to it first (one more copy).
 camera: None (intrinsics recovered from the points), a shipped profile name
   (profile_names()["cameras"]), a YAML path, or a dict of the profile's keys
   (width, height, fx, fy, cx, cy[, sensor]).
 gripper: None (Baxter 2-7 cm), a shipped profile name (profile_names()["grippers"]),
   a YAML path, or a dict of the profile's keys.
-sensor: None or a sensor preset name (sensor_names()), when the camera names none.
+sensor: None or a sensor preset name (sensor_names()); a camera profile with its own
+  sensor block and a sensor argument conflict (ValueError).
 extrinsics: None, a YAML path or a dict (translation_m, rotation_xyzw[, parent_frame,
   child_frame, workspace]): every TCP pose also in the robot base frame.
 top: keep the best `top` grasps (0 = all). full: return the whole document (camera,
@@ -310,7 +363,8 @@ Returns the grasps best first, each a dict of the JSON document's fields (README
 "Output JSON") with vectors as float64 numpy arrays. Raises ValueError (bad input, with
 the reason) or KeyError (an unknown profile or sensor name). The GIL is released while
 planning.)doc");
-  m.def("label_edges", &labelEdges, py::arg("points"), py::arg("sensor") = py::none(),
+  m.def("label_edges", &labelEdges, py::arg("points"), py::arg("camera") = py::none(),
+        py::arg("sensor") = py::none(),
         R"doc(Edge labels of an organized frame: an (H, W) uint32 array of EDGE_* bits
 (EDGE_DD on the object side of depth discontinuities, EDGE_DD_OCCLUDED, EDGE_CD_CONVEX,
 EDGE_CD_CONCAVE, EDGE_NAN_BOUNDARY; EDGE_SIDE_VALID marks a measured object side).)doc");

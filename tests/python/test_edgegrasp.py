@@ -2,9 +2,11 @@
 frame, shapes and dtypes, errors with the C++ reason, profiles by name, the GIL."""
 import json
 import os
+import pathlib
 import subprocess
 import sys
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -129,9 +131,47 @@ def test_bad_input_raises_with_the_reason():
     assert doc["grasps"] == [] and doc["reason"]
 
 
+def test_the_documents_own_blocks_and_numpy_values_go_back_in(frame):
+    pcd, _ = frame
+    points = edgegrasp.load_pcd(pathlib.Path(pcd))  # os.PathLike too
+    t = np.eye(4)
+    t[:3, 3] = [0.5, 0.0, 0.8]
+    doc = edgegrasp.plan(points, camera="kinect_v1", gripper="robotiq_2f85", full=True,
+                         extrinsics={"translation_m": t[:3, 3],  # numpy values
+                                     "rotation_xyzw": np.array([0.0, 0.0, 0.0, 1.0])})
+    cam = {k: doc["camera"][k] for k in ("width", "height", "fx", "fy", "cx", "cy")}
+    again = edgegrasp.plan(points, camera=cam, gripper=doc["gripper"],
+                           extrinsics=doc["extrinsics"], full=True)
+    for k, v in doc["gripper"].items():
+        np.testing.assert_array_equal(again["gripper"][k], v)
+    assert len(again["grasps"]) == len(doc["grasps"]) > 0
+    np.testing.assert_array_equal(again["grasps"][0]["robot"]["base"]["grasp"]["position"],
+                                  doc["grasps"][0]["robot"]["base"]["grasp"]["position"])
+
+
+def test_sensor_rules_are_the_programs(frame, tmp_path):
+    pcd, _ = frame
+    points = edgegrasp.load_pcd(pcd)
+    with pytest.raises(ValueError, match="conflicts with the camera profile"):
+        edgegrasp.plan(points, camera="realsense_d435_640x480", sensor="kinect_v1")
+    with pytest.raises(ValueError, match="preset name"):
+        edgegrasp.plan(points, sensor=5)
+    # With a camera, as edgegrasp_edges --camera: its sensor block and its focal length.
+    a = edgegrasp.label_edges(points, camera="kinect_v1")
+    run = subprocess.run([os.path.join(BIN, "edgegrasp_edges"), pcd, "-o",
+                          str(tmp_path / "e.pcd"), "--camera",
+                          os.path.join(SRC, "samples/cameras/kinect_v1.yaml")],
+                         check=True, capture_output=True, text=True)
+    concave = int(np.count_nonzero(a & edgegrasp.EDGE_CD_CONCAVE))
+    assert f", CD concave {concave}, " in run.stdout, run.stdout
+    with pytest.raises(ValueError, match="no such file"):
+        edgegrasp.plan(points, gripper="grippers/missing.yaml")
+
+
 def test_the_gil_is_released_while_planning(frame):
-    """With a switch interval far longer than the three calls take, a spinning Python
-    thread gets the GIL from the main thread only while plan() has released it."""
+    """With a switch interval far longer than the calls take, a spinning Python thread
+    gets the GIL from the main thread only when the main thread releases it: during
+    plan() it counts; during a C call that keeps the GIL (sum over a range) it does not."""
     pcd, _ = frame
     points = edgegrasp.load_pcd(pcd)
     count = [0]
@@ -142,16 +182,20 @@ def test_the_gil_is_released_while_planning(frame):
             count[0] += 1
 
     old = sys.getswitchinterval()
+    sys.setswitchinterval(1.0)  # before the thread starts: its waits use it too
     t = threading.Thread(target=spin)
     t.start()
     try:
-        sys.setswitchinterval(0.5)
+        time.sleep(0.01)  # the spinner runs, then hands the GIL back on our request (<= 1 s)
         before = count[0]
-        for _ in range(3):
-            edgegrasp.plan(points, camera="kinect_v1")
-        during = count[0] - before
+        sum(range(3_000_000))  # ~30 ms in C with the GIL held
+        held = count[0] - before
+        before = count[0]
+        edgegrasp.plan(points, camera="kinect_v1")
+        released = count[0] - before
     finally:
         sys.setswitchinterval(old)
         stop.set()
         t.join()
-    assert during > 0
+    assert held == 0
+    assert released > 0

@@ -28,6 +28,10 @@ public:
 
   bool
   has(const std::string& key) const;
+  /** True when `key` is present and null (`key: null` or `key:`); the key counts as
+   * read. */
+  bool
+  isNull(const std::string& key);
 
   /** Reads a number in [lo, hi]; `fallback` is kept when the key is absent and
    * optional. */
