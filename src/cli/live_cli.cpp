@@ -335,8 +335,7 @@ runLive(int argc, char** argv)
   CLI::App app{
       "Plan grasps on a live camera (OpenNI2: Kinect v1, Xtion, ...; a Kinect One on "
       "libfreenect2 with --kinect2) or on replayed PCD frames; pick one and write it "
-      "as "
-      "JSON. --record keeps what the camera saw as a replayable set."};
+      "as JSON. --record keeps what the camera saw as a replayable set."};
   std::string device, gripper_path, camera_path, output, lines_path;
   std::vector<std::string> replay;
   float fps = 30.0f;
