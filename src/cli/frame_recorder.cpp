@@ -45,15 +45,22 @@ FrameRecorder::FrameRecorder(const Options& options) : options_(options)
   }
   for (const auto& e : fs::directory_iterator(d, ec)) {
     const std::string n = e.path().filename().string();
-    if (n == "camera.yaml" ||
-        ((n.rfind("frame_", 0) == 0 || n.rfind(".frame_", 0) == 0) &&
-         e.path().extension() == ".pcd"))
+    if (isRecordingFile(n, true))
       throw io::InputError(d + ": already holds a recording (" + n +
                            "); give an empty or new --record folder");
   }
   if (ec)
     throw io::InputError(d + ": cannot read the --record folder: " + ec.message());
   thread_ = std::thread([this] { run(); });
+}
+
+bool
+FrameRecorder::isRecordingFile(const std::string& n, bool temps)
+{
+  if (n == "camera.yaml")
+    return true;
+  const bool pcd = fs::path(n).extension() == ".pcd";
+  return pcd && (n.rfind("frame_", 0) == 0 || (temps && n.rfind(".frame_", 0) == 0));
 }
 
 FrameRecorder::~FrameRecorder()

@@ -31,6 +31,11 @@ public:
    * holds frame_*.pcd or camera.yaml is refused, so sessions never mix. A folder
    * created here is removed again by the destructor when no frame was written. */
   explicit FrameRecorder(const Options& options);
+
+  /** A file name of a recording: camera.yaml or frame_*.pcd (with `temps`, also the
+   * temp of an interrupted frame write, .frame_*.pcd). */
+  static bool
+  isRecordingFile(const std::string& filename, bool temps);
   ~FrameRecorder();
 
   /** From the grabber's thread: keeps the frame when the rate allows and the count is

@@ -242,7 +242,7 @@ isRecording(const std::string& dir)
     return false;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string n = e.path().filename().string();
-    if (n.rfind("frame_", 0) == 0 && e.path().extension() == ".pcd")
+    if (n != "camera.yaml" && FrameRecorder::isRecordingFile(n, false))
       return true;
   }
   return false;

@@ -59,9 +59,10 @@ toXyz(const py::handle& points)
 }
 
 // A dict as the JSON text of a profile (JSON is YAML): the strict readers then check
-// every key and value as they do for files.
+// every key and value as they do for files. `named`: the profile format has a `name`
+// key, filled with `what` when the dict has none.
 std::string
-dictText(const py::dict& d, const std::string& what)
+dictText(const py::dict& d, const std::string& what, bool named = true)
 {
   py::dict copy;
   for (const auto& kv : d) {
@@ -70,7 +71,7 @@ dictText(const py::dict& d, const std::string& what)
                             std::string(py::str(kv.first)));
     copy[kv.first] = kv.second;
   }
-  if (!copy.contains("name"))
+  if (named && !copy.contains("name"))
     copy["name"] = what;
   try {
     // numpy arrays and scalars (a document's own blocks, T[:3, 3]) as plain lists and
@@ -173,15 +174,8 @@ extrinsicsFrom(const py::handle& x)
   if (x.is_none())
     return nullptr;
   if (py::isinstance<py::dict>(x)) {
-    py::dict d = x.cast<py::dict>();
-    std::string text = dictText(d, "extrinsics");
-    // The extrinsics reader has no `name` key: drop the one dictText adds.
-    if (!d.contains("name")) {
-      py::dict t = py::module_::import("json").attr("loads")(text);
-      t.attr("pop")("name");
-      text = py::module_::import("json").attr("dumps")(t).cast<std::string>();
-    }
-    return std::make_unique<Extrinsics>(io::parseExtrinsics("extrinsics dict", text));
+    return std::make_unique<Extrinsics>(io::parseExtrinsics(
+        "extrinsics dict", dictText(x.cast<py::dict>(), "extrinsics", false)));
   }
   std::string path;
   if (pathText(x, path))
