@@ -61,6 +61,14 @@ edgegrasp_add_test(test_pcd_reader SOURCES test_pcd_reader.cpp LIBS edgegrasp_io
 edgegrasp_add_test(test_hostile_io SOURCES test_hostile_io.cpp LIBS edgegrasp_io)
 add_dependencies(test_hostile_io edgegrasp_synth edgegrasp_edges edgegrasp_pcd edgegrasp_eval)
 
+# The ROS 1 node: its message conversions, then the node itself against a master of the
+# test's own (tests/ros_harness.h).
+if(TARGET edgegrasp_ros)
+  edgegrasp_add_test(test_ros_messages SOURCES test_ros_messages.cpp LIBS edgegrasp_ros_node)
+  edgegrasp_add_test(test_ros_node SOURCES test_ros_node.cpp LIBS edgegrasp_ros_node)
+  add_dependencies(test_ros_node edgegrasp_ros edgegrasp_synth edgegrasp_pcd)
+endif()
+
 # The Python module: pytest with Debian's interpreter, against the programs of this build.
 if(TARGET edgegrasp_python AND EDGEGRASP_BUILD_APPS)
   add_test(NAME Python.Module

@@ -1,7 +1,5 @@
 // The Python module `edgegrasp`: numpy frames in, the JSON document's grasps out, the
 // same core as the programs (no planning logic here).
-#include "embedded_profiles.h"
-
 #include <edgegrasp/filters/edge_label.h>
 #include <edgegrasp/filters/edge_params.h>
 #include <edgegrasp/grasp_planner.h>
@@ -9,6 +7,7 @@
 #include <edgegrasp/io/config_error.h>
 #include <edgegrasp/io/grasp_json.h>
 #include <edgegrasp/io/profiles.h>
+#include <edgegrasp/io/shipped_profiles.h>
 #include <edgegrasp/sensor.h>
 
 #include <pybind11/numpy.h>
@@ -105,28 +104,6 @@ pathText(const py::handle& o, std::string& out)
   return false;
 }
 
-// A shipped profile's name, else a file; a string that names neither is a KeyError
-// when it could be a name, a ValueError when it is clearly a path.
-template <typename T, typename Parse, typename Load>
-T
-profileFrom(const std::string& s, const std::map<std::string, std::string>& shipped,
-            const char* what, Parse parse, Load load)
-{
-  const auto it = shipped.find(s);
-  if (it != shipped.end())
-    return parse(s, it->second);
-  std::error_code ec;
-  if (std::filesystem::exists(s, ec))
-    return load(s);
-  std::string list;
-  for (const auto& kv : shipped)
-    list += (list.empty() ? "" : ", ") + kv.first;
-  if (s.find('/') != std::string::npos || s.find('.') != std::string::npos)
-    throw py::value_error(std::string(what) + " " + s + ": no such file");
-  throw py::key_error(std::string(what) + " '" + s + "' is not a shipped profile (" +
-                      list + ") nor a file");
-}
-
 GripperProfile
 gripperFrom(const py::handle& g)
 {
@@ -139,12 +116,7 @@ gripperFrom(const py::handle& g)
   if (!pathText(g, s))
     throw py::value_error(
         "gripper: expected None, a profile name, a YAML path or a dict");
-  return profileFrom<GripperProfile>(
-      s, python::embeddedGrippers(), "gripper",
-      [](const std::string& n, const std::string& t) {
-        return io::parseGripperProfile(n, t);
-      },
-      [](const std::string& f) { return io::loadGripperProfile(f); });
+  return io::gripperByNameOrPath(s);
 }
 
 // None → intrinsics recovered from the frame.
@@ -160,12 +132,7 @@ cameraFrom(const py::handle& c)
   if (!pathText(c, s))
     throw py::value_error(
         "camera: expected None, a profile name, a YAML path or a dict");
-  return std::make_unique<CameraIntrinsics>(profileFrom<CameraIntrinsics>(
-      s, python::embeddedCameras(), "camera",
-      [](const std::string& n, const std::string& t) {
-        return io::parseCameraProfile(n, t);
-      },
-      [](const std::string& f) { return io::loadCameraProfile(f); }));
+  return std::make_unique<CameraIntrinsics>(io::cameraByNameOrPath(s));
 }
 
 std::unique_ptr<Extrinsics>
@@ -327,6 +294,8 @@ PYBIND11_MODULE(edgegrasp, m)
     try {
       if (p)
         std::rethrow_exception(p);
+    } catch (const io::UnknownProfileError& e) {
+      PyErr_SetString(PyExc_KeyError, e.what());
     } catch (const io::InputError& e) {
       PyErr_SetString(PyExc_ValueError, e.what());
     } catch (const std::invalid_argument& e) {
@@ -370,9 +339,9 @@ EDGE_CD_CONCAVE, EDGE_NAN_BOUNDARY; EDGE_SIDE_VALID marks a measured object side
       [] {
         py::dict d;
         py::list g, c;
-        for (const auto& kv : python::embeddedGrippers())
+        for (const auto& kv : io::shippedGrippers())
           g.append(kv.first);
-        for (const auto& kv : python::embeddedCameras())
+        for (const auto& kv : io::shippedCameras())
           c.append(kv.first);
         d["grippers"] = g;
         d["cameras"] = c;
