@@ -14,6 +14,8 @@
 #include <pybind11/pybind11.h>
 
 #include <filesystem>
+#include <iterator>
+#include <map>
 #include <stdexcept>
 #include <string>
 
@@ -23,6 +25,58 @@ using namespace edgegrasp;
 namespace {
 
 using FloatArray = py::array_t<float, py::array::c_style | py::array::forcecast>;
+
+// Every third float of an interleaved x, y, z array, as a random-access iterator.
+class Strided {
+public:
+  using iterator_category = std::random_access_iterator_tag;
+  using value_type = float;
+  using difference_type = std::ptrdiff_t;
+  using pointer = const float*;
+  using reference = const float&;
+  explicit Strided(const float* p) : p_(p) {}
+  reference
+  operator*() const
+  {
+    return *p_;
+  }
+  Strided&
+  operator++()
+  {
+    p_ += 3;
+    return *this;
+  }
+  Strided&
+  operator--()
+  {
+    p_ -= 3;
+    return *this;
+  }
+  Strided&
+  operator+=(difference_type k)
+  {
+    p_ += 3 * k;
+    return *this;
+  }
+  difference_type
+  operator-(const Strided& o) const
+  {
+    return (p_ - o.p_) / 3;
+  }
+  bool
+  operator==(const Strided& o) const
+  {
+    return p_ == o.p_;
+  }
+  bool
+  operator!=(const Strided& o) const
+  {
+    return p_ != o.p_;
+  }
+
+private:
+  const float* p_;
+};
 
 // An HxWx3 array as the planner's structure of arrays. A C-contiguous float32 array is
 // read in place (ensure() returns it as it is); anything else is converted once.
@@ -44,16 +98,12 @@ toXyz(const py::handle& points)
   filters::OrganizedXYZ xyz;
   xyz.width = static_cast<int>(a.shape(1));
   xyz.height = static_cast<int>(a.shape(0));
-  const std::size_t n = xyz.size();
-  xyz.x.resize(n);
-  xyz.y.resize(n);
-  xyz.z.resize(n);
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(xyz.size());
+  // Each channel constructed straight from the interleaved data: no zero fill first.
   const float* p = a.data();
-  for (std::size_t i = 0; i < n; ++i) {
-    xyz.x[i] = p[3 * i];
-    xyz.y[i] = p[3 * i + 1];
-    xyz.z[i] = p[3 * i + 2];
-  }
+  xyz.x.assign(Strided(p), Strided(p + 3 * n));
+  xyz.y.assign(Strided(p + 1), Strided(p + 1 + 3 * n));
+  xyz.z.assign(Strided(p + 2), Strided(p + 2 + 3 * n));
   return xyz;
 }
 
@@ -104,6 +154,22 @@ pathText(const py::handle& o, std::string& out)
   return false;
 }
 
+// A shipped profile parsed once per process (the GIL serializes the cache); files are
+// read each call, as they may change.
+template <typename T>
+T
+shipped(const std::string& s, const std::map<std::string, std::string>& names,
+        T (*load)(const std::string&))
+{
+  if (!names.count(s))
+    return load(s);
+  static std::map<std::string, T> cache;
+  auto it = cache.find(s);
+  if (it == cache.end())
+    it = cache.emplace(s, load(s)).first;
+  return it->second;
+}
+
 GripperProfile
 gripperFrom(const py::handle& g)
 {
@@ -116,7 +182,7 @@ gripperFrom(const py::handle& g)
   if (!pathText(g, s))
     throw py::value_error(
         "gripper: expected None, a profile name, a YAML path or a dict");
-  return io::gripperByNameOrPath(s);
+  return shipped(s, io::shippedGrippers(), io::gripperByNameOrPath);
 }
 
 // None → intrinsics recovered from the frame.
@@ -132,7 +198,8 @@ cameraFrom(const py::handle& c)
   if (!pathText(c, s))
     throw py::value_error(
         "camera: expected None, a profile name, a YAML path or a dict");
-  return std::make_unique<CameraIntrinsics>(io::cameraByNameOrPath(s));
+  return std::make_unique<CameraIntrinsics>(
+      shipped(s, io::shippedCameras(), io::cameraByNameOrPath));
 }
 
 std::unique_ptr<Extrinsics>
