@@ -1,6 +1,6 @@
 # The PCL extension module: organized-cloud edge filters, templated on the point type and
 # explicitly instantiated for the common XYZ types (EDGEGRASP_NO_PRECOMPILE for others).
-add_library(edgegrasp_filters
+add_library(edgegrasp_filters STATIC
   src/edge_params.cpp
   src/label_edges.cpp
   src/depth_discontinuity.cpp

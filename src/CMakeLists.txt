@@ -1,5 +1,5 @@
 # Core library: camera model, synthetic scenes, grasp planner. No IO/visualization headers.
-add_library(edgegrasp_core
+add_library(edgegrasp_core STATIC
   core/camera.cpp
   core/sensor.cpp
   core/gripper.cpp
@@ -61,7 +61,7 @@ configure_file(${CMAKE_CURRENT_BINARY_DIR}/io/shipped_profiles_text.cpp.new
                ${CMAKE_CURRENT_BINARY_DIR}/io/shipped_profiles_text.cpp COPYONLY)
 
 # IO library: PCD frames, strict YAML profiles and scenes, JSON, pictures. Depends on core.
-add_library(edgegrasp_io
+add_library(edgegrasp_io STATIC
   io/strict_yaml.cpp
   io/scene_yaml.cpp
   io/cloud_io.cpp

@@ -15,6 +15,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -75,6 +76,8 @@ public:
         ::dup2(fd, 1);
         ::dup2(fd, 2);
       }
+      // Gone with the test process, even when it crashes.
+      ::prctl(PR_SET_PDEATHSIG, SIGTERM);
       // A parent started in the background may ignore SIGINT; the child must not.
       ::signal(SIGINT, SIG_DFL);
       ::signal(SIGTERM, SIG_DFL);
@@ -192,6 +195,8 @@ public:
     spinner_->stop();
     ros::shutdown();
     master_->stop(SIGTERM);
+    std::error_code ec;
+    std::filesystem::remove_all(dir_, ec); // the logs were shown with any failure
   }
 
   const std::string&
@@ -270,12 +275,27 @@ public:
     return arrived_;
   }
 
+  /** Waits until a publisher is connected (false after `timeout_s`). */
+  bool
+  connected(double timeout_s) const
+  {
+    const auto end = std::chrono::steady_clock::now() +
+                     std::chrono::milliseconds(static_cast<int>(timeout_s * 1000));
+    while (sub_.getNumPublishers() == 0) {
+      if (std::chrono::steady_clock::now() > end)
+        return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return true;
+  }
+
 private:
-  ros::Subscriber sub_;
   std::mutex mutex_;
   std::condition_variable cv_;
   std::optional<M> msg_;
   std::chrono::steady_clock::time_point arrived_;
+  // Last: unsubscribed first, before the state its callback uses is gone.
+  ros::Subscriber sub_;
 };
 
 } // namespace test

@@ -135,7 +135,7 @@ TEST_F(RosNode, PosesCarryTheCloudsFrameAndStampAndEqualThePcdPrograms)
   test::Latest<visualization_msgs::MarkerArray> markers(nh_, "/cam/grasp_markers");
   test::Latest<std_msgs::String> doc(nh_, "/cam/grasps_json");
   ASSERT_TRUE(connected(*node, pub)) << node->output();
-  std::this_thread::sleep_for(std::chrono::milliseconds(300)); // our subscriptions too
+  ASSERT_TRUE(poses.connected(30.0) && markers.connected(30.0) && doc.connected(30.0));
 
   const sensor_msgs::PointCloud2 cloud = sceneCloud();
   poses.clear();
@@ -202,7 +202,7 @@ TEST_F(RosNode, TargetFrameThroughTfEqualsThePcdProgramsExtrinsics)
   ros::Publisher pub = nh_.advertise<sensor_msgs::PointCloud2>("/base/points", 1);
   test::Latest<geometry_msgs::PoseArray> poses(nh_, "/base/grasps");
   ASSERT_TRUE(connected(*node, pub)) << node->output();
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_TRUE(poses.connected(30.0)) << node->output();
   pub.publish(sceneCloud());
   const auto p = poses.take(60.0);
   ASSERT_TRUE(p) << node->output();
@@ -220,7 +220,7 @@ TEST_F(RosNode, UnorganizedCloudIsALoggedErrorAndTheNodeGoesOn)
   ros::Publisher pub = nh_.advertise<sensor_msgs::PointCloud2>("/flat/points", 1);
   test::Latest<geometry_msgs::PoseArray> poses(nh_, "/flat/grasps");
   ASSERT_TRUE(connected(*node, pub)) << node->output();
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_TRUE(poses.connected(30.0)) << node->output();
   sensor_msgs::PointCloud2 flat = sceneCloud();
   flat.width *= flat.height;
   flat.height = 1;
@@ -232,6 +232,14 @@ TEST_F(RosNode, UnorganizedCloudIsALoggedErrorAndTheNodeGoesOn)
       << node->output();
   pub.publish(sceneCloud());
   EXPECT_TRUE(poses.next(60.0)) << node->output();
+  // A frame name that is not UTF-8 reaches the JSON document too.
+  sensor_msgs::PointCloud2 odd = sceneCloud();
+  odd.header.frame_id = "cam\xff\xfe";
+  pub.publish(odd);
+  EXPECT_TRUE(poses.next(60.0)) << node->output();
+  std::this_thread::sleep_for(
+      std::chrono::milliseconds(500)); // the JSON after the poses
+  EXPECT_TRUE(node->running()) << node->output();
 }
 
 TEST_F(RosNode, TriggerPlansOnlyTheNextFrame)
@@ -240,7 +248,7 @@ TEST_F(RosNode, TriggerPlansOnlyTheNextFrame)
   ros::Publisher pub = nh_.advertise<sensor_msgs::PointCloud2>("/trig/points", 1);
   test::Latest<geometry_msgs::PoseArray> poses(nh_, "/trig/grasps");
   ASSERT_TRUE(connected(*node, pub)) << node->output();
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_TRUE(poses.connected(30.0)) << node->output();
   const sensor_msgs::PointCloud2 cloud = sceneCloud();
   pub.publish(cloud);
   EXPECT_FALSE(poses.next(2.0)) << "planned without a trigger";

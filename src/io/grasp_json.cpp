@@ -213,7 +213,9 @@ planToJson(const PlanResult& r, const GripperProfile& gripper, const std::string
 std::string
 dumpJson(const nlohmann::json& j)
 {
-  return j.dump(2) + "\n";
+  // Names from outside (file paths, a ROS frame_id) may not be UTF-8: invalid bytes
+  // become U+FFFD instead of an exception.
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 } // namespace io

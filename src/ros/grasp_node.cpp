@@ -171,12 +171,20 @@ readConfig(const ros::NodeHandle& pnh)
   const Params in(pnh);
   NodeConfig c;
   std::string gripper, camera, sensor;
-  in.text("gripper", gripper);
-  if (!gripper.empty())
-    c.gripper = io::gripperByNameOrPath(gripper);
-  in.text("camera", camera);
-  if (!camera.empty())
-    c.camera = io::cameraByNameOrPath(camera);
+  try {
+    in.text("gripper", gripper);
+    if (!gripper.empty())
+      c.gripper = io::gripperByNameOrPath(gripper);
+  } catch (const io::UnknownProfileError& e) {
+    throw InputError("parameter " + in.name("gripper") + ": " + e.what());
+  }
+  try {
+    in.text("camera", camera);
+    if (!camera.empty())
+      c.camera = io::cameraByNameOrPath(camera);
+  } catch (const io::UnknownProfileError& e) {
+    throw InputError("parameter " + in.name("camera") + ": " + e.what());
+  }
   in.flag("use_camera_info", c.use_camera_info);
   in.text("sensor", sensor);
   if (!sensor.empty()) {
@@ -258,8 +266,12 @@ GraspNode::GraspNode(ros::NodeHandle nh, ros::NodeHandle pnh, NodeConfig config)
 
 GraspNode::~GraspNode()
 {
+  // Nothing may call back into a half-destroyed node.
   cloud_spinner_->stop();
   cloud_sub_.shutdown();
+  info_sub_.shutdown();
+  trigger_sub_.shutdown();
+  plan_next_srv_.shutdown();
 }
 
 void
@@ -319,9 +331,13 @@ GraspNode::extrinsicsFor(const std_msgs::Header& header, Extrinsics& out)
                                        << "stamp: " << e.what() << "; frame skipped");
     return false;
   }
-  const std::string e = out.validate();
-  if (!e.empty()) {
-    ROS_ERROR_STREAM_THROTTLE(5.0, "edgegrasp_ros: " << e << "; frame skipped");
+  // Not Extrinsics::validate(): its 100 m bound is for a hand-eye calibration, while a
+  // tf target frame may be a map far from the camera.
+  if (!out.translation.allFinite() || !out.rotation.coeffs().allFinite()) {
+    ROS_ERROR_STREAM_THROTTLE(5.0, "edgegrasp_ros: the transform "
+                                       << config_.target_frame << " <- '"
+                                       << header.frame_id
+                                       << "' is not finite; frame skipped");
     return false;
   }
   return true;
@@ -330,17 +346,34 @@ GraspNode::extrinsicsFor(const std_msgs::Header& header, Extrinsics& out)
 void
 GraspNode::onCloud(const sensor_msgs::PointCloud2ConstPtr& cloud)
 {
-  const Clock::time_point t0 = Clock::now();
-  if (!config_.continuous && !armed_)
+  // A trigger that arrives while this frame is planned arms the next one; a frame that
+  // gives no result keeps the trigger.
+  if (!config_.continuous && !armed_.exchange(false))
     return;
+  bool done = false;
+  try {
+    done = planCloud(*cloud);
+  } catch (const std::exception& e) {
+    ROS_ERROR_STREAM_THROTTLE(5.0,
+                              "edgegrasp_ros: " << cloud_sub_.getTopic()
+                                                << ": frame skipped: " << e.what());
+  }
+  if (!done && !config_.continuous)
+    armed_ = true;
+}
+
+bool
+GraspNode::planCloud(const sensor_msgs::PointCloud2& cloud)
+{
+  const Clock::time_point t0 = Clock::now();
   filters::OrganizedXYZ xyz;
   std::string error;
-  if (!ros_io::cloudToXYZ(*cloud, xyz, error)) {
+  if (!ros_io::cloudToXYZ(cloud, xyz, error)) {
     ++rejected_;
     ROS_ERROR_STREAM_THROTTLE(5.0, "edgegrasp_ros: " << cloud_sub_.getTopic() << ": "
                                                      << error << " (" << rejected_
                                                      << " clouds rejected)");
-    return;
+    return false;
   }
   const double convert_ms = msSince(t0);
 
@@ -362,8 +395,8 @@ GraspNode::onCloud(const sensor_msgs::PointCloud2ConstPtr& cloud)
   }
 
   Extrinsics extrinsics;
-  if (!extrinsicsFor(cloud->header, extrinsics))
-    return;
+  if (!extrinsicsFor(cloud.header, extrinsics))
+    return false;
   extrinsics.has_workspace = config_.has_workspace;
   extrinsics.workspace_min = config_.workspace_min;
   extrinsics.workspace_max = config_.workspace_max;
@@ -371,12 +404,10 @@ GraspNode::onCloud(const sensor_msgs::PointCloud2ConstPtr& cloud)
   params.scene.robot = extrinsics;
   const GraspPlanner planner(params, config_.gripper);
   PlanResult r;
-  const bool planned = planner.plan(xyz, camera ? &*camera : nullptr, r, error);
-  armed_ = false;
-  if (!planned) {
+  if (!planner.plan(xyz, camera ? &*camera : nullptr, r, error)) {
     ROS_ERROR_STREAM_THROTTLE(5.0, "edgegrasp_ros: " << cloud_sub_.getTopic() << ": "
                                                      << error);
-    return;
+    return false;
   }
   ++frames_;
 
@@ -390,19 +421,18 @@ GraspNode::onCloud(const sensor_msgs::PointCloud2ConstPtr& cloud)
     all = r.grasps;
     r.grasps.resize(config_.max_grasps);
   }
-  poses_pub_.publish(ros_io::graspPoseArray(r, config_.gripper, base, cloud->header));
+  poses_pub_.publish(ros_io::graspPoseArray(r, config_.gripper, base, cloud.header));
   const double poses_ms = msSince(t0);
-  markers_pub_.publish(ros_io::graspMarkers(r, config_.gripper, base, cloud->header));
+  markers_pub_.publish(ros_io::graspMarkers(r, config_.gripper, base, cloud.header));
   if (!all.empty())
     r.grasps.swap(all);
   nlohmann::json doc = io::planToJson(
       r, config_.gripper, "ros:" + cloud_sub_.getTopic(), config_.max_grasps, base);
   doc["ros"] = {
-      {"frame_id", cloud->header.frame_id},
-      {"stamp",
-       {{"secs", cloud->header.stamp.sec}, {"nsecs", cloud->header.stamp.nsec}}},
-      {"seq", cloud->header.seq},
-      {"poses_frame_id", base ? base->parent_frame : cloud->header.frame_id},
+      {"frame_id", cloud.header.frame_id},
+      {"stamp", {{"secs", cloud.header.stamp.sec}, {"nsecs", cloud.header.stamp.nsec}}},
+      {"seq", cloud.header.seq},
+      {"poses_frame_id", base ? base->parent_frame : cloud.header.frame_id},
       {"convert_ms", convert_ms},
       {"callback_to_poses_ms", poses_ms},
       {"frames_planned", frames_},
@@ -413,6 +443,7 @@ GraspNode::onCloud(const sensor_msgs::PointCloud2ConstPtr& cloud)
   ROS_DEBUG_STREAM("edgegrasp_ros: " << r.grasps.size() << " grasps, planner "
                                      << r.timing.total_ms << " ms, node " << msSince(t0)
                                      << " ms");
+  return true;
 }
 
 } // namespace ros_node

@@ -65,6 +65,9 @@ public:
 private:
   void
   onCloud(const sensor_msgs::PointCloud2ConstPtr& cloud);
+  /** Plans one cloud and publishes; false (logged) when it gave no result. */
+  bool
+  planCloud(const sensor_msgs::PointCloud2& cloud);
   void
   onCameraInfo(const sensor_msgs::CameraInfoConstPtr& info);
   bool

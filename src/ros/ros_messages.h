@@ -57,8 +57,9 @@ graspPoseArray(const PlanResult& result, const GripperProfile& gripper,
 /**
  * RViz markers of each grasp at its grasp pose: a DELETEALL first, then per grasp (rank
  * k, best first) two finger boxes and the palm box at the pre-grasp opening, coloured
- * from red (score 0) to green (score 1), and the rank as text above the palm.
- * Namespaces "fingers", "palm", "rank"; ids are the rank. Frames as graspPoseArray().
+ * from red (score 0) to green (score 1), and the rank as text 2 cm behind the palm
+ * along the approach. Namespaces "fingers" (ids 2(k−1), 2(k−1)+1), "palm" and "rank"
+ * (id k). Frames as graspPoseArray().
  */
 visualization_msgs::MarkerArray
 graspMarkers(const PlanResult& result, const GripperProfile& gripper,

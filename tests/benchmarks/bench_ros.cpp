@@ -52,10 +52,13 @@ struct NodeUnderTest {
   std::unique_ptr<test::Latest<std_msgs::String>> json;
 };
 
+bool started = false;
+
 NodeUnderTest&
 nodeUnderTest()
 {
   static NodeUnderTest n = [] {
+    started = true;
     NodeUnderTest t;
     t.world = std::make_unique<test::RosWorld>(
         std::string(EDGEGRASP_BINARY_DIR) + "/ros_bench/" + std::to_string(::getpid()));
@@ -74,7 +77,8 @@ nodeUnderTest()
     while (t.pub.getNumSubscribers() == 0 && t.node->running() &&
            std::chrono::steady_clock::now() < end)
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    t.poses->connected(30.0);
+    t.json->connected(30.0);
     return t;
   }();
   return n;
@@ -150,7 +154,8 @@ main(int argc, char** argv)
 {
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
-  nodeUnderTest().node->stop(); // the master stops with the world, at exit
+  if (started)
+    nodeUnderTest().node->stop(); // the master stops with the world, at exit
   benchmark::Shutdown();
   return 0;
 }

@@ -34,7 +34,8 @@ nlohmann::json
 planToJson(const PlanResult& r, const GripperProfile& gripper, const std::string& input,
            int top, const Extrinsics* extrinsics = nullptr);
 
-/** Stable text form (2-space indent, keys in insertion order, trailing newline). */
+/** Stable text form (2-space indent, keys in insertion order, trailing newline); bytes
+ * that are not UTF-8 in a string become U+FFFD. */
 std::string
 dumpJson(const nlohmann::json& j);
 
