@@ -86,12 +86,15 @@ edgegrasp_target_defaults(edgegrasp_io)
 # Command-line front ends as functions, so tests can drive them in-process.
 find_package(CLI11 REQUIRED)
 add_library(edgegrasp_cli STATIC
+  cli/app_common.cpp
   cli/synth_cli.cpp
   cli/edges_cli.cpp
   cli/options.cpp
   cli/pcd_cli.cpp
   cli/eval_cli.cpp)
-target_link_libraries(edgegrasp_cli PUBLIC edgegrasp_io PRIVATE CLI11::CLI11 opencv_imgproc)
+target_link_libraries(edgegrasp_cli PUBLIC edgegrasp_io PRIVATE CLI11::CLI11 opencv_imgproc
+                                                                pcl_common)
+target_compile_definitions(edgegrasp_cli PRIVATE EDGEGRASP_VERSION="${PROJECT_VERSION}")
 edgegrasp_target_defaults(edgegrasp_cli)
 
 # Grasp simulator on MuJoCo 2.2 (optional): worlds from scenes, trials, experiments.

@@ -341,3 +341,66 @@ TEST_F(Cli, ReadmePicturesAreWhatSetupMakes)
     EXPECT_LE(changed, 0.01) << name << ": " << 100 * changed << " % of pixels differ";
   }
 }
+
+// The command-line conventions every program shares (README, "Exit codes"): usage
+// errors exit 2 in one line, --version, -o - for standard output, written and found
+// told apart, progress only on a terminal, -q.
+TEST_F(Cli, CommandLineConventions)
+{
+  for (const char* prog :
+       {"edgegrasp_synth", "edgegrasp_edges", "edgegrasp_pcd", "edgegrasp_eval"}) {
+    EXPECT_EQ(run(app(prog) + " --no-such-option"), 2) << prog;
+    EXPECT_NE(err_.find(std::string(prog) + ": "), std::string::npos) << err_;
+    EXPECT_NE(err_.find("--help"), std::string::npos) << err_;
+    EXPECT_EQ(std::count(err_.begin(), err_.end(), '\n'), 1) << err_;
+    EXPECT_EQ(run(app(prog) + " --version"), 0) << prog;
+    EXPECT_EQ(out_, "0.1.0\n") << prog;
+    EXPECT_EQ(run(app(prog) + " --help"), 0) << prog;
+  }
+  const std::string pcd = sample("table_mixed");
+  EXPECT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o x.json --top -1"), 2);
+  EXPECT_NE(err_.find("--top: expected a whole number >= 0, got '-1'"),
+            std::string::npos)
+      << err_;
+  EXPECT_LT(err_.size(), 200u) << err_;
+
+  // -o - : the document on stdout, byte for byte the file's; the summary on stderr.
+  ASSERT_EQ(
+      run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("f.json") + " --top 1"), 0)
+      << err_;
+  const nlohmann::json file = nlohmann::json::parse(slurp(path("f.json")));
+  const std::size_t found = file.at("stats").at("grasps").get<std::size_t>();
+  ASSERT_GE(found, 2u) << "the sample should give more grasps than --top keeps";
+  EXPECT_NE(out_.find("(1 of " + std::to_string(found) + " grasps found)"),
+            std::string::npos)
+      << out_;
+  ASSERT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o - --top 1"), 0) << err_;
+  nlohmann::json streamed = nlohmann::json::parse(out_), written = file;
+  streamed.erase("timing_ms");
+  written.erase("timing_ms");
+  EXPECT_EQ(streamed, written); // the same document, its timings aside
+  EXPECT_NE(err_.find("wrote standard output"), std::string::npos) << err_;
+  EXPECT_FALSE(fs::exists("-"));
+  EXPECT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o - -q"), 0);
+  EXPECT_EQ(err_, "");
+  EXPECT_EQ(nlohmann::json::parse(out_).at("schema"), "edgegrasp.grasps/1");
+
+  // A folder run with stderr in a file: no progress bar (no carriage return), and -q
+  // leaves stdout empty.
+  fs::create_directories(path("in"));
+  fs::copy_file(pcd, path("in/a.pcd"));
+  ASSERT_EQ(run(app("edgegrasp_pcd") + " " + path("in") + " -o " + path("out")), 0);
+  EXPECT_EQ(err_.find('\r'), std::string::npos) << err_;
+  EXPECT_NE(out_.find("processed 1/1 files"), std::string::npos) << out_;
+  ASSERT_EQ(run(app("edgegrasp_pcd") + " " + path("in") + " -o " + path("out") + " -q"),
+            0);
+  EXPECT_EQ(out_, "");
+  EXPECT_EQ(run(app("edgegrasp_pcd") + " " + path("in") + " -o -"), 1);
+  EXPECT_NE(err_.find("is a folder"), std::string::npos) << err_;
+
+  // PCL's own console lines stay out of our one-line errors.
+  EXPECT_EQ(run(app("edgegrasp_synth") + " " + std::string(EDGEGRASP_SOURCE_DIR) +
+                "/samples/scenes/table_mixed.yaml -o /nonexistent-dir/x.pcd"),
+            1);
+  EXPECT_EQ(std::count(err_.begin(), err_.end(), '\n'), 1) << err_;
+}

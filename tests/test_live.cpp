@@ -213,7 +213,7 @@ TEST_F(Live, StalledSourceIsReportedAndEndsCleanlyWhenAsked)
       run(app("edgegrasp_live") + " --replay " + seq +
           " --loop --fps 0.1 --stall-timeout 1 --exit-on-stall --headless --lines " +
           path("l.jsonl")),
-      3);
+      4);
   EXPECT_NE(err_.find("the source stalled, exiting"), std::string::npos) << err_;
   EXPECT_TRUE(lines(path("l.jsonl")).back().contains("summary"));
 }
@@ -224,7 +224,7 @@ TEST_F(Live, InterruptStopsCleanlyWithACompleteOutputFile)
   EXPECT_EQ(run("timeout --preserve-status -s INT 3 " + app("edgegrasp_live") +
                 " --replay " + seq + " --loop --fps 10 --headless --lines " +
                 path("l.jsonl") + " -o " + path("chosen.json")),
-            0)
+            130)
       << err_;
   const json summary = lines(path("l.jsonl")).back().at("summary");
   EXPECT_TRUE(summary.at("interrupted").get<bool>());
@@ -240,9 +240,9 @@ TEST_F(Live, WithoutACameraTheLiveModeSaysNoDevice)
         << "an OpenNI2 device is connected; the no-device path cannot be tested";
   } catch (const std::exception&) {
   }
-  EXPECT_EQ(run(app("edgegrasp_live") + " --live --headless"), 2);
+  EXPECT_EQ(run(app("edgegrasp_live") + " --live --headless"), 3);
   EXPECT_NE(err_.find("no device"), std::string::npos) << err_;
-  EXPECT_EQ(run(app("edgegrasp_live") + " --device '#2' --headless"), 2);
+  EXPECT_EQ(run(app("edgegrasp_live") + " --device '#2' --headless"), 3);
   EXPECT_NE(err_.find("no device '#2'"), std::string::npos) << err_;
 }
 
@@ -424,14 +424,16 @@ TEST_F(Live, Kinect2RefusesAnotherCameraProfile)
                 std::string(EDGEGRASP_SOURCE_DIR) + "/samples/cameras/kinect_one.yaml"),
             1);
   expectOneLineError("--kinect2");
-  EXPECT_EQ(run(app("edgegrasp_live") + " --kinect2 --live --headless"), 108);
+  // Options that exclude each other are usage errors: exit 2, one line.
+  EXPECT_EQ(run(app("edgegrasp_live") + " --kinect2 --live --headless"), 2);
+  expectOneLineError("excludes");
   EXPECT_EQ(
       run(app("edgegrasp_live") + " --mirrored --replay " + path("x") + " --headless"),
-      108);
+      2);
 }
 
 // --kinect2 without a device: our one line ends stderr (libfreenect2 may log its own
-// errors before it), nothing on stdout (its log goes to stderr), exit 2; in a build
+// errors before it), nothing on stdout (its log goes to stderr), exit 3; in a build
 // without libfreenect2, one line saying so.
 TEST_F(Live, Kinect2WithoutADeviceSaysSoInOneLine)
 {
@@ -454,13 +456,13 @@ TEST_F(Live, Kinect2WithoutADeviceSaysSoInOneLine)
     const std::size_t nl = e.rfind('\n');
     return nl == std::string::npos ? e : e.substr(nl + 1);
   };
-  EXPECT_EQ(run("timeout 60 " + app("edgegrasp_live") + " --kinect2 --headless"), 2);
+  EXPECT_EQ(run("timeout 60 " + app("edgegrasp_live") + " --kinect2 --headless"), 3);
   EXPECT_NE(lastLine().find("edgegrasp_live: no Kinect One found"), std::string::npos)
       << err_;
   EXPECT_TRUE(out_.empty()) << out_;
   EXPECT_EQ(run("timeout 60 " + app("edgegrasp_live") +
                 " --kinect2 0123456789 --headless --record " + path("rec")),
-            2);
+            3);
   EXPECT_NE(lastLine().find("edgegrasp_live: no Kinect One found"), std::string::npos)
       << err_;
   EXPECT_FALSE(fs::exists(path("rec"))); // nothing recorded, no folder left

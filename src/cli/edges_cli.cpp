@@ -1,3 +1,5 @@
+#include "app_common.h"
+
 #include <edgegrasp/cli/cli.h>
 #include <edgegrasp/cli/options.h>
 #include <edgegrasp/filters/edge_label.h>
@@ -19,6 +21,8 @@ int
 runEdges(int argc, char** argv)
 {
   CLI::App app{"Label depth- and curvature-discontinuity edges of an organized PCD."};
+  CommonFlags common;
+  addCommonFlags(app, common);
   std::string in_path, out_path, png_path;
   bool ticks = false;
   filters::EdgeParams p;
@@ -44,11 +48,8 @@ runEdges(int argc, char** argv)
       ->capture_default_str();
   app.add_option("--crease-angle-deg", p.crease_angle_deg, "CD seed bend angle (deg)")
       ->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  if (const int rc = parseCommandLine(app, argc, argv, common); rc >= 0)
+    return rc;
   io::installTempCleanup();
   try {
     io::checkOutputFile(out_path, "-o");
@@ -84,10 +85,11 @@ runEdges(int argc, char** argv)
             filters::EDGE_CD_CONCAVE, filters::EDGE_NAN_BOUNDARY})
         if (l & t)
           ++count[filters::edgeTypeIndex(t)];
-    std::cout << "wrote " << out_path << ": DD " << count[0] << ", DD occluded "
-              << count[1] << ", CD convex " << count[2] << ", CD concave " << count[3]
-              << ", NaN boundary " << count[4] << " px in " << ms << " ms\n";
-    if (!png_path.empty())
+    if (!common.quiet)
+      std::cout << "wrote " << out_path << ": DD " << count[0] << ", DD occluded "
+                << count[1] << ", CD convex " << count[2] << ", CD concave " << count[3]
+                << ", NaN boundary " << count[4] << " px in " << ms << " ms\n";
+    if (!png_path.empty() && !common.quiet)
       std::cout << "edge picture: " << png_path << "\n";
   } catch (const std::exception& e) {
     std::cerr << "edgegrasp_edges: " << e.what() << "\n";

@@ -1,3 +1,5 @@
+#include "app_common.h"
+
 #include <edgegrasp/cli/cli.h>
 #include <edgegrasp/cli/options.h>
 #include <edgegrasp/eval/pseudo_objects.h>
@@ -227,6 +229,8 @@ runEval(int argc, char** argv)
   CLI::App app{
       "Score the planner on labelled organized PCDs (mOSD label scheme) and write "
       "report.md, report.json and pictures."};
+  CommonFlags common;
+  addCommonFlags(app, common);
   std::string dataset, out_dir, gripper_path, camera_path;
   app.add_option("dataset", dataset,
                  "folder of labelled .pcd files (searched recursively)")
@@ -245,11 +249,8 @@ runEval(int argc, char** argv)
       "frames without labels: score against the regions standing on the support "
       "plane (pictures in regions/); depth PNGs named *depth*.png are read too "
       "when --camera is given");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  if (const int rc = parseCommandLine(app, argc, argv, common); rc >= 0)
+    return rc;
   io::installTempCleanup();
   try {
     const GripperProfile gripper = gripperOrDefault(gripper_path);
@@ -497,12 +498,13 @@ runEval(int argc, char** argv)
     report.writeText((fs::path(out_dir) / "report.md").string(), md.str());
     io::writePng(plot, (fs::path(out_dir) / "summary.png").string(), report);
     report.commit();
-    std::cout << "scored " << rows.size() << " scenes (" << failed
-              << " skipped): objects "
-              << "detected " << pct(total.detected, total.objects) << " (unconstrained "
-              << pct(total.free_detected, total.objects) << "), precision "
-              << pct(total.valid, total.grasps) << "; report in " << out_dir
-              << "/report.md\n";
+    if (!common.quiet)
+      std::cout << "scored " << rows.size() << " scenes (" << failed
+                << " skipped): objects "
+                << "detected " << pct(total.detected, total.objects)
+                << " (unconstrained " << pct(total.free_detected, total.objects)
+                << "), precision " << pct(total.valid, total.grasps) << "; report in "
+                << out_dir << "/report.md\n";
     return failed ? 1 : 0;
   } catch (const std::exception& e) {
     std::cerr << "edgegrasp_eval: " << e.what() << "\n";

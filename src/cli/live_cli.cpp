@@ -1,6 +1,7 @@
 // edgegrasp_live: grasps on a live camera (OpenNI2, or a Kinect One on libfreenect2) or
 // on replayed PCD frames, latest frame only, with the user picking the grasp (window)
 // or a rank (headless); optionally recording what the camera sees.
+#include "app_common.h"
 #include "frame_recorder.h"
 
 #include <edgegrasp/cli/cli.h>
@@ -336,6 +337,8 @@ runLive(int argc, char** argv)
       "Plan grasps on a live camera (OpenNI2: Kinect v1, Xtion, ...; a Kinect One on "
       "libfreenect2 with --kinect2) or on replayed PCD frames; pick one and write it "
       "as JSON. --record keeps what the camera saw as a replayable set."};
+  CommonFlags common;
+  addCommonFlags(app, common);
   std::string device, gripper_path, camera_path, output, lines_path;
   std::vector<std::string> replay;
   float fps = 30.0f;
@@ -406,20 +409,18 @@ runLive(int argc, char** argv)
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_flag("--exit-on-stall", exit_on_stall,
-               "exit (code 3) when the source stalls");
+               "exit (code 4) when the source stalls");
   app.add_option("--duration", duration_s,
                  "stop after this many seconds (0 = until done)");
-  app.add_option("--slow-ms", slow_ms,
-                 "test hook: sleep this long in every planning call")
-      ->check(CLI::NonNegativeNumber);
+  // A test hook, kept out of --help (an empty group hides it).
+  app.add_option("--slow-ms", slow_ms, "sleep this long in every planning call")
+      ->check(nonNegative())
+      ->group("");
   dev->excludes(rep);
   k2->excludes(dev)->excludes(rep)->excludes(live_flag)->excludes(mirror_flag);
   mirror_flag->excludes(rep);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  if (const int rc = parseCommandLine(app, argc, argv, common); rc >= 0)
+    return rc;
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   g_interrupted = false;
@@ -522,7 +523,7 @@ runLive(int argc, char** argv)
         grabber = std::move(g);
       } catch (const io::Kinect2Error& e) {
         std::cerr << "edgegrasp_live: " << e.what() << "\n";
-        return 2;
+        return kExitNoDevice;
       }
     }
     else if (use_device) {
@@ -539,10 +540,15 @@ runLive(int argc, char** argv)
         g->registerCallback(cb);
         grabber = std::move(g);
       } catch (const std::exception& e) {
+        // PCL's exceptions carry "function in file @ line : message": the message only.
+        std::string what = e.what();
+        const std::size_t at = what.rfind(" : ");
+        if (at != std::string::npos)
+          what = what.substr(at + 3);
         std::cerr << "edgegrasp_live: no device"
-                  << (device.empty() ? "" : " '" + device + "'") << ": " << e.what()
+                  << (device.empty() ? "" : " '" + device + "'") << ": " << what
                   << "\n";
-        return 2;
+        return kExitNoDevice;
       }
     }
     else
@@ -568,7 +574,7 @@ runLive(int argc, char** argv)
         kinect2->start();
       } catch (const io::Kinect2Error& e) {
         std::cerr << "edgegrasp_live: " << e.what() << "\n";
-        return 2;
+        return kExitNoDevice;
       }
       camera = std::make_unique<CameraIntrinsics>(kinect2->intrinsics());
       if (params.sensor.kind != SensorModel::Kind::Unspecified)
@@ -627,7 +633,7 @@ runLive(int argc, char** argv)
                     << (exit_on_stall ? ", exiting" : ", waiting") << "\n";
           stalled_reported = true;
           if (exit_on_stall) {
-            rc = 3;
+            rc = kExitStalled;
             break;
           }
         }
@@ -750,6 +756,8 @@ runLive(int argc, char** argv)
       rc = 1; // the run finished, but the recording is incomplete
     if (replayer && replayer->skipped() > 0 && rc == 0)
       rc = 1; // frames were skipped: the run finished, but not with every frame
+    if (g_interrupted && rc == 0)
+      rc = kExitInterrupted; // stopped by Ctrl-C: the outputs are complete all the same
     if (!chosen.is_null())
       chosen["live_summary"] = summary;
     // Without -o and --lines the JSON-lines stream is stdout: the chosen grasp goes
@@ -772,9 +780,12 @@ runLive(int argc, char** argv)
       else
         io::writeFileAtomic(output, text);
     }
-    else if (!output.empty())
+    else if (!output.empty()) {
       std::cerr << "edgegrasp_live: no grasp was chosen; " << output
                 << " not written\n";
+      if (rc == 0 || rc == kExitInterrupted)
+        rc = kExitNothingChosen;
+    }
     return rc;
   } catch (const std::exception& e) {
     std::cerr << "edgegrasp_live: " << e.what() << "\n";

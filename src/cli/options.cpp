@@ -1,3 +1,5 @@
+#include "app_common.h"
+
 #include <edgegrasp/cli/options.h>
 #include <edgegrasp/io/config_error.h>
 #include <edgegrasp/io/output_files.h>
@@ -118,6 +120,8 @@ makeOutputFolder(const std::string& dir, const std::string& what)
 void
 progress(std::size_t done, std::size_t total, const std::string& name)
 {
+  if (!progressEnabled())
+    return;
   const int width = 30;
   const int filled = total ? static_cast<int>(width * done / total) : width;
   std::cerr << "\r[" << std::string(filled, '=') << (filled < width ? ">" : "")

@@ -1,3 +1,5 @@
+#include "app_common.h"
+
 #include <edgegrasp/cli/cli.h>
 #include <edgegrasp/cli/options.h>
 #include <edgegrasp/grasp_planner.h>
@@ -11,6 +13,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <functional>
 #include <iostream>
@@ -24,11 +27,16 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Grasps written (the best `top`) and found.
+struct Counts {
+  std::size_t written = 0, found = 0;
+};
+
 // Plans one file and writes its JSON (and overlay); throws InputError on any failure,
-// having written nothing.
-std::size_t
-// `outputs` names the JSON and the picture ("" = none); it is asked only once the
-// input has been planned, so that a bad input leaves no folders behind either.
+// having written nothing. `outputs` names the JSON ("-" = standard output) and the
+// picture ("" = none); it is asked only once the input has been planned, so that a bad
+// input leaves no folders behind either.
+Counts
 processOne(const GraspPlanner& planner, const CameraIntrinsics* camera,
            const std::string& in,
            const std::function<std::pair<std::string, std::string>()>& outputs, int top,
@@ -40,13 +48,20 @@ processOne(const GraspPlanner& planner, const CameraIntrinsics* camera,
   if (!planner.plan(frame.xyz, camera, r, error))
     throw io::InputError(in + ": " + error);
   const auto [out_json, out_png] = outputs();
+  const std::string text =
+      io::dumpJson(io::planToJson(r, planner.gripper(), in, top, extrinsics));
   io::OutputSet out; // the JSON and the picture appear together or not at all
-  out.writeText(out_json, io::dumpJson(io::planToJson(r, planner.gripper(), in, top,
-                                                      extrinsics)));
+  if (out_json != "-")
+    out.writeText(out_json, text);
   if (!out_png.empty())
     io::writePng(io::renderOverlay(frame.xyz, r, top), out_png, out);
   out.commit();
-  return r.grasps.size();
+  if (out_json == "-")
+    std::cout << text << std::flush;
+  Counts c;
+  c.found = r.grasps.size();
+  c.written = top > 0 ? std::min<std::size_t>(c.found, top) : c.found;
+  return c;
 }
 
 } // namespace
@@ -55,6 +70,8 @@ int
 runPcd(int argc, char** argv)
 {
   CLI::App app{"Plan ranked 6D parallel-gripper grasps on organized PCD files."};
+  CommonFlags common;
+  addCommonFlags(app, common);
   std::string input, output, gripper_path, camera_path, overlay;
   int top = 0;
   app.add_option(
@@ -62,9 +79,9 @@ runPcd(int argc, char** argv)
          "a .pcd file, a 16-bit depth .png (with --camera), or a folder searched "
          "recursively for .pcd files")
       ->required();
-  app.add_option(
-         "-o,--output", output,
-         "JSON file (file input) or folder receiving <name>.json (folder input)")
+  app.add_option("-o,--output", output,
+                 "JSON file (file input; - for standard output) or folder receiving "
+                 "<name>.json (folder input)")
       ->required();
   app.add_option("--gripper", gripper_path,
                  "gripper profile YAML (default: Baxter 2–7 cm)");
@@ -73,7 +90,7 @@ runPcd(int argc, char** argv)
   std::string sensor_name;
   app.add_option("--sensor", sensor_name, sensorOptionHelp());
   app.add_option("--top", top, "keep the best N grasps (0 = all)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(nonNegative());
   app.add_option(
       "--overlay", overlay,
       "PNG picture of edges and numbered grasps (a folder for folder input)");
@@ -87,11 +104,8 @@ runPcd(int argc, char** argv)
          "MIN MAX: keep only grasps whose position lies at a depth in [MIN, MAX] m "
          "(default: no limit)")
       ->expected(2);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  if (const int rc = parseCommandLine(app, argc, argv, common); rc >= 0)
+    return rc;
   io::installTempCleanup();
   try {
     const GripperProfile gripper = gripperOrDefault(gripper_path);
@@ -115,18 +129,32 @@ runPcd(int argc, char** argv)
     const GraspPlanner planner(params, gripper);
     std::error_code ec;
     if (!fs::is_directory(input, ec)) {
-      io::checkOutputFile(output, "-o");
+      const bool to_stdout = output == "-";
+      if (!to_stdout)
+        io::checkOutputFile(output, "-o");
       if (!overlay.empty())
         io::checkOutputFile(overlay, "--overlay");
-      const std::size_t n = processOne(
+      const Counts n = processOne(
           planner, camera.get(), input, [&] { return std::make_pair(output, overlay); },
           top, extrinsics.get());
-      std::cout << "wrote " << output << " (" << n << " grasps)";
-      if (!overlay.empty())
-        std::cout << ", overlay " << overlay;
-      std::cout << "\n";
+      if (!common.quiet) {
+        // With -o - the document is standard output: the summary goes to stderr.
+        std::ostream& say = to_stdout ? std::cerr : std::cout;
+        say << "wrote " << (to_stdout ? "standard output" : output) << " (";
+        if (n.written < n.found)
+          say << n.written << " of " << n.found << " grasps found";
+        else
+          say << n.found << " grasps";
+        say << ")";
+        if (!overlay.empty())
+          say << ", overlay " << overlay;
+        say << "\n";
+      }
       return 0;
     }
+    if (output == "-")
+      throw io::InputError("-o -: standard output takes one file's document; " + input +
+                           " is a folder");
     const std::vector<std::string> files = findPcdFiles(input);
     if (files.empty())
       throw io::InputError(input + ": no .pcd files in folder");
@@ -144,16 +172,18 @@ runPcd(int argc, char** argv)
               overlay.empty() ? std::string() : io::outputUnder(overlay, rel, ".png"));
         };
         grasps += processOne(planner, camera.get(), (fs::path(input) / rel).string(),
-                             names, top, extrinsics.get());
+                             names, top, extrinsics.get())
+                      .written;
       } catch (const std::exception& e) {
         ++failed;
         std::cerr << "\nedgegrasp_pcd: skipped " << e.what() << "\n";
       }
     }
     progress(files.size(), files.size(), "done");
-    std::cout << "processed " << files.size() - failed << "/" << files.size()
-              << " files, " << failed << " failed, " << grasps << " grasps; results in "
-              << output << "\n";
+    if (!common.quiet)
+      std::cout << "processed " << files.size() - failed << "/" << files.size()
+                << " files, " << failed << " failed, " << grasps
+                << " grasps written; results in " << output << "\n";
     return failed ? 1 : 0;
   } catch (const std::exception& e) {
     std::cerr << "edgegrasp_pcd: " << e.what() << "\n";

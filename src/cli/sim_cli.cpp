@@ -1,3 +1,5 @@
+#include "app_common.h"
+
 #include <edgegrasp/cli/cli.h>
 #include <edgegrasp/cli/options.h>
 #include <edgegrasp/io/config_error.h>
@@ -82,6 +84,8 @@ runSim(int argc, char** argv)
   CLI::App app{
       "Execute planned grasps in a MuJoCo simulation of the scene: single objects, "
       "clutter clearing and robustness under pose perturbations."};
+  CommonFlags common;
+  addCommonFlags(app, common);
   std::vector<std::string> inputs;
   std::string output, gripper_path, physics_path, modes = "single,clutter,robust",
                                                   opening = "planned";
@@ -141,11 +145,8 @@ runSim(int argc, char** argv)
                "also write the pictured frames as labelled PCDs to DIR/frames (for "
                "edgegrasp_eval)");
   io::installTempCleanup();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  if (const int rc = parseCommandLine(app, argc, argv, common); rc >= 0)
+    return rc;
   try {
     opt.single = opt.clutter = opt.robust = false;
     std::stringstream ms(modes);
@@ -185,10 +186,8 @@ runSim(int argc, char** argv)
       opt.frame_dir = (fs::path(output) / "frames").string();
       checkWritableFolder(opt.frame_dir);
     }
-    const bool tty = isatty(STDERR_FILENO);
     opt.progress = [&](std::size_t done, std::size_t total, const std::string& what) {
-      if (tty)
-        progress(done, total, what);
+      progress(done, total, what);
     };
     sim::ExperimentResult result;
     std::string error;
@@ -196,17 +195,18 @@ runSim(int argc, char** argv)
                             error))
       throw io::InputError(error);
     const nlohmann::json s = sim::writeReport(result, opt, gripper, physics, output);
-    std::cout << "edgegrasp_sim: " << result.trials.size() << " trials on "
-              << scenes.size() << " scenes in "
-              << s.at("timing").at("wall_total_s").get<double>() << " s; single rank 1 "
-              << s.at("single").at("rank1").at("successes") << "/"
-              << s.at("single").at("rank1").at("trials") << ", robust "
-              << s.at("robust").at("trials").at("successes") << "/"
-              << s.at("robust").at("trials").at("trials") << ", clutter attempts "
-              << s.at("clutter").at("attempts").at("successes") << "/"
-              << s.at("clutter").at("attempts").at("trials") << ", cleared "
-              << s.at("clutter").at("cleared") << "/" << s.at("clutter").at("objects")
-              << "; report in " << (fs::path(output) / "report.md").string() << "\n";
+    if (!common.quiet)
+      std::cout << "edgegrasp_sim: " << result.trials.size() << " trials on "
+                << scenes.size() << " scenes in "
+                << s.at("timing").at("wall_total_s").get<double>()
+                << " s; single rank 1 " << s.at("single").at("rank1").at("successes")
+                << "/" << s.at("single").at("rank1").at("trials") << ", robust "
+                << s.at("robust").at("trials").at("successes") << "/"
+                << s.at("robust").at("trials").at("trials") << ", clutter attempts "
+                << s.at("clutter").at("attempts").at("successes") << "/"
+                << s.at("clutter").at("attempts").at("trials") << ", cleared "
+                << s.at("clutter").at("cleared") << "/" << s.at("clutter").at("objects")
+                << "; report in " << (fs::path(output) / "report.md").string() << "\n";
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "edgegrasp_sim: " << e.what() << "\n";

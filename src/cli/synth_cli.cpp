@@ -1,3 +1,5 @@
+#include "app_common.h"
+
 #include <edgegrasp/cli/cli.h>
 #include <edgegrasp/cli/options.h>
 #include <edgegrasp/filters/edge_label.h>
@@ -24,6 +26,8 @@ runSynth(int argc, char** argv)
   CLI::App app{
       "Render synthetic table-top scenes (YAML) into organized PCDs with mOSD labels "
       "(0 invalid, 1 table, 20, 30, ... objects)."};
+  CommonFlags common;
+  addCommonFlags(app, common);
   std::vector<std::string> scenes;
   std::string out_path, gt_path, set_dir;
   int seed = -1;
@@ -34,8 +38,7 @@ runSynth(int argc, char** argv)
       "<name>.yaml, the ground truth edgegrasp_eval reads (several scenes)");
   app.add_option("--gt-edges", gt_path,
                  "also write the ground-truth edge picture (one scene)");
-  app.add_option("--seed", seed, "override the noise seed")
-      ->check(CLI::NonNegativeNumber);
+  app.add_option("--seed", seed, "override the noise seed")->check(nonNegative());
   std::string sensor_name;
   app.add_option("--sensor", sensor_name,
                  std::string("render every scene with this sensor's noise (") +
@@ -44,11 +47,8 @@ runSynth(int argc, char** argv)
           {"kinect_v1", "kinect_one", "realsense_d415", "realsense_d435"}));
   app.add_option("--write-benchmark-set", set_dir,
                  "write the synthetic benchmark scene list (YAML) into this folder");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  if (const int rc = parseCommandLine(app, argc, argv, common); rc >= 0)
+    return rc;
   namespace fs = std::filesystem;
   io::installTempCleanup();
   try {
@@ -59,7 +59,8 @@ runSynth(int argc, char** argv)
         io::saveScene(ns.scene, (fs::path(set_dir) / (ns.name + ".yaml")).string(),
                       "edgegrasp synthetic benchmark scene (edgegrasp_synth "
                       "--write-benchmark-set)");
-      std::cout << "wrote " << set.size() << " scenes to " << set_dir << "\n";
+      if (!common.quiet)
+        std::cout << "wrote " << set.size() << " scenes to " << set_dir << "\n";
       if (scenes.empty())
         return 0;
     }
@@ -107,8 +108,9 @@ runSynth(int argc, char** argv)
         io::saveScene(scene, (fs::path(out_path) / (stem + ".yaml")).string(),
                       "ground truth of " + stem + ".pcd", out);
       out.commit();
-      std::cout << "wrote " << pcd << " (" << r.xyz.width << " x " << r.xyz.height
-                << ", " << scene.objects.size() << " objects)\n";
+      if (!common.quiet)
+        std::cout << "wrote " << pcd << " (" << r.xyz.width << " x " << r.xyz.height
+                  << ", " << scene.objects.size() << " objects)\n";
     }
   } catch (const std::exception& e) {
     std::cerr << "edgegrasp_synth: " << e.what() << "\n";

@@ -1,0 +1,81 @@
+// Shared command-line conventions (app_common.h).
+#include "app_common.h"
+
+#include <pcl/console/print.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <iostream>
+
+namespace edgegrasp {
+namespace cli {
+
+namespace {
+bool g_progress = false;
+} // namespace
+
+void
+addCommonFlags(CLI::App& app, CommonFlags& flags)
+{
+#ifdef EDGEGRASP_VERSION
+  app.set_version_flag("--version", std::string(EDGEGRASP_VERSION));
+#endif
+  app.add_flag("-q,--quiet", flags.quiet, "no progress bars and no summary lines");
+  app.add_flag("-v,--verbose", flags.verbose, "also show PCL's own console messages");
+  app.option_defaults()->always_capture_default();
+}
+
+int
+parseCommandLine(CLI::App& app, int argc, char** argv, const CommonFlags& flags)
+{
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitUsage;
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitUsage;
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitUsage;
+  } catch (const CLI::ParseError& e) {
+    const std::string name = std::filesystem::path(app.get_name()).filename().string();
+    std::cerr << name << ": " << e.what() << " (run " << name << " --help)\n";
+    return kExitUsage;
+  }
+  setProgressEnabled(!flags.quiet && ::isatty(STDERR_FILENO));
+  pcl::console::setVerbosityLevel(flags.verbose ? pcl::console::L_INFO
+                                                : pcl::console::L_ALWAYS);
+  return -1;
+}
+
+bool
+progressEnabled()
+{
+  return g_progress;
+}
+
+void
+setProgressEnabled(bool on)
+{
+  g_progress = on;
+}
+
+CLI::Validator
+nonNegative()
+{
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        try {
+          std::size_t used = 0;
+          const long long v = std::stoll(s, &used);
+          if (used == s.size() && v >= 0)
+            return {};
+        } catch (const std::exception&) {
+        }
+        return "expected a whole number >= 0, got '" + s + "'";
+      },
+      "N>=0");
+}
+
+} // namespace cli
+} // namespace edgegrasp
