@@ -81,6 +81,9 @@ include(CMakePackageConfigHelpers)
 install(DIRECTORY include/edgegrasp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
         PATTERN kinect2_grabber.h EXCLUDE)
 install(DIRECTORY pcl_filters/include/edgegrasp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The shipped profiles (also compiled in: programs find them by name) and sample scenes.
+install(DIRECTORY samples/grippers samples/cameras samples/scenes
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/edgegrasp)
 install(EXPORT edgegraspTargets NAMESPACE edgegrasp::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/edgegrasp)
 configure_package_config_file(cmake/edgegraspConfig.cmake.in

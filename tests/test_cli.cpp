@@ -404,3 +404,34 @@ TEST_F(Cli, CommandLineConventions)
             1);
   EXPECT_EQ(std::count(err_.begin(), err_.end(), '\n'), 1) << err_;
 }
+
+// Shipped profiles by name, from any folder (an installed tree has no samples/):
+// the same document as the YAML files give; a name that is neither says which exist.
+TEST_F(Cli, ProfilesByShippedName)
+{
+  const std::string pcd = sample("table_mixed");
+  const std::string src = EDGEGRASP_SOURCE_DIR;
+  ASSERT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("files.json") +
+                " --gripper " + src + "/samples/grippers/robotiq_2f85.yaml --camera " +
+                src + "/samples/cameras/kinect_v1.yaml"),
+            0)
+      << err_;
+  ASSERT_EQ(run("cd " + path("") + " && " + app("edgegrasp_pcd") + " " + pcd + " -o " +
+                path("names.json") + " --gripper robotiq_2f85 --camera kinect_v1"),
+            0)
+      << err_;
+  nlohmann::json a = nlohmann::json::parse(slurp(path("files.json")));
+  nlohmann::json b = nlohmann::json::parse(slurp(path("names.json")));
+  a.erase("timing_ms");
+  b.erase("timing_ms");
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("x.json") +
+                " --gripper robotiq_2f58"),
+            1);
+  expectOneLineError(
+      "not a shipped profile (baxter_parallel, robotiq_2f85, unconstrained)");
+  EXPECT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("x.json") +
+                " --gripper " + path("missing.yaml")),
+            1);
+  expectOneLineError("missing.yaml: no such file");
+}

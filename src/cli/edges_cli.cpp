@@ -31,7 +31,8 @@ runEdges(int argc, char** argv)
                  "organized PCD, or a 16-bit depth .png with --camera")
       ->required();
   app.add_option("--camera", camera_path,
-                 "camera profile YAML (needed for depth .png input)");
+                 "camera profile: a shipped name (kinect_v1, ...) or a YAML file "
+                 "(needed for depth .png input)");
   app.add_option("-o,--output", out_path,
                  "PCD to write: the input plus a uint32 edge_label "
                  "field (see edge_label.h)")

@@ -237,9 +237,11 @@ runEval(int argc, char** argv)
       ->required();
   app.add_option("-o,--output", out_dir, "report folder")->required();
   app.add_option("--gripper", gripper_path,
-                 "gripper profile YAML (default: Baxter 2–7 cm)");
+                 "gripper profile: a shipped name (robotiq_2f85, ...) or a YAML file "
+                 "(default: Baxter 2–7 cm)");
   app.add_option("--camera", camera_path,
-                 "camera profile YAML (default: intrinsics recovered from each cloud; "
+                 "camera profile: a shipped name (kinect_v1, ...) or a YAML file "
+                 "(default: intrinsics recovered from each cloud; "
                  "needed for depth .png frames)");
   std::string sensor_name;
   app.add_option("--sensor", sensor_name, sensorOptionHelp());

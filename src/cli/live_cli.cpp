@@ -384,9 +384,11 @@ runLive(int argc, char** argv)
       ->capture_default_str();
   app.add_flag("--loop", loop, "replay in a loop");
   app.add_option("--gripper", gripper_path,
-                 "gripper profile YAML (default: Baxter 2–7 cm)");
+                 "gripper profile: a shipped name (robotiq_2f85, ...) or a YAML file "
+                 "(default: Baxter 2–7 cm)");
   app.add_option("--camera", camera_path,
-                 "camera profile YAML (default: recovered per frame)");
+                 "camera profile: a shipped name (kinect_v1, ...) or a YAML file "
+                 "(default: recovered per frame)");
   std::string sensor_name;
   app.add_option("--sensor", sensor_name, sensorOptionHelp());
   std::string extrinsics_path;

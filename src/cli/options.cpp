@@ -4,6 +4,7 @@
 #include <edgegrasp/io/config_error.h>
 #include <edgegrasp/io/output_files.h>
 #include <edgegrasp/io/profiles.h>
+#include <edgegrasp/io/shipped_profiles.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -15,17 +16,18 @@ namespace cli {
 namespace fs = std::filesystem;
 
 GripperProfile
-gripperOrDefault(const std::string& path)
+gripperOrDefault(const std::string& name_or_path)
 {
-  return path.empty() ? GripperProfile{} : io::loadGripperProfile(path);
+  return name_or_path.empty() ? GripperProfile{}
+                              : io::gripperByNameOrPath(name_or_path);
 }
 
 std::unique_ptr<CameraIntrinsics>
-cameraOrNone(const std::string& path)
+cameraOrNone(const std::string& name_or_path)
 {
-  if (path.empty())
+  if (name_or_path.empty())
     return nullptr;
-  return std::make_unique<CameraIntrinsics>(io::loadCameraProfile(path));
+  return std::make_unique<CameraIntrinsics>(io::cameraByNameOrPath(name_or_path));
 }
 
 SensorModel

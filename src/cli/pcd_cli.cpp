@@ -84,9 +84,11 @@ runPcd(int argc, char** argv)
                  "<name>.json (folder input)")
       ->required();
   app.add_option("--gripper", gripper_path,
-                 "gripper profile YAML (default: Baxter 2–7 cm)");
+                 "gripper profile: a shipped name (robotiq_2f85, ...) or a YAML file "
+                 "(default: Baxter 2–7 cm)");
   app.add_option("--camera", camera_path,
-                 "camera profile YAML (default: intrinsics recovered from the cloud)");
+                 "camera profile: a shipped name (kinect_v1, ...) or a YAML file "
+                 "(default: intrinsics recovered from the cloud)");
   std::string sensor_name;
   app.add_option("--sensor", sensor_name, sensorOptionHelp());
   app.add_option("--top", top, "keep the best N grasps (0 = all)")

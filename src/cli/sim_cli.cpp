@@ -98,7 +98,8 @@ runSim(int argc, char** argv)
                  "report folder: trials.jsonl, summary.json, report.md, pictures")
       ->required();
   app.add_option("--gripper", gripper_path,
-                 "gripper profile YAML (default: Baxter 2–7 cm)");
+                 "gripper profile: a shipped name (robotiq_2f85, ...) or a YAML file "
+                 "(default: Baxter 2–7 cm)");
   app.add_option(
       "--physics", physics_path,
       "physics profile YAML (default: samples/physics/default.yaml's values)");

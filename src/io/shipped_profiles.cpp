@@ -17,11 +17,11 @@ byNameOrPath(const std::string& s, const std::map<std::string, std::string>& shi
   const auto it = shipped.find(s);
   if (it != shipped.end())
     return parse(s, it->second);
+  // A file, or meant as one: the loader names it and what is wrong ("no such file").
   std::error_code ec;
-  if (!s.empty() && std::filesystem::exists(s, ec))
+  if ((!s.empty() && std::filesystem::exists(s, ec)) ||
+      s.find('/') != std::string::npos || s.find('.') != std::string::npos)
     return load(s);
-  if (s.find('/') != std::string::npos || s.find('.') != std::string::npos)
-    throw InputError(std::string(what) + " " + s + ": no such file");
   std::string list;
   for (const auto& kv : shipped)
     list += (list.empty() ? "" : ", ") + kv.first;

@@ -17,14 +17,15 @@
 namespace edgegrasp {
 namespace cli {
 
-/** Gripper from a YAML file, or the Baxter default when `path` is empty. */
+/** Gripper by shipped name (io/shipped_profiles.h) or from a YAML file, or the Baxter
+ * default when empty. */
 GripperProfile
-gripperOrDefault(const std::string& path);
+gripperOrDefault(const std::string& name_or_path);
 
-/** Camera from a YAML file; null when `path` is empty (intrinsics are then recovered).
- */
+/** Camera by shipped name or from a YAML file; null when empty (intrinsics are then
+ * recovered). */
 std::unique_ptr<CameraIntrinsics>
-cameraOrNone(const std::string& path);
+cameraOrNone(const std::string& name_or_path);
 
 /** The sensor named by a --sensor option (a SensorModel preset), unspecified when
  * `name` is empty. InputError for an unknown name, or when `camera` (a loaded profile)
@@ -46,7 +47,6 @@ loadInput(const std::string& path, const CameraIntrinsics* camera);
 std::vector<std::string>
 findPcdFiles(const std::string& dir);
 
-/** "\r[=====>    ] k/n name" on stderr; a newline at the end. */
 /** Every *.png below `dir` with "depth" in its name (depth images beside colour ones),
  * sorted, as lexical paths relative to `dir`. */
 std::vector<std::string>
@@ -57,6 +57,8 @@ findDepthPngFiles(const std::string& dir);
 void
 makeOutputFolder(const std::string& dir, const std::string& what);
 
+/** "\r[=====>    ] k/n name" on stderr, a newline at the end; nothing unless stderr is
+ * a terminal and not -q (app_common.h). */
 void
 progress(std::size_t done, std::size_t total, const std::string& name);
 
