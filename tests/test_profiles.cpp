@@ -218,6 +218,16 @@ TEST_F(Profiles, NonScalarKeysSecondDocumentsAndFoldersAreNamed)
       "pf.yaml", "key 'preset'", "and key 'fx' conflict");
   expectError([&] { io::parseScene("s.yaml", "camera: {preset: kinect_v1, cx: 3}\n"); },
               "s.yaml", "key 'camera.preset'", "and key 'cx' conflict");
+  // A mistyped required key is named as the unknown key it is, not as the one missing.
+  expectError(
+      [&] {
+        io::parseScene("s.yaml",
+                       "camera: {preset: kinect_v1}\n"
+                       "camera_pose: {position: [0, 0, 1], look_at: [0, 0, 0]}\n"
+                       "objects:\n  - {type: box, center: [0, 0, 0.05], "
+                       "sise: [0.05, 0.05, 0.1]}\n");
+      },
+      "s.yaml", "key 'objects[0].sise'", "unknown key (did you mean 'size'?)");
   // Line numbers reach nested keys too.
   expectError(
       [&] { io::parseGripperProfile("g.yaml", "name: g\n\nmax_opening_m: x\n"); },

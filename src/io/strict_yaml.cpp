@@ -2,6 +2,7 @@
 
 #include <edgegrasp/io/strict_yaml.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -9,6 +10,7 @@
 #include <fstream>
 #include <optional>
 #include <sstream>
+#include <vector>
 
 namespace edgegrasp {
 namespace io {
@@ -73,6 +75,29 @@ parseYamlText(const std::string& name, const std::string& text)
   return doc;
 }
 
+namespace {
+
+// Levenshtein distance, for short key names.
+std::size_t
+editDistance(const std::string& a, const std::string& b)
+{
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j)
+    row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1])});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+} // namespace
+
 StrictMap::StrictMap(const YAML::Node& node, std::string file, std::string path)
 : node_(node), file_(std::move(file)), path_(std::move(path))
 {
@@ -132,8 +157,19 @@ StrictMap::find(const std::string& key, bool required)
   for (auto it = node_.begin(); it != node_.end(); ++it)
     if (it->first.Scalar() == key)
       return it->second;
-  if (required)
+  if (required) {
+    // A key nobody has asked for, one edit from this one, is a typo ("sise" for
+    // "size"): name it, not the key it hides. One edit and four letters at least, so
+    // that sibling keys (fx/fy, workspace_min/max) are never taken for typos of each
+    // other.
+    for (const auto& kv : node_) {
+      const std::string k = kv.first.Scalar();
+      if (!read_.count(k) && key.size() >= 4 && k.size() >= 4 &&
+          editDistance(k, key) == 1)
+        throw InputError(where(k) + ": unknown key (did you mean '" + key + "'?)");
+    }
     throw InputError(where(key) + ": missing (required)");
+  }
   return std::nullopt;
 }
 
