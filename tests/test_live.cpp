@@ -86,6 +86,13 @@ protected:
           << err_;
       const json ref = json::parse(slurp(out));
       ASSERT_FALSE(ref.at("grasps").empty());
+      // One schema: the line is the pcd document (its best --top grasps) plus the
+      // stream's keys.
+      EXPECT_EQ(l.at("schema"), ref.at("schema"));
+      for (const auto& kv : ref.items())
+        EXPECT_TRUE(l.contains(kv.key())) << kv.key();
+      EXPECT_EQ(l.at("grasps_found"), ref.at("stats").at("grasps"));
+      EXPECT_EQ(l.at("grasps")[0].at("position"), ref.at("grasps")[0].at("position"));
       EXPECT_EQ(l.at("selected").at("position"), ref.at("grasps")[0].at("position"))
           << src;
       EXPECT_EQ(l.at("selected").at("orientation_xyzw"),
@@ -129,7 +136,8 @@ TEST_F(Live, ReplaysAGeneratedSequenceIncludingAnEmptyFrame)
     if (l.contains("source") &&
         l.at("source").get<std::string>().find("frame3") != std::string::npos) {
       empty_seen = true;
-      EXPECT_EQ(l.at("grasps"), 0);
+      EXPECT_TRUE(l.at("grasps").empty());
+      EXPECT_EQ(l.at("grasps_found"), 0);
       EXPECT_FALSE(l.at("reason").get<std::string>().empty());
     }
   EXPECT_TRUE(empty_seen);

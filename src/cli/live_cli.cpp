@@ -661,13 +661,13 @@ runLive(int argc, char** argv)
                                  : kinect2      ? "kinect2:" + kinect2->serial()
                                                 : "device";
       if (headless) {
-        nlohmann::json line;
+        // The document of edgegrasp_pcd (edgegrasp.grasps/1, its best `top` grasps; its
+        // "input" is the source), plus the stream's own keys.
+        nlohmann::json line =
+            io::planToJson(result, gripper, source, top, extrinsics.get());
         line["frame"] = seq;
         line["source"] = source;
-        line["grasps"] = result.grasps.size();
-        line["reason"] = result.stats.reason();
-        line["timing_ms"] = {{"edges", result.timing.edges_ms},
-                             {"total", result.timing.total_ms}};
+        line["grasps_found"] = result.grasps.size();
         line["dropped_so_far"] = slot.dropped();
         if (static_cast<int>(result.grasps.size()) >= select_rank) {
           line["selected"] =
