@@ -81,8 +81,9 @@ include(CMakePackageConfigHelpers)
 install(DIRECTORY include/edgegrasp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
         PATTERN kinect2_grabber.h EXCLUDE)
 install(DIRECTORY pcl_filters/include/edgegrasp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-# The shipped profiles (also compiled in: programs find them by name) and sample scenes.
-install(DIRECTORY samples/grippers samples/cameras samples/scenes
+# The shipped profiles (also compiled in: programs find them by name), sample scenes and
+# the JSON Schema of the result document.
+install(DIRECTORY samples/grippers samples/cameras samples/scenes samples/schema
         DESTINATION ${CMAKE_INSTALL_DATADIR}/edgegrasp)
 install(EXPORT edgegraspTargets NAMESPACE edgegrasp::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/edgegrasp)

@@ -161,6 +161,11 @@ TEST_F(RosNode, PosesCarryTheCloudsFrameAndStampAndEqualThePcdPrograms)
   EXPECT_EQ(got["schema"], expected["schema"]);
   EXPECT_EQ(got["grasps"].size(), expected["grasps"].size());
   EXPECT_EQ(got["ros"]["frame_id"], kFrame);
+  // One schema: the pcd document's keys plus the "ros" block, nothing else.
+  for (const auto& kv : got.items())
+    EXPECT_TRUE(kv.key() == "ros" || expected.contains(kv.key())) << kv.key();
+  for (const auto& kv : expected.items())
+    EXPECT_TRUE(got.contains(kv.key())) << kv.key();
   EXPECT_EQ(got["ros"]["stamp"]["nsecs"], kStamp.nsec);
   const double planner_ms = got["timing_ms"]["total"].get<double>();
   std::printf("cloud in -> poses out %.1f ms, planner %.1f ms (one frame, %dx%d)\n",
