@@ -36,6 +36,9 @@ edgegrasp_add_test(test_cli SOURCES test_cli.cpp LIBS edgegrasp_core nlohmann_js
                    opencv_imgcodecs opencv_imgproc opencv_core)
 # The CLI tests run the programs themselves.
 add_dependencies(test_cli edgegrasp_synth edgegrasp_edges edgegrasp_pcd edgegrasp_eval)
+if(TARGET edgegrasp_view)
+  add_dependencies(test_cli edgegrasp_view)
+endif()
 target_include_directories(test_cli SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 # cmake --install + find_package(edgegrasp) from another project (samples/pipeline). Not in
 # the sanitizer build: its instrumented static libraries need the consumer instrumented too.

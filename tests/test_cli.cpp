@@ -435,3 +435,60 @@ TEST_F(Cli, ProfilesByShippedName)
             1);
   expectOneLineError("missing.yaml: no such file");
 }
+
+// edgegrasp_view's off-screen screenshot under Xvfb: the grippers are drawn (their
+// score colours are on the picture), the picture is the same whether the view plans or
+// reads edgegrasp_pcd's document of the frame, and bad input is one line, exit 1.
+TEST_F(Cli, ViewScreenshotUnderXvfb)
+{
+  const std::string view = app("edgegrasp_view");
+  if (!fs::exists(view))
+    GTEST_SKIP() << "edgegrasp_view not built (PCL's visualization module missing)";
+  if (std::system("command -v xvfb-run >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "xvfb-run not installed (package xvfb): the 3D view is not tested";
+  const std::string pcd = sample("table_mixed");
+  const std::string xvfb = "xvfb-run -a -s '-screen 0 1280x1024x24' ";
+  ASSERT_EQ(run(xvfb + view + " " + pcd + " --gripper robotiq_2f85 --size 640 480 " +
+                "--screenshot " + path("planned.png")),
+            0)
+      << err_;
+  ASSERT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("g.json") +
+                " --gripper robotiq_2f85"),
+            0);
+  ASSERT_EQ(run(xvfb + view + " " + pcd + " --grasps " + path("g.json") +
+                " --size 640 480 --screenshot " + path("read.png")),
+            0)
+      << err_;
+  const cv::Mat a = cv::imread(path("planned.png")), b = cv::imread(path("read.png"));
+  ASSERT_EQ(a.cols, 640);
+  ASSERT_EQ(a.rows, 480);
+  // Grasps are drawn red (score 0) to green (score 1); the cloud is grey.
+  int coloured = 0;
+  for (int v = 0; v < a.rows; ++v)
+    for (int u = 0; u < a.cols; ++u) {
+      const cv::Vec3b p = a.at<cv::Vec3b>(v, u);
+      if (std::max(p[1], p[2]) > p[0] + 60)
+        ++coloured;
+    }
+  EXPECT_GT(coloured, 640 * 480 / 200) << "no gripper on the picture";
+  ASSERT_EQ(a.size(), b.size());
+  cv::Mat diff, gray;
+  cv::absdiff(a, b, diff);
+  cv::cvtColor(diff, gray, cv::COLOR_BGR2GRAY);
+  EXPECT_LE(cv::countNonZero(gray > 30), static_cast<int>(gray.total() / 100));
+
+  // The document of another frame size, and no display at all.
+  nlohmann::json other = nlohmann::json::parse(slurp(path("g.json")));
+  other["camera"]["width"] = 512;
+  std::ofstream(path("other.json")) << other.dump();
+  EXPECT_EQ(run(xvfb + view + " " + pcd + " --grasps " + path("other.json") +
+                " --screenshot " + path("x.png")),
+            1);
+  EXPECT_NE(err_.find("its grasps are for a 512x480 frame, the cloud is 640x480"),
+            std::string::npos)
+      << err_;
+  EXPECT_EQ(
+      run("env -u DISPLAY " + view + " " + pcd + " --screenshot " + path("x.png")), 1);
+  expectOneLineError("no X display");
+  EXPECT_FALSE(fs::exists(path("x.png")));
+}

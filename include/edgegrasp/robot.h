@@ -16,6 +16,7 @@
 #include <Eigen/Geometry>
 
 #include <string>
+#include <vector>
 
 namespace edgegrasp {
 
@@ -86,6 +87,21 @@ struct RobotPoses {
 RobotPoses
 robotPoses(const Grasp& grasp, const GripperProfile& gripper,
            const Eigen::Vector3d& lift_dir);
+
+/** One box of the hand in the grasp frame (x third, y closing, z approach; origin at the
+ * grasp position): its centre and its edge lengths (m). */
+struct HandBox {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();
+};
+
+/**
+ * The hand as the collision test places it: the two fingers (jaws `opening_m` apart,
+ * tips `insertion_m` past the contacts along the approach), then the palm behind them
+ * when the profile has one. For pictures, markers and viewers.
+ */
+std::vector<HandBox>
+handBoxes(const GripperProfile& gripper, double opening_m, double insertion_m);
 
 /**
  * Up, in the camera frame: the base frame's +z through the extrinsics (REP 103: z up);

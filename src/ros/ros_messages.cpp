@@ -36,27 +36,6 @@ quat(const geometry_msgs::Quaternion& q)
   return Eigen::Quaterniond(q.w, q.x, q.y, q.z);
 }
 
-// One box of the hand, its centre and size in the grasp frame.
-struct HandBox {
-  Eigen::Vector3d centre, size;
-};
-
-std::vector<HandBox>
-handBoxes(const Grasp& g, const GripperProfile& gr)
-{
-  const double half_open = 0.5 * g.pregrasp_opening_m, t = gr.finger_thickness_m;
-  const double tip = g.insertion_m, len = gr.finger_length_m;
-  std::vector<HandBox> boxes;
-  for (const double s : {-1.0, 1.0})
-    boxes.push_back({Eigen::Vector3d(0, s * (half_open + 0.5 * t), tip - 0.5 * len),
-                     Eigen::Vector3d(gr.finger_width_m, t, len)});
-  if (gr.palm_thickness_m > 0)
-    boxes.push_back(
-        {Eigen::Vector3d(0, 0, tip - len - 0.5 * gr.palm_thickness_m),
-         Eigen::Vector3d(gr.finger_width_m, 2 * (half_open + t), gr.palm_thickness_m)});
-  return boxes;
-}
-
 } // namespace
 
 bool
@@ -239,7 +218,8 @@ graspMarkers(const PlanResult& r, const GripperProfile& gripper,
       const Pose p{frame.position + frame.orientation * centre, frame.orientation};
       return poseMsg(extrinsics ? extrinsics->toBase(p) : p);
     };
-    const std::vector<HandBox> boxes = handBoxes(g, gripper);
+    const std::vector<HandBox> boxes =
+        handBoxes(gripper, g.pregrasp_opening_m, g.insertion_m);
     for (std::size_t b = 0; b < boxes.size(); ++b) {
       visualization_msgs::Marker box = m;
       box.type = visualization_msgs::Marker::CUBE;

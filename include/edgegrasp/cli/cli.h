@@ -27,6 +27,9 @@ runSim(int argc, char** argv);
 /** edgegrasp_live (--replay DIR | --device ID) ... */
 int
 runLive(int argc, char** argv);
+/** edgegrasp_view IN.pcd [--grasps IN.json] [--screenshot OUT.png] ... */
+int
+runView(int argc, char** argv);
 
 } // namespace cli
 } // namespace edgegrasp
