@@ -98,17 +98,18 @@ target_compile_definitions(edgegrasp_cli PRIVATE EDGEGRASP_VERSION="${PROJECT_VE
 edgegrasp_target_defaults(edgegrasp_cli)
 
 # The 3D viewer (PCL's visualizer, VTK): its own library, so that only edgegrasp_view
-# loads VTK.
+# loads VTK. Not in sanitizer builds: VTK and Mesa are not ours to instrument.
 find_package(PCL 1.13 QUIET COMPONENTS visualization)
-if(PCL_VISUALIZATION_FOUND AND EDGEGRASP_BUILD_APPS)
+if(PCL_VISUALIZATION_FOUND AND EDGEGRASP_BUILD_APPS AND NOT EDGEGRASP_SANITIZE
+   AND NOT EDGEGRASP_FUZZ)
   add_library(edgegrasp_view_cli STATIC cli/view_cli.cpp)
   target_link_libraries(edgegrasp_view_cli PUBLIC edgegrasp_cli
                                            PRIVATE CLI11::CLI11 pcl_visualization pcl_common)
   target_include_directories(edgegrasp_view_cli SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
   edgegrasp_target_defaults(edgegrasp_view_cli)
-  set(EDGEGRASP_VIEW ON PARENT_SCOPE)
 else()
-  message(STATUS "edgegrasp: PCL's visualization module not found: built without edgegrasp_view")
+  message(STATUS "edgegrasp: no edgegrasp_view (PCL's visualization module missing, or a "
+                 "sanitizer build)")
 endif()
 
 # Grasp simulator on MuJoCo 2.2 (optional): worlds from scenes, trials, experiments.
