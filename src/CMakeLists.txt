@@ -100,11 +100,13 @@ edgegrasp_target_defaults(edgegrasp_cli)
 # The 3D viewer (PCL's visualizer, VTK): its own library, so that only edgegrasp_view
 # loads VTK. Not in sanitizer builds: VTK and Mesa are not ours to instrument.
 find_package(PCL 1.13 QUIET COMPONENTS visualization)
-if(PCL_VISUALIZATION_FOUND AND EDGEGRASP_BUILD_APPS AND NOT EDGEGRASP_SANITIZE
+find_package(X11 QUIET)
+if(PCL_VISUALIZATION_FOUND AND X11_FOUND AND EDGEGRASP_BUILD_APPS AND NOT EDGEGRASP_SANITIZE
    AND NOT EDGEGRASP_FUZZ)
   add_library(edgegrasp_view_cli STATIC cli/view_cli.cpp)
   target_link_libraries(edgegrasp_view_cli PUBLIC edgegrasp_cli
-                                           PRIVATE CLI11::CLI11 pcl_visualization pcl_common)
+                                           PRIVATE CLI11::CLI11 pcl_visualization pcl_common
+                                                   X11::X11)
   target_include_directories(edgegrasp_view_cli SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
   edgegrasp_target_defaults(edgegrasp_view_cli)
 else()

@@ -9,7 +9,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -381,6 +383,24 @@ TEST_F(Cli, CommandLineConventions)
   EXPECT_EQ(streamed, written); // the same document, its timings aside
   EXPECT_NE(err_.find("wrote standard output"), std::string::npos) << err_;
   EXPECT_FALSE(fs::exists("-"));
+  // A standard output that cannot take the document is a failure, not a success.
+  EXPECT_EQ(std::system((app("edgegrasp_pcd") + " " + pcd + " -o - > /dev/full 2> " +
+                         path("full.txt"))
+                            .c_str()) >>
+                8,
+            1);
+  EXPECT_NE(slurp(path("full.txt")).find("standard output failed"), std::string::npos);
+  // --seed 010 is ten, not octal eight.
+  const std::string noisy =
+      std::string(EDGEGRASP_SOURCE_DIR) +
+      "/samples/scenes/bench/bench_01_boxes_02_noisy_kinect_one.yaml";
+  for (const char* seed : {"8", "10", "010"})
+    ASSERT_EQ(run(app("edgegrasp_synth") + " " + noisy + " -o " +
+                  path(std::string("s") + seed + ".pcd") + " --seed " + seed),
+              0)
+        << err_;
+  EXPECT_TRUE(slurp(path("s010.pcd")) == slurp(path("s10.pcd")));
+  EXPECT_FALSE(slurp(path("s010.pcd")) == slurp(path("s8.pcd")));
   EXPECT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o - -q"), 0);
   EXPECT_EQ(err_, "");
   EXPECT_EQ(nlohmann::json::parse(out_).at("schema"), "edgegrasp.grasps/1");
@@ -444,10 +464,35 @@ TEST_F(Cli, ViewScreenshotUnderXvfb)
   const std::string view = app("edgegrasp_view");
   if (!fs::exists(view))
     GTEST_SKIP() << "edgegrasp_view not built (PCL's visualization module missing)";
-  if (std::system("command -v xvfb-run >/dev/null 2>&1") != 0)
-    GTEST_SKIP() << "xvfb-run not installed (package xvfb): the 3D view is not tested";
+  if (std::system("command -v Xvfb >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "Xvfb not installed (package xvfb): the 3D view is not tested";
+  // One X server of this test's own on a free display, stopped by its PID (xvfb-run
+  // per command sometimes failed its own clean-up, exit 5).
+  int display = 99;
+  while (fs::exists("/tmp/.X" + std::to_string(display) + "-lock") ||
+         fs::exists("/tmp/.X11-unix/X" + std::to_string(display)))
+    ++display;
+  const std::string d = std::to_string(display);
+  const pid_t xvfb_pid = ::fork();
+  ASSERT_GE(xvfb_pid, 0);
+  if (xvfb_pid == 0) {
+    ::execlp("Xvfb", "Xvfb", (":" + d).c_str(), "-screen", "0", "1280x1024x24",
+             "-nolisten", "tcp", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  struct StopX {
+    pid_t pid;
+    ~StopX()
+    {
+      ::kill(pid, SIGTERM);
+      ::waitpid(pid, nullptr, 0);
+    }
+  } stop_x{xvfb_pid};
+  for (int k = 0; k < 100 && !fs::exists("/tmp/.X11-unix/X" + d); ++k)
+    ::usleep(100000);
+  ASSERT_TRUE(fs::exists("/tmp/.X11-unix/X" + d)) << "Xvfb :" << d << " did not start";
   const std::string pcd = sample("table_mixed");
-  const std::string xvfb = "xvfb-run -a -s '-screen 0 1280x1024x24' ";
+  const std::string xvfb = "DISPLAY=:" + d + " ";
   ASSERT_EQ(run(xvfb + view + " " + pcd + " --gripper robotiq_2f85 --size 640 480 " +
                 "--screenshot " + path("planned.png")),
             0)
@@ -490,5 +535,8 @@ TEST_F(Cli, ViewScreenshotUnderXvfb)
   EXPECT_EQ(
       run("env -u DISPLAY " + view + " " + pcd + " --screenshot " + path("x.png")), 1);
   expectOneLineError("no X display");
+  EXPECT_EQ(run("DISPLAY=:987 " + view + " " + pcd + " --screenshot " + path("x.png")),
+            1);
+  expectOneLineError("no X display at DISPLAY=:987");
   EXPECT_FALSE(fs::exists(path("x.png")));
 }

@@ -88,8 +88,8 @@ RobotPoses
 robotPoses(const Grasp& grasp, const GripperProfile& gripper,
            const Eigen::Vector3d& lift_dir);
 
-/** One box of the hand in the grasp frame (x third, y closing, z approach; origin at the
- * grasp position): its centre and its edge lengths (m). */
+/** One box of the hand in the grasp frame (x third, y closing, z approach; origin at
+ * the grasp position): its centre and its edge lengths (m). */
 struct HandBox {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   Eigen::Vector3d size = Eigen::Vector3d::Zero();

@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 
@@ -68,13 +69,32 @@ nonNegative()
         try {
           std::size_t used = 0;
           const long long v = std::stoll(s, &used);
-          if (used == s.size() && v >= 0)
+          if (used == s.size() && v >= 0) {
+            s = std::to_string(v); // CLI11 would read "010" as octal
             return {};
+          }
         } catch (const std::exception&) {
         }
         return "expected a whole number >= 0, got '" + s + "'";
       },
       "N>=0");
+}
+
+CLI::Validator
+positiveNumber()
+{
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        try {
+          std::size_t used = 0;
+          const double v = std::stod(s, &used);
+          if (used == s.size() && std::isfinite(v) && v > 0)
+            return {};
+        } catch (const std::exception&) {
+        }
+        return "expected a number > 0, got '" + s + "'";
+      },
+      "X>0");
 }
 
 } // namespace cli

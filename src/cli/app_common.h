@@ -51,9 +51,13 @@ void
 setProgressEnabled(bool on);
 
 /** A non-negative integer option's check with a short message (CLI11's own prints its
- * range, 300 digits long). */
+ * range, 300 digits long). Use it with ->transform(): it also rewrites the value in
+ * decimal, which CLI11 would otherwise read "010" as octal. */
 CLI::Validator
 nonNegative();
+/** A number > 0, with a short message. */
+CLI::Validator
+positiveNumber();
 
 } // namespace cli
 } // namespace edgegrasp

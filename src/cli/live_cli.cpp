@@ -53,6 +53,13 @@ onSignal(int)
   g_interrupted = true;
 }
 
+// One JSON line; bytes of a file name that are not UTF-8 become U+FFFD.
+std::string
+jsonLine(const nlohmann::json& j)
+{
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 // The hand-over between the grabber thread and the planner: one slot holding the latest
 // frame. The callback only swaps a pointer in under the lock; a frame that is replaced
 // before the planner took it is counted as dropped. Nothing queues, so memory stays
@@ -401,14 +408,14 @@ runLive(int argc, char** argv)
   app.add_option("--lines", lines_path,
                  "headless: write the JSON lines here (default: stdout)");
   app.add_option("--select-rank", select_rank, "headless: the rank chosen (1 = best)")
-      ->check(CLI::PositiveNumber)
+      ->check(positiveNumber())
       ->capture_default_str();
   app.add_option("--top", top, "candidates shown and selectable (1–9)")
       ->check(CLI::Range(1, 9))
       ->capture_default_str();
   app.add_option("--stall-timeout", stall_s,
                  "seconds without a frame before reporting a stall")
-      ->check(CLI::PositiveNumber)
+      ->check(positiveNumber())
       ->capture_default_str();
   app.add_flag("--exit-on-stall", exit_on_stall,
                "exit (code 4) when the source stalls");
@@ -416,7 +423,7 @@ runLive(int argc, char** argv)
                  "stop after this many seconds (0 = until done)");
   // A test hook, kept out of --help (an empty group hides it).
   app.add_option("--slow-ms", slow_ms, "sleep this long in every planning call")
-      ->check(nonNegative())
+      ->transform(nonNegative())
       ->group("");
   dev->excludes(rep);
   k2->excludes(dev)->excludes(rep)->excludes(live_flag)->excludes(mirror_flag);
@@ -613,11 +620,12 @@ runLive(int argc, char** argv)
       if (std::chrono::duration<double>(now - last_report).count() >= 1.0) {
         const double dt = std::chrono::duration<double>(now - last_report).count();
         const std::size_t cap = slot.captured();
-        std::cerr << std::fixed << std::setprecision(1) << "[live] capture "
-                  << (cap - window_captured) / dt << " fps, processed "
-                  << (processed - window_processed) / dt << " fps, dropped "
-                  << slot.dropped() << " of " << cap << ", " << window_latency.text()
-                  << "\n";
+        if (!common.quiet)
+          std::cerr << std::fixed << std::setprecision(1) << "[live] capture "
+                    << (cap - window_captured) / dt << " fps, processed "
+                    << (processed - window_processed) / dt << " fps, dropped "
+                    << slot.dropped() << " of " << cap << ", " << window_latency.text()
+                    << "\n";
         window_captured = cap;
         window_processed = processed;
         window_latency = Latency{};
@@ -661,10 +669,10 @@ runLive(int argc, char** argv)
                                  : kinect2      ? "kinect2:" + kinect2->serial()
                                                 : "device";
       if (headless) {
-        // The document of edgegrasp_pcd (edgegrasp.grasps/1, its best `top` grasps; its
-        // "input" is the source), plus the stream's own keys.
+        // The document of edgegrasp_pcd (edgegrasp.grasps/1, every grasp; its "input"
+        // is the source), plus the stream's own keys.
         nlohmann::json line =
-            io::planToJson(result, gripper, source, top, extrinsics.get());
+            io::planToJson(result, gripper, source, 0, extrinsics.get());
         line["frame"] = seq;
         line["source"] = source;
         line["grasps_found"] = result.grasps.size();
@@ -682,7 +690,7 @@ runLive(int argc, char** argv)
         }
         else
           line["selected"] = nullptr;
-        lines << line.dump() << "\n";
+        lines << jsonLine(line) << "\n";
         lines.flush();
       }
       else {
@@ -766,15 +774,16 @@ runLive(int argc, char** argv)
     // into it as one more line, not as a pretty-printed document.
     const bool chosen_in_stream = headless && lines_path.empty() && output.empty();
     if (chosen_in_stream && !chosen.is_null())
-      lines << nlohmann::json({{"chosen", chosen}}).dump() << "\n";
+      lines << jsonLine({{"chosen", chosen}}) << "\n";
     if (headless)
-      lines << nlohmann::json({{"summary", summary}}).dump() << "\n";
-    std::cerr << std::fixed << std::setprecision(2) << "[live] done: captured "
-              << captured << ", processed " << processed << ", dropped " << dropped
-              << " (" << (captured ? 100.0 * dropped / captured : 0.0) << " %), "
-              << summary["processed_fps"].get<double>() << " processed fps, "
-              << latency.text() << ", peak RSS " << summary["peak_rss_mb"].get<double>()
-              << " MB\n";
+      lines << jsonLine({{"summary", summary}}) << "\n";
+    if (!common.quiet)
+      std::cerr << std::fixed << std::setprecision(2) << "[live] done: captured "
+                << captured << ", processed " << processed << ", dropped " << dropped
+                << " (" << (captured ? 100.0 * dropped / captured : 0.0) << " %), "
+                << summary["processed_fps"].get<double>() << " processed fps, "
+                << latency.text() << ", peak RSS "
+                << summary["peak_rss_mb"].get<double>() << " MB\n";
     if (!chosen.is_null() && !chosen_in_stream) {
       const std::string text = io::dumpJson(chosen);
       if (output.empty())

@@ -55,9 +55,14 @@ processOne(const GraspPlanner& planner, const CameraIntrinsics* camera,
     out.writeText(out_json, text);
   if (!out_png.empty())
     io::writePng(io::renderOverlay(frame.xyz, r, top), out_png, out);
-  out.commit();
-  if (out_json == "-")
+  if (out_json == "-") {
+    // Standard output first: when it fails (a full disk, a closed pipe), the picture
+    // is not placed either.
     std::cout << text << std::flush;
+    if (!std::cout)
+      throw io::InputError("-o -: writing the document to standard output failed");
+  }
+  out.commit();
   Counts c;
   c.found = r.grasps.size();
   c.written = top > 0 ? std::min<std::size_t>(c.found, top) : c.found;
@@ -92,7 +97,7 @@ runPcd(int argc, char** argv)
   std::string sensor_name;
   app.add_option("--sensor", sensor_name, sensorOptionHelp());
   app.add_option("--top", top, "keep the best N grasps (0 = all)")
-      ->check(nonNegative());
+      ->transform(nonNegative());
   app.add_option(
       "--overlay", overlay,
       "PNG picture of edges and numbered grasps (a folder for folder input)");

@@ -38,7 +38,7 @@ runSynth(int argc, char** argv)
       "<name>.yaml, the ground truth edgegrasp_eval reads (several scenes)");
   app.add_option("--gt-edges", gt_path,
                  "also write the ground-truth edge picture (one scene)");
-  app.add_option("--seed", seed, "override the noise seed")->check(nonNegative());
+  app.add_option("--seed", seed, "override the noise seed")->transform(nonNegative());
   std::string sensor_name;
   app.add_option("--sensor", sensor_name,
                  std::string("render every scene with this sensor's noise (") +

@@ -18,6 +18,7 @@
 #include <opencv2/core.hpp>
 #include <pcl/visualization/pcl_visualizer.h>
 
+#include <X11/Xlib.h>
 #include <vtkImageData.h>
 #include <vtkRenderWindow.h>
 #include <vtkSmartPointer.h>
@@ -53,7 +54,8 @@ vec3(const nlohmann::json& j)
 
 // The grasps of an edgegrasp.grasps/1 document, and its gripper.
 std::vector<Shown>
-graspsFromJson(const std::string& path, int width, int height, GripperProfile& gripper)
+graspsFromJson(const std::string& path, int width, int height, GripperProfile& gripper,
+               double& fy)
 {
   nlohmann::json doc;
   try {
@@ -74,6 +76,7 @@ graspsFromJson(const std::string& path, int width, int height, GripperProfile& g
                            std::to_string(cam.at("height").get<int>()) +
                            " frame, the cloud is " + std::to_string(width) + "x" +
                            std::to_string(height));
+    fy = cam.at("fy").get<double>();
     key = "gripper";
     const auto& g = doc.at("gripper");
     gripper.name = g.at("name").get<std::string>();
@@ -82,6 +85,13 @@ graspsFromJson(const std::string& path, int width, int height, GripperProfile& g
     gripper.finger_length_m = g.at("finger_length_m").get<double>();
     gripper.palm_thickness_m = g.at("palm_thickness_m").get<double>();
     gripper.pregrasp_backoff_m = g.at("pregrasp_backoff_m").get<double>();
+    for (const double v :
+         {gripper.finger_width_m, gripper.finger_thickness_m, gripper.finger_length_m})
+      if (!(std::isfinite(v) && v > 0 && v < 1))
+        throw std::invalid_argument("finger sizes: expected 0 < size < 1 m");
+    key = "grasps";
+    if (!doc.at("grasps").is_array())
+      throw io::InputError(path + ": key 'grasps': expected a list");
     std::vector<Shown> out;
     for (std::size_t k = 0; k < doc.at("grasps").size(); ++k) {
       key = "grasps[" + std::to_string(k) + "]";
@@ -95,9 +105,11 @@ graspsFromJson(const std::string& path, int width, int height, GripperProfile& g
       s.position = vec3(j.at("position"));
       s.approach = vec3(j.at("approach"));
       const auto& q = j.at("orientation_xyzw");
-      s.orientation = Eigen::Quaterniond(q.at(3).get<double>(), q.at(0).get<double>(),
-                                         q.at(1).get<double>(), q.at(2).get<double>())
-                          .normalized();
+      const Eigen::Quaterniond o(q.at(3).get<double>(), q.at(0).get<double>(),
+                                 q.at(1).get<double>(), q.at(2).get<double>());
+      if (!o.coeffs().allFinite() || std::abs(o.norm() - 1.0) > 1e-3)
+        throw std::invalid_argument("orientation_xyzw: expected a unit quaternion");
+      s.orientation = o.normalized();
       out.push_back(s);
     }
     return out;
@@ -284,14 +296,13 @@ runView(int argc, char** argv)
                  "a shipped camera name or YAML (default: intrinsics from the cloud)");
   app.add_option("--sensor", sensor_name, sensorOptionHelp());
   app.add_option("--top", top, "grasps drawn, best first (0 = all)")
-      ->check(nonNegative());
+      ->transform(nonNegative());
   app.add_option("--rank", rank, "the grasp highlighted first (1 = best)")
       ->check(CLI::Range(1, 1000));
   app.add_option("--screenshot", screenshot,
                  "write this PNG of the view (camera's viewpoint, every grasp, the "
                  "highlighted one with its pre-grasp ghost) and exit; needs an X "
-                 "display, e.g. under xvfb-run")
-      ->check([](const std::string&) { return std::string(); });
+                 "display, e.g. under xvfb-run");
   app.add_option("--size", size, "WIDTH HEIGHT of the window or the screenshot (px)")
       ->expected(2)
       ->check(CLI::Range(64, 8192));
@@ -299,13 +310,25 @@ runView(int argc, char** argv)
     return rc;
   io::installTempCleanup();
   try {
+    // VTK aborts the process without an X server: ask first.
+    const char* display = std::getenv("DISPLAY");
+    Display* x = display && *display ? XOpenDisplay(nullptr) : nullptr;
+    if (!x)
+      throw io::InputError(std::string("no X display") +
+                           (display && *display ? " at DISPLAY=" + std::string(display)
+                                                : " (DISPLAY is unset)") +
+                           ": run under xvfb-run for --screenshot, or on a desktop");
+    XCloseDisplay(x);
+    if (!screenshot.empty())
+      io::checkOutputFile(screenshot, "--screenshot");
     const auto camera = cameraOrNone(camera_path);
     const io::Frame frame = loadInput(input, camera.get());
     GripperProfile gripper = gripperOrDefault(gripper_path);
     std::vector<Shown> grasps;
     double fy = camera ? camera->fy : 0.0;
     if (!grasps_path.empty())
-      grasps = graspsFromJson(grasps_path, frame.xyz.width, frame.xyz.height, gripper);
+      grasps =
+          graspsFromJson(grasps_path, frame.xyz.width, frame.xyz.height, gripper, fy);
     else {
       PlannerParams params;
       params.sensor = sensorOption(sensor_name, camera.get());
@@ -319,11 +342,6 @@ runView(int argc, char** argv)
     }
     if (top > 0 && grasps.size() > static_cast<std::size_t>(top))
       grasps.resize(top);
-    if (!screenshot.empty())
-      io::checkOutputFile(screenshot, "--screenshot");
-    if (!std::getenv("DISPLAY"))
-      throw io::InputError("no X display (DISPLAY is unset): run under xvfb-run for "
-                           "--screenshot, or on a desktop");
 
     pcl::visualization::PCLVisualizer viewer("edgegrasp_view", screenshot.empty());
     if (!screenshot.empty())

@@ -57,8 +57,9 @@ handBoxes(const GripperProfile& gr, double opening_m, double insertion_m)
   const double len = gr.finger_length_m;
   std::vector<HandBox> boxes;
   for (const double s : {-1.0, 1.0})
-    boxes.push_back({Eigen::Vector3d(0, s * (half_open + 0.5 * t), insertion_m - 0.5 * len),
-                     Eigen::Vector3d(gr.finger_width_m, t, len)});
+    boxes.push_back(
+        {Eigen::Vector3d(0, s * (half_open + 0.5 * t), insertion_m - 0.5 * len),
+         Eigen::Vector3d(gr.finger_width_m, t, len)});
   if (gr.palm_thickness_m > 0)
     boxes.push_back(
         {Eigen::Vector3d(0, 0, insertion_m - len - 0.5 * gr.palm_thickness_m),

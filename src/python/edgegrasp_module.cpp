@@ -26,7 +26,8 @@ namespace {
 
 using FloatArray = py::array_t<float, py::array::c_style | py::array::forcecast>;
 
-// Every third float of an interleaved x, y, z array, as a random-access iterator.
+// Channel c of point i of an interleaved x, y, z array, as a random-access iterator
+// over i (an index, so that no pointer goes past the array's end).
 class Strided {
 public:
   using iterator_category = std::random_access_iterator_tag;
@@ -34,48 +35,64 @@ public:
   using difference_type = std::ptrdiff_t;
   using pointer = const float*;
   using reference = const float&;
-  explicit Strided(const float* p) : p_(p) {}
+  Strided(const float* base, difference_type i) : base_(base), i_(i) {}
   reference
   operator*() const
   {
-    return *p_;
+    return base_[3 * i_];
+  }
+  reference
+  operator[](difference_type k) const
+  {
+    return base_[3 * (i_ + k)];
   }
   Strided&
   operator++()
   {
-    p_ += 3;
+    ++i_;
     return *this;
   }
   Strided&
   operator--()
   {
-    p_ -= 3;
+    --i_;
     return *this;
   }
   Strided&
   operator+=(difference_type k)
   {
-    p_ += 3 * k;
+    i_ += k;
     return *this;
+  }
+  Strided
+  operator+(difference_type k) const
+  {
+    return Strided(base_, i_ + k);
   }
   difference_type
   operator-(const Strided& o) const
   {
-    return (p_ - o.p_) / 3;
+    return i_ - o.i_;
   }
   bool
   operator==(const Strided& o) const
   {
-    return p_ == o.p_;
+    return i_ == o.i_;
   }
   bool
   operator!=(const Strided& o) const
   {
-    return p_ != o.p_;
+    return i_ != o.i_;
+  }
+  bool
+  operator<(const Strided& o) const
+  {
+    return i_ < o.i_;
   }
 
 private:
-  const float* p_;
+  const float* base_;
+  difference_type i_;
 };
 
 // An HxWx3 array as the planner's structure of arrays. A C-contiguous float32 array is
@@ -101,9 +118,9 @@ toXyz(const py::handle& points)
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(xyz.size());
   // Each channel constructed straight from the interleaved data: no zero fill first.
   const float* p = a.data();
-  xyz.x.assign(Strided(p), Strided(p + 3 * n));
-  xyz.y.assign(Strided(p + 1), Strided(p + 1 + 3 * n));
-  xyz.z.assign(Strided(p + 2), Strided(p + 2 + 3 * n));
+  xyz.x.assign(Strided(p, 0), Strided(p, n));
+  xyz.y.assign(Strided(p + 1, 0), Strided(p + 1, n));
+  xyz.z.assign(Strided(p + 2, 0), Strided(p + 2, n));
   return xyz;
 }
 

@@ -1,6 +1,6 @@
 """One result schema (samples/schema/edgegrasp.grasps-1.schema.json) for every output:
 edgegrasp_pcd's documents (with and without extrinsics, a workspace box, --top, a frame
-without grasps), edgegrasp_live's headless lines and chosen grasp, and the Python
+without grasps), edgegrasp_live's headless frame lines and chosen grasp, and the Python
 module's plan(full=True). The schema is strict, so a renamed or stray key fails."""
 import copy
 import json
@@ -76,6 +76,8 @@ def test_pcd_documents_follow_the_schema(validator, scene):
 
 def test_live_lines_and_chosen_grasp_follow_the_schema(validator, scene):
     d, pcd = scene
+    if not os.path.exists(os.path.join(BIN, "edgegrasp_live")):
+        pytest.skip("edgegrasp_live not built (EDGEGRASP_KINECT off)")
     lines = d / "lines.jsonl"
     chosen = d / "chosen.json"
     subprocess.run([os.path.join(BIN, "edgegrasp_live"), "--replay", pcd, "--fps", "5",
