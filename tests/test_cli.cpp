@@ -417,6 +417,12 @@ TEST_F(Cli, CommandLineConventions)
   EXPECT_EQ(out_, "");
   EXPECT_EQ(run(app("edgegrasp_pcd") + " " + path("in") + " -o -"), 1);
   EXPECT_NE(err_.find("is a folder"), std::string::npos) << err_;
+  // Where standard output makes no sense, "-" is refused rather than a file named "-".
+  EXPECT_EQ(run(app("edgegrasp_edges") + " " + pcd + " -o -"), 1);
+  expectOneLineError("standard output is not an output here");
+  EXPECT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o x.json --overlay -"), 1);
+  expectOneLineError("--overlay -: standard output is not an output here");
+  EXPECT_FALSE(fs::exists("-"));
 
   // PCL's own console lines stay out of our one-line errors.
   EXPECT_EQ(run(app("edgegrasp_synth") + " " + std::string(EDGEGRASP_SOURCE_DIR) +

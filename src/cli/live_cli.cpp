@@ -459,6 +459,8 @@ runLive(int argc, char** argv)
                            io::Kinect2Grabber::pipelinesAvailable());
     if (!headless && !std::getenv("DISPLAY"))
       throw io::InputError("no display available (DISPLAY is not set): use --headless");
+    if (output == "-")
+      output.clear(); // standard output, where the chosen grasp goes without -o
     if (!output.empty())
       io::checkOutputFile(output, "-o"); // now, not after the session
     const GripperProfile gripper = gripperOrDefault(gripper_path);

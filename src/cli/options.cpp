@@ -110,6 +110,8 @@ makeOutputFolder(const std::string& dir, const std::string& what)
 {
   if (dir.empty())
     throw io::InputError(what + " '': an empty output folder name");
+  if (dir == "-")
+    throw io::InputError(what + " -: standard output is not a folder; name one");
   std::error_code ec;
   const fs::file_status st = fs::status(dir, ec);
   if (fs::exists(st) && !fs::is_directory(st))

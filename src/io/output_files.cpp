@@ -141,6 +141,10 @@ checkOutputFile(const std::string& path, const std::string& what)
 {
   if (path.empty())
     throw InputError(prefix(what) + "'': an empty output name");
+  if (path == "-")
+    throw InputError(prefix(what) +
+                     "-: standard output is not an output here (it takes "
+                     "a JSON document: edgegrasp_pcd -o -); name a file");
   struct stat st {};
   if (::lstat(path.c_str(), &st) == 0) {
     const std::string at = prefix(what) + path + ": ";

@@ -19,7 +19,8 @@ namespace io {
 /**
  * Refuse `path` as an output file unless nothing or a regular file is there and its
  * folder exists: an empty name, a directory, a device, FIFO, socket or symbolic link
- * (rename would replace the link, not write through it) each get their own message.
+ * (rename would replace the link, not write through it) each get their own message;
+ * so does "-" (standard output: the callers that can write there handle it first).
  * `what` names the option in the message ("-o", "--overlay"); may be empty.
  */
 void
