@@ -18,13 +18,10 @@ SRC = os.environ["EDGEGRASP_SOURCE_DIR"]
 
 
 @pytest.fixture(scope="module")
-def frame(tmp_path_factory):
-    """The README sample scene rendered by edgegrasp_synth, and its grasps by edgegrasp_pcd."""
+def frame(tmp_path_factory, table_mixed_pcd):
+    """The README sample scene (conftest.py) and its grasps by edgegrasp_pcd."""
     d = tmp_path_factory.mktemp("frame")
-    pcd = str(d / "table_mixed.pcd")
-    subprocess.run([os.path.join(BIN, "edgegrasp_synth"),
-                    os.path.join(SRC, "samples/scenes/table_mixed.yaml"), "-o", pcd],
-                   check=True, capture_output=True)
+    pcd = table_mixed_pcd
     out = str(d / "grasps.json")
     subprocess.run([os.path.join(BIN, "edgegrasp_pcd"), pcd, "-o", out, "--gripper",
                     os.path.join(SRC, "samples/grippers/robotiq_2f85.yaml"), "--camera",

@@ -35,13 +35,9 @@ def validator():
 
 
 @pytest.fixture(scope="module")
-def scene(tmp_path_factory):
-    d = tmp_path_factory.mktemp("schema")
-    pcd = str(d / "table_mixed.pcd")
-    subprocess.run([os.path.join(BIN, "edgegrasp_synth"),
-                    os.path.join(SRC, "samples/scenes/table_mixed.yaml"), "-o", pcd],
-                   check=True, capture_output=True)
-    return d, pcd
+def scene(tmp_path_factory, table_mixed_pcd):
+    """An output folder, and the README sample scene (conftest.py)."""
+    return tmp_path_factory.mktemp("schema"), table_mixed_pcd
 
 
 def run_pcd(d, pcd, name, *args):
