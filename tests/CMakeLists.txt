@@ -53,6 +53,15 @@ endif()
 if(EDGEGRASP_KINECT AND EDGEGRASP_BUILD_APPS)
   edgegrasp_add_test(test_live SOURCES test_live.cpp LIBS edgegrasp_io edgegrasp_kinect2 pcl_io)
   add_dependencies(test_live edgegrasp_live edgegrasp_pcd)
+  # Keys and clicks in the live window and the 3D view, under an X server of the test's
+  # own. Not in the sanitizer build: GTK's and VTK's own allocations would be its leaks.
+  if(NOT EDGEGRASP_SANITIZE)
+    edgegrasp_add_test(test_interactive SOURCES test_interactive.cpp LIBS nlohmann_json::nlohmann_json)
+    add_dependencies(test_interactive edgegrasp_live edgegrasp_pcd edgegrasp_synth)
+    if(TARGET edgegrasp_view)
+      add_dependencies(test_interactive edgegrasp_view)
+    endif()
+  endif()
 endif()
 edgegrasp_add_test(test_scoring SOURCES test_scoring.cpp LIBS edgegrasp_io)
 if(EDGEGRASP_SIM AND EDGEGRASP_BUILD_APPS)
@@ -61,6 +70,7 @@ if(EDGEGRASP_SIM AND EDGEGRASP_BUILD_APPS)
 endif()
 edgegrasp_add_test(test_pcd_reader SOURCES test_pcd_reader.cpp LIBS edgegrasp_io pcl_io
                    opencv_imgcodecs)
+edgegrasp_add_test(test_overlay SOURCES test_overlay.cpp LIBS edgegrasp_io)
 edgegrasp_add_test(test_hostile_io SOURCES test_hostile_io.cpp LIBS edgegrasp_io)
 add_dependencies(test_hostile_io edgegrasp_synth edgegrasp_edges edgegrasp_pcd edgegrasp_eval)
 

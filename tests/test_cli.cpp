@@ -92,7 +92,8 @@ TEST_F(Cli, PcdAppWritesJsonFollowingTheSchemaAndAnOverlay)
   EXPECT_EQ(j.at("camera").at("source"), "profile");
   const cv::Mat img = cv::imread(path("g.png"));
   EXPECT_EQ(img.cols, 640);
-  EXPECT_EQ(img.rows, 480);
+  EXPECT_GT(img.rows, 480); // the frame, pixel for pixel, and the legend strip under it
+  EXPECT_LT(img.rows, 480 + 120);
   // --top keeps the best N.
   ASSERT_EQ(
       run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("t.json") + " --top 1"), 0);
@@ -344,6 +345,93 @@ TEST_F(Cli, ReadmePicturesAreWhatSetupMakes)
   }
 }
 
+// Depth images (16-bit PNG or TIFF plus a camera profile) in every program that reads
+// frames, with the colour image beside them under the pictures: the RGB-D datasets'
+// format, made here by edgegrasp_synth.
+TEST_F(Cli, DepthImagesInEveryApp)
+{
+  const std::string src = edgegrasp::test::sourceDir();
+  fs::create_directories(path("rgbd"));
+  ASSERT_EQ(run(app("edgegrasp_synth") + " " + src +
+                "/samples/scenes/table_mixed.yaml -o " + path("t.pcd") +
+                " --depth-image " + path("rgbd/0001-depth.png") + " --camera-profile " +
+                path("cam.yaml")),
+            0)
+      << err_;
+  ASSERT_EQ(run(app("edgegrasp_synth") + " " + src +
+                "/samples/scenes/table_mixed.yaml -o " + path("t2.pcd") +
+                " --depth-image " + path("rgbd/0002-depth.tif")),
+            0)
+      << err_;
+  // The same grasps from the PCD and from its depth image (millimetre depths).
+  ASSERT_EQ(run(app("edgegrasp_pcd") + " " + path("t.pcd") + " -o " + path("p.json")),
+            0);
+  ASSERT_EQ(run(app("edgegrasp_pcd") + " " + path("rgbd/0001-depth.png") +
+                " --camera " + path("cam.yaml") + " -o " + path("d.json") +
+                " --overlay " + path("d.png")),
+            0)
+      << err_;
+  const auto p = nlohmann::json::parse(slurp(path("p.json")));
+  const auto d = nlohmann::json::parse(slurp(path("d.json")));
+  ASSERT_EQ(d.at("grasps").size(), p.at("grasps").size());
+  std::vector<double> wp, wd;
+  for (std::size_t k = 0; k < p.at("grasps").size(); ++k) {
+    wp.push_back(p["grasps"][k].at("width_m").get<double>());
+    wd.push_back(d["grasps"][k].at("width_m").get<double>());
+  }
+  std::sort(wp.begin(), wp.end());
+  std::sort(wd.begin(), wd.end());
+  for (std::size_t k = 0; k < wp.size(); ++k)
+    EXPECT_NEAR(wd[k], wp[k], 0.004) << k;
+  // Without the profile: one line that says what is missing.
+  EXPECT_EQ(run(app("edgegrasp_pcd") + " " + path("rgbd/0001-depth.png") + " -o " +
+                path("x.json")),
+            1);
+  expectOneLineError("a depth image needs --camera");
+
+  // A colour image beside the depth one colours the overlay; --color names one.
+  const cv::Mat grey = cv::imread(path("d.png"));
+  ASSERT_FALSE(grey.empty());
+  cv::Mat colour(480, 640, CV_8UC3, cv::Scalar(0, 0, 250)); // pure red
+  ASSERT_TRUE(cv::imwrite(path("rgbd/0001-color.png"), colour));
+  ASSERT_EQ(run(app("edgegrasp_pcd") + " " + path("rgbd/0001-depth.png") +
+                " --camera " + path("cam.yaml") + " -o " + path("c.json") +
+                " --overlay " + path("c.png")),
+            0)
+      << err_;
+  const cv::Mat red = cv::imread(path("c.png"));
+  ASSERT_EQ(red.size(), grey.size());
+  const cv::Vec3b far_corner = red.at<cv::Vec3b>(5, 5), was = grey.at<cv::Vec3b>(5, 5);
+  EXPECT_GT(far_corner[2], 100) << "the colour image is not under the overlay";
+  EXPECT_LT(far_corner[1], 10);
+  EXPECT_EQ(was[0], was[2]); // grey without it
+  cv::imwrite(path("small.png"), cv::Mat(10, 10, CV_8UC3, cv::Scalar(0)));
+  EXPECT_EQ(run(app("edgegrasp_pcd") + " " + path("t.pcd") + " -o " + path("s.json") +
+                " --overlay " + path("s.png") + " --color " + path("small.png")),
+            1);
+  expectOneLineError("colour image is 10 x 10 but the frame");
+  EXPECT_FALSE(fs::exists(path("s.json")));
+
+  // The edge labeller on the TIFF; the folder run takes both images with --camera.
+  ASSERT_EQ(run(app("edgegrasp_edges") + " " + path("rgbd/0002-depth.tif") +
+                " --camera " + path("cam.yaml") + " -o " + path("e.pcd")),
+            0)
+      << err_;
+  ASSERT_EQ(run(app("edgegrasp_pcd") + " " + path("rgbd") + " --camera " +
+                path("cam.yaml") + " -o " + path("out")),
+            0)
+      << err_;
+  EXPECT_NE(out_.find("processed 2/2 files"), std::string::npos) << out_;
+  EXPECT_TRUE(fs::exists(path("out/0001-depth.json")));
+  EXPECT_TRUE(fs::exists(path("out/0002-depth.json")));
+  // The evaluation on unlabelled depth images.
+  ASSERT_EQ(run(app("edgegrasp_eval") + " " + path("rgbd") + " --unlabelled --camera " +
+                path("cam.yaml") + " -o " + path("ev")),
+            0)
+      << err_;
+  EXPECT_TRUE(fs::exists(path("ev/overlays/0002-depth.png")));
+}
+
 // The command-line conventions every program shares (README, "Exit codes"): usage
 // errors exit 2 in one line, --version, -o - for standard output, written and found
 // told apart, progress only on a terminal, -q.
@@ -365,6 +453,15 @@ TEST_F(Cli, CommandLineConventions)
             std::string::npos)
       << err_;
   EXPECT_LT(err_.size(), 200u) << err_;
+  // Values that contradict each other are usage errors too, found before any work.
+  EXPECT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o x.json --workspace-depth 2 1"),
+            2);
+  expectOneLineError("--workspace-depth: expected MIN MAX with 0 <= MIN < MAX");
+  EXPECT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("o.json") +
+                " --overlay " + path("o.jpg")),
+            2);
+  expectOneLineError("the picture's name must end in .png");
+  EXPECT_FALSE(fs::exists(path("o.json")));
 
   // -o - : the document on stdout, byte for byte the file's; the summary on stderr.
   ASSERT_EQ(

@@ -123,12 +123,11 @@ TEST_F(HostileIo, OneUnwritableOutputMeansNoOutputAtAll)
             1);
   expectOneLineError("--png " + path("missing/e.png"));
   EXPECT_FALSE(fs::exists(path("e.pcd")));
-  // A picture name the encoder refuses: found only while writing, and the JSON written
-  // beside it is removed again.
+  // A picture name that is no PNG's: refused before any work, as a usage error.
   EXPECT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("g.json") +
                 " --overlay " + path("g.notapicture")),
-            1);
-  expectOneLineError("the name does not end in .png");
+            2);
+  expectOneLineError("the picture's name must end in .png");
   EXPECT_FALSE(fs::exists(path("g.json")));
   EXPECT_TRUE(leftoverTemps().empty());
 }

@@ -143,6 +143,36 @@ TEST_F(Live, ReplaysAGeneratedSequenceIncludingAnEmptyFrame)
   EXPECT_TRUE(empty_seen);
 }
 
+// A folder of depth images (the RGB-D datasets' format) replays with the camera
+// profile; without one the depth images are not frames, and the error says so.
+TEST_F(Live, ReplaysDepthImagesWithACameraProfile)
+{
+  std::filesystem::create_directories(path("rgbd"));
+  const std::string scene =
+      std::string(EDGEGRASP_SOURCE_DIR) + "/samples/scenes/table_mixed.yaml";
+  for (const char* name : {"0001-depth.png", "0002-depth.tif"})
+    ASSERT_EQ(run(app("edgegrasp_synth") + " " + scene + " -o " + path("t.pcd") +
+                  " --depth-image " + path(std::string("rgbd/") + name) +
+                  " --camera-profile " + path("cam.yaml")),
+              0)
+        << err_;
+  ASSERT_EQ(run(app("edgegrasp_live") + " --replay " + path("rgbd") + " --camera " +
+                path("cam.yaml") + " --fps 4 --headless --lines " + path("l.jsonl")),
+            0)
+      << err_;
+  const std::vector<json> ls = lines(path("l.jsonl"));
+  std::size_t frames = 0;
+  for (const json& l : ls)
+    if (l.contains("frame")) {
+      ++frames;
+      EXPECT_GE(l.at("grasps").size(), 3u) << l.at("source");
+    }
+  EXPECT_EQ(frames, 2u);
+  EXPECT_EQ(run(app("edgegrasp_live") + " --replay " + path("rgbd") + " --headless"),
+            1);
+  EXPECT_NE(err_.find("depth images need --camera"), std::string::npos) << err_;
+}
+
 // A corrupt frame in the middle of a replay is reported by name and skipped; the later
 // frames keep their own file names and the replay ends (exit 1: not every frame
 // loaded).
@@ -275,13 +305,17 @@ TEST_F(Live, BadArgumentsGiveOneLine)
   EXPECT_EQ(run(app("edgegrasp_live") + " --replay " + path("none") + " --headless"),
             1);
   EXPECT_NE(err_.find("none: no such file"), std::string::npos) << err_;
-  EXPECT_EQ(
-      run(app("edgegrasp_live") + " --replay " + path("x") + " --fps 0 --headless"), 1);
-  EXPECT_NE(err_.find("--fps must be a number > 0"), std::string::npos) << err_;
-  EXPECT_EQ(
-      run(app("edgegrasp_live") + " --replay " + path("x") + " --fps inf --headless"),
-      1);
-  EXPECT_NE(err_.find("--fps must be a number > 0"), std::string::npos) << err_;
+  // Mistakes of the command line itself exit 2, like parse errors, in one line.
+  for (const char* fps : {"0", "-1", "inf"}) {
+    EXPECT_EQ(run(app("edgegrasp_live") + " --replay " + path("x") + " --fps " + fps +
+                  " --headless"),
+              2)
+        << fps;
+    EXPECT_NE(err_.find("--fps: expected a number > 0"), std::string::npos) << err_;
+    EXPECT_EQ(std::count(err_.begin(), err_.end(), '\n'), 1) << err_;
+  }
+  EXPECT_EQ(run(app("edgegrasp_live") + " --headless"), 2);
+  EXPECT_NE(err_.find("give a source"), std::string::npos) << err_;
   EXPECT_EQ(run("env -u DISPLAY " + app("edgegrasp_live") + " --replay " + path("x")),
             1);
   EXPECT_NE(err_.find("no display available"), std::string::npos) << err_;

@@ -465,4 +465,66 @@ TEST_F(PcdReaderFiles, DepthPngGivesTheProjectedFrame)
       io::InputError);
   std::ofstream(path("broken.png"), std::ios::binary) << "\x89PNG\r\n\x1a\n garbage";
   EXPECT_THROW(io::loadDepthImage(path("broken.png"), k), io::InputError);
+
+  // The same depth as a 16-bit TIFF gives the same frame, bit for bit.
+  ASSERT_TRUE(cv::imwrite(path("d.tif"), depth));
+  EXPECT_TRUE(io::isDepthImagePath(path("d.tif")));
+  EXPECT_TRUE(io::isDepthImagePath("X.TIFF"));
+  EXPECT_FALSE(io::isDepthImagePath("x.pcd"));
+  const io::Frame t = io::loadDepthImage(path("d.tif"), k);
+  ASSERT_EQ(t.xyz.size(), f.xyz.size());
+  for (std::size_t i = 0; i < f.xyz.size(); ++i)
+    ASSERT_TRUE(std::memcmp(&t.xyz.z[i], &f.xyz.z[i], sizeof(float)) == 0 &&
+                std::memcmp(&t.xyz.x[i], &f.xyz.x[i], sizeof(float)) == 0)
+        << i;
+}
+
+// A colour image registered to the depth colours the pictures: found beside a depth
+// image by the RGB-D datasets' names, or given; a wrong one is named, never guessed.
+TEST_F(PcdReaderFiles, ColourImageBesideOrGivenColoursTheFrame)
+{
+  cv::Mat depth(480, 640, CV_16UC1, cv::Scalar(1000));
+  ASSERT_TRUE(cv::imwrite(path("000001-depth.png"), depth));
+  ASSERT_TRUE(cv::imwrite(path("TUM_depth.png"), depth));
+  cv::Mat colour(480, 640, CV_8UC3, cv::Scalar(10, 20, 30)); // B, G, R
+  colour.at<cv::Vec3b>(5, 7) = cv::Vec3b(200, 100, 50);
+  ASSERT_TRUE(cv::imwrite(path("000001-color.png"), colour));
+  ASSERT_TRUE(cv::imwrite(path("TUM_rgb.png"), colour));
+  EXPECT_EQ(io::colourBeside(path("000001-depth.png")), path("000001-color.png"));
+  EXPECT_EQ(io::colourBeside(path("TUM_depth.png")), path("TUM_rgb.png"));
+  EXPECT_EQ(io::colourBeside(path("nothing-depth.png")), "");
+  EXPECT_EQ(io::colourBeside(path("frame.png")), "");
+
+  const CameraIntrinsics k = CameraIntrinsics::kinectV1();
+  io::Frame f = io::loadDepthImage(path("000001-depth.png"), k);
+  EXPECT_FALSE(f.has_rgb);
+  io::loadColourImage(path("000001-color.png"), f);
+  ASSERT_TRUE(f.has_rgb);
+  ASSERT_EQ(f.rgb.size(), f.xyz.size());
+  EXPECT_EQ(f.rgb[0], 0x1e140au);           // R 30, G 20, B 10
+  EXPECT_EQ(f.rgb[5 * 640 + 7], 0x3264c8u); // R 50, G 100, B 200
+
+  cv::Mat grey(480, 640, CV_8UC1, cv::Scalar(77));
+  ASSERT_TRUE(cv::imwrite(path("grey.png"), grey));
+  io::loadColourImage(path("grey.png"), f);
+  EXPECT_EQ(f.rgb[0], 0x4d4d4du);
+
+  auto fails = [&](const std::string& file, const std::string& words) {
+    io::Frame g = io::loadDepthImage(path("000001-depth.png"), k);
+    try {
+      io::loadColourImage(path(file), g);
+      ADD_FAILURE() << file << " was taken as colour";
+    } catch (const io::InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(words), std::string::npos) << what;
+      EXPECT_NE(what.find(file), std::string::npos) << what;
+    }
+  };
+  cv::Mat small(240, 320, CV_8UC3, cv::Scalar(0));
+  ASSERT_TRUE(cv::imwrite(path("small.png"), small));
+  fails("small.png", "320 x 240 but the frame");
+  fails("000001-depth.png", "a depth image given as colour?");
+  std::ofstream(path("junk.png"), std::ios::binary) << "not an image";
+  fails("junk.png", "not a readable image");
+  fails("missing.png", "missing.png");
 }

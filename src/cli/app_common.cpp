@@ -39,14 +39,20 @@ parseCommandLine(CLI::App& app, int argc, char** argv, const CommonFlags& flags)
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e) == 0 ? kExitOk : kExitUsage;
   } catch (const CLI::ParseError& e) {
-    const std::string name = std::filesystem::path(app.get_name()).filename().string();
-    std::cerr << name << ": " << e.what() << " (run " << name << " --help)\n";
-    return kExitUsage;
+    return usageError(app, e.what());
   }
   setProgressEnabled(!flags.quiet && ::isatty(STDERR_FILENO));
   pcl::console::setVerbosityLevel(flags.verbose ? pcl::console::L_INFO
                                                 : pcl::console::L_ALWAYS);
   return -1;
+}
+
+int
+usageError(const CLI::App& app, const std::string& message)
+{
+  const std::string name = std::filesystem::path(app.get_name()).filename().string();
+  std::cerr << name << ": " << message << " (run " << name << " --help)\n";
+  return kExitUsage;
 }
 
 bool

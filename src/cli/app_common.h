@@ -44,6 +44,11 @@ addCommonFlags(CLI::App& app, CommonFlags& flags);
 int
 parseCommandLine(CLI::App& app, int argc, char** argv, const CommonFlags& flags);
 
+/** A usage mistake found after parsing (values that contradict each other, a missing
+ * source): the same one line as a parse error on stderr; returns kExitUsage. */
+int
+usageError(const CLI::App& app, const std::string& message);
+
 /** Whether progress bars are drawn (parseCommandLine() decides; tests may force). */
 bool
 progressEnabled();

@@ -28,7 +28,7 @@ runEdges(int argc, char** argv)
   filters::EdgeParams p;
   std::string camera_path;
   app.add_option("input", in_path,
-                 "organized PCD, or a 16-bit depth .png with --camera")
+                 "organized PCD, or a 16-bit depth .png/.tif with --camera")
       ->required();
   app.add_option("--camera", camera_path,
                  "camera profile: a shipped name (kinect_v1, ...) or a YAML file "
@@ -42,6 +42,11 @@ runEdges(int argc, char** argv)
                  sensorOptionHelp() +
                      "; the output cloud is then the pre-filtered one");
   app.add_option("--png", png_path, "also write a colour picture of the edge map");
+  std::string colour;
+  app.add_option("--color", colour,
+                 "colour image registered to the input, under the picture's edges "
+                 "(default: the *color* image beside a *depth* image, else the "
+                 "cloud's rgb, else depth)");
   app.add_flag("--ticks", ticks, "draw object-side ticks on DD edges in the picture");
   app.add_option("--depth-jump-ratio", p.depth_jump_ratio,
                  "DD jump threshold as a fraction "
@@ -57,7 +62,7 @@ runEdges(int argc, char** argv)
     if (!png_path.empty())
       io::checkOutputFile(png_path, "--png");
     const auto camera = cameraOrNone(camera_path);
-    io::Frame frame = loadInput(in_path, camera.get());
+    io::Frame frame = loadInput(in_path, camera.get(), colour);
     const SensorModel chosen = sensorOption(sensor_name, camera.get());
     const SensorModel& sensor =
         camera && camera->sensor.kind != SensorModel::Kind::Unspecified ? camera->sensor
@@ -77,7 +82,9 @@ runEdges(int argc, char** argv)
     io::OutputSet out; // the PCD and the picture appear together or not at all
     io::saveWithEdgeLabels(frame, labels, out_path, out);
     if (!png_path.empty())
-      io::writePng(io::renderEdgeImage(frame.xyz, labels, ticks), png_path, out);
+      io::writePng(io::renderEdgeImage(frame.xyz, labels, ticks,
+                                       frame.has_rgb ? &frame.rgb : nullptr),
+                   png_path, out);
     out.commit();
     std::size_t count[5] = {0, 0, 0, 0, 0};
     for (std::uint32_t l : labels)

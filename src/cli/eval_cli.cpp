@@ -265,7 +265,7 @@ runEval(int argc, char** argv)
       throw io::InputError(dataset + ": not a folder");
     std::vector<std::string> files = findPcdFiles(dataset);
     if (unlabelled && camera) {
-      const std::vector<std::string> pngs = findDepthPngFiles(dataset);
+      const std::vector<std::string> pngs = findDepthImageFiles(dataset);
       files.insert(files.end(), pngs.begin(), pngs.end());
       std::sort(files.begin(), files.end());
     }
@@ -343,7 +343,10 @@ runEval(int argc, char** argv)
         std::vector<bool> valid;
         for (const auto& v : s.verdicts)
           valid.push_back(v.valid);
-        io::writePng(io::renderOverlay(f.xyz, r, 0, &valid),
+        io::OverlayStyle style;
+        style.valid = &valid;
+        style.rgb = f.has_rgb ? &f.rgb : nullptr;
+        io::writePng(io::renderOverlay(f.xyz, r, style),
                      io::outputUnder(out_dir, fs::path("overlays") / files[k], ".png"));
         if (unlabelled)
           io::writePng(

@@ -139,14 +139,19 @@ private:
   bool fresh_ = false;
 };
 
-// Recorded frames at a fixed rate, read by edgegrasp's own PCD reader on a thread of
-// their own. A frame that does not load is reported by name and skipped; the sequence
-// goes on and ends (or loops) as if it had not been there.
+// Recorded frames at a fixed rate, read by edgegrasp's own PCD reader (or, for depth
+// images, the camera profile) on a thread of their own. A frame that does not load is
+// reported by name and skipped; the sequence goes on and ends (or loops) as if it had
+// not been there.
 class ReplaySource {
 public:
-  ReplaySource(std::vector<std::string> files, double fps, bool loop, LatestFrame& slot)
+  ReplaySource(std::vector<std::string> files, double fps, bool loop, LatestFrame& slot,
+               const CameraIntrinsics* camera)
   : files_(std::move(files)), period_(1.0 / fps), loop_(loop), slot_(slot)
-  {}
+  {
+    if (camera)
+      camera_ = std::make_unique<CameraIntrinsics>(*camera);
+  }
   ~ReplaySource()
   {
     stop();
@@ -176,6 +181,17 @@ public:
   }
 
 private:
+  io::Frame
+  load(const std::string& path) const
+  {
+    if (!io::isDepthImagePath(path))
+      return io::loadFrame(path);
+    if (!camera_)
+      throw io::InputError(path + ": a depth image needs --camera (a profile with its "
+                                  "intrinsics and depth_unit_m)");
+    return io::loadDepthImage(path, *camera_);
+  }
+
   void
   run()
   {
@@ -192,7 +208,7 @@ private:
             std::chrono::duration<double>(period_));
         auto cloud = std::make_shared<CloudXYZ>();
         try {
-          const io::Frame f = io::loadFrame(files_[k]);
+          const io::Frame f = load(files_[k]);
           cloud->width = static_cast<std::uint32_t>(f.xyz.width);
           cloud->height = static_cast<std::uint32_t>(f.xyz.height);
           cloud->is_dense = false;
@@ -215,6 +231,7 @@ private:
   }
 
   std::vector<std::string> files_;
+  std::unique_ptr<CameraIntrinsics> camera_;
   double period_;
   bool loop_;
   LatestFrame& slot_;
@@ -298,10 +315,15 @@ peakRssKb()
   return u.ru_maxrss;
 }
 
-// Index of the candidate whose contact line passes nearest to (x, y), or -1.
+// Index of the candidate whose label box holds (x, y), else the one whose contact line
+// passes nearest to it (within 25 px), or -1.
 int
-nearestCandidate(const PlanResult& r, int top, int x, int y)
+nearestCandidate(const PlanResult& r, int top, int x, int y,
+                 const std::vector<cv::Rect>& labels)
 {
+  for (std::size_t k = 0; k < labels.size() && static_cast<int>(k) < top; ++k)
+    if (labels[k].contains({x, y}))
+      return static_cast<int>(k);
   int best = -1;
   double best_d = 25.0;
   for (int k = 0; k < std::min<int>(top, static_cast<int>(r.grasps.size())); ++k) {
@@ -385,8 +407,9 @@ runLive(int argc, char** argv)
   app.add_option("--record-max", record_max,
                  "the recording stops after this many frames")
       ->capture_default_str();
-  auto* rep =
-      app.add_option("--replay", replay, "a folder of .pcd frames, or .pcd files");
+  auto* rep = app.add_option("--replay", replay,
+                             "a folder of .pcd frames (and *depth*.png/.tif images "
+                             "with --camera), or such files");
   app.add_option("--fps", fps, "replay rate (frames per second, > 0)")
       ->capture_default_str();
   app.add_flag("--loop", loop, "replay in a loop");
@@ -430,18 +453,17 @@ runLive(int argc, char** argv)
   mirror_flag->excludes(rep);
   if (const int rc = parseCommandLine(app, argc, argv, common); rc >= 0)
     return rc;
+  const bool use_kinect2 = k2->count() > 0;
+  const bool use_device = live || !dev->empty();
+  if (!(fps > 0.0f) || !std::isfinite(fps) || fps > 1000.0f)
+    return usageError(app, "--fps: expected a number > 0 and <= 1000");
+  if (replay.empty() && !use_device && !use_kinect2)
+    return usageError(
+        app, "give a source: --replay DIR|FILES, --device ID / --live, or --kinect2");
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   g_interrupted = false;
   try {
-    if (!(fps > 0.0f) || !std::isfinite(fps) || fps > 1000.0f)
-      throw io::InputError("--fps must be a number > 0 and <= 1000, got " +
-                           std::to_string(fps));
-    const bool use_kinect2 = k2->count() > 0;
-    const bool use_device = live || !dev->empty();
-    if (replay.empty() && !use_device && !use_kinect2)
-      throw io::InputError(
-          "give a source: --replay DIR|FILES, --device ID / --live, or --kinect2");
     io::Kinect2Grabber::Pipeline pipeline = io::Kinect2Grabber::Pipeline::Cpu;
     if (!io::Kinect2Grabber::parsePipeline(kinect2_pipeline, pipeline))
       throw io::InputError("--kinect2-pipeline: expected cpu, opengl or opencl, got '" +
@@ -499,7 +521,13 @@ runLive(int argc, char** argv)
     std::vector<std::string> files;
     for (const std::string& r : replay) {
       if (std::filesystem::is_directory(r)) {
-        for (const std::string& f : findPcdFiles(r))
+        std::vector<std::string> found = findPcdFiles(r);
+        if (camera) { // depth images too, which need the profile
+          const std::vector<std::string> images = findDepthImageFiles(r);
+          found.insert(found.end(), images.begin(), images.end());
+          std::sort(found.begin(), found.end());
+        }
+        for (const std::string& f : found)
           files.push_back((std::filesystem::path(r) / f).string());
       }
       else {
@@ -512,7 +540,11 @@ runLive(int argc, char** argv)
       }
     }
     if (!replay.empty() && files.empty())
-      throw io::InputError("--replay: no .pcd files found");
+      throw io::InputError(camera
+                               ? "--replay: no .pcd files or *depth*.png/.tif images "
+                                 "found"
+                               : "--replay: no .pcd files found (depth images need "
+                                 "--camera)");
     LatestFrame slot;
     if (recorder)
       slot.setTap([&recorder](const CloudXYZ::ConstPtr& c) { recorder->offer(c); });
@@ -563,7 +595,7 @@ runLive(int argc, char** argv)
       }
     }
     else
-      replayer = std::make_unique<ReplaySource>(files, fps, loop, slot);
+      replayer = std::make_unique<ReplaySource>(files, fps, loop, slot, camera.get());
 
     std::ofstream lines_file;
     if (!lines_path.empty()) {
@@ -576,7 +608,9 @@ runLive(int argc, char** argv)
     const std::string window = "edgegrasp_live";
     Click click;
     if (!headless) {
-      cv::namedWindow(window, cv::WINDOW_AUTOSIZE);
+      // No toolbar or status bar (Debian's OpenCV draws with Qt): the window is the
+      // picture, pixel for pixel, so that a click lands where the grasp is drawn.
+      cv::namedWindow(window, cv::WINDOW_AUTOSIZE | cv::WINDOW_GUI_NORMAL);
       cv::setMouseCallback(window, onMouse, &click);
     }
 
@@ -612,8 +646,54 @@ runLive(int argc, char** argv)
     nlohmann::json chosen; // the full document of the chosen grasp
     int highlighted = 0, rc = 0;
     bool confirmed = false, stalled_reported = false;
-    filters::OrganizedXYZ xyz;
-    PlanResult result;
+    // The frame shown and its plan; a new frame replaces them only once it is planned.
+    filters::OrganizedXYZ xyz, incoming;
+    PlanResult result, fresh;
+    // The window: the last planned frame, redrawn and its keys and clicks read every
+    // turn of the loop (a new frame or not), so that it answers between frames and
+    // after a replay has ended. True when the session ends (q, Esc, or Enter).
+    bool have_shown = false, replay_over_said = false;
+    std::size_t shown_seq = 0;
+    std::string shown_source;
+    const auto windowStep = [&]() -> bool {
+      // The status lives in the strip under the frame: it covers no grasp.
+      std::ostringstream hud;
+      hud << "frame " << shown_seq << "  grasps " << result.grasps.size()
+          << "  selected " << highlighted + 1 << "  (1-" << top
+          << " or click; Enter confirms; q quits)";
+      io::OverlayStyle style;
+      style.top = top;
+      style.highlighted = highlighted;
+      style.status = hud.str();
+      io::OverlayLayout layout;
+      const cv::Mat img = io::renderOverlay(xyz, result, style, &layout);
+      cv::imshow(window, img);
+      const int key = cv::waitKey(1);
+      const int before = highlighted;
+      if (click.fresh) {
+        click.fresh = false;
+        const int k = nearestCandidate(result, top, click.x, click.y, layout.labels);
+        if (k >= 0)
+          highlighted = k;
+      }
+      if (key >= '1' && key <= '9' && key - '1' < top)
+        highlighted = key - '1';
+      else if (key == 'q' || key == 27)
+        return true;
+      else if ((key == 13 || key == 10) &&
+               highlighted < static_cast<int>(result.grasps.size())) {
+        PlanResult one = result;
+        one.grasps = {result.grasps[highlighted]};
+        chosen = io::planToJson(one, gripper, shown_source, 0, extrinsics.get());
+        chosen["grasps"][0]["rank"] = highlighted + 1;
+        chosen["frame"] = shown_seq;
+        confirmed = true;
+        return true;
+      }
+      if (highlighted != before && !common.quiet)
+        std::cerr << "[live] selected rank " << highlighted + 1 << "\n";
+      return false;
+    };
     while (!g_interrupted && !confirmed) {
       const auto now = Clock::now();
       if (duration_s > 0 &&
@@ -634,12 +714,20 @@ runLive(int argc, char** argv)
         last_report = now;
       }
       std::size_t seq = 0, source_k = 0;
-      if (!slot.take(xyz, seq, source_k, std::chrono::milliseconds(50))) {
-        if (replayer && replayer->done() && !slot.pending())
+      if (!slot.take(incoming, seq, source_k, std::chrono::milliseconds(50))) {
+        const bool replay_over = replayer && replayer->done() && !slot.pending();
+        if (replay_over && (headless || !have_shown))
           break; // the replay is over and every frame was processed or dropped
+        if (replay_over && !replay_over_said) {
+          // The window stays on the last frame until a choice or q.
+          if (!common.quiet)
+            std::cerr << "[live] the replay is over; the last frame stays: 1-" << top
+                      << " or a click selects, Enter confirms, q quits\n";
+          replay_over_said = true;
+        }
         const double idle =
             std::chrono::duration<double>(Clock::now() - last_frame).count();
-        if (idle > stall_s && !stalled_reported) {
+        if (!replay_over && idle > stall_s && !stalled_reported) {
           std::cerr << "edgegrasp_live: no frame for " << std::setprecision(1) << idle
                     << " s: the source stalled"
                     << (exit_on_stall ? ", exiting" : ", waiting") << "\n";
@@ -649,17 +737,21 @@ runLive(int argc, char** argv)
             break;
           }
         }
-        if (!headless)
+        if (!headless && have_shown && windowStep())
+          break;
+        if (!headless && !have_shown)
           cv::waitKey(1);
         continue;
       }
       last_frame = Clock::now();
       stalled_reported = false;
       std::string error;
-      if (!planner.plan(xyz, camera.get(), result, error)) {
+      if (!planner.plan(incoming, camera.get(), fresh, error)) {
         std::cerr << "edgegrasp_live: frame " << seq << " skipped: " << error << "\n";
         continue;
       }
+      std::swap(xyz, incoming);
+      std::swap(result, fresh);
       ++processed;
       // Only a real fit: an empty first frame gets stand-in defaults.
       if (recorder && !camera && result.camera_source == "estimated")
@@ -696,40 +788,11 @@ runLive(int argc, char** argv)
         lines.flush();
       }
       else {
-        cv::Mat img = io::renderOverlay(xyz, result, top);
-        std::ostringstream hud;
-        hud << "frame " << seq << "  grasps " << result.grasps.size() << "  selected "
-            << highlighted + 1 << "  (1-" << top
-            << " or click; Enter confirms; q quits)";
-        cv::putText(img, hud.str(), {8, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
-                    {255, 255, 255}, 1, cv::LINE_AA);
-        if (highlighted < static_cast<int>(result.grasps.size())) {
-          const Grasp& g = result.grasps[highlighted];
-          cv::line(img, cv::Point2d(g.contacts[0].pixel.x(), g.contacts[0].pixel.y()),
-                   cv::Point2d(g.contacts[1].pixel.x(), g.contacts[1].pixel.y()),
-                   {255, 255, 255}, 3, cv::LINE_AA);
-        }
-        cv::imshow(window, img);
-        const int key = cv::waitKey(1);
-        if (click.fresh) {
-          click.fresh = false;
-          const int k = nearestCandidate(result, top, click.x, click.y);
-          if (k >= 0)
-            highlighted = k;
-        }
-        if (key >= '1' && key <= '9' && key - '1' < top)
-          highlighted = key - '1';
-        else if (key == 'q' || key == 27)
+        shown_seq = seq;
+        shown_source = source;
+        have_shown = true;
+        if (windowStep())
           break;
-        else if ((key == 13 || key == 10) &&
-                 highlighted < static_cast<int>(result.grasps.size())) {
-          PlanResult one = result;
-          one.grasps = {result.grasps[highlighted]};
-          chosen = io::planToJson(one, gripper, source, 0, extrinsics.get());
-          chosen["grasps"][0]["rank"] = highlighted + 1;
-          chosen["frame"] = seq;
-          confirmed = true;
-        }
       }
     }
     if (grabber)
@@ -764,12 +827,14 @@ runLive(int argc, char** argv)
                              {"frames", recorder->written()},
                              {"dropped", recorder->dropped()},
                              {"failed", recorder->failed()}};
+    // Ctrl-C first: it says why the run ended; the summary still counts what was
+    // skipped or failed.
+    if (g_interrupted && rc == 0)
+      rc = kExitInterrupted; // stopped by Ctrl-C: the outputs are complete all the same
     if (recorder && recorder->failed() > 0 && rc == 0)
       rc = 1; // the run finished, but the recording is incomplete
     if (replayer && replayer->skipped() > 0 && rc == 0)
       rc = 1; // frames were skipped: the run finished, but not with every frame
-    if (g_interrupted && rc == 0)
-      rc = kExitInterrupted; // stopped by Ctrl-C: the outputs are complete all the same
     if (!chosen.is_null())
       chosen["live_summary"] = summary;
     // Without -o and --lines the JSON-lines stream is stdout: the chosen grasp goes

@@ -56,14 +56,31 @@ sensorOptionHelp()
 }
 
 io::Frame
-loadInput(const std::string& path, const CameraIntrinsics* camera)
+loadInput(const std::string& path, const CameraIntrinsics* camera,
+          const std::string& colour)
 {
-  if (!io::isDepthImagePath(path))
-    return io::loadFrame(path);
+  if (!io::isDepthImagePath(path)) {
+    io::Frame f = io::loadFrame(path);
+    if (!colour.empty())
+      io::loadColourImage(colour, f);
+    return f;
+  }
   if (!camera)
     throw io::InputError(path + ": a depth image needs --camera (a profile with its "
                                 "intrinsics and depth_unit_m)");
-  return io::loadDepthImage(path, *camera);
+  io::Frame f = io::loadDepthImage(path, *camera);
+  if (!colour.empty())
+    io::loadColourImage(colour, f);
+  else if (const std::string beside = io::colourBeside(path); !beside.empty()) {
+    // Pictures only: a neighbour that does not fit is passed over, not an error.
+    try {
+      io::loadColourImage(beside, f);
+    } catch (const io::InputError&) {
+      f.has_rgb = false;
+      f.rgb.clear();
+    }
+  }
+  return f;
 }
 
 std::vector<std::string>
@@ -89,14 +106,14 @@ findPcdFiles(const std::string& dir)
 }
 
 std::vector<std::string>
-findDepthPngFiles(const std::string& dir)
+findDepthImageFiles(const std::string& dir)
 {
   std::vector<std::string> out;
   std::error_code ec;
   for (fs::recursive_directory_iterator it(dir, ec), end; !ec && it != end;
        it.increment(ec)) {
     const std::string name = it->path().filename().string();
-    if (it->path().extension() == ".png" && name.find("depth") != std::string::npos)
+    if (io::isDepthImagePath(name) && name.find("depth") != std::string::npos)
       out.push_back(it->path().lexically_relative(dir).string());
   }
   if (ec)

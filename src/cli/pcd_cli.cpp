@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <iostream>
@@ -40,9 +41,9 @@ Counts
 processOne(const GraspPlanner& planner, const CameraIntrinsics* camera,
            const std::string& in,
            const std::function<std::pair<std::string, std::string>()>& outputs, int top,
-           const Extrinsics* extrinsics)
+           const Extrinsics* extrinsics, const std::string& colour = "")
 {
-  const io::Frame frame = loadInput(in, camera);
+  const io::Frame frame = loadInput(in, camera, colour);
   PlanResult r;
   std::string error;
   if (!planner.plan(frame.xyz, camera, r, error))
@@ -53,8 +54,12 @@ processOne(const GraspPlanner& planner, const CameraIntrinsics* camera,
   io::OutputSet out; // the JSON and the picture appear together or not at all
   if (out_json != "-")
     out.writeText(out_json, text);
-  if (!out_png.empty())
-    io::writePng(io::renderOverlay(frame.xyz, r, top), out_png, out);
+  if (!out_png.empty()) {
+    io::OverlayStyle style;
+    style.top = top;
+    style.rgb = frame.has_rgb ? &frame.rgb : nullptr;
+    io::writePng(io::renderOverlay(frame.xyz, r, style), out_png, out);
+  }
   if (out_json == "-") {
     // Standard output first: when it fails (a full disk, a closed pipe), the picture
     // is not placed either.
@@ -81,8 +86,10 @@ runPcd(int argc, char** argv)
   int top = 0;
   app.add_option(
          "input", input,
-         "a .pcd file, a 16-bit depth .png (with --camera), or a folder searched "
-         "recursively for .pcd files")
+         "a .pcd file, a 16-bit depth .png/.tif (with --camera), or a folder searched "
+         "recursively for .pcd files (and, with --camera, for depth images: "
+         "*depth*.png "
+         "or .tif)")
       ->required();
   app.add_option("-o,--output", output,
                  "JSON file (file input; - for standard output) or folder receiving "
@@ -101,6 +108,11 @@ runPcd(int argc, char** argv)
   app.add_option(
       "--overlay", overlay,
       "PNG picture of edges and numbered grasps (a folder for folder input)");
+  std::string colour;
+  app.add_option("--color", colour,
+                 "colour image registered to the input, for the overlay (default: the "
+                 "*color* image beside a *depth* image, else the cloud's rgb, else "
+                 "depth)");
   std::string extrinsics_path;
   app.add_option("--extrinsics", extrinsics_path,
                  "camera pose in the robot base frame (YAML, optional workspace box): "
@@ -113,6 +125,15 @@ runPcd(int argc, char** argv)
       ->expected(2);
   if (const int rc = parseCommandLine(app, argc, argv, common); rc >= 0)
     return rc;
+  if (!depth_range.empty() &&
+      !(depth_range[0] >= 0 && depth_range[0] < depth_range[1] &&
+        std::isfinite(depth_range[1])))
+    return usageError(app, "--workspace-depth: expected MIN MAX with 0 <= MIN < MAX "
+                           "metres");
+  if (!overlay.empty() && overlay != "-" && !fs::is_directory(input) &&
+      fs::path(overlay).extension() != ".png")
+    return usageError(app,
+                      "--overlay " + overlay + ": the picture's name must end in .png");
   io::installTempCleanup();
   try {
     const GripperProfile gripper = gripperOrDefault(gripper_path);
@@ -143,7 +164,7 @@ runPcd(int argc, char** argv)
         io::checkOutputFile(overlay, "--overlay");
       const Counts n = processOne(
           planner, camera.get(), input, [&] { return std::make_pair(output, overlay); },
-          top, extrinsics.get());
+          top, extrinsics.get(), colour);
       if (!common.quiet) {
         // With -o - the document is standard output: the summary goes to stderr.
         std::ostream& say = to_stdout ? std::cerr : std::cout;
@@ -162,9 +183,20 @@ runPcd(int argc, char** argv)
     if (output == "-")
       throw io::InputError("-o -: standard output takes one file's document; " + input +
                            " is a folder");
-    const std::vector<std::string> files = findPcdFiles(input);
+    if (!colour.empty())
+      throw io::InputError("--color " + colour +
+                           ": one colour image for a folder of "
+                           "frames; the colour images beside depth images are found "
+                           "by name");
+    std::vector<std::string> files = findPcdFiles(input);
+    if (camera) {
+      const std::vector<std::string> images = findDepthImageFiles(input);
+      files.insert(files.end(), images.begin(), images.end());
+      std::sort(files.begin(), files.end());
+    }
     if (files.empty())
-      throw io::InputError(input + ": no .pcd files in folder");
+      throw io::InputError(input + ": no .pcd files in folder" +
+                           (camera ? " (and no *depth*.png/.tif images)" : ""));
     makeOutputFolder(output, "-o");
     if (!overlay.empty())
       makeOutputFolder(overlay, "--overlay");

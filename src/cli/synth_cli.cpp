@@ -7,6 +7,7 @@
 #include <edgegrasp/io/config_error.h>
 #include <edgegrasp/io/edge_image.h>
 #include <edgegrasp/io/output_files.h>
+#include <edgegrasp/io/profiles.h>
 #include <edgegrasp/io/scene_yaml.h>
 #include <edgegrasp/synth/benchmark_set.h>
 #include <edgegrasp/synth/scene.h>
@@ -38,6 +39,13 @@ runSynth(int argc, char** argv)
       "<name>.yaml, the ground truth edgegrasp_eval reads (several scenes)");
   app.add_option("--gt-edges", gt_path,
                  "also write the ground-truth edge picture (one scene)");
+  std::string depth_path, camera_out;
+  app.add_option("--depth-image", depth_path,
+                 "also write the depth as a 16-bit .png or .tif in the camera's "
+                 "depth_unit_m (one scene; the RGB-D datasets' format)");
+  app.add_option("--camera-profile", camera_out,
+                 "also write the scene's camera as a profile YAML, the --camera of "
+                 "the other programs for that depth image (one scene)");
   app.add_option("--seed", seed, "override the noise seed")->transform(nonNegative());
   std::string sensor_name;
   app.add_option("--sensor", sensor_name,
@@ -68,14 +76,23 @@ runSynth(int argc, char** argv)
       throw io::InputError(
           "give SCENE.yaml ... and -o OUTPUT (or --write-benchmark-set DIR)");
     const bool many = scenes.size() > 1 || fs::is_directory(out_path);
-    if (many && !gt_path.empty())
-      throw io::InputError("--gt-edges needs a single scene");
+    if (many && (!gt_path.empty() || !depth_path.empty() || !camera_out.empty()))
+      throw io::InputError(
+          "--gt-edges, --depth-image and --camera-profile need a single scene");
     if (many)
       makeOutputFolder(out_path, "-o");
     else {
       io::checkOutputFile(out_path, "-o");
       if (!gt_path.empty())
         io::checkOutputFile(gt_path, "--gt-edges");
+      if (!depth_path.empty()) {
+        io::checkOutputFile(depth_path, "--depth-image");
+        if (!io::isDepthImagePath(depth_path))
+          throw io::InputError("--depth-image " + depth_path +
+                               ": the name must end in .png, .tif or .tiff");
+      }
+      if (!camera_out.empty())
+        io::checkOutputFile(camera_out, "--camera-profile");
     }
     std::map<std::string, std::string> stems; // outputs are named by the scene's stem
     for (const std::string& scene_path : scenes) {
@@ -104,6 +121,16 @@ runSynth(int argc, char** argv)
       io::saveOrganized(r.xyz, &r.labels, pcd, out);
       if (!gt_path.empty())
         io::writePng(io::renderEdgeImage(r.xyz, r.gt_edges, true), gt_path, out);
+      if (!depth_path.empty() &&
+          io::writeDepthImage(r.xyz, scene.camera, depth_path, out))
+        throw io::InputError(depth_path + ": depths beyond 16 bits of " +
+                             std::to_string(scene.camera.depth_unit_m) +
+                             " m; nothing written");
+      if (!camera_out.empty())
+        out.writeText(camera_out,
+                      io::cameraProfileText(scene.camera, stem + "_camera",
+                                            "camera of scene " + scene_path +
+                                                " (edgegrasp_synth --camera-profile)"));
       if (many)
         io::saveScene(scene, (fs::path(out_path) / (stem + ".yaml")).string(),
                       "ground truth of " + stem + ".pcd", out);

@@ -27,6 +27,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
+#include <iomanip>
 #include <iostream>
 #include <sstream>
 
@@ -285,7 +287,8 @@ runView(int argc, char** argv)
   std::string input, grasps_path, gripper_path, camera_path, sensor_name, screenshot;
   int top = 5, rank = 1;
   std::vector<int> size = {1024, 768};
-  app.add_option("input", input, "a .pcd file, or a 16-bit depth .png with --camera")
+  app.add_option("input", input,
+                 "a .pcd file, or a 16-bit depth .png/.tif with --camera")
       ->required();
   app.add_option("--grasps", grasps_path,
                  "the edgegrasp_pcd document of this cloud (default: plan here)");
@@ -295,6 +298,10 @@ runView(int argc, char** argv)
   app.add_option("--camera", camera_path,
                  "a shipped camera name or YAML (default: intrinsics from the cloud)");
   app.add_option("--sensor", sensor_name, sensorOptionHelp());
+  std::string colour;
+  app.add_option("--color", colour,
+                 "colour image registered to the input (default: the *color* image "
+                 "beside a *depth* image, else the cloud's rgb, else depth)");
   app.add_option("--top", top, "grasps drawn, best first (0 = all)")
       ->transform(nonNegative());
   app.add_option("--rank", rank, "the grasp highlighted first (1 = best)")
@@ -308,6 +315,10 @@ runView(int argc, char** argv)
       ->check(CLI::Range(64, 8192));
   if (const int rc = parseCommandLine(app, argc, argv, common); rc >= 0)
     return rc;
+  if (!screenshot.empty() && screenshot != "-" &&
+      std::filesystem::path(screenshot).extension() != ".png")
+    return usageError(app, "--screenshot " + screenshot +
+                               ": the picture's name must end in .png");
   io::installTempCleanup();
   try {
     // VTK aborts the process without an X server: ask first.
@@ -322,7 +333,7 @@ runView(int argc, char** argv)
     if (!screenshot.empty())
       io::checkOutputFile(screenshot, "--screenshot");
     const auto camera = cameraOrNone(camera_path);
-    const io::Frame frame = loadInput(input, camera.get());
+    const io::Frame frame = loadInput(input, camera.get(), colour);
     GripperProfile gripper = gripperOrDefault(gripper_path);
     std::vector<Shown> grasps;
     double fy = camera ? camera->fy : 0.0;
@@ -392,6 +403,27 @@ runView(int argc, char** argv)
                   << ", " << grasps.size() << " grasps)\n";
       return 0;
     }
+    // What is shown, in the window's corner and (unless -q) as a line on stdout for
+    // every change: a log of the session, and what scripts and tests read.
+    const auto status = [&] {
+      std::ostringstream s;
+      if (grasps.empty())
+        s << "no grasps";
+      else {
+        const Shown& g = grasps[highlighted];
+        s << "rank " << g.rank << " of " << grasps.size() << ": score " << std::fixed
+          << std::setprecision(2) << g.score << ", width " << std::setprecision(1)
+          << 100.0 * g.width_m << " cm; " << (all ? "all grasps" : "this grasp only")
+          << ", pre-grasp " << (ghosts ? "shown" : "hidden");
+      }
+      return s.str();
+    };
+    const std::string keys = "n/p or arrows: next/previous rank, a: all, g: pre-grasp, "
+                             "q: quit";
+    viewer.addText(status(), 10, 28, 14, 1.0, 1.0, 1.0, "status");
+    viewer.addText(keys, 10, 10, 12, 0.7, 0.7, 0.7, "keys");
+    if (!common.quiet)
+      std::cout << status() << std::endl;
     viewer.registerKeyboardCallback([&](const pcl::visualization::KeyboardEvent& e) {
       if (!e.keyDown() || grasps.empty())
         return;
@@ -408,6 +440,9 @@ runView(int argc, char** argv)
       else
         return;
       scene.draw(highlighted, all, ghosts);
+      viewer.updateText(status(), 10, 28, 14, 1.0, 1.0, 1.0, "status");
+      if (!common.quiet)
+        std::cout << status() << std::endl;
     });
     while (!viewer.wasStopped())
       viewer.spinOnce(50);

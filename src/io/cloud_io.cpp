@@ -141,7 +141,8 @@ loadDepthImage(const std::string& path, const CameraIntrinsics& camera)
     depth.release();
   }
   if (depth.empty())
-    throw InputError(path + ": not a readable image (corrupt, truncated or not a PNG)");
+    throw InputError(
+        path + ": not a readable image (corrupt, truncated, or not a PNG or TIFF)");
   if (depth.type() != CV_16UC1)
     throw InputError(path + ": not a 16-bit single-channel depth image (got " +
                      std::to_string(depth.channels()) + " channel(s) of " +
@@ -192,13 +193,111 @@ loadDepthImage(const std::string& path, const CameraIntrinsics& camera)
   return f;
 }
 
+std::size_t
+writeDepthImage(const filters::OrganizedXYZ& xyz, const CameraIntrinsics& camera,
+                const std::string& path, OutputSet& set)
+{
+  std::string ext = fs::path(path).extension().string();
+  for (char& ch : ext)
+    ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  if (!isDepthImagePath(path))
+    throw InputError(path + ": a depth image's name ends in .png, .tif or .tiff");
+  if (!(camera.depth_unit_m > 0))
+    throw InputError(path + ": the camera's depth_unit_m must be > 0");
+  cv::Mat depth(xyz.height, xyz.width, CV_16UC1, cv::Scalar(0));
+  std::size_t too_far = 0;
+  for (int v = 0; v < xyz.height; ++v)
+    for (int u = 0; u < xyz.width; ++u) {
+      const float z = xyz.z[static_cast<std::size_t>(v) * xyz.width + u];
+      if (!std::isfinite(z) || z <= 0)
+        continue;
+      const double units = std::round(z / camera.depth_unit_m);
+      if (units > 65535) {
+        ++too_far;
+        continue;
+      }
+      depth.at<std::uint16_t>(v, u) = static_cast<std::uint16_t>(units);
+    }
+  std::vector<unsigned char> bytes;
+  bool ok = false;
+  try {
+    ok = cv::imencode(ext == ".png" ? ".png" : ".tiff", depth, bytes);
+  } catch (const cv::Exception&) {
+    ok = false;
+  }
+  if (!ok)
+    throw InputError(path + ": cannot write the depth image (the encoder failed)");
+  set.writeBytes(path, reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  return too_far;
+}
+
 bool
 isDepthImagePath(const std::string& path)
 {
   std::string ext = fs::path(path).extension().string();
   for (char& ch : ext)
     ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  return ext == ".png";
+  return ext == ".png" || ext == ".tif" || ext == ".tiff";
+}
+
+void
+loadColourImage(const std::string& path, Frame& frame)
+{
+  const FileBytes bytes = readRegularFile(path, kMaxPcdFileBytes, true);
+  cv::Mat colour;
+  try {
+    const cv::Mat raw(1, static_cast<int>(std::min<std::size_t>(bytes.size, INT32_MAX)),
+                      CV_8UC1, bytes.data.get());
+    colour = cv::imdecode(raw, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception&) {
+    colour.release();
+  }
+  if (colour.empty())
+    throw InputError(path + ": not a readable image (corrupt, truncated, or not a PNG, "
+                            "JPEG or TIFF)");
+  if (colour.depth() != CV_8U ||
+      (colour.channels() != 1 && colour.channels() != 3 && colour.channels() != 4))
+    throw InputError(path + ": not an 8-bit grey, colour or colour+alpha image (got " +
+                     std::to_string(colour.channels()) + " channel(s) of " +
+                     std::to_string(8 * colour.elemSize1()) +
+                     " bits); a depth image given as colour?");
+  if (colour.cols != frame.xyz.width || colour.rows != frame.xyz.height)
+    throw InputError(path + ": colour image is " + std::to_string(colour.cols) + " x " +
+                     std::to_string(colour.rows) + " but the frame " + frame.path +
+                     " is " + std::to_string(frame.xyz.width) + " x " +
+                     std::to_string(frame.xyz.height) +
+                     " (the colour must be registered to the depth, pixel for pixel)");
+  frame.rgb.assign(frame.xyz.size(), 0);
+  for (int v = 0; v < colour.rows; ++v)
+    for (int u = 0; u < colour.cols; ++u) {
+      const unsigned char* p = colour.ptr<unsigned char>(v) + u * colour.channels();
+      // OpenCV decodes to BGR(A); grey repeats its one channel.
+      const std::uint32_t b = p[0], g = colour.channels() == 1 ? p[0] : p[1],
+                          r = colour.channels() == 1 ? p[0] : p[2];
+      frame.rgb[static_cast<std::size_t>(v) * colour.cols + u] =
+          (r << 16) | (g << 8) | b;
+    }
+  frame.has_rgb = true;
+}
+
+std::string
+colourBeside(const std::string& depth_path)
+{
+  const fs::path p(depth_path);
+  const std::string name = p.filename().string();
+  const std::size_t at = name.rfind("depth");
+  if (at == std::string::npos)
+    return {};
+  std::error_code ec;
+  for (const char* word : {"color", "colour", "rgb"})
+    for (const char* ext : {".png", ".jpg", ".jpeg"}) {
+      std::string other = name.substr(0, at) + word + name.substr(at + 5);
+      other = fs::path(other).replace_extension(ext).string();
+      const fs::path q = p.parent_path() / other;
+      if (fs::is_regular_file(q, ec))
+        return q.string();
+    }
+  return {};
 }
 
 namespace {

@@ -20,8 +20,10 @@ namespace fs = std::filesystem;
 
 cv::Mat
 renderEdgeImage(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
-                bool ticks)
+                bool ticks, const std::vector<std::uint32_t>* rgb)
 {
+  if (rgb && rgb->size() != xyz.size())
+    rgb = nullptr;
   cv::Mat img(xyz.height, xyz.width, CV_8UC3, cv::Scalar(0, 0, 0));
   float zmin = 1e9f, zmax = -1e9f;
   for (std::size_t i = 0; i < xyz.size(); ++i)
@@ -34,7 +36,11 @@ renderEdgeImage(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& label
     for (int u = 0; u < xyz.width; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * xyz.width + u;
       cv::Vec3b& px = img.at<cv::Vec3b>(v, u);
-      if (std::isfinite(xyz.z[i])) {
+      if (rgb) {
+        const std::uint32_t c = (*rgb)[i];
+        px = cv::Vec3b(c & 0xff, (c >> 8) & 0xff, (c >> 16) & 0xff);
+      }
+      else if (std::isfinite(xyz.z[i])) {
         const auto g =
             static_cast<unsigned char>(150.0f - 110.0f * (xyz.z[i] - zmin) / range);
         px = cv::Vec3b(g, g, g);

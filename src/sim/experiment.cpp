@@ -254,11 +254,18 @@ writeOverlay(const ExperimentOptions& opt, const std::string& name, const Planne
   PlanResult shown = p.plan;
   shown.grasps.clear();
   std::vector<bool> ok;
+  std::vector<int> ranks;
   for (const TrialRecord& t : executed) {
     shown.grasps.push_back(p.plan.grasps[t.rank - 1]);
     ok.push_back(t.result.success);
+    ranks.push_back(t.rank);
   }
-  const cv::Mat img = io::renderOverlay(p.frame.xyz, shown, 0, &ok);
+  io::OverlayStyle style;
+  style.valid = &ok;
+  style.ranks = &ranks;
+  style.valid_word = "held";
+  style.invalid_word = "dropped";
+  const cv::Mat img = io::renderOverlay(p.frame.xyz, shown, style);
   io::writePng(img,
                (std::filesystem::path(opt.overlay_dir) / (name + ".png")).string());
 }

@@ -37,20 +37,24 @@ sensorOption(const std::string& name, const CameraIntrinsics* camera);
 std::string
 sensorOptionHelp();
 
-/** The frame in `path`: an organized PCD, or a 16-bit depth PNG turned into one with
- * `camera` (required for PNG input; InputError naming the file otherwise). */
+/** The frame in `path`: an organized PCD, or a 16-bit depth PNG/TIFF turned into one
+ * with `camera` (required for image input; InputError naming the file otherwise).
+ * Colour for pictures from `colour` when given (any input; a bad one is an error),
+ * else for a depth image from the colour image beside it (io::colourBeside) when that
+ * one has the depth's size. */
 io::Frame
-loadInput(const std::string& path, const CameraIntrinsics* camera);
+loadInput(const std::string& path, const CameraIntrinsics* camera,
+          const std::string& colour = "");
 
 /** Every entry named *.pcd below `dir` (files, links, and anything else so named: the
  * reader names what is wrong with it), sorted, as lexical paths relative to `dir`. */
 std::vector<std::string>
 findPcdFiles(const std::string& dir);
 
-/** Every *.png below `dir` with "depth" in its name (depth images beside colour ones),
- * sorted, as lexical paths relative to `dir`. */
+/** Every *.png, *.tif, *.tiff below `dir` with "depth" in its name (depth images
+ * beside colour ones), sorted, as lexical paths relative to `dir`. */
 std::vector<std::string>
-findDepthPngFiles(const std::string& dir);
+findDepthImageFiles(const std::string& dir);
 
 /** Create the output folder `dir` when missing; InputError naming the option `what`
  * when the name is empty or something other than a folder is there. */

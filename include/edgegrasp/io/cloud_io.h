@@ -46,16 +46,37 @@ struct Frame {
 Frame
 loadFrame(const std::string& path);
 
-/** A 16-bit single-channel depth image (PNG; 0 = no depth) turned into an organized
- * frame with `camera` (its intrinsics and depth_unit_m; the image must have its size).
- * Throws InputError naming the file: unreadable, not 16-bit single-channel (a colour
- * image), or of another size. */
+/** A 16-bit single-channel depth image (PNG or TIFF; 0 = no depth) turned into an
+ * organized frame with `camera` (its intrinsics and depth_unit_m; the image must have
+ * its size). Throws InputError naming the file: unreadable, not 16-bit single-channel
+ * (a colour image), or of another size. */
 Frame
 loadDepthImage(const std::string& path, const CameraIntrinsics& camera);
 
-/** True when `path` names a depth image (.png) rather than a PCD file. */
+/** True when `path` names a depth image (.png, .tif, .tiff) rather than a PCD file. */
 bool
 isDepthImagePath(const std::string& path);
+
+/** The colour of `frame` (pictures only) from an 8-bit grey, BGR or BGRA image file
+ * (PNG, JPEG, TIFF) registered to its depth: same size, pixel for pixel. Throws
+ * InputError naming the file: unreadable, a 16-bit (depth) image, or another size. */
+void
+loadColourImage(const std::string& path, Frame& frame);
+
+/** The colour image beside a depth image, by the RGB-D datasets' naming: "depth" in
+ * the file name replaced by "color", "colour" or "rgb", as .png, .jpg or .jpeg
+ * (TUM_depth.png → TUM_color.png, 000001-depth.png → 000001-color.png); empty when
+ * there is none. */
+std::string
+colourBeside(const std::string& depth_path);
+
+/** Write the depth of `xyz` as a 16-bit single-channel image (PNG, or TIFF for .tif /
+ * .tiff) in units of camera.depth_unit_m, 0 where there is no depth or the depth does
+ * not fit 16 bits; as one file of `set`. Returns how many valid depths did not fit.
+ * loadDepthImage(path, camera) reads it back to the unit's quantization. */
+std::size_t
+writeDepthImage(const filters::OrganizedXYZ& xyz, const CameraIntrinsics& camera,
+                const std::string& path, OutputSet& set);
 
 /** The same from a whole PCD file held in memory; `name` is used in messages. */
 Frame

@@ -4,7 +4,8 @@
  * writes.
  *
  * Colours: DD red, DD occluded side orange, CD convex green, CD concave blue, NaN
- * boundary grey, object-side ticks yellow, on a dimmed depth image (near = bright).
+ * boundary grey, object-side ticks yellow, on a dimmed depth image (near = bright) or
+ * the cloud's own colours.
  */
 #pragma once
 
@@ -21,10 +22,12 @@ namespace io {
 
 class OutputSet;
 
-/** BGR picture of the labels over the depth image. */
+/** BGR picture of the labels over the depth image, or over the colour image when
+ * `rgb` (packed 0x00RRGGBB, one per pixel, io::Frame::rgb) is given. */
 cv::Mat
 renderEdgeImage(const filters::OrganizedXYZ& xyz,
-                const std::vector<std::uint32_t>& labels, bool side_ticks);
+                const std::vector<std::uint32_t>& labels, bool side_ticks,
+                const std::vector<std::uint32_t>* rgb = nullptr);
 
 /** Write a PNG atomically; throws InputError naming the file on failure. */
 void
