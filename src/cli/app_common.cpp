@@ -30,6 +30,10 @@ addCommonFlags(CLI::App& app, CommonFlags& flags)
 int
 parseCommandLine(CLI::App& app, int argc, char** argv, const CommonFlags& flags)
 {
+  // An empty list has no default worth showing ("=[]" in --help).
+  for (CLI::Option* o : app.get_options())
+    if (o->get_default_str() == "[]")
+      o->default_str("");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -46,7 +46,9 @@ runSynth(int argc, char** argv)
   app.add_option("--camera-profile", camera_out,
                  "also write the scene's camera as a profile YAML, the --camera of "
                  "the other programs for that depth image (one scene)");
-  app.add_option("--seed", seed, "override the noise seed")->transform(nonNegative());
+  app.add_option("--seed", seed, "override the noise seed (default: the scene's own)")
+      ->transform(nonNegative())
+      ->default_str("");
   std::string sensor_name;
   app.add_option("--sensor", sensor_name,
                  std::string("render every scene with this sensor's noise (") +
