@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -70,6 +71,19 @@ protected:
     std::string id;
     ids >> id;
     return id;
+  }
+  /** Gives `w` the keyboard focus: activation through the window manager, tried
+   * again while the manager or the window is still starting (a loaded machine), then
+   * a plain X focus. */
+  void
+  focus(const std::string& w)
+  {
+    for (int k = 0; k < 20; ++k) {
+      if (run(x_->env() + "xdotool windowactivate --sync " + w) == 0)
+        return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(250));
+    }
+    run(x_->env() + "xdotool windowfocus --sync " + w);
   }
   /** xdotool with the test's display. */
   void
@@ -163,9 +177,14 @@ TEST_F(Interactive, LiveSelectsByKeyAndConfirmsWithEnter)
         " --loop --fps 10 --top 5 -o " + path("chosen.json"));
   const std::string w = window("edgegrasp_live");
   ASSERT_FALSE(w.empty());
-  xdo("windowactivate --sync " + w);
+  focus(w);
   ASSERT_TRUE(until(
-      "[live] selected rank 3", [&] { xdo("key 3"); }, 15))
+      "[live] selected rank 3",
+      [&] {
+        focus(w);
+        xdo("key 3");
+      },
+      15))
       << slurp(path("bg.err"));
   xdo("key Return");
   ASSERT_EQ(wait(30), 0) << slurp(path("bg.err"));
@@ -194,7 +213,7 @@ TEST_F(Interactive, LiveSelectsByClickingAGrasp)
         " --loop --fps 10 --top 5 -o " + path("chosen.json"));
   const std::string w = window("edgegrasp_live");
   ASSERT_FALSE(w.empty());
-  xdo("windowactivate --sync " + w);
+  focus(w);
   ASSERT_TRUE(until(
       "[live] selected rank 2",
       [&] {
@@ -222,9 +241,14 @@ TEST_F(Interactive, LiveKeepsTheLastReplayedFrameAndQuitsWithoutChoosing)
       "the replay is over", [] {}, 20))
       << slurp(path("bg.err"));
   EXPECT_EQ(wait(1.5), -1) << "the window closed by itself";
-  xdo("windowactivate --sync " + w);
+  focus(w);
   ASSERT_TRUE(until(
-      "selected rank 2", [&] { xdo("key 2"); }, 15))
+      "selected rank 2",
+      [&] {
+        focus(w);
+        xdo("key 2");
+      },
+      15))
       << slurp(path("bg.err"));
   xdo("key q");
   EXPECT_EQ(wait(30), 5) << slurp(path("bg.err")); // nothing chosen
@@ -243,11 +267,23 @@ TEST_F(Interactive, ViewStepsThroughTheRanksByKey)
   start(view + " " + pcd + " --grasps " + path("ref.json") + " --size 640 480");
   const std::string w = window("edgegrasp_view");
   ASSERT_FALSE(w.empty());
-  xdo("windowactivate --sync " + w);
-  // n, n, Left (previous), a (all off), g (pre-grasp off), then quit.
+  focus(w);
+  // n, n, Left (previous), a (all off), g (pre-grasp off), then quit; each key once
+  // its line is out (the first status line is the view's start).
+  const auto count = [&] {
+    const std::string out = slurp(path("bg.out"));
+    return static_cast<std::size_t>(std::count(out.begin(), out.end(), '\n'));
+  };
+  for (int k = 0; k < 100 && count() < 1; ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  std::size_t expected = 1;
   for (const char* k : {"n", "n", "Left", "a", "g"}) {
     xdo(std::string("key ") + k);
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    ++expected;
+    for (int t = 0; t < 100 && count() < expected; ++t)
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    ASSERT_EQ(count(), expected) << "key " << k << " had no effect:\n"
+                                 << slurp(path("bg.out"));
   }
   xdo("key q");
   ASSERT_EQ(wait(30), 0) << slurp(path("bg.err"));
