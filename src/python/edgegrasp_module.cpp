@@ -349,12 +349,8 @@ labelEdges(const py::handle& points, const py::handle& camera, const py::handle&
 }
 
 py::array_t<float>
-loadPcd(const py::handle& p)
+pointsOf(const io::Frame& f)
 {
-  std::string path;
-  if (!pathText(p, path))
-    throw py::value_error("load_pcd: expected a path (str or os.PathLike)");
-  const io::Frame f = io::loadFrame(path);
   py::array_t<float> out({f.xyz.height, f.xyz.width, 3});
   float* o = out.mutable_data();
   for (std::size_t i = 0; i < f.xyz.size(); ++i) {
@@ -363,6 +359,28 @@ loadPcd(const py::handle& p)
     o[3 * i + 2] = f.xyz.z[i];
   }
   return out;
+}
+
+py::array_t<float>
+loadPcd(const py::handle& p)
+{
+  std::string path;
+  if (!pathText(p, path))
+    throw py::value_error("load_pcd: expected a path (str or os.PathLike)");
+  return pointsOf(io::loadFrame(path));
+}
+
+py::array_t<float>
+loadDepthImage(const py::handle& p, const py::handle& camera)
+{
+  std::string path;
+  if (!pathText(p, path))
+    throw py::value_error("load_depth_image: expected a path (str or os.PathLike)");
+  const auto cam = cameraFrom(camera);
+  if (!cam)
+    throw py::value_error(path + ": a depth image needs a camera (a shipped name, a "
+                                 "YAML path or a dict with its intrinsics)");
+  return pointsOf(io::loadDepthImage(path, *cam));
 }
 
 } // namespace
@@ -418,6 +436,12 @@ EDGE_CD_CONCAVE, EDGE_NAN_BOUNDARY; EDGE_SIDE_VALID marks a measured object side
   m.def("load_pcd", &loadPcd, py::arg("path"),
         "An organized PCD file as an (H, W, 3) float32 array (edgegrasp's strict "
         "reader; ValueError naming the file and field when it is not readable).");
+  m.def(
+      "load_depth_image", &loadDepthImage, py::arg("path"), py::arg("camera"),
+      "A 16-bit depth image (PNG or TIFF, 0 = no depth) as an (H, W, 3) float32 "
+      "array, back-projected with `camera` (a shipped name, a YAML path or a dict; its "
+      "intrinsics and depth_unit_m); ValueError naming the file when it is no depth "
+      "image or not the camera's size.");
   m.def(
       "profile_names",
       [] {

@@ -196,3 +196,30 @@ def test_the_gil_is_released_while_planning(frame):
         t.join()
     assert held == 0
     assert released > 0
+
+
+def test_depth_images_load_like_the_programs_read_them(tmp_path, table_mixed_pcd):
+    scene = os.path.join(SRC, "samples/scenes/table_mixed.yaml")
+    depth, cam = str(tmp_path / "t-depth.png"), str(tmp_path / "cam.yaml")
+    subprocess.run([os.path.join(BIN, "edgegrasp_synth"), scene, "-o", str(tmp_path / "t.pcd"),
+                    "--depth-image", depth, "--camera-profile", cam],
+                   check=True, capture_output=True)
+    points = edgegrasp.load_depth_image(depth, cam)
+    ref = edgegrasp.load_pcd(table_mixed_pcd)
+    assert points.shape == ref.shape == (480, 640, 3) and points.dtype == np.float32
+    valid = np.isfinite(ref[..., 2])
+    assert np.array_equal(np.isfinite(points[..., 2]), valid)
+    assert np.max(np.abs(points[valid] - ref[valid])) < 0.001  # millimetre depths
+    out = str(tmp_path / "g.json")
+    subprocess.run([os.path.join(BIN, "edgegrasp_pcd"), depth, "--camera", cam, "-o", out],
+                   check=True, capture_output=True)
+    with open(out) as f:
+        doc = json.load(f)
+    grasps = edgegrasp.plan(points, camera=cam)
+    assert len(grasps) == len(doc["grasps"]) > 0
+    for g, r in zip(grasps, doc["grasps"]):
+        np.testing.assert_array_equal(g["position"], r["position"])
+    with pytest.raises(ValueError, match="needs a camera"):
+        edgegrasp.load_depth_image(depth, None)
+    with pytest.raises(ValueError, match="512 x 424"):
+        edgegrasp.load_depth_image(depth, "kinect_one")
