@@ -31,6 +31,11 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common io features filters sample_cons
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(yaml-cpp REQUIRED)
+# Pictures and depth images through Debian's codecs directly (src/io/image_codec.h):
+# OpenCV's imgcodecs would load GDAL and ~100 more libraries into every program.
+find_package(PNG REQUIRED)
+find_package(TIFF REQUIRED)
+find_package(JPEG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 if(EDGEGRASP_SIM)
   find_package(mujoco 2.2 CONFIG QUIET)

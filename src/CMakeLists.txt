@@ -73,12 +73,14 @@ add_library(edgegrasp_io STATIC
   io/depth_frame.cpp
   io/grasp_json.cpp
   io/overlay.cpp
+  io/image_codec.cpp
   io/shipped_profiles.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/io/shipped_profiles_text.cpp)
 add_library(edgegrasp::io ALIAS edgegrasp_io)
 target_link_libraries(edgegrasp_io PUBLIC edgegrasp_core yaml-cpp opencv_core
                                           nlohmann_json::nlohmann_json
-                                   PRIVATE pcl_common opencv_imgproc opencv_imgcodecs)
+                                   PRIVATE pcl_common opencv_imgproc PNG::PNG TIFF::TIFF
+                                           JPEG::JPEG)
 target_include_directories(edgegrasp_io SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 set_target_properties(edgegrasp_io PROPERTIES EXPORT_NAME io)
 edgegrasp_target_defaults(edgegrasp_io)

@@ -71,6 +71,8 @@ endif()
 edgegrasp_add_test(test_pcd_reader SOURCES test_pcd_reader.cpp LIBS edgegrasp_io pcl_io
                    opencv_imgcodecs)
 edgegrasp_add_test(test_overlay SOURCES test_overlay.cpp LIBS edgegrasp_io)
+edgegrasp_add_test(test_image_codec SOURCES test_image_codec.cpp LIBS edgegrasp_io
+                   opencv_imgcodecs)
 edgegrasp_add_test(test_hostile_io SOURCES test_hostile_io.cpp LIBS edgegrasp_io)
 add_dependencies(test_hostile_io edgegrasp_synth edgegrasp_edges edgegrasp_pcd edgegrasp_eval)
 

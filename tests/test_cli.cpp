@@ -3,6 +3,7 @@
 // file.
 #include "process_fixture.h"
 #include "test_util.h"
+#include "x_session.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -401,10 +402,19 @@ TEST_F(Cli, DepthImagesInEveryApp)
       << err_;
   const cv::Mat red = cv::imread(path("c.png"));
   ASSERT_EQ(red.size(), grey.size());
-  const cv::Vec3b far_corner = red.at<cv::Vec3b>(5, 5), was = grey.at<cv::Vec3b>(5, 5);
-  EXPECT_GT(far_corner[2], 100) << "the colour image is not under the overlay";
-  EXPECT_LT(far_corner[1], 10);
-  EXPECT_EQ(was[0], was[2]); // grey without it
+  // Pixels that showed depth in grey (the table) show the red colour image now.
+  std::size_t depth_grey = 0, now_red = 0;
+  for (int v = 0; v < 480; ++v)
+    for (int u = 0; u < 640; ++u) {
+      const cv::Vec3b g = grey.at<cv::Vec3b>(v, u), r = red.at<cv::Vec3b>(v, u);
+      if (g[0] > 20 && g[0] == g[1] && g[1] == g[2]) {
+        ++depth_grey;
+        now_red += r[2] > 100 && r[1] < 10 && r[0] < 10;
+      }
+    }
+  EXPECT_GT(depth_grey, 640u * 480u / 4) << "the overlay without colour shows no depth";
+  EXPECT_GT(now_red, depth_grey * 9 / 10)
+      << "the colour image is not under the overlay";
   cv::imwrite(path("small.png"), cv::Mat(10, 10, CV_8UC3, cv::Scalar(0)));
   EXPECT_EQ(run(app("edgegrasp_pcd") + " " + path("t.pcd") + " -o " + path("s.json") +
                 " --overlay " + path("s.png") + " --color " + path("small.png")),
@@ -462,6 +472,26 @@ TEST_F(Cli, CommandLineConventions)
             2);
   expectOneLineError("the picture's name must end in .png");
   EXPECT_FALSE(fs::exists(path("o.json")));
+  EXPECT_EQ(run(app("edgegrasp_edges") + " " + pcd + " -o " + path("e.pcd") +
+                " --png " + path("e.jpg")),
+            2);
+  expectOneLineError("--png");
+  EXPECT_EQ(run(app("edgegrasp_synth") + " " + std::string(EDGEGRASP_SOURCE_DIR) +
+                "/samples/scenes/box_top.yaml -o " + path("b.pcd") + " --gt-edges " +
+                path("g.jpg")),
+            2);
+  expectOneLineError("--gt-edges");
+  EXPECT_EQ(run(app("edgegrasp_synth") + " " + std::string(EDGEGRASP_SOURCE_DIR) +
+                "/samples/scenes/box_top.yaml -o " + path("b.pcd") + " --depth-image " +
+                path("d.jpg")),
+            2);
+  expectOneLineError("--depth-image");
+  EXPECT_FALSE(fs::exists(path("b.pcd")));
+  ASSERT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("o.json") +
+                " --overlay " + path("o.PNG")),
+            0)
+      << err_; // any case
+  EXPECT_TRUE(fs::exists(path("o.PNG")));
 
   // -o - : the document on stdout, byte for byte the file's; the summary on stderr.
   ASSERT_EQ(
@@ -567,35 +597,13 @@ TEST_F(Cli, ViewScreenshotUnderXvfb)
   const std::string view = app("edgegrasp_view");
   if (!fs::exists(view))
     GTEST_SKIP() << "edgegrasp_view not built (PCL's visualization module missing)";
-  if (std::system("command -v Xvfb >/dev/null 2>&1") != 0)
-    GTEST_SKIP() << "Xvfb not installed (package xvfb): the 3D view is not tested";
-  // One X server of this test's own on a free display, stopped by its PID (xvfb-run
-  // per command sometimes failed its own clean-up, exit 5).
-  int display = 99;
-  while (fs::exists("/tmp/.X" + std::to_string(display) + "-lock") ||
-         fs::exists("/tmp/.X11-unix/X" + std::to_string(display)))
-    ++display;
-  const std::string d = std::to_string(display);
-  const pid_t xvfb_pid = ::fork();
-  ASSERT_GE(xvfb_pid, 0);
-  if (xvfb_pid == 0) {
-    ::execlp("Xvfb", "Xvfb", (":" + d).c_str(), "-screen", "0", "1280x1024x24",
-             "-nolisten", "tcp", static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  struct StopX {
-    pid_t pid;
-    ~StopX()
-    {
-      ::kill(pid, SIGTERM);
-      ::waitpid(pid, nullptr, 0);
-    }
-  } stop_x{xvfb_pid};
-  for (int k = 0; k < 100 && !fs::exists("/tmp/.X11-unix/X" + d); ++k)
-    ::usleep(100000);
-  ASSERT_TRUE(fs::exists("/tmp/.X11-unix/X" + d)) << "Xvfb :" << d << " did not start";
+  // One X server of this test's own, stopped by its PID (xvfb-run per command
+  // sometimes failed its own clean-up, exit 5).
+  const edgegrasp::test::XSession x;
+  if (!x.reason().empty())
+    GTEST_SKIP() << x.reason() << ": the 3D view is not tested";
   const std::string pcd = sample("table_mixed");
-  const std::string xvfb = "DISPLAY=:" + d + " ";
+  const std::string xvfb = x.env();
   ASSERT_EQ(run(xvfb + view + " " + pcd + " --gripper robotiq_2f85 --size 640 480 " +
                 "--screenshot " + path("planned.png")),
             0)

@@ -241,7 +241,9 @@ TEST_F(Interactive, LiveKeepsTheLastReplayedFrameAndQuitsWithoutChoosing)
       "the replay is over", [] {}, 20))
       << slurp(path("bg.err"));
   EXPECT_EQ(wait(1.5), -1) << "the window closed by itself";
+  // 9 names no grasp of this frame (5 or fewer): nothing is selected by it.
   focus(w);
+  xdo("key 9");
   ASSERT_TRUE(until(
       "selected rank 2",
       [&] {
@@ -250,6 +252,7 @@ TEST_F(Interactive, LiveKeepsTheLastReplayedFrameAndQuitsWithoutChoosing)
       },
       15))
       << slurp(path("bg.err"));
+  EXPECT_EQ(slurp(path("bg.err")).find("selected rank 9"), std::string::npos);
   xdo("key q");
   EXPECT_EQ(wait(30), 5) << slurp(path("bg.err")); // nothing chosen
   EXPECT_FALSE(fs::exists(path("chosen.json")));

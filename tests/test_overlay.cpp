@@ -169,3 +169,26 @@ TEST(Overlay, ValidityColoursAndTheStripHoldsTheStatus)
   // Outside the highlighted grasp, the frame part is unchanged by the status.
   EXPECT_EQ(plain.at<cv::Vec3b>(20, 20), hud.at<cv::Vec3b>(20, 20));
 }
+
+// The strip wraps the status at spaces and the legend between items: at 320x240 with
+// the live window's status nothing runs past the right edge.
+TEST(Overlay, StripWrapsInsteadOfCuttingAtTheEdge)
+{
+  for (const int w : {320, 512, 640}) {
+    const int h = w * 3 / 4;
+    io::OverlayStyle style;
+    style.status = "frame 803  grasps 5  selected 1  (1-5 or click; Enter confirms; q "
+                   "quits)";
+    io::OverlayLayout layout;
+    const cv::Mat img = io::renderOverlay(flat(w, h), crowded(w, h, 3), style, &layout);
+    ASSERT_EQ(img.cols, w);
+    for (int v = h; v < img.rows; ++v)
+      for (int u = w - 2; u < w; ++u)
+        EXPECT_EQ(img.at<cv::Vec3b>(v, u), cv::Vec3b(24, 24, 24))
+            << w << ": something drawn at the strip's right edge, row " << v;
+  }
+  // A frame too small for any word: no crash, a picture of the frame's width.
+  const cv::Mat tiny = io::renderOverlay(flat(64, 48), crowded(64, 48, 2), {});
+  EXPECT_EQ(tiny.cols, 64);
+  EXPECT_GT(tiny.rows, 48);
+}

@@ -3,6 +3,7 @@
 // the session goes out of scope.
 #pragma once
 
+#include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -28,23 +29,33 @@ public:
       reason_ = "openbox not installed (package openbox)";
       return;
     }
-    namespace fs = std::filesystem;
-    int display = 99;
-    while (fs::exists("/tmp/.X" + std::to_string(display) + "-lock") ||
-           fs::exists("/tmp/.X11-unix/X" + std::to_string(display)))
-      ++display;
-    display_ = ":" + std::to_string(display);
-    pids_.push_back(
-        spawn({"Xvfb", display_, "-screen", "0", "1280x1024x24", "-nolisten", "tcp"}));
-    const std::string socket = "/tmp/.X11-unix/X" + std::to_string(display);
-    for (int k = 0; k < 100 && !fs::exists(socket); ++k)
-      ::usleep(100000);
-    if (!fs::exists(socket)) {
-      reason_ = "Xvfb " + display_ + " did not start";
+    // Xvfb picks a free display itself and writes its number to the pipe once it
+    // accepts clients (-displayfd): no race with other tests starting servers.
+    int fds[2];
+    if (::pipe(fds) != 0) {
+      reason_ = "no pipe for Xvfb";
       return;
     }
+    pids_.push_back(spawn({"Xvfb", "-displayfd", std::to_string(fds[1]), "-screen", "0",
+                           "1280x1024x24", "-nolisten", "tcp"},
+                          fds[0]));
+    ::close(fds[1]);
+    std::string number;
+    pollfd p{fds[0], POLLIN, 0};
+    while (::poll(&p, 1, 20000) > 0) {
+      char c = 0;
+      if (::read(fds[0], &c, 1) != 1 || c == '\n')
+        break;
+      number += c;
+    }
+    ::close(fds[0]);
+    if (number.empty()) {
+      reason_ = "Xvfb did not start";
+      return;
+    }
+    display_ = ":" + number;
     if (window_manager) {
-      pids_.push_back(spawn({"openbox", "--sm-disable"}));
+      pids_.push_back(spawn({"openbox", "--sm-disable"}, -1));
       // openbox is up when it owns the root window's WM selection; give it a moment.
       for (int k = 0; k < 50; ++k) {
         if (std::system(("DISPLAY=" + display_ +
@@ -86,11 +97,14 @@ public:
   }
 
 private:
+  // Starts argv with DISPLAY set (once known); `close_fd` is closed in the child.
   pid_t
-  spawn(const std::vector<std::string>& argv)
+  spawn(const std::vector<std::string>& argv, int close_fd)
   {
     const pid_t pid = ::fork();
     if (pid == 0) {
+      if (close_fd >= 0)
+        ::close(close_fd);
       if (!display_.empty())
         ::setenv("DISPLAY", display_.c_str(), 1);
       std::vector<char*> args;

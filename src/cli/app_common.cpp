@@ -1,6 +1,8 @@
 // Shared command-line conventions (app_common.h).
 #include "app_common.h"
 
+#include <edgegrasp/io/edge_image.h>
+
 #include <pcl/console/print.h>
 
 #include <unistd.h>
@@ -57,6 +59,14 @@ usageError(const CLI::App& app, const std::string& message)
   const std::string name = std::filesystem::path(app.get_name()).filename().string();
   std::cerr << name << ": " << message << " (run " << name << " --help)\n";
   return kExitUsage;
+}
+
+int
+checkPngName(const CLI::App& app, const std::string& option, const std::string& path)
+{
+  if (path.empty() || path == "-" || io::isPngPath(path))
+    return -1;
+  return usageError(app, option + " " + path + ": the picture's name must end in .png");
 }
 
 bool

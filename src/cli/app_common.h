@@ -49,6 +49,11 @@ parseCommandLine(CLI::App& app, int argc, char** argv, const CommonFlags& flags)
 int
 usageError(const CLI::App& app, const std::string& message);
 
+/** -1 when `path` is empty, "-" (refused later, by name) or names a PNG (.png in any
+ * case); else usageError "OPTION PATH: the picture's name must end in .png". */
+int
+checkPngName(const CLI::App& app, const std::string& option, const std::string& path);
+
 /** Whether progress bars are drawn (parseCommandLine() decides; tests may force). */
 bool
 progressEnabled();

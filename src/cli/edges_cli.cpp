@@ -56,6 +56,8 @@ runEdges(int argc, char** argv)
       ->capture_default_str();
   if (const int rc = parseCommandLine(app, argc, argv, common); rc >= 0)
     return rc;
+  if (const int rc = checkPngName(app, "--png", png_path); rc >= 0)
+    return rc;
   io::installTempCleanup();
   try {
     io::checkOutputFile(out_path, "-o");

@@ -676,7 +676,8 @@ runLive(int argc, char** argv)
         if (k >= 0)
           highlighted = k;
       }
-      if (key >= '1' && key <= '9' && key - '1' < top)
+      const int shown = std::min<int>(top, static_cast<int>(result.grasps.size()));
+      if (key >= '1' && key <= '9' && key - '1' < shown)
         highlighted = key - '1';
       else if (key == 'q' || key == 27)
         return true;
@@ -746,12 +747,20 @@ runLive(int argc, char** argv)
       last_frame = Clock::now();
       stalled_reported = false;
       std::string error;
-      if (!planner.plan(incoming, camera.get(), fresh, error)) {
+      const bool planned = planner.plan(incoming, camera.get(), fresh, error);
+      // Keys and clicks that came while this frame was planned were meant for the frame
+      // on screen: they are read against it before the new one replaces it.
+      if (!headless && have_shown && windowStep())
+        break;
+      if (!planned) {
         std::cerr << "edgegrasp_live: frame " << seq << " skipped: " << error << "\n";
         continue;
       }
       std::swap(xyz, incoming);
       std::swap(result, fresh);
+      // A selection beyond the new frame's candidates falls back to its best.
+      if (highlighted >= std::min<int>(top, static_cast<int>(result.grasps.size())))
+        highlighted = 0;
       ++processed;
       // Only a real fit: an empty first frame gets stand-in defaults.
       if (recorder && !camera && result.camera_source == "estimated")

@@ -72,12 +72,15 @@ loadInput(const std::string& path, const CameraIntrinsics* camera,
   if (!colour.empty())
     io::loadColourImage(colour, f);
   else if (const std::string beside = io::colourBeside(path); !beside.empty()) {
-    // Pictures only: a neighbour that does not fit is passed over, not an error.
+    // Pictures only: a neighbour that does not fit is passed over, not an error, but
+    // said.
     try {
       io::loadColourImage(beside, f);
-    } catch (const io::InputError&) {
+    } catch (const io::InputError& e) {
       f.has_rgb = false;
       f.rgb.clear();
+      std::cerr << "warning: the colour image beside " << path
+                << " is not used: " << e.what() << "\n";
     }
   }
   return f;

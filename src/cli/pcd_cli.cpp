@@ -130,10 +130,14 @@ runPcd(int argc, char** argv)
         std::isfinite(depth_range[1])))
     return usageError(app, "--workspace-depth: expected MIN MAX with 0 <= MIN < MAX "
                            "metres");
-  if (!overlay.empty() && overlay != "-" && !fs::is_directory(input) &&
-      fs::path(overlay).extension() != ".png")
-    return usageError(app,
-                      "--overlay " + overlay + ": the picture's name must end in .png");
+  const bool folder = fs::is_directory(input);
+  if (!folder)
+    if (const int rc = checkPngName(app, "--overlay", overlay); rc >= 0)
+      return rc;
+  if (folder && !colour.empty())
+    return usageError(app, "--color " + colour +
+                               ": one colour image for a folder of frames; the colour "
+                               "images beside depth images are found by name");
   io::installTempCleanup();
   try {
     const GripperProfile gripper = gripperOrDefault(gripper_path);
@@ -183,11 +187,6 @@ runPcd(int argc, char** argv)
     if (output == "-")
       throw io::InputError("-o -: standard output takes one file's document; " + input +
                            " is a folder");
-    if (!colour.empty())
-      throw io::InputError("--color " + colour +
-                           ": one colour image for a folder of "
-                           "frames; the colour images beside depth images are found "
-                           "by name");
     std::vector<std::string> files = findPcdFiles(input);
     if (camera) {
       const std::vector<std::string> images = findDepthImageFiles(input);

@@ -60,6 +60,15 @@ runSynth(int argc, char** argv)
   if (const int rc = parseCommandLine(app, argc, argv, common); rc >= 0)
     return rc;
   namespace fs = std::filesystem;
+  if (const int rc = checkPngName(app, "--gt-edges", gt_path); rc >= 0)
+    return rc;
+  if (!depth_path.empty() && depth_path != "-" && !io::isDepthImagePath(depth_path))
+    return usageError(app, "--depth-image " + depth_path +
+                               ": the name must end in .png, .tif or .tiff");
+  if ((scenes.size() > 1 || (!out_path.empty() && fs::is_directory(out_path))) &&
+      (!gt_path.empty() || !depth_path.empty() || !camera_out.empty()))
+    return usageError(
+        app, "--gt-edges, --depth-image and --camera-profile need a single scene");
   io::installTempCleanup();
   try {
     if (!set_dir.empty()) {
@@ -87,12 +96,8 @@ runSynth(int argc, char** argv)
       io::checkOutputFile(out_path, "-o");
       if (!gt_path.empty())
         io::checkOutputFile(gt_path, "--gt-edges");
-      if (!depth_path.empty()) {
+      if (!depth_path.empty())
         io::checkOutputFile(depth_path, "--depth-image");
-        if (!io::isDepthImagePath(depth_path))
-          throw io::InputError("--depth-image " + depth_path +
-                               ": the name must end in .png, .tif or .tiff");
-      }
       if (!camera_out.empty())
         io::checkOutputFile(camera_out, "--camera-profile");
     }

@@ -315,10 +315,8 @@ runView(int argc, char** argv)
       ->check(CLI::Range(64, 8192));
   if (const int rc = parseCommandLine(app, argc, argv, common); rc >= 0)
     return rc;
-  if (!screenshot.empty() && screenshot != "-" &&
-      std::filesystem::path(screenshot).extension() != ".png")
-    return usageError(app, "--screenshot " + screenshot +
-                               ": the picture's name must end in .png");
+  if (const int rc = checkPngName(app, "--screenshot", screenshot); rc >= 0)
+    return rc;
   io::installTempCleanup();
   try {
     // VTK aborts the process without an X server: ask first.

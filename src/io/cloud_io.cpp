@@ -1,3 +1,4 @@
+#include "image_codec.h"
 #include "read_file.h"
 
 #include <edgegrasp/filters/edge_params.h>
@@ -6,7 +7,6 @@
 #include <edgegrasp/io/output_files.h>
 #include <edgegrasp/io/pcd_format.h>
 
-#include <opencv2/imgcodecs.hpp>
 #include <pcl/PCLPointCloud2.h>
 
 #include <fcntl.h>
@@ -132,17 +132,11 @@ loadDepthImage(const std::string& path, const CameraIntrinsics& camera)
   if (!bad.empty())
     throw InputError(path + ": " + bad);
   const FileBytes bytes = readRegularFile(path, kMaxPcdFileBytes, true);
-  cv::Mat depth;
-  try {
-    const cv::Mat raw(1, static_cast<int>(std::min<std::size_t>(bytes.size, INT32_MAX)),
-                      CV_8UC1, bytes.data.get());
-    depth = cv::imdecode(raw, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
-  } catch (const cv::Exception&) {
-    depth.release();
-  }
+  std::string why;
+  const cv::Mat depth = codec::decode(
+      reinterpret_cast<const unsigned char*>(bytes.data.get()), bytes.size, why);
   if (depth.empty())
-    throw InputError(
-        path + ": not a readable image (corrupt, truncated, or not a PNG or TIFF)");
+    throw InputError(path + ": not a readable image (" + why + ")");
   if (depth.type() != CV_16UC1)
     throw InputError(path + ": not a 16-bit single-channel depth image (got " +
                      std::to_string(depth.channels()) + " channel(s) of " +
@@ -219,14 +213,10 @@ writeDepthImage(const filters::OrganizedXYZ& xyz, const CameraIntrinsics& camera
       depth.at<std::uint16_t>(v, u) = static_cast<std::uint16_t>(units);
     }
   std::vector<unsigned char> bytes;
-  bool ok = false;
-  try {
-    ok = cv::imencode(ext == ".png" ? ".png" : ".tiff", depth, bytes);
-  } catch (const cv::Exception&) {
-    ok = false;
-  }
-  if (!ok)
-    throw InputError(path + ": cannot write the depth image (the encoder failed)");
+  std::string why;
+  if (!(ext == ".png" ? codec::encodePng(depth, bytes, why)
+                      : codec::encodeTiff(depth, bytes, why)))
+    throw InputError(path + ": cannot write the depth image (" + why + ")");
   set.writeBytes(path, reinterpret_cast<const char*>(bytes.data()), bytes.size());
   return too_far;
 }
@@ -244,17 +234,11 @@ void
 loadColourImage(const std::string& path, Frame& frame)
 {
   const FileBytes bytes = readRegularFile(path, kMaxPcdFileBytes, true);
-  cv::Mat colour;
-  try {
-    const cv::Mat raw(1, static_cast<int>(std::min<std::size_t>(bytes.size, INT32_MAX)),
-                      CV_8UC1, bytes.data.get());
-    colour = cv::imdecode(raw, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception&) {
-    colour.release();
-  }
+  std::string why;
+  const cv::Mat colour = codec::decode(
+      reinterpret_cast<const unsigned char*>(bytes.data.get()), bytes.size, why);
   if (colour.empty())
-    throw InputError(path + ": not a readable image (corrupt, truncated, or not a PNG, "
-                            "JPEG or TIFF)");
+    throw InputError(path + ": not a readable image (" + why + ")");
   if (colour.depth() != CV_8U ||
       (colour.channels() != 1 && colour.channels() != 3 && colour.channels() != 4))
     throw InputError(path + ": not an 8-bit grey, colour or colour+alpha image (got " +
@@ -285,12 +269,15 @@ colourBeside(const std::string& depth_path)
 {
   const fs::path p(depth_path);
   const std::string name = p.filename().string();
-  const std::size_t at = name.rfind("depth");
+  std::string lower = name;
+  for (char& c : lower)
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::size_t at = lower.rfind("depth");
   if (at == std::string::npos)
     return {};
   std::error_code ec;
   for (const char* word : {"color", "colour", "rgb"})
-    for (const char* ext : {".png", ".jpg", ".jpeg"}) {
+    for (const char* ext : {".png", ".jpg", ".jpeg", ".tif", ".tiff"}) {
       std::string other = name.substr(0, at) + word + name.substr(at + 5);
       other = fs::path(other).replace_extension(ext).string();
       const fs::path q = p.parent_path() / other;

@@ -1,13 +1,15 @@
+#include "image_codec.h"
+
 #include <edgegrasp/filters/edge_label.h>
 #include <edgegrasp/io/cloud_io.h>
 #include <edgegrasp/io/config_error.h>
 #include <edgegrasp/io/edge_image.h>
 #include <edgegrasp/io/output_files.h>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -74,22 +76,26 @@ renderEdgeImage(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& label
   return img;
 }
 
+bool
+isPngPath(const std::string& path)
+{
+  std::string ext = fs::path(path).extension().string();
+  for (char& c : ext)
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".png";
+}
+
 void
 writePng(const cv::Mat& image, const std::string& path, OutputSet& set)
 {
-  if (fs::path(path).extension() != ".png")
+  if (!isPngPath(path))
     throw InputError(path + ": cannot write PNG (the name does not end in .png)");
   // Encoded in memory and written by the set (an exclusive temp, never a name the
   // encoder opens itself).
   std::vector<unsigned char> png;
-  bool ok = false;
-  try {
-    ok = cv::imencode(".png", image, png);
-  } catch (const cv::Exception&) {
-    ok = false;
-  }
-  if (!ok)
-    throw InputError(path + ": cannot write PNG (the encoder failed)");
+  std::string why;
+  if (!codec::encodePng(image, png, why))
+    throw InputError(path + ": cannot write PNG (" + why + ")");
   set.writeBytes(path, reinterpret_cast<const char*>(png.data()), png.size());
 }
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 #include <string>
 
 namespace edgegrasp {
@@ -198,41 +199,58 @@ renderOverlay(const filters::OrganizedXYZ& xyz, const PlanResult& r,
   items.push_back({{235, 235, 235}, "label: rank  score  width", true});
   const int row_h = text_h + baseline + 2 * pad;
   const int swatch = 2 * text_h;
-  std::vector<std::vector<int>> rows(1);
-  std::vector<int> widths;
+  // Rows of the strip: the status, wrapped at spaces to the width, then the legend
+  // items, each row filled up to the width.
+  struct Row {
+    std::string status;
+    std::vector<int> items;
+  };
+  const auto textWidth = [&](const std::string& t) {
+    return cv::getTextSize(t, kFont, font, thin, &baseline).width;
+  };
+  std::vector<Row> rows;
+  int x = pad;
   {
-    int x = pad;
-    if (!style.status.empty()) {
-      x += cv::getTextSize(style.status, kFont, font, thin, &baseline).width + 3 * pad;
-      if (x > W)
-        rows.emplace_back(), x = pad;
+    std::string line, word;
+    std::istringstream words(style.status);
+    while (words >> word) {
+      const std::string longer = line.empty() ? word : line + " " + word;
+      if (!line.empty() && pad + textWidth(longer) > W - pad) {
+        rows.push_back({line, {}});
+        line = word;
+      }
+      else
+        line = longer;
     }
-    for (std::size_t i = 0; i < (style.legend ? items.size() : 0); ++i) {
-      const int w = swatch + pad +
-                    cv::getTextSize(items[i].text, kFont, font, thin, &baseline).width +
-                    3 * pad;
-      widths.push_back(w);
-      if (x + w > W && !rows.back().empty())
-        rows.emplace_back(), x = pad;
-      rows.back().push_back(static_cast<int>(i));
-      x += w;
+    if (!line.empty())
+      rows.push_back({line, {}});
+    x = rows.empty() ? pad : pad + textWidth(rows.back().status) + 3 * pad;
+    if (rows.empty())
+      rows.emplace_back();
+  }
+  std::vector<int> widths(items.size(), 0);
+  for (std::size_t i = 0; i < (style.legend ? items.size() : 0); ++i) {
+    widths[i] = swatch + pad + textWidth(items[i].text) + 3 * pad;
+    if (x + widths[i] > W && x > pad) { // wraps unless it starts a row already
+      rows.emplace_back();
+      x = pad;
     }
+    rows.back().items.push_back(static_cast<int>(i));
+    x += widths[i];
   }
   const int strip_h = static_cast<int>(rows.size()) * row_h + pad;
   cv::Mat img(H + strip_h, W, CV_8UC3, cv::Scalar(24, 24, 24));
   scene.copyTo(img(cv::Rect(0, 0, W, H)));
   int y = H + pad;
-  for (std::size_t row = 0; row < rows.size(); ++row, y += row_h) {
-    int x = pad;
+  for (const Row& row : rows) {
+    x = pad;
     const int text_y = y + pad + text_h;
-    if (row == 0 && !style.status.empty()) {
-      cv::putText(img, style.status, {x, text_y}, kFont, font, {255, 255, 255}, thin,
+    if (!row.status.empty()) {
+      cv::putText(img, row.status, {x, text_y}, kFont, font, {255, 255, 255}, thin,
                   cv::LINE_AA);
-      x += cv::getTextSize(style.status, kFont, font, thin, &baseline).width + 3 * pad;
-      if (rows.size() > 1 && rows[0].empty())
-        continue;
+      x += textWidth(row.status) + 3 * pad;
     }
-    for (const int i : rows[row]) {
+    for (const int i : row.items) {
       const LegendItem& it = items[i];
       const int mid = text_y - text_h / 2;
       if (it.line)
@@ -244,6 +262,7 @@ renderOverlay(const filters::OrganizedXYZ& xyz, const PlanResult& r,
                   {220, 220, 220}, thin, cv::LINE_AA);
       x += widths[i];
     }
+    y += row_h;
   }
   if (layout) {
     layout->labels = boxes;

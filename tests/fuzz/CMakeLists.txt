@@ -1,7 +1,7 @@
 # libFuzzer harnesses (EDGEGRASP_FUZZ=ON, clang only). Every edgegrasp target of this
 # build carries -fsanitize=fuzzer-no-link,address,undefined (EdgegraspHelpers.cmake);
 # the harnesses add libFuzzer's main.
-foreach(h fuzz_pcd fuzz_frame fuzz_yaml)
+foreach(h fuzz_pcd fuzz_frame fuzz_yaml fuzz_image)
   add_executable(${h} ${h}.cpp)
   target_link_libraries(${h} PRIVATE edgegrasp_io)
   edgegrasp_target_defaults(${h})

@@ -8,18 +8,20 @@ seconds=$2
 src="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 work="$build/fuzz-work"
 rm -rf "$work"
-mkdir -p "$work/seeds/pcd" "$work/seeds/yaml" "$work/artifacts"
+mkdir -p "$work/seeds/pcd" "$work/seeds/yaml" "$work/seeds/image" "$work/artifacts"
 "$build/tests/fuzz/make_pcd_seeds" "$work/seeds/pcd"
 cp "$src"/samples/grippers/*.yaml "$src"/samples/cameras/*.yaml "$src"/samples/scenes/*.yaml \
   "$work/seeds/yaml/"
+cp "$src"/tests/fuzz/seeds/* "$work/seeds/image/"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:allocator_may_return_null=0
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export LSAN_OPTIONS=suppressions="$src/tests/lsan.supp"
 status=0
-for h in fuzz_pcd fuzz_frame fuzz_yaml; do
+for h in fuzz_pcd fuzz_frame fuzz_yaml fuzz_image; do
   case $h in
     fuzz_pcd) seeds="$work/seeds/pcd" ;;
     fuzz_yaml) seeds="$work/seeds/yaml" ;;
+    fuzz_image) seeds="$work/seeds/image" ;;
     *) seeds="" ;;
   esac
   mkdir -p "$work/corpus/$h"

@@ -63,8 +63,9 @@ isDepthImagePath(const std::string& path);
 void
 loadColourImage(const std::string& path, Frame& frame);
 
-/** The colour image beside a depth image, by the RGB-D datasets' naming: "depth" in
- * the file name replaced by "color", "colour" or "rgb", as .png, .jpg or .jpeg
+/** The colour image beside a depth image, by the RGB-D datasets' naming: "depth" (any
+ * case) in the file name replaced by "color", "colour" or "rgb", as .png, .jpg, .jpeg,
+ * .tif or .tiff
  * (TUM_depth.png → TUM_color.png, 000001-depth.png → 000001-color.png); empty when
  * there is none. */
 std::string

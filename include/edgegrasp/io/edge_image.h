@@ -29,6 +29,10 @@ renderEdgeImage(const filters::OrganizedXYZ& xyz,
                 const std::vector<std::uint32_t>& labels, bool side_ticks,
                 const std::vector<std::uint32_t>* rgb = nullptr);
 
+/** True when the name ends in .png (any case). */
+bool
+isPngPath(const std::string& path);
+
 /** Write a PNG atomically; throws InputError naming the file on failure. */
 void
 writePng(const cv::Mat& image, const std::string& path);
