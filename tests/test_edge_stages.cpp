@@ -6,9 +6,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <utility>
+#include <vector>
 
 using namespace edgegrasp::filters;
 using namespace edgegrasp::filters::detail;
@@ -479,4 +482,39 @@ TEST(EdgeStages, BorderBandIsCleared)
     }
   clearBorder(labels, w, h, 1000); // wider than the frame
   EXPECT_EQ(countWith(labels, 0xFFFFFFFFu), 0u);
+}
+
+// The bit-packed dilation against the definition, pixel by pixel: widths that are and
+// are not multiples of 64, radii from 0 to past a word and past the frame.
+TEST(EdgeStages, BitDilationIsTheChebyshevWindowExactly)
+{
+  using namespace edgegrasp::filters::detail;
+  Workspace ws;
+  std::srand(11);
+  for (const auto& [w, h] :
+       {std::pair{640, 48}, {65, 33}, {63, 7}, {3, 3}, {130, 70}}) {
+    for (const int r : {0, 1, 2, 5, 63, 64, 65, 200}) {
+      std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * h);
+      for (auto& m : mask)
+        m = (std::rand() % 97) == 0;
+      std::vector<std::uint64_t> bits(static_cast<std::size_t>(bitWords(w)) * h, 0);
+      for (int v = 0; v < h; ++v)
+        for (int u = 0; u < w; ++u)
+          if (mask[static_cast<std::size_t>(v) * w + u])
+            bits[static_cast<std::size_t>(v) * bitWords(w) + u / 64] |= std::uint64_t(1)
+                                                                        << (u % 64);
+      std::vector<std::uint8_t> out;
+      dilateBits(bits, w, h, r, out, ws);
+      ASSERT_EQ(out.size(), mask.size());
+      for (int v = 0; v < h; ++v)
+        for (int u = 0; u < w; ++u) {
+          bool any = false;
+          for (int b = std::max(0, v - r); b <= std::min(h - 1, v + r) && !any; ++b)
+            for (int a = std::max(0, u - r); a <= std::min(w - 1, u + r) && !any; ++a)
+              any = mask[static_cast<std::size_t>(b) * w + a];
+          ASSERT_EQ(out[static_cast<std::size_t>(v) * w + u], any ? 1 : 0)
+              << w << "x" << h << " r " << r << " at (" << u << ", " << v << ")";
+        }
+    }
+  }
 }

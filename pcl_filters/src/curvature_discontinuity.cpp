@@ -53,18 +53,37 @@ markBlocked(const std::vector<std::uint8_t>& valid,
             const std::vector<std::uint32_t>& labels, int w, int h, int s, int r,
             Workspace& ws)
 {
-  const std::size_t n = valid.size();
-  ws.blocked.resize(n);
-  for (std::size_t i = 0; i < n; ++i)
-    ws.blocked[i] =
-        !valid[i] || (labels[i] & (EDGE_DD | EDGE_DD_OCCLUDED | EDGE_NAN_BOUNDARY));
-  dilate(ws.blocked, w, h, s, ws.near_block, ws);
-  dilate(ws.blocked, w, h, r, ws.near_smooth, ws);
+  // Packed 64 pixels a word: both dilations are then shifts and ORs of whole words.
+  const int nw = bitWords(w);
+  ws.bits.assign(static_cast<std::size_t>(nw) * h, 0);
+  constexpr std::uint32_t kBlocking = EDGE_DD | EDGE_DD_OCCLUDED | EDGE_NAN_BOUNDARY;
+  for (int v = 0; v < h; ++v) {
+    const std::size_t row = static_cast<std::size_t>(v) * w;
+    std::uint64_t* dst = &ws.bits[static_cast<std::size_t>(v) * nw];
+    for (int j = 0; j < nw; ++j) {
+      const int n = std::min(64, w - 64 * j);
+      std::uint64_t word = 0;
+      for (int b = 0; b < n; ++b) {
+        const std::size_t i = row + 64 * j + b;
+        const bool blocked = !valid[i] || (labels[i] & kBlocking);
+        word |= static_cast<std::uint64_t>(blocked) << b;
+      }
+      dst[j] = word;
+    }
+  }
+  dilateBits(ws.bits, w, h, s, ws.near_block, ws);
+  dilateBits(ws.bits, w, h, r, ws.near_smooth, ws);
   // Box windows are cut by the image border: those pixels are never chord ends either.
-  for (int v = 0; v < h; ++v)
-    for (int u = 0; u < w; ++u)
-      if (u < r || v < r || u >= w - r || v >= h - r)
-        ws.near_smooth[static_cast<std::size_t>(v) * w + u] = 1;
+  const int rr = std::min({r, w, h});
+  for (int v = 0; v < h; ++v) {
+    std::uint8_t* row = &ws.near_smooth[static_cast<std::size_t>(v) * w];
+    if (v < rr || v >= h - rr)
+      std::fill(row, row + w, std::uint8_t(1));
+    else {
+      std::fill(row, row + rr, std::uint8_t(1));
+      std::fill(row + w - rr, row + w, std::uint8_t(1));
+    }
+  }
 }
 
 // Smoothed points: the measured ray scaled to the box-smoothed depth (0 where

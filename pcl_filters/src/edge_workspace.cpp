@@ -15,48 +15,59 @@ workspace()
 }
 
 void
-dilate(const std::vector<std::uint8_t>& in, int w, int h, int r,
-       std::vector<std::uint8_t>& out, Workspace& ws)
+dilateBits(const std::vector<std::uint64_t>& in, int w, int h, int r,
+           std::vector<std::uint8_t>& out, Workspace& ws)
 {
-  std::vector<std::uint8_t>& tmp = ws.tmp8;
-  tmp.resize(in.size());
-  out.resize(in.size());
-  std::vector<int>& prefix = ws.prefix;
-  prefix.resize(static_cast<std::size_t>(std::max(w, h)) + 1);
+  const int nw = bitWords(w);
+  const std::uint64_t last =
+      (w % 64) ? (std::uint64_t(1) << (w % 64)) - 1 : ~std::uint64_t(0);
+  // Rows: every pixel ORs in its neighbours up to r either side (shifts by k across
+  // word boundaries; what moves past the last pixel is masked off).
+  std::vector<std::uint64_t>& rows = ws.bits_tmp;
+  rows.resize(static_cast<std::size_t>(nw) * h);
   for (int v = 0; v < h; ++v) {
-    const std::uint8_t* row = &in[static_cast<std::size_t>(v) * w];
-    prefix[0] = 0;
-    for (int u = 0; u < w; ++u)
-      prefix[u + 1] = prefix[u] + (row[u] ? 1 : 0);
-    std::uint8_t* dst = &tmp[static_cast<std::size_t>(v) * w];
-    const int lo = std::min(r, w), hi = std::max(lo, w - r - 1);
-    for (int u = 0; u < lo; ++u)
-      dst[u] = (prefix[std::min(w, u + r + 1)] - prefix[0]) > 0;
-    const int* __restrict pre = prefix.data();
-    for (int u = lo; u < hi; ++u)
-      dst[u] = (pre[u + r + 1] - pre[u - r]) > 0;
-    for (int u = hi; u < w; ++u)
-      dst[u] = (prefix[w] - prefix[std::max(0, u - r)]) > 0;
-  }
-  // Columns: running per-column counts, walked row by row (cache friendly).
-  prefix.assign(static_cast<std::size_t>(w), 0);
-  for (int v = 0; v < std::min(h, r); ++v)
-    for (int u = 0; u < w; ++u)
-      prefix[u] += tmp[static_cast<std::size_t>(v) * w + u];
-  for (int v = 0; v < h; ++v) {
-    if (v + r < h) {
-      const std::uint8_t* add = &tmp[static_cast<std::size_t>(v + r) * w];
-      for (int u = 0; u < w; ++u)
-        prefix[u] += add[u];
+    const std::uint64_t* src = &in[static_cast<std::size_t>(v) * nw];
+    std::uint64_t* dst = &rows[static_cast<std::size_t>(v) * nw];
+    for (int j = 0; j < nw; ++j)
+      dst[j] = src[j];
+    for (int k = 1; k <= r && k < w; ++k) {
+      const int q = k / 64, b = k % 64;
+      for (int j = 0; j < nw; ++j) {
+        std::uint64_t m = 0;
+        // Toward higher u: pixel u lands on u + k.
+        if (j - q >= 0)
+          m |= src[j - q] << b;
+        if (b && j - q - 1 >= 0)
+          m |= src[j - q - 1] >> (64 - b);
+        // Toward lower u: pixel u lands on u − k.
+        if (j + q < nw)
+          m |= src[j + q] >> b;
+        if (b && j + q + 1 < nw)
+          m |= src[j + q + 1] << (64 - b);
+        dst[j] |= m;
+      }
     }
-    if (v - r - 1 >= 0) {
-      const std::uint8_t* sub = &tmp[static_cast<std::size_t>(v - r - 1) * w];
-      for (int u = 0; u < w; ++u)
-        prefix[u] -= sub[u];
+    dst[nw - 1] &= last;
+  }
+  // Columns: the OR of the rows within r, then unpacked to bytes.
+  out.resize(static_cast<std::size_t>(w) * h);
+  std::vector<std::uint64_t>& acc = ws.bits_row;
+  acc.resize(static_cast<std::size_t>(nw));
+  for (int v = 0; v < h; ++v) {
+    std::fill(acc.begin(), acc.end(), 0);
+    for (int k = std::max(0, v - r); k <= std::min(h - 1, v + r); ++k) {
+      const std::uint64_t* src = &rows[static_cast<std::size_t>(k) * nw];
+      for (int j = 0; j < nw; ++j)
+        acc[j] |= src[j];
     }
     std::uint8_t* dst = &out[static_cast<std::size_t>(v) * w];
-    for (int u = 0; u < w; ++u)
-      dst[u] = prefix[u] > 0;
+    for (int j = 0; j < nw; ++j) {
+      const std::uint64_t word = acc[j];
+      const int n = std::min(64, w - 64 * j);
+      std::uint8_t* d = dst + 64 * j;
+      for (int b = 0; b < n; ++b)
+        d[b] = static_cast<std::uint8_t>((word >> b) & 1u);
+    }
   }
 }
 

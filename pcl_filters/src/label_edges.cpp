@@ -4,6 +4,7 @@
 #include <edgegrasp/filters/detail/edge_stages.h>
 #include <edgegrasp/filters/edge_params.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -43,20 +44,36 @@ markValid(const OrganizedXYZ& xyz, const EdgeParams& p,
   const std::vector<float>& z = xyz.z;
   std::size_t n_valid = 0;
   any_inf = false;
+  const float zmin = p.min_depth_m, zmax = p.max_depth_m;
+  const int u0 = std::clamp(p.roi_u0, 0, w), u1 = std::clamp(u_end, u0, w);
+  bool inf = false;
   for (int v = 0; v < h; ++v) {
-    const bool row_in = v >= p.roi_v0 && v < v_end;
-    for (int u = 0; u < w; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * w + u;
-      const float x = xyz.x[i], y = xyz.y[i], zz = z[i];
-      // One finite test of the sum screens out the (rare) non-finite points cheaply.
-      if (!std::isfinite(x + y + zz))
-        any_inf |= std::isinf(x) || std::isinf(y) || std::isinf(zz);
-      const bool ok = row_in && u >= p.roi_u0 && u < u_end && std::isfinite(x) &&
-                      std::isfinite(y) && zz >= p.min_depth_m && zz <= p.max_depth_m;
-      valid[i] = ok;
-      n_valid += ok;
+    const std::size_t row = static_cast<std::size_t>(v) * w;
+    const float *xr = &xyz.x[row], *yr = &xyz.y[row], *zr = &z[row];
+    std::uint8_t* out = &valid[row];
+    // One finite test of the sum screens out the (rare) non-finite points cheaply.
+    for (int u = 0; u < w; ++u)
+      if (!std::isfinite(xr[u] + yr[u] + zr[u]))
+        inf |= std::isinf(xr[u]) || std::isinf(yr[u]) || std::isinf(zr[u]);
+    if (!(v >= p.roi_v0 && v < v_end)) {
+      std::fill(out, out + w, std::uint8_t(0));
+      continue;
     }
+    std::fill(out, out + u0, std::uint8_t(0));
+    std::fill(out + u1, out + w, std::uint8_t(0));
+    // x·0 is 0 for finite x and NaN otherwise: one compare tests x and y finite;
+    // NaN depth fails both range compares. Branch-free, so it vectorizes.
+    std::size_t row_valid = 0;
+    for (int u = u0; u < u1; ++u) {
+      const float finite_xy = xr[u] * 0.0f + yr[u] * 0.0f;
+      const std::uint8_t ok = static_cast<std::uint8_t>(
+          (finite_xy == 0.0f) & (zr[u] >= zmin) & (zr[u] <= zmax));
+      out[u] = ok;
+      row_valid += ok;
+    }
+    n_valid += row_valid;
   }
+  any_inf = inf;
   return n_valid;
 }
 

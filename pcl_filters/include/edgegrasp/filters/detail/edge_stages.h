@@ -45,24 +45,33 @@ jumpThreshold(float z, const EdgeParams& p)
  * work. shadow_dirs, seen, cand (0) and bend_cos, fine_cos (2.0) are kept at those
  * values between calls; the rest is overwritten before it is read. */
 struct Workspace {
-  std::vector<std::uint8_t> valid, blocked, near_block, near_smooth, tmp8, bend_dir,
-      convex, cand, shadow_dirs, seen;
+  std::vector<std::uint8_t> valid, near_block, near_smooth, bend_dir, convex, cand,
+      shadow_dirs, seen;
   std::vector<std::uint32_t> hit;
   std::vector<std::size_t> edge_px, crease_px, dd_px;
   std::vector<float> zs, tmpf, bend_cos, fine_cos, sx, sy;
-  std::vector<int> prefix;
   std::vector<std::size_t> stack, comp;
+  /** Bit masks, (w + 63) / 64 words a row (dilateBits). */
+  std::vector<std::uint64_t> bits, bits_tmp, bits_row;
 };
 
 /** The calling thread's Workspace, the one labelEdges() uses. */
 Workspace&
 workspace();
 
-/** Separable "any set within Chebyshev radius r" dilation of a byte mask (out = 0/1).
- * Uses ws.tmp8 and ws.prefix. */
+/** Words of one row of a bit mask w pixels wide: bit b of word j is pixel 64·j + b. */
+inline int
+bitWords(int w)
+{
+  return (w + 63) / 64;
+}
+
+/** "Any set within Chebyshev radius r" (a (2r+1)² window, cut by the frame's border)
+ * of a bit mask (bitWords(w) words a row, no bit set beyond w), written as 0/1 bytes
+ * in `out`: separable whole-word shifts and ORs. Uses ws.bits_tmp and ws.bits_row. */
 void
-dilate(const std::vector<std::uint8_t>& in, int w, int h, int r,
-       std::vector<std::uint8_t>& out, Workspace& ws);
+dilateBits(const std::vector<std::uint64_t>& in, int w, int h, int r,
+           std::vector<std::uint8_t>& out, Workspace& ws);
 
 /** Box mean of depth over a (2r+1)² window; invalid pixels count as 0, so only windows
  * free of missing depth are exact (the crease stage reads no others). r <= 0 copies z.
