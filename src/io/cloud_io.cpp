@@ -255,7 +255,7 @@ loadColourImage(const std::string& path, Frame& frame)
   for (int v = 0; v < colour.rows; ++v)
     for (int u = 0; u < colour.cols; ++u) {
       const unsigned char* p = colour.ptr<unsigned char>(v) + u * colour.channels();
-      // OpenCV decodes to BGR(A); grey repeats its one channel.
+      // Decoded as BGR(A) (image_codec.h); grey repeats its one channel.
       const std::uint32_t b = p[0], g = colour.channels() == 1 ? p[0] : p[1],
                           r = colour.channels() == 1 ? p[0] : p[2];
       frame.rgb[static_cast<std::size_t>(v) * colour.cols + u] =
