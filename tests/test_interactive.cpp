@@ -140,6 +140,20 @@ protected:
       pid_ = 0;
     }
   }
+  /** edgegrasp_live replaying `pcd` in a loop (10 fps, 5 candidates, the choice to
+   * chosen.json), its window found and focused; the window id ("" when none came). */
+  std::string
+  startLoopingLive(const std::string& pcd)
+  {
+    fs::create_directories(path("frames"));
+    fs::copy_file(pcd, path("frames/f.pcd"));
+    start(app("edgegrasp_live") + " --replay " + path("frames") +
+          " --loop --fps 10 --top 5 -o " + path("chosen.json"));
+    const std::string w = window("edgegrasp_live");
+    if (!w.empty())
+      focus(w);
+    return w;
+  }
   /** The pcd document of the sample frame (the live app plans the same frame). */
   json
   planned(const std::string& pcd)
@@ -171,13 +185,8 @@ TEST_F(Interactive, LiveSelectsByKeyAndConfirmsWithEnter)
   const std::string pcd = sample("table_mixed");
   const json ref = planned(pcd);
   ASSERT_GE(ref.at("grasps").size(), 3u);
-  fs::create_directories(path("frames"));
-  fs::copy_file(pcd, path("frames/f.pcd"));
-  start(app("edgegrasp_live") + " --replay " + path("frames") +
-        " --loop --fps 10 --top 5 -o " + path("chosen.json"));
-  const std::string w = window("edgegrasp_live");
+  const std::string w = startLoopingLive(pcd);
   ASSERT_FALSE(w.empty());
-  focus(w);
   ASSERT_TRUE(until(
       "[live] selected rank 3",
       [&] {
@@ -207,13 +216,8 @@ TEST_F(Interactive, LiveSelectsByClickingAGrasp)
                           g["contacts"][1]["pixel"][0].get<double>()),
                v = 0.5 * (g["contacts"][0]["pixel"][1].get<double>() +
                           g["contacts"][1]["pixel"][1].get<double>());
-  fs::create_directories(path("frames"));
-  fs::copy_file(pcd, path("frames/f.pcd"));
-  start(app("edgegrasp_live") + " --replay " + path("frames") +
-        " --loop --fps 10 --top 5 -o " + path("chosen.json"));
-  const std::string w = window("edgegrasp_live");
+  const std::string w = startLoopingLive(pcd);
   ASSERT_FALSE(w.empty());
-  focus(w);
   ASSERT_TRUE(until(
       "[live] selected rank 2",
       [&] {

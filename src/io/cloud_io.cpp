@@ -191,9 +191,7 @@ std::size_t
 writeDepthImage(const filters::OrganizedXYZ& xyz, const CameraIntrinsics& camera,
                 const std::string& path, OutputSet& set)
 {
-  std::string ext = fs::path(path).extension().string();
-  for (char& ch : ext)
-    ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  const std::string ext = lowerExtension(path);
   if (!isDepthImagePath(path))
     throw InputError(path + ": a depth image's name ends in .png, .tif or .tiff");
   if (!(camera.depth_unit_m > 0))
@@ -224,9 +222,7 @@ writeDepthImage(const filters::OrganizedXYZ& xyz, const CameraIntrinsics& camera
 bool
 isDepthImagePath(const std::string& path)
 {
-  std::string ext = fs::path(path).extension().string();
-  for (char& ch : ext)
-    ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  const std::string ext = lowerExtension(path);
   return ext == ".png" || ext == ".tif" || ext == ".tiff";
 }
 
@@ -269,10 +265,7 @@ colourBeside(const std::string& depth_path)
 {
   const fs::path p(depth_path);
   const std::string name = p.filename().string();
-  std::string lower = name;
-  for (char& c : lower)
-    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  const std::size_t at = lower.rfind("depth");
+  const std::size_t at = lowerCase(name).rfind("depth");
   if (at == std::string::npos)
     return {};
   std::error_code ec;

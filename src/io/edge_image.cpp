@@ -1,4 +1,5 @@
 #include "image_codec.h"
+#include "read_file.h"
 
 #include <edgegrasp/filters/edge_label.h>
 #include <edgegrasp/io/cloud_io.h>
@@ -9,7 +10,6 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -79,10 +79,7 @@ renderEdgeImage(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& label
 bool
 isPngPath(const std::string& path)
 {
-  std::string ext = fs::path(path).extension().string();
-  for (char& c : ext)
-    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext == ".png";
+  return lowerExtension(path) == ".png";
 }
 
 void

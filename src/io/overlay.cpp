@@ -105,41 +105,54 @@ placeLabels(const std::vector<cv::Point>& anchors, const std::vector<cv::Size>& 
   return placed;
 }
 
-cv::Mat
-renderOverlay(const filters::OrganizedXYZ& xyz, const PlanResult& r,
-              const OverlayStyle& style, OverlayLayout* layout)
+namespace {
+
+// Sizes that scale with the frame, against a 480-row one.
+struct Metrics {
+  double scale = 1, font = 0.42;
+  int thin = 1, thick = 2, text_h = 0, baseline = 0, pad = 2;
+};
+
+Metrics
+metricsFor(int W, int H)
 {
-  const int W = xyz.width, H = xyz.height;
-  const double scale = std::max(0.75, std::min(W, H) / 480.0);
-  const double font = 0.42 * scale;
-  const int thin = std::max(1, static_cast<int>(std::lround(scale)));
-  const int thick = std::max(2, static_cast<int>(std::lround(2 * scale)));
-  int baseline = 0;
-  const int text_h = cv::getTextSize("0", kFont, font, thin, &baseline).height;
-  const int pad = std::max(2, text_h / 3);
+  Metrics m;
+  m.scale = std::max(0.75, std::min(W, H) / 480.0);
+  m.font = 0.42 * m.scale;
+  m.thin = std::max(1, static_cast<int>(std::lround(m.scale)));
+  m.thick = std::max(2, static_cast<int>(std::lround(2 * m.scale)));
+  m.text_h = cv::getTextSize("0", kFont, m.font, m.thin, &m.baseline).height;
+  m.pad = std::max(2, m.text_h / 3);
+  return m;
+}
 
-  cv::Mat scene = renderEdgeImage(xyz, r.edge_labels, false, style.rgb);
-  // Dim the scene so the candidates stand out.
-  scene = scene * 0.6;
+cv::Scalar
+colourOf(const OverlayStyle& style, int k)
+{
+  if (style.valid && k < static_cast<int>(style.valid->size()))
+    return (*style.valid)[k] ? kValid : kInvalid;
+  return kPalette[k % 8];
+}
 
-  const int n = style.top > 0
-                    ? std::min<int>(style.top, static_cast<int>(r.grasps.size()))
-                    : static_cast<int>(r.grasps.size());
-  auto colourOf = [&](int k) {
-    if (style.valid && k < static_cast<int>(style.valid->size()))
-      return (*style.valid)[k] ? kValid : kInvalid;
-    return kPalette[k % 8];
-  };
-  auto rankOf = [&](int k) {
-    return style.ranks && k < static_cast<int>(style.ranks->size()) ? (*style.ranks)[k]
-                                                                    : k + 1;
-  };
+int
+rankOf(const OverlayStyle& style, int k)
+{
+  return style.ranks && k < static_cast<int>(style.ranks->size()) ? (*style.ranks)[k]
+                                                                  : k + 1;
+}
 
+// The contact segments and closing lines of the best n grasps, worst first so the best
+// lie on top; returns the segments' boxes (for the labels to keep clear of).
+std::vector<cv::Rect>
+drawGrasps(cv::Mat& scene, const PlanResult& r, int n, const OverlayStyle& style,
+           const Metrics& m)
+{
+  const int thin = m.thin, thick = m.thick;
   // Lines, worst first so the best lie on top.
   std::vector<cv::Rect> segment_boxes;
   for (int k = n - 1; k >= 0; --k) {
     const Grasp& g = r.grasps[k];
-    const cv::Scalar col = colourOf(k);
+    const cv::Scalar col = colourOf(style, k);
     const bool hl = k == style.highlighted;
     for (const Contact& c : g.contacts) {
       const cv::Point2d a(c.pixel_segment[0], c.pixel_segment[1]),
@@ -156,13 +169,25 @@ renderOverlay(const filters::OrganizedXYZ& xyz, const PlanResult& r,
     cv::line(scene, c0, c1, col, hl ? thick : thin, cv::LINE_AA);
   }
 
+  return segment_boxes;
+}
+
+// The label "rank score width" of each of the best n grasps, placed best first (the
+// best gets the nearest free place), drawn worst first; returns the label boxes.
+std::vector<cv::Rect>
+drawLabels(cv::Mat& scene, const PlanResult& r, int n, const OverlayStyle& style,
+           const Metrics& m, const std::vector<cv::Rect>& segment_boxes)
+{
+  const int W = scene.cols, H = scene.rows, thin = m.thin, pad = m.pad;
+  const double font = m.font;
+  int baseline = m.baseline;
   // Labels, best first: the best gets the nearest free place.
   std::vector<cv::Point> anchors;
   std::vector<cv::Size> sizes;
   std::vector<std::string> texts;
   for (int k = 0; k < n; ++k) {
     const Grasp& g = r.grasps[k];
-    texts.push_back(labelText(rankOf(k), g));
+    texts.push_back(labelText(rankOf(style, k), g));
     const cv::Size t = cv::getTextSize(texts.back(), kFont, font, thin, &baseline);
     sizes.emplace_back(t.width + 2 * pad, t.height + baseline + 2 * pad);
     anchors.emplace_back(0.5 * (px(g.contacts[0].pixel) + px(g.contacts[1].pixel)));
@@ -171,7 +196,7 @@ renderOverlay(const filters::OrganizedXYZ& xyz, const PlanResult& r,
       placeLabels(anchors, sizes, cv::Rect(0, 0, W, H), segment_boxes);
   for (int k = n - 1; k >= 0; --k) {
     const cv::Rect& b = boxes[k];
-    const cv::Scalar col = colourOf(k);
+    const cv::Scalar col = colourOf(style, k);
     // A leader from the box to its grasp when the box sits off the grasp's middle.
     if (!b.contains(anchors[k])) {
       const cv::Point near(std::clamp(anchors[k].x, b.x, b.br().x - 1),
@@ -186,6 +211,17 @@ renderOverlay(const filters::OrganizedXYZ& xyz, const PlanResult& r,
                 kFont, font, col, thin, cv::LINE_AA);
   }
 
+  return boxes;
+}
+
+// The scene with the strip under it: the status, wrapped at spaces, then the legend.
+cv::Mat
+withStrip(const cv::Mat& scene, const OverlayStyle& style, const Metrics& m)
+{
+  const int W = scene.cols, H = scene.rows, thin = m.thin, thick = m.thick,
+            text_h = m.text_h, pad = m.pad;
+  const double font = m.font;
+  int baseline = m.baseline;
   // The strip: status, then the legend, wrapped to the width.
   std::vector<LegendItem> items = {{{0, 0, 255}, "depth edge"},
                                    {{0, 120, 200}, "occluded side"},
@@ -264,10 +300,28 @@ renderOverlay(const filters::OrganizedXYZ& xyz, const PlanResult& r,
     }
     y += row_h;
   }
+  return img;
+}
+
+} // namespace
+
+cv::Mat
+renderOverlay(const filters::OrganizedXYZ& xyz, const PlanResult& r,
+              const OverlayStyle& style, OverlayLayout* layout)
+{
+  const Metrics m = metricsFor(xyz.width, xyz.height);
+  // The scene dimmed so the candidates stand out.
+  cv::Mat scene = renderEdgeImage(xyz, r.edge_labels, false, style.rgb) * 0.6;
+  const int n = style.top > 0
+                    ? std::min<int>(style.top, static_cast<int>(r.grasps.size()))
+                    : static_cast<int>(r.grasps.size());
+  const std::vector<cv::Rect> segment_boxes = drawGrasps(scene, r, n, style, m);
+  const std::vector<cv::Rect> boxes = drawLabels(scene, r, n, style, m, segment_boxes);
+  cv::Mat img = withStrip(scene, style, m);
   if (layout) {
     layout->labels = boxes;
-    layout->strip = cv::Rect(0, H, W, strip_h);
-    layout->scale = scale;
+    layout->strip = cv::Rect(0, xyz.height, xyz.width, img.rows - xyz.height);
+    layout->scale = m.scale;
   }
   return img;
 }

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -59,6 +60,20 @@ readRegularFile(const std::string& path, std::size_t max_bytes, bool whole)
   }
   ::close(fd);
   return out;
+}
+
+std::string
+lowerCase(std::string text)
+{
+  for (char& c : text)
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return text;
+}
+
+std::string
+lowerExtension(const std::string& path)
+{
+  return lowerCase(std::filesystem::path(path).extension().string());
 }
 
 } // namespace io

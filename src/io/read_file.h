@@ -21,5 +21,13 @@ struct FileBytes {
 FileBytes
 readRegularFile(const std::string& path, std::size_t max_bytes, bool whole);
 
+/** `text` in lower case (ASCII). */
+std::string
+lowerCase(std::string text);
+
+/** The file name's extension with its dot, in lower case ("X.TIFF" → ".tiff"). */
+std::string
+lowerExtension(const std::string& path);
+
 } // namespace io
 } // namespace edgegrasp
