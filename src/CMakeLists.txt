@@ -15,6 +15,8 @@ add_library(edgegrasp_core STATIC
   core/planner/pose.cpp
   core/planner/collision.cpp
   core/planner/ranking.cpp
+  core/planner/triples.cpp
+  core/planner/three_finger.cpp
   synth/scene.cpp
   synth/benchmark_set.cpp
   eval/scoring.cpp

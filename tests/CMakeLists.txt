@@ -25,6 +25,7 @@ edgegrasp_add_test(test_edges SOURCES
 edgegrasp_add_test(test_edge_stages SOURCES test_edge_stages.cpp LIBS edgegrasp_filters)
 edgegrasp_add_test(test_edges_real SOURCES test_edges_real.cpp LIBS edgegrasp_io)
 edgegrasp_add_test(test_planner SOURCES test_planner.cpp LIBS edgegrasp_io)
+edgegrasp_add_test(test_three_finger SOURCES test_three_finger.cpp LIBS edgegrasp_io)
 edgegrasp_add_test(test_planner_stages SOURCES test_planner_stages.cpp LIBS edgegrasp_io)
 edgegrasp_add_test(test_planner_real SOURCES test_planner_real.cpp LIBS edgegrasp_io)
 edgegrasp_add_test(test_profiles SOURCES test_profiles.cpp LIBS edgegrasp_io)

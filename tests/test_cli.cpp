@@ -582,7 +582,8 @@ TEST_F(Cli, ProfilesByShippedName)
                 " --gripper robotiq_2f58"),
             1);
   expectOneLineError(
-      "not a shipped profile (baxter_parallel, robotiq_2f85, unconstrained)");
+      "not a shipped profile (baxter_parallel, robotiq_2f85, three_finger_opposed, "
+      "three_finger_spread, three_jaw_centric, unconstrained)");
   EXPECT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("x.json") +
                 " --gripper " + path("missing.yaml")),
             1);

@@ -69,6 +69,18 @@ struct Contact {
   int segment_id = -1;
 };
 
+/** One finger of a three-finger grasp (GripperProfile::Kind::ThreeFinger). */
+struct Finger {
+  /** The pad centre when it touches the object, metres, camera frame (the contact
+   * itself may lie off it, across the pad, on a curved part). */
+  Eigen::Vector3d tip = Eigen::Vector3d::Zero();
+  /** Unit closing direction of the finger (toward the hand axis), camera frame. */
+  Eigen::Vector3d closing = Eigen::Vector3d::UnitY();
+  /** The pad's distance from the hand axis at contact and at the pre-grasp (m). */
+  double stroke_m = 0;
+  double pregrasp_stroke_m = 0;
+};
+
 /** The explained score: every term in [0, 1], score = weighted mean. */
 struct ScoreTerms {
   double plane_fit = 0; ///< 1 − plane RMS / inlier threshold
@@ -77,8 +89,8 @@ struct ScoreTerms {
   double overlap = 0; ///< shorter contact region's 3D length / finger width, capped
   double friction_margin =
       0; ///< (cone half-angle − worst line-to-normal angle) / half-angle
-  double width_margin =
-      0; ///< distance of the width to the nearer opening limit / half range
+  double width_margin = 0; ///< distance of the width (three fingers: of each stroke) to
+                           ///< the nearer limit / half range
   double approach_angle = 0; ///< cos(angle between approach and the viewing ray)
   /** (pregrasp_opening_m − width_m) / 3 cm, capped at 1: room for pose errors. In
    * simulation robust success rose from 68 % below 1 cm of margin to 97 % at 3 cm. */
@@ -93,7 +105,8 @@ struct Grasp {
   Eigen::Vector3d approach = Eigen::Vector3d::UnitZ();
   Eigen::Vector3d closing = Eigen::Vector3d::UnitY();
   Eigen::Vector3d third = Eigen::Vector3d::UnitX();
-  /** Jaw separation at contact: (contact 1 − contact 0)·closing, metres. */
+  /** Jaw separation at contact: (contact 1 − contact 0)·closing, metres. Three
+   * fingers: the widest distance between two contacts. */
   double width_m = 0;
   Eigen::Vector3d pregrasp_position = Eigen::Vector3d::Zero();
   /** Jaw opening for the pre-grasp pose and the approach (m): the widest opening up to
@@ -107,19 +120,36 @@ struct Grasp {
    * better (side grasps held in 80 % of simulated trials at the profile's fixed
    * insertion). */
   double insertion_m = 0;
-  std::array<Contact, 2> contacts;
+  /** Two contacts (parallel gripper), or three (three-finger hand: contact k is
+   * finger k's). */
+  std::vector<Contact> contacts = std::vector<Contact>(2);
+  /** Three-finger hands only: finger k, at contact k; empty for a parallel gripper.
+   * `position` is then on the hand axis, `closing` is finger 0's closing direction
+   * and `pregrasp_opening_m` twice the pre-grasp stroke. */
+  std::vector<Finger> fingers;
+  /** Three-finger hands: the force-focus point of the paper's triangular grasp, a
+   * point inside the contacts' triangle from which every contact's line lies in its
+   * friction cone (camera frame), when there is one (has_focus). Force closure itself
+   * is tested exactly (stages::forceClosure); a focus point is sufficient for it. */
+  bool has_focus = false;
+  Eigen::Vector3d focus = Eigen::Vector3d::Zero();
   /** Raw measurements behind the terms. */
   double plane_rms_m = 0;
   double plane_inlier_ratio = 0;
   double friction_angle_deg =
-      0; ///< worst angle between joining line and a contact normal
+      0; ///< worst angle between joining line (three fingers: the line to the focus
+         ///< point, and each finger's closing direction) and a contact normal
   double approach_angle_deg = 0;
-  std::array<double, 2> segment_length_m = {0, 0};
+  /** One per contact. */
+  std::vector<double> segment_length_m = std::vector<double>(2, 0.0);
   double overlap_m = 0;
 };
 
-/** How many candidates each stage saw and kept: "zero grasps" always has a reason. */
+/** How many candidates each stage saw and kept: "zero grasps" always has a reason.
+ * With a three-finger hand (`triples`), pairs_tried … pass_friction count triples of
+ * segments and pass_closing the triples the hand could be placed on. */
 struct PlanStats {
+  bool triples = false;
   std::size_t dd_pixels = 0, cd_convex_pixels = 0, cd_concave_pixels = 0;
   std::size_t chains = 0, segments = 0, long_segments = 0;
   std::size_t pairs_tried = 0, pass_angle = 0, pass_overlap = 0, pass_relative = 0,

@@ -1,6 +1,7 @@
 /**
  * \file gripper.h
- * \brief Geometry and friction of a two-finger parallel gripper.
+ * \brief Geometry and friction of the hand: a two-finger parallel gripper, or a
+ * three-finger hand (one finger opposing two, or three jaws at 120°).
  */
 #pragma once
 
@@ -8,6 +9,44 @@
 #include <string>
 
 namespace edgegrasp {
+
+/**
+ * \brief Where the three fingers of a three-finger hand stand and how they close, on
+ * the approach plane (the palm plane), about the hand axis.
+ *
+ * Finger k closes along cos(a_k)·y + sin(a_k)·x of the grasp frame, a_k =
+ * angleDeg(k) (finger 0, the thumb, along y: the grasp's closing axis), from the far
+ * side of the hand axis: d_k = −(its closing direction) points from the axis to it.
+ * Its line of action runs offsetM(k) to the side of the axis (along approach × d_k),
+ * and its pad centre stands a stroke from the axis along d_k when it touches: each
+ * finger closes until it touches (independent, as underactuated fingers do), or all
+ * three move together (linked, a centric jaw).
+ */
+struct ThreeFingerLayout {
+  enum class Kind {
+    Opposed, ///< finger 0 (the thumb) opposing fingers 1 and 2, spread about 180°
+    Centric  ///< three jaws at 0°, 120°, 240°, linked
+  };
+  Kind kind = Kind::Opposed;
+  /** Opposed: the angle between the closing directions of fingers 1 and 2 (deg); they
+   * stand at 180° ± spread/2. */
+  double spread_deg = 60.0;
+  /** Opposed: distance between the lines of action of fingers 1 and 2 at the hand
+   * axis (m); 0 = both through the axis (Barrett-like), > 0 = side by side
+   * (Robotiq-3F-like, with spread 0). */
+  double finger_spacing_m = 0.0;
+  /** Radial distance of a pad from the hand axis: [min, max] (m). */
+  double min_stroke_m = 0.0;
+  double max_stroke_m = 0.05;
+  /** The fingers move together (one stroke for all three). */
+  bool linked = false;
+
+  /** Angle of finger k (deg) and the offset of its line of action (m). */
+  double
+  angleDeg(int k) const;
+  double
+  offsetM(int k) const;
+};
 
 /**
  * \brief A parallel-jaw gripper, in the grasp frame of grasp.h.
@@ -19,7 +58,16 @@ namespace edgegrasp {
  * palm_thickness_m deep closes the fingers' back ends.
  */
 struct GripperProfile {
+  enum class Kind {
+    Parallel,   ///< two jaws closing along the grasp y axis (min/max_opening_m)
+    ThreeFinger ///< three fingers on the approach plane (`three_finger`)
+  };
+  Kind kind = Kind::Parallel;
   std::string name = "baxter_parallel";
+  /** ThreeFinger only. The finger boxes are as below, one per finger, the thickness
+   * along its closing direction; the palm is a square palm_thickness_m deep, as wide as
+   * the fingers at max_stroke_m. min/max_opening_m are twice the strokes. */
+  ThreeFingerLayout three;
   /** Opening range of the jaws (m). Baxter electric gripper as in the paper: 2–7 cm. */
   double min_opening_m = 0.02;
   double max_opening_m = 0.07;
@@ -56,6 +104,12 @@ struct GripperProfile {
   maxObjectWidth() const
   {
     return max_opening_m;
+  }
+
+  bool
+  threeFinger() const
+  {
+    return kind == Kind::ThreeFinger;
   }
 
   /** Empty when valid, otherwise one sentence naming the bad field. */

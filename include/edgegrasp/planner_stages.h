@@ -6,7 +6,9 @@
  * plan() is exactly: labelEdges → extractSegments → findPairs → findSupportPlane → for
  * every pair (contactRegions → centreDistance → interiorContinuity →
  * approachPlanePixels → fitApproachPlane → closingAxis → placeContacts → graspPose →
- * onSupport → inWorkspace → clearHand → scoreGrasp) → rankGrasps. No PCL header is
+ * onSupport → inWorkspace → clearHand → scoreGrasp) → rankGrasps. With a three-finger
+ * hand, findTriples and for every triple (threeFingerGrasp → onSupport → inWorkspace →
+ * clearThreeFingerHand → scoreGrasp) stand in for the pairs. No PCL header is
  * included here.
  */
 #pragma once
@@ -256,9 +258,113 @@ bool
 clearHand(const filters::OrganizedXYZ& xyz, const CameraIntrinsics& camera,
           const GripperProfile& gripper, const CollisionParams& params, Grasp& grasp);
 
+// --- three-finger hands (GripperProfile::Kind::ThreeFinger) ------------------------
+
+/** The paper's triangular grasp in the plane: a force-focus point f strictly inside the
+ * triangle p0 p1 p2 such that, for every contact k, the line from p_k to f lies within
+ * angle_deg of the inward normal n_k (unit), i.e. inside its friction cone; then the
+ * three contact forces toward f sum to zero with positive weights. Returns false when
+ * no such point exists. Otherwise `focus` is the point of that region deepest inside
+ * the cones and `margin_deg` by how much every cone could narrow before it vanishes. */
+bool
+forceFocus(const std::array<Eigen::Vector2d, 3>& p,
+           const std::array<Eigen::Vector2d, 3>& n, double angle_deg,
+           Eigen::Vector2d& focus, double& margin_deg);
+
+/** Planar force closure of three point contacts with Coulomb friction, exactly: the
+ * edges of the three friction cones (half-angle angle_deg about the inward normals
+ * n_k, unit) as wrenches (force, torque about the contacts' centroid) positively span
+ * the plane's wrench space, and every normal points into the contacts' triangle (a
+ * finger pushes, it does not pull). A force-focus point (forceFocus) is sufficient for
+ * it, not necessary: a thumb opposite two side-by-side fingers on a narrow part has
+ * none and is still in closure. `margin_deg`: by how much every cone could narrow
+ * before the closure is lost (all of it when any friction at all closes the grasp, as
+ * for that thumb and its two fingers). */
+bool
+forceClosure(const std::array<Eigen::Vector2d, 3>& p,
+             const std::array<Eigen::Vector2d, 3>& n, double angle_deg,
+             double& margin_deg);
+
+/** Three segments that passed the image-space tests for a three-finger hand. Two of
+ * the ids are the same when fingers 1 and 2 of an opposed hand share one edge (ids[1]
+ * == ids[2]; ids[0] is then the thumb's). */
+struct TripleCandidate {
+  std::array<int, 3> ids = {-1, -1, -1};
+  /** The finger force direction on each segment: its normal, toward the others. */
+  std::array<Eigen::Vector2f, 3> n;
+  /** Contact region on each segment, in px along its fitted direction from p0. */
+  std::array<float, 3> lo = {0, 0, 0}, hi = {0, 0, 0};
+  /** Image-space force-closure margin (deg): how far the cones could narrow. */
+  float margin_deg = 0;
+};
+
+/** All triples of `ids` that pass, in image space: the angle test (the normals'
+ * friction cones positively span the plane), the overlap test (the three segments'
+ * projection strips meet, and each back-projects a region of at least min_overlap_px;
+ * a shared edge carries both of its fingers' regions), relative position (every
+ * normal faces the other regions), image distance (every two regions closer than the
+ * hand's reach, twice max_stroke_m at that depth plus 25 %) and force closure
+ * (forceClosure) on the region centres (with 5° of slack for the perspective; the
+ * metric test comes later). Counts in `stats` as pairs do (pairs_tried = triples
+ * tried). Segments are paired only with those in reach and facing them, so the cost
+ * stays far from cubic.
+ */
+std::vector<TripleCandidate>
+findTriples(const std::vector<Segment>& segments, const std::vector<int>& ids,
+            const std::vector<float>& depth_m, const CameraIntrinsics& camera,
+            const GripperProfile& gripper, const PairParams& params, PlanStats& stats);
+
+/** The contact region of one segment between lo and hi (px along it), after the
+ * mixed-pixel fix along `n`; false when too few of its pixels have depth. */
+bool
+contactRegion(const filters::OrganizedXYZ& xyz, const Segment& segment,
+              const Eigen::Vector2f& n, float lo, float hi, const ContactParams& params,
+              const filters::EdgeParams& edges, ContactRegion& region);
+
+/** The whole metric stage of a triple (the analogue of contactRegions …
+ * scoreGrasp for a pair, minus support, workspace and collision): contact regions,
+ * interior continuity between every two regions, the approach plane through all three
+ * (PCL's SAC plane model), the hand on that plane — which finger goes to which
+ * contact, the hand's rotation about the approach and its centre, each finger's
+ * closing direction inside its contact's friction cone, each pad on its contact region
+ * at the outermost points under it, every stroke within [min, max]_stroke_m (one
+ * stroke for linked fingers) — and the metric force-closure test on the contacts (the
+ * force-focus point, when there is one, goes to Grasp::focus). Fills the pose,
+ * contacts, fingers and measurements of `grasp`; counts pass_contacts, pass_interior,
+ * pass_plane, pass_closing (hand placed, in force closure) and pass_width (strokes) in
+ * `stats`. */
+bool
+threeFingerGrasp(const filters::OrganizedXYZ& xyz,
+                 const std::vector<std::uint32_t>& labels,
+                 const std::vector<Segment>& segments, const TripleCandidate& triple,
+                 const CameraIntrinsics& camera, const GripperProfile& gripper,
+                 const PlannerParams& params, const filters::EdgeParams& edges,
+                 PlanStats& stats, Grasp& grasp);
+
+/** True when at least min_points observed points fall inside a finger box or the palm
+ * box: every pad at `open_stroke_m` from the hand axis (at least clearance_m outside
+ * its contact; 0 = all at that), the tips `insertion_m` past the contacts and every box
+ * stretched `sweep_m` back along the approach. The palm is a square as wide as the
+ * pads' reach plus a finger thickness. */
+bool
+collidesThreeFinger(const filters::OrganizedXYZ& xyz, const CameraIntrinsics& camera,
+                    const Grasp& grasp, const GripperProfile& gripper,
+                    const CollisionParams& params, double open_stroke_m, double sweep_m,
+                    double insertion_m);
+
+/** clearHand for three fingers: false on collision at the grasp pose (pads
+ * clearance_m outside their contacts); otherwise sets insertion_m, every finger's
+ * pregrasp_stroke_m (the widest clear along the approach, up to max_stroke_m, one for
+ * all) and pregrasp_opening_m (twice it). */
+bool
+clearThreeFingerHand(const filters::OrganizedXYZ& xyz, const CameraIntrinsics& camera,
+                     const GripperProfile& gripper, const CollisionParams& params,
+                     Grasp& grasp);
+
 // --- step 12: ranking --------------------------------------------------------------
 
-/** Fills the score terms and the weighted score from the grasp's measurements. */
+/** Fills the score terms and the weighted score from the grasp's measurements (three
+ * fingers: width_margin from the strokes, jaw_margin from the pre-grasp strokes). */
 void
 scoreGrasp(const GripperProfile& gripper, double angle_limit_deg,
            const PlaneParams& plane, const RankingParams& params, Grasp& grasp);

@@ -89,16 +89,20 @@ robotPoses(const Grasp& grasp, const GripperProfile& gripper,
            const Eigen::Vector3d& lift_dir);
 
 /** One box of the hand in the grasp frame (x third, y closing, z approach; origin at
- * the grasp position): its centre and its edge lengths (m). */
+ * the grasp position): its centre, its edge lengths (m) along its own axes, and their
+ * rotation in the grasp frame (about z; identity for jaws and palms). */
 struct HandBox {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   Eigen::Vector3d size = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
 };
 
 /**
  * The hand as the collision test places it: the two fingers (jaws `opening_m` apart,
  * tips `insertion_m` past the contacts along the approach), then the palm behind them
- * when the profile has one. For pictures, markers and viewers.
+ * when the profile has one. A three-finger hand: its three fingers by its layout, each
+ * pad `opening_m`/2 from the hand axis, then its square palm. For pictures, markers
+ * and viewers.
  */
 std::vector<HandBox>
 handBoxes(const GripperProfile& gripper, double opening_m, double insertion_m);

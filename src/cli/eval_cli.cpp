@@ -435,11 +435,19 @@ runEval(int argc, char** argv)
     md << std::fixed << std::setprecision(2);
     md << "# edgegrasp evaluation\n\n"
        << "Dataset `" << dataset << "`: " << rows.size() << " scenes scored, " << failed
-       << " skipped. Gripper `" << gripper.name << "` (" << gripper.min_opening_m << "–"
-       << gripper.max_opening_m
-       << " m). A grasp is valid when both contact regions lie on "
-       << "the same labelled object and its width fits the gripper (METHOD.md).\n\n"
-       << "## Totals\n\n| setting | objects detected | precision | grasps/scene |\n"
+       << " skipped. Gripper `" << gripper.name << "` (";
+    if (gripper.threeFinger())
+      md << "three fingers, " << gripper.three.min_stroke_m << "–"
+         << gripper.three.max_stroke_m
+         << " m from the hand axis). A grasp is valid when its three contact regions "
+            "lie "
+            "on the same labelled object and every finger is within its stroke "
+            "(METHOD.md, for three contacts).\n\n";
+    else
+      md << gripper.min_opening_m << "–" << gripper.max_opening_m
+         << " m). A grasp is valid when both contact regions lie on "
+         << "the same labelled object and its width fits the gripper (METHOD.md).\n\n";
+    md << "## Totals\n\n| setting | objects detected | precision | grasps/scene |\n"
        << "|---|---|---|---|\n"
        << "| gripper " << gripper.name << " | " << pct(total.detected, total.objects)
        << " (" << total.detected << "/" << total.objects << ") | "

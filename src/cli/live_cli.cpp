@@ -327,16 +327,20 @@ nearestCandidate(const PlanResult& r, int top, int x, int y,
   int best = -1;
   double best_d = 25.0;
   for (int k = 0; k < std::min<int>(top, static_cast<int>(r.grasps.size())); ++k) {
-    const Eigen::Vector2d a = r.grasps[k].contacts[0].pixel,
-                          b = r.grasps[k].contacts[1].pixel;
-    const Eigen::Vector2d p(x, y);
-    const double t = std::clamp(
-        (p - a).dot(b - a) / std::max(1e-9, (b - a).squaredNorm()), 0.0, 1.0);
-    const double d = (a + t * (b - a) - p).norm();
-    if (d < best_d) {
-      best_d = d;
-      best = k;
-    }
+    // Every line between two contacts (one for jaws, three for three fingers).
+    const std::vector<Contact>& cs = r.grasps[k].contacts;
+    for (std::size_t i = 0; i < cs.size(); ++i)
+      for (std::size_t j = i + 1; j < cs.size(); ++j) {
+        const Eigen::Vector2d a = cs[i].pixel, b = cs[j].pixel;
+        const Eigen::Vector2d p(x, y);
+        const double t = std::clamp(
+            (p - a).dot(b - a) / std::max(1e-9, (b - a).squaredNorm()), 0.0, 1.0);
+        const double d = (a + t * (b - a) - p).norm();
+        if (d < best_d) {
+          best_d = d;
+          best = k;
+        }
+      }
   }
   return best;
 }

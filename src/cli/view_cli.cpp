@@ -87,6 +87,22 @@ graspsFromJson(const std::string& path, int width, int height, GripperProfile& g
     gripper.finger_length_m = g.at("finger_length_m").get<double>();
     gripper.palm_thickness_m = g.at("palm_thickness_m").get<double>();
     gripper.pregrasp_backoff_m = g.at("pregrasp_backoff_m").get<double>();
+    // Documents before three-finger hands have no `kind`: parallel.
+    if (g.contains("kind") && g.at("kind") == "three_finger") {
+      gripper.kind = GripperProfile::Kind::ThreeFinger;
+      ThreeFingerLayout& t = gripper.three;
+      const std::string layout = g.at("layout").get<std::string>();
+      if (layout != "opposed" && layout != "centric")
+        throw std::invalid_argument("layout: expected opposed or centric");
+      t.kind = layout == "centric" ? ThreeFingerLayout::Kind::Centric
+                                   : ThreeFingerLayout::Kind::Opposed;
+      t.spread_deg = g.at("spread_deg").get<double>();
+      t.finger_spacing_m = g.at("finger_spacing_m").get<double>();
+      if (!(std::isfinite(t.spread_deg) && std::isfinite(t.finger_spacing_m) &&
+            t.finger_spacing_m >= 0 && t.finger_spacing_m < 1))
+        throw std::invalid_argument("spread_deg/finger_spacing_m: expected finite, "
+                                    "spacing in [0, 1) m");
+    }
     for (const double v :
          {gripper.finger_width_m, gripper.finger_thickness_m, gripper.finger_length_m})
       if (!(std::isfinite(v) && v > 0 && v < 1))
@@ -191,7 +207,8 @@ private:
     for (std::size_t b = 0; b < boxes.size(); ++b) {
       const std::string name = id + "_" + std::to_string(b);
       const Eigen::Vector3d c = origin + s.orientation * boxes[b].centre;
-      viewer_.addCube(c.cast<float>(), s.orientation.cast<float>(), boxes[b].size.x(),
+      const Eigen::Quaterniond q = s.orientation * boxes[b].rotation;
+      viewer_.addCube(c.cast<float>(), q.cast<float>(), boxes[b].size.x(),
                       boxes[b].size.y(), boxes[b].size.z(), name);
       viewer_.setShapeRenderingProperties(pcl::visualization::PCL_VISUALIZER_COLOR,
                                           1.0 - v, v, 0.15, name);

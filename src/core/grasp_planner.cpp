@@ -115,6 +115,52 @@ sensorFrame(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
   return filtered;
 }
 
+// Steps 7–12 for a three-finger hand: triples instead of pairs (planner_stages.h).
+void
+planTriples(const OrganizedXYZ& frame, const PlannerParams& p,
+            const GripperProfile& gripper, const filters::EdgeParams& edges,
+            const std::vector<int>& longs, PlanResult& out)
+{
+  PlanStats& st = out.stats;
+  auto t = Clock::now();
+  const std::vector<stages::TripleCandidate> triples = stages::findTriples(
+      out.segments, longs, stages::segmentDepths(frame, out.segments), out.camera,
+      gripper, p.pairs, st);
+  out.timing.pairs_ms = msSince(t);
+
+  t = Clock::now();
+  const stages::SupportPlane support = stages::findSupportPlane(frame, p.scene);
+  out.support.found = support.found;
+  out.support.normal = support.normal;
+  out.support.offset = support.offset;
+  out.support.inlier_ratio = support.inlier_ratio;
+  const double phi_deg = stages::angleLimitDeg(p.pairs, gripper);
+  std::vector<Grasp> grasps;
+  for (const stages::TripleCandidate& triple : triples) {
+    Grasp g;
+    if (!stages::threeFingerGrasp(frame, out.edge_labels, out.segments, triple,
+                                  out.camera, gripper, p, edges, st, g))
+      continue;
+    if (stages::onSupport(g, support, p.scene))
+      continue;
+    ++st.pass_support;
+    if (!stages::inWorkspace(g, p.scene))
+      continue;
+    ++st.pass_workspace;
+    if (!stages::clearThreeFingerHand(frame, out.camera, gripper, p.collision, g))
+      continue;
+    ++st.pass_collision;
+    stages::scoreGrasp(gripper, phi_deg, p.plane, p.ranking, g);
+    grasps.push_back(g);
+  }
+  out.timing.geometry_ms = msSince(t);
+
+  t = Clock::now();
+  stages::rankGrasps(grasps, p.ranking, out.grasps, st.suppressed);
+  st.grasps = out.grasps.size();
+  out.timing.ranking_ms = msSince(t);
+}
+
 } // namespace
 
 std::string
@@ -126,6 +172,30 @@ PlanStats::reason() const
     return "no reachable edge pixels (DD or convex CD) in the frame";
   if (long_segments < 2)
     return "fewer than two reachable segments longer than min_segment_px";
+  if (triples) {
+    const std::pair<std::size_t, const char*> stages3[] = {
+        {pairs_tried, "no two segments in the hand's reach facing each other"},
+        {pass_angle, "no triple whose friction cones span the plane (angle test)"},
+        {pass_overlap, "no triple whose projection strips meet (overlap test)"},
+        {pass_relative, "no triple whose edges face one another"},
+        {pass_image_distance, "no triple inside the hand's reach in the image"},
+        {pass_friction, "no triple has a force-focus point (image space)"},
+        {pass_contacts, "no triple has enough valid 3D contact points"},
+        {pass_interior, "no triple has one continuous surface between its contacts"},
+        {pass_plane, "no triple has an approach plane (RANSAC inlier ratio too low)"},
+        {pass_closing,
+         "no triple takes the hand: no finger layout with every closing direction in "
+         "its contact's friction cone and a metric force-focus point"},
+        {pass_width, "no triple fits the fingers' strokes"},
+        {pass_support,
+         "every candidate has all contacts on or beneath the support plane"},
+        {pass_workspace, "every candidate lies outside the workspace"},
+        {pass_collision, "every candidate collides with observed points"}};
+    for (const auto& s : stages3)
+      if (s.first == 0)
+        return s.second;
+    return "no grasp left";
+  }
   const std::pair<std::size_t, const char*> stages[] = {
       {pass_angle, "no segment pair is parallel enough for the angle test"},
       {pass_overlap, "no parallel pair overlaps (overlap test)"},
@@ -177,6 +247,7 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
   OrganizedXYZ filtered;
   const OrganizedXYZ& frame = sensorFrame(xyz, camera, p, out, edges, filtered);
   PlanStats& st = out.stats;
+  st.triples = gripper_.threeFinger();
 
   // --- edges (steps 1–5)
   if (!labelEdges(frame, edges, out.edge_labels, error))
@@ -195,6 +266,12 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
   const std::vector<int> longs = stages::longSegments(out.segments, p.segments);
   st.long_segments = longs.size();
   out.timing.segments_ms = msSince(t);
+
+  if (gripper_.threeFinger()) {
+    planTriples(frame, p, gripper_, edges, longs, out);
+    out.timing.total_ms = msSince(t_start);
+    return true;
+  }
 
   // --- pairs (steps 7–8, image space)
   t = Clock::now();

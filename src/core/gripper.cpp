@@ -6,6 +6,57 @@
 
 namespace edgegrasp {
 
+double
+ThreeFingerLayout::angleDeg(int k) const
+{
+  if (kind == Kind::Centric)
+    return 120.0 * k;
+  return k == 0 ? 0.0 : k == 1 ? 180.0 - 0.5 * spread_deg : 180.0 + 0.5 * spread_deg;
+}
+
+double
+ThreeFingerLayout::offsetM(int k) const
+{
+  if (kind == Kind::Centric || k == 0)
+    return 0.0;
+  // Fingers 1 and 2 face the thumb; their lines pass the axis on either side.
+  return (k == 1 ? 0.5 : -0.5) * finger_spacing_m;
+}
+
+namespace {
+
+std::string
+validateThree(const GripperProfile& g)
+{
+  std::ostringstream e;
+  const ThreeFingerLayout& t = g.three;
+  if (!(t.min_stroke_m >= 0 && std::isfinite(t.min_stroke_m)))
+    e << "gripper min_stroke_m must be >= 0 m, got " << t.min_stroke_m;
+  else if (!(t.max_stroke_m > t.min_stroke_m && t.max_stroke_m <= 0.5))
+    e << "gripper max_stroke_m must exceed min_stroke_m and be at most 0.5 m, got "
+      << t.max_stroke_m;
+  else if (t.kind == ThreeFingerLayout::Kind::Opposed &&
+           !(t.spread_deg >= 0 && t.spread_deg <= 150))
+    e << "gripper spread_deg must be in [0, 150] deg, got " << t.spread_deg;
+  else if (t.kind == ThreeFingerLayout::Kind::Opposed &&
+           !(t.finger_spacing_m >= 0 && t.finger_spacing_m <= 2 * t.max_stroke_m))
+    e << "gripper finger_spacing_m must be in [0, 2 max_stroke_m], got "
+      << t.finger_spacing_m;
+  else if (t.kind == ThreeFingerLayout::Kind::Opposed && t.spread_deg < 10 &&
+           t.finger_spacing_m < g.finger_width_m)
+    e << "gripper fingers 1 and 2 would overlap: with spread_deg under 10 deg "
+         "finger_spacing_m must be at least finger_width_m ("
+      << g.finger_width_m << " m), got " << t.finger_spacing_m;
+  else if (t.kind == ThreeFingerLayout::Kind::Centric && !t.linked)
+    e << "gripper layout centric moves its jaws together: linked must be true";
+  else if (std::abs(g.min_opening_m - 2 * t.min_stroke_m) > 1e-9 ||
+           std::abs(g.max_opening_m - 2 * t.max_stroke_m) > 1e-9)
+    e << "gripper min/max_opening_m of a three_finger hand are twice its strokes";
+  return e.str();
+}
+
+} // namespace
+
 std::string
 GripperProfile::validate() const
 {
@@ -20,6 +71,8 @@ GripperProfile::validate() const
   pos(finger_width_m, "finger_width_m");
   pos(finger_thickness_m, "finger_thickness_m");
   pos(finger_length_m, "finger_length_m");
+  if (e.str().empty() && kind == Kind::ThreeFinger)
+    e << validateThree(*this);
   if (e.str().empty() && !(maxObjectWidth() > min_opening_m))
     e << "gripper max_opening_m must exceed min_opening_m";
   if (e.str().empty() &&

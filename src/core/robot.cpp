@@ -56,14 +56,49 @@ handBoxes(const GripperProfile& gr, double opening_m, double insertion_m)
   const double half_open = 0.5 * opening_m, t = gr.finger_thickness_m;
   const double len = gr.finger_length_m;
   std::vector<HandBox> boxes;
+  if (gr.threeFinger()) {
+    for (int f = 0; f < 3; ++f) {
+      // Finger f closes along cos(a) y + sin(a) x; it stands on the opposite side.
+      const double a = gr.three.angleDeg(f) * M_PI / 180.0;
+      const Eigen::Vector3d out(-std::sin(a), -std::cos(a), 0.0);
+      const Eigen::Vector3d side = Eigen::Vector3d::UnitZ().cross(out);
+      HandBox b;
+      b.centre = (half_open + 0.5 * t) * out + gr.three.offsetM(f) * side +
+                 Eigen::Vector3d(0, 0, insertion_m - 0.5 * len);
+      b.size = Eigen::Vector3d(gr.finger_width_m, t, len);
+      // The box's y along `out`: the jaw box turned by -a about z.
+      b.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(-a, Eigen::Vector3d::UnitZ()));
+      boxes.push_back(b);
+    }
+    if (gr.palm_thickness_m > 0) {
+      // The palm covers the fingers' footprint, as the collision test has it.
+      Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
+      for (const HandBox& b : boxes)
+        for (int c = 0; c < 4; ++c) {
+          const Eigen::Vector3d corner =
+              b.centre +
+              b.rotation * Eigen::Vector3d(((c & 1) ? 0.5 : -0.5) * b.size.x(),
+                                           ((c & 2) ? 0.5 : -0.5) * b.size.y(), 0.0);
+          lo = lo.cwiseMin(corner.head<2>());
+          hi = hi.cwiseMax(corner.head<2>());
+        }
+      boxes.push_back(
+          {Eigen::Vector3d(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()),
+                           insertion_m - len - 0.5 * gr.palm_thickness_m),
+           Eigen::Vector3d(hi.x() - lo.x(), hi.y() - lo.y(), gr.palm_thickness_m),
+           Eigen::Quaterniond::Identity()});
+    }
+    return boxes;
+  }
   for (const double s : {-1.0, 1.0})
     boxes.push_back(
         {Eigen::Vector3d(0, s * (half_open + 0.5 * t), insertion_m - 0.5 * len),
-         Eigen::Vector3d(gr.finger_width_m, t, len)});
+         Eigen::Vector3d(gr.finger_width_m, t, len), Eigen::Quaterniond::Identity()});
   if (gr.palm_thickness_m > 0)
     boxes.push_back(
         {Eigen::Vector3d(0, 0, insertion_m - len - 0.5 * gr.palm_thickness_m),
-         Eigen::Vector3d(gr.finger_width_m, 2 * (half_open + t), gr.palm_thickness_m)});
+         Eigen::Vector3d(gr.finger_width_m, 2 * (half_open + t), gr.palm_thickness_m),
+         Eigen::Quaterniond::Identity()});
   return boxes;
 }
 

@@ -60,17 +60,41 @@ judge(const std::vector<std::uint32_t>& labels, int w, int h, const Grasp& g,
       const GripperProfile& gripper)
 {
   Verdict v;
-  v.object[0] = contactObject(labels, w, h, g.contacts[0], g.contacts[1]);
-  v.object[1] = contactObject(labels, w, h, g.contacts[1], g.contacts[0]);
-  if (v.object[0] == 0 || v.object[1] == 0)
+  if (g.contacts.size() == 3) {
+    // Three fingers: each contact's object side faces the hand axis.
+    Contact hub;
+    hub.pixel = Eigen::Vector2d::Zero();
+    for (const Contact& c : g.contacts)
+      hub.pixel += c.pixel / 3.0;
+    for (int k = 0; k < 3; ++k)
+      v.object[k] = contactObject(labels, w, h, g.contacts[k], hub);
+  }
+  else {
+    v.object[0] = contactObject(labels, w, h, g.contacts[0], g.contacts[1]);
+    v.object[1] = contactObject(labels, w, h, g.contacts[1], g.contacts[0]);
+    v.object[2] = v.object[0];
+  }
+  const bool none = v.object[0] == 0 || v.object[1] == 0 || v.object[2] == 0;
+  const bool table = v.object[0] == 1 || v.object[1] == 1 || v.object[2] == 1;
+  bool strokes = true;
+  for (const Finger& f : g.fingers)
+    strokes &= f.stroke_m >= gripper.three.min_stroke_m - 1e-9 &&
+               f.stroke_m <= gripper.three.max_stroke_m + 1e-9;
+  if (none)
     v.why = "contact on no object";
-  else if (v.object[0] == 1 || v.object[1] == 1)
+  else if (table)
     v.why = "contact on the table";
-  else if (v.object[0] != v.object[1])
+  else if (v.object[0] != v.object[1] || v.object[0] != v.object[2]) {
     v.why = "contacts on objects " + std::to_string(v.object[0]) + " and " +
             std::to_string(v.object[1]);
-  else if (g.width_m < gripper.min_opening_m || g.width_m > gripper.max_opening_m)
+    if (g.contacts.size() == 3)
+      v.why += " and " + std::to_string(v.object[2]);
+  }
+  else if (g.fingers.empty() &&
+           (g.width_m < gripper.min_opening_m || g.width_m > gripper.max_opening_m))
     v.why = "width outside the gripper range";
+  else if (!strokes || (!g.fingers.empty() && !gripper.threeFinger()))
+    v.why = "a finger outside its stroke";
   else {
     v.valid = true;
     v.why = "valid";

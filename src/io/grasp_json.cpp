@@ -56,8 +56,16 @@ robotToJson(const Grasp& g, const PlanResult& r, const GripperProfile& gripper,
     base.lift = extrinsics->toBase(cam.lift);
     nlohmann::json b = posesJson(base);
     b["frame"] = extrinsics->parent_frame;
-    b["contacts"] = {arr(extrinsics->pointToBase(g.contacts[0].point)),
-                     arr(extrinsics->pointToBase(g.contacts[1].point))};
+    nlohmann::json contacts = nlohmann::json::array();
+    for (const Contact& c : g.contacts)
+      contacts.push_back(arr(extrinsics->pointToBase(c.point)));
+    b["contacts"] = contacts;
+    if (!g.fingers.empty()) {
+      nlohmann::json closing = nlohmann::json::array();
+      for (const Finger& f : g.fingers)
+        closing.push_back(arr(extrinsics->directionToBase(f.closing)));
+      b["finger_closing"] = closing;
+    }
     b["approach"] = arr(extrinsics->directionToBase(g.approach));
     b["closing"] = arr(extrinsics->directionToBase(g.closing));
     j["base"] = b;
@@ -104,8 +112,18 @@ graspToJson(const Grasp& g, int rank)
   j["plane_inlier_ratio"] = g.plane_inlier_ratio;
   j["friction_angle_deg"] = g.friction_angle_deg;
   j["approach_angle_deg"] = g.approach_angle_deg;
-  j["segment_length_m"] = {g.segment_length_m[0], g.segment_length_m[1]};
+  j["segment_length_m"] = g.segment_length_m;
   j["overlap_m"] = g.overlap_m;
+  if (!g.fingers.empty()) {
+    nlohmann::json fingers = nlohmann::json::array();
+    for (const Finger& f : g.fingers)
+      fingers.push_back({{"tip", arr(f.tip)},
+                         {"closing", arr(f.closing)},
+                         {"stroke_m", f.stroke_m},
+                         {"pregrasp_stroke_m", f.pregrasp_stroke_m}});
+    j["fingers"] = fingers;
+    j["focus_point"] = g.has_focus ? arr(g.focus) : nlohmann::json(nullptr);
+  }
   return j;
 }
 
@@ -146,7 +164,22 @@ planToJson(const PlanResult& r, const GripperProfile& gripper, const std::string
                   {"tcp_rotation_xyzw",
                    {gripper.tcp_rotation_xyzw[0], gripper.tcp_rotation_xyzw[1],
                     gripper.tcp_rotation_xyzw[2], gripper.tcp_rotation_xyzw[3]}},
-                  {"lift_m", gripper.lift_m}};
+                  {"lift_m", gripper.lift_m},
+                  {"kind", gripper.threeFinger() ? "three_finger" : "parallel"}};
+  if (gripper.threeFinger()) {
+    const ThreeFingerLayout& t = gripper.three;
+    nlohmann::json& jg = j["gripper"];
+    jg["layout"] = t.kind == ThreeFingerLayout::Kind::Centric ? "centric" : "opposed";
+    jg["spread_deg"] = t.spread_deg;
+    jg["finger_spacing_m"] = t.finger_spacing_m;
+    jg["min_stroke_m"] = t.min_stroke_m;
+    jg["max_stroke_m"] = t.max_stroke_m;
+    jg["linked"] = t.linked;
+    nlohmann::json angles = nlohmann::json::array();
+    for (int k = 0; k < 3; ++k)
+      angles.push_back(t.angleDeg(k));
+    jg["finger_angles_deg"] = angles;
+  }
   if (extrinsics) {
     const Extrinsics& x = *extrinsics;
     j["extrinsics"] = {

@@ -141,6 +141,15 @@ rankOf(const OverlayStyle& style, int k)
                                                                   : k + 1;
 }
 
+// Where the hand axis of a grasp meets the image (its position, projected).
+Eigen::Vector2d
+handPixel(const PlanResult& r, const Grasp& g)
+{
+  const double z = std::max(1e-6, g.position.z());
+  return Eigen::Vector2d(r.camera.fx * g.position.x() / z + r.camera.cx,
+                         r.camera.fy * g.position.y() / z + r.camera.cy);
+}
+
 // The contact segments and closing lines of the best n grasps, worst first so the best
 // lie on top; returns the segments' boxes (for the labels to keep clear of).
 std::vector<cv::Rect>
@@ -163,10 +172,16 @@ drawGrasps(cv::Mat& scene, const PlanResult& r, int n, const OverlayStyle& style
       segment_boxes.push_back(cv::Rect(cv::Point(a), cv::Point(b)) +
                               cv::Size(thick, thick) - cv::Point(thick / 2, thick / 2));
     }
-    const cv::Point2d c0 = px(g.contacts[0].pixel), c1 = px(g.contacts[1].pixel);
-    if (hl)
-      cv::line(scene, c0, c1, {255, 255, 255}, thick + thin, cv::LINE_AA);
-    cv::line(scene, c0, c1, col, hl ? thick : thin, cv::LINE_AA);
+    // Jaws: the closing line between the contacts; three fingers: each contact's line
+    // to the hand axis.
+    const bool three = g.contacts.size() == 3;
+    const cv::Point2d hub = three ? px(handPixel(r, g)) : px(g.contacts[1].pixel);
+    for (std::size_t c = 0; c + (three ? 0 : 1) < g.contacts.size(); ++c) {
+      const cv::Point2d c0 = px(g.contacts[c].pixel);
+      if (hl)
+        cv::line(scene, c0, hub, {255, 255, 255}, thick + thin, cv::LINE_AA);
+      cv::line(scene, c0, hub, col, hl ? thick : thin, cv::LINE_AA);
+    }
   }
 
   return segment_boxes;
@@ -190,7 +205,9 @@ drawLabels(cv::Mat& scene, const PlanResult& r, int n, const OverlayStyle& style
     texts.push_back(labelText(rankOf(style, k), g));
     const cv::Size t = cv::getTextSize(texts.back(), kFont, font, thin, &baseline);
     sizes.emplace_back(t.width + 2 * pad, t.height + baseline + 2 * pad);
-    anchors.emplace_back(0.5 * (px(g.contacts[0].pixel) + px(g.contacts[1].pixel)));
+    anchors.emplace_back(g.contacts.size() == 3 ? px(handPixel(r, g))
+                                                : 0.5 * (px(g.contacts[0].pixel) +
+                                                         px(g.contacts[1].pixel)));
   }
   const std::vector<cv::Rect> boxes =
       placeLabels(anchors, sizes, cv::Rect(0, 0, W, H), segment_boxes);

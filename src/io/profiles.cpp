@@ -20,8 +20,48 @@ gripperFrom(const YAML::Node& root, const std::string& path)
   GripperProfile g;
   const GripperProfile d;
   g.name = m.text("name");
-  g.min_opening_m = m.number("min_opening_m", 0, 1, &d.min_opening_m);
-  g.max_opening_m = m.number("max_opening_m", 0.001, 1, &d.max_opening_m);
+  const std::string parallel = "parallel";
+  const std::string kind = m.text("kind", &parallel);
+  if (kind == "three_finger") {
+    g.kind = GripperProfile::Kind::ThreeFinger;
+    for (const char* key : {"min_opening_m", "max_opening_m"})
+      if (m.has(key))
+        throw InputError(m.where(key) +
+                         ": a three_finger hand has no opening; give min_stroke_m and "
+                         "max_stroke_m (each pad's distance from the hand axis)");
+    ThreeFingerLayout& t = g.three;
+    const std::string layout = m.text("layout");
+    if (layout == "opposed")
+      t.kind = ThreeFingerLayout::Kind::Opposed;
+    else if (layout == "centric")
+      t.kind = ThreeFingerLayout::Kind::Centric;
+    else
+      throw InputError(m.where("layout") + ": expected opposed or centric, got '" +
+                       layout + "'");
+    const ThreeFingerLayout dt;
+    if (t.kind == ThreeFingerLayout::Kind::Opposed) {
+      t.spread_deg = m.number("spread_deg", 0, 150, &dt.spread_deg);
+      t.finger_spacing_m = m.number("finger_spacing_m", 0, 1, &dt.finger_spacing_m);
+    }
+    else
+      for (const char* key : {"spread_deg", "finger_spacing_m"})
+        if (m.has(key))
+          throw InputError(m.where(key) +
+                           ": a centric layout has its jaws at 0, 120 and 240 deg");
+    t.min_stroke_m = m.number("min_stroke_m", 0, 0.5);
+    t.max_stroke_m = m.number("max_stroke_m", 0.001, 0.5);
+    const bool linked_default = t.kind == ThreeFingerLayout::Kind::Centric;
+    t.linked = m.boolean("linked", &linked_default);
+    g.min_opening_m = 2 * t.min_stroke_m;
+    g.max_opening_m = 2 * t.max_stroke_m;
+  }
+  else if (kind == parallel) {
+    g.min_opening_m = m.number("min_opening_m", 0, 1, &d.min_opening_m);
+    g.max_opening_m = m.number("max_opening_m", 0.001, 1, &d.max_opening_m);
+  }
+  else
+    throw InputError(m.where("kind") + ": expected parallel or three_finger, got '" +
+                     kind + "'");
   g.finger_width_m = m.number("finger_width_m", 0.001, 0.5, &d.finger_width_m);
   g.finger_thickness_m =
       m.number("finger_thickness_m", 0.001, 0.5, &d.finger_thickness_m);

@@ -214,8 +214,11 @@ graspMarkers(const PlanResult& r, const GripperProfile& gripper,
     m.color.b = 0.1f;
     m.color.a = 0.8f;
     const Pose frame{g.position, g.orientation};
-    const auto place = [&](const Eigen::Vector3d& centre) {
-      const Pose p{frame.position + frame.orientation * centre, frame.orientation};
+    const auto place = [&](const Eigen::Vector3d& centre,
+                           const Eigen::Quaterniond& turn =
+                               Eigen::Quaterniond::Identity()) {
+      const Pose p{frame.position + frame.orientation * centre,
+                   frame.orientation * turn};
       return poseMsg(extrinsics ? extrinsics->toBase(p) : p);
     };
     const std::vector<HandBox> boxes =
@@ -223,9 +226,12 @@ graspMarkers(const PlanResult& r, const GripperProfile& gripper,
     for (std::size_t b = 0; b < boxes.size(); ++b) {
       visualization_msgs::Marker box = m;
       box.type = visualization_msgs::Marker::CUBE;
-      box.ns = b < 2 ? "fingers" : "palm";
-      box.id = b < 2 ? 2 * (rank - 1) + static_cast<int>(b) : rank;
-      box.pose = place(boxes[b].centre);
+      const std::size_t fingers = gripper.threeFinger() ? 3 : 2;
+      box.ns = b < fingers ? "fingers" : "palm";
+      box.id = b < fingers
+                   ? static_cast<int>(fingers) * (rank - 1) + static_cast<int>(b)
+                   : rank;
+      box.pose = place(boxes[b].centre, boxes[b].rotation);
       box.scale.x = boxes[b].size.x();
       box.scale.y = boxes[b].size.y();
       box.scale.z = boxes[b].size.z();

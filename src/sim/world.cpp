@@ -528,7 +528,11 @@ std::string
 simulatorGripperProblem(const GripperProfile& g, const PhysicsProfile& ph)
 {
   std::ostringstream e;
-  if (g.finger_thickness_m < 0.002 || g.finger_width_m < 0.002)
+  if (g.threeFinger())
+    e << "gripper '" << g.name
+      << "' is a three_finger hand: the simulator's hand model has two parallel "
+         "jaws only";
+  else if (g.finger_thickness_m < 0.002 || g.finger_width_m < 0.002)
     e << "gripper '" << g.name << "': fingers of " << g.finger_width_m * 1000 << " x "
       << g.finger_thickness_m * 1000
       << " mm are thinner than the simulator's 2 mm minimum (they would tunnel "

@@ -216,6 +216,32 @@ extentAlong(const Primitive& p, const Eigen::Vector3d& d)
   }
 }
 
+double
+surfaceDistance(const Primitive& p, const Eigen::Vector3d& q)
+{
+  // Box and cylinder: distance outside (a positive part) or the nearest face inside.
+  auto solid = [](const Eigen::Vector2d& out) {
+    const Eigen::Vector2d pos = out.cwiseMax(0.0);
+    return pos.norm() > 0 ? pos.norm() : -std::max(out.x(), out.y());
+  };
+  const Eigen::Vector3d l = q - p.center;
+  switch (p.type) {
+  case Primitive::Type::Box: {
+    const Eigen::Vector3d b =
+        Eigen::AngleAxisd(-p.yaw_rad, Eigen::Vector3d::UnitZ()) * l;
+    const Eigen::Vector3d out = b.cwiseAbs() - 0.5 * p.size;
+    const Eigen::Vector3d pos = out.cwiseMax(0.0);
+    return pos.norm() > 0 ? pos.norm() : -out.maxCoeff();
+  }
+  case Primitive::Type::Cylinder: {
+    const Eigen::Vector2d out(l.head<2>().norm() - p.size.x(),
+                              std::fabs(l.z()) - 0.5 * p.size.z());
+    return std::fabs(solid(out));
+  }
+  default: return std::fabs(l.norm() - p.size.x());
+  }
+}
+
 std::vector<WidthError>
 widthErrors(const Scene& scene, const std::vector<Grasp>& grasps,
             const std::vector<int>& grasp_objects)

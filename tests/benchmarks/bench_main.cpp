@@ -7,6 +7,7 @@
 #include <edgegrasp/io/cloud_io.h>
 #include <edgegrasp/io/depth_frame.h>
 #include <edgegrasp/io/scene_yaml.h>
+#include <edgegrasp/io/shipped_profiles.h>
 #include <edgegrasp/synth/benchmark_set.h>
 #include <edgegrasp/synth/scene.h>
 
@@ -195,10 +196,11 @@ BENCHMARK(BM_EdgesPclOrganizedEdgeFromNormals)
 // The whole planner per frame (edges → grasps), default Baxter gripper, known
 // intrinsics.
 void
-pipeline(benchmark::State& state, const PlannerParams& params)
+pipeline(benchmark::State& state, const PlannerParams& params,
+         const GripperProfile& gripper = GripperProfile{})
 {
   const Frame& f = frame(static_cast<int>(state.range(0)));
-  const GraspPlanner planner(params, GripperProfile{});
+  const GraspPlanner planner(params, gripper);
   const CameraIntrinsics k = CameraIntrinsics::kinectV1();
   PlanResult r;
   std::string error;
@@ -226,6 +228,22 @@ BM_PipelineOurs(benchmark::State& state)
   pipeline(state, PlannerParams{});
 }
 BENCHMARK(BM_PipelineOurs)->Apply(frameArgs)->Unit(benchmark::kMillisecond);
+
+// Hands side by side on the same frames: the parallel Robotiq 2F-85 profile (pairs) and
+// the shipped three-finger hands (triples). The ratio three-finger / parallel is the
+// cost of triples.
+void
+BM_PipelineHand(benchmark::State& state)
+{
+  static const char* const names[] = {"robotiq_2f85", "three_finger_opposed",
+                                      "three_jaw_centric"};
+  const char* name = names[state.range(1)];
+  state.SetLabel(name);
+  pipeline(state, PlannerParams{}, io::gripperByNameOrPath(name));
+}
+BENCHMARK(BM_PipelineHand)
+    ->ArgsProduct({{0, 1, 2, 3, 4}, {0, 1, 2}})
+    ->Unit(benchmark::kMillisecond);
 
 // The same pipeline with a sensor model: thresholds from its noise and, for time of
 // flight and stereo, its pre-filter (a copy of the frame and one pass over it). Compare

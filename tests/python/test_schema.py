@@ -63,8 +63,19 @@ def test_pcd_documents_follow_the_schema(validator, scene):
         run_pcd(d, pcd, "sensor.json", "--sensor", "kinect_v1"),
         # Nothing reachable: no grasps, a reason, and the blocks that go null.
         run_pcd(d, pcd, "none.json", "--workspace-depth", "0.1", "0.2"),
+        # Three-finger hands: three contacts, fingers, a focus point or null, in the base
+        # frame too.
+        run_pcd(d, pcd, "three.json", "--gripper", "three_jaw_centric"),
+        run_pcd(d, pcd, "three_robot.json", "--gripper", "three_finger_opposed",
+                "--extrinsics", str(d / "cam.yaml")),
     ]
     assert docs[0]["grasps"] and docs[1]["extrinsics"] and not docs[3]["grasps"]
+    for three in docs[4:]:
+        assert three["grasps"] and three["gripper"]["kind"] == "three_finger"
+        assert all(len(g["contacts"]) == 3 and len(g["fingers"]) == 3
+                   for g in three["grasps"])
+    assert all(len(g["robot"]["base"]["finger_closing"]) == 3
+               for g in docs[5]["grasps"])
     assert docs[3]["reason"]
     for doc in docs:
         assert errors(validator, doc) == []

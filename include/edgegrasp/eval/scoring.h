@@ -28,14 +28,18 @@ contactObject(const std::vector<std::uint32_t>& labels, int width, int height,
 
 struct Verdict {
   bool valid = false;
-  int object[2] = {0, 0};
+  /** Each contact's object; a two-contact grasp repeats contact 0's as the third. */
+  int object[3] = {0, 0, 0};
   /** "valid", "contact on the table", "contacts on objects 2 and 3", "width outside the
-   * gripper range", "contact on no object". */
+   * gripper range", "a finger outside its stroke", "contact on no object". */
   std::string why;
 };
 
-/** A grasp is valid when both contact regions belong to the same object (id >= 2) and
- * its width lies within [min_opening_m, max_opening_m] of the gripper. */
+/** A grasp is valid when all its contact regions belong to the same object (id >= 2)
+ * and its width lies within [min_opening_m, max_opening_m] of the gripper — for a
+ * three-finger hand, every finger's stroke within [min_stroke_m, max_stroke_m] (a
+ * three-contact grasp judged against a parallel gripper is not valid). A three-finger
+ * contact's object side is the one facing the contacts' centre. */
 Verdict
 judge(const std::vector<std::uint32_t>& labels, int width, int height,
       const Grasp& grasp, const GripperProfile& gripper);

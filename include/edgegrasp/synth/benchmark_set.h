@@ -58,6 +58,11 @@ struct WidthError {
 double
 extentAlong(const Primitive& p, const Eigen::Vector3d& d);
 
+/** Distance (m) from world point `q` to the surface of `p` (unsigned: a contact point
+ * 2 mm inside or outside the solid is 2 mm off). */
+double
+surfaceDistance(const Primitive& p, const Eigen::Vector3d& q);
+
 /** For every grasp on an object of `scene` (grasp_objects[g] >= 2), width_m minus the
  * object's extent along the grasp's closing axis: what a jaw closing along that axis
  * really spans. */

@@ -126,5 +126,95 @@ clearHand(const OrganizedXYZ& xyz, const CameraIntrinsics& camera,
   return true;
 }
 
+bool
+collidesThreeFinger(const OrganizedXYZ& xyz, const CameraIntrinsics& k, const Grasp& g,
+                    const GripperProfile& gr, const CollisionParams& p,
+                    double open_stroke_m, double sweep_m, double insertion_m)
+{
+  const double m = p.margin_m;
+  const double z_tip = insertion_m, z_back = insertion_m - gr.finger_length_m - sweep_m;
+  const Eigen::Vector3d finger_half(0.5 * gr.finger_width_m - m,
+                                    0.5 * gr.finger_thickness_m - m,
+                                    0.5 * (z_tip - z_back) - m);
+  Eigen::Matrix3d G;
+  G.col(0) = g.third;
+  G.col(1) = g.closing;
+  G.col(2) = g.approach;
+  // The palm covers the fingers' footprint (grasp x and y).
+  Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
+  for (std::size_t f = 0; f < g.fingers.size(); ++f) {
+    const Finger& fi = g.fingers[f];
+    // Finger frame: x across the pad, y outward (away from the hand axis), z approach.
+    Eigen::Matrix3d R;
+    R.col(1) = -fi.closing;
+    R.col(2) = g.approach;
+    R.col(0) = R.col(1).cross(R.col(2));
+    const double pad = std::max(open_stroke_m, fi.stroke_m + gr.clearance_m);
+    // The tip's line of action passes the contact; the pad face stands `pad` from the
+    // axis along it.
+    const Eigen::Vector3d c(0, pad - fi.stroke_m + 0.5 * gr.finger_thickness_m,
+                            0.5 * (z_tip + z_back));
+    for (int corner = 0; corner < 4; ++corner) {
+      const Eigen::Vector3d l(
+          ((corner & 1) ? 0.5 : -0.5) * gr.finger_width_m,
+          c.y() + ((corner & 2) ? 0.5 : -0.5) * gr.finger_thickness_m, 0.0);
+      const Eigen::Vector3d q = G.transpose() * (fi.tip + R * l - g.position);
+      lo = lo.cwiseMin(q.head<2>());
+      hi = hi.cwiseMax(q.head<2>());
+    }
+    if (pointsInBox(xyz, k, R, fi.tip, c, finger_half, p.min_points) >= p.min_points)
+      return true;
+  }
+  if (gr.palm_thickness_m <= 0)
+    return false;
+  const double palm_front = insertion_m - gr.finger_length_m;
+  const double palm_back = palm_front - gr.palm_thickness_m - sweep_m;
+  const Eigen::Vector3d palm_c(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()),
+                               0.5 * (palm_front + palm_back));
+  const Eigen::Vector3d palm_half(0.5 * (hi.x() - lo.x()) - m,
+                                  0.5 * (hi.y() - lo.y()) - m,
+                                  0.5 * (palm_front - palm_back) - m);
+  return pointsInBox(xyz, k, G, g.position, palm_c, palm_half, p.min_points) >=
+         p.min_points;
+}
+
+bool
+clearThreeFingerHand(const OrganizedXYZ& xyz, const CameraIntrinsics& camera,
+                     const GripperProfile& gripper, const CollisionParams& p, Grasp& g)
+{
+  if (collidesThreeFinger(xyz, camera, g, gripper, p, 0.0, 0.0,
+                          gripper.finger_insertion_m))
+    return false;
+  g.insertion_m = gripper.finger_insertion_m;
+  if (p.insertion_step_m > 0)
+    for (double ins = gripper.finger_length_m - p.insertion_palm_standoff_m;
+         ins > gripper.finger_insertion_m; ins -= p.insertion_step_m)
+      if (!collidesThreeFinger(xyz, camera, g, gripper, p, 0.0, 0.0, ins)) {
+        g.insertion_m = ins;
+        break;
+      }
+  // Pre-grasp: every pad as far out as it goes while the opened hand, on its way in,
+  // clears every observed point (each pad at least clearance_m outside its contact).
+  double tight = 0;
+  for (const Finger& f : g.fingers)
+    tight = std::max(tight, f.stroke_m + gripper.clearance_m);
+  const double max_s = gripper.three.max_stroke_m;
+  double open = 0.0;
+  for (double s = max_s; s > tight; s -= 0.5 * p.pregrasp_opening_step_m)
+    if (!collidesThreeFinger(xyz, camera, g, gripper, p, s, gripper.pregrasp_backoff_m,
+                             g.insertion_m)) {
+      open = s;
+      break;
+    }
+  double widest = 0;
+  for (Finger& f : g.fingers) {
+    f.pregrasp_stroke_m =
+        std::min(max_s, std::max(open, f.stroke_m + gripper.clearance_m));
+    widest = std::max(widest, f.pregrasp_stroke_m);
+  }
+  g.pregrasp_opening_m = 2.0 * widest;
+  return true;
+}
+
 } // namespace stages
 } // namespace edgegrasp

@@ -64,6 +64,16 @@ buildRegion(const OrganizedXYZ& xyz, const Segment& s, const Eigen::Vector2f& n,
 
 } // namespace
 
+bool
+contactRegion(const OrganizedXYZ& xyz, const Segment& s, const Eigen::Vector2f& n,
+              float lo, float hi, const ContactParams& p, const EdgeParams& edges,
+              ContactRegion& r)
+{
+  r = ContactRegion{};
+  return buildRegion(xyz, s, n, lo, hi, p, edges, r) &&
+         r.length_m <= p.max_contact_length_m;
+}
+
 // Walk along the inward normal from one pixel outside to `search` pixels inside, find
 // the strongest depth step between consecutive valid samples, and take the first pixel
 // past it (plus the inset) as the contact on the object surface. When the pixel just

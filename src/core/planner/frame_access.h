@@ -36,6 +36,25 @@ pointAt(const filters::OrganizedXYZ& xyz, int u, int v)
   return Eigen::Vector3d(xyz.x[i], xyz.y[i], xyz.z[i]);
 }
 
+/** 3D distance from the segment's first to its last pixel with depth (m). */
+template <typename SegmentT>
+double
+segmentLength3d(const filters::OrganizedXYZ& xyz, const SegmentT& s)
+{
+  int first = -1, last = -1;
+  for (int idx : s.pixels)
+    if (xyz.finite(static_cast<std::size_t>(idx))) {
+      if (first < 0)
+        first = idx;
+      last = idx;
+    }
+  if (first < 0)
+    return 0.0;
+  return (pointAt(xyz, first % xyz.width, first / xyz.width) -
+          pointAt(xyz, last % xyz.width, last / xyz.width))
+      .norm();
+}
+
 } // namespace detail
 } // namespace stages
 } // namespace edgegrasp

@@ -15,24 +15,9 @@ using detail::clamp01;
 using detail::kDeg;
 using detail::pointAt;
 
-namespace {
+using detail::segmentLength3d;
 
-double
-segmentLength3d(const OrganizedXYZ& xyz, const Segment& s)
-{
-  int first = -1, last = -1;
-  for (int idx : s.pixels)
-    if (xyz.finite(static_cast<std::size_t>(idx))) {
-      if (first < 0)
-        first = idx;
-      last = idx;
-    }
-  if (first < 0)
-    return 0.0;
-  return (pointAt(xyz, first % xyz.width, first / xyz.width) -
-          pointAt(xyz, last % xyz.width, last / xyz.width))
-      .norm();
-}
+namespace {
 
 // Nine in ten points within max(3 mm, 5 % of its length) of the chord from the first
 // to the last: an edge, not an arc (mixed and noisy pixels may stray).

@@ -20,14 +20,29 @@ scoreGrasp(const GripperProfile& gripper, double phi_deg, const PlaneParams& pla
   const double width = g.width_m;
   ScoreTerms& tm = g.terms;
   tm.plane_fit = clamp01(1.0 - g.plane_rms_m / plane.inlier_m);
-  tm.segment_length = clamp01(std::min(g.segment_length_m[0], g.segment_length_m[1]) /
-                              gripper.finger_width_m);
+  tm.segment_length =
+      clamp01(*std::min_element(g.segment_length_m.begin(), g.segment_length_m.end()) /
+              gripper.finger_width_m);
   tm.overlap = clamp01(g.overlap_m / gripper.finger_width_m);
   tm.friction_margin = clamp01((phi_deg - g.friction_angle_deg) / phi_deg);
   tm.width_margin =
       clamp01(std::min(width - min_w, max_w - width) / (0.5 * (max_w - min_w)));
   tm.approach_angle = clamp01(g.approach.dot(g.position.normalized()));
   tm.jaw_margin = clamp01((g.pregrasp_opening_m - width) / 0.03);
+  if (!g.fingers.empty()) {
+    // Per finger: its stroke's room to either limit, and its pre-grasp room (half of
+    // the jaws' 3 cm across).
+    const ThreeFingerLayout& L = gripper.three;
+    tm.width_margin = tm.jaw_margin = 1.0;
+    for (const Finger& f : g.fingers) {
+      tm.width_margin = std::min(
+          tm.width_margin,
+          clamp01(std::min(f.stroke_m - L.min_stroke_m, L.max_stroke_m - f.stroke_m) /
+                  (0.5 * (L.max_stroke_m - L.min_stroke_m))));
+      tm.jaw_margin =
+          std::min(tm.jaw_margin, clamp01((f.pregrasp_stroke_m - f.stroke_m) / 0.015));
+    }
+  }
   const RankingParams::Weights& w = p.weights;
   const double wsum = w.plane_fit + w.segment_length + w.overlap + w.friction_margin +
                       w.width_margin + w.approach_angle + w.jaw_margin;
@@ -46,19 +61,32 @@ rankGrasps(std::vector<Grasp>& grasps, const RankingParams& p, std::vector<Grasp
   std::sort(grasps.begin(), grasps.end(), [](const Grasp& a, const Grasp& b) {
     if (a.score != b.score)
       return a.score > b.score;
-    if (a.contacts[0].segment_id != b.contacts[0].segment_id)
-      return a.contacts[0].segment_id < b.contacts[0].segment_id;
-    return a.contacts[1].segment_id < b.contacts[1].segment_id;
+    for (std::size_t k = 0; k < std::min(a.contacts.size(), b.contacts.size()); ++k)
+      if (a.contacts[k].segment_id != b.contacts[k].segment_id)
+        return a.contacts[k].segment_id < b.contacts[k].segment_id;
+    if (a.contacts.size() != b.contacts.size())
+      return a.contacts.size() < b.contacts.size();
+    return a.closing.dot(Eigen::Vector3d::UnitX()) <
+           b.closing.dot(Eigen::Vector3d::UnitX());
   });
   out.clear();
   suppressed = 0;
   const double cos_dup = std::cos(20.0 * kDeg);
   for (const Grasp& g : grasps) {
     bool dup = false;
+    // A three-finger hand is the same grasp when any of its fingers closes where the
+    // other's finger 0 does (a centric hand turned by 120°).
+    auto sameAxis = [&](const Grasp& k) {
+      if (std::fabs(k.closing.dot(g.closing)) > cos_dup)
+        return true;
+      for (const Finger& f : k.fingers)
+        if (f.closing.dot(g.closing) > cos_dup)
+          return true;
+      return false;
+    };
     if (p.suppress_radius_m > 0)
       for (const Grasp& k : out)
-        if ((k.position - g.position).norm() < p.suppress_radius_m &&
-            std::fabs(k.closing.dot(g.closing)) > cos_dup) {
+        if ((k.position - g.position).norm() < p.suppress_radius_m && sameAxis(k)) {
           dup = true;
           break;
         }

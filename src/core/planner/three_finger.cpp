@@ -1,0 +1,474 @@
+// Three-finger hands in metres (METHOD steps 9–11 for a triangular grasp): contact
+// regions, interior, the approach plane through the three regions, the hand placed on
+// that plane by its finger layout, the metric force-focus test and the pose.
+#include "frame_access.h"
+
+#include <edgegrasp/filters/edge_label.h>
+#include <edgegrasp/planner_stages.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <cmath>
+
+namespace edgegrasp {
+namespace stages {
+
+using namespace edgegrasp::filters;
+using detail::clamp01;
+using detail::kDeg;
+using detail::segmentLength3d;
+using detail::validAt;
+
+namespace {
+
+double
+wrapDeg(double a)
+{
+  a = std::fmod(a, 360.0);
+  if (a > 180.0)
+    a -= 360.0;
+  if (a <= -180.0)
+    a += 360.0;
+  return a;
+}
+
+double
+angleDeg(const Eigen::Vector2d& a, const Eigen::Vector2d& b)
+{
+  return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) / kDeg;
+}
+
+// A contact region seen on the approach plane.
+struct Region2 {
+  std::vector<Eigen::Vector2d> pts;
+  /** Each point's height above the plane (along the approach, toward the hand). */
+  std::vector<double> height;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  Eigen::Vector2d dir = Eigen::Vector2d::UnitX(); ///< along the edge
+  Eigen::Vector2d n = Eigen::Vector2d::UnitY();   ///< inward (the finger force)
+  bool dd = false;
+};
+
+// The hand on the plane: rotation, centre, and each finger's stroke and contact.
+struct Placement {
+  double quality = -1; ///< smallest of the friction and stroke margins, in [0, 1]
+  double theta_deg = 0;
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  /** Finger directions (from the axis), pad centres and contacts (where the pads
+   * touch). */
+  std::array<Eigen::Vector2d, 3> d, p, q;
+  std::array<double, 3> r = {0, 0, 0};
+  /** Where each pad touches, across its direction from the hand centre. */
+  std::array<double, 3> lat = {0, 0, 0};
+  /** And its height above the plane. */
+  std::array<double, 3> h = {0, 0, 0};
+  std::array<double, 3> friction_deg = {0, 0, 0};
+  std::array<int, 3> region = {0, 1, 2};
+  bool strokes_ok = false;
+};
+
+// Pixels the plane is fitted to: the regions' and a grid over the triangle of their
+// centres, valid ones, each once, sorted.
+void
+planePixels(const OrganizedXYZ& xyz, const std::array<ContactRegion, 3>& r, int count,
+            int step, std::vector<int>& px)
+{
+  px.clear();
+  for (int k = 0; k < count; ++k)
+    for (const auto& q : r[k].pixels)
+      if (validAt(xyz, q.x(), q.y()))
+        px.push_back(q.y() * xyz.width + q.x());
+  std::array<Eigen::Vector2d, 3> t;
+  for (int k = 0; k < 3; ++k)
+    t[k] = r[std::min(k, count - 1)].centre_px;
+  if (count == 2) {
+    // One region carries two fingers: the quadrilateral between the two regions.
+    t[1] = r[1].px_segment.head<2>();
+    t[2] = r[1].px_segment.tail<2>();
+  }
+  const double area2 =
+      (t[1] - t[0]).x() * (t[2] - t[0]).y() - (t[1] - t[0]).y() * (t[2] - t[0]).x();
+  if (std::fabs(area2) > 1e-6) {
+    const int u0 = std::max(
+        0, static_cast<int>(std::floor(std::min({t[0].x(), t[1].x(), t[2].x()}))));
+    const int u1 =
+        std::min(xyz.width - 1,
+                 static_cast<int>(std::ceil(std::max({t[0].x(), t[1].x(), t[2].x()}))));
+    const int v0 = std::max(
+        0, static_cast<int>(std::floor(std::min({t[0].y(), t[1].y(), t[2].y()}))));
+    const int v1 =
+        std::min(xyz.height - 1,
+                 static_cast<int>(std::ceil(std::max({t[0].y(), t[1].y(), t[2].y()}))));
+    for (int v = v0; v <= v1; v += step)
+      for (int u = u0; u <= u1; u += step) {
+        const Eigen::Vector2d q(u, v);
+        double w[3];
+        for (int k = 0; k < 3; ++k) {
+          const Eigen::Vector2d &a = t[(k + 1) % 3], &b = t[(k + 2) % 3];
+          w[k] = ((b - a).x() * (q - a).y() - (b - a).y() * (q - a).x()) / area2;
+        }
+        if (w[0] >= 0 && w[1] >= 0 && w[2] >= 0 && validAt(xyz, u, v))
+          px.push_back(v * xyz.width + u);
+      }
+  }
+  std::sort(px.begin(), px.end());
+  px.erase(std::unique(px.begin(), px.end()), px.end());
+}
+
+// Where finger f touches region `g` for a hand centre c: the outermost point under its
+// pad along its direction (the 90th percentile from the axis, robust to a stray pixel),
+// its distance along d as the stroke and its offset across d (on a curved part a flat
+// pad touches off its centre line). False when the pad covers fewer than two of the
+// region's points.
+bool
+padStroke(const Region2& g, const Eigen::Vector2d& c, const Eigen::Vector2d& d,
+          double offset, double half_width, std::vector<Eigen::Vector3d>& buf,
+          double& r, double& lateral, double& height)
+{
+  const Eigen::Vector2d l(-d.y(), d.x());
+  buf.clear();
+  for (std::size_t i = 0; i < g.pts.size(); ++i) {
+    const Eigen::Vector2d& q = g.pts[i];
+    const double across = (q - c).dot(l);
+    if (std::fabs(across - offset) <= half_width)
+      buf.emplace_back((q - c).dot(d), across, g.height[i]);
+  }
+  if (buf.size() < 2)
+    return false;
+  const std::size_t at = buf.size() - 1 - buf.size() / 10;
+  std::nth_element(
+      buf.begin(), buf.begin() + at, buf.end(),
+      [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a.x() < b.x(); });
+  r = buf[at].x();
+  lateral = buf[at].y();
+  height = buf[at].z();
+  return true;
+}
+
+} // namespace
+
+bool
+threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
+                 const std::vector<Segment>& segments, const TripleCandidate& t,
+                 const CameraIntrinsics& camera, const GripperProfile& gripper,
+                 const PlannerParams& P, const EdgeParams& edges, PlanStats& st,
+                 Grasp& g)
+{
+  const ThreeFingerLayout& L = gripper.three;
+  const bool shared = t.ids[1] == t.ids[2];
+  const int count = shared ? 2 : 3;
+  std::array<ContactRegion, 3> r;
+  for (int k = 0; k < count; ++k)
+    if (!contactRegion(xyz, segments[t.ids[k]], t.n[k], t.lo[k], t.hi[k], P.contacts,
+                       edges, r[k]))
+      return false;
+  ++st.pass_contacts;
+  const double reach = 2.0 * L.max_stroke_m;
+  for (int a = 0; a < count; ++a)
+    for (int b = a + 1; b < count; ++b)
+      if ((r[a].centre - r[b].centre).norm() > 1.2 * reach + 0.01)
+        return false;
+  // One surface between every two regions.
+  for (int a = 0; a < count; ++a)
+    for (int b = a + 1; b < count; ++b) {
+      const std::array<ContactRegion, 2> two = {r[a], r[b]};
+      if (interiorContinuity(xyz, labels, interiorQuad(two), edges, false) ==
+          Interior::Broken)
+        return false;
+    }
+  ++st.pass_interior;
+  std::vector<int> px;
+  planePixels(xyz, r, count, std::max(1, P.plane.interior_step_px), px);
+  ApproachPlane plane;
+  if (!fitApproachPlane(xyz, px, P.plane, plane))
+    return false;
+  ++st.pass_plane;
+
+  // The plane's own 2D frame: e1 × e2 = approach (away from the camera).
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (int k = 0; k < count; ++k)
+    centroid += r[k].centre / count;
+  const Eigen::Vector3d a3 =
+      plane.normal.dot(centroid) > 0 ? plane.normal : Eigen::Vector3d(-plane.normal);
+  const Eigen::Vector3d o =
+      centroid - (plane.normal.dot(centroid) + plane.offset) * plane.normal;
+  Eigen::Vector3d e1 = Eigen::Vector3d::UnitX() - a3.x() * a3;
+  if (e1.norm() < 1e-3)
+    e1 = Eigen::Vector3d::UnitY() - a3.y() * a3;
+  e1.normalize();
+  const Eigen::Vector3d e2 = a3.cross(e1);
+  auto to2 = [&](const Eigen::Vector3d& q) {
+    return Eigen::Vector2d((q - o).dot(e1), (q - o).dot(e2));
+  };
+  auto to3 = [&](const Eigen::Vector2d& q) -> Eigen::Vector3d {
+    return o + q.x() * e1 + q.y() * e2;
+  };
+  auto dir3 = [&](const Eigen::Vector2d& v) -> Eigen::Vector3d {
+    return v.x() * e1 + v.y() * e2;
+  };
+
+  // A shared edge carries two pads side by side: they may stand on the edge beyond the
+  // part facing the thumb, as far as the hand reaches sideways.
+  ContactRegion wide;
+  if (shared) {
+    double side = 0;
+    for (int f = 1; f < 3; ++f)
+      side = std::max(side,
+                      std::fabs(L.offsetM(f)) +
+                          L.max_stroke_m * std::fabs(std::sin(L.angleDeg(f) * kDeg)));
+    side += 0.5 * gripper.finger_width_m;
+    const Segment& s = segments[t.ids[1]];
+    const float px =
+        static_cast<float>(side * camera.fx / std::max(0.05, r[1].centre.z()));
+    if (!contactRegion(xyz, s, t.n[1], std::max(0.0f, t.lo[1] - px),
+                       std::min(s.lengthPx(), t.hi[1] + px), P.contacts, edges, wide))
+      wide = r[1];
+  }
+  std::array<Region2, 3> g2;
+  for (int k = 0; k < count; ++k) {
+    Region2& q = g2[k];
+    q.dd = segments[t.ids[k]].edge_type == EDGE_DD;
+    for (const auto& pt : r[k].points)
+      q.mean += to2(pt) / static_cast<double>(r[k].points.size());
+    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+    for (const auto& pt : r[k].points)
+      cov += (to2(pt) - q.mean) * (to2(pt) - q.mean).transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov);
+    q.dir = es.eigenvectors().col(1).normalized();
+    for (const auto& pt : (shared && k == 1 ? wide : r[k]).points) {
+      q.pts.push_back(to2(pt));
+      q.height.push_back((pt - o).dot(a3));
+    }
+  }
+  for (int k = 0; k < count; ++k) {
+    Eigen::Vector2d others = Eigen::Vector2d::Zero();
+    for (int j = 0; j < count; ++j)
+      if (j != k)
+        others += g2[j].mean / (count - 1);
+    Eigen::Vector2d nrm(-g2[k].dir.y(), g2[k].dir.x());
+    g2[k].n = nrm.dot(others - g2[k].mean) >= 0 ? nrm : Eigen::Vector2d(-nrm);
+  }
+
+  // The hand: every assignment of fingers to regions, every rotation about the
+  // approach (1° steps) that keeps each finger's closing direction inside its
+  // contact's friction cone, the centre that puts every line of action through its
+  // region's middle (least squares), the pads at the outermost points under them.
+  const double phi = angleLimitDeg(P.pairs, gripper);
+  const double half_pad = 0.5 * gripper.finger_width_m;
+  const double stroke_half = 0.5 * (L.max_stroke_m - L.min_stroke_m);
+  std::array<double, 3> alpha, ell;
+  for (int f = 0; f < 3; ++f) {
+    alpha[f] = L.angleDeg(f);
+    ell[f] = L.offsetM(f);
+  }
+  std::vector<std::array<int, 3>> perms;
+  if (shared)
+    perms.push_back({0, 1, 1});
+  else {
+    std::array<int, 3> q = {0, 1, 2};
+    do
+      perms.push_back(q);
+    while (std::next_permutation(q.begin(), q.end()));
+  }
+  std::vector<Eigen::Vector3d> buf;
+  Placement best, best_any;
+  for (const auto& perm : perms) {
+    std::array<double, 3> centre_deg;
+    for (int f = 0; f < 3; ++f) {
+      const Eigen::Vector2d& nk = g2[perm[f]].n;
+      centre_deg[f] = std::atan2(nk.y(), nk.x()) / kDeg + alpha[f] - 180.0;
+    }
+    double lo = -1e9, hi = 1e9;
+    for (int f = 0; f < 3; ++f) {
+      const double cf = centre_deg[0] + wrapDeg(centre_deg[f] - centre_deg[0]);
+      lo = std::max(lo, cf - phi);
+      hi = std::min(hi, cf + phi);
+    }
+    if (lo > hi)
+      continue;
+    const int steps = std::max(1, static_cast<int>(std::ceil(hi - lo)));
+    for (int s = 0; s <= steps; ++s) {
+      Placement pl;
+      pl.region = perm;
+      pl.theta_deg = lo + (hi - lo) * s / steps;
+      for (int f = 0; f < 3; ++f) {
+        const double ang = (pl.theta_deg - alpha[f]) * kDeg;
+        pl.d[f] = Eigen::Vector2d(std::cos(ang), std::sin(ang));
+        pl.friction_deg[f] = angleDeg(-pl.d[f], g2[perm[f]].n);
+      }
+      // Centre: each finger's line crosses its region's line at parameter t_f(c) and
+      // stroke r_f(c), both linear in c; least squares on t_f = 0 (a shared region:
+      // the two fingers' mean) and, weaker, on every r_f at mid-stroke (what the
+      // lines leave free, such as the position between two parallel faces, goes to
+      // balancing the strokes).
+      Eigen::Matrix2d A = Eigen::Matrix2d::Identity() * 1e-6;
+      Eigen::Vector2d b = Eigen::Vector2d::Zero();
+      std::array<Eigen::Vector2d, 3> grad, rgrad;
+      std::array<double, 3> t0, r0;
+      bool ok = true;
+      for (int f = 0; f < 3 && ok; ++f) {
+        const Region2& q = g2[perm[f]];
+        const Eigen::Vector2d l(-pl.d[f].y(), pl.d[f].x());
+        // c + ell l + rr d = mean + tt dir  →  [d, −dir] [rr; tt] = mean − c − ell l.
+        Eigen::Matrix2d M;
+        M.col(0) = pl.d[f];
+        M.col(1) = -q.dir;
+        if (std::fabs(M.determinant()) < 1e-6) {
+          ok = false;
+          break;
+        }
+        const Eigen::Matrix2d Mi = M.inverse();
+        t0[f] = Mi.row(1).dot(q.mean - ell[f] * l);
+        grad[f] = -Mi.row(1).transpose();
+        r0[f] = Mi.row(0).dot(q.mean - ell[f] * l);
+        rgrad[f] = -Mi.row(0).transpose();
+      }
+      if (!ok)
+        continue;
+      Eigen::Vector2d mean_all = Eigen::Vector2d::Zero();
+      for (int k = 0; k < count; ++k)
+        mean_all += g2[k].mean / count;
+      b += 1e-6 * mean_all;
+      auto row = [&](const Eigen::Vector2d& gr, double rhs, double w = 1.0) {
+        A += w * gr * gr.transpose();
+        b += w * gr * rhs;
+      };
+      const double mid_stroke = 0.5 * (L.min_stroke_m + L.max_stroke_m);
+      for (int f = 0; f < 3; ++f)
+        row(rgrad[f], mid_stroke - r0[f], 1.0);
+      if (shared) {
+        row(grad[0], -t0[0]);
+        row(0.5 * (grad[1] + grad[2]), -0.5 * (t0[1] + t0[2]));
+      }
+      else
+        for (int f = 0; f < 3; ++f)
+          row(grad[f], -t0[f]);
+      pl.c = A.ldlt().solve(b);
+      for (int f = 0; f < 3 && ok; ++f) {
+        const Region2& q = g2[perm[f]];
+        ok = padStroke(q, pl.c, pl.d[f], ell[f], half_pad, buf, pl.r[f], pl.lat[f],
+                       pl.h[f]);
+        // DD: the silhouette lies one pixel beyond the last pixel centre that sees
+        // the object (as placeContacts does for jaws).
+        if (ok && q.dd) {
+          const Eigen::Vector3d d3 = dir3(pl.d[f]);
+          const double z = std::max(0.05, to3(pl.c + pl.r[f] * pl.d[f]).z());
+          pl.r[f] += z / camera.fx * std::sqrt(std::max(0.0, 1.0 - d3.z() * d3.z()));
+        }
+      }
+      if (!ok)
+        continue;
+      if (L.linked) {
+        // One stroke for all: shift the centre so every pad touches at once,
+        // [d_f, 1] [dc; r] = r_f.
+        Eigen::Matrix3d M;
+        Eigen::Vector3d rhs;
+        for (int f = 0; f < 3; ++f) {
+          M.row(f) << pl.d[f].x(), pl.d[f].y(), 1.0;
+          rhs[f] = pl.r[f];
+        }
+        if (std::fabs(M.determinant()) < 1e-6)
+          continue;
+        const Eigen::Vector3d x = M.partialPivLu().solve(rhs);
+        pl.c += x.head<2>();
+        pl.r = {x[2], x[2], x[2]};
+        for (int f = 0; f < 3; ++f)
+          pl.lat[f] -= x.head<2>().dot(Eigen::Vector2d(-pl.d[f].y(), pl.d[f].x()));
+      }
+      for (int f = 0; f < 3; ++f) {
+        const Eigen::Vector2d l(-pl.d[f].y(), pl.d[f].x());
+        pl.p[f] = pl.c + ell[f] * l + pl.r[f] * pl.d[f];
+        pl.q[f] = pl.c + pl.lat[f] * l + pl.r[f] * pl.d[f];
+      }
+      // Two pads on one edge must not overlap.
+      if (shared && (pl.p[1] - pl.p[2]).norm() < gripper.finger_width_m)
+        continue;
+      double fric = 1.0, stroke = 1.0;
+      for (int f = 0; f < 3; ++f) {
+        fric = std::min(fric, (phi - pl.friction_deg[f]) / phi);
+        stroke = std::min(stroke,
+                          std::min(pl.r[f] - L.min_stroke_m, L.max_stroke_m - pl.r[f]) /
+                              stroke_half);
+      }
+      pl.strokes_ok = stroke >= 0;
+      pl.quality = std::min(fric, std::max(0.0, stroke));
+      if (!pl.strokes_ok) {
+        if (best_any.quality < 0)
+          best_any = pl;
+        continue;
+      }
+      if (pl.quality > best.quality)
+        best = pl;
+    }
+  }
+  if (best.quality < 0 && best_any.quality < 0)
+    return false;
+  // The metric force-closure test on the contacts, with their edges' normals.
+  const Placement& use = best.quality >= 0 ? best : best_any;
+  std::array<Eigen::Vector2d, 3> cn;
+  for (int f = 0; f < 3; ++f)
+    cn[f] = g2[use.region[f]].n;
+  double margin = 0;
+  if (!forceClosure(use.q, cn, phi, margin))
+    return false;
+  ++st.pass_closing;
+  if (best.quality < 0)
+    return false;
+  ++st.pass_width;
+
+  g = Grasp{};
+  g.contacts.resize(3);
+  g.fingers.resize(3);
+  g.segment_length_m.assign(3, 0.0);
+  g.position = to3(best.c);
+  g.approach = a3;
+  g.closing = dir3(-best.d[0]).normalized();
+  g.third = g.closing.cross(g.approach);
+  Eigen::Matrix3d R;
+  R.col(0) = g.third;
+  R.col(1) = g.closing;
+  R.col(2) = g.approach;
+  g.orientation = Eigen::Quaterniond(R).normalized();
+  g.pregrasp_position = g.position - gripper.pregrasp_backoff_m * g.approach;
+  Eigen::Vector2d focus;
+  double focus_margin = 0;
+  g.has_focus = forceFocus(best.q, cn, phi, focus, focus_margin);
+  if (g.has_focus)
+    g.focus = to3(focus);
+  double worst = 0;
+  for (int f = 0; f < 3; ++f) {
+    const int k = best.region[f];
+    const Segment& s = segments[t.ids[k]];
+    Finger& fi = g.fingers[f];
+    fi.tip = to3(best.p[f]) + best.h[f] * a3;
+    fi.closing = dir3(-best.d[f]).normalized();
+    fi.stroke_m = best.r[f];
+    Contact& ct = g.contacts[f];
+    ct.point = to3(best.q[f]) + best.h[f] * a3;
+    ct.pixel = Eigen::Vector2d(camera.fx * ct.point.x() / ct.point.z() + camera.cx,
+                               camera.fy * ct.point.y() / ct.point.z() + camera.cy);
+    ct.pixel_segment = r[k].px_segment;
+    ct.edge_type = s.edge_type;
+    ct.segment_id = s.id;
+    g.segment_length_m[f] = segmentLength3d(xyz, s);
+    worst = std::max(worst, best.friction_deg[f]);
+  }
+  for (int a = 0; a < 3; ++a)
+    for (int b = a + 1; b < 3; ++b)
+      g.width_m =
+          std::max(g.width_m, (g.contacts[a].point - g.contacts[b].point).norm());
+  g.plane_rms_m = plane.rms_m;
+  g.plane_inlier_ratio = plane.inlier_ratio;
+  g.friction_angle_deg = std::max(worst, phi - margin);
+  g.overlap_m = r[0].length_m;
+  for (int k = 1; k < count; ++k)
+    g.overlap_m = std::min(g.overlap_m, r[k].length_m / (shared ? 2.0 : 1.0));
+  g.approach_angle_deg =
+      std::acos(clamp01(g.approach.dot(g.position.normalized()))) / kDeg;
+  return true;
+}
+
+} // namespace stages
+} // namespace edgegrasp
