@@ -8,6 +8,7 @@
 #include <edgegrasp/io/config_error.h>
 #include <edgegrasp/io/profiles.h>
 #include <edgegrasp/io/scene_yaml.h>
+#include <edgegrasp/io/shipped_profiles.h>
 #include <edgegrasp/sim/report.h>
 
 #include <gtest/gtest.h>
@@ -256,6 +257,63 @@ TEST(SimNominal, TooHeavyForTheGripIsDropped)
   EXPECT_TRUE(r.outcome == sim::Outcome::DroppedLift ||
               r.outcome == sim::Outcome::DroppedHold)
       << sim::outcomeName(r.outcome);
+}
+
+// Three-finger hands, planned and executed: each finger its own slide (independent) or
+// all coupled (linked), every pad must touch the lifted object.
+sim::TrialResult
+plannedThreeFinger(const synth::Scene& scene, const char* hand, double turn_deg,
+                   Grasp& best)
+{
+  const GripperProfile g = io::gripperByNameOrPath(hand);
+  const sim::PhysicsProfile ph;
+  const PlannedWorld w = planOn(scene, g, ph);
+  EXPECT_FALSE(w.plan.grasps.empty()) << hand << ": " << w.plan.stats.reason();
+  if (w.plan.grasps.empty())
+    return {};
+  best = w.plan.grasps[0];
+  EXPECT_EQ(best.fingers.size(), 3u);
+  const Eigen::Matrix3d turn =
+      Eigen::AngleAxisd(turn_deg * M_PI / 180, best.approach).toRotationMatrix();
+  const sim::HandGoal goal = sim::handGoalFromGrasp(
+      w.state.view, best.position, turn * best.orientation.toRotationMatrix(),
+      best.pregrasp_opening_m, g.pregrasp_backoff_m);
+  return execute(w, goal, g, ph);
+}
+
+TEST(SimThreeFinger, CentricJawsLiftAnUprightCylinderFromAbove)
+{
+  // Measured: at 3.5 cm radius all three linked jaws touch and lift it. At 2.5 and 3 cm
+  // the planned hand axis lies 0.4 mm off the cylinder's and one jaw stops 0.1 mm short
+  // of the part (the simulator's jaw coupling is stiff but not rigid and does not push
+  // the part onto the axis): those trials end as missed closings (README).
+  synth::Primitive c;
+  c.type = synth::Primitive::Type::Cylinder;
+  c.size = Eigen::Vector3d(0.035, 0, 0.10);
+  c.center = Eigen::Vector3d(0, 0, 0.05);
+  synth::Scene s = oneObject(c);
+  s.camera_position = Eigen::Vector3d(0.0, -0.05, 0.75);
+  Grasp best;
+  const sim::TrialResult r = plannedThreeFinger(s, "three_jaw_centric", 0, best);
+  EXPECT_TRUE(r.success) << sim::outcomeName(r.outcome);
+  EXPECT_EQ(r.lifted_object, 2);
+  // The jaws close on the rim: twice the radius, give or take the pads' contact.
+  EXPECT_NEAR(r.closed_width_m, 0.07, 0.004);
+}
+
+TEST(SimThreeFinger, OpposedFingersLiftABoxAndMissItTurnedAside)
+{
+  Grasp best;
+  const synth::Scene s = oneObject(box(0.05, 0.09, 0.10, 20));
+  const sim::TrialResult r = plannedThreeFinger(s, "three_finger_opposed", 0, best);
+  EXPECT_TRUE(r.success) << sim::outcomeName(r.outcome);
+  EXPECT_EQ(r.lifted_object, 2);
+  // Turned 90° about the approach, thumb and fingers meet faces 9–10 cm apart, beyond
+  // the 9 cm the strokes reach: nothing is lifted.
+  const sim::TrialResult turned =
+      plannedThreeFinger(s, "three_finger_opposed", 90, best);
+  EXPECT_FALSE(turned.success) << sim::outcomeName(turned.outcome);
+  EXPECT_EQ(turned.lifted_object, 0);
 }
 
 TEST(SimExperiment, ShortRunIsReproducibleWhateverTheThreadCount)

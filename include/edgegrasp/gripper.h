@@ -65,8 +65,8 @@ struct GripperProfile {
   Kind kind = Kind::Parallel;
   std::string name = "baxter_parallel";
   /** ThreeFinger only. The finger boxes are as below, one per finger, the thickness
-   * along its closing direction; the palm is a square palm_thickness_m deep, as wide as
-   * the fingers at max_stroke_m. min/max_opening_m are twice the strokes. */
+   * along its closing direction; the palm, palm_thickness_m deep, covers the fingers'
+   * footprint. min/max_opening_m are twice the strokes. */
   ThreeFingerLayout three;
   /** Opening range of the jaws (m). Baxter electric gripper as in the paper: 2–7 cm. */
   double min_opening_m = 0.02;

@@ -344,8 +344,8 @@ threeFingerGrasp(const filters::OrganizedXYZ& xyz,
 /** True when at least min_points observed points fall inside a finger box or the palm
  * box: every pad at `open_stroke_m` from the hand axis (at least clearance_m outside
  * its contact; 0 = all at that), the tips `insertion_m` past the contacts and every box
- * stretched `sweep_m` back along the approach. The palm is a square as wide as the
- * pads' reach plus a finger thickness. */
+ * stretched `sweep_m` back along the approach. The palm covers the fingers'
+ * footprint. */
 bool
 collidesThreeFinger(const filters::OrganizedXYZ& xyz, const CameraIntrinsics& camera,
                     const Grasp& grasp, const GripperProfile& gripper,

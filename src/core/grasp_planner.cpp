@@ -179,7 +179,7 @@ PlanStats::reason() const
         {pass_overlap, "no triple whose projection strips meet (overlap test)"},
         {pass_relative, "no triple whose edges face one another"},
         {pass_image_distance, "no triple inside the hand's reach in the image"},
-        {pass_friction, "no triple has a force-focus point (image space)"},
+        {pass_friction, "no triple is in force closure (image space)"},
         {pass_contacts, "no triple has enough valid 3D contact points"},
         {pass_interior, "no triple has one continuous surface between its contacts"},
         {pass_plane, "no triple has an approach plane (RANSAC inlier ratio too low)"},

@@ -47,6 +47,10 @@ validateThree(const GripperProfile& g)
     e << "gripper fingers 1 and 2 would overlap: with spread_deg under 10 deg "
          "finger_spacing_m must be at least finger_width_m ("
       << g.finger_width_m << " m), got " << t.finger_spacing_m;
+  else if (t.kind == ThreeFingerLayout::Kind::Opposed && t.linked && t.spread_deg < 10)
+    e << "gripper linked must be false for an opposed layout with spread_deg under 10 "
+         "deg: fingers 1 and 2 closing side by side cannot share one stroke with the "
+         "thumb";
   else if (t.kind == ThreeFingerLayout::Kind::Centric && !t.linked)
     e << "gripper layout centric moves its jaws together: linked must be true";
   else if (std::abs(g.min_opening_m - 2 * t.min_stroke_m) > 1e-9 ||

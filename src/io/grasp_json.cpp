@@ -45,7 +45,14 @@ robotToJson(const Grasp& g, const PlanResult& r, const GripperProfile& gripper,
   const RobotPoses cam = robotPoses(g, gripper, up);
   nlohmann::json j;
   j["pregrasp_opening_m"] = g.pregrasp_opening_m;
-  j["close_to_width_m"] = g.width_m;
+  // Jaws close to the width; three fingers to twice their largest stroke at contact.
+  double close_to = g.width_m;
+  if (!g.fingers.empty()) {
+    close_to = 0;
+    for (const Finger& f : g.fingers)
+      close_to = std::max(close_to, 2 * f.stroke_m);
+  }
+  j["close_to_width_m"] = close_to;
   j["grip_force_n"] = gripper.grip_force_n;
   j["lift_direction_camera"] = arr(up);
   j["camera"] = posesJson(cam);

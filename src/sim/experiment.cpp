@@ -128,18 +128,27 @@ rngFor(std::uint32_t seed, std::initializer_list<std::uint32_t> key)
   return std::mt19937(seq);
 }
 
+// Jaws: the width plus the clearance on both sides; three fingers: every pad the
+// clearance outside its contact (twice the largest such stroke).
+double
+tightOpening(const Grasp& g, const GripperProfile& gr)
+{
+  if (g.fingers.empty())
+    return std::min(gr.max_opening_m, g.width_m + 2 * gr.clearance_m);
+  double stroke = 0;
+  for (const Finger& f : g.fingers)
+    stroke = std::max(stroke, f.stroke_m + gr.clearance_m);
+  return std::min(gr.max_opening_m, 2 * stroke);
+}
+
 double
 openingFor(const Grasp& g, const GripperProfile& gr, ExperimentOptions::Opening o)
 {
   switch (o) {
   case ExperimentOptions::Opening::Full: return gr.max_opening_m;
-  case ExperimentOptions::Opening::Tight:
-    return std::min(gr.max_opening_m, g.width_m + 2 * gr.clearance_m);
+  case ExperimentOptions::Opening::Tight: return tightOpening(g, gr);
   case ExperimentOptions::Opening::Planned:
-  default:
-    return g.pregrasp_opening_m > 0
-               ? g.pregrasp_opening_m
-               : std::min(gr.max_opening_m, g.width_m + 2 * gr.clearance_m);
+  default: return g.pregrasp_opening_m > 0 ? g.pregrasp_opening_m : tightOpening(g, gr);
   }
 }
 
@@ -167,13 +176,23 @@ settleRenderPlan(WorldState& st, const PhysicsProfile& ph, const GraspPlanner& p
 int
 targetOf(const synth::Rendering& frame, const Grasp& g)
 {
-  const int a = eval::contactObject(frame.labels, frame.xyz.width, frame.xyz.height,
-                                    g.contacts[0], g.contacts[1]);
-  const int b = eval::contactObject(frame.labels, frame.xyz.width, frame.xyz.height,
-                                    g.contacts[1], g.contacts[0]);
-  // Both contacts on one object: that object; otherwise the grasp has no single target
-  // (a wrong-object or no-target trial when it lifts something or nothing).
-  return a == b && a >= 2 ? a : 0;
+  // Every contact on one object: that object; otherwise the grasp has no single target
+  // (a wrong-object or no-target trial when it lifts something or nothing). Three
+  // contacts: each one's object side faces their centre.
+  Contact hub;
+  hub.pixel = Eigen::Vector2d::Zero();
+  for (const Contact& c : g.contacts)
+    hub.pixel += c.pixel / static_cast<double>(g.contacts.size());
+  int target = -1;
+  for (std::size_t k = 0; k < g.contacts.size(); ++k) {
+    const Contact& other = g.contacts.size() == 2 ? g.contacts[1 - k] : hub;
+    const int o = eval::contactObject(frame.labels, frame.xyz.width, frame.xyz.height,
+                                      g.contacts[k], other);
+    if (target >= 0 && o != target)
+      return 0;
+    target = o;
+  }
+  return target >= 2 ? target : 0;
 }
 
 // What a trial needs of a planned frame: the world, the grasp and its target.
@@ -216,8 +235,9 @@ execute(const Attempt& a, const GripperProfile& gr, const PhysicsProfile& ph,
   r.insertion_m = opt.fixed_insertion ? gr.finger_insertion_m : g.insertion_m;
   r.approach_world = goal.rotation.col(2);
   r.closing_world = goal.rotation.col(1);
-  r.contact_types = std::string(filters::edgeTypeName(g.contacts[0].edge_type)) + "+" +
-                    filters::edgeTypeName(g.contacts[1].edge_type);
+  for (const Contact& c : g.contacts)
+    r.contact_types += std::string(r.contact_types.empty() ? "" : "+") +
+                       filters::edgeTypeName(c.edge_type);
   if (!dt.isZero() || !drot_deg.isZero()) {
     // Perturb about the grasp position (the contacts' midpoint, not the hand origin
     // that a deeper insertion moves): rotation about the world axes, then a shift.

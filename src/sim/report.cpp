@@ -413,7 +413,7 @@ writeReport(const ExperimentResult& r, const ExperimentOptions& opt,
   md << "Protocol: settle → pre-grasp pose → straight approach → close → lift "
      << ph.lift_height_m * 100 << " cm → hold " << ph.hold_s
      << " s. Success: the target ends ≥ " << ph.success_height_m * 100
-     << " cm above its start touching both pads. Intervals are 95 % Wilson.\n\n";
+     << " cm above its start touching every pad. Intervals are 95 % Wilson.\n\n";
   md << "## Single objects (each object alone, " << opt.poses << " poses, top "
      << opt.top_k << ")\n\n";
   md << "| grasps | success | successes / trials | 95 % interval "

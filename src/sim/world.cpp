@@ -1,5 +1,6 @@
 // The MuJoCo world: MJCF from the scene, settling, ray-cast depth frames and the grasp
 // trial protocol.
+#include <edgegrasp/robot.h>
 #include <edgegrasp/sim/world.h>
 
 #include <mujoco/mujoco.h>
@@ -79,29 +80,48 @@ volume(const synth::Primitive& p)
 }
 
 // Geometry of the hand in the grasp frame (x third, y closing, z approach), origin at
-// the grasp position when the hand has arrived: the planner's collision boxes, except
-// that this palm spans the full opening (a real palm does not shrink with the jaws; the
-// planner's follows the opening).
+// the grasp position when the hand has arrived: the planner's boxes (handBoxes) with
+// the fingers fully open, so this palm spans the full opening (a real palm does not
+// shrink with the fingers; the planner's follows them). Two jaws, or three fingers by
+// the profile's layout, each sliding along its closing direction.
 struct HandGeometry {
-  double open_max, open_min, finger_z, palm_z;
-  Eigen::Vector3d finger_half, palm_half;
+  int fingers = 2;
+  /** Each finger closes this far from fully open (m): half the jaw range, or the
+   * stroke range. */
+  double travel = 0;
+  double palm_z = 0;
+  Eigen::Vector3d finger_half, palm_half, palm_centre = Eigen::Vector3d::Zero();
+  std::array<Eigen::Vector3d, 3> base, axis;
+  std::array<Eigen::Quaterniond, 3> turn;
 };
 
 HandGeometry
 handGeometry(const GripperProfile& g)
 {
   HandGeometry h;
-  h.open_max = g.max_opening_m;
-  h.open_min = g.min_opening_m;
-  const double z_tip = g.finger_insertion_m,
-               z_back = g.finger_insertion_m - g.finger_length_m;
-  h.finger_z = 0.5 * (z_tip + z_back);
+  h.fingers = g.threeFinger() ? 3 : 2;
+  h.travel = g.threeFinger() ? g.three.max_stroke_m - g.three.min_stroke_m
+                             : 0.5 * (g.max_opening_m - g.min_opening_m);
   h.finger_half = Eigen::Vector3d(0.5 * g.finger_width_m, 0.5 * g.finger_thickness_m,
                                   0.5 * g.finger_length_m);
-  h.palm_z = z_back - 0.5 * g.palm_thickness_m;
-  h.palm_half = Eigen::Vector3d(0.5 * g.finger_width_m,
-                                0.5 * g.max_opening_m + g.finger_thickness_m,
-                                0.5 * g.palm_thickness_m);
+  const std::vector<HandBox> boxes =
+      handBoxes(g, g.max_opening_m, g.finger_insertion_m);
+  for (int f = 0; f < h.fingers; ++f) {
+    h.base[f] = boxes[f].centre;
+    h.turn[f] = boxes[f].rotation;
+    // Toward the hand axis, across the pad.
+    const Eigen::Vector3d out(boxes[f].centre.x(), boxes[f].centre.y(), 0.0);
+    h.axis[f] = g.threeFinger()
+                    ? Eigen::Vector3d(boxes[f].rotation * Eigen::Vector3d::UnitY())
+                    : Eigen::Vector3d(-out.normalized());
+    if (h.axis[f].dot(out) > 0)
+      h.axis[f] = -h.axis[f];
+  }
+  h.palm_z = g.finger_insertion_m - g.finger_length_m - 0.5 * g.palm_thickness_m;
+  if (boxes.size() > static_cast<std::size_t>(h.fingers)) {
+    h.palm_centre = boxes.back().centre;
+    h.palm_half = 0.5 * boxes.back().size;
+  }
   return h;
 }
 
@@ -111,10 +131,12 @@ struct Sim {
   mjData* d = nullptr;
   std::vector<int> body_of;    // per state body: MuJoCo body id
   std::vector<int> surface_of; // per geom: 8·prim (surface base), −1 when invisible
-  int hand_body = -1, pad[2] = {-1, -1}, finger_body[2] = {-1, -1};
+  int hand_body = -1, fingers = 0;
+  int pad[3] = {-1, -1, -1}, finger_body[3] = {-1, -1, -1};
   int slide_qpos[3] = {-1, -1, -1}, slide_dof[3] = {-1, -1, -1};
-  int finger_qpos[2] = {-1, -1};
-  int act_slide[3] = {-1, -1, -1}, act_grip = -1;
+  int finger_qpos[3] = {-1, -1, -1};
+  /** One drive for coupled fingers (jaws, linked jaws: act_grip[0]), else one each. */
+  int act_slide[3] = {-1, -1, -1}, act_grip[3] = {-1, -1, -1};
 
   Sim() = default;
   Sim(const Sim&) = delete;
@@ -263,23 +285,20 @@ writeHand(std::ostringstream& x, const GripperProfile& gr, const PhysicsProfile&
       << "\" damping=\"" << num(ph.arm_damping_n_s_m) << "\"/>\n";
   }
   if (gr.palm_thickness_m > 0)
-    x << "      <geom name=\"palm\" type=\"box\" " << hand_geom << " pos=\"0 0 "
-      << num(h.palm_z) << "\" size=\"" << vec(h.palm_half) << "\"/>\n";
-  const double travel = 0.5 * (h.open_max - h.open_min);
-  for (int s = 0; s < 2; ++s) {
-    const double side = s == 0 ? -1.0 : 1.0;
-    x << "      <body name=\"finger" << s << "\" pos=\"0 "
-      << num(side * (0.5 * h.open_max + h.finger_half.y())) << " " << num(h.finger_z)
-      << "\">\n";
+    x << "      <geom name=\"palm\" type=\"box\" " << hand_geom << " pos=\""
+      << vec(h.palm_centre) << "\" size=\"" << vec(h.palm_half) << "\"/>\n";
+  for (int s = 0; s < h.fingers; ++s) {
+    x << "      <body name=\"finger" << s << "\" pos=\"" << vec(h.base[s]) << "\">\n";
     x << "        <inertial pos=\"0 0 0\" mass=\"" << num(ph.finger_mass_kg)
       << "\" diaginertia=\"0.0001 0.0001 0.0001\"/>\n";
-    x << "        <joint name=\"finger" << s << "\" type=\"slide\" axis=\"0 "
-      << num(-side) << " 0\" limited=\"true\" range=\"0 " << num(travel)
+    x << "        <joint name=\"finger" << s << "\" type=\"slide\" axis=\""
+      << vec(h.axis[s]) << "\" limited=\"true\" range=\"0 " << num(h.travel)
       << "\" damping=\"" << num(ph.finger_damping_n_s_m) << "\"/>\n";
     x << "        <geom name=\"pad" << s << "\" type=\"box\" " << hand_geom
       << " priority=\"1\" friction=\"" << num(gr.friction_coefficient) << " "
       << num(ph.torsional_friction_m) << " " << num(ph.rolling_friction_m)
-      << "\" size=\"" << vec(h.finger_half) << "\"/>\n";
+      << "\" size=\"" << vec(h.finger_half) << "\" quat=\""
+      << quat(h.turn[s].normalized()) << "\"/>\n";
     x << "      </body>\n";
   }
   x << "    </body>\n";
@@ -336,21 +355,31 @@ worldXml(const WorldState& st, const PhysicsProfile& ph, const GripperProfile* g
     writeHand(x, *gr, ph, *goal);
   x << "  </worldbody>\n";
   if (gr && goal) {
-    x << "  <equality>\n    <joint joint1=\"finger1\" joint2=\"finger0\" polycoef=\"0 "
-         "1 0 0 "
-         "0\" solref=\"0.004 1\"/>\n  </equality>\n";
+    // Jaws and linked jaws move together: one drive, the others coupled to finger 0.
+    const bool coupled = !gr->threeFinger() || gr->three.linked;
+    const int fingers = gr->threeFinger() ? 3 : 2;
+    if (coupled) {
+      x << "  <equality>\n";
+      for (int s = 1; s < fingers; ++s)
+        x << "    <joint joint1=\"finger" << s
+          << "\" joint2=\"finger0\" polycoef=\"0 1 0 0 0\" solref=\"0.004 1\"/>\n";
+      x << "  </equality>\n";
+    }
     x << "  <actuator>\n";
     const char* names[3] = {"arm_x", "arm_y", "arm_z"};
     for (const char* n : names)
       x << "    <position name=\"" << n << "\" joint=\"" << n << "\" kp=\""
         << num(ph.arm_stiffness_n_m) << "\" forcelimited=\"true\" forcerange=\""
         << num(-ph.arm_force_limit_n) << " " << num(ph.arm_force_limit_n) << "\"/>\n";
-    // One drive for both coupled fingers: the coupling splits its force, so it is
-    // limited to twice the per-pad grip force; it saturates within 4 mm of error.
-    const double f = 2.0 * gr->grip_force_n;
-    x << "    <position name=\"grip\" joint=\"finger0\" kp=\"" << num(f / 0.004)
-      << "\" forcelimited=\"true\" forcerange=\"" << num(-f) << " " << num(f)
-      << "\"/>\n";
+    // One drive for coupled fingers: the coupling splits its force, so it is limited to
+    // the per-pad grip force times the fingers; it saturates within 4 mm of error.
+    // Independent fingers: one drive each, at the per-pad grip force.
+    for (int s = 0; s < (coupled ? 1 : fingers); ++s) {
+      const double f = (coupled ? fingers : 1) * gr->grip_force_n;
+      x << "    <position name=\"grip" << s << "\" joint=\"finger" << s << "\" kp=\""
+        << num(f / 0.004) << "\" forcelimited=\"true\" forcerange=\"" << num(-f) << " "
+        << num(f) << "\"/>\n";
+    }
     x << "  </actuator>\n";
   }
   x << "</mujoco>\n";
@@ -409,18 +438,23 @@ buildSimChecked(const WorldState& st, const PhysicsProfile& ph,
       sim.slide_dof[a] = sim.m->jnt_dofadr[j];
       sim.act_slide[a] = sim.id(mjOBJ_ACTUATOR, names[a]);
     }
-    for (int s = 0; s < 2; ++s) {
+    sim.fingers = gr->threeFinger() ? 3 : 2;
+    for (int s = 0; s < sim.fingers; ++s) {
       sim.pad[s] = sim.id(mjOBJ_GEOM, "pad" + std::to_string(s));
       sim.finger_body[s] = sim.id(mjOBJ_BODY, "finger" + std::to_string(s));
       sim.finger_qpos[s] =
           sim.m->jnt_qposadr[sim.id(mjOBJ_JOINT, "finger" + std::to_string(s))];
+      // grip1, grip2 exist only for independent fingers.
+      sim.act_grip[s] =
+          mj_name2id(sim.m, mjOBJ_ACTUATOR, ("grip" + std::to_string(s)).c_str());
     }
-    sim.act_grip = sim.id(mjOBJ_ACTUATOR, "grip");
     // Gravity compensation of the hand (MuJoCo 2.2 has no gravcomp): an upward force on
     // every hand body equal to its weight.
-    for (int b = 0; b < sim.m->nbody; ++b)
-      if (b == sim.hand_body || b == sim.finger_body[0] || b == sim.finger_body[1])
-        sim.d->xfrc_applied[6 * b + 2] = sim.m->body_mass[b] * kGravity;
+    sim.d->xfrc_applied[6 * sim.hand_body + 2] =
+        sim.m->body_mass[sim.hand_body] * kGravity;
+    for (int s = 0; s < sim.fingers; ++s)
+      sim.d->xfrc_applied[6 * sim.finger_body[s] + 2] =
+          sim.m->body_mass[sim.finger_body[s]] * kGravity;
   }
   mj_forward(sim.m, sim.d);
   return true;
@@ -528,11 +562,7 @@ std::string
 simulatorGripperProblem(const GripperProfile& g, const PhysicsProfile& ph)
 {
   std::ostringstream e;
-  if (g.threeFinger())
-    e << "gripper '" << g.name
-      << "' is a three_finger hand: the simulator's hand model has two parallel "
-         "jaws only";
-  else if (g.finger_thickness_m < 0.002 || g.finger_width_m < 0.002)
+  if (g.finger_thickness_m < 0.002 || g.finger_width_m < 0.002)
     e << "gripper '" << g.name << "': fingers of " << g.finger_width_m * 1000 << " x "
       << g.finger_thickness_m * 1000
       << " mm are thinner than the simulator's 2 mm minimum (they would tunnel "
@@ -726,11 +756,15 @@ runTrial(const WorldState& st, int target, const HandGoal& goal,
   mjModel* m = sim.m;
   mjData* d = sim.d;
   const HandGeometry h = handGeometry(gr);
-  const double travel = 0.5 * (h.open_max - h.open_min);
-  const double q_open = std::max(0.0, 0.5 * (h.open_max - goal.pregrasp_opening_m));
-  for (int s = 0; s < 2; ++s)
+  const double travel = h.travel;
+  // Every finger starts at the pre-grasp opening: half of it from the hand axis.
+  const double q_open =
+      std::max(0.0, 0.5 * (gr.max_opening_m - goal.pregrasp_opening_m));
+  for (int s = 0; s < sim.fingers; ++s) {
     d->qpos[sim.finger_qpos[s]] = q_open;
-  d->ctrl[sim.act_grip] = q_open;
+    if (sim.act_grip[s] >= 0)
+      d->ctrl[sim.act_grip[s]] = q_open;
+  }
   try {
     mj_forward(m, d);
   } catch (const std::exception& e) {
@@ -771,8 +805,10 @@ runTrial(const WorldState& st, int target, const HandGoal& goal,
     return run(sim, 0.2);
   };
   auto heldBy = [&](int k) {
-    return sim.touches(sim.pad[0], sim.body_of[k]) &&
-           sim.touches(sim.pad[1], sim.body_of[k]);
+    for (int s = 0; s < sim.fingers; ++s)
+      if (!sim.touches(sim.pad[s], sim.body_of[k]))
+        return false;
+    return true;
   };
 
   bool ok = true;
@@ -792,18 +828,29 @@ runTrial(const WorldState& st, int target, const HandGoal& goal,
       }
       // Close: the set point goes 1 cm past fully closed, so the drive saturates at the
       // grip force whatever the object's width; keep closing while the fingers move.
-      d->ctrl[sim.act_grip] = travel + 0.01;
+      for (int s = 0; s < sim.fingers; ++s)
+        if (sim.act_grip[s] >= 0)
+          d->ctrl[sim.act_grip[s]] = travel + 0.01;
       ok = run(sim, ph.close_s);
       for (double extra = 0; ok && extra < 5.0; extra += 0.1) {
-        const int dof = m->jnt_dofadr[m->body_jntadr[sim.finger_body[0]]];
-        if (std::fabs(d->qvel[dof]) < 1e-3)
+        bool moving = false;
+        for (int s = 0; s < sim.fingers; ++s)
+          moving |=
+              std::fabs(d->qvel[m->jnt_dofadr[m->body_jntadr[sim.finger_body[s]]]]) >=
+              1e-3;
+        if (!moving)
           break;
         ok = run(sim, 0.1);
       }
     }
     if (ok) {
-      res.closed_width_m =
-          h.open_max - d->qpos[sim.finger_qpos[0]] - d->qpos[sim.finger_qpos[1]];
+      // Jaws: the distance between them; three fingers: twice the mean stroke.
+      double closed = 0;
+      for (int s = 0; s < sim.fingers; ++s)
+        closed += d->qpos[sim.finger_qpos[s]];
+      res.closed_width_m = sim.fingers == 2
+                               ? gr.max_opening_m - closed
+                               : gr.max_opening_m - 2.0 * closed / sim.fingers;
       held_after_close = target_k >= 0 && heldBy(target_k);
       const Eigen::Vector3d up =
           approach_offset + Eigen::Vector3d(0, 0, ph.lift_height_m);

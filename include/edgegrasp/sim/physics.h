@@ -64,7 +64,7 @@ struct PhysicsProfile {
   double lift_height_m = 0.10;
   double lift_speed_m_s = 0.1;
   double hold_s = 5.0;
-  /** Success: the object ends at least this far above its start, touching both pads. */
+  /** Success: the object ends at least this far above its start, touching every pad. */
   double success_height_m = 0.08;
   /** Moved further than this before the fingers close: "pushed during the approach". */
   double pushed_m = 0.02;

@@ -86,7 +86,7 @@ enum class Outcome {
   Success,
   BlockedApproach,   ///< the hand could not reach the grasp pose (stopped > 1 cm short)
   PushedApproach,    ///< the target moved > pushed_m before the fingers closed
-  MissedClosing,     ///< after closing the target does not touch both pads
+  MissedClosing,     ///< after closing the target does not touch every pad
   DroppedLift,       ///< held after closing, not held at the top of the lift
   DroppedHold,       ///< held at the top of the lift, lost during the hold
   WrongObject,       ///< another object ended in the hand
@@ -104,7 +104,7 @@ struct TrialResult {
   bool success = false;
   /** The object the grasp was planned on (mOSD id), 0 for none. */
   int target_object = 0;
-  /** The object that ended in the hand (touching both pads, lifted), 0 for none. */
+  /** The object that ended in the hand (touching every pad, lifted), 0 for none. */
   int lifted_object = 0;
   /** Distance between the pads' inner faces after closing (m). */
   double closed_width_m = 0;

@@ -60,7 +60,9 @@ struct Placement {
    * touch). */
   std::array<Eigen::Vector2d, 3> d, p, q;
   std::array<double, 3> r = {0, 0, 0};
-  /** Where each pad touches, across its direction from the hand centre. */
+  /** Where each contact lies along its finger's direction (linked jaws: up to 2 mm
+   * short of the common stroke r) and across it, from the hand centre. */
+  std::array<double, 3> rc = {0, 0, 0};
   std::array<double, 3> lat = {0, 0, 0};
   /** And its height above the plane. */
   std::array<double, 3> h = {0, 0, 0};
@@ -236,7 +238,19 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
     for (const auto& pt : r[k].points)
       cov += (to2(pt) - q.mean) * (to2(pt) - q.mean).transpose();
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov);
-    q.dir = es.eigenvectors().col(1).normalized();
+    // Points that (nearly) coincide have no direction of their own: the segment's.
+    if (!(es.eigenvalues()[1] > 1e-10)) {
+      const Eigen::Vector2f sd = segments[t.ids[k]].direction();
+      const Eigen::Vector3d p0 = r[k].points.front();
+      const double z = std::max(0.05, p0.z());
+      const Eigen::Vector3d step(sd.x() * z / camera.fx, sd.y() * z / camera.fy, 0.0);
+      q.dir = Eigen::Vector2d(step.dot(e1), step.dot(e2));
+      if (!(q.dir.norm() > 1e-12))
+        return false;
+      q.dir.normalize();
+    }
+    else
+      q.dir = es.eigenvectors().col(1).normalized();
     for (const auto& pt : (shared && k == 1 ? wide : r[k]).points) {
       q.pts.push_back(to2(pt));
       q.height.push_back((pt - o).dot(a3));
@@ -346,44 +360,63 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
         for (int f = 0; f < 3; ++f)
           row(grad[f], -t0[f]);
       pl.c = A.ldlt().solve(b);
-      for (int f = 0; f < 3 && ok; ++f) {
-        const Region2& q = g2[perm[f]];
-        ok = padStroke(q, pl.c, pl.d[f], ell[f], half_pad, buf, pl.r[f], pl.lat[f],
-                       pl.h[f]);
-        // DD: the silhouette lies one pixel beyond the last pixel centre that sees
-        // the object (as placeContacts does for jaws).
-        if (ok && q.dd) {
-          const Eigen::Vector3d d3 = dir3(pl.d[f]);
-          const double z = std::max(0.05, to3(pl.c + pl.r[f] * pl.d[f]).z());
-          pl.r[f] += z / camera.fx * std::sqrt(std::max(0.0, 1.0 - d3.z() * d3.z()));
+      // The pads where they touch; linked fingers: shift the centre so every pad
+      // touches at once ([d_f, 1] [dc; r] = r_f) and look again, three times, then
+      // accept the strokes when they agree within 2 mm (the first pad to touch centres
+      // the part).
+      for (int round = 0; ok && round < (L.linked ? 4 : 1); ++round) {
+        for (int f = 0; f < 3 && ok; ++f) {
+          const Region2& q = g2[perm[f]];
+          ok = padStroke(q, pl.c, pl.d[f], ell[f], half_pad, buf, pl.r[f], pl.lat[f],
+                         pl.h[f]);
+          // DD: the silhouette lies one pixel beyond the last pixel centre that sees
+          // the object (as placeContacts does for jaws).
+          if (ok && q.dd) {
+            const Eigen::Vector3d d3 = dir3(pl.d[f]);
+            const double z = std::max(0.05, to3(pl.c + pl.r[f] * pl.d[f]).z());
+            pl.r[f] += z / camera.fx * std::sqrt(std::max(0.0, 1.0 - d3.z() * d3.z()));
+          }
         }
-      }
-      if (!ok)
-        continue;
-      if (L.linked) {
-        // One stroke for all: shift the centre so every pad touches at once,
-        // [d_f, 1] [dc; r] = r_f.
+        if (!ok || !L.linked || round == 3)
+          break;
         Eigen::Matrix3d M;
         Eigen::Vector3d rhs;
         for (int f = 0; f < 3; ++f) {
           M.row(f) << pl.d[f].x(), pl.d[f].y(), 1.0;
           rhs[f] = pl.r[f];
         }
-        if (std::fabs(M.determinant()) < 1e-6)
-          continue;
-        const Eigen::Vector3d x = M.partialPivLu().solve(rhs);
-        pl.c += x.head<2>();
-        pl.r = {x[2], x[2], x[2]};
-        for (int f = 0; f < 3; ++f)
-          pl.lat[f] -= x.head<2>().dot(Eigen::Vector2d(-pl.d[f].y(), pl.d[f].x()));
+        if (std::fabs(M.determinant()) < 1e-6) {
+          ok = false;
+          break;
+        }
+        pl.c += M.partialPivLu().solve(rhs).head<2>();
       }
+      if (!ok)
+        continue;
+      if (L.linked) {
+        const double r_max = *std::max_element(pl.r.begin(), pl.r.end());
+        const double r_min = *std::min_element(pl.r.begin(), pl.r.end());
+        if (r_max - r_min > 0.002)
+          continue;
+        pl.rc = pl.r;
+        pl.r = {r_max, r_max, r_max};
+      }
+      else
+        pl.rc = pl.r;
       for (int f = 0; f < 3; ++f) {
         const Eigen::Vector2d l(-pl.d[f].y(), pl.d[f].x());
         pl.p[f] = pl.c + ell[f] * l + pl.r[f] * pl.d[f];
-        pl.q[f] = pl.c + pl.lat[f] * l + pl.r[f] * pl.d[f];
+        pl.q[f] = pl.c + pl.lat[f] * l + pl.rc[f] * pl.d[f];
       }
-      // Two pads on one edge must not overlap.
-      if (shared && (pl.p[1] - pl.p[2]).norm() < gripper.finger_width_m)
+      // No two pads overlap (two on one edge, or fingers converging at small strokes),
+      // and every contact lies under its pad (the linked shift moved the pads).
+      bool apart = true;
+      for (int a = 0; a < 3; ++a) {
+        apart &= std::fabs(pl.lat[a] - ell[a]) <= half_pad + 1e-9;
+        for (int b = a + 1; b < 3; ++b)
+          apart &= (pl.p[a] - pl.p[b]).norm() >= gripper.finger_width_m;
+      }
+      if (!apart)
         continue;
       double fric = 1.0, stroke = 1.0;
       for (int f = 0; f < 3; ++f) {
@@ -442,7 +475,8 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
     const int k = best.region[f];
     const Segment& s = segments[t.ids[k]];
     Finger& fi = g.fingers[f];
-    fi.tip = to3(best.p[f]) + best.h[f] * a3;
+    // The hand is rigid: every pad at the plane's height, as its pose and the palm.
+    fi.tip = to3(best.p[f]);
     fi.closing = dir3(-best.d[f]).normalized();
     fi.stroke_m = best.r[f];
     Contact& ct = g.contacts[f];

@@ -366,7 +366,8 @@ findTriples(const std::vector<Segment>& segments, const std::vector<int>& ids,
         if (j != k && c.ids[j] != c.ids[k] && nn[k].dot(centre[j] - centre[k]) <= 0)
           return;
     ++st.pass_relative;
-    const double reach = reachPx(info[k3[0]], info[k3[1]]);
+    const double reach =
+        std::min(reachPx(info[k3[0]], info[k3[1]]), reachPx(info[k3[1]], info[k3[2]]));
     for (int k = 0; k < 3; ++k)
       for (int j = k + 1; j < 3; ++j) {
         const double dist = (centre[j] - centre[k]).norm();
