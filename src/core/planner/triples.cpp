@@ -265,14 +265,14 @@ findTriples(const std::vector<Segment>& segments, const std::vector<int>& ids,
   auto behind = [](const SegInfo& a, const SegInfo& b) {
     return a.has_side && a.n.dot(b.p0 - a.mid) <= 0 && a.n.dot(b.p1 - a.mid) <= 0;
   };
-  std::vector<char> near(n * n, 0);
+  // adj[a]: the later segments in reach of a, ascending (no n × n table: a hostile
+  // frame may hold thousands of segments).
   std::vector<std::vector<std::size_t>> adj(n);
   for (std::size_t a = 0; a < n; ++a)
     for (std::size_t b = a + 1; b < n; ++b) {
       const SegInfo &sa = info[a], &sb = info[b];
       if (segmentDistance(sa, sb) > reachPx(sa, sb) || behind(sa, sb) || behind(sb, sa))
         continue;
-      near[a * n + b] = near[b * n + a] = 1;
       adj[a].push_back(b);
     }
 
@@ -394,7 +394,7 @@ findTriples(const std::vector<Segment>& segments, const std::vector<int>& ids,
       }
       for (std::size_t ci = bi + 1; ci < adj[a].size(); ++ci) {
         const std::size_t c = adj[a][ci];
-        if (!near[b * n + c])
+        if (!std::binary_search(adj[b].begin(), adj[b].end(), c))
           continue;
         k3 = {a, b, c};
         test(false);
