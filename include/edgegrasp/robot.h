@@ -101,8 +101,8 @@ struct HandBox {
  * The hand as the collision test places it: the two fingers (jaws `opening_m` apart,
  * tips `insertion_m` past the contacts along the approach), then the palm behind them
  * when the profile has one. A three-finger hand: its three fingers by its layout, each
- * pad `opening_m`/2 from the hand axis, then its square palm. For pictures, markers
- * and viewers.
+ * pad `opening_m`/2 from the hand axis, then its palm over their footprint. For
+ * pictures, markers and viewers.
  */
 std::vector<HandBox>
 handBoxes(const GripperProfile& gripper, double opening_m, double insertion_m);
