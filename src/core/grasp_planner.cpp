@@ -115,6 +115,53 @@ sensorFrame(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
   return filtered;
 }
 
+// The support plane (the table), found once per frame and kept in the result.
+stages::SupportPlane
+supportOf(const OrganizedXYZ& frame, const SceneParams& scene, PlanResult& out)
+{
+  const stages::SupportPlane support = stages::findSupportPlane(frame, scene);
+  out.support.found = support.found;
+  out.support.normal = support.normal;
+  out.support.offset = support.offset;
+  out.support.inlier_ratio = support.inlier_ratio;
+  return support;
+}
+
+// The stages every candidate grasp goes through once it has a pose, for either hand:
+// not all on the support (a crease or noise on the table, not an object) nor beneath
+// it (the floor beyond its edge), inside the workspace, clear of the observed points;
+// then scored and kept.
+void
+keepIfClear(const OrganizedXYZ& frame, const stages::SupportPlane& support,
+            const PlannerParams& p, const GripperProfile& gripper, double phi_deg,
+            PlanResult& out, Grasp& g, std::vector<Grasp>& grasps)
+{
+  PlanStats& st = out.stats;
+  if (stages::onSupport(g, support, p.scene))
+    return;
+  ++st.pass_support;
+  if (!stages::inWorkspace(g, p.scene))
+    return;
+  ++st.pass_workspace;
+  if (gripper.threeFinger()
+          ? !stages::clearThreeFingerHand(frame, out.camera, gripper, p.collision, g)
+          : !stages::clearHand(frame, out.camera, gripper, p.collision, g))
+    return;
+  ++st.pass_collision;
+  stages::scoreGrasp(gripper, phi_deg, p.plane, p.ranking, g);
+  grasps.push_back(g);
+}
+
+// Step 12: best first, duplicates suppressed.
+void
+rank(std::vector<Grasp>& grasps, const RankingParams& ranking, PlanResult& out)
+{
+  const auto t = Clock::now();
+  stages::rankGrasps(grasps, ranking, out.grasps, out.stats.suppressed);
+  out.stats.grasps = out.grasps.size();
+  out.timing.ranking_ms = msSince(t);
+}
+
 // Steps 7–12 for a three-finger hand: triples instead of pairs (planner_stages.h).
 void
 planTriples(const OrganizedXYZ& frame, const PlannerParams& p,
@@ -129,11 +176,7 @@ planTriples(const OrganizedXYZ& frame, const PlannerParams& p,
   out.timing.pairs_ms = msSince(t);
 
   t = Clock::now();
-  const stages::SupportPlane support = stages::findSupportPlane(frame, p.scene);
-  out.support.found = support.found;
-  out.support.normal = support.normal;
-  out.support.offset = support.offset;
-  out.support.inlier_ratio = support.inlier_ratio;
+  const stages::SupportPlane support = supportOf(frame, p.scene, out);
   const double phi_deg = stages::angleLimitDeg(p.pairs, gripper);
   std::vector<Grasp> grasps;
   for (const stages::TripleCandidate& triple : triples) {
@@ -141,24 +184,10 @@ planTriples(const OrganizedXYZ& frame, const PlannerParams& p,
     if (!stages::threeFingerGrasp(frame, out.edge_labels, out.segments, triple,
                                   out.camera, gripper, p, edges, st, g))
       continue;
-    if (stages::onSupport(g, support, p.scene))
-      continue;
-    ++st.pass_support;
-    if (!stages::inWorkspace(g, p.scene))
-      continue;
-    ++st.pass_workspace;
-    if (!stages::clearThreeFingerHand(frame, out.camera, gripper, p.collision, g))
-      continue;
-    ++st.pass_collision;
-    stages::scoreGrasp(gripper, phi_deg, p.plane, p.ranking, g);
-    grasps.push_back(g);
+    keepIfClear(frame, support, p, gripper, phi_deg, out, g, grasps);
   }
   out.timing.geometry_ms = msSince(t);
-
-  t = Clock::now();
-  stages::rankGrasps(grasps, p.ranking, out.grasps, st.suppressed);
-  st.grasps = out.grasps.size();
-  out.timing.ranking_ms = msSince(t);
+  rank(grasps, p.ranking, out);
 }
 
 } // namespace
@@ -282,11 +311,7 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
 
   // --- geometry per pair (steps 9–11): contacts, width, interior, plane, pose, hand
   t = Clock::now();
-  const stages::SupportPlane support = stages::findSupportPlane(frame, p.scene);
-  out.support.found = support.found;
-  out.support.normal = support.normal;
-  out.support.offset = support.offset;
-  out.support.inlier_ratio = support.inlier_ratio;
+  const stages::SupportPlane support = supportOf(frame, p.scene, out);
   const double phi_deg = stages::angleLimitDeg(p.pairs, gripper_);
   const double max_w = gripper_.maxObjectWidth(), min_w = gripper_.min_opening_m;
   std::vector<Grasp> grasps;
@@ -327,27 +352,12 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
     Grasp g;
     stages::graspPose(frame, out.segments, pair, regions, width, plane, closing,
                       gripper_, g);
-    // Both contacts on the table (a crease or noise on the support, not an object) or
-    // beneath it (the floor beyond its edge).
-    if (stages::onSupport(g, support, p.scene))
-      continue;
-    ++st.pass_support;
-    if (!stages::inWorkspace(g, p.scene))
-      continue;
-    ++st.pass_workspace;
-    if (!stages::clearHand(frame, out.camera, gripper_, p.collision, g))
-      continue;
-    ++st.pass_collision;
-    stages::scoreGrasp(gripper_, phi_deg, p.plane, p.ranking, g);
-    grasps.push_back(g);
+    keepIfClear(frame, support, p, gripper_, phi_deg, out, g, grasps);
   }
   out.timing.geometry_ms = msSince(t);
 
   // --- ranking (step 12)
-  t = Clock::now();
-  stages::rankGrasps(grasps, p.ranking, out.grasps, st.suppressed);
-  st.grasps = out.grasps.size();
-  out.timing.ranking_ms = msSince(t);
+  rank(grasps, p.ranking, out);
   out.timing.total_ms = msSince(t_start);
   return true;
 }

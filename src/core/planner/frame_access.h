@@ -4,6 +4,7 @@
 #include <edgegrasp/filters/organized_xyz.h>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cmath>
@@ -34,6 +35,18 @@ pointAt(const filters::OrganizedXYZ& xyz, int u, int v)
 {
   const std::size_t i = static_cast<std::size_t>(v) * xyz.width + u;
   return Eigen::Vector3d(xyz.x[i], xyz.y[i], xyz.z[i]);
+}
+
+/** The rotation whose matrix has columns x, y, z (a right-handed orthonormal frame). */
+inline Eigen::Quaterniond
+frameRotation(const Eigen::Vector3d& x, const Eigen::Vector3d& y,
+              const Eigen::Vector3d& z)
+{
+  Eigen::Matrix3d R;
+  R.col(0) = x;
+  R.col(1) = y;
+  R.col(2) = z;
+  return Eigen::Quaterniond(R).normalized();
 }
 
 /** 3D distance from the segment's first to its last pixel with depth (m). */

@@ -95,11 +95,7 @@ graspPose(const OrganizedXYZ& xyz, const std::vector<Segment>& segments,
       plane.normal.dot(g.position) > 0 ? plane.normal : Eigen::Vector3d(-plane.normal);
   g.closing = closing;
   g.third = g.closing.cross(g.approach);
-  Eigen::Matrix3d R;
-  R.col(0) = g.third;
-  R.col(1) = g.closing;
-  R.col(2) = g.approach;
-  g.orientation = Eigen::Quaterniond(R).normalized();
+  g.orientation = detail::frameRotation(g.third, g.closing, g.approach);
   g.width_m = width;
   g.pregrasp_position = g.position - gripper.pregrasp_backoff_m * g.approach;
   for (int k = 0; k < 2; ++k) {

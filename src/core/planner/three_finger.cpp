@@ -459,11 +459,7 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
   g.approach = a3;
   g.closing = dir3(-best.d[0]).normalized();
   g.third = g.closing.cross(g.approach);
-  Eigen::Matrix3d R;
-  R.col(0) = g.third;
-  R.col(1) = g.closing;
-  R.col(2) = g.approach;
-  g.orientation = Eigen::Quaterniond(R).normalized();
+  g.orientation = detail::frameRotation(g.third, g.closing, g.approach);
   g.pregrasp_position = g.position - gripper.pregrasp_backoff_m * g.approach;
   Eigen::Vector2d focus;
   double focus_margin = 0;
