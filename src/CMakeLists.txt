@@ -12,6 +12,7 @@ add_library(edgegrasp_core STATIC
   core/planner/contacts.cpp
   core/planner/interior.cpp
   core/planner/approach_plane.cpp
+  core/planner/pcl_sac_plane.cpp
   core/planner/pose.cpp
   core/planner/collision.cpp
   core/planner/ranking.cpp
@@ -26,7 +27,7 @@ target_include_directories(edgegrasp_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(edgegrasp_core PUBLIC edgegrasp_filters Eigen3::Eigen
-                                     PRIVATE pcl_sample_consensus pcl_search pcl_kdtree)
+                                     PRIVATE pcl_common)
 set_target_properties(edgegrasp_core PROPERTIES EXPORT_NAME core)
 edgegrasp_target_defaults(edgegrasp_core)
 
@@ -61,6 +62,14 @@ string(APPEND _embedded "} // namespace io\n} // namespace edgegrasp\n")
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/io/shipped_profiles_text.cpp.new "${_embedded}")
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/io/shipped_profiles_text.cpp.new
                ${CMAKE_CURRENT_BINARY_DIR}/io/shipped_profiles_text.cpp COPYONLY)
+
+# The programs' operator new: large buffers on transparent huge pages (cli/large_pages.cpp).
+# An object library, so that the replacement is linked into each program as it is;
+# sanitizer builds keep their own allocator.
+if(NOT EDGEGRASP_SANITIZE AND NOT EDGEGRASP_FUZZ)
+  add_library(edgegrasp_large_pages OBJECT cli/large_pages.cpp)
+  edgegrasp_target_defaults(edgegrasp_large_pages)
+endif()
 
 # IO library: PCD frames, strict YAML profiles and scenes, JSON, pictures. Depends on core.
 add_library(edgegrasp_io STATIC

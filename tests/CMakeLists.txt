@@ -23,6 +23,11 @@ edgegrasp_add_test(test_edges SOURCES
   test_edges_inputs.cpp
   LIBS edgegrasp_core edgegrasp_filters)
 edgegrasp_add_test(test_edge_stages SOURCES test_edge_stages.cpp LIBS edgegrasp_filters)
+edgegrasp_add_test(test_large_pages SOURCES test_large_pages.cpp)
+if(TARGET edgegrasp_large_pages)
+  target_link_libraries(test_large_pages PRIVATE edgegrasp_large_pages)
+  target_compile_definitions(test_large_pages PRIVATE EDGEGRASP_LARGE_PAGES)
+endif()
 edgegrasp_add_test(test_edges_real SOURCES test_edges_real.cpp LIBS edgegrasp_io)
 edgegrasp_add_test(test_planner SOURCES test_planner.cpp LIBS edgegrasp_io)
 edgegrasp_add_test(test_three_finger SOURCES test_three_finger.cpp LIBS edgegrasp_io)

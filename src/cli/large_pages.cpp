@@ -1,0 +1,50 @@
+// The programs' global operator new: allocations of 1 MiB and more start on a 2 MiB
+// boundary, span whole 2 MiB blocks and are advised as transparent huge pages
+// (madvise MADV_HUGEPAGE; Debian's default THP mode is "madvise"). A 640 x 480 frame
+// passes through about 30 MB of such buffers (file bytes, the cloud, x/y/z, labels, the
+// edge labeller's scratch); on 4 KiB pages their first touch costs about 7 600 page
+// faults, half of a single-frame run. On huge pages it is about 15.
+//
+// Linked into the programs only (edgegrasp_add_app), never into the libraries, and not
+// into sanitizer builds, which keep their own allocator checks. Memory stays malloc's:
+// the default operator delete (free) releases it, and aligned or nothrow forms are
+// unchanged. Cost: a large buffer occupies whole 2 MiB blocks (at most twice its size).
+#include <cstddef>
+#include <cstdlib>
+#include <new>
+
+#include <sys/mman.h>
+
+namespace {
+
+constexpr std::size_t kHugePage = std::size_t(2) << 20;
+constexpr std::size_t kLarge = std::size_t(1) << 20;
+
+void*
+allocate(std::size_t n)
+{
+  if (n < kLarge)
+    return std::malloc(n ? n : 1);
+  if (n > static_cast<std::size_t>(-1) - kHugePage)
+    return nullptr;
+  const std::size_t rounded = (n + kHugePage - 1) & ~(kHugePage - 1);
+  void* p = std::aligned_alloc(kHugePage, rounded);
+  if (p)
+    ::madvise(p, rounded, MADV_HUGEPAGE); // advice only: 4 KiB pages when refused
+  return p;
+}
+
+} // namespace
+
+void*
+operator new(std::size_t n)
+{
+  for (;;) {
+    if (void* p = allocate(n))
+      return p;
+    const std::new_handler handler = std::get_new_handler();
+    if (!handler)
+      throw std::bad_alloc();
+    handler();
+  }
+}
