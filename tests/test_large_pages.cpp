@@ -46,7 +46,8 @@ TEST(LargePages, LargeBuffersStartOnHugePageBlocksAdvisedAsHugePages)
 {
   if (!kLinked)
     GTEST_SKIP() << "sanitizer build: the programs keep the sanitizer's allocator";
-  for (std::size_t bytes : {std::size_t(1) << 20, std::size_t(3) << 20, std::size_t(1228800)}) {
+  for (std::size_t bytes :
+       {std::size_t(1) << 20, std::size_t(3) << 20, std::size_t(1228800)}) {
     std::vector<std::uint8_t> v(bytes, 1);
     EXPECT_EQ(reinterpret_cast<std::uintptr_t>(v.data()) % (std::size_t(2) << 20), 0u)
         << bytes;

@@ -51,28 +51,30 @@ bendCos(const Surface& sp, std::size_t i, std::ptrdiff_t off, bool& is_convex)
 void
 markBlocked(const std::vector<std::uint8_t>& valid,
             const std::vector<std::uint32_t>& labels, int w, int h, int s, int r,
-            Workspace& ws)
+            const Bands& bands, Workspace& ws)
 {
   // Packed 64 pixels a word: both dilations are then shifts and ORs of whole words.
   const int nw = bitWords(w);
-  ws.bits.assign(static_cast<std::size_t>(nw) * h, 0);
+  ws.bits.resize(static_cast<std::size_t>(nw) * h); // every word is written below
   constexpr std::uint32_t kBlocking = EDGE_DD | EDGE_DD_OCCLUDED | EDGE_NAN_BOUNDARY;
-  for (int v = 0; v < h; ++v) {
-    const std::size_t row = static_cast<std::size_t>(v) * w;
-    std::uint64_t* dst = &ws.bits[static_cast<std::size_t>(v) * nw];
-    for (int j = 0; j < nw; ++j) {
-      const int n = std::min(64, w - 64 * j);
-      std::uint64_t word = 0;
-      for (int b = 0; b < n; ++b) {
-        const std::size_t i = row + 64 * j + b;
-        const bool blocked = !valid[i] || (labels[i] & kBlocking);
-        word |= static_cast<std::uint64_t>(blocked) << b;
+  forEachBand(h, bands, [&, w, nw](int v0, int v1, int) {
+    for (int v = v0; v < v1; ++v) {
+      const std::size_t row = static_cast<std::size_t>(v) * w;
+      std::uint64_t* dst = &ws.bits[static_cast<std::size_t>(v) * nw];
+      for (int j = 0; j < nw; ++j) {
+        const int n = std::min(64, w - 64 * j);
+        std::uint64_t word = 0;
+        for (int b = 0; b < n; ++b) {
+          const std::size_t i = row + 64 * j + b;
+          const bool blocked = !valid[i] || (labels[i] & kBlocking);
+          word |= static_cast<std::uint64_t>(blocked) << b;
+        }
+        dst[j] = word;
       }
-      dst[j] = word;
     }
-  }
-  dilateBits(ws.bits, w, h, s, ws.near_block, ws);
-  dilateBits(ws.bits, w, h, r, ws.near_smooth, ws);
+  });
+  dilateBits(ws.bits, w, h, s, ws.near_block, ws, bands);
+  dilateBits(ws.bits, w, h, r, ws.near_smooth, ws, bands);
   // Box windows are cut by the image border: those pixels are never chord ends either.
   const int rr = std::min({r, w, h});
   for (int v = 0; v < h; ++v) {
@@ -90,31 +92,33 @@ markBlocked(const std::vector<std::uint8_t>& valid,
 // unusable).
 void
 smoothSurface(const OrganizedXYZ& xyz, const std::vector<std::uint8_t>& valid, int r,
-              Workspace& ws)
+              const Bands& bands, Workspace& ws)
 {
   const std::size_t n = xyz.size();
+  const int w = xyz.width;
   const std::vector<float>& z = xyz.z;
-  boxSmooth(z, valid, xyz.width, xyz.height, r, ws.zs, ws);
   ws.sx.resize(n);
   ws.sy.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const float k = valid[i] ? ws.zs[i] / z[i] : 0.0f;
-    ws.sx[i] = valid[i] ? xyz.x[i] * k : 0.0f;
-    ws.sy[i] = valid[i] ? xyz.y[i] * k : 0.0f;
-  }
+  boxSmooth(z, valid, w, xyz.height, r, ws.zs, ws, bands, [&](int v0, int v1) {
+    const std::size_t end = static_cast<std::size_t>(v1) * w;
+    for (std::size_t i = static_cast<std::size_t>(v0) * w; i < end; ++i) {
+      const float k = valid[i] ? ws.zs[i] / z[i] : 0.0f;
+      ws.sx[i] = valid[i] ? xyz.x[i] * k : 0.0f;
+      ws.sy[i] = valid[i] ? xyz.y[i] * k : 0.0f;
+    }
+  });
 }
 
 // Cheap pre-test, branch-free so it vectorizes: |a + b − 2p| / |b − a| >= tan(θ/2) for
 // any bend θ < 90°, so a direction below the low threshold is never a crease. Bit k of
-// ws.hit marks direction k; rows s..h-s-1, columns s..w-s-1 are written and only those
-// are read.
+// ws.hit marks direction k; of rows [v0, v1), those within s..h-s-1, columns s..w-s-1
+// are written and only those are read.
 void
 preTestBends(const Surface& sp, int w, int h, int s, float tan2,
-             const std::ptrdiff_t off_s[4], Workspace& ws)
+             const std::ptrdiff_t off_s[4], int v0, int v1, Workspace& ws)
 {
   std::vector<std::uint32_t>& hit = ws.hit;
-  hit.resize(static_cast<std::size_t>(w) * h);
-  for (int v = s; v < h - s; ++v) {
+  for (int v = std::max(s, v0); v < std::min(h - s, v1); ++v) {
     const std::size_t row = static_cast<std::size_t>(v) * w;
     for (int k = 0; k < 4; ++k) {
       const std::ptrdiff_t off = off_s[k];
@@ -159,15 +163,16 @@ aboveNoise(const Surface& sp, std::size_t i, std::ptrdiff_t off, float bend_cos,
   return std::acos(std::max(-1.0f, std::min(1.0f, bend_cos))) > floor_rad;
 }
 
-// Every unblocked pixel whose sharpest bend over step s reaches the low threshold
-// becomes a crease candidate (ws.crease_px) with that bend's cosine, direction and
-// convexity.
+// Every unblocked pixel of rows [v0, v1) whose sharpest bend over step s reaches the
+// low threshold becomes a crease candidate (appended to `found`) with that bend's
+// cosine, direction and convexity.
 void
 findCandidates(const Surface& sp, int w, int h, int s, float cos_low,
-               const EdgeParams& p, const std::ptrdiff_t off_s[4], Workspace& ws)
+               const EdgeParams& p, const std::ptrdiff_t off_s[4], int v0, int v1,
+               std::vector<std::size_t>& found, Workspace& ws)
 {
-  ws.crease_px.clear();
-  for (int v = s; v < h - s; ++v)
+  found.clear();
+  for (int v = std::max(s, v0); v < std::min(h - s, v1); ++v)
     for (int u = s; u < w - s; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * w + u;
       if (!ws.hit[i] || ws.near_block[i])
@@ -193,7 +198,7 @@ findCandidates(const Surface& sp, int w, int h, int s, float cos_low,
         continue;
       if (p.crease_noise_sigmas > 0.0f && !aboveNoise(sp, i, off_s[best_k], best, p))
         continue;
-      ws.crease_px.push_back(i);
+      found.push_back(i);
       ws.bend_cos[i] = best;
       ws.bend_dir[i] = static_cast<std::uint8_t>(best_k);
       ws.convex[i] = best_convex;
@@ -203,14 +208,16 @@ findCandidates(const Surface& sp, int w, int h, int s, float cos_low,
 // Candidates must be creases rather than smooth bends: a smooth surface (a cylinder
 // near its silhouette) bends about twice as much over twice the baseline, a crease
 // about as much. Survivors get ws.fine_cos, the bend over the finer step s/2, whose
-// response peaks within a pixel (for localization).
+// response peaks within a pixel (for localization). Reads and writes the candidates'
+// own pixels only.
 void
 testScale(const Surface& sp, const EdgeParams& p, int w, int h, float cos_low,
-          const std::ptrdiff_t off_s[4], const std::ptrdiff_t off_1[4], Workspace& ws)
+          const std::ptrdiff_t off_s[4], const std::ptrdiff_t off_1[4],
+          const std::vector<std::size_t>& candidates, Workspace& ws)
 {
   const int s = p.crease_step_px;
   const int s_fine = std::max(1, s / 2);
-  for (const std::size_t i : ws.crease_px) {
+  for (const std::size_t i : candidates) {
     const int u = static_cast<int>(i % w), v = static_cast<int>(i / w);
     const float c = ws.bend_cos[i];
     if (c > cos_low)
@@ -246,16 +253,16 @@ testScale(const Surface& sp, const EdgeParams& p, int w, int h, float cos_low,
   }
 }
 
-// Non-maximum suppression across the crease, then hysteresis from the strong pixels
-// (bend beyond crease_angle_deg) through 8-connected weak ones. ws.cand: 1 weak, 2
-// strong.
+// Non-maximum suppression across the crease, on the given candidates (their fine_cos
+// and their neighbours' final): ws.cand 1 weak, 2 strong (bend beyond
+// crease_angle_deg), the strong ones appended to `seeds` in order.
 void
-suppressAndTrace(int w, int h, float cos_high, const std::ptrdiff_t off_1[4],
-                 std::vector<std::uint32_t>& labels, Workspace& ws)
+suppress(float cos_high, const std::ptrdiff_t off_1[4],
+         const std::vector<std::size_t>& candidates, std::vector<std::size_t>& seeds,
+         Workspace& ws)
 {
-  std::vector<std::size_t>& stack = ws.stack;
-  stack.clear();
-  for (const std::size_t i : ws.crease_px) {
+  seeds.clear();
+  for (const std::size_t i : candidates) {
     const float c = ws.fine_cos[i];
     if (c > 1.0f)
       continue;
@@ -264,8 +271,16 @@ suppressAndTrace(int w, int h, float cos_high, const std::ptrdiff_t off_1[4],
       continue;
     ws.cand[i] = ws.bend_cos[i] <= cos_high ? 2 : 1;
     if (ws.cand[i] == 2)
-      stack.push_back(i);
+      seeds.push_back(i);
   }
+}
+
+// Hysteresis from the strong pixels in ws.stack through 8-connected weak ones: the
+// labels are those of every candidate connected to a seed, whatever the seeds' order.
+void
+trace(int w, int h, std::vector<std::uint32_t>& labels, Workspace& ws)
+{
+  std::vector<std::size_t>& stack = ws.stack;
   while (!stack.empty()) {
     const std::size_t i = stack.back();
     stack.pop_back();
@@ -294,8 +309,9 @@ labelCreases(const OrganizedXYZ& xyz, const EdgeParams& p,
   const int w = xyz.width, h = xyz.height;
   const std::size_t n = xyz.size();
   const int s = p.crease_step_px, r = p.smooth_radius_px;
-  markBlocked(valid, labels, w, h, s, r, ws);
-  smoothSurface(xyz, valid, r, ws);
+  const Bands bands = bandsFor(p, h);
+  markBlocked(valid, labels, w, h, s, r, bands, ws);
+  smoothSurface(xyz, valid, r, bands, ws);
   // bend_cos, fine_cos and cand are kept at their defaults between calls: only the
   // crease candidates are written, and they are reset at the end (saves ~4 MB of memset
   // a frame).
@@ -306,6 +322,11 @@ labelCreases(const OrganizedXYZ& xyz, const EdgeParams& p,
   }
   ws.bend_dir.resize(n);
   ws.convex.resize(n);
+  ws.hit.resize(n);
+  if (ws.band_px.size() < static_cast<std::size_t>(bands.count)) {
+    ws.band_px.resize(static_cast<std::size_t>(bands.count));
+    ws.band_seeds.resize(static_cast<std::size_t>(bands.count));
+  }
   // Pixel offsets of one chord (s steps) and of one step along each direction.
   std::ptrdiff_t off_s[4], off_1[4];
   for (int k = 0; k < 4; ++k) {
@@ -317,10 +338,22 @@ labelCreases(const OrganizedXYZ& xyz, const EdgeParams& p,
   const float cos_low = std::cos(p.crease_low_angle_deg * deg);
   const float tan_half_low = std::tan(0.5f * p.crease_low_angle_deg * deg);
   const Surface sp{ws.sx.data(), ws.sy.data(), ws.zs.data()};
-  preTestBends(sp, w, h, s, tan_half_low * tan_half_low, off_s, ws);
-  findCandidates(sp, w, h, s, cos_low, p, off_s, ws);
-  testScale(sp, p, w, h, cos_low, off_s, off_1, ws);
-  suppressAndTrace(w, h, cos_high, off_1, labels, ws);
+  // Each band finds and scale-tests the candidates of its rows (every write is to the
+  // band's own pixels); suppression reads the neighbours' fine bends, so it waits for
+  // all bands; the trace runs alone from the seeds in row order.
+  forEachBand(h, bands, [&](int v0, int v1, int band) {
+    std::vector<std::size_t>& mine = ws.band_px[static_cast<std::size_t>(band)];
+    preTestBends(sp, w, h, s, tan_half_low * tan_half_low, off_s, v0, v1, ws);
+    findCandidates(sp, w, h, s, cos_low, p, off_s, v0, v1, mine, ws);
+    testScale(sp, p, w, h, cos_low, off_s, off_1, mine, ws);
+  });
+  forEachBand(h, bands, [&](int, int, int band) {
+    suppress(cos_high, off_1, ws.band_px[static_cast<std::size_t>(band)],
+             ws.band_seeds[static_cast<std::size_t>(band)], ws);
+  });
+  joinBands(ws.band_px, bands.count, ws.crease_px);
+  joinBands(ws.band_seeds, bands.count, ws.stack);
+  trace(w, h, labels, ws);
   for (const std::size_t i : ws.crease_px) {
     ws.bend_cos[i] = 2.0f;
     ws.fine_cos[i] = 2.0f;

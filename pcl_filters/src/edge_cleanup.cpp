@@ -65,11 +65,21 @@ removeSmallComponents(std::vector<std::uint32_t>& labels, int w, int h,
 {
   const std::size_t n = labels.size();
   std::vector<std::size_t>& edge_px = ws.edge_px;
-  edge_px.clear();
   const std::uint32_t kinds = EDGE_DD | EDGE_CD_CONVEX | EDGE_CD_CONCAVE;
-  for (std::size_t i = 0; i < n; ++i)
-    if (labels[i] & kinds)
-      edge_px.push_back(i);
+  // The list of labelled pixels in row order, gathered band by band; the components
+  // are then followed on one thread.
+  const Bands bands = bandsFor(p, h);
+  if (ws.band_px.size() < static_cast<std::size_t>(bands.count))
+    ws.band_px.resize(static_cast<std::size_t>(bands.count));
+  forEachBand(h, bands, [&](int v0, int v1, int band) {
+    std::vector<std::size_t>& mine = ws.band_px[static_cast<std::size_t>(band)];
+    mine.clear();
+    const std::size_t end = static_cast<std::size_t>(v1) * w;
+    for (std::size_t i = static_cast<std::size_t>(v0) * w; i < end; ++i)
+      if (labels[i] & kinds)
+        mine.push_back(i);
+  });
+  joinBands(ws.band_px, bands.count, edge_px);
   if (ws.seen.size() != n) // kept all-zero between calls (reset at edge_px below)
     ws.seen.assign(n, 0);
   removeComponentsOf(labels, w, h, edge_px, EDGE_DD, p.min_component_px, 1, ws);

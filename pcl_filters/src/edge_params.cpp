@@ -63,6 +63,8 @@ EdgeParams::validate() const
     return fieldError("min_component_px", "in [0, 100000] px", min_component_px);
   if (min_cd_component_px < 0 || min_cd_component_px > 100000)
     return fieldError("min_cd_component_px", "in [0, 100000] px", min_cd_component_px);
+  if (threads < 0 || threads > 256)
+    return fieldError("threads", "in [0, 256] (0 = one per hardware thread)", threads);
   return {};
 }
 

@@ -1,7 +1,16 @@
 // The scratch buffers and image helpers the edge-labelling stages share.
 #include <edgegrasp/filters/detail/edge_stages.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <system_error>
+#include <thread>
 
 namespace edgegrasp {
 namespace filters {
@@ -14,9 +23,193 @@ workspace()
   return ws;
 }
 
+Bands
+bandsFor(const EdgeParams& p, int h)
+{
+  int t = p.threads;
+  if (t == 0)
+    t = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  Bands b;
+  b.count = t <= 1 ? 1 : std::max(1, std::min(4 * t, h / 16));
+  b.threads = std::max(1, std::min(t, b.count));
+  return b;
+}
+
+namespace {
+
+// The labeller's worker threads, started on first use and kept: a frame runs about 16
+// banded sections, and starting a thread costs about 60 us on the project's machine.
+// Between sections a worker spins briefly (the next section usually follows within
+// microseconds), then sleeps. One caller at a time; a band that calls forEachBand
+// again runs its bands itself. A forked child starts a pool of its own.
+class BandPool {
+public:
+  static BandPool&
+  get()
+  {
+    static std::mutex guard;
+    static BandPool* pool = nullptr;
+    static pid_t owner = 0;
+    std::lock_guard<std::mutex> lock(guard);
+    const pid_t me = ::getpid();
+    if (!pool || owner != me) {
+      pool = new BandPool; // a forked child's copy of the old one has no threads: left
+      owner = me;
+    }
+    return *pool;
+  }
+
+  // job(b) for b in [0, count), taken in turn by this thread and workers 0 ..
+  // threads − 2.
+  void
+  run(int count, int threads, const std::function<void(int)>& job)
+  {
+    std::lock_guard<std::mutex> one_caller(caller_);
+    while (static_cast<int>(threads_.size()) < threads - 1)
+      threads_.emplace_back([this, k = static_cast<int>(threads_.size())] { work(k); });
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      job_ = &job;
+      count_ = count;
+      helpers_ = threads - 1;
+      next_.store(0, std::memory_order_relaxed);
+      remaining_.store(threads - 1, std::memory_order_relaxed);
+      generation_.fetch_add(1, std::memory_order_release);
+    }
+    wake_.notify_all();
+    take(job, count);
+    if (!spinUntil([&] { return remaining_.load(std::memory_order_acquire) == 0; })) {
+      std::unique_lock<std::mutex> lock(m_);
+      done_.wait(lock, [&] { return remaining_.load(std::memory_order_acquire) == 0; });
+    }
+  }
+
+private:
+  // Bands in turn until none is left.
+  void
+  take(const std::function<void(int)>& job, int count)
+  {
+    for (int b; (b = next_.fetch_add(1, std::memory_order_relaxed)) < count;)
+      job(b);
+  }
+
+  template <class Ready>
+  static bool
+  spinUntil(Ready ready)
+  {
+    const auto until =
+        std::chrono::steady_clock::now() + std::chrono::microseconds(200);
+    for (int k = 0;; ++k) {
+      if (ready())
+        return true;
+      if ((k & 63) == 63 && std::chrono::steady_clock::now() > until)
+        return false;
+    }
+  }
+
+  void
+  work(int index)
+  {
+    std::uint64_t seen = 0;
+    for (;;) {
+      auto fresh = [&] {
+        return generation_.load(std::memory_order_acquire) != seen;
+      };
+      if (!spinUntil(fresh)) {
+        std::unique_lock<std::mutex> lock(m_);
+        wake_.wait(lock, fresh);
+      }
+      seen = generation_.load(std::memory_order_acquire);
+      const std::function<void(int)>* job;
+      int count, helpers;
+      {
+        std::lock_guard<std::mutex> lock(m_);
+        job = job_;
+        count = count_;
+        helpers = helpers_;
+      }
+      if (index >= helpers)
+        continue;
+      take(*job, count);
+      if (remaining_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+        std::lock_guard<std::mutex> lock(m_);
+        done_.notify_one();
+      }
+    }
+  }
+
+  std::mutex caller_, m_;
+  std::condition_variable wake_, done_;
+  std::vector<std::thread> threads_;
+  const std::function<void(int)>* job_ = nullptr;
+  int count_ = 0, helpers_ = 0;
+  std::atomic<int> next_{0};
+  std::atomic<std::uint64_t> generation_{0};
+  std::atomic<int> remaining_{0};
+};
+
+thread_local bool in_band = false;
+
+} // namespace
+
+void
+forEachBand(int h, const Bands& bands_in, const std::function<void(int, int, int)>& fn)
+{
+  const int bands = std::max(1, bands_in.count);
+  auto range = [&](int b) {
+    return std::pair<int, int>(
+        static_cast<int>(static_cast<long long>(h) * b / bands),
+        static_cast<int>(static_cast<long long>(h) * (b + 1) / bands));
+  };
+  if (bands == 1) {
+    fn(0, h, 0);
+    return;
+  }
+  std::vector<std::exception_ptr> failed(static_cast<std::size_t>(bands));
+  const std::function<void(int)> band = [&](int b) {
+    const bool outer = in_band;
+    in_band = true;
+    try {
+      const auto [v0, v1] = range(b);
+      fn(v0, v1, b);
+    } catch (...) {
+      failed[static_cast<std::size_t>(b)] = std::current_exception();
+    }
+    in_band = outer;
+  };
+  const int threads = std::min(bands, std::max(1, bands_in.threads));
+  if (in_band || threads == 1) {
+    for (int b = 0; b < bands; ++b)
+      band(b);
+  }
+  else {
+    try {
+      BandPool::get().run(bands, threads, band);
+    } catch (const std::system_error&) {
+      // No thread to be had: the bands run here, in order (band reports its own
+      // failures, so only the pool's can land here, before any band ran).
+      for (int b = 0; b < bands; ++b)
+        band(b);
+    }
+  }
+  for (const std::exception_ptr& e : failed)
+    if (e)
+      std::rethrow_exception(e);
+}
+
+void
+joinBands(const std::vector<std::vector<std::size_t>>& parts, int bands,
+          std::vector<std::size_t>& out)
+{
+  out.clear();
+  for (int b = 0; b < bands; ++b)
+    out.insert(out.end(), parts[static_cast<std::size_t>(b)].begin(),
+               parts[static_cast<std::size_t>(b)].end());
+}
+
 void
 dilateBits(const std::vector<std::uint64_t>& in, int w, int h, int r,
-           std::vector<std::uint8_t>& out, Workspace& ws)
+           std::vector<std::uint8_t>& out, Workspace& ws, const Bands& bands)
 {
   const int nw = bitWords(w);
   const std::uint64_t last =
@@ -25,91 +218,111 @@ dilateBits(const std::vector<std::uint64_t>& in, int w, int h, int r,
   // word boundaries; what moves past the last pixel is masked off).
   std::vector<std::uint64_t>& rows = ws.bits_tmp;
   rows.resize(static_cast<std::size_t>(nw) * h);
-  for (int v = 0; v < h; ++v) {
-    const std::uint64_t* src = &in[static_cast<std::size_t>(v) * nw];
-    std::uint64_t* dst = &rows[static_cast<std::size_t>(v) * nw];
-    for (int j = 0; j < nw; ++j)
-      dst[j] = src[j];
-    for (int k = 1; k <= r && k < w; ++k) {
-      const int q = k / 64, b = k % 64;
+  out.resize(static_cast<std::size_t>(w) * h);
+  forEachBand(h, bands, [&, w, h, r, nw, last](int v0, int v1, int) {
+    for (int v = v0; v < v1; ++v) {
+      const std::uint64_t* src = &in[static_cast<std::size_t>(v) * nw];
+      std::uint64_t* dst = &rows[static_cast<std::size_t>(v) * nw];
+      for (int j = 0; j < nw; ++j)
+        dst[j] = src[j];
+      for (int k = 1; k <= r && k < w; ++k) {
+        const int q = k / 64, b = k % 64;
+        for (int j = 0; j < nw; ++j) {
+          std::uint64_t m = 0;
+          // Toward higher u: pixel u lands on u + k.
+          if (j - q >= 0)
+            m |= src[j - q] << b;
+          if (b && j - q - 1 >= 0)
+            m |= src[j - q - 1] >> (64 - b);
+          // Toward lower u: pixel u lands on u − k.
+          if (j + q < nw)
+            m |= src[j + q] >> b;
+          if (b && j + q + 1 < nw)
+            m |= src[j + q + 1] << (64 - b);
+          dst[j] |= m;
+        }
+      }
+      dst[nw - 1] &= last;
+    }
+  });
+  // Columns: the OR of the rows within r, then unpacked to bytes (after every row is
+  // done: a band reads its neighbours' rows).
+  forEachBand(h, bands, [&, w, h, r, nw](int v0, int v1, int) {
+    std::vector<std::uint64_t> acc(static_cast<std::size_t>(nw));
+    for (int v = v0; v < v1; ++v) {
+      std::fill(acc.begin(), acc.end(), 0);
+      for (int k = std::max(0, v - r); k <= std::min(h - 1, v + r); ++k) {
+        const std::uint64_t* src = &rows[static_cast<std::size_t>(k) * nw];
+        for (int j = 0; j < nw; ++j)
+          acc[j] |= src[j];
+      }
+      std::uint8_t* dst = &out[static_cast<std::size_t>(v) * w];
       for (int j = 0; j < nw; ++j) {
-        std::uint64_t m = 0;
-        // Toward higher u: pixel u lands on u + k.
-        if (j - q >= 0)
-          m |= src[j - q] << b;
-        if (b && j - q - 1 >= 0)
-          m |= src[j - q - 1] >> (64 - b);
-        // Toward lower u: pixel u lands on u − k.
-        if (j + q < nw)
-          m |= src[j + q] >> b;
-        if (b && j + q + 1 < nw)
-          m |= src[j + q + 1] << (64 - b);
-        dst[j] |= m;
+        const std::uint64_t word = acc[j];
+        const int n = std::min(64, w - 64 * j);
+        std::uint8_t* d = dst + 64 * j;
+        for (int b = 0; b < n; ++b)
+          d[b] = static_cast<std::uint8_t>((word >> b) & 1u);
       }
     }
-    dst[nw - 1] &= last;
-  }
-  // Columns: the OR of the rows within r, then unpacked to bytes.
-  out.resize(static_cast<std::size_t>(w) * h);
-  std::vector<std::uint64_t>& acc = ws.bits_row;
-  acc.resize(static_cast<std::size_t>(nw));
-  for (int v = 0; v < h; ++v) {
-    std::fill(acc.begin(), acc.end(), 0);
-    for (int k = std::max(0, v - r); k <= std::min(h - 1, v + r); ++k) {
-      const std::uint64_t* src = &rows[static_cast<std::size_t>(k) * nw];
-      for (int j = 0; j < nw; ++j)
-        acc[j] |= src[j];
-    }
-    std::uint8_t* dst = &out[static_cast<std::size_t>(v) * w];
-    for (int j = 0; j < nw; ++j) {
-      const std::uint64_t word = acc[j];
-      const int n = std::min(64, w - 64 * j);
-      std::uint8_t* d = dst + 64 * j;
-      for (int b = 0; b < n; ++b)
-        d[b] = static_cast<std::uint8_t>((word >> b) & 1u);
-    }
-  }
+  });
 }
 
 void
 boxSmooth(const std::vector<float>& z, const std::vector<std::uint8_t>& valid, int w,
-          int h, int r, std::vector<float>& out, Workspace& ws)
+          int h, int r, std::vector<float>& out, Workspace& ws, const Bands& bands,
+          const std::function<void(int, int)>& rows_done)
 {
   out.resize(z.size());
   if (r <= 0) {
     out = z;
+    if (rows_done)
+      forEachBand(h, bands, [&](int v0, int v1, int) { rows_done(v0, v1); });
     return;
   }
   std::vector<float>& tmp = ws.tmpf;
   tmp.resize(z.size());
   const float norm = 1.0f / static_cast<float>((2 * r + 1) * (2 * r + 1));
-  for (int v = 0; v < h; ++v) {
-    const std::size_t row = static_cast<std::size_t>(v) * w;
-    double acc = 0.0;
-    for (int u = 0; u < std::min(w, r); ++u)
-      acc += valid[row + u] ? z[row + u] : 0.0f;
-    for (int u = 0; u < w; ++u) {
-      if (u + r < w)
-        acc += valid[row + u + r] ? z[row + u + r] : 0.0f;
-      if (u - r - 1 >= 0)
-        acc -= valid[row + u - r - 1] ? z[row + u - r - 1] : 0.0f;
-      tmp[row + u] = static_cast<float>(acc);
+  // Rows: each window's sum in double, term by term over a zero-padded copy of the row
+  // (vectorizes; a running sum would be one long dependency chain). The sum of 2r+1
+  // floats of depths above 1e-7 m is exact in double, so any order gives the same
+  // double, and the same float.
+  forEachBand(h, bands, [&, w, r](int v0, int v1, int) {
+    std::vector<float> padded(static_cast<std::size_t>(w + 2 * r), 0.0f);
+    std::vector<double> acc(static_cast<std::size_t>(w));
+    for (int v = v0; v < v1; ++v) {
+      const std::size_t row = static_cast<std::size_t>(v) * w;
+      for (int u = 0; u < w; ++u)
+        padded[static_cast<std::size_t>(u + r)] = valid[row + u] ? z[row + u] : 0.0f;
+      for (int u = 0; u < w; ++u)
+        acc[static_cast<std::size_t>(u)] = padded[static_cast<std::size_t>(u)];
+      for (int k = 1; k <= 2 * r; ++k) {
+        const float* in = padded.data() + k;
+        for (int u = 0; u < w; ++u)
+          acc[static_cast<std::size_t>(u)] += in[u];
+      }
+      for (int u = 0; u < w; ++u)
+        tmp[row + u] = static_cast<float>(acc[static_cast<std::size_t>(u)]);
     }
-  }
+  });
   // Columns: direct sums of the 2r+1 row sums, walked row by row (cache friendly;
   // running float sums would drift over 480 rows).
-  for (int v = 0; v < h; ++v) {
-    float* dst = &out[static_cast<std::size_t>(v) * w];
-    for (int u = 0; u < w; ++u)
-      dst[u] = 0.0f;
-    for (int k = std::max(0, v - r); k <= std::min(h - 1, v + r); ++k) {
-      const float* src = &tmp[static_cast<std::size_t>(k) * w];
+  forEachBand(h, bands, [&, w, h, r, norm](int v0, int v1, int) {
+    for (int v = v0; v < v1; ++v) {
+      float* dst = &out[static_cast<std::size_t>(v) * w];
       for (int u = 0; u < w; ++u)
-        dst[u] += src[u];
+        dst[u] = 0.0f;
+      for (int k = std::max(0, v - r); k <= std::min(h - 1, v + r); ++k) {
+        const float* src = &tmp[static_cast<std::size_t>(k) * w];
+        for (int u = 0; u < w; ++u)
+          dst[u] += src[u];
+      }
+      for (int u = 0; u < w; ++u)
+        dst[u] *= norm;
     }
-    for (int u = 0; u < w; ++u)
-      dst[u] *= norm;
-  }
+    if (rows_done)
+      rows_done(v0, v1);
+  });
 }
 
 } // namespace detail

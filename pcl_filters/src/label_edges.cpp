@@ -33,29 +33,27 @@ checkInput(const OrganizedXYZ& xyz, const EdgeParams& p, std::string& error)
   return error.empty();
 }
 
+namespace {
+
+// markValid on rows [v0, v1): valid pixels counted, infinite coordinates flagged. A
+// function of plain values, so that the loops vectorize (no captured references that a
+// byte store could alias).
 std::size_t
-markValid(const OrganizedXYZ& xyz, const EdgeParams& p,
-          std::vector<std::uint8_t>& valid, bool& any_inf)
+markValidRows(const float* x, const float* y, const float* z, std::uint8_t* valid,
+              int w, int v0, int v1, int roi_v0, int roi_v1, int u0, int u1, float zmin,
+              float zmax, bool& any_inf)
 {
-  const int w = xyz.width, h = xyz.height;
-  const int u_end = p.roi_width > 0 ? std::min(w, p.roi_u0 + p.roi_width) : w;
-  const int v_end = p.roi_height > 0 ? std::min(h, p.roi_v0 + p.roi_height) : h;
-  valid.resize(xyz.size());
-  const std::vector<float>& z = xyz.z;
-  std::size_t n_valid = 0;
-  any_inf = false;
-  const float zmin = p.min_depth_m, zmax = p.max_depth_m;
-  const int u0 = std::clamp(p.roi_u0, 0, w), u1 = std::clamp(u_end, u0, w);
   bool inf = false;
-  for (int v = 0; v < h; ++v) {
+  std::size_t n_valid = 0;
+  for (int v = v0; v < v1; ++v) {
     const std::size_t row = static_cast<std::size_t>(v) * w;
-    const float *xr = &xyz.x[row], *yr = &xyz.y[row], *zr = &z[row];
-    std::uint8_t* out = &valid[row];
+    const float *xr = x + row, *yr = y + row, *zr = z + row;
+    std::uint8_t* out = valid + row;
     // One finite test of the sum screens out the (rare) non-finite points cheaply.
     for (int u = 0; u < w; ++u)
       if (!std::isfinite(xr[u] + yr[u] + zr[u]))
         inf |= std::isinf(xr[u]) || std::isinf(yr[u]) || std::isinf(zr[u]);
-    if (!(v >= p.roi_v0 && v < v_end)) {
+    if (!(v >= roi_v0 && v < roi_v1)) {
       std::fill(out, out + w, std::uint8_t(0));
       continue;
     }
@@ -74,6 +72,38 @@ markValid(const OrganizedXYZ& xyz, const EdgeParams& p,
     n_valid += row_valid;
   }
   any_inf = inf;
+  return n_valid;
+}
+
+} // namespace
+
+std::size_t
+markValid(const OrganizedXYZ& xyz, const EdgeParams& p,
+          std::vector<std::uint8_t>& valid, bool& any_inf)
+{
+  const int w = xyz.width, h = xyz.height;
+  const int u_end = p.roi_width > 0 ? std::min(w, p.roi_u0 + p.roi_width) : w;
+  const int v_end = p.roi_height > 0 ? std::min(h, p.roi_v0 + p.roi_height) : h;
+  valid.resize(xyz.size());
+  const std::vector<float>& z = xyz.z;
+  any_inf = false;
+  const float zmin = p.min_depth_m, zmax = p.max_depth_m;
+  const int u0 = std::clamp(p.roi_u0, 0, w), u1 = std::clamp(u_end, u0, w);
+  const Bands bands = bandsFor(p, h);
+  std::vector<std::size_t> band_valid(static_cast<std::size_t>(bands.count), 0);
+  std::vector<char> band_inf(static_cast<std::size_t>(bands.count), 0);
+  forEachBand(h, bands, [&](int v0, int v1, int band) {
+    bool inf = false;
+    band_valid[static_cast<std::size_t>(band)] =
+        markValidRows(xyz.x.data(), xyz.y.data(), z.data(), valid.data(), w, v0, v1,
+                      p.roi_v0, v_end, u0, u1, zmin, zmax, inf);
+    band_inf[static_cast<std::size_t>(band)] = inf;
+  });
+  std::size_t n_valid = 0;
+  for (int b = 0; b < bands.count; ++b) {
+    n_valid += band_valid[static_cast<std::size_t>(b)];
+    any_inf = any_inf || band_inf[static_cast<std::size_t>(b)];
+  }
   return n_valid;
 }
 

@@ -29,6 +29,15 @@ addCommonFlags(CLI::App& app, CommonFlags& flags)
   app.option_defaults()->always_capture_default();
 }
 
+void
+addThreadsOption(CLI::App& app, int& threads)
+{
+  app.add_option("--threads", threads,
+                 "threads for edge labelling (0 = one per hardware thread); the edges "
+                 "and grasps are the same for any number")
+      ->check(CLI::Range(0, 256));
+}
+
 int
 parseCommandLine(CLI::App& app, int argc, char** argv, const CommonFlags& flags)
 {

@@ -37,6 +37,11 @@ struct CommonFlags {
 void
 addCommonFlags(CLI::App& app, CommonFlags& flags);
 
+/** Adds --threads N (into `threads`, 1 by default): threads for edge labelling, 0 =
+ * one per hardware thread, at most 256; the labels are the same for any N. */
+void
+addThreadsOption(CLI::App& app, int& threads);
+
 /** Parses the command line. Returns -1 to go on, else the exit code: kExitOk after
  * --help or --version (printed on stdout), kExitUsage after a usage error (one line
  * "NAME: message (run NAME --help)" on stderr). Then applies the flags: progress bars

@@ -54,6 +54,7 @@ runEdges(int argc, char** argv)
       ->capture_default_str();
   app.add_option("--crease-angle-deg", p.crease_angle_deg, "CD seed bend angle (deg)")
       ->capture_default_str();
+  addThreadsOption(app, p.threads);
   if (const int rc = parseCommandLine(app, argc, argv, common); rc >= 0)
     return rc;
   if (const int rc = checkPngName(app, "--png", png_path); rc >= 0)

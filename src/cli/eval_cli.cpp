@@ -251,6 +251,8 @@ runEval(int argc, char** argv)
       "frames without labels: score against the regions standing on the support "
       "plane (pictures in regions/); depth PNGs named *depth*.png are read too "
       "when --camera is given");
+  int threads = 1;
+  addThreadsOption(app, threads);
   if (const int rc = parseCommandLine(app, argc, argv, common); rc >= 0)
     return rc;
   io::installTempCleanup();
@@ -260,6 +262,7 @@ runEval(int argc, char** argv)
     const auto camera = cameraOrNone(camera_path);
     PlannerParams params;
     params.sensor = sensorOption(sensor_name, camera.get());
+    params.edges.threads = threads;
     const GraspPlanner planner(params, gripper), free_planner(params, free);
     if (!fs::is_directory(dataset))
       throw io::InputError(dataset + ": not a folder");

@@ -9,11 +9,11 @@
 // into sanitizer builds, which keep their own allocator checks. Memory stays malloc's:
 // the default operator delete (free) releases it, and aligned or nothrow forms are
 // unchanged. Cost: a large buffer occupies whole 2 MiB blocks (at most twice its size).
+#include <sys/mman.h>
+
 #include <cstddef>
 #include <cstdlib>
 #include <new>
-
-#include <sys/mman.h>
 
 namespace {
 

@@ -455,6 +455,8 @@ runLive(int argc, char** argv)
   dev->excludes(rep);
   k2->excludes(dev)->excludes(rep)->excludes(live_flag)->excludes(mirror_flag);
   mirror_flag->excludes(rep);
+  int threads = 1;
+  addThreadsOption(app, threads);
   if (const int rc = parseCommandLine(app, argc, argv, common); rc >= 0)
     return rc;
   const bool use_kinect2 = k2->count() > 0;
@@ -504,6 +506,7 @@ runLive(int argc, char** argv)
     auto camera = cameraOrNone(camera_path);
     PlannerParams params;
     params.sensor = sensorOption(sensor_name, recorded_camera ? nullptr : camera.get());
+    params.edges.threads = threads;
     if (recorded_camera && !sensor_name.empty())
       camera->sensor = params.sensor;
     std::unique_ptr<Extrinsics> extrinsics;

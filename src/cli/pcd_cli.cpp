@@ -123,6 +123,8 @@ runPcd(int argc, char** argv)
          "MIN MAX: keep only grasps whose position lies at a depth in [MIN, MAX] m "
          "(default: no limit)")
       ->expected(2);
+  int threads = 1;
+  addThreadsOption(app, threads);
   if (const int rc = parseCommandLine(app, argc, argv, common); rc >= 0)
     return rc;
   if (!depth_range.empty() &&
@@ -144,6 +146,7 @@ runPcd(int argc, char** argv)
     const auto camera = cameraOrNone(camera_path);
     PlannerParams params;
     params.sensor = sensorOption(sensor_name, camera.get());
+    params.edges.threads = threads;
     std::unique_ptr<Extrinsics> extrinsics;
     if (!extrinsics_path.empty()) {
       extrinsics = std::make_unique<Extrinsics>(io::loadExtrinsics(extrinsics_path));

@@ -137,6 +137,26 @@ BM_EdgesOurs(benchmark::State& state)
 }
 BENCHMARK(BM_EdgesOurs)->Apply(frameArgs)->Unit(benchmark::kMillisecond);
 
+// The same call on 1 and 2 threads (EdgeParams::threads, labels identical): the ratio
+// BM_EdgesThreads/k/1 over /k/2 in one run is what the second core buys.
+void
+BM_EdgesThreads(benchmark::State& state)
+{
+  const Frame& f = frame(static_cast<int>(state.range(0)));
+  filters::EdgeParams p;
+  p.threads = static_cast<int>(state.range(1));
+  std::vector<std::uint32_t> labels;
+  std::string error;
+  for (auto _ : state) {
+    filters::labelEdges(f.xyz, p, labels, error);
+    benchmark::DoNotOptimize(labels.data());
+  }
+}
+BENCHMARK(BM_EdgesThreads)
+    ->ArgsProduct({{0, 1, 2}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 // PCL: depth discontinuities only (occluding/occluded/NaN boundary).
 void
 BM_EdgesPclOrganizedEdgeBase(benchmark::State& state)

@@ -70,6 +70,10 @@ struct EdgeParams {
   /** CD components (8-connected, same type) with fewer pixels are removed: depth
    * quantization on slanted planes leaves short false creases. */
   int min_cd_component_px = 12;
+  /** Threads the labeller runs on: the frame is cut into this many bands of rows (at
+   * most one per 16 rows), each stage running its bands at once. 0 = one per hardware
+   * thread. The labels are the same for every value. */
+  int threads = 1;
 
   /** Empty when valid, otherwise one sentence naming the bad field and what was
    * expected. */

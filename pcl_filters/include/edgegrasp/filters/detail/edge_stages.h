@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -52,8 +53,35 @@ struct Workspace {
   std::vector<float> zs, tmpf, bend_cos, fine_cos, sx, sy;
   std::vector<std::size_t> stack, comp;
   /** Bit masks, (w + 63) / 64 words a row (dilateBits). */
-  std::vector<std::uint64_t> bits, bits_tmp, bits_row;
+  std::vector<std::uint64_t> bits, bits_tmp;
+  /** Per band of rows (forEachBand): pixel lists gathered in row order, joined in band
+   * order so that every list equals the one-thread list. */
+  std::vector<std::vector<std::size_t>> band_px, band_seeds;
 };
+
+/** How a frame is cut into bands of rows and how many threads run them. */
+struct Bands {
+  int count = 1;
+  int threads = 1;
+};
+
+/** EdgeParams::threads threads (0 = one per hardware thread); one band on one thread,
+ * else four bands a thread (uneven frames balance), at most one per 16 rows. */
+Bands
+bandsFor(const EdgeParams& p, int h);
+
+/** Runs fn(v0, v1, band) on bands.count consecutive row ranges covering [0, h), taken
+ * in turn by bands.threads threads (the calling one among them); returns when all are
+ * done, rethrowing the first exception any of them threw. The ranges depend on h and
+ * the count only, so results gathered per band and joined in band order do not depend
+ * on the threads. */
+void
+forEachBand(int h, const Bands& bands, const std::function<void(int, int, int)>& fn);
+
+/** Joins the first `bands` lists of `parts` in order into `out`. */
+void
+joinBands(const std::vector<std::vector<std::size_t>>& parts, int bands,
+          std::vector<std::size_t>& out);
 
 /** The calling thread's Workspace, the one labelEdges() uses. */
 Workspace&
@@ -68,17 +96,21 @@ bitWords(int w)
 
 /** "Any set within Chebyshev radius r" (a (2r+1)² window, cut by the frame's border)
  * of a bit mask (bitWords(w) words a row, no bit set beyond w), written as 0/1 bytes
- * in `out`: separable whole-word shifts and ORs. Uses ws.bits_tmp and ws.bits_row. */
+ * in `out`: separable whole-word shifts and ORs, over `bands` bands of rows (the same
+ * bytes for any number). Uses ws.bits_tmp. */
 void
 dilateBits(const std::vector<std::uint64_t>& in, int w, int h, int r,
-           std::vector<std::uint8_t>& out, Workspace& ws);
+           std::vector<std::uint8_t>& out, Workspace& ws, const Bands& bands = {});
 
 /** Box mean of depth over a (2r+1)² window; invalid pixels count as 0, so only windows
  * free of missing depth are exact (the crease stage reads no others). r <= 0 copies z.
- * Uses ws.tmpf. */
+ * Over `bands` bands of rows, the same floats for any number; rows_done(v0, v1), when
+ * given, runs on each band's thread once its rows of `out` are final (while they are
+ * in cache). Uses ws.tmpf. */
 void
 boxSmooth(const std::vector<float>& z, const std::vector<std::uint8_t>& valid, int w,
-          int h, int r, std::vector<float>& out, Workspace& ws);
+          int h, int r, std::vector<float>& out, Workspace& ws, const Bands& bands = {},
+          const std::function<void(int, int)>& rows_done = nullptr);
 
 // --- The stages, in the order labelEdges() runs them. --------------------------------
 

@@ -1,0 +1,136 @@
+// EdgeParams::threads: the labels are the same, word for word, for every thread count,
+// on generated frames (always) and on every real mOSD frame (when ../shared/data is
+// there), including frames so short that the bands are a few rows each.
+#include "test_util.h"
+
+#include <edgegrasp/filters/edge_label.h>
+#include <edgegrasp/filters/edge_params.h>
+#include <edgegrasp/io/cloud_io.h>
+#include <edgegrasp/io/scene_yaml.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+using namespace edgegrasp;
+using namespace edgegrasp::filters;
+
+namespace {
+
+// Labels of `xyz` with one thread and with each of `counts`: every word equal.
+void
+expectSameForEveryThreadCount(const OrganizedXYZ& xyz, const EdgeParams& base,
+                              const std::string& what)
+{
+  std::vector<std::uint32_t> one, many;
+  std::string error;
+  EdgeParams p = base;
+  p.threads = 1;
+  ASSERT_TRUE(labelEdges(xyz, p, one, error)) << what << ": " << error;
+  std::size_t edges = 0;
+  for (std::uint32_t l : one)
+    edges += (l & EDGE_TYPE_MASK) != 0;
+  for (int t : {2, 3, 4, 7, 0}) {
+    p.threads = t;
+    ASSERT_TRUE(labelEdges(xyz, p, many, error)) << what << ": " << error;
+    ASSERT_EQ(many.size(), one.size()) << what;
+    std::size_t differ = 0, first = one.size();
+    for (std::size_t i = 0; i < one.size(); ++i)
+      if (one[i] != many[i]) {
+        ++differ;
+        first = std::min(first, i);
+      }
+    EXPECT_EQ(differ, 0u) << what << ", " << t << " threads: " << differ
+                          << " pixels differ, the first at " << first << " (of "
+                          << edges << " edge pixels)";
+  }
+}
+
+synth::Rendering
+rendered(const std::string& scene)
+{
+  synth::Rendering r;
+  std::string error;
+  EXPECT_TRUE(synth::render(
+      io::loadScene(test::sourceDir() + "/samples/scenes/" + scene), r, error))
+      << error;
+  return r;
+}
+
+// Rows v0 .. v0 + rows - 1 of a frame, as a frame of their own.
+OrganizedXYZ
+rowsOf(const OrganizedXYZ& xyz, int v0, int rows)
+{
+  OrganizedXYZ out;
+  out.resize(xyz.width, rows);
+  const std::size_t from = static_cast<std::size_t>(v0) * xyz.width;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    out.x[i] = xyz.x[from + i];
+    out.y[i] = xyz.y[from + i];
+    out.z[i] = xyz.z[from + i];
+  }
+  return out;
+}
+
+} // namespace
+
+TEST(EdgesThreads, GeneratedScenesGiveTheSameLabelsOnAnyThreadCount)
+{
+  for (const char* scene : {"table_mixed.yaml", "cylinder.yaml", "box_oblique.yaml"}) {
+    const synth::Rendering r = rendered(scene);
+    expectSameForEveryThreadCount(r.xyz, EdgeParams{}, scene);
+  }
+}
+
+TEST(EdgesThreads, BandsOfAFewRowsAndHolesAcrossTheirBoundaries)
+{
+  synth::Rendering r = rendered("table_mixed.yaml");
+  // Missing depth in stripes across every band boundary of 2..7 bands, and a wide
+  // hole: shadows, NaN boundaries and DD all meet the boundaries.
+  const int w = r.xyz.width, h = r.xyz.height;
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const bool stripe = (v % 40 == 39 || v % 40 == 0) && (u / 30) % 2 == 0;
+      const bool hole = u > 300 && u < 380 && v > 200 && v < 260;
+      if (stripe || hole)
+        r.xyz.z[static_cast<std::size_t>(v) * w + u] =
+            std::numeric_limits<float>::quiet_NaN();
+    }
+  expectSameForEveryThreadCount(r.xyz, EdgeParams{}, "table_mixed with holes");
+  // Frames of 16 to 70 rows across the objects: one band, or bands of 16 to 23 rows.
+  for (int rows : {16, 31, 32, 33, 47, 70})
+    expectSameForEveryThreadCount(rowsOf(r.xyz, 200, rows), EdgeParams{},
+                                  std::to_string(rows) + " rows");
+  // Wider smoothing and crease steps than the default reach further across a boundary.
+  EdgeParams wide;
+  wide.smooth_radius_px = 6;
+  wide.crease_step_px = 12;
+  expectSameForEveryThreadCount(r.xyz, wide, "wide windows");
+}
+
+TEST(EdgesThreads, MosdFramesGiveTheSameLabelsOnAnyThreadCount)
+{
+  const std::vector<std::string> files = test::mosdFiles();
+  if (files.empty())
+    GTEST_SKIP() << "../shared/data/mosd not found (set EDGEGRASP_DATA): real frames "
+                    "skipped";
+#ifdef EDGEGRASP_SANITIZED
+  const std::size_t every = 8;
+#else
+  const std::size_t every = 1;
+#endif
+  for (std::size_t k = 0; k < files.size(); k += every)
+    expectSameForEveryThreadCount(io::loadFrame(files[k]).xyz, EdgeParams{}, files[k]);
+}
+
+TEST(EdgesThreads, ThreadCountOutOfRangeIsNamed)
+{
+  EdgeParams p;
+  p.threads = -1;
+  EXPECT_NE(p.validate().find("EdgeParams.threads"), std::string::npos) << p.validate();
+  p.threads = 257;
+  EXPECT_NE(p.validate().find("EdgeParams.threads"), std::string::npos);
+  p.threads = 0;
+  EXPECT_EQ(p.validate(), "");
+}
