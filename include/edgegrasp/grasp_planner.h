@@ -191,6 +191,10 @@ struct PlannerParams {
   PlaneParams plane;
   CollisionParams collision;
   RankingParams ranking;
+  /** Threads for edge labelling and for the geometry of the candidate pairs or triples
+   * (0 = one per hardware thread, at most 256); it replaces edges.threads. The grasps
+   * are the same, in the same order, for any number. */
+  int threads = 1;
 
   /** Empty when valid, otherwise one sentence naming the first bad field. */
   std::string

@@ -24,15 +24,25 @@ workspace()
 }
 
 Bands
-bandsFor(const EdgeParams& p, int h)
+bandsForItems(int threads, std::size_t n, std::size_t min_items)
 {
-  int t = p.threads;
+  int t = threads;
   if (t == 0)
     t = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   Bands b;
-  b.count = t <= 1 ? 1 : std::max(1, std::min(4 * t, h / 16));
+  const std::size_t most =
+      std::max<std::size_t>(1, n / std::max<std::size_t>(1, min_items));
+  b.count = t <= 1 ? 1
+                   : static_cast<int>(
+                         std::min<std::size_t>(4 * static_cast<std::size_t>(t), most));
   b.threads = std::max(1, std::min(t, b.count));
   return b;
+}
+
+Bands
+bandsFor(const EdgeParams& p, int h)
+{
+  return bandsForItems(p.threads, h < 0 ? 0 : static_cast<std::size_t>(h), 16);
 }
 
 namespace {

@@ -32,9 +32,11 @@ addCommonFlags(CLI::App& app, CommonFlags& flags)
 void
 addThreadsOption(CLI::App& app, int& threads)
 {
-  app.add_option("--threads", threads,
-                 "threads for edge labelling (0 = one per hardware thread); the edges "
-                 "and grasps are the same for any number")
+  app.add_option(
+         "--threads", threads,
+         "threads for edge labelling and, when planning, the candidates' geometry (0 = "
+         "one per hardware thread); the edges and grasps are the same for any "
+         "number")
       ->check(CLI::Range(0, 256));
 }
 

@@ -37,8 +37,9 @@ struct CommonFlags {
 void
 addCommonFlags(CLI::App& app, CommonFlags& flags);
 
-/** Adds --threads N (into `threads`, 1 by default): threads for edge labelling, 0 =
- * one per hardware thread, at most 256; the labels are the same for any N. */
+/** Adds --threads N (into `threads`, 1 by default): threads for edge labelling (and,
+ * where the program plans, the candidates' geometry), 0 = one per hardware thread, at
+ * most 256; the results are the same for any N. */
 void
 addThreadsOption(CLI::App& app, int& threads);
 

@@ -262,7 +262,7 @@ runEval(int argc, char** argv)
     const auto camera = cameraOrNone(camera_path);
     PlannerParams params;
     params.sensor = sensorOption(sensor_name, camera.get());
-    params.edges.threads = threads;
+    params.threads = threads;
     const GraspPlanner planner(params, gripper), free_planner(params, free);
     if (!fs::is_directory(dataset))
       throw io::InputError(dataset + ": not a folder");

@@ -506,7 +506,7 @@ runLive(int argc, char** argv)
     auto camera = cameraOrNone(camera_path);
     PlannerParams params;
     params.sensor = sensorOption(sensor_name, recorded_camera ? nullptr : camera.get());
-    params.edges.threads = threads;
+    params.threads = threads;
     if (recorded_camera && !sensor_name.empty())
       camera->sensor = params.sensor;
     std::unique_ptr<Extrinsics> extrinsics;

@@ -146,7 +146,7 @@ runPcd(int argc, char** argv)
     const auto camera = cameraOrNone(camera_path);
     PlannerParams params;
     params.sensor = sensorOption(sensor_name, camera.get());
-    params.edges.threads = threads;
+    params.threads = threads;
     std::unique_ptr<Extrinsics> extrinsics;
     if (!extrinsics_path.empty()) {
       extrinsics = std::make_unique<Extrinsics>(io::loadExtrinsics(extrinsics_path));

@@ -1,5 +1,6 @@
 // GraspPlanner::plan: the method as a pipeline of the stages in planner_stages.h
 // (METHOD.md steps 6–12), with the per-stage counts and timings.
+#include <edgegrasp/filters/detail/bands.h>
 #include <edgegrasp/filters/edge_label.h>
 #include <edgegrasp/grasp_planner.h>
 #include <edgegrasp/planner_stages.h>
@@ -134,9 +135,9 @@ supportOf(const OrganizedXYZ& frame, const SceneParams& scene, PlanResult& out)
 void
 keepIfClear(const OrganizedXYZ& frame, const stages::SupportPlane& support,
             const PlannerParams& p, const GripperProfile& gripper, double phi_deg,
-            PlanResult& out, Grasp& g, std::vector<Grasp>& grasps)
+            const CameraIntrinsics& camera, PlanStats& st, Grasp& g,
+            std::vector<Grasp>& grasps)
 {
-  PlanStats& st = out.stats;
   if (stages::onSupport(g, support, p.scene))
     return;
   ++st.pass_support;
@@ -144,12 +145,51 @@ keepIfClear(const OrganizedXYZ& frame, const stages::SupportPlane& support,
     return;
   ++st.pass_workspace;
   if (gripper.threeFinger()
-          ? !stages::clearThreeFingerHand(frame, out.camera, gripper, p.collision, g)
-          : !stages::clearHand(frame, out.camera, gripper, p.collision, g))
+          ? !stages::clearThreeFingerHand(frame, camera, gripper, p.collision, g)
+          : !stages::clearHand(frame, camera, gripper, p.collision, g))
     return;
   ++st.pass_collision;
   stages::scoreGrasp(gripper, phi_deg, p.plane, p.ranking, g);
   grasps.push_back(g);
+}
+
+// The geometry counts of one band of candidates, added to the frame's.
+void
+addGeometryCounts(const PlanStats& part, PlanStats& st)
+{
+  st.pass_contacts += part.pass_contacts;
+  st.pass_interior += part.pass_interior;
+  st.pass_plane += part.pass_plane;
+  st.pass_closing += part.pass_closing;
+  st.pass_width += part.pass_width;
+  st.pass_support += part.pass_support;
+  st.pass_workspace += part.pass_workspace;
+  st.pass_collision += part.pass_collision;
+}
+
+// Runs geometry(k, stats, kept) for the n candidates on p.threads threads: each band
+// of candidates keeps its grasps and counts apart, joined in candidate order, so the
+// list and the counts are those of one thread.
+template <class Geometry>
+std::vector<Grasp>
+eachCandidate(std::size_t n, const PlannerParams& p, PlanStats& st, Geometry geometry)
+{
+  const filters::detail::Bands bands = filters::detail::bandsForItems(p.threads, n, 8);
+  std::vector<std::vector<Grasp>> kept(static_cast<std::size_t>(bands.count));
+  std::vector<PlanStats> counts(static_cast<std::size_t>(bands.count));
+  filters::detail::forEachBand(
+      static_cast<int>(n), bands, [&](int k0, int k1, int band) {
+        for (int k = k0; k < k1; ++k)
+          geometry(static_cast<std::size_t>(k), counts[static_cast<std::size_t>(band)],
+                   kept[static_cast<std::size_t>(band)]);
+      });
+  std::vector<Grasp> grasps;
+  for (int b = 0; b < bands.count; ++b) {
+    addGeometryCounts(counts[static_cast<std::size_t>(b)], st);
+    for (Grasp& g : kept[static_cast<std::size_t>(b)])
+      grasps.push_back(std::move(g));
+  }
+  return grasps;
 }
 
 // Step 12: best first, duplicates suppressed.
@@ -178,14 +218,14 @@ planTriples(const OrganizedXYZ& frame, const PlannerParams& p,
   t = Clock::now();
   const stages::SupportPlane support = supportOf(frame, p.scene, out);
   const double phi_deg = stages::angleLimitDeg(p.pairs, gripper);
-  std::vector<Grasp> grasps;
-  for (const stages::TripleCandidate& triple : triples) {
-    Grasp g;
-    if (!stages::threeFingerGrasp(frame, out.edge_labels, out.segments, triple,
-                                  out.camera, gripper, p, edges, st, g))
-      continue;
-    keepIfClear(frame, support, p, gripper, phi_deg, out, g, grasps);
-  }
+  std::vector<Grasp> grasps = eachCandidate(
+      triples.size(), p, st,
+      [&](std::size_t k, PlanStats& counts, std::vector<Grasp>& kept) {
+        Grasp g;
+        if (stages::threeFingerGrasp(frame, out.edge_labels, out.segments, triples[k],
+                                     out.camera, gripper, p, edges, counts, g))
+          keepIfClear(frame, support, p, gripper, phi_deg, out.camera, counts, g, kept);
+      });
   out.timing.geometry_ms = msSince(t);
   rank(grasps, p.ranking, out);
 }
@@ -275,6 +315,7 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
   filters::EdgeParams edges;
   OrganizedXYZ filtered;
   const OrganizedXYZ& frame = sensorFrame(xyz, camera, p, out, edges, filtered);
+  edges.threads = p.threads;
   PlanStats& st = out.stats;
   st.triples = gripper_.threeFinger();
 
@@ -314,46 +355,49 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
   const stages::SupportPlane support = supportOf(frame, p.scene, out);
   const double phi_deg = stages::angleLimitDeg(p.pairs, gripper_);
   const double max_w = gripper_.maxObjectWidth(), min_w = gripper_.min_opening_m;
-  std::vector<Grasp> grasps;
-  std::vector<int> plane_px;
-  std::array<stages::ContactRegion, 2> regions;
-  for (const stages::PairCandidate& pair : pairs) {
-    if (!stages::contactRegions(frame, out.segments, pair, p.contacts, edges, regions))
-      continue;
-    ++st.pass_contacts;
-    // A jaw spans at most the centres' distance on straight edges (a little more on
-    // rims): pairs far wider than the gripper go before the plane fit.
-    if (stages::centreDistance(regions) > 1.2 * max_w + 0.01)
-      continue;
-    const stages::InteriorQuad quad = stages::interiorQuad(regions);
-    const stages::Interior interior = stages::interiorContinuity(
-        frame, out.edge_labels, quad, edges, p.plane.accept_occluded_interior);
-    if (interior == stages::Interior::Broken)
-      continue;
-    ++st.pass_interior;
-    stages::approachPlanePixels(frame, regions, quad, p.plane, plane_px,
-                                interior == stages::Interior::Occluded ? &edges
-                                                                       : nullptr);
-    stages::ApproachPlane plane;
-    if (!stages::fitApproachPlane(frame, plane_px, p.plane, plane))
-      continue;
-    ++st.pass_plane;
-    Eigen::Vector3d closing;
-    if (!stages::closingAxis(regions, plane, p.contacts, phi_deg, closing))
-      continue;
-    ++st.pass_closing;
-    const std::array<bool, 2> dd = {out.segments[pair.i].edge_type == EDGE_DD,
-                                    out.segments[pair.j].edge_type == EDGE_DD};
-    const double width =
-        stages::placeContacts(regions, closing, dd, out.camera, gripper_);
-    if (!(width >= min_w && width <= max_w))
-      continue;
-    ++st.pass_width;
-    Grasp g;
-    stages::graspPose(frame, out.segments, pair, regions, width, plane, closing,
-                      gripper_, g);
-    keepIfClear(frame, support, p, gripper_, phi_deg, out, g, grasps);
-  }
+  std::vector<Grasp> grasps = eachCandidate(
+      pairs.size(), p, st,
+      [&](std::size_t k, PlanStats& counts, std::vector<Grasp>& kept) {
+        thread_local std::vector<int> plane_px;
+        const stages::PairCandidate& pair = pairs[k];
+        std::array<stages::ContactRegion, 2> regions;
+        if (!stages::contactRegions(frame, out.segments, pair, p.contacts, edges,
+                                    regions))
+          return;
+        ++counts.pass_contacts;
+        // A jaw spans at most the centres' distance on straight edges (a little more on
+        // rims): pairs far wider than the gripper go before the plane fit.
+        if (stages::centreDistance(regions) > 1.2 * max_w + 0.01)
+          return;
+        const stages::InteriorQuad quad = stages::interiorQuad(regions);
+        const stages::Interior interior = stages::interiorContinuity(
+            frame, out.edge_labels, quad, edges, p.plane.accept_occluded_interior);
+        if (interior == stages::Interior::Broken)
+          return;
+        ++counts.pass_interior;
+        stages::approachPlanePixels(frame, regions, quad, p.plane, plane_px,
+                                    interior == stages::Interior::Occluded ? &edges
+                                                                           : nullptr);
+        stages::ApproachPlane plane;
+        if (!stages::fitApproachPlane(frame, plane_px, p.plane, plane))
+          return;
+        ++counts.pass_plane;
+        Eigen::Vector3d closing;
+        if (!stages::closingAxis(regions, plane, p.contacts, phi_deg, closing))
+          return;
+        ++counts.pass_closing;
+        const std::array<bool, 2> dd = {out.segments[pair.i].edge_type == EDGE_DD,
+                                        out.segments[pair.j].edge_type == EDGE_DD};
+        const double width =
+            stages::placeContacts(regions, closing, dd, out.camera, gripper_);
+        if (!(width >= min_w && width <= max_w))
+          return;
+        ++counts.pass_width;
+        Grasp g;
+        stages::graspPose(frame, out.segments, pair, regions, width, plane, closing,
+                          gripper_, g);
+        keepIfClear(frame, support, p, gripper_, phi_deg, out.camera, counts, g, kept);
+      });
   out.timing.geometry_ms = msSince(t);
 
   // --- ranking (step 12)

@@ -249,6 +249,21 @@ BM_PipelineOurs(benchmark::State& state)
 }
 BENCHMARK(BM_PipelineOurs)->Apply(frameArgs)->Unit(benchmark::kMillisecond);
 
+// Frame to ranked grasps on 1 and 2 threads (PlannerParams::threads: edges and the
+// pairs' geometry; the grasps are identical). Real time: the second thread's work is
+// not on the calling thread's clock.
+void
+BM_PipelineThreads(benchmark::State& state)
+{
+  PlannerParams p;
+  p.threads = static_cast<int>(state.range(1));
+  pipeline(state, p);
+}
+BENCHMARK(BM_PipelineThreads)
+    ->ArgsProduct({{0, 1, 2, 3, 4}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 // Hands side by side on the same frames: the parallel Robotiq 2F-85 profile (pairs) and
 // the shipped three-finger hands (triples). The ratio three-finger / parallel is the
 // cost of triples.

@@ -139,6 +139,10 @@ PlannerParams::validate() const
         ranking.validate()})
     if (!e.empty())
       return e;
+  if (threads < 0 || threads > 256)
+    return "PlannerParams.threads must be in [0, 256] (0 = one per hardware thread), "
+           "got " +
+           std::to_string(threads);
   return {};
 }
 

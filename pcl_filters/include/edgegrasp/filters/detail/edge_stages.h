@@ -11,13 +11,13 @@
  */
 #pragma once
 
+#include <edgegrasp/filters/detail/bands.h>
 #include <edgegrasp/filters/edge_params.h>
 #include <edgegrasp/filters/organized_xyz.h>
 
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
-#include <functional>
 #include <string>
 #include <vector>
 
@@ -58,30 +58,6 @@ struct Workspace {
    * order so that every list equals the one-thread list. */
   std::vector<std::vector<std::size_t>> band_px, band_seeds;
 };
-
-/** How a frame is cut into bands of rows and how many threads run them. */
-struct Bands {
-  int count = 1;
-  int threads = 1;
-};
-
-/** EdgeParams::threads threads (0 = one per hardware thread); one band on one thread,
- * else four bands a thread (uneven frames balance), at most one per 16 rows. */
-Bands
-bandsFor(const EdgeParams& p, int h);
-
-/** Runs fn(v0, v1, band) on bands.count consecutive row ranges covering [0, h), taken
- * in turn by bands.threads threads (the calling one among them); returns when all are
- * done, rethrowing the first exception any of them threw. The ranges depend on h and
- * the count only, so results gathered per band and joined in band order do not depend
- * on the threads. */
-void
-forEachBand(int h, const Bands& bands, const std::function<void(int, int, int)>& fn);
-
-/** Joins the first `bands` lists of `parts` in order into `out`. */
-void
-joinBands(const std::vector<std::vector<std::size_t>>& parts, int bands,
-          std::vector<std::size_t>& out);
 
 /** The calling thread's Workspace, the one labelEdges() uses. */
 Workspace&

@@ -1,0 +1,95 @@
+// PlannerParams::threads: the same grasps, in the same order, with the same counts, for
+// every thread count; jaws and three fingers, generated frames (always) and mOSD
+// frames (when ../shared/data is there).
+#include "test_util.h"
+
+#include <edgegrasp/grasp_planner.h>
+#include <edgegrasp/io/cloud_io.h>
+#include <edgegrasp/io/grasp_json.h>
+#include <edgegrasp/io/scene_yaml.h>
+#include <edgegrasp/io/shipped_profiles.h>
+
+#include <gtest/gtest.h>
+
+using namespace edgegrasp;
+
+namespace {
+
+// The plan as JSON without its timings: everything a caller sees.
+std::string
+planText(const filters::OrganizedXYZ& xyz, const GripperProfile& hand, int threads,
+         std::size_t& grasps)
+{
+  PlannerParams p;
+  p.threads = threads;
+  const GraspPlanner planner(p, hand);
+  PlanResult r;
+  std::string error;
+  EXPECT_TRUE(planner.plan(xyz, nullptr, r, error)) << error;
+  grasps = r.grasps.size();
+  nlohmann::json j = io::planToJson(r, hand, "frame", 0);
+  j.erase("timing_ms");
+  return io::dumpJson(j);
+}
+
+void
+expectSameForEveryThreadCount(const filters::OrganizedXYZ& xyz, const std::string& what)
+{
+  for (const char* name : {"robotiq_2f85", "three_finger_opposed"}) {
+    const GripperProfile hand = io::gripperByNameOrPath(name);
+    std::size_t n1 = 0, n = 0;
+    const std::string one = planText(xyz, hand, 1, n1);
+    for (int t : {2, 3, 0}) {
+      const std::string many = planText(xyz, hand, t, n);
+      EXPECT_EQ(n, n1) << what << ", " << name << ", " << t << " threads";
+      EXPECT_TRUE(many == one) << what << ", " << name << ", " << t
+                               << " threads: the plan differs from one thread's";
+    }
+  }
+}
+
+} // namespace
+
+TEST(PlannerThreads, GeneratedScenesGiveTheSamePlanOnAnyThreadCount)
+{
+  std::size_t with_grasps = 0;
+  for (const char* scene : {"table_mixed.yaml", "cylinder.yaml", "box_oblique.yaml"}) {
+    synth::Rendering r;
+    std::string error;
+    ASSERT_TRUE(synth::render(
+        io::loadScene(test::sourceDir() + "/samples/scenes/" + scene), r, error))
+        << error;
+    std::size_t n = 0;
+    planText(r.xyz, io::gripperByNameOrPath("robotiq_2f85"), 1, n);
+    with_grasps += n > 0;
+    expectSameForEveryThreadCount(r.xyz, scene);
+  }
+  EXPECT_EQ(with_grasps, 3u) << "a scene without grasps would compare nothing";
+}
+
+TEST(PlannerThreads, MosdFramesGiveTheSamePlanOnAnyThreadCount)
+{
+  const std::vector<std::string> files = test::mosdFiles();
+  if (files.empty())
+    GTEST_SKIP() << "../shared/data/mosd not found (set EDGEGRASP_DATA): real frames "
+                    "skipped";
+#ifdef EDGEGRASP_SANITIZED
+  const std::size_t every = 16;
+#else
+  const std::size_t every = 4;
+#endif
+  for (std::size_t k = 0; k < files.size(); k += every)
+    expectSameForEveryThreadCount(io::loadFrame(files[k]).xyz, files[k]);
+}
+
+TEST(PlannerThreads, ThreadCountOutOfRangeIsNamed)
+{
+  PlannerParams p;
+  p.threads = -1;
+  EXPECT_NE(p.validate().find("PlannerParams.threads"), std::string::npos)
+      << p.validate();
+  p.threads = 300;
+  EXPECT_NE(p.validate().find("PlannerParams.threads"), std::string::npos);
+  p.threads = 0;
+  EXPECT_EQ(p.validate(), "");
+}
