@@ -72,6 +72,8 @@ TEST(LargePages, SmallBuffersAreLeftToMalloc)
 
 TEST(LargePages, ImpossibleSizesThrowBadAlloc)
 {
+  if (!kLinked)
+    GTEST_SKIP() << "sanitizer build: its operator new reports and aborts instead";
   // volatile: the sizes reach operator new at run time, as a hostile header's would.
   volatile std::size_t near_max = static_cast<std::size_t>(-1) - 4096;
   volatile std::size_t huge = std::size_t(1) << 62;
@@ -81,6 +83,8 @@ TEST(LargePages, ImpossibleSizesThrowBadAlloc)
 
 TEST(LargePages, TheNewHandlerIsCalledBeforeBadAlloc)
 {
+  if (!kLinked)
+    GTEST_SKIP() << "sanitizer build: its operator new reports and aborts instead";
   static int calls = 0;
   calls = 0;
   std::set_new_handler([] {

@@ -323,10 +323,10 @@ labelCreases(const OrganizedXYZ& xyz, const EdgeParams& p,
   ws.bend_dir.resize(n);
   ws.convex.resize(n);
   ws.hit.resize(n);
-  if (ws.band_px.size() < static_cast<std::size_t>(bands.count)) {
+  if (ws.band_px.size() < static_cast<std::size_t>(bands.count))
     ws.band_px.resize(static_cast<std::size_t>(bands.count));
+  if (ws.band_seeds.size() < static_cast<std::size_t>(bands.count))
     ws.band_seeds.resize(static_cast<std::size_t>(bands.count));
-  }
   // Pixel offsets of one chord (s steps) and of one step along each direction.
   std::ptrdiff_t off_s[4], off_1[4];
   for (int k = 0; k < 4; ++k) {

@@ -26,6 +26,8 @@ EdgeParams::validate() const
     return fieldError("min_depth_m", "a finite depth > 0 m", min_depth_m);
   if (!(max_depth_m > min_depth_m) || !std::isfinite(max_depth_m))
     return fieldError("max_depth_m", "finite and > min_depth_m", max_depth_m);
+  if (!(max_depth_m <= 1e6f * min_depth_m))
+    return fieldError("max_depth_m", "at most 1e6 x min_depth_m", max_depth_m);
   if (border_px < 0 || border_px > 1000)
     return fieldError("border_px", "in [0, 1000] px", border_px);
   if (roi_u0 < 0 || roi_v0 < 0 || roi_width < 0 || roi_height < 0)

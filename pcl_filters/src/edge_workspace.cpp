@@ -9,7 +9,6 @@
 #include <condition_variable>
 #include <exception>
 #include <mutex>
-#include <system_error>
 #include <thread>
 
 namespace edgegrasp {
@@ -70,20 +69,32 @@ public:
   }
 
   // job(b) for b in [0, count), taken in turn by this thread and workers 0 ..
-  // threads − 2.
+  // threads − 2 (fewer when no more threads can be started: none means all here).
+  // Throws nothing once the section is published.
   void
   run(int count, int threads, const std::function<void(int)>& job)
   {
     std::lock_guard<std::mutex> one_caller(caller_);
-    while (static_cast<int>(threads_.size()) < threads - 1)
-      threads_.emplace_back([this, k = static_cast<int>(threads_.size())] { work(k); });
+    int helpers = threads - 1;
+    try {
+      while (static_cast<int>(threads_.size()) < helpers)
+        threads_.emplace_back(
+            [this, k = static_cast<int>(threads_.size())] { work(k); });
+    } catch (...) {
+      helpers = static_cast<int>(threads_.size());
+    }
+    if (helpers == 0) {
+      for (int b = 0; b < count; ++b)
+        job(b);
+      return;
+    }
     {
       std::lock_guard<std::mutex> lock(m_);
       job_ = &job;
       count_ = count;
-      helpers_ = threads - 1;
+      helpers_ = helpers;
       next_.store(0, std::memory_order_relaxed);
-      remaining_.store(threads - 1, std::memory_order_relaxed);
+      remaining_.store(helpers, std::memory_order_relaxed);
       generation_.fetch_add(1, std::memory_order_release);
     }
     wake_.notify_all();
@@ -125,15 +136,16 @@ private:
       auto fresh = [&] {
         return generation_.load(std::memory_order_acquire) != seen;
       };
-      if (!spinUntil(fresh)) {
-        std::unique_lock<std::mutex> lock(m_);
-        wake_.wait(lock, fresh);
-      }
-      seen = generation_.load(std::memory_order_acquire);
+      spinUntil(fresh);
+      // The section's number and its job are read together, under the lock they were
+      // published under: a worker late for one section must not take the next one's
+      // job for it (and so join the next one twice).
       const std::function<void(int)>* job;
       int count, helpers;
       {
-        std::lock_guard<std::mutex> lock(m_);
+        std::unique_lock<std::mutex> lock(m_);
+        wake_.wait(lock, fresh);
+        seen = generation_.load(std::memory_order_relaxed);
         job = job_;
         count = count_;
         helpers = helpers_;
@@ -193,14 +205,17 @@ forEachBand(int h, const Bands& bands_in, const std::function<void(int, int, int
       band(b);
   }
   else {
+    BandPool* pool = nullptr;
     try {
-      BandPool::get().run(bands, threads, band);
-    } catch (const std::system_error&) {
-      // No thread to be had: the bands run here, in order (band reports its own
-      // failures, so only the pool's can land here, before any band ran).
+      pool = &BandPool::get();
+    } catch (...) {
+      // No pool to be had (memory): the bands run here, in order.
+    }
+    if (pool)
+      pool->run(bands, threads, band);
+    else
       for (int b = 0; b < bands; ++b)
         band(b);
-    }
   }
   for (const std::exception_ptr& e : failed)
     if (e)
@@ -294,9 +309,12 @@ boxSmooth(const std::vector<float>& z, const std::vector<std::uint8_t>& valid, i
   tmp.resize(z.size());
   const float norm = 1.0f / static_cast<float>((2 * r + 1) * (2 * r + 1));
   // Rows: each window's sum in double, term by term over a zero-padded copy of the row
-  // (vectorizes; a running sum would be one long dependency chain). The sum of 2r+1
-  // floats of depths above 1e-7 m is exact in double, so any order gives the same
-  // double, and the same float.
+  // (vectorizes; a running sum would be one long dependency chain). Valid depths lie
+  // in [min_depth_m, max_depth_m], whose ratio EdgeParams::validate() keeps under 1e6:
+  // every float there is a multiple of ulp(min) >= min·2^-24, and 2r+2 <= 42 of them
+  // (r <= 20) add up to less than 42e6·2^24 < 2^53 such units, so every partial sum is
+  // exact in double, in any order (the running sum of earlier builds gave the same
+  // doubles, hence the same floats).
   forEachBand(h, bands, [&, w, r](int v0, int v1, int) {
     std::vector<float> padded(static_cast<std::size_t>(w + 2 * r), 0.0f);
     std::vector<double> acc(static_cast<std::size_t>(w));

@@ -1,14 +1,15 @@
 // The programs' global operator new: allocations of 1 MiB and more start on a 2 MiB
 // boundary, span whole 2 MiB blocks and are advised as transparent huge pages
 // (madvise MADV_HUGEPAGE; Debian's default THP mode is "madvise"). A 640 x 480 frame
-// passes through about 30 MB of such buffers (file bytes, the cloud, x/y/z, labels, the
-// edge labeller's scratch); on 4 KiB pages their first touch costs about 7 600 page
-// faults, half of a single-frame run. On huge pages it is about 15.
+// passes through about 30 MB of such buffers (file bytes, the PCD blob, x/y/z, labels,
+// the edge labeller's scratch): a single-frame edgegrasp_pcd run took 7 640 page faults
+// on 4 KiB pages and 1 520 with this, about half of its time.
 //
 // Linked into the programs only (edgegrasp_add_app), never into the libraries, and not
 // into sanitizer builds, which keep their own allocator checks. Memory stays malloc's:
-// the default operator delete (free) releases it, and aligned or nothrow forms are
-// unchanged. Cost: a large buffer occupies whole 2 MiB blocks (at most twice its size).
+// the default operator delete (free) releases it; libstdc++'s array and nothrow forms
+// come here, its aligned forms do not. Cost: a large buffer occupies whole 2 MiB blocks
+// (at most twice its size); PCL's point clouds (Eigen's allocator) are not affected.
 #include <sys/mman.h>
 
 #include <cstddef>

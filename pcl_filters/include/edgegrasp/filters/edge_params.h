@@ -17,7 +17,8 @@ namespace filters {
 /** Every tunable of the edge labelling, with units. Defaults start from the authors'
  * OSD set (METHOD.md) where one exists; the DD test is PCL's scale-aware jump test. */
 struct EdgeParams {
-  /** Depth window: depth outside [min, max] counts as missing. OSD: 0.1..8 m. */
+  /** Depth window: depth outside [min, max] counts as missing. OSD: 0.1..8 m. max is
+   * at most 10^6 times min (the smoothing's sums are then exact). */
   float min_depth_m = 0.1f;
   float max_depth_m = 8.0f;
   /** Band at the image border where no edge is reported. OSD: 5 px. */
