@@ -88,6 +88,25 @@ markBlocked(const std::vector<std::uint8_t>& valid,
   }
 }
 
+// x and y of the rays through pixels [i0, i1) scaled to the smoothed depth zs (0 where
+// invalid). The arithmetic runs on every pixel and the invalid ones are masked after
+// (a conditional division would not vectorize under the default -ftrapping-math); a
+// valid pixel gets the same operations, so the same floats, as a per-pixel branch.
+void
+rescaleRays(const float* __restrict x, const float* __restrict y,
+            const float* __restrict z, const float* __restrict zs,
+            const std::uint8_t* __restrict valid, float* __restrict sx,
+            float* __restrict sy, std::size_t i0, std::size_t i1)
+{
+  for (std::size_t i = i0; i < i1; ++i) {
+    const bool ok = valid[i] != 0;
+    const float k = zs[i] / (ok ? z[i] : 1.0f);
+    const float xs = x[i] * k, ys = y[i] * k;
+    sx[i] = ok ? xs : 0.0f;
+    sy[i] = ok ? ys : 0.0f;
+  }
+}
+
 // Smoothed points: the measured ray scaled to the box-smoothed depth (0 where
 // unusable).
 void
@@ -100,12 +119,9 @@ smoothSurface(const OrganizedXYZ& xyz, const std::vector<std::uint8_t>& valid, i
   ws.sx.resize(n);
   ws.sy.resize(n);
   boxSmooth(z, valid, w, xyz.height, r, ws.zs, ws, bands, [&](int v0, int v1) {
-    const std::size_t end = static_cast<std::size_t>(v1) * w;
-    for (std::size_t i = static_cast<std::size_t>(v0) * w; i < end; ++i) {
-      const float k = valid[i] ? ws.zs[i] / z[i] : 0.0f;
-      ws.sx[i] = valid[i] ? xyz.x[i] * k : 0.0f;
-      ws.sy[i] = valid[i] ? xyz.y[i] * k : 0.0f;
-    }
+    rescaleRays(xyz.x.data(), xyz.y.data(), z.data(), ws.zs.data(), valid.data(),
+                ws.sx.data(), ws.sy.data(), static_cast<std::size_t>(v0) * w,
+                static_cast<std::size_t>(v1) * w);
   });
 }
 
