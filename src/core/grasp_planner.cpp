@@ -202,6 +202,73 @@ rank(std::vector<Grasp>& grasps, const RankingParams& ranking, PlanResult& out)
   out.timing.ranking_ms = msSince(t);
 }
 
+// Steps 7–12 for jaws: pairs of segments, the geometry of each, then the ranking.
+void
+planPairs(const OrganizedXYZ& frame, const PlannerParams& p,
+          const GripperProfile& gripper, const filters::EdgeParams& edges,
+          const std::vector<int>& longs, PlanResult& out)
+{
+  PlanStats& st = out.stats;
+  // --- pairs (steps 7–8, image space)
+  auto t = Clock::now();
+  const std::vector<stages::PairCandidate> pairs =
+      stages::findPairs(out.segments, longs, stages::segmentDepths(frame, out.segments),
+                        out.camera, gripper, p.pairs, st);
+  out.timing.pairs_ms = msSince(t);
+
+  // --- geometry per pair (steps 9–11): contacts, width, interior, plane, pose, hand
+  t = Clock::now();
+  const stages::SupportPlane support = supportOf(frame, p.scene, out);
+  const double phi_deg = stages::angleLimitDeg(p.pairs, gripper);
+  const double max_w = gripper.maxObjectWidth(), min_w = gripper.min_opening_m;
+  std::vector<Grasp> grasps = eachCandidate(
+      pairs.size(), p, st,
+      [&](std::size_t k, PlanStats& counts, std::vector<Grasp>& kept) {
+        thread_local std::vector<int> plane_px;
+        const stages::PairCandidate& pair = pairs[k];
+        std::array<stages::ContactRegion, 2> regions;
+        if (!stages::contactRegions(frame, out.segments, pair, p.contacts, edges,
+                                    regions))
+          return;
+        ++counts.pass_contacts;
+        // A jaw spans at most the centres' distance on straight edges (a little more on
+        // rims): pairs far wider than the gripper go before the plane fit.
+        if (stages::centreDistance(regions) > 1.2 * max_w + 0.01)
+          return;
+        const stages::InteriorQuad quad = stages::interiorQuad(regions);
+        const stages::Interior interior = stages::interiorContinuity(
+            frame, out.edge_labels, quad, edges, p.plane.accept_occluded_interior);
+        if (interior == stages::Interior::Broken)
+          return;
+        ++counts.pass_interior;
+        stages::approachPlanePixels(frame, regions, quad, p.plane, plane_px,
+                                    interior == stages::Interior::Occluded ? &edges
+                                                                           : nullptr);
+        stages::ApproachPlane plane;
+        if (!stages::fitApproachPlane(frame, plane_px, p.plane, plane))
+          return;
+        ++counts.pass_plane;
+        Eigen::Vector3d closing;
+        if (!stages::closingAxis(regions, plane, p.contacts, phi_deg, closing))
+          return;
+        ++counts.pass_closing;
+        const std::array<bool, 2> dd = {out.segments[pair.i].edge_type == EDGE_DD,
+                                        out.segments[pair.j].edge_type == EDGE_DD};
+        const double width =
+            stages::placeContacts(regions, closing, dd, out.camera, gripper);
+        if (!(width >= min_w && width <= max_w))
+          return;
+        ++counts.pass_width;
+        Grasp g;
+        stages::graspPose(frame, out.segments, pair, regions, width, plane, closing,
+                          gripper, g);
+        keepIfClear(frame, support, p, gripper, phi_deg, out.camera, counts, g, kept);
+      });
+  out.timing.geometry_ms = msSince(t);
+
+  rank(grasps, p.ranking, out);
+}
+
 // Steps 7–12 for a three-finger hand: triples instead of pairs (planner_stages.h).
 void
 planTriples(const OrganizedXYZ& frame, const PlannerParams& p,
@@ -337,71 +404,11 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
   st.long_segments = longs.size();
   out.timing.segments_ms = msSince(t);
 
-  if (gripper_.threeFinger()) {
+  // --- pairs or triples, their geometry, the ranking (steps 7–12)
+  if (gripper_.threeFinger())
     planTriples(frame, p, gripper_, edges, longs, out);
-    out.timing.total_ms = msSince(t_start);
-    return true;
-  }
-
-  // --- pairs (steps 7–8, image space)
-  t = Clock::now();
-  const std::vector<stages::PairCandidate> pairs =
-      stages::findPairs(out.segments, longs, stages::segmentDepths(frame, out.segments),
-                        out.camera, gripper_, p.pairs, st);
-  out.timing.pairs_ms = msSince(t);
-
-  // --- geometry per pair (steps 9–11): contacts, width, interior, plane, pose, hand
-  t = Clock::now();
-  const stages::SupportPlane support = supportOf(frame, p.scene, out);
-  const double phi_deg = stages::angleLimitDeg(p.pairs, gripper_);
-  const double max_w = gripper_.maxObjectWidth(), min_w = gripper_.min_opening_m;
-  std::vector<Grasp> grasps = eachCandidate(
-      pairs.size(), p, st,
-      [&](std::size_t k, PlanStats& counts, std::vector<Grasp>& kept) {
-        thread_local std::vector<int> plane_px;
-        const stages::PairCandidate& pair = pairs[k];
-        std::array<stages::ContactRegion, 2> regions;
-        if (!stages::contactRegions(frame, out.segments, pair, p.contacts, edges,
-                                    regions))
-          return;
-        ++counts.pass_contacts;
-        // A jaw spans at most the centres' distance on straight edges (a little more on
-        // rims): pairs far wider than the gripper go before the plane fit.
-        if (stages::centreDistance(regions) > 1.2 * max_w + 0.01)
-          return;
-        const stages::InteriorQuad quad = stages::interiorQuad(regions);
-        const stages::Interior interior = stages::interiorContinuity(
-            frame, out.edge_labels, quad, edges, p.plane.accept_occluded_interior);
-        if (interior == stages::Interior::Broken)
-          return;
-        ++counts.pass_interior;
-        stages::approachPlanePixels(frame, regions, quad, p.plane, plane_px,
-                                    interior == stages::Interior::Occluded ? &edges
-                                                                           : nullptr);
-        stages::ApproachPlane plane;
-        if (!stages::fitApproachPlane(frame, plane_px, p.plane, plane))
-          return;
-        ++counts.pass_plane;
-        Eigen::Vector3d closing;
-        if (!stages::closingAxis(regions, plane, p.contacts, phi_deg, closing))
-          return;
-        ++counts.pass_closing;
-        const std::array<bool, 2> dd = {out.segments[pair.i].edge_type == EDGE_DD,
-                                        out.segments[pair.j].edge_type == EDGE_DD};
-        const double width =
-            stages::placeContacts(regions, closing, dd, out.camera, gripper_);
-        if (!(width >= min_w && width <= max_w))
-          return;
-        ++counts.pass_width;
-        Grasp g;
-        stages::graspPose(frame, out.segments, pair, regions, width, plane, closing,
-                          gripper_, g);
-        keepIfClear(frame, support, p, gripper_, phi_deg, out.camera, counts, g, kept);
-      });
-  out.timing.geometry_ms = msSince(t);
-
-  // --- ranking (step 12)
-  rank(grasps, p.ranking, out);
+  else
+    planPairs(frame, p, gripper_, edges, longs, out);
   out.timing.total_ms = msSince(t_start);
   return true;
 }
