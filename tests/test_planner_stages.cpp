@@ -362,6 +362,77 @@ TEST(StageCollision, FingersIntoTheSurfaceCollideAboveItDoNot)
   EXPECT_NEAR(g.insertion_m, 0.05, 1e-9);
 }
 
+// Jaws closing along x on two edges along y, 4 cm apart at 0.7 m, each contact region
+// `half_px` pixels to either side of its contact.
+Grasp
+jawsOnEdgesAlongY(double half_px)
+{
+  Grasp g;
+  g.position = Eigen::Vector3d(0, 0, 0.70);
+  g.approach = Eigen::Vector3d::UnitZ();
+  g.closing = Eigen::Vector3d::UnitX();
+  g.third = g.closing.cross(g.approach); // −y
+  g.width_m = 0.04;
+  g.pregrasp_position = g.position - 0.1 * g.approach;
+  for (int k = 0; k < 2; ++k) {
+    Contact& c = g.contacts[k];
+    c.point = Eigen::Vector3d(k == 0 ? -0.02 : 0.02, 0, 0.70);
+    c.pixel = Eigen::Vector2d(kCam.fx * c.point.x() / 0.70 + kCam.cx, kCam.cy);
+    c.pixel_segment =
+        Eigen::Vector4d(c.pixel.x(), kCam.cy - half_px, c.pixel.x(), kCam.cy + half_px);
+  }
+  return g;
+}
+
+TEST(StageCollision, SlideRoomIsWhereEveryPadStaysOnItsRegion)
+{
+  Grasp g = jawsOnEdgesAlongY(40); // ±7 cm at 0.7 m
+  SlideRoom room = slideRoom(g, kCam);
+  EXPECT_NEAR(room.lo, -0.07, 1e-9);
+  EXPECT_NEAR(room.hi, 0.07, 1e-9);
+  // Contact 1's region ends 10 px (1.75 cm) past its contact toward −v, i.e. +third.
+  g.contacts[1].pixel_segment[1] = kCam.cy - 10;
+  room = slideRoom(g, kCam);
+  EXPECT_NEAR(room.lo, -0.07, 1e-9);
+  EXPECT_NEAR(room.hi, 0.0175, 1e-9);
+  // A contact without depth leaves no room.
+  g.contacts[0].point.z() = 0;
+  room = slideRoom(g, kCam);
+  EXPECT_EQ(room.lo, 0);
+  EXPECT_EQ(room.hi, 0);
+}
+
+TEST(StageCollision, HandSlidesAlongTheEdgesPastAnObstacleButNotOffItsRegions)
+{
+  // A thin post where the +x jaw would stand: x 2.7–3.4 cm, y within ±8 mm, 5 mm past
+  // the contacts' plane (the jaw, with clearance, stands at x 2.5–3.5 cm).
+  const auto post = frameFrom([](int u, int v) {
+    return u >= 95 && u <= 98 && v >= 55 && v <= 64 ? 0.705f : NAN;
+  });
+  const GripperProfile gr;
+  CollisionParams p;
+  Grasp g = jawsOnEdgesAlongY(40);
+  EXPECT_TRUE(collides(post, kCam, g, gr, p, g.width_m + 2 * gr.clearance_m, 0.0,
+                       gr.finger_insertion_m));
+  // The nearest clear placement: 1.5 cm along +third (−y), where the jaw (20 mm wide,
+  // less the 3 mm margins) passes the post; everything moved with it.
+  ASSERT_TRUE(clearHand(post, kCam, gr, p, g));
+  EXPECT_NEAR(g.position.y(), -0.015, 1e-9);
+  EXPECT_NEAR(g.pregrasp_position.y(), -0.015, 1e-9);
+  EXPECT_NEAR(g.contacts[1].point.y(), -0.015, 1e-9);
+  EXPECT_NEAR(g.contacts[1].pixel.y(), kCam.cy - 400 * 0.015 / 0.70, 1e-9);
+  EXPECT_DOUBLE_EQ(g.width_m, 0.04);
+  EXPECT_FALSE(collides(post, kCam, g, gr, p, g.width_m + 2 * gr.clearance_m, 0.0,
+                        gr.finger_insertion_m));
+  // Regions of ±5 px (±8.75 mm) leave no clear placement with a pad on them.
+  Grasp short_regions = jawsOnEdgesAlongY(5);
+  EXPECT_FALSE(clearHand(post, kCam, gr, p, short_regions));
+  // Without sliding, the centred placement is the only one.
+  p.slide_step_m = 0;
+  Grasp fixed = jawsOnEdgesAlongY(40);
+  EXPECT_FALSE(clearHand(post, kCam, gr, p, fixed));
+}
+
 TEST(StageRanking, BestFirstDuplicatesSuppressedCapped)
 {
   std::vector<Grasp> gs(4);
