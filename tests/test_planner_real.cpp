@@ -98,10 +98,10 @@ TEST(PlannerRealData, MosdScoreMeetsTheStatedFloor)
       scoreMosd(io::loadGripperProfile(test::sourceDir() +
                                        "/samples/grippers/unconstrained.yaml"),
                 false);
-  // Measured when the floors were set: Baxter 40.9 % detected at 100 % precision (most
-  // mOSD objects are wider than its 7 cm), Robotiq 2F-85 56.9 % at 100 %, unconstrained
+  // Measured when the floors were set: Baxter 42.7 % detected at 100 % precision (most
+  // mOSD objects are wider than its 7 cm), Robotiq 2F-85 56.5 % at 100 %, unconstrained
   // 78.9 % at 98.8 %.
-  EXPECT_GE(baxter.objectsDetected(), 0.40);
+  EXPECT_GE(baxter.objectsDetected(), 0.42);
   EXPECT_GE(baxter.precision(), 0.98);
   EXPECT_GE(robotiq.objectsDetected(), 0.56);
   EXPECT_GE(robotiq.precision(), 0.98);

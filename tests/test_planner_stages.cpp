@@ -362,10 +362,10 @@ TEST(StageCollision, FingersIntoTheSurfaceCollideAboveItDoNot)
   EXPECT_NEAR(g.insertion_m, 0.05, 1e-9);
 }
 
-// Jaws closing along x on two edges along y, 4 cm apart at 0.7 m, free to slide
-// `room_m` either way.
+// Jaws closing along x on two edges along y, 4 cm apart at 0.7 m, each contact region
+// `half_px` pixels to either side of its contact.
 Grasp
-jawsOnEdgesAlongY(double room_m)
+jawsOnEdgesAlongY(double half_px)
 {
   Grasp g;
   g.position = Eigen::Vector3d(0, 0, 0.70);
@@ -378,64 +378,40 @@ jawsOnEdgesAlongY(double room_m)
     Contact& c = g.contacts[k];
     c.point = Eigen::Vector3d(k == 0 ? -0.02 : 0.02, 0, 0.70);
     c.pixel = Eigen::Vector2d(kCam.fx * c.point.x() / 0.70 + kCam.cx, kCam.cy);
+    c.pixel_segment =
+        Eigen::Vector4d(c.pixel.x(), kCam.cy - half_px, c.pixel.x(), kCam.cy + half_px);
   }
-  g.slide_lo_m = -room_m;
-  g.slide_hi_m = room_m;
   return g;
 }
 
-TEST(StageCollision, SlideRoomIsTheStretchOfSurfaceAroundTheContact)
+TEST(StageCollision, SlideRoomIsWhereEveryPadStaysOnItsRegion)
 {
-  const Eigen::Vector3d contact(0.02, 0, 0.7), along(0, 1, 0), normal(1, 0, 0);
-  // A straight edge from y −3 cm to +5 cm, a point per 1.5 mm: the pad centre may go
-  // to either end.
-  std::vector<Eigen::Vector3d> line;
-  for (double y = -0.03; y <= 0.05 + 1e-9; y += 0.0015)
-    line.push_back(contact + Eigen::Vector3d(0, y, 0));
-  SlideRoom room = slideRoom(line, contact, along, normal, 0.005);
-  EXPECT_NEAR(room.lo, -0.03, 1e-9);
-  EXPECT_NEAR(room.hi, 0.0495, 1e-9);
-  // A 1.2 cm gap after y = 9 mm ends the stretch there.
-  std::vector<Eigen::Vector3d> broken;
-  for (const auto& q : line)
-    if (q.y() < 0.0095 || q.y() > 0.022)
-      broken.push_back(q);
-  room = slideRoom(broken, contact, along, normal, 0.005);
-  EXPECT_NEAR(room.lo, -0.03, 1e-9);
-  EXPECT_NEAR(room.hi, 0.009, 1e-9);
-  // A step of 8 mm toward the pad (another face) from y = 2 cm on ends it too.
-  std::vector<Eigen::Vector3d> step = line;
-  for (auto& q : step)
-    if (q.y() > 0.02)
-      q.x() += 0.008;
-  room = slideRoom(step, contact, along, normal, 0.005);
-  EXPECT_NEAR(room.hi, 0.0195, 1e-9);
-  // An arc of radius 3 cm bulging toward the pad stays within 5 mm of the contact for
-  // ±16.6 mm (1 − cos a <= 1/6).
-  std::vector<Eigen::Vector3d> arc;
-  for (double a = -0.8; a <= 0.8 + 1e-9; a += 0.005)
-    arc.push_back(contact +
-                  Eigen::Vector3d(0.03 * (std::cos(a) - 1), 0.03 * std::sin(a), 0));
-  room = slideRoom(arc, contact, along, normal, 0.005);
-  EXPECT_NEAR(room.lo, -0.0166, 0.0003);
-  EXPECT_NEAR(room.hi, 0.0166, 0.0003);
-  // No points near the contact: no room.
-  room =
-      slideRoom({contact + Eigen::Vector3d(0, 0.02, 0)}, contact, along, normal, 0.005);
+  Grasp g = jawsOnEdgesAlongY(40); // ±7 cm at 0.7 m
+  SlideRoom room = slideRoom(g, kCam);
+  EXPECT_NEAR(room.lo, -0.07, 1e-9);
+  EXPECT_NEAR(room.hi, 0.07, 1e-9);
+  // Contact 1's region ends 10 px (1.75 cm) past its contact toward −v, i.e. +third.
+  g.contacts[1].pixel_segment[1] = kCam.cy - 10;
+  room = slideRoom(g, kCam);
+  EXPECT_NEAR(room.lo, -0.07, 1e-9);
+  EXPECT_NEAR(room.hi, 0.0175, 1e-9);
+  // A contact without depth leaves no room.
+  g.contacts[0].point.z() = 0;
+  room = slideRoom(g, kCam);
   EXPECT_EQ(room.lo, 0);
   EXPECT_EQ(room.hi, 0);
 }
 
-TEST(StageCollision, HandSlidesAlongTheEdgesPastAnObstacleWithinItsRoom)
+TEST(StageCollision, HandSlidesAlongTheEdgesPastAnObstacleButNotOffItsRegions)
 {
-  // A thin post where the +x jaw would stand: pixels at x 2.7–3.3 cm, y within ±8 mm,
-  // 5 mm past the contacts' plane (the jaw, with clearance, stands at x 2.5–3.5 cm).
+  // A thin post where the +x jaw would stand: x 2.7–3.4 cm, y within ±8 mm, 5 mm past
+  // the contacts' plane (the jaw, with clearance, stands at x 2.5–3.5 cm).
   const auto post = frameFrom([](int u, int v) {
     return u >= 95 && u <= 98 && v >= 55 && v <= 64 ? 0.705f : NAN;
   });
   const GripperProfile gr;
   CollisionParams p;
-  Grasp g = jawsOnEdgesAlongY(0.05);
+  Grasp g = jawsOnEdgesAlongY(40);
   EXPECT_TRUE(collides(post, kCam, g, gr, p, g.width_m + 2 * gr.clearance_m, 0.0,
                        gr.finger_insertion_m));
   // The nearest clear placement: 1.5 cm along +third (−y), where the jaw (20 mm wide,
@@ -446,16 +422,14 @@ TEST(StageCollision, HandSlidesAlongTheEdgesPastAnObstacleWithinItsRoom)
   EXPECT_NEAR(g.contacts[1].point.y(), -0.015, 1e-9);
   EXPECT_NEAR(g.contacts[1].pixel.y(), kCam.cy - 400 * 0.015 / 0.70, 1e-9);
   EXPECT_DOUBLE_EQ(g.width_m, 0.04);
-  EXPECT_NEAR(g.slide_lo_m, -0.065, 1e-9);
-  EXPECT_NEAR(g.slide_hi_m, 0.035, 1e-9);
   EXPECT_FALSE(collides(post, kCam, g, gr, p, g.width_m + 2 * gr.clearance_m, 0.0,
                         gr.finger_insertion_m));
-  // With 1 cm of room either way there is no clear placement.
-  Grasp short_regions = jawsOnEdgesAlongY(0.01);
+  // Regions of ±5 px (±8.75 mm) leave no clear placement with a pad on them.
+  Grasp short_regions = jawsOnEdgesAlongY(5);
   EXPECT_FALSE(clearHand(post, kCam, gr, p, short_regions));
   // Without sliding, the centred placement is the only one.
   p.slide_step_m = 0;
-  Grasp fixed = jawsOnEdgesAlongY(0.05);
+  Grasp fixed = jawsOnEdgesAlongY(40);
   EXPECT_FALSE(clearHand(post, kCam, gr, p, fixed));
 }
 

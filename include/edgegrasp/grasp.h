@@ -143,10 +143,6 @@ struct Grasp {
   /** One per contact. */
   std::vector<double> segment_length_m = std::vector<double>(2, 0.0);
   double overlap_m = 0;
-  /** How far the hand may slide along `third` with every pad centre over the stretch of
-   * surface its contact lies on (m, slide_lo_m <= 0 <= slide_hi_m; stages::slideRoom).
-   * The collision step slides within it; not written to JSON. */
-  double slide_lo_m = 0, slide_hi_m = 0;
 };
 
 /** How many candidates each stage saw and kept: "zero grasps" always has a reason.

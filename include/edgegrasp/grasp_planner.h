@@ -123,11 +123,10 @@ struct CollisionParams {
   double insertion_palm_standoff_m = 0.01;
   /** When the hand collides where its contacts are centred, it slides along the
    * contact edges (its x axis) in these steps (m), both ways alternately, as far as
-   * every pad centre stays over its contact's stretch of surface (Grasp::slide_lo_m,
-   * slide_hi_m); the first clear placement is the grasp. 0 keeps the centred placement.
-   * On the 62 mOSD scenes it raised the objects detected from 130 to 132 (Robotiq
-   * 2F-85), 91 to 95 (Baxter) and 123 to 126 (three_finger_opposed), at 100 %
-   * precision. */
+   * every pad centre stays on its contact region; the first clear placement is the
+   * grasp. 0 keeps the centred placement. On the 62 mOSD scenes it raised the objects
+   * detected from 130 to 131 (Robotiq 2F-85) and 91 to 99 (Baxter), at 100 % precision.
+   */
   double slide_step_m = 0.005;
 
   std::string

@@ -234,8 +234,8 @@ closingAxis(const std::array<ContactRegion, 2>& regions, const ApproachPlane& pl
 
 /** The grasp frame: position at the contacts' midpoint, approach along the plane
  * normal away from the camera, the given closing axis (from closingAxis); contacts,
- * width, pre-grasp position, segment lengths, the slide room (slideRoom on both
- * regions) and the measurements behind the score filled in. */
+ * width, pre-grasp position, segment lengths and the measurements behind the score
+ * filled in. */
 void
 graspPose(const filters::OrganizedXYZ& xyz, const std::vector<Segment>& segments,
           const PairCandidate& pair, const std::array<ContactRegion, 2>& regions,
@@ -251,31 +251,25 @@ collides(const filters::OrganizedXYZ& xyz, const CameraIntrinsics& camera,
          const CollisionParams& params, double opening_m, double sweep_m,
          double insertion_m);
 
-/** How far a pad touching `contact` may slide along the unit `along` with its centre
- * over the same stretch of surface: the region points within `off_surface_m` of the
- * contact along the pad's closing direction `normal` (an arc or a step leaves it),
- * without a gap over 1 cm, around the contact. [lo, hi] in metres, lo <= 0 <= hi. The
- * planner passes the gripper's clearance_m: the pads open that far outside their
- * contacts, so a surface within it is still met by the closing pad. */
+/** How far the hand may slide along its x axis (grasp.third, along the contact edges)
+ * with every pad centre still on its contact region (Contact::pixel_segment, taken at
+ * the contact's depth): [lo, hi] in metres, lo <= 0 <= hi. */
 struct SlideRoom {
   double lo = 0, hi = 0;
 };
 SlideRoom
-slideRoom(const std::vector<Eigen::Vector3d>& region_points,
-          const Eigen::Vector3d& contact, const Eigen::Vector3d& along,
-          const Eigen::Vector3d& normal, double off_surface_m);
+slideRoom(const Grasp& grasp, const CameraIntrinsics& camera);
 
 /** Moves the whole grasp by `offset_m` along grasp.third: position, pre-grasp, contacts
- * (points; pixels by the same image displacement), finger tips, focus point and the
- * remaining slide room. */
+ * (points and pixels), finger tips and focus point. */
 void
 slideGrasp(Grasp& grasp, double offset_m, const CameraIntrinsics& camera);
 
 /** Checks the hand at the grasp pose (jaws at width + 2·clearance, the profile's
- * insertion); when it collides there, slides it (within Grasp::slide_lo_m/hi_m, in
- * CollisionParams::slide_step_m steps) to the nearest clear placement. False when none
- * is clear; otherwise sets insertion_m (deepest clear) and pregrasp_opening_m (widest
- * clear along the approach). */
+ * insertion); when it collides there, slides it (slideRoom, CollisionParams::
+ * slide_step_m) to the nearest clear placement. False when none is clear; otherwise
+ * sets insertion_m (deepest clear) and pregrasp_opening_m (widest clear along the
+ * approach). */
 bool
 clearHand(const filters::OrganizedXYZ& xyz, const CameraIntrinsics& camera,
           const GripperProfile& gripper, const CollisionParams& params, Grasp& grasp);

@@ -130,9 +130,8 @@ supportOf(const OrganizedXYZ& frame, const SceneParams& scene, PlanResult& out)
 
 // The stages every candidate grasp goes through once it has a pose, for either hand:
 // not all on the support (a crease or noise on the table, not an object) nor beneath
-// it (the floor beyond its edge), inside the workspace, clear of the observed points
-// (where it may slide along its edges, and is then tested again for support and
-// workspace); then scored and kept.
+// it (the floor beyond its edge), inside the workspace, clear of the observed points;
+// then scored and kept.
 void
 keepIfClear(const OrganizedXYZ& frame, const stages::SupportPlane& support,
             const PlannerParams& p, const GripperProfile& gripper, double phi_deg,
@@ -148,10 +147,6 @@ keepIfClear(const OrganizedXYZ& frame, const stages::SupportPlane& support,
   if (gripper.threeFinger()
           ? !stages::clearThreeFingerHand(frame, camera, gripper, p.collision, g)
           : !stages::clearHand(frame, camera, gripper, p.collision, g))
-    return;
-  // A hand slid along its edges to clear the scene must still be off the support and
-  // inside the workspace.
-  if (stages::onSupport(g, support, p.scene) || !stages::inWorkspace(g, p.scene))
     return;
   ++st.pass_collision;
   stages::scoreGrasp(gripper, phi_deg, p.plane, p.ranking, g);

@@ -60,7 +60,7 @@ pointsInBox(const OrganizedXYZ& xyz, const CameraIntrinsics& k,
   return count;
 }
 
-// Slides g to the nearest placement along its x axis, within its slide room, at which
+// Slides g to the nearest placement along its x axis, within slideRoom, at which
 // `collides(g)` is false, trying +step, −step, +2·step, … ; false when none is clear
 // (g unchanged). The centred placement is tried first.
 template <class Collides>
@@ -71,11 +71,11 @@ slideToClear(Grasp& g, const CameraIntrinsics& camera, double step, Collides col
     return true;
   if (!(step > 0))
     return false;
-  const double lo = g.slide_lo_m, hi = g.slide_hi_m;
-  const int n = static_cast<int>(std::floor(std::max(hi, -lo) / step + 1e-9));
+  const SlideRoom room = slideRoom(g, camera);
+  const int n = static_cast<int>(std::floor(std::max(room.hi, -room.lo) / step + 1e-9));
   for (int k = 1; k <= n; ++k)
     for (const double d : {k * step, -k * step}) {
-      if (d > hi + 1e-12 || d < lo - 1e-12)
+      if (d > room.hi + 1e-12 || d < room.lo - 1e-12)
         continue;
       Grasp h = g;
       slideGrasp(h, d, camera);
@@ -90,52 +90,49 @@ slideToClear(Grasp& g, const CameraIntrinsics& camera, double step, Collides col
 } // namespace
 
 SlideRoom
-slideRoom(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& contact,
-          const Eigen::Vector3d& along, const Eigen::Vector3d& normal,
-          double off_surface_m)
+slideRoom(const Grasp& g, const CameraIntrinsics& k)
 {
-  constexpr double kGap = 0.01;
-  std::vector<double> t;
-  for (const Eigen::Vector3d& q : points)
-    if (std::fabs((q - contact).dot(normal)) <= off_surface_m)
-      t.push_back((q - contact).dot(along));
-  if (t.empty())
-    return {};
-  std::sort(t.begin(), t.end());
-  std::size_t at = 0;
-  for (std::size_t i = 1; i < t.size(); ++i)
-    if (std::fabs(t[i]) < std::fabs(t[at]))
-      at = i;
-  if (std::fabs(t[at]) > kGap)
-    return {};
-  std::size_t first = at, last = at;
-  while (first > 0 && t[first] - t[first - 1] <= kGap)
-    --first;
-  while (last + 1 < t.size() && t[last + 1] - t[last] <= kGap)
-    ++last;
-  return {std::min(0.0, t[first]), std::max(0.0, t[last])};
+  SlideRoom room{-1e9, 1e9};
+  auto back = [&](double u, double v, double z) {
+    return Eigen::Vector3d((u - k.cx) * z / k.fx, (v - k.cy) * z / k.fy, z);
+  };
+  for (const Contact& c : g.contacts) {
+    const double z = c.point.z();
+    if (!(z > 0))
+      return SlideRoom{};
+    const Eigen::Vector3d at = back(c.pixel.x(), c.pixel.y(), z);
+    double lo = 0, hi = 0;
+    for (int e = 0; e < 2; ++e) {
+      const double t =
+          (back(c.pixel_segment[2 * e], c.pixel_segment[2 * e + 1], z) - at)
+              .dot(g.third);
+      lo = std::min(lo, t);
+      hi = std::max(hi, t);
+    }
+    room.lo = std::max(room.lo, lo);
+    room.hi = std::min(room.hi, hi);
+  }
+  if (g.contacts.empty())
+    return SlideRoom{};
+  return room;
 }
 
 void
 slideGrasp(Grasp& g, double offset_m, const CameraIntrinsics& k)
 {
   const Eigen::Vector3d s = offset_m * g.third;
-  auto project = [&](const Eigen::Vector3d& q) {
-    return Eigen::Vector2d(k.fx * q.x() / q.z() + k.cx, k.fy * q.y() / q.z() + k.cy);
-  };
   g.position += s;
   g.pregrasp_position += s;
   for (Contact& c : g.contacts) {
-    if (c.point.z() > 0 && (c.point + s).z() > 0)
-      c.pixel += project(c.point + s) - project(c.point);
     c.point += s;
+    if (c.point.z() > 0)
+      c.pixel = Eigen::Vector2d(k.fx * c.point.x() / c.point.z() + k.cx,
+                                k.fy * c.point.y() / c.point.z() + k.cy);
   }
   for (Finger& f : g.fingers)
     f.tip += s;
   if (g.has_focus)
     g.focus += s;
-  g.slide_lo_m = std::min(0.0, g.slide_lo_m - offset_m);
-  g.slide_hi_m = std::max(0.0, g.slide_hi_m - offset_m);
   g.approach_angle_deg =
       std::acos(detail::clamp01(g.approach.dot(g.position.normalized()))) /
       detail::kDeg;

@@ -108,14 +108,6 @@ graspPose(const OrganizedXYZ& xyz, const std::vector<Segment>& segments,
     ct.segment_id = s.id;
     g.segment_length_m[k] = segmentLength3d(xyz, s);
   }
-  g.slide_lo_m = -1e9;
-  g.slide_hi_m = 1e9;
-  for (int k = 0; k < 2; ++k) {
-    const SlideRoom room =
-        slideRoom(r[k].points, r[k].centre, g.third, g.closing, gripper.clearance_m);
-    g.slide_lo_m = std::max(g.slide_lo_m, room.lo);
-    g.slide_hi_m = std::min(g.slide_hi_m, room.hi);
-  }
   g.plane_rms_m = plane.rms_m;
   g.plane_inlier_ratio = plane.inlier_ratio;
   g.friction_angle_deg = pair.worst_angle_deg;

@@ -489,20 +489,6 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
     for (int b = a + 1; b < 3; ++b)
       g.width_m =
           std::max(g.width_m, (g.contacts[a].point - g.contacts[b].point).norm());
-  // The hand may slide along its x axis only when every finger closes across it
-  // (fingers at an angle would leave their edges), each pad on its straight stretch.
-  g.slide_lo_m = -1e9;
-  g.slide_hi_m = 1e9;
-  for (int f = 0; f < 3; ++f) {
-    const int k = best.region[f];
-    const SlideRoom room =
-        std::fabs(g.fingers[f].closing.dot(g.third)) > std::sin(2 * kDeg)
-            ? SlideRoom{}
-            : slideRoom((shared && k == 1 ? wide : r[k]).points, g.contacts[f].point,
-                        g.third, g.fingers[f].closing, gripper.clearance_m);
-    g.slide_lo_m = std::max(g.slide_lo_m, room.lo);
-    g.slide_hi_m = std::min(g.slide_hi_m, room.hi);
-  }
   g.plane_rms_m = plane.rms_m;
   g.plane_inlier_ratio = plane.inlier_ratio;
   g.friction_angle_deg = std::max(worst, phi - margin);
