@@ -121,13 +121,6 @@ struct CollisionParams {
   double insertion_step_m = 0.005;
   /** The palm stays at least this far in front of the contacts (m). */
   double insertion_palm_standoff_m = 0.01;
-  /** When the hand collides where its contacts are centred, it slides along the
-   * contact edges (its x axis) in these steps (m), both ways alternately, as far as
-   * every pad centre stays on its contact region; the first clear placement is the
-   * grasp. 0 keeps the centred placement. On the 62 mOSD scenes it raised the objects
-   * detected from 130 to 131 (Robotiq 2F-85) and 91 to 99 (Baxter), at 100 % precision.
-   */
-  double slide_step_m = 0.005;
 
   std::string
   validate() const;

@@ -251,25 +251,9 @@ collides(const filters::OrganizedXYZ& xyz, const CameraIntrinsics& camera,
          const CollisionParams& params, double opening_m, double sweep_m,
          double insertion_m);
 
-/** How far the hand may slide along its x axis (grasp.third, along the contact edges)
- * with every pad centre still on its contact region (Contact::pixel_segment, taken at
- * the contact's depth): [lo, hi] in metres, lo <= 0 <= hi. */
-struct SlideRoom {
-  double lo = 0, hi = 0;
-};
-SlideRoom
-slideRoom(const Grasp& grasp, const CameraIntrinsics& camera);
-
-/** Moves the whole grasp by `offset_m` along grasp.third: position, pre-grasp, contacts
- * (points and pixels), finger tips and focus point. */
-void
-slideGrasp(Grasp& grasp, double offset_m, const CameraIntrinsics& camera);
-
 /** Checks the hand at the grasp pose (jaws at width + 2·clearance, the profile's
- * insertion); when it collides there, slides it (slideRoom, CollisionParams::
- * slide_step_m) to the nearest clear placement. False when none is clear; otherwise
- * sets insertion_m (deepest clear) and pregrasp_opening_m (widest clear along the
- * approach). */
+ * insertion) and returns false on collision; otherwise sets insertion_m (deepest clear)
+ * and pregrasp_opening_m (widest clear along the approach). */
 bool
 clearHand(const filters::OrganizedXYZ& xyz, const CameraIntrinsics& camera,
           const GripperProfile& gripper, const CollisionParams& params, Grasp& grasp);
@@ -369,9 +353,9 @@ collidesThreeFinger(const filters::OrganizedXYZ& xyz, const CameraIntrinsics& ca
                     double insertion_m);
 
 /** clearHand for three fingers: false on collision at the grasp pose (pads
- * clearance_m outside their contacts) and at every slid placement; otherwise sets
- * insertion_m, every finger's pregrasp_stroke_m (the widest clear along the approach,
- * up to max_stroke_m, one for all) and pregrasp_opening_m (twice it). */
+ * clearance_m outside their contacts); otherwise sets insertion_m, every finger's
+ * pregrasp_stroke_m (the widest clear along the approach, up to max_stroke_m, one for
+ * all) and pregrasp_opening_m (twice it). */
 bool
 clearThreeFingerHand(const filters::OrganizedXYZ& xyz, const CameraIntrinsics& camera,
                      const GripperProfile& gripper, const CollisionParams& params,

@@ -1,7 +1,5 @@
 // The hand against the observed points (METHOD step 11): finger and palm boxes at the
 // grasp pose and along the approach, the insertion depth and the pre-grasp opening.
-#include "frame_access.h"
-
 #include <edgegrasp/planner_stages.h>
 
 #include <algorithm>
@@ -60,83 +58,7 @@ pointsInBox(const OrganizedXYZ& xyz, const CameraIntrinsics& k,
   return count;
 }
 
-// Slides g to the nearest placement along its x axis, within slideRoom, at which
-// `collides(g)` is false, trying +step, −step, +2·step, … ; false when none is clear
-// (g unchanged). The centred placement is tried first.
-template <class Collides>
-bool
-slideToClear(Grasp& g, const CameraIntrinsics& camera, double step, Collides collides)
-{
-  if (!collides(g))
-    return true;
-  if (!(step > 0))
-    return false;
-  const SlideRoom room = slideRoom(g, camera);
-  const int n = static_cast<int>(std::floor(std::max(room.hi, -room.lo) / step + 1e-9));
-  for (int k = 1; k <= n; ++k)
-    for (const double d : {k * step, -k * step}) {
-      if (d > room.hi + 1e-12 || d < room.lo - 1e-12)
-        continue;
-      Grasp h = g;
-      slideGrasp(h, d, camera);
-      if (!collides(h)) {
-        g = std::move(h);
-        return true;
-      }
-    }
-  return false;
-}
-
 } // namespace
-
-SlideRoom
-slideRoom(const Grasp& g, const CameraIntrinsics& k)
-{
-  SlideRoom room{-1e9, 1e9};
-  auto back = [&](double u, double v, double z) {
-    return Eigen::Vector3d((u - k.cx) * z / k.fx, (v - k.cy) * z / k.fy, z);
-  };
-  for (const Contact& c : g.contacts) {
-    const double z = c.point.z();
-    if (!(z > 0))
-      return SlideRoom{};
-    const Eigen::Vector3d at = back(c.pixel.x(), c.pixel.y(), z);
-    double lo = 0, hi = 0;
-    for (int e = 0; e < 2; ++e) {
-      const double t =
-          (back(c.pixel_segment[2 * e], c.pixel_segment[2 * e + 1], z) - at)
-              .dot(g.third);
-      lo = std::min(lo, t);
-      hi = std::max(hi, t);
-    }
-    room.lo = std::max(room.lo, lo);
-    room.hi = std::min(room.hi, hi);
-  }
-  if (g.contacts.empty())
-    return SlideRoom{};
-  return room;
-}
-
-void
-slideGrasp(Grasp& g, double offset_m, const CameraIntrinsics& k)
-{
-  const Eigen::Vector3d s = offset_m * g.third;
-  g.position += s;
-  g.pregrasp_position += s;
-  for (Contact& c : g.contacts) {
-    c.point += s;
-    if (c.point.z() > 0)
-      c.pixel = Eigen::Vector2d(k.fx * c.point.x() / c.point.z() + k.cx,
-                                k.fy * c.point.y() / c.point.z() + k.cy);
-  }
-  for (Finger& f : g.fingers)
-    f.tip += s;
-  if (g.has_focus)
-    g.focus += s;
-  g.approach_angle_deg =
-      std::acos(detail::clamp01(g.approach.dot(g.position.normalized()))) /
-      detail::kDeg;
-}
 
 // Points hidden behind observed surfaces cannot be checked from one view; this is what
 // a single depth frame can tell.
@@ -180,10 +102,7 @@ clearHand(const OrganizedXYZ& xyz, const CameraIntrinsics& camera,
 {
   const double tight =
       std::min(gripper.max_opening_m, g.width_m + 2 * gripper.clearance_m);
-  if (!slideToClear(g, camera, p.slide_step_m, [&](const Grasp& h) {
-        return collides(xyz, camera, h, gripper, p, tight, 0.0,
-                        gripper.finger_insertion_m);
-      }))
+  if (collides(xyz, camera, g, gripper, p, tight, 0.0, gripper.finger_insertion_m))
     return false;
   // Insertion: as deep as the fingers and the palm stay clear of observed points.
   g.insertion_m = gripper.finger_insertion_m;
@@ -263,10 +182,8 @@ bool
 clearThreeFingerHand(const OrganizedXYZ& xyz, const CameraIntrinsics& camera,
                      const GripperProfile& gripper, const CollisionParams& p, Grasp& g)
 {
-  if (!slideToClear(g, camera, p.slide_step_m, [&](const Grasp& h) {
-        return collidesThreeFinger(xyz, camera, h, gripper, p, 0.0, 0.0,
-                                   gripper.finger_insertion_m);
-      }))
+  if (collidesThreeFinger(xyz, camera, g, gripper, p, 0.0, 0.0,
+                          gripper.finger_insertion_m))
     return false;
   g.insertion_m = gripper.finger_insertion_m;
   if (p.insertion_step_m > 0)

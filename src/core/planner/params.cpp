@@ -111,8 +111,6 @@ CollisionParams::validate() const
     return bad("collision", "insertion_step_m", "0 or in [0.0001, 0.1] m");
   if (!(insertion_palm_standoff_m >= 0 && insertion_palm_standoff_m < 1))
     return bad("collision", "insertion_palm_standoff_m", "in [0, 1) m");
-  if (!(slide_step_m == 0 || (slide_step_m >= 1e-4 && slide_step_m <= 0.1)))
-    return bad("collision", "slide_step_m", "0 or in [0.0001, 0.1] m");
   return {};
 }
 
