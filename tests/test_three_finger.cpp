@@ -319,8 +319,8 @@ TEST(ThreeFinger, SyntheticCylindersAndSpheresGetValidTriplesOnTheirSurface)
         valid[kv.first], 100.0 * valid[kv.first] / kv.second.second);
     ASSERT_GT(kv.second.second, 0);
     if (kEvery == 1)
-      // Measured when set: 62.6 % (opposed), 66.0 % (centric); nearly every valid
-      // triple has its contacts within 3 mm (63.5 % and 68.5 % have a valid one).
+      // Measured 2026-12-21: 62.6 % (opposed), 60.6 % (centric); nearly every valid
+      // triple has its contacts within 3 mm (63.5 % and 62.6 % have a valid one).
       EXPECT_GE(rate, 0.55) << kv.first;
   }
 }
