@@ -93,3 +93,56 @@ TEST(PlannerThreads, ThreadCountOutOfRangeIsNamed)
   p.threads = 0;
   EXPECT_EQ(p.validate(), "");
 }
+
+// PlannerParams::record_candidates: every candidate's stage, the same for any thread
+// count, and the plan itself unchanged.
+TEST(PlannerCandidates, RecordsTellWhereEachCandidateStoppedAndChangeNothing)
+{
+  // A 10 x 10 cm box: wider than the Robotiq 2F-85's 8.5 cm from every side.
+  synth::Rendering wide;
+  std::string error;
+  ASSERT_TRUE(synth::render(test::boxScene(true, 0.10), wide, error)) << error;
+  const GripperProfile hand = io::gripperByNameOrPath("robotiq_2f85");
+  auto plan = [&](const filters::OrganizedXYZ& xyz, bool record, int threads) {
+    PlannerParams p;
+    p.record_candidates = record;
+    p.threads = threads;
+    PlanResult r;
+    std::string err;
+    EXPECT_TRUE(GraspPlanner(p, hand).plan(xyz, nullptr, r, err)) << err;
+    return r;
+  };
+  const PlanResult off = plan(wide.xyz, false, 1), on = plan(wide.xyz, true, 1);
+  EXPECT_TRUE(off.candidates.empty());
+  ASSERT_FALSE(on.candidates.empty());
+  EXPECT_TRUE(on.grasps.empty());
+  std::size_t width = 0;
+  for (const CandidateRecord& c : on.candidates) {
+    EXPECT_NE(c.stage, CandidateStage::Kept);
+    width += c.stage == CandidateStage::Width;
+  }
+  EXPECT_GT(width, 0u) << "the box's opposite faces are 10 cm apart";
+  // A box that fits: some candidates are kept, as many as grasps before the ranking.
+  synth::Rendering fits;
+  ASSERT_TRUE(synth::render(test::boxScene(true, 0.06), fits, error)) << error;
+  const PlanResult fits_on = plan(fits.xyz, true, 1),
+                   fits_off = plan(fits.xyz, false, 1);
+  std::size_t kept = 0;
+  for (const CandidateRecord& c : fits_on.candidates)
+    kept += c.stage == CandidateStage::Kept;
+  EXPECT_EQ(kept, fits_on.grasps.size() + fits_on.stats.suppressed);
+  EXPECT_GT(kept, 0u);
+  nlohmann::json a = io::planToJson(fits_on, hand, "frame", 0),
+                 b = io::planToJson(fits_off, hand, "frame", 0);
+  a.erase("timing_ms");
+  b.erase("timing_ms");
+  EXPECT_EQ(io::dumpJson(a), io::dumpJson(b));
+  // The same records, in the same order, on two threads.
+  const PlanResult two = plan(fits.xyz, true, 2);
+  ASSERT_EQ(two.candidates.size(), fits_on.candidates.size());
+  for (std::size_t k = 0; k < two.candidates.size(); ++k) {
+    EXPECT_EQ(two.candidates[k].stage, fits_on.candidates[k].stage) << k;
+    EXPECT_EQ(two.candidates[k].segment_id, fits_on.candidates[k].segment_id) << k;
+    EXPECT_EQ(two.candidates[k].pixel[0], fits_on.candidates[k].pixel[0]) << k;
+  }
+}

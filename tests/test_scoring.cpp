@@ -97,6 +97,40 @@ TEST_F(Scoring, ObjectWithoutValidGraspCountsAsMissed)
   EXPECT_DOUBLE_EQ(t.graspsPerScene(), 3.0);
 }
 
+TEST_F(Scoring, MissReasonsGiveTheFurthestStageOfACandidateOnTheObject)
+{
+  auto pair = [](float u0, float u1, CandidateStage stage) {
+    CandidateRecord c;
+    c.stage = stage;
+    c.pixel[0] = Eigen::Vector2f(u0, 20);
+    c.pixel[1] = Eigen::Vector2f(u1, 20);
+    return c;
+  };
+  // On object 3 (columns 35..49): one stopped at the interior, one at the collision
+  // test; one across objects 2 and 3 was kept, and counts for neither.
+  const std::vector<CandidateRecord> c = {pair(35, 49, CandidateStage::Interior),
+                                          pair(36, 48, CandidateStage::Collision),
+                                          pair(24, 35, CandidateStage::Kept)};
+  std::vector<eval::Miss> m = eval::missReasons(labels_, w_, h_, c, {});
+  ASSERT_EQ(m.size(), 2u);
+  EXPECT_EQ(m[0].object, 2);
+  EXPECT_EQ(m[0].stage, "no candidate");
+  EXPECT_EQ(m[1].object, 3);
+  EXPECT_EQ(m[1].stage, "collision");
+  // Detected objects are not missed.
+  m = eval::missReasons(labels_, w_, h_, c, {3});
+  ASSERT_EQ(m.size(), 1u);
+  EXPECT_EQ(m[0].object, 2);
+  // A triple on object 2 (columns 10..24), its contacts facing their centre.
+  CandidateRecord t;
+  t.count = 3;
+  t.stage = CandidateStage::Width;
+  t.pixel = {Eigen::Vector2f(10, 20), Eigen::Vector2f(24, 14), Eigen::Vector2f(24, 26)};
+  m = eval::missReasons(labels_, w_, h_, {t}, {3});
+  ASSERT_EQ(m.size(), 1u);
+  EXPECT_EQ(m[0].stage, "width");
+}
+
 TEST(ScoringCategories, FollowTheOsdNumbering)
 {
   EXPECT_EQ(eval::mosdCategory("learn/learn16.pcd"), "boxes");

@@ -164,6 +164,39 @@ struct PlanStats {
   reason() const;
 };
 
+/** Where a candidate (a pair or triple of segments past the image tests) stopped, in
+ * pipeline order: the first test it failed, or Kept when it became a grasp. Width also
+ * stands for contacts far wider than the hand, which go before the interior test, and
+ * for three-finger contacts beyond the hand's reach; Closing for a hand that cannot be
+ * placed on them. */
+enum class CandidateStage : std::uint8_t {
+  Contacts,
+  Interior,
+  Plane,
+  Closing,
+  Width,
+  Support,
+  Workspace,
+  Collision,
+  Kept
+};
+
+/** "contacts", "interior", …, "kept". */
+const char*
+stageName(CandidateStage stage);
+
+/** One candidate's fate (PlannerParams::record_candidates). */
+struct CandidateRecord {
+  CandidateStage stage = CandidateStage::Contacts;
+  /** 2 for a pair, 3 for a triple. */
+  int count = 2;
+  std::array<int, 3> segment_id = {-1, -1, -1};
+  /** Each contact region's centre (px) once the regions exist, else its segment's
+   * midpoint. */
+  std::array<Eigen::Vector2f, 3> pixel = {
+      Eigen::Vector2f::Zero(), Eigen::Vector2f::Zero(), Eigen::Vector2f::Zero()};
+};
+
 struct PlanTiming {
   double edges_ms = 0, segments_ms = 0, pairs_ms = 0, geometry_ms = 0, ranking_ms = 0,
          total_ms = 0;
@@ -193,6 +226,9 @@ struct PlanResult {
   /** Edge labels (filters::EdgeType words) and segments, for pictures and debugging. */
   std::vector<std::uint32_t> edge_labels;
   std::vector<Segment> segments;
+  /** Every candidate that reached the geometry stages and where it stopped, in
+   * candidate order; filled only with PlannerParams::record_candidates. */
+  std::vector<CandidateRecord> candidates;
 };
 
 } // namespace edgegrasp

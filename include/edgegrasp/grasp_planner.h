@@ -195,6 +195,9 @@ struct PlannerParams {
    * (0 = one per hardware thread, at most 256); it replaces edges.threads. The grasps
    * are the same, in the same order, for any number. */
   int threads = 1;
+  /** Record every candidate's stage in PlanResult::candidates (for miss analysis, e.g.
+   * edgegrasp_eval's "why objects were missed"); off, nothing is recorded. */
+  bool record_candidates = false;
 
   /** Empty when valid, otherwise one sentence naming the first bad field. */
   std::string

@@ -332,14 +332,14 @@ contactRegion(const filters::OrganizedXYZ& xyz, const Segment& segment,
  * force-focus point, when there is one, goes to Grasp::focus). Fills the pose,
  * contacts, fingers and measurements of `grasp`; counts pass_contacts, pass_interior,
  * pass_plane, pass_closing (hand placed, in force closure) and pass_width (strokes) in
- * `stats`. */
+ * `stats`; when false, `failed` (if given) tells the stage. */
 bool
 threeFingerGrasp(const filters::OrganizedXYZ& xyz,
                  const std::vector<std::uint32_t>& labels,
                  const std::vector<Segment>& segments, const TripleCandidate& triple,
                  const CameraIntrinsics& camera, const GripperProfile& gripper,
                  const PlannerParams& params, const filters::EdgeParams& edges,
-                 PlanStats& stats, Grasp& grasp);
+                 PlanStats& stats, Grasp& grasp, CandidateStage* failed = nullptr);
 
 /** True when at least min_points observed points fall inside a finger box or the palm
  * box: every pad at `open_stroke_m` from the hand axis (at least clearance_m outside

@@ -42,6 +42,8 @@ struct SceneRow {
   std::map<std::string, std::vector<double>> width_errors;
   bool noisy = false;
   PlanTiming timing;
+  /** The gripper run's missed objects and the furthest stage a candidate reached. */
+  std::vector<eval::Miss> misses;
 };
 
 const char*
@@ -263,7 +265,9 @@ runEval(int argc, char** argv)
     PlannerParams params;
     params.sensor = sensorOption(sensor_name, camera.get());
     params.threads = threads;
-    const GraspPlanner planner(params, gripper), free_planner(params, free);
+    PlannerParams recording = params;
+    recording.record_candidates = true; // why objects were missed, gripper run
+    const GraspPlanner planner(recording, gripper), free_planner(params, free);
     if (!fs::is_directory(dataset))
       throw io::InputError(dataset + ": not a folder");
     std::vector<std::string> files = findPcdFiles(dataset);
@@ -302,6 +306,8 @@ runEval(int argc, char** argv)
         const eval::SceneScore sf =
             eval::scoreScene(labels, f.xyz.width, f.xyz.height, rf.grasps, free);
         SceneRow row;
+        row.misses = eval::missReasons(labels, f.xyz.width, f.xyz.height, r.candidates,
+                                       s.detected);
         row.name = files[k];
         row.category = eval::mosdCategory(files[k]);
         // Synthetic benchmark scenes are named bench_<index>_<kind>_...
@@ -413,8 +419,23 @@ runEval(int argc, char** argv)
     j["median_ms"] = {{"edges", stage_ms[0]},   {"segments", stage_ms[1]},
                       {"pairs", stage_ms[2]},   {"geometry", stage_ms[3]},
                       {"ranking", stage_ms[4]}, {"total", stage_ms[5]}};
-    nlohmann::json scenes = nlohmann::json::array();
+    // Why objects were missed (gripper run): the furthest stage, in pipeline order.
+    const char* const kMissOrder[] = {
+        "no candidate", "contacts", "interior",  "plane",     "closing",
+        "width",        "support",  "workspace", "collision", "kept"};
+    std::map<std::string, std::size_t> miss_count;
     for (const SceneRow& r : rows)
+      for (const eval::Miss& m : r.misses)
+        ++miss_count[m.stage];
+    nlohmann::json jm = nlohmann::json::object();
+    for (const char* stage : kMissOrder)
+      jm[stage] = miss_count[stage];
+    j["missed_by_stage"] = jm;
+    nlohmann::json scenes = nlohmann::json::array();
+    for (const SceneRow& r : rows) {
+      nlohmann::json missed = nlohmann::json::array();
+      for (const eval::Miss& m : r.misses)
+        missed.push_back({{"object", m.object}, {"stage", m.stage}});
       scenes.push_back({{"scene", r.name},
                         {"category", r.category},
                         {"objects", r.objects},
@@ -428,7 +449,9 @@ runEval(int argc, char** argv)
                         {"graspable_faces_found", r.faces_found},
                         {"unconstrained_graspable_faces", r.free_faces},
                         {"unconstrained_graspable_faces_found", r.free_faces_found},
+                        {"missed", missed},
                         {"ms", r.timing.total_ms}});
+    }
     j["scenes"] = scenes;
     if (!werr.empty())
       j["width_error"] = jw;
@@ -482,6 +505,15 @@ runEval(int argc, char** argv)
            << kv.value()["p95_abs_error_mm"].get<double>() << " mm |\n";
       md << "\n";
     }
+    md << "## Why objects were missed (gripper run)\n\nEach labelled object without a "
+          "valid grasp, by the furthest stage any candidate on it reached (all its "
+          "contacts on the object): \"no candidate\" — no pair or triple of its edges "
+          "passed the image tests; a stage — the first test its best candidate failed "
+          "(\"width\" also: far wider than the hand); \"kept\" — a grasp was planned "
+          "on it but ranked out or judged invalid.\n\n| stage | objects |\n|---|---|\n";
+    for (const char* stage : kMissOrder)
+      md << "| " << stage << " | " << miss_count[stage] << " |\n";
+    md << "\n";
     md << "## By category\n\n| category | scenes | objects | detected (gripper) | "
           "detected "
           "(unconstrained) | precision (gripper) | precision (unconstrained) | "

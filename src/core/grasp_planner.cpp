@@ -132,26 +132,75 @@ supportOf(const OrganizedXYZ& frame, const SceneParams& scene, PlanResult& out)
 // not all on the support (a crease or noise on the table, not an object) nor beneath
 // it (the floor beyond its edge), inside the workspace, clear of the observed points;
 // then scored and kept.
-void
+CandidateStage
 keepIfClear(const OrganizedXYZ& frame, const stages::SupportPlane& support,
             const PlannerParams& p, const GripperProfile& gripper, double phi_deg,
             const CameraIntrinsics& camera, PlanStats& st, Grasp& g,
             std::vector<Grasp>& grasps)
 {
   if (stages::onSupport(g, support, p.scene))
-    return;
+    return CandidateStage::Support;
   ++st.pass_support;
   if (!stages::inWorkspace(g, p.scene))
-    return;
+    return CandidateStage::Workspace;
   ++st.pass_workspace;
   if (gripper.threeFinger()
           ? !stages::clearThreeFingerHand(frame, camera, gripper, p.collision, g)
           : !stages::clearHand(frame, camera, gripper, p.collision, g))
-    return;
+    return CandidateStage::Collision;
   ++st.pass_collision;
   stages::scoreGrasp(gripper, phi_deg, p.plane, p.ranking, g);
   grasps.push_back(g);
+  return CandidateStage::Kept;
 }
+
+// What one band of candidates produced: counts, grasps and, when asked, records.
+struct Band {
+  PlanStats counts;
+  std::vector<Grasp> kept;
+  std::vector<CandidateRecord> records;
+};
+
+// A candidate's record, written into the band's list when it goes out of scope with
+// the stage it reached; nothing when records are off.
+class Recorder {
+public:
+  Recorder(std::vector<CandidateRecord>* out, const std::vector<Segment>& segments,
+           const int* ids, int count)
+  : out_(out)
+  {
+    if (!out_)
+      return;
+    rec_.count = count;
+    for (int k = 0; k < count; ++k) {
+      const Segment& s = segments[static_cast<std::size_t>(ids[k])];
+      rec_.segment_id[static_cast<std::size_t>(k)] = s.id;
+      rec_.pixel[static_cast<std::size_t>(k)] = 0.5f * (s.p0 + s.p1);
+    }
+  }
+  Recorder(const Recorder&) = delete;
+  Recorder&
+  operator=(const Recorder&) = delete;
+  ~Recorder()
+  {
+    if (out_)
+      out_->push_back(rec_);
+  }
+  void
+  stage(CandidateStage s)
+  {
+    rec_.stage = s;
+  }
+  void
+  pixel(int k, const Eigen::Vector2d& px)
+  {
+    rec_.pixel[static_cast<std::size_t>(k)] = px.cast<float>();
+  }
+
+private:
+  std::vector<CandidateRecord>* out_;
+  CandidateRecord rec_;
+};
 
 // The geometry counts of one band of candidates, added to the frame's.
 void
@@ -167,27 +216,26 @@ addGeometryCounts(const PlanStats& part, PlanStats& st)
   st.pass_collision += part.pass_collision;
 }
 
-// Runs geometry(k, stats, kept) for the n candidates on p.threads threads: each band
-// of candidates keeps its grasps and counts apart, joined in candidate order, so the
-// list and the counts are those of one thread.
+// Runs geometry(k, band) for the n candidates on p.threads threads: each band of
+// candidates keeps its grasps, counts and records apart, joined in candidate order, so
+// the lists and the counts are those of one thread.
 template <class Geometry>
 std::vector<Grasp>
-eachCandidate(std::size_t n, const PlannerParams& p, PlanStats& st, Geometry geometry)
+eachCandidate(std::size_t n, const PlannerParams& p, PlanResult& out, Geometry geometry)
 {
   const filters::detail::Bands bands = filters::detail::bandsForItems(p.threads, n, 8);
-  std::vector<std::vector<Grasp>> kept(static_cast<std::size_t>(bands.count));
-  std::vector<PlanStats> counts(static_cast<std::size_t>(bands.count));
+  std::vector<Band> parts(static_cast<std::size_t>(bands.count));
   filters::detail::forEachBand(
       static_cast<int>(n), bands, [&](int k0, int k1, int band) {
         for (int k = k0; k < k1; ++k)
-          geometry(static_cast<std::size_t>(k), counts[static_cast<std::size_t>(band)],
-                   kept[static_cast<std::size_t>(band)]);
+          geometry(static_cast<std::size_t>(k), parts[static_cast<std::size_t>(band)]);
       });
   std::vector<Grasp> grasps;
-  for (int b = 0; b < bands.count; ++b) {
-    addGeometryCounts(counts[static_cast<std::size_t>(b)], st);
-    for (Grasp& g : kept[static_cast<std::size_t>(b)])
+  for (Band& b : parts) {
+    addGeometryCounts(b.counts, out.stats);
+    for (Grasp& g : b.kept)
       grasps.push_back(std::move(g));
+    out.candidates.insert(out.candidates.end(), b.records.begin(), b.records.end());
   }
   return grasps;
 }
@@ -221,26 +269,34 @@ planPairs(const OrganizedXYZ& frame, const PlannerParams& p,
   const stages::SupportPlane support = supportOf(frame, p.scene, out);
   const double phi_deg = stages::angleLimitDeg(p.pairs, gripper);
   const double max_w = gripper.maxObjectWidth(), min_w = gripper.min_opening_m;
-  std::vector<Grasp> grasps = eachCandidate(
-      pairs.size(), p, st,
-      [&](std::size_t k, PlanStats& counts, std::vector<Grasp>& kept) {
+  std::vector<Grasp> grasps =
+      eachCandidate(pairs.size(), p, out, [&](std::size_t k, Band& band) {
         thread_local std::vector<int> plane_px;
+        PlanStats& counts = band.counts;
         const stages::PairCandidate& pair = pairs[k];
+        const int ids[2] = {pair.i, pair.j};
+        Recorder rec(p.record_candidates ? &band.records : nullptr, out.segments, ids,
+                     2);
         std::array<stages::ContactRegion, 2> regions;
         if (!stages::contactRegions(frame, out.segments, pair, p.contacts, edges,
                                     regions))
           return;
         ++counts.pass_contacts;
+        rec.pixel(0, regions[0].centre_px);
+        rec.pixel(1, regions[1].centre_px);
         // A jaw spans at most the centres' distance on straight edges (a little more on
         // rims): pairs far wider than the gripper go before the plane fit.
+        rec.stage(CandidateStage::Width);
         if (stages::centreDistance(regions) > 1.2 * max_w + 0.01)
           return;
+        rec.stage(CandidateStage::Interior);
         const stages::InteriorQuad quad = stages::interiorQuad(regions);
         const stages::Interior interior = stages::interiorContinuity(
             frame, out.edge_labels, quad, edges, p.plane.accept_occluded_interior);
         if (interior == stages::Interior::Broken)
           return;
         ++counts.pass_interior;
+        rec.stage(CandidateStage::Plane);
         stages::approachPlanePixels(frame, regions, quad, p.plane, plane_px,
                                     interior == stages::Interior::Occluded ? &edges
                                                                            : nullptr);
@@ -248,10 +304,12 @@ planPairs(const OrganizedXYZ& frame, const PlannerParams& p,
         if (!stages::fitApproachPlane(frame, plane_px, p.plane, plane))
           return;
         ++counts.pass_plane;
+        rec.stage(CandidateStage::Closing);
         Eigen::Vector3d closing;
         if (!stages::closingAxis(regions, plane, p.contacts, phi_deg, closing))
           return;
         ++counts.pass_closing;
+        rec.stage(CandidateStage::Width);
         const std::array<bool, 2> dd = {out.segments[pair.i].edge_type == EDGE_DD,
                                         out.segments[pair.j].edge_type == EDGE_DD};
         const double width =
@@ -262,7 +320,8 @@ planPairs(const OrganizedXYZ& frame, const PlannerParams& p,
         Grasp g;
         stages::graspPose(frame, out.segments, pair, regions, width, plane, closing,
                           gripper, g);
-        keepIfClear(frame, support, p, gripper, phi_deg, out.camera, counts, g, kept);
+        rec.stage(keepIfClear(frame, support, p, gripper, phi_deg, out.camera, counts,
+                              g, band.kept));
       });
   out.timing.geometry_ms = msSince(t);
 
@@ -285,19 +344,46 @@ planTriples(const OrganizedXYZ& frame, const PlannerParams& p,
   t = Clock::now();
   const stages::SupportPlane support = supportOf(frame, p.scene, out);
   const double phi_deg = stages::angleLimitDeg(p.pairs, gripper);
-  std::vector<Grasp> grasps = eachCandidate(
-      triples.size(), p, st,
-      [&](std::size_t k, PlanStats& counts, std::vector<Grasp>& kept) {
+  std::vector<Grasp> grasps =
+      eachCandidate(triples.size(), p, out, [&](std::size_t k, Band& band) {
+        const stages::TripleCandidate& t = triples[k];
+        Recorder rec(p.record_candidates ? &band.records : nullptr, out.segments,
+                     t.ids.data(), 3);
         Grasp g;
-        if (stages::threeFingerGrasp(frame, out.edge_labels, out.segments, triples[k],
-                                     out.camera, gripper, p, edges, counts, g))
-          keepIfClear(frame, support, p, gripper, phi_deg, out.camera, counts, g, kept);
+        CandidateStage failed = CandidateStage::Contacts;
+        if (!stages::threeFingerGrasp(frame, out.edge_labels, out.segments, t,
+                                      out.camera, gripper, p, edges, band.counts, g,
+                                      &failed)) {
+          rec.stage(failed);
+          return;
+        }
+        for (int f = 0; f < 3; ++f)
+          rec.pixel(f, g.contacts[static_cast<std::size_t>(f)].pixel);
+        rec.stage(keepIfClear(frame, support, p, gripper, phi_deg, out.camera,
+                              band.counts, g, band.kept));
       });
   out.timing.geometry_ms = msSince(t);
   rank(grasps, p.ranking, out);
 }
 
 } // namespace
+
+const char*
+stageName(CandidateStage stage)
+{
+  switch (stage) {
+  case CandidateStage::Contacts: return "contacts";
+  case CandidateStage::Interior: return "interior";
+  case CandidateStage::Plane: return "plane";
+  case CandidateStage::Closing: return "closing";
+  case CandidateStage::Width: return "width";
+  case CandidateStage::Support: return "support";
+  case CandidateStage::Workspace: return "workspace";
+  case CandidateStage::Collision: return "collision";
+  case CandidateStage::Kept: return "kept";
+  }
+  return "?";
+}
 
 std::string
 PlanStats::reason() const

@@ -124,6 +124,67 @@ scoreScene(const std::vector<std::uint32_t>& labels, int w, int h,
   return s;
 }
 
+namespace {
+
+// The object 2–4 px from `at` toward `toward`: two of the three samples must agree.
+int
+objectToward(const std::vector<std::uint32_t>& labels, int w, int h,
+             const Eigen::Vector2f& at, const Eigen::Vector2f& toward)
+{
+  const Eigen::Vector2f d = toward - at;
+  if (!(d.norm() > 1e-6f))
+    return 0;
+  const Eigen::Vector2f step = d.normalized();
+  std::map<int, int> votes;
+  for (int s = 2; s <= 4; ++s) {
+    const Eigen::Vector2f q = at + static_cast<float>(s) * step;
+    const int u = static_cast<int>(std::lround(q.x())),
+              v = static_cast<int>(std::lround(q.y()));
+    if (u < 0 || v < 0 || u >= w || v >= h)
+      continue;
+    ++votes[objectId(labels[static_cast<std::size_t>(v) * w + u])];
+  }
+  for (const auto& kv : votes)
+    if (kv.second >= 2)
+      return kv.first;
+  return 0;
+}
+
+} // namespace
+
+std::vector<Miss>
+missReasons(const std::vector<std::uint32_t>& labels, int w, int h,
+            const std::vector<CandidateRecord>& candidates,
+            const std::vector<int>& detected)
+{
+  std::map<int, int> furthest; // object -> stage, -1 = no candidate
+  for (std::uint32_t l : labels)
+    if (objectId(l) >= 2)
+      furthest.emplace(objectId(l), -1);
+  for (int o : detected)
+    furthest.erase(o);
+  for (const CandidateRecord& c : candidates) {
+    Eigen::Vector2f centre = Eigen::Vector2f::Zero();
+    for (int k = 0; k < c.count; ++k)
+      centre += c.pixel[static_cast<std::size_t>(k)] / static_cast<float>(c.count);
+    int object = -1;
+    for (int k = 0; k < c.count && object != 0; ++k) {
+      const int o =
+          objectToward(labels, w, h, c.pixel[static_cast<std::size_t>(k)], centre);
+      object = object == -1 || object == o ? o : 0;
+    }
+    const auto it = furthest.find(object);
+    if (it != furthest.end())
+      it->second = std::max(it->second, static_cast<int>(c.stage));
+  }
+  std::vector<Miss> out;
+  for (const auto& kv : furthest)
+    out.push_back({kv.first, kv.second < 0
+                                 ? std::string("no candidate")
+                                 : stageName(static_cast<CandidateStage>(kv.second))});
+  return out;
+}
+
 std::string
 mosdCategory(const std::string& name)
 {

@@ -79,6 +79,20 @@ struct Totals {
   }
 };
 
+/** Why each labelled object without a valid grasp was missed: the furthest stage
+ * (stageName) that any recorded candidate whose contacts all lie on it reached
+ * (PlannerParams::record_candidates), or "no candidate" when none did — its edges gave
+ * no pair or triple that passed the image tests. A contact's object is the majority id
+ * 2–4 px from its pixel toward the other contacts. Sorted by object id. */
+struct Miss {
+  int object = 0;
+  std::string stage;
+};
+std::vector<Miss>
+missReasons(const std::vector<std::uint32_t>& labels, int width, int height,
+            const std::vector<CandidateRecord>& candidates,
+            const std::vector<int>& detected);
+
 /** mOSD scene category from a file name such as "learn12.pcd" or "test57.pcd" (OSD
  * numbering, METHOD.md): boxes, stacked, occluded, cylindric, mixed, complex; "other"
  * for names outside that scheme. */

@@ -156,8 +156,13 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
                  const std::vector<Segment>& segments, const TripleCandidate& t,
                  const CameraIntrinsics& camera, const GripperProfile& gripper,
                  const PlannerParams& P, const EdgeParams& edges, PlanStats& st,
-                 Grasp& g)
+                 Grasp& g, CandidateStage* failed)
 {
+  auto fail = [failed](CandidateStage stage) {
+    if (failed)
+      *failed = stage;
+    return false;
+  };
   const ThreeFingerLayout& L = gripper.three;
   const bool shared = t.ids[1] == t.ids[2];
   const int count = shared ? 2 : 3;
@@ -165,27 +170,27 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
   for (int k = 0; k < count; ++k)
     if (!contactRegion(xyz, segments[t.ids[k]], t.n[k], t.lo[k], t.hi[k], P.contacts,
                        edges, r[k]))
-      return false;
+      return fail(CandidateStage::Contacts);
   ++st.pass_contacts;
   const double reach = 2.0 * L.max_stroke_m;
   for (int a = 0; a < count; ++a)
     for (int b = a + 1; b < count; ++b)
       if ((r[a].centre - r[b].centre).norm() > 1.2 * reach + 0.01)
-        return false;
+        return fail(CandidateStage::Width);
   // One surface between every two regions.
   for (int a = 0; a < count; ++a)
     for (int b = a + 1; b < count; ++b) {
       const std::array<ContactRegion, 2> two = {r[a], r[b]};
       if (interiorContinuity(xyz, labels, interiorQuad(two), edges, false) ==
           Interior::Broken)
-        return false;
+        return fail(CandidateStage::Interior);
     }
   ++st.pass_interior;
   std::vector<int> px;
   planePixels(xyz, r, count, std::max(1, P.plane.interior_step_px), px);
   ApproachPlane plane;
   if (!fitApproachPlane(xyz, px, P.plane, plane))
-    return false;
+    return fail(CandidateStage::Plane);
   ++st.pass_plane;
 
   // The plane's own 2D frame: e1 × e2 = approach (away from the camera).
@@ -246,7 +251,7 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
       const Eigen::Vector3d step(sd.x() * z / camera.fx, sd.y() * z / camera.fy, 0.0);
       q.dir = Eigen::Vector2d(step.dot(e1), step.dot(e2));
       if (!(q.dir.norm() > 1e-12))
-        return false;
+        return fail(CandidateStage::Closing);
       q.dir.normalize();
     }
     else
@@ -437,7 +442,7 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
     }
   }
   if (best.quality < 0 && best_any.quality < 0)
-    return false;
+    return fail(CandidateStage::Closing);
   // The metric force-closure test on the contacts, with their edges' normals.
   const Placement& use = best.quality >= 0 ? best : best_any;
   std::array<Eigen::Vector2d, 3> cn;
@@ -445,10 +450,10 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
     cn[f] = g2[use.region[f]].n;
   double margin = 0;
   if (!forceClosure(use.q, cn, phi, margin))
-    return false;
+    return fail(CandidateStage::Closing);
   ++st.pass_closing;
   if (best.quality < 0)
-    return false;
+    return fail(CandidateStage::Width);
   ++st.pass_width;
 
   g = Grasp{};
