@@ -103,14 +103,18 @@ TEST(PlannerCandidates, RecordsTellWhereEachCandidateStoppedAndChangeNothing)
   std::string error;
   ASSERT_TRUE(synth::render(test::boxScene(true, 0.10), wide, error)) << error;
   const GripperProfile hand = io::gripperByNameOrPath("robotiq_2f85");
-  auto plan = [&](const filters::OrganizedXYZ& xyz, bool record, int threads) {
+  auto planWith = [&](const GripperProfile& h, const filters::OrganizedXYZ& xyz,
+                      bool record, int threads) {
     PlannerParams p;
     p.record_candidates = record;
     p.threads = threads;
     PlanResult r;
     std::string err;
-    EXPECT_TRUE(GraspPlanner(p, hand).plan(xyz, nullptr, r, err)) << err;
+    EXPECT_TRUE(GraspPlanner(p, h).plan(xyz, nullptr, r, err)) << err;
     return r;
+  };
+  auto plan = [&](const filters::OrganizedXYZ& xyz, bool record, int threads) {
+    return planWith(hand, xyz, record, threads);
   };
   const PlanResult off = plan(wide.xyz, false, 1), on = plan(wide.xyz, true, 1);
   EXPECT_TRUE(off.candidates.empty());
@@ -137,12 +141,29 @@ TEST(PlannerCandidates, RecordsTellWhereEachCandidateStoppedAndChangeNothing)
   a.erase("timing_ms");
   b.erase("timing_ms");
   EXPECT_EQ(io::dumpJson(a), io::dumpJson(b));
-  // The same records, in the same order, on two threads.
-  const PlanResult two = plan(fits.xyz, true, 2);
-  ASSERT_EQ(two.candidates.size(), fits_on.candidates.size());
-  for (std::size_t k = 0; k < two.candidates.size(); ++k) {
-    EXPECT_EQ(two.candidates[k].stage, fits_on.candidates[k].stage) << k;
-    EXPECT_EQ(two.candidates[k].segment_id, fits_on.candidates[k].segment_id) << k;
-    EXPECT_EQ(two.candidates[k].pixel[0], fits_on.candidates[k].pixel[0]) << k;
+  // The same records, in the same order, on three threads (bands of at least 8
+  // candidates: more than 16 make more than one band), jaws and three fingers.
+  synth::Rendering many; // 16 boxes
+  ASSERT_TRUE(synth::render(io::loadScene(test::sourceDir() + "/samples/scenes/bench/" +
+                                          "bench_06_boxes_16_clean_kinect_v1.yaml"),
+                            many, error))
+      << error;
+  for (const char* name : {"robotiq_2f85", "three_finger_opposed"}) {
+    const GripperProfile h = io::gripperByNameOrPath(name);
+    const PlanResult one = planWith(h, many.xyz, true, 1),
+                     three = planWith(h, many.xyz, true, 3);
+    ASSERT_GT(one.candidates.size(), 16u) << name;
+    std::size_t kept_one = 0;
+    for (const CandidateRecord& c : one.candidates)
+      kept_one += c.stage == CandidateStage::Kept;
+    EXPECT_EQ(kept_one, one.grasps.size() + one.stats.suppressed) << name;
+    EXPECT_GT(kept_one, 0u) << name;
+    ASSERT_EQ(three.candidates.size(), one.candidates.size()) << name;
+    for (std::size_t k = 0; k < one.candidates.size(); ++k) {
+      EXPECT_EQ(three.candidates[k].stage, one.candidates[k].stage) << name << " " << k;
+      EXPECT_EQ(three.candidates[k].segment_id, one.candidates[k].segment_id)
+          << name << " " << k;
+      EXPECT_EQ(three.candidates[k].pixel, one.candidates[k].pixel) << name << " " << k;
+    }
   }
 }

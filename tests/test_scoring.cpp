@@ -107,10 +107,11 @@ TEST_F(Scoring, MissReasonsGiveTheFurthestStageOfACandidateOnTheObject)
     return c;
   };
   // On object 3 (columns 35..49): one stopped at the interior, one at the collision
-  // test; one across objects 2 and 3 was kept, and counts for neither.
-  const std::vector<CandidateRecord> c = {pair(35, 49, CandidateStage::Interior),
-                                          pair(36, 48, CandidateStage::Collision),
-                                          pair(24, 35, CandidateStage::Kept)};
+  // test; one from object 2 to object 3, and one from object 2 to the table, were kept
+  // and count for neither.
+  const std::vector<CandidateRecord> c = {
+      pair(35, 49, CandidateStage::Interior), pair(36, 48, CandidateStage::Collision),
+      pair(10, 49, CandidateStage::Kept), pair(24, 35, CandidateStage::Kept)};
   std::vector<eval::Miss> m = eval::missReasons(labels_, w_, h_, c, {});
   ASSERT_EQ(m.size(), 2u);
   EXPECT_EQ(m[0].object, 2);

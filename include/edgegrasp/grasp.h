@@ -165,12 +165,14 @@ struct PlanStats {
 };
 
 /** Where a candidate (a pair or triple of segments past the image tests) stopped, in
- * pipeline order: the first test it failed, or Kept when it became a grasp. Width also
- * stands for contacts far wider than the hand, which go before the interior test, and
- * for three-finger contacts beyond the hand's reach; Closing for a hand that cannot be
- * placed on them. */
+ * pipeline order: the first test it failed, or Kept when it became a grasp. TooWide:
+ * contact regions far wider apart than the hand spans (jaws) or reaches (three
+ * fingers), tested before the interior; Width: the placed contacts' width (jaws) or
+ * strokes (three fingers) outside the hand's range; Closing: no closing axis, or a
+ * three-finger hand that cannot be placed on the contacts. */
 enum class CandidateStage : std::uint8_t {
   Contacts,
+  TooWide,
   Interior,
   Plane,
   Closing,
@@ -181,7 +183,7 @@ enum class CandidateStage : std::uint8_t {
   Kept
 };
 
-/** "contacts", "interior", …, "kept". */
+/** "contacts", "too wide", "interior", …, "kept". */
 const char*
 stageName(CandidateStage stage);
 
@@ -191,8 +193,9 @@ struct CandidateRecord {
   /** 2 for a pair, 3 for a triple. */
   int count = 2;
   std::array<int, 3> segment_id = {-1, -1, -1};
-  /** Each contact region's centre (px) once the regions exist, else its segment's
-   * midpoint. */
+  /** Each contact's pixel: a pair's region centres once the regions exist, a kept
+   * triple's contacts (segment_id then follows the contacts); otherwise the segments'
+   * midpoints. */
   std::array<Eigen::Vector2f, 3> pixel = {
       Eigen::Vector2f::Zero(), Eigen::Vector2f::Zero(), Eigen::Vector2f::Zero()};
 };

@@ -419,9 +419,10 @@ runEval(int argc, char** argv)
     j["median_ms"] = {{"edges", stage_ms[0]},   {"segments", stage_ms[1]},
                       {"pairs", stage_ms[2]},   {"geometry", stage_ms[3]},
                       {"ranking", stage_ms[4]}, {"total", stage_ms[5]}};
-    // Why objects were missed (gripper run): the furthest stage, in pipeline order.
+    // Why objects were missed (gripper run): objects per furthest stage (JSON keys are
+    // the stage names; the table lists them in pipeline order).
     const char* const kMissOrder[] = {
-        "no candidate", "contacts", "interior",  "plane",     "closing",
+        "no candidate", "contacts", "too wide",  "interior",  "plane", "closing",
         "width",        "support",  "workspace", "collision", "kept"};
     std::map<std::string, std::size_t> miss_count;
     for (const SceneRow& r : rows)
@@ -508,9 +509,12 @@ runEval(int argc, char** argv)
     md << "## Why objects were missed (gripper run)\n\nEach labelled object without a "
           "valid grasp, by the furthest stage any candidate on it reached (all its "
           "contacts on the object): \"no candidate\" — no pair or triple of its edges "
-          "passed the image tests; a stage — the first test its best candidate failed "
-          "(\"width\" also: far wider than the hand); \"kept\" — a grasp was planned "
-          "on it but ranked out or judged invalid.\n\n| stage | objects |\n|---|---|\n";
+          "passed the image tests with every contact on it (or only ones shared with "
+          "another object or the table); a stage — the first test its best candidate "
+          "failed (\"too wide\": contacts far wider apart than the hand spans; "
+          "\"width\": the placed width or strokes outside the hand's range); \"kept\" "
+          "— a grasp was planned on it but ranked out or judged invalid.\n\n| stage | "
+          "objects |\n|---|---|\n";
     for (const char* stage : kMissOrder)
       md << "| " << stage << " | " << miss_count[stage] << " |\n";
     md << "\n";

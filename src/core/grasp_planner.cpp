@@ -196,6 +196,12 @@ public:
   {
     rec_.pixel[static_cast<std::size_t>(k)] = px.cast<float>();
   }
+  void
+  contact(int k, const Contact& c)
+  {
+    pixel(k, c.pixel);
+    rec_.segment_id[static_cast<std::size_t>(k)] = c.segment_id;
+  }
 
 private:
   std::vector<CandidateRecord>* out_;
@@ -227,8 +233,11 @@ eachCandidate(std::size_t n, const PlannerParams& p, PlanResult& out, Geometry g
   std::vector<Band> parts(static_cast<std::size_t>(bands.count));
   filters::detail::forEachBand(
       static_cast<int>(n), bands, [&](int k0, int k1, int band) {
+        Band& b = parts[static_cast<std::size_t>(band)];
+        if (p.record_candidates) // a record never allocates in ~Recorder
+          b.records.reserve(static_cast<std::size_t>(k1 - k0));
         for (int k = k0; k < k1; ++k)
-          geometry(static_cast<std::size_t>(k), parts[static_cast<std::size_t>(band)]);
+          geometry(static_cast<std::size_t>(k), b);
       });
   std::vector<Grasp> grasps;
   for (Band& b : parts) {
@@ -286,7 +295,7 @@ planPairs(const OrganizedXYZ& frame, const PlannerParams& p,
         rec.pixel(1, regions[1].centre_px);
         // A jaw spans at most the centres' distance on straight edges (a little more on
         // rims): pairs far wider than the gripper go before the plane fit.
-        rec.stage(CandidateStage::Width);
+        rec.stage(CandidateStage::TooWide);
         if (stages::centreDistance(regions) > 1.2 * max_w + 0.01)
           return;
         rec.stage(CandidateStage::Interior);
@@ -358,7 +367,7 @@ planTriples(const OrganizedXYZ& frame, const PlannerParams& p,
           return;
         }
         for (int f = 0; f < 3; ++f)
-          rec.pixel(f, g.contacts[static_cast<std::size_t>(f)].pixel);
+          rec.contact(f, g.contacts[static_cast<std::size_t>(f)]);
         rec.stage(keepIfClear(frame, support, p, gripper, phi_deg, out.camera,
                               band.counts, g, band.kept));
       });
@@ -373,6 +382,7 @@ stageName(CandidateStage stage)
 {
   switch (stage) {
   case CandidateStage::Contacts: return "contacts";
+  case CandidateStage::TooWide: return "too wide";
   case CandidateStage::Interior: return "interior";
   case CandidateStage::Plane: return "plane";
   case CandidateStage::Closing: return "closing";

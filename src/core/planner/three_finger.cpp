@@ -176,7 +176,7 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
   for (int a = 0; a < count; ++a)
     for (int b = a + 1; b < count; ++b)
       if ((r[a].centre - r[b].centre).norm() > 1.2 * reach + 0.01)
-        return fail(CandidateStage::Width);
+        return fail(CandidateStage::TooWide);
   // One surface between every two regions.
   for (int a = 0; a < count; ++a)
     for (int b = a + 1; b < count; ++b) {
