@@ -81,9 +81,11 @@ struct Totals {
 
 /** Why each labelled object without a valid grasp was missed: the furthest stage
  * (stageName) that any recorded candidate whose contacts all lie on it reached
- * (PlannerParams::record_candidates), or "no candidate" when none did — its edges gave
- * no pair or triple that passed the image tests. A contact's object is the majority id
- * 2–4 px from its pixel toward the other contacts. Sorted by object id. */
+ * (PlannerParams::record_candidates), or "no candidate" when none did — no pair or
+ * triple past the image tests had every contact on it (there were none, or only ones
+ * shared with another object or the table). A contact's object is the id that two of
+ * the three pixels 2, 3 and 4 px from it toward the other contacts carry (pixels
+ * without depth vote for none). Sorted by object id. */
 struct Miss {
   int object = 0;
   std::string stage;
