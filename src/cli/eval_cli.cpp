@@ -56,6 +56,21 @@ kindName(synth::Primitive::Type t)
   }
 }
 
+// Why objects were missed (gripper run): objects per furthest stage, "no candidate"
+// first, then the stages in pipeline order (CandidateStage).
+std::vector<std::pair<std::string, std::size_t>>
+missesByStage(const std::vector<SceneRow>& rows)
+{
+  std::vector<std::pair<std::string, std::size_t>> out = {{"no candidate", 0}};
+  for (int s = 0; s <= static_cast<int>(CandidateStage::Kept); ++s)
+    out.emplace_back(stageName(static_cast<CandidateStage>(s)), 0);
+  for (const SceneRow& r : rows)
+    for (const eval::Miss& m : r.misses)
+      for (auto& kv : out)
+        kv.second += kv.first == m.stage;
+  return out;
+}
+
 double
 quantile(std::vector<double> v, double q)
 {
@@ -419,18 +434,10 @@ runEval(int argc, char** argv)
     j["median_ms"] = {{"edges", stage_ms[0]},   {"segments", stage_ms[1]},
                       {"pairs", stage_ms[2]},   {"geometry", stage_ms[3]},
                       {"ranking", stage_ms[4]}, {"total", stage_ms[5]}};
-    // Why objects were missed (gripper run): objects per furthest stage (JSON keys are
-    // the stage names; the table lists them in pipeline order).
-    const char* const kMissOrder[] = {
-        "no candidate", "contacts", "too wide",  "interior",  "plane", "closing",
-        "width",        "support",  "workspace", "collision", "kept"};
-    std::map<std::string, std::size_t> miss_count;
-    for (const SceneRow& r : rows)
-      for (const eval::Miss& m : r.misses)
-        ++miss_count[m.stage];
+    const std::vector<std::pair<std::string, std::size_t>> misses = missesByStage(rows);
     nlohmann::json jm = nlohmann::json::object();
-    for (const char* stage : kMissOrder)
-      jm[stage] = miss_count[stage];
+    for (const auto& kv : misses)
+      jm[kv.first] = kv.second;
     j["missed_by_stage"] = jm;
     nlohmann::json scenes = nlohmann::json::array();
     for (const SceneRow& r : rows) {
@@ -515,8 +522,8 @@ runEval(int argc, char** argv)
           "\"width\": the placed width or strokes outside the hand's range); \"kept\" "
           "— a grasp was planned on it but ranked out or judged invalid.\n\n| stage | "
           "objects |\n|---|---|\n";
-    for (const char* stage : kMissOrder)
-      md << "| " << stage << " | " << miss_count[stage] << " |\n";
+    for (const auto& kv : misses)
+      md << "| " << kv.first << " | " << kv.second << " |\n";
     md << "\n";
     md << "## By category\n\n| category | scenes | objects | detected (gripper) | "
           "detected "
