@@ -98,6 +98,10 @@ TEST(PlannerRealData, MosdScoreMeetsTheStatedFloor)
       scoreMosd(io::loadGripperProfile(test::sourceDir() +
                                        "/samples/grippers/unconstrained.yaml"),
                 false);
+  const eval::Totals three =
+      scoreMosd(io::loadGripperProfile(test::sourceDir() +
+                                       "/samples/grippers/three_finger_opposed.yaml"),
+                false);
   // Measured when the floors were set: Baxter 39.2 % detected at 100 % precision (most
   // mOSD objects are wider than its 7 cm), Robotiq 2F-85 56.0 % at 100 %, unconstrained
   // 78.9 % at 98.8 %.
@@ -107,6 +111,10 @@ TEST(PlannerRealData, MosdScoreMeetsTheStatedFloor)
   EXPECT_GE(robotiq.precision(), 0.98);
   EXPECT_GE(free.objectsDetected(), 0.78);
   EXPECT_GE(free.precision(), 0.97);
+  // Three fingers with a reach like the 2F-85's find at least as many objects (58.2 %
+  // against 56.0 % at 100 % precision when this was set).
+  EXPECT_GE(three.detected, robotiq.detected);
+  EXPECT_GE(three.precision(), 0.97);
   // The support plane: no grasp has both contacts on the table.
   for (const auto& kv : table_grasps)
     EXPECT_EQ(kv.second, 0u) << kv.first;

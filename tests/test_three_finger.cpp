@@ -198,6 +198,55 @@ TEST(ThreeFinger, CylinderFromAboveGetsATripleWithItsFocusInsideTheSection)
   }
 }
 
+TEST(ThreeFinger, SpheresUpToTheFullReachGetATripleAcrossTheLimbSeenAtAnAngle)
+{
+  // A sphere on the table, seen 35° off the vertical from 0.7 m as in the benchmark
+  // scenes. The approach plane passes through the limb the fingers touch (not the cap
+  // inside it: its least-squares plane tilted 81° off the view ray), the two fingers
+  // side by side share one short arc, and a sphere near the full reach gets strokes
+  // balanced between the thumb and the fingers.
+  const GripperProfile hand = shipped("three_finger_opposed");
+  const GraspPlanner planner(PlannerParams{}, hand);
+  // Without the balancing, 4.25, 4.35 and 4.4 cm got no triple ("no triple fits the
+  // fingers' strokes"); before the plane came from the regions alone and a shared edge
+  // needed only one overlap, 2.2 cm got none.
+  for (const double radius : {0.022, 0.030, 0.034, 0.0425, 0.044}) {
+    SCOPED_TRACE("radius " + std::to_string(radius));
+    synth::Scene scene;
+    scene.camera_position = Eigen::Vector3d(0.0, -0.40, 0.57);
+    scene.look_at = Eigen::Vector3d(0, 0, radius);
+    synth::Primitive b;
+    b.type = synth::Primitive::Type::Sphere;
+    b.size = Eigen::Vector3d(radius, 0, 0);
+    b.center = Eigen::Vector3d(0, 0, radius);
+    scene.objects.push_back(b);
+    synth::Rendering r;
+    std::string error;
+    ASSERT_TRUE(synth::render(scene, r, error)) << error;
+    PlanResult res;
+    ASSERT_TRUE(planner.plan(r.xyz, &scene.camera, res, error)) << error;
+    ASSERT_FALSE(res.grasps.empty()) << res.stats.reason();
+    const eval::SceneScore score =
+        eval::scoreScene(r.labels, r.xyz.width, r.xyz.height, res.grasps, hand);
+    const Eigen::Vector3d centre =
+        synth::cameraRotation(scene).transpose() * (b.center - scene.camera_position);
+    for (std::size_t k = 0; k < res.grasps.size(); ++k) {
+      const Grasp& g = res.grasps[k];
+      SCOPED_TRACE("grasp " + std::to_string(k + 1));
+      EXPECT_TRUE(score.verdicts[k].valid) << score.verdicts[k].why;
+      for (int f = 0; f < 3; ++f) {
+        EXPECT_LT(synth::surfaceDistance(b, world(scene, g.contacts[f].point)), 0.003);
+        EXPECT_GE(g.fingers[f].stroke_m, hand.three.min_stroke_m);
+        EXPECT_LE(g.fingers[f].stroke_m, hand.three.max_stroke_m);
+      }
+      // Across the limb: the best within 10° of the line of sight through the centre,
+      // every one within 35° (a plane through three arcs of one circle).
+      const double deg = std::acos(g.approach.dot(centre.normalized())) * 180.0 / M_PI;
+      EXPECT_LT(deg, k == 0 ? 10.0 : 35.0);
+    }
+  }
+}
+
 TEST(ThreeFinger, PlanningIsDeterministicAndTheDocumentHasThreeContacts)
 {
   const GripperProfile hand = shipped("three_finger_opposed");
@@ -319,9 +368,10 @@ TEST(ThreeFinger, SyntheticCylindersAndSpheresGetValidTriplesOnTheirSurface)
         valid[kv.first], 100.0 * valid[kv.first] / kv.second.second);
     ASSERT_GT(kv.second.second, 0);
     if (kEvery == 1)
-      // Measured 2026-12-21: 62.6 % (opposed), 60.6 % (centric); nearly every valid
-      // triple has its contacts within 3 mm (63.5 % and 62.6 % have a valid one).
-      EXPECT_GE(rate, 0.55) << kv.first;
+      // Measured 2026-12-21: 85.2 % (opposed), 60.1 % (centric); 88.2 % and 61.6 %
+      // have a valid one. Most of the rest have no pair of edges even for the
+      // unconstrained jaws (touching and noisy scenes).
+      EXPECT_GE(rate, kv.first == "three_jaw_centric" ? 0.57 : 0.82) << kv.first;
   }
 }
 

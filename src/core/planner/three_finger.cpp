@@ -23,6 +23,10 @@ using detail::validAt;
 
 namespace {
 
+// Contact regions shorter than this in the image (px) take their direction on the
+// approach plane from their segment (threeFingerGrasp).
+constexpr double kShortRegionPx = 16.0;
+
 double
 wrapDeg(double a)
 {
@@ -71,50 +75,21 @@ struct Placement {
   bool strokes_ok = false;
 };
 
-// Pixels the plane is fitted to: the regions' and a grid over the triangle of their
-// centres, valid ones, each once, sorted.
+// Pixels the plane is fitted to: the contact regions' valid ones, each once, sorted.
+// Not the surface between them: over a curved part (a sphere's cap) the points inside
+// the triangle bulge toward the camera, and the least-squares plane of a narrow
+// triangle over a dome tilts toward its long side (a 3 cm sphere's came out 81° off
+// the optical axis, the contacts squeezed onto a line); the fingertips act in the
+// plane through the contacts.
 void
 planePixels(const OrganizedXYZ& xyz, const std::array<ContactRegion, 3>& r, int count,
-            int step, std::vector<int>& px)
+            std::vector<int>& px)
 {
   px.clear();
   for (int k = 0; k < count; ++k)
     for (const auto& q : r[k].pixels)
       if (validAt(xyz, q.x(), q.y()))
         px.push_back(q.y() * xyz.width + q.x());
-  std::array<Eigen::Vector2d, 3> t;
-  for (int k = 0; k < 3; ++k)
-    t[k] = r[std::min(k, count - 1)].centre_px;
-  if (count == 2) {
-    // One region carries two fingers: the quadrilateral between the two regions.
-    t[1] = r[1].px_segment.head<2>();
-    t[2] = r[1].px_segment.tail<2>();
-  }
-  const double area2 =
-      (t[1] - t[0]).x() * (t[2] - t[0]).y() - (t[1] - t[0]).y() * (t[2] - t[0]).x();
-  if (std::fabs(area2) > 1e-6) {
-    const int u0 = std::max(
-        0, static_cast<int>(std::floor(std::min({t[0].x(), t[1].x(), t[2].x()}))));
-    const int u1 =
-        std::min(xyz.width - 1,
-                 static_cast<int>(std::ceil(std::max({t[0].x(), t[1].x(), t[2].x()}))));
-    const int v0 = std::max(
-        0, static_cast<int>(std::floor(std::min({t[0].y(), t[1].y(), t[2].y()}))));
-    const int v1 =
-        std::min(xyz.height - 1,
-                 static_cast<int>(std::ceil(std::max({t[0].y(), t[1].y(), t[2].y()}))));
-    for (int v = v0; v <= v1; v += step)
-      for (int u = u0; u <= u1; u += step) {
-        const Eigen::Vector2d q(u, v);
-        double w[3];
-        for (int k = 0; k < 3; ++k) {
-          const Eigen::Vector2d &a = t[(k + 1) % 3], &b = t[(k + 2) % 3];
-          w[k] = ((b - a).x() * (q - a).y() - (b - a).y() * (q - a).x()) / area2;
-        }
-        if (w[0] >= 0 && w[1] >= 0 && w[2] >= 0 && validAt(xyz, u, v))
-          px.push_back(v * xyz.width + u);
-      }
-  }
   std::sort(px.begin(), px.end());
   px.erase(std::unique(px.begin(), px.end()), px.end());
 }
@@ -147,6 +122,51 @@ padStroke(const Region2& g, const Eigen::Vector2d& c, const Eigen::Vector2d& d,
   lateral = buf[at].y();
   height = buf[at].z();
   return true;
+}
+
+// The smallest stroke margin (m; negative: out of range) after the hand centre moves
+// by `shift` on the plane.
+double
+strokeMargin(const ThreeFingerLayout& L, const std::array<double, 3>& r,
+             const std::array<Eigen::Vector2d, 3>& d, const Eigen::Vector2d& shift)
+{
+  double m = 1e9;
+  for (int f = 0; f < 3; ++f) {
+    const double rf = r[f] - d[f].dot(shift);
+    m = std::min({m, rf - L.min_stroke_m, L.max_stroke_m - rf});
+  }
+  return m;
+}
+
+// The centre shift that maximizes strokeMargin: a 4 mm grid as far as the stroke range
+// in every direction, then a 1 mm grid around its best; each grid's shortest shift
+// among margins within 0.1 mm of its best (an opposed hand's strokes do not change
+// across its closing direction).
+Eigen::Vector2d
+balancingShift(const ThreeFingerLayout& L, const std::array<double, 3>& r,
+               const std::array<Eigen::Vector2d, 3>& d)
+{
+  Eigen::Vector2d best = Eigen::Vector2d::Zero();
+  auto search = [&](const Eigen::Vector2d& around, double step, int k) {
+    double top = -1e9;
+    for (int i = -k; i <= k; ++i)
+      for (int j = -k; j <= k; ++j)
+        top =
+            std::max(top, strokeMargin(L, r, d, around + step * Eigen::Vector2d(i, j)));
+    double shortest = 1e9;
+    for (int i = -k; i <= k; ++i)
+      for (int j = -k; j <= k; ++j) {
+        const Eigen::Vector2d s = around + step * Eigen::Vector2d(i, j);
+        if (strokeMargin(L, r, d, s) >= top - 1e-4 && s.squaredNorm() < shortest) {
+          shortest = s.squaredNorm();
+          best = s;
+        }
+      }
+  };
+  const double range = L.max_stroke_m - L.min_stroke_m;
+  search(Eigen::Vector2d::Zero(), 0.004, static_cast<int>(std::ceil(range / 0.004)));
+  search(best, 0.001, 4);
+  return best;
 }
 
 } // namespace
@@ -187,7 +207,7 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
     }
   ++st.pass_interior;
   std::vector<int> px;
-  planePixels(xyz, r, count, std::max(1, P.plane.interior_step_px), px);
+  planePixels(xyz, r, count, px);
   ApproachPlane plane;
   if (!fitApproachPlane(xyz, px, P.plane, plane))
     return fail(CandidateStage::Plane);
@@ -243,14 +263,24 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
     for (const auto& pt : r[k].points)
       cov += (to2(pt) - q.mean) * (to2(pt) - q.mean).transpose();
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov);
-    // Points that (nearly) coincide have no direction of their own: the segment's.
-    if (!(es.eigenvalues()[1] > 1e-10)) {
-      const Eigen::Vector2f sd = segments[t.ids[k]].direction();
-      const Eigen::Vector3d p0 = r[k].points.front();
-      const double z = std::max(0.05, p0.z());
-      const Eigen::Vector3d step(sd.x() * z / camera.fx, sd.y() * z / camera.fy, 0.0);
+    // A short region, or points that (nearly) coincide, have no reliable direction of
+    // their own (points a pixel apart, shifted by the mixed-pixel fix: a 3.4 cm
+    // sphere's two regions came out 116° apart on the plane where their segments are
+    // 150° apart in the image): the segment's, its line through the region's centre
+    // pixel cast onto the plane.
+    const Eigen::Vector4d& ends = r[k].px_segment;
+    if ((ends.head<2>() - ends.tail<2>()).norm() < kShortRegionPx ||
+        !(es.eigenvalues()[1] > 1e-10)) {
+      const Eigen::Vector2d sd = segments[t.ids[k]].direction().cast<double>();
+      auto onPlane = [&](const Eigen::Vector2d& uv) -> Eigen::Vector3d {
+        const Eigen::Vector3d ray((uv.x() - camera.cx) / camera.fx,
+                                  (uv.y() - camera.cy) / camera.fy, 1.0);
+        return ray * (-plane.offset / plane.normal.dot(ray));
+      };
+      const Eigen::Vector3d step =
+          onPlane(r[k].centre_px + 2.0 * sd) - onPlane(r[k].centre_px - 2.0 * sd);
       q.dir = Eigen::Vector2d(step.dot(e1), step.dot(e2));
-      if (!(q.dir.norm() > 1e-12))
+      if (!(q.dir.norm() > 1e-12) || !q.dir.allFinite())
         return fail(CandidateStage::Closing);
       q.dir.normalize();
     }
@@ -369,19 +399,24 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
       // touches at once ([d_f, 1] [dc; r] = r_f) and look again, three times, then
       // accept the strokes when they agree within 2 mm (the first pad to touch centres
       // the part).
-      for (int round = 0; ok && round < (L.linked ? 4 : 1); ++round) {
-        for (int f = 0; f < 3 && ok; ++f) {
+      auto touch = [&]() {
+        for (int f = 0; f < 3; ++f) {
           const Region2& q = g2[perm[f]];
-          ok = padStroke(q, pl.c, pl.d[f], ell[f], half_pad, buf, pl.r[f], pl.lat[f],
-                         pl.h[f]);
+          if (!padStroke(q, pl.c, pl.d[f], ell[f], half_pad, buf, pl.r[f], pl.lat[f],
+                         pl.h[f]))
+            return false;
           // DD: the silhouette lies one pixel beyond the last pixel centre that sees
           // the object (as placeContacts does for jaws).
-          if (ok && q.dd) {
+          if (q.dd) {
             const Eigen::Vector3d d3 = dir3(pl.d[f]);
             const double z = std::max(0.05, to3(pl.c + pl.r[f] * pl.d[f]).z());
             pl.r[f] += z / camera.fx * std::sqrt(std::max(0.0, 1.0 - d3.z() * d3.z()));
           }
         }
+        return true;
+      };
+      for (int round = 0; ok && round < (L.linked ? 4 : 1); ++round) {
+        ok = touch();
         if (!ok || !L.linked || round == 3)
           break;
         Eigen::Matrix3d M;
@@ -395,6 +430,18 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
           break;
         }
         pl.c += M.partialPivLu().solve(rhs).head<2>();
+      }
+      // Independent fingers with a stroke out of range: the least squares weighs the
+      // two fingers on one side against the thumb (on a 4.3 cm sphere the thumb came
+      // out at 4.7 cm, its fingers at 3.5–4.0). Shift the centre by the δ that
+      // maximizes the smallest stroke margin (each stroke becomes r_f − d_f·δ; the
+      // smallest shift among equals), and touch again.
+      if (ok && !L.linked && strokeMargin(L, pl.r, pl.d, Eigen::Vector2d::Zero()) < 0) {
+        const Eigen::Vector2d shift = balancingShift(L, pl.r, pl.d);
+        if (shift.squaredNorm() > 0) {
+          pl.c += shift;
+          ok = touch();
+        }
       }
       if (!ok)
         continue;

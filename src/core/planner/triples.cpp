@@ -338,8 +338,11 @@ findTriples(const std::vector<Segment>& segments, const std::vector<int>& ids,
         }
       lo = std::max(0.0, lo);
       hi = std::min(s.length, hi);
-      // A shared edge carries two pads: twice the region.
-      if (hi - lo < (shared && k == 1 ? 2.0 : 1.0) * p.min_overlap_px)
+      // A shared edge carries two pads, but the metric stage looks for their room
+      // along the whole edge (as far as the hand reaches sideways): the image asks of
+      // it what it asks of any region. Asking twice the overlap lost small spheres,
+      // whose facing chords overlap by less than 12 px.
+      if (hi - lo < p.min_overlap_px)
         return;
       c.ids[k] = segments[ids[k3[k]]].id;
       c.lo[k] = static_cast<float>(lo);
