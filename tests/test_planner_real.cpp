@@ -102,17 +102,17 @@ TEST(PlannerRealData, MosdScoreMeetsTheStatedFloor)
       scoreMosd(io::loadGripperProfile(test::sourceDir() +
                                        "/samples/grippers/three_finger_opposed.yaml"),
                 false);
-  // Measured when the floors were set: Baxter 39.2 % detected at 100 % precision (most
-  // mOSD objects are wider than its 7 cm), Robotiq 2F-85 56.0 % at 100 %, unconstrained
-  // 78.9 % at 98.8 %.
-  EXPECT_GE(baxter.objectsDetected(), 0.38);
+  // Measured when the floors were set: Baxter 40.5 % detected at 100 % precision (most
+  // mOSD objects are wider than its 7 cm), Robotiq 2F-85 58.2 % at 100 %, unconstrained
+  // 81.5 % at 98.8 %.
+  EXPECT_GE(baxter.objectsDetected(), 0.40);
   EXPECT_GE(baxter.precision(), 0.98);
-  EXPECT_GE(robotiq.objectsDetected(), 0.55);
+  EXPECT_GE(robotiq.objectsDetected(), 0.57);
   EXPECT_GE(robotiq.precision(), 0.98);
-  EXPECT_GE(free.objectsDetected(), 0.78);
+  EXPECT_GE(free.objectsDetected(), 0.80);
   EXPECT_GE(free.precision(), 0.97);
-  // Three fingers with a reach like the 2F-85's find at least as many objects (58.2 %
-  // against 56.0 % at 100 % precision when this was set).
+  // Three fingers with a reach like the 2F-85's find at least as many objects (59.5 %
+  // against 58.2 % at 100 % precision when this was set).
   EXPECT_GE(three.detected, robotiq.detected);
   EXPECT_GE(three.precision(), 0.97);
   // The support plane: no grasp has both contacts on the table.

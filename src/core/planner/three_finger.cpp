@@ -432,8 +432,8 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
         pl.c += M.partialPivLu().solve(rhs).head<2>();
       }
       // Independent fingers with a stroke out of range: the least squares weighs the
-      // two fingers on one side against the thumb (on a 4.3 cm sphere the thumb came
-      // out at 4.7 cm, its fingers at 3.5–4.0). Shift the centre by the δ that
+      // two fingers on one side against the thumb (on 4.1–4.4 cm spheres the thumb
+      // came out at 4.5–5.1 cm, its fingers at 3.3–4.0). Shift the centre by the δ that
       // maximizes the smallest stroke margin (each stroke becomes r_f − d_f·δ; the
       // smallest shift among equals), and touch again.
       if (ok && !L.linked && strokeMargin(L, pl.r, pl.d, Eigen::Vector2d::Zero()) < 0) {
