@@ -126,6 +126,26 @@ TEST(PlannerCandidates, RecordsTellWhereEachCandidateStoppedAndChangeNothing)
     width += c.stage == CandidateStage::Width;
   }
   EXPECT_GT(width, 0u) << "the box's opposite faces are 10 cm apart";
+  // The pairs the image tests rejected are recorded too, first: on the 10 cm box the
+  // perpendicular edges fail the angle test; on a 16 cm one the faces 16 cm apart lie
+  // farther apart in the image than the hand spans there.
+  std::size_t angle = 0;
+  bool geometry_seen = false;
+  for (const CandidateRecord& c : on.candidates) {
+    const bool image = c.stage < CandidateStage::Contacts;
+    EXPECT_FALSE(image && geometry_seen) << "image records come first";
+    geometry_seen |= !image;
+    angle += c.stage == CandidateStage::Angle;
+  }
+  EXPECT_GT(angle, 0u);
+  synth::Rendering wider;
+  ASSERT_TRUE(synth::render(test::boxScene(true, 0.16), wider, error)) << error;
+  const PlanResult far = plan(wider.xyz, true, 1);
+  std::size_t image_width = 0;
+  for (const CandidateRecord& c : far.candidates)
+    image_width += c.stage == CandidateStage::ImageWidth;
+  EXPECT_GT(image_width, 0u);
+  EXPECT_TRUE(far.grasps.empty());
   // A box that fits: some candidates are kept, as many as grasps before the ranking.
   synth::Rendering fits;
   ASSERT_TRUE(synth::render(test::boxScene(true, 0.06), fits, error)) << error;

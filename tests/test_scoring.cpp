@@ -115,7 +115,7 @@ TEST_F(Scoring, MissReasonsGiveTheFurthestStageOfACandidateOnTheObject)
   std::vector<eval::Miss> m = eval::missReasons(labels_, w_, h_, c, {});
   ASSERT_EQ(m.size(), 2u);
   EXPECT_EQ(m[0].object, 2);
-  EXPECT_EQ(m[0].stage, "no candidate");
+  EXPECT_EQ(m[0].stage, "no pair");
   EXPECT_EQ(m[1].object, 3);
   EXPECT_EQ(m[1].stage, "collision");
   // Detected objects are not missed.
@@ -130,6 +130,17 @@ TEST_F(Scoring, MissReasonsGiveTheFurthestStageOfACandidateOnTheObject)
   m = eval::missReasons(labels_, w_, h_, {t}, {3});
   ASSERT_EQ(m.size(), 1u);
   EXPECT_EQ(m[0].stage, "width");
+  // Image stages come first: a pair the image rejected as too far apart counts below
+  // one that reached the contacts.
+  m = eval::missReasons(labels_, w_, h_, {pair(11, 23, CandidateStage::ImageWidth)},
+                        {3});
+  ASSERT_EQ(m.size(), 1u);
+  EXPECT_EQ(m[0].stage, "image width");
+  m = eval::missReasons(labels_, w_, h_,
+                        {pair(11, 23, CandidateStage::Contacts),
+                         pair(12, 22, CandidateStage::ImageWidth)},
+                        {3});
+  EXPECT_EQ(m[0].stage, "contacts");
 }
 
 TEST(ScoringCategories, FollowTheOsdNumbering)

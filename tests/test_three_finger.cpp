@@ -367,11 +367,12 @@ TEST(ThreeFinger, SyntheticCylindersAndSpheresGetValidTriplesOnTheirSurface)
         kv.first.c_str(), kv.second.first, kv.second.second, 100 * rate,
         valid[kv.first], 100.0 * valid[kv.first] / kv.second.second);
     ASSERT_GT(kv.second.second, 0);
-    if (kEvery == 1)
-      // Measured 2026-12-21: 85.7 % (opposed), 60.1 % (centric); 89.2 % and 61.6 %
-      // have a valid one. Most of the rest have no pair of edges even for the
-      // unconstrained jaws (touching and noisy scenes).
+    // Measured 2026-12-21: 85.7 % (opposed), 60.1 % (centric); 89.2 % and 61.6 % have
+    // a valid one. Of the opposed hand's misses, 13 have no candidate even for the
+    // unconstrained jaws (touching and noisy scenes).
+    if (kEvery == 1) {
       EXPECT_GE(rate, kv.first == "three_jaw_centric" ? 0.57 : 0.82) << kv.first;
+    }
   }
 }
 

@@ -164,13 +164,22 @@ struct PlanStats {
   reason() const;
 };
 
-/** Where a candidate (a pair or triple of segments past the image tests) stopped, in
- * pipeline order: the first test it failed, or Kept when it became a grasp. TooWide:
- * contact regions far wider apart than the hand spans (jaws) or reaches (three
- * fingers), tested before the interior; Width: the placed contacts' width (jaws) or
- * strokes (three fingers) outside the hand's range; Closing: no closing axis, or a
- * three-finger hand that cannot be placed on the contacts. */
+/** Where a candidate (a pair or triple of segments) stopped, in pipeline order: the
+ * first test it failed, or Kept when it became a grasp. In the image: Angle (not near
+ * parallel, or the cones do not span the plane), Overlap, Facing (an object side
+ * facing away), ImageWidth (closer than min_pair_distance_px, or farther apart than
+ * the hand spans or reaches at that depth), ImageFriction (the line between the
+ * region centres outside the cones, or no force closure on them). In metres:
+ * TooWide: contact regions far wider apart than the hand spans (jaws) or reaches
+ * (three fingers), tested before the interior; Width: the placed contacts' width
+ * (jaws) or strokes (three fingers) outside the hand's range; Closing: no closing
+ * axis, or a three-finger hand that cannot be placed on the contacts. */
 enum class CandidateStage : std::uint8_t {
+  Angle,
+  Overlap,
+  Facing,
+  ImageWidth,
+  ImageFriction,
   Contacts,
   TooWide,
   Interior,
@@ -229,8 +238,10 @@ struct PlanResult {
   /** Edge labels (filters::EdgeType words) and segments, for pictures and debugging. */
   std::vector<std::uint32_t> edge_labels;
   std::vector<Segment> segments;
-  /** Every candidate that reached the geometry stages and where it stopped, in
-   * candidate order; filled only with PlannerParams::record_candidates. */
+  /** Every pair or triple of segments tried and where it stopped: first those the
+   * image tests rejected (a three-finger hand's also lists every two segments out of
+   * reach or facing away, as records of two), then every candidate of the geometry
+   * stages, in candidate order; filled only with PlannerParams::record_candidates. */
   std::vector<CandidateRecord> candidates;
 };
 

@@ -101,11 +101,14 @@ double
 angleLimitDeg(const PairParams& params, const GripperProfile& gripper);
 
 /** All pairs of `ids` that pass the angle, overlap, relative-position, image-distance
- * and friction tests; counts each pass in `stats`. `depth_m` from segmentDepths. */
+ * and friction tests; counts each pass in `stats`. `depth_m` from segmentDepths. With
+ * `rejected`, every pair that failed one of them is appended there, with the stage it
+ * failed and the segments' midpoints (PlannerParams::record_candidates). */
 std::vector<PairCandidate>
 findPairs(const std::vector<Segment>& segments, const std::vector<int>& ids,
           const std::vector<float>& depth_m, const CameraIntrinsics& camera,
-          const GripperProfile& gripper, const PairParams& params, PlanStats& stats);
+          const GripperProfile& gripper, const PairParams& params, PlanStats& stats,
+          std::vector<CandidateRecord>* rejected = nullptr);
 
 // --- step 9: contacts --------------------------------------------------------------
 
@@ -307,12 +310,15 @@ struct TripleCandidate {
  * (forceClosure) on the region centres (with 5° of slack for the perspective; the
  * metric test comes later). Counts in `stats` as pairs do (pairs_tried = triples
  * tried). Segments are paired only with those in reach and facing them, so the cost
- * stays far from cubic.
+ * stays far from cubic. With `rejected`, every failed triple is appended there as
+ * findPairs does, and every two segments out of reach (ImageWidth) or facing away
+ * (Facing) as a record of two.
  */
 std::vector<TripleCandidate>
 findTriples(const std::vector<Segment>& segments, const std::vector<int>& ids,
             const std::vector<float>& depth_m, const CameraIntrinsics& camera,
-            const GripperProfile& gripper, const PairParams& params, PlanStats& stats);
+            const GripperProfile& gripper, const PairParams& params, PlanStats& stats,
+            std::vector<CandidateRecord>* rejected = nullptr);
 
 /** The contact region of one segment between lo and hi (px along it), after the
  * mixed-pixel fix along `n`; false when too few of its pixels have depth. */

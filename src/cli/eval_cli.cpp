@@ -56,12 +56,12 @@ kindName(synth::Primitive::Type t)
   }
 }
 
-// Why objects were missed (gripper run): objects per furthest stage, "no candidate"
-// first, then the stages in pipeline order (CandidateStage).
+// Why objects were missed (gripper run): objects per furthest stage, "no pair" first,
+// then the stages in pipeline order (CandidateStage).
 std::vector<std::pair<std::string, std::size_t>>
 missesByStage(const std::vector<SceneRow>& rows)
 {
-  std::vector<std::pair<std::string, std::size_t>> out = {{"no candidate", 0}};
+  std::vector<std::pair<std::string, std::size_t>> out = {{"no pair", 0}};
   for (int s = 0; s <= static_cast<int>(CandidateStage::Kept); ++s)
     out.emplace_back(stageName(static_cast<CandidateStage>(s)), 0);
   for (const SceneRow& r : rows)
@@ -514,14 +514,16 @@ runEval(int argc, char** argv)
       md << "\n";
     }
     md << "## Why objects were missed (gripper run)\n\nEach labelled object without a "
-          "valid grasp, by the furthest stage any candidate on it reached (all its "
-          "contacts on the object): \"no candidate\" — no pair or triple of its edges "
-          "passed the image tests with every contact on it (or only ones shared with "
+          "valid grasp, by the furthest stage any pair or triple of its segments "
+          "reached (all its contacts on the object): \"no pair\" — no two of its "
+          "segments were tried together (fewer than two long enough, or only with "
           "another object or the table); a stage — the first test its best candidate "
-          "failed (\"too wide\": contacts far wider apart than the hand spans; "
-          "\"width\": the placed width or strokes outside the hand's range); \"kept\" "
-          "— a grasp was planned on it but ranked out or judged invalid.\n\n| stage | "
-          "objects |\n|---|---|\n";
+          "failed, image stages first (\"angle\", \"overlap\", \"facing\"; \"image "
+          "width\": farther apart than the hand spans at that depth, or closer than "
+          "min_pair_distance_px; \"image friction\"), then in metres (\"too wide\": "
+          "contacts far wider apart than the hand spans; \"width\": the placed width "
+          "or strokes outside the hand's range); \"kept\" — a grasp was planned on it "
+          "but ranked out or judged invalid.\n\n| stage | objects |\n|---|---|\n";
     for (const auto& kv : misses)
       md << "| " << kv.first << " | " << kv.second << " |\n";
     md << "\n";

@@ -268,9 +268,9 @@ planPairs(const OrganizedXYZ& frame, const PlannerParams& p,
   PlanStats& st = out.stats;
   // --- pairs (steps 7–8, image space)
   auto t = Clock::now();
-  const std::vector<stages::PairCandidate> pairs =
-      stages::findPairs(out.segments, longs, stages::segmentDepths(frame, out.segments),
-                        out.camera, gripper, p.pairs, st);
+  const std::vector<stages::PairCandidate> pairs = stages::findPairs(
+      out.segments, longs, stages::segmentDepths(frame, out.segments), out.camera,
+      gripper, p.pairs, st, p.record_candidates ? &out.candidates : nullptr);
   out.timing.pairs_ms = msSince(t);
 
   // --- geometry per pair (steps 9–11): contacts, width, interior, plane, pose, hand
@@ -347,7 +347,7 @@ planTriples(const OrganizedXYZ& frame, const PlannerParams& p,
   auto t = Clock::now();
   const std::vector<stages::TripleCandidate> triples = stages::findTriples(
       out.segments, longs, stages::segmentDepths(frame, out.segments), out.camera,
-      gripper, p.pairs, st);
+      gripper, p.pairs, st, p.record_candidates ? &out.candidates : nullptr);
   out.timing.pairs_ms = msSince(t);
 
   t = Clock::now();
@@ -381,6 +381,11 @@ const char*
 stageName(CandidateStage stage)
 {
   switch (stage) {
+  case CandidateStage::Angle: return "angle";
+  case CandidateStage::Overlap: return "overlap";
+  case CandidateStage::Facing: return "facing";
+  case CandidateStage::ImageWidth: return "image width";
+  case CandidateStage::ImageFriction: return "image friction";
   case CandidateStage::Contacts: return "contacts";
   case CandidateStage::TooWide: return "too wide";
   case CandidateStage::Interior: return "interior";

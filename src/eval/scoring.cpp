@@ -157,7 +157,7 @@ missReasons(const std::vector<std::uint32_t>& labels, int w, int h,
             const std::vector<CandidateRecord>& candidates,
             const std::vector<int>& detected)
 {
-  std::map<int, int> furthest; // object -> stage, -1 = no candidate
+  std::map<int, int> furthest; // object -> stage, -1 = no pair
   for (std::uint32_t l : labels)
     if (objectId(l) >= 2)
       furthest.emplace(objectId(l), -1);
@@ -180,7 +180,7 @@ missReasons(const std::vector<std::uint32_t>& labels, int w, int h,
   std::vector<Miss> out;
   for (const auto& kv : furthest)
     out.push_back({kv.first, kv.second < 0
-                                 ? std::string("no candidate")
+                                 ? std::string("no pair")
                                  : stageName(static_cast<CandidateStage>(kv.second))});
   return out;
 }

@@ -80,10 +80,11 @@ struct Totals {
 };
 
 /** Why each labelled object without a valid grasp was missed: the furthest stage
- * (stageName) that any recorded candidate whose contacts all lie on it reached
- * (PlannerParams::record_candidates), or "no candidate" when none did — no pair or
- * triple past the image tests had every contact on it (there were none, or only ones
- * shared with another object or the table). A contact's object is the id that two of
+ * (stageName, image stages first) that any recorded candidate whose contacts all lie
+ * on it reached (PlannerParams::record_candidates), or "no pair" when none did — no
+ * two of its segments were tried together (fewer than two at least min_segment_px
+ * long, or only pairs shared with another object or the table). A contact's object is
+ * the id that two of
  * the three pixels 2, 3 and 4 px from it toward the other contacts carry (pixels
  * without depth vote for none). Sorted by object id. */
 struct Miss {

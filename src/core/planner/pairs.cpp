@@ -23,8 +23,20 @@ angleLimitDeg(const PairParams& p, const GripperProfile& gripper)
 std::vector<PairCandidate>
 findPairs(const std::vector<Segment>& segments, const std::vector<int>& ids,
           const std::vector<float>& depth_m, const CameraIntrinsics& camera,
-          const GripperProfile& gripper, const PairParams& p, PlanStats& st)
+          const GripperProfile& gripper, const PairParams& p, PlanStats& st,
+          std::vector<CandidateRecord>* rejected)
 {
+  auto reject = [rejected](CandidateStage stage, const Segment& a, const Segment& b) {
+    if (!rejected)
+      return;
+    CandidateRecord r;
+    r.stage = stage;
+    r.count = 2;
+    r.segment_id = {a.id, b.id, -1};
+    r.pixel[0] = 0.5f * (a.p0 + a.p1);
+    r.pixel[1] = 0.5f * (b.p0 + b.p1);
+    rejected->push_back(r);
+  };
   const double phi_deg = angleLimitDeg(p, gripper);
   // Two segments that both pass the friction test at their contacts differ by at most
   // twice the cone half-angle; the fixed test bounds the angle between them directly.
@@ -39,8 +51,10 @@ findPairs(const std::vector<Segment>& segments, const std::vector<int>& ids,
       const Segment& sj = segments[ids[b]];
       ++st.pairs_tried;
       const Eigen::Vector2f di = si.direction(), dj = sj.direction();
-      if (std::fabs(di.dot(dj)) < cos_parallel)
+      if (std::fabs(di.dot(dj)) < cos_parallel) {
+        reject(CandidateStage::Angle, si, sj);
         continue;
+      }
       ++st.pass_angle;
       // Overlap: each segment's part that the other projects onto is its contact
       // region.
@@ -54,8 +68,11 @@ findPairs(const std::vector<Segment>& segments, const std::vector<int>& ids,
       c.hi[0] = std::min(li, std::max(ti0, ti1));
       c.lo[1] = std::max(0.0f, std::min(tj0, tj1));
       c.hi[1] = std::min(lj, std::max(tj0, tj1));
-      if (c.hi[0] - c.lo[0] < p.min_overlap_px || c.hi[1] - c.lo[1] < p.min_overlap_px)
+      if (c.hi[0] - c.lo[0] < p.min_overlap_px ||
+          c.hi[1] - c.lo[1] < p.min_overlap_px) {
+        reject(CandidateStage::Overlap, si, sj);
         continue;
+      }
       ++st.pass_overlap;
       const Eigen::Vector2f ci = si.p0 + di * (0.5f * (c.lo[0] + c.hi[0]));
       const Eigen::Vector2f cj = sj.p0 + dj * (0.5f * (c.lo[1] + c.hi[1]));
@@ -66,8 +83,10 @@ findPairs(const std::vector<Segment>& segments, const std::vector<int>& ids,
           si.has_side ? si.normal : (si.normal.dot(line) >= 0 ? si.normal : -si.normal);
       c.n[1] = sj.has_side ? sj.normal
                            : (sj.normal.dot(-line) >= 0 ? sj.normal : -sj.normal);
-      if (!(c.n[0].dot(line) > 0 && c.n[1].dot(-line) > 0 && c.n[0].dot(c.n[1]) < 0))
+      if (!(c.n[0].dot(line) > 0 && c.n[1].dot(-line) > 0 && c.n[0].dot(c.n[1]) < 0)) {
+        reject(CandidateStage::Facing, si, sj);
         continue;
+      }
       ++st.pass_relative;
       const float dist = std::fabs(line.dot(c.n[0]));
       const float max_px =
@@ -76,8 +95,10 @@ findPairs(const std::vector<Segment>& segments, const std::vector<int>& ids,
               : static_cast<float>(
                     1.25 * gripper.max_opening_m * camera.fx /
                     std::max(0.05f, std::min(depth_m[si.id], depth_m[sj.id])));
-      if (!(dist > p.min_pair_distance_px && dist < max_px))
+      if (!(dist > p.min_pair_distance_px && dist < max_px)) {
+        reject(CandidateStage::ImageWidth, si, sj);
         continue;
+      }
       ++st.pass_image_distance;
       const Eigen::Vector2f l = line.normalized();
       const double ai = std::acos(std::min(1.0f, c.n[0].dot(l))) / kDeg;
@@ -87,8 +108,10 @@ findPairs(const std::vector<Segment>& segments, const std::vector<int>& ids,
       else
         c.worst_angle_deg =
             static_cast<float>(std::acos(std::min(1.0f, -c.n[0].dot(c.n[1]))) / kDeg);
-      if (c.worst_angle_deg > phi_deg)
+      if (c.worst_angle_deg > phi_deg) {
+        reject(CandidateStage::ImageFriction, si, sj);
         continue;
+      }
       ++st.pass_friction;
       cands.push_back(c);
     }

@@ -234,7 +234,8 @@ maxGapDeg(const std::array<Eigen::Vector2d, 3>& n)
 std::vector<TripleCandidate>
 findTriples(const std::vector<Segment>& segments, const std::vector<int>& ids,
             const std::vector<float>& depth_m, const CameraIntrinsics& camera,
-            const GripperProfile& gripper, const PairParams& p, PlanStats& st)
+            const GripperProfile& gripper, const PairParams& p, PlanStats& st,
+            std::vector<CandidateRecord>* rejected)
 {
   const double phi_deg = angleLimitDeg(p, gripper);
   const double slack_deg = 5.0;
@@ -267,12 +268,32 @@ findTriples(const std::vector<Segment>& segments, const std::vector<int>& ids,
   };
   // adj[a]: the later segments in reach of a, ascending (no n × n table: a hostile
   // frame may hold thousands of segments).
+  // A failed candidate's record: its segments and their midpoints.
+  auto reject = [&](CandidateStage stage, const std::size_t* at, int count) {
+    if (!rejected)
+      return;
+    CandidateRecord r;
+    r.stage = stage;
+    r.count = count;
+    for (int k = 0; k < count; ++k) {
+      r.segment_id[static_cast<std::size_t>(k)] = segments[ids[at[k]]].id;
+      r.pixel[static_cast<std::size_t>(k)] = info[at[k]].mid.cast<float>();
+    }
+    rejected->push_back(r);
+  };
   std::vector<std::vector<std::size_t>> adj(n);
   for (std::size_t a = 0; a < n; ++a)
     for (std::size_t b = a + 1; b < n; ++b) {
       const SegInfo &sa = info[a], &sb = info[b];
-      if (segmentDistance(sa, sb) > reachPx(sa, sb) || behind(sa, sb) || behind(sb, sa))
+      const std::size_t two[2] = {a, b};
+      if (segmentDistance(sa, sb) > reachPx(sa, sb)) {
+        reject(CandidateStage::ImageWidth, two, 2);
         continue;
+      }
+      if (behind(sa, sb) || behind(sb, sa)) {
+        reject(CandidateStage::Facing, two, 2);
+        continue;
+      }
       adj[a].push_back(b);
     }
 
@@ -296,7 +317,7 @@ findTriples(const std::vector<Segment>& segments, const std::vector<int>& ids,
       nn[2] = nn[1];
     // Angle test: the three cones positively span the plane.
     if (!(maxGapDeg(nn) < 180.0 + 2.0 * (phi_deg + slack_deg)))
-      return;
+      return reject(CandidateStage::Angle, k3.data(), 3);
     ++st.pass_angle;
     // Overlap test: the projection strips of the segments, intersected, and projected
     // back onto each segment.
@@ -317,7 +338,7 @@ findTriples(const std::vector<Segment>& segments, const std::vector<int>& ids,
       clip(poly, s.p0, nn[k], tmp);
     }
     if (poly.size() < 3)
-      return;
+      return reject(CandidateStage::Overlap, k3.data(), 3);
     TripleCandidate c;
     std::array<Eigen::Vector2d, 3> centre;
     for (int k = 0; k < distinct; ++k) {
@@ -343,7 +364,7 @@ findTriples(const std::vector<Segment>& segments, const std::vector<int>& ids,
       // it what it asks of any region. Asking twice the overlap lost small spheres,
       // whose facing chords overlap by less than 12 px.
       if (hi - lo < p.min_overlap_px)
-        return;
+        return reject(CandidateStage::Overlap, k3.data(), 3);
       c.ids[k] = segments[ids[k3[k]]].id;
       c.lo[k] = static_cast<float>(lo);
       c.hi[k] = static_cast<float>(hi);
@@ -367,7 +388,7 @@ findTriples(const std::vector<Segment>& segments, const std::vector<int>& ids,
     for (int k = 0; k < 3; ++k)
       for (int j = 0; j < 3; ++j)
         if (j != k && c.ids[j] != c.ids[k] && nn[k].dot(centre[j] - centre[k]) <= 0)
-          return;
+          return reject(CandidateStage::Facing, k3.data(), 3);
     ++st.pass_relative;
     const double reach =
         std::min(reachPx(info[k3[0]], info[k3[1]]), reachPx(info[k3[1]], info[k3[2]]));
@@ -375,12 +396,12 @@ findTriples(const std::vector<Segment>& segments, const std::vector<int>& ids,
       for (int j = k + 1; j < 3; ++j) {
         const double dist = (centre[j] - centre[k]).norm();
         if (dist >= reach || (c.ids[j] != c.ids[k] && dist <= p.min_pair_distance_px))
-          return;
+          return reject(CandidateStage::ImageWidth, k3.data(), 3);
       }
     ++st.pass_image_distance;
     double margin = 0;
     if (!forceClosure(centre, nn, std::min(89.0, phi_deg + slack_deg), margin))
-      return;
+      return reject(CandidateStage::ImageFriction, k3.data(), 3);
     c.margin_deg = static_cast<float>(margin);
     ++st.pass_friction;
     out.push_back(c);
