@@ -141,9 +141,12 @@ TEST(PlannerCandidates, RecordsTellWhereEachCandidateStoppedAndChangeNothing)
   synth::Rendering wider;
   ASSERT_TRUE(synth::render(test::boxScene(true, 0.16), wider, error)) << error;
   const PlanResult far = plan(wider.xyz, true, 1);
+  // At about 0.8 m the 2F-85 spans 8.5 cm · 1.25 in about 70 px; the faces lie 100 px
+  // and more apart.
   std::size_t image_width = 0;
   for (const CandidateRecord& c : far.candidates)
-    image_width += c.stage == CandidateStage::ImageWidth;
+    image_width += c.stage == CandidateStage::ImageWidth &&
+                   (c.pixel[0] - c.pixel[1]).norm() > 90.0f;
   EXPECT_GT(image_width, 0u);
   EXPECT_TRUE(far.grasps.empty());
   // A box that fits: some candidates are kept, as many as grasps before the ranking.

@@ -137,9 +137,10 @@ TEST_F(Scoring, MissReasonsGiveTheFurthestStageOfACandidateOnTheObject)
   ASSERT_EQ(m.size(), 1u);
   EXPECT_EQ(m[0].stage, "image width");
   m = eval::missReasons(labels_, w_, h_,
-                        {pair(11, 23, CandidateStage::Contacts),
-                         pair(12, 22, CandidateStage::ImageWidth)},
+                        {pair(12, 22, CandidateStage::ImageWidth),
+                         pair(11, 23, CandidateStage::Contacts)},
                         {3});
+  ASSERT_EQ(m.size(), 1u);
   EXPECT_EQ(m[0].stage, "contacts");
 }
 

@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -241,7 +242,9 @@ TEST(ThreeFinger, SpheresUpToTheFullReachGetATripleAcrossTheLimbSeenAtAnAngle)
       }
       // Across the limb: the best within 10° of the line of sight through the centre,
       // every one within 35° (a plane through three arcs of one circle).
-      const double deg = std::acos(g.approach.dot(centre.normalized())) * 180.0 / M_PI;
+      const double deg =
+          std::acos(std::clamp(g.approach.dot(centre.normalized()), -1.0, 1.0)) *
+          180.0 / M_PI;
       EXPECT_LT(deg, k == 0 ? 10.0 : 35.0);
     }
   }
@@ -367,7 +370,7 @@ TEST(ThreeFinger, SyntheticCylindersAndSpheresGetValidTriplesOnTheirSurface)
         kv.first.c_str(), kv.second.first, kv.second.second, 100 * rate,
         valid[kv.first], 100.0 * valid[kv.first] / kv.second.second);
     ASSERT_GT(kv.second.second, 0);
-    // Measured 2026-12-21: 85.7 % (opposed), 60.1 % (centric); 89.2 % and 61.6 % have
+    // Measured 2026-12-21: 85.2 % (opposed), 60.1 % (centric); 89.2 % and 61.6 % have
     // a valid one. Of the opposed hand's misses, 13 have no candidate even for the
     // unconstrained jaws (touching and noisy scenes).
     if (kEvery == 1) {

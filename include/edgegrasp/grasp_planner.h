@@ -52,10 +52,11 @@ struct PairParams {
   float min_overlap_px = 6.0f;
   /** Perpendicular image distance between the paired segments, exclusive window (px).
    * The authors' 10 px (1.9 cm at 1 m) left thin parts unpaired (a box seen edge-on);
-   * the gripper's min_opening_m judges them in metres. 3 px, like 2 and 5, found 135
+   * the gripper's min_opening_m judges them in metres. 5 px, like 2 and 3, found 135
    * instead of 130 of the 232 mOSD objects with the Robotiq 2F-85 at 100 % precision
-   * (unconstrained: 189 instead of 183, at 98.8 %), see README. */
-  float min_pair_distance_px = 3.0f;
+   * (unconstrained: 189 instead of 183, at 98.8 %), see README; below 5 px the interior
+   * test, which skips two pixels at each end of its lines, has nothing left to test. */
+  float min_pair_distance_px = 5.0f;
   /** 0 (default) derives the upper bound from the gripper: its max opening seen at the
    * nearer segment's depth, plus 25 %. The authors' fixed 100 px rejects every object
    * wider than about 13 cm at 0.7 m, which an unconstrained or wide gripper can take.

@@ -138,16 +138,17 @@ strokeMargin(const ThreeFingerLayout& L, const std::array<double, 3>& r,
   return m;
 }
 
-// The centre shift that maximizes strokeMargin: a 4 mm grid as far as the stroke range
-// in every direction, then a 1 mm grid around its best; each grid's shortest shift
-// among margins within 0.1 mm of its best (an opposed hand's strokes do not change
-// across its closing direction).
+// The centre shift that maximizes strokeMargin: a grid of 4 mm (coarser for strokes
+// longer than 8 cm: at most 41 × 41 points) as far as the stroke range in every
+// direction, then a 1 mm grid around its best; each grid's shortest shift among
+// margins within 0.1 mm of its best (an opposed hand's strokes do not change across
+// its closing direction).
 Eigen::Vector2d
 balancingShift(const ThreeFingerLayout& L, const std::array<double, 3>& r,
                const std::array<Eigen::Vector2d, 3>& d)
 {
   Eigen::Vector2d best = Eigen::Vector2d::Zero();
-  auto search = [&](const Eigen::Vector2d& around, double step, int k) {
+  auto search = [&](const Eigen::Vector2d around, double step, int k) {
     double top = -1e9;
     for (int i = -k; i <= k; ++i)
       for (int j = -k; j <= k; ++j)
@@ -164,8 +165,9 @@ balancingShift(const ThreeFingerLayout& L, const std::array<double, 3>& r,
       }
   };
   const double range = L.max_stroke_m - L.min_stroke_m;
-  search(Eigen::Vector2d::Zero(), 0.004, static_cast<int>(std::ceil(range / 0.004)));
-  search(best, 0.001, 4);
+  const double coarse = std::max(0.004, range / 20.0);
+  search(Eigen::Vector2d::Zero(), coarse, static_cast<int>(std::ceil(range / coarse)));
+  search(best, 0.001, static_cast<int>(std::ceil(coarse / 0.001)));
   return best;
 }
 
@@ -211,6 +213,11 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
   ApproachPlane plane;
   if (!fitApproachPlane(xyz, px, P.plane, plane))
     return fail(CandidateStage::Plane);
+  // RANSAC may keep a long region and drop a short one as outliers: every region's
+  // centre lies on the plane.
+  for (int k = 0; k < count; ++k)
+    if (!(std::fabs(plane.normal.dot(r[k].centre) + plane.offset) <= P.plane.inlier_m))
+      return fail(CandidateStage::Plane);
   ++st.pass_plane;
 
   // The plane's own 2D frame: e1 × e2 = approach (away from the camera).
@@ -267,25 +274,38 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
     // their own (points a pixel apart, shifted by the mixed-pixel fix: a 3.4 cm
     // sphere's two regions came out 116° apart on the plane where their segments are
     // 150° apart in the image): the segment's, its line through the region's centre
-    // pixel cast onto the plane.
+    // pixel cast onto the plane (its own when the rays graze the plane).
     const Eigen::Vector4d& ends = r[k].px_segment;
-    if ((ends.head<2>() - ends.tail<2>()).norm() < kShortRegionPx ||
-        !(es.eigenvalues()[1] > 1e-10)) {
+    const bool own = es.eigenvalues()[1] > 1e-10;
+    bool cast = false;
+    if ((ends.head<2>() - ends.tail<2>()).norm() < kShortRegionPx || !own) {
+      // Each ray meets the plane in front of the camera, not at a grazing angle.
       const Eigen::Vector2d sd = segments[t.ids[k]].direction().cast<double>();
-      auto onPlane = [&](const Eigen::Vector2d& uv) -> Eigen::Vector3d {
-        const Eigen::Vector3d ray((uv.x() - camera.cx) / camera.fx,
-                                  (uv.y() - camera.cy) / camera.fy, 1.0);
-        return ray * (-plane.offset / plane.normal.dot(ray));
+      auto onPlane = [&](const Eigen::Vector2d& uv, Eigen::Vector3d& at) {
+        const Eigen::Vector3d ray =
+            Eigen::Vector3d((uv.x() - camera.cx) / camera.fx,
+                            (uv.y() - camera.cy) / camera.fy, 1.0)
+                .normalized();
+        const double cosine = plane.normal.dot(ray);
+        if (!(std::fabs(cosine) > 0.05))
+          return false;
+        const double along = -plane.offset / cosine;
+        at = along * ray;
+        return along > 0;
       };
-      const Eigen::Vector3d step =
-          onPlane(r[k].centre_px + 2.0 * sd) - onPlane(r[k].centre_px - 2.0 * sd);
-      q.dir = Eigen::Vector2d(step.dot(e1), step.dot(e2));
-      if (!(q.dir.norm() > 1e-12) || !q.dir.allFinite())
-        return fail(CandidateStage::Closing);
-      q.dir.normalize();
+      Eigen::Vector3d a, b;
+      if (onPlane(r[k].centre_px + 2.0 * sd, a) &&
+          onPlane(r[k].centre_px - 2.0 * sd, b)) {
+        q.dir = Eigen::Vector2d((a - b).dot(e1), (a - b).dot(e2));
+        cast = q.dir.norm() > 1e-12 && q.dir.allFinite();
+      }
     }
-    else
+    if (cast)
+      q.dir.normalize();
+    else if (own)
       q.dir = es.eigenvectors().col(1).normalized();
+    else
+      return fail(CandidateStage::Closing);
     for (const auto& pt : (shared && k == 1 ? wide : r[k]).points) {
       q.pts.push_back(to2(pt));
       q.height.push_back((pt - o).dot(a3));
@@ -436,11 +456,17 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
       // came out at 4.5–5.1 cm, its fingers at 3.3–4.0). Shift the centre by the δ that
       // maximizes the smallest stroke margin (each stroke becomes r_f − d_f·δ; the
       // smallest shift among equals), and touch again.
-      if (ok && !L.linked && strokeMargin(L, pl.r, pl.d, Eigen::Vector2d::Zero()) < 0) {
+      // The shifted placement replaces this one only when its pads touch with a larger
+      // margin (the linear model ignores that the pads slide across a curved part).
+      const double margin0 = strokeMargin(L, pl.r, pl.d, Eigen::Vector2d::Zero());
+      if (ok && !L.linked && margin0 < 0) {
         const Eigen::Vector2d shift = balancingShift(L, pl.r, pl.d);
         if (shift.squaredNorm() > 0) {
+          const Placement before = pl;
           pl.c += shift;
-          ok = touch();
+          if (!touch() ||
+              !(strokeMargin(L, pl.r, pl.d, Eigen::Vector2d::Zero()) > margin0))
+            pl = before;
         }
       }
       if (!ok)
