@@ -1,5 +1,7 @@
 // GraspPlanner::plan: the method as a pipeline of the stages in planner_stages.h
 // (METHOD.md steps 6–12), with the per-stage counts and timings.
+#include "planner/frame_access.h"
+
 #include <edgegrasp/filters/detail/bands.h>
 #include <edgegrasp/filters/edge_label.h>
 #include <edgegrasp/grasp_planner.h>
@@ -169,14 +171,9 @@ public:
            const int* ids, int count)
   : out_(out)
   {
-    if (!out_)
-      return;
-    rec_.count = count;
-    for (int k = 0; k < count; ++k) {
-      const Segment& s = segments[static_cast<std::size_t>(ids[k])];
-      rec_.segment_id[static_cast<std::size_t>(k)] = s.id;
-      rec_.pixel[static_cast<std::size_t>(k)] = 0.5f * (s.p0 + s.p1);
-    }
+    if (out_)
+      rec_ =
+          stages::detail::segmentRecord(CandidateStage::Contacts, segments, ids, count);
   }
   Recorder(const Recorder&) = delete;
   Recorder&

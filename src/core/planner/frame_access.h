@@ -2,6 +2,7 @@
 #pragma once
 
 #include <edgegrasp/filters/organized_xyz.h>
+#include <edgegrasp/grasp.h>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -9,12 +10,30 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <vector>
 
 namespace edgegrasp {
 namespace stages {
 namespace detail {
 
 constexpr double kDeg = M_PI / 180.0;
+
+/** A candidate's record before it has contacts: the stage, and the ids and midpoints of
+ * its `count` segments (`index`: positions in `segments`). */
+inline CandidateRecord
+segmentRecord(CandidateStage stage, const std::vector<Segment>& segments,
+              const int* index, int count)
+{
+  CandidateRecord r;
+  r.stage = stage;
+  r.count = count;
+  for (int k = 0; k < count; ++k) {
+    const Segment& s = segments[static_cast<std::size_t>(index[k])];
+    r.segment_id[static_cast<std::size_t>(k)] = s.id;
+    r.pixel[static_cast<std::size_t>(k)] = 0.5f * (s.p0 + s.p1);
+  }
+  return r;
+}
 
 inline double
 clamp01(double x)

@@ -26,16 +26,11 @@ findPairs(const std::vector<Segment>& segments, const std::vector<int>& ids,
           const GripperProfile& gripper, const PairParams& p, PlanStats& st,
           std::vector<CandidateRecord>* rejected)
 {
-  auto reject = [rejected](CandidateStage stage, const Segment& a, const Segment& b) {
+  auto reject = [&](CandidateStage stage, const Segment& a, const Segment& b) {
     if (!rejected)
       return;
-    CandidateRecord r;
-    r.stage = stage;
-    r.count = 2;
-    r.segment_id = {a.id, b.id, -1};
-    r.pixel[0] = 0.5f * (a.p0 + a.p1);
-    r.pixel[1] = 0.5f * (b.p0 + b.p1);
-    rejected->push_back(r);
+    const int two[2] = {a.id, b.id};
+    rejected->push_back(detail::segmentRecord(stage, segments, two, 2));
   };
   const double phi_deg = angleLimitDeg(p, gripper);
   // Two segments that both pass the friction test at their contacts differ by at most

@@ -272,14 +272,10 @@ findTriples(const std::vector<Segment>& segments, const std::vector<int>& ids,
   auto reject = [&](CandidateStage stage, const std::size_t* at, int count) {
     if (!rejected)
       return;
-    CandidateRecord r;
-    r.stage = stage;
-    r.count = count;
-    for (int k = 0; k < count; ++k) {
-      r.segment_id[static_cast<std::size_t>(k)] = segments[ids[at[k]]].id;
-      r.pixel[static_cast<std::size_t>(k)] = info[at[k]].mid.cast<float>();
-    }
-    rejected->push_back(r);
+    int index[3] = {-1, -1, -1};
+    for (int k = 0; k < count; ++k)
+      index[k] = ids[at[k]];
+    rejected->push_back(detail::segmentRecord(stage, segments, index, count));
   };
   std::vector<std::vector<std::size_t>> adj(n);
   for (std::size_t a = 0; a < n; ++a)
