@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace edgegrasp {
 namespace filters {
@@ -44,6 +45,17 @@ bendCos(const Surface& sp, std::size_t i, std::ptrdiff_t off, bool& is_convex)
   return (vax * vbx + vay * vby + vaz * vbz) / std::sqrt(na * nb);
 }
 
+// blocked[u] = 1 where a row's pixel is missing or a DD, occluded side or NaN
+// boundary (plain values: vectorizes).
+EDGEGRASP_ROW_KERNEL void
+blockedRow(const std::uint8_t* __restrict valid, const std::uint32_t* __restrict labels,
+           std::uint8_t* __restrict blocked, int w)
+{
+  constexpr std::uint32_t kBlocking = EDGE_DD | EDGE_DD_OCCLUDED | EDGE_NAN_BOUNDARY;
+  for (int u = 0; u < w; ++u)
+    blocked[u] = (valid[u] == 0) | ((labels[u] & kBlocking) != 0);
+}
+
 // A pixel is tested only when no DD, occluded side, NaN boundary or missing pixel lies
 // within s of it (near_block clear, so both chords lie on one surface), and its chord
 // ends only use smoothing windows (radius r) free of them too (near_smooth clear):
@@ -56,21 +68,14 @@ markBlocked(const std::vector<std::uint8_t>& valid,
   // Packed 64 pixels a word: both dilations are then shifts and ORs of whole words.
   const int nw = bitWords(w);
   ws.bits.resize(static_cast<std::size_t>(nw) * h); // every word is written below
-  constexpr std::uint32_t kBlocking = EDGE_DD | EDGE_DD_OCCLUDED | EDGE_NAN_BOUNDARY;
   forEachBand(h, bands, [&, w, nw](int v0, int v1, int) {
+    std::vector<std::uint8_t> blocked(static_cast<std::size_t>(w));
     for (int v = v0; v < v1; ++v) {
       const std::size_t row = static_cast<std::size_t>(v) * w;
+      blockedRow(valid.data() + row, labels.data() + row, blocked.data(), w);
       std::uint64_t* dst = &ws.bits[static_cast<std::size_t>(v) * nw];
-      for (int j = 0; j < nw; ++j) {
-        const int n = std::min(64, w - 64 * j);
-        std::uint64_t word = 0;
-        for (int b = 0; b < n; ++b) {
-          const std::size_t i = row + 64 * j + b;
-          const bool blocked = !valid[i] || (labels[i] & kBlocking);
-          word |= static_cast<std::uint64_t>(blocked) << b;
-        }
-        dst[j] = word;
-      }
+      for (int j = 0; j < nw; ++j)
+        dst[j] = packBytes(blocked.data() + 64 * j, std::min(64, w - 64 * j));
     }
   });
   dilateBits(ws.bits, w, h, s, ws.near_block, ws, bands);
@@ -92,7 +97,7 @@ markBlocked(const std::vector<std::uint8_t>& valid,
 // invalid). The arithmetic runs on every pixel and the invalid ones are masked after
 // (a conditional division would not vectorize under the default -ftrapping-math); a
 // valid pixel gets the same operations, so the same floats, as a per-pixel branch.
-void
+EDGEGRASP_ROW_KERNEL void
 rescaleRays(const float* __restrict x, const float* __restrict y,
             const float* __restrict z, const float* __restrict zs,
             const std::uint8_t* __restrict valid, float* __restrict sx,
@@ -125,41 +130,57 @@ smoothSurface(const OrganizedXYZ& xyz, const std::vector<std::uint8_t>& valid, i
   });
 }
 
-// Cheap pre-test, branch-free so it vectorizes: |a + b − 2p| / |b − a| >= tan(θ/2) for
-// any bend θ < 90°, so a direction below the low threshold is never a crease. Bit k of
-// ws.hit marks direction k; of rows [v0, v1), those within s..h-s-1, columns s..w-s-1
-// are written and only those are read.
+// Direction `off` of the pre-test at i (see preTestRow).
+inline bool
+mayBend(const float* __restrict x, const float* __restrict y, const float* __restrict z,
+        std::ptrdiff_t i, std::ptrdiff_t off, float tan2)
+{
+  const std::ptrdiff_t a = i - off, b = i + off;
+  const float mx = x[a] + x[b] - 2.0f * x[i];
+  const float my = y[a] + y[b] - 2.0f * y[i];
+  const float mz = z[a] + z[b] - 2.0f * z[i];
+  const float cx = x[b] - x[a], cy = y[b] - y[a], cz = z[b] - z[a];
+  return mx * mx + my * my + mz * mz >= tan2 * (cx * cx + cy * cy + cz * cz);
+}
+
+// The pre-test of one row's pixels [i0, i1) (i indexes every array alike): bit k of
+// hit[i] is set when direction k may bend past the low threshold, |a + b − 2p| /
+// |b − a| >= tan(θ/2) (true of any bend θ < 90°), and neither chord end's smoothing
+// window is blocked; 0 for blocked pixels. Two branch-free loops on plain values (the
+// float test, then the byte masks), so that both vectorize: GCC does not vectorize
+// them as one.
+EDGEGRASP_ROW_KERNEL void
+preTestRow(const float* __restrict x, const float* __restrict y,
+           const float* __restrict z, const std::uint8_t* __restrict near_block,
+           const std::uint8_t* __restrict near_smooth, std::uint8_t* __restrict hit,
+           std::ptrdiff_t i0, std::ptrdiff_t i1, float tan2, std::ptrdiff_t o0,
+           std::ptrdiff_t o1, std::ptrdiff_t o2, std::ptrdiff_t o3)
+{
+  for (std::ptrdiff_t i = i0; i < i1; ++i)
+    hit[i] = static_cast<std::uint8_t>((mayBend(x, y, z, i, o0, tan2) ? 1u : 0u) |
+                                       (mayBend(x, y, z, i, o1, tan2) ? 2u : 0u) |
+                                       (mayBend(x, y, z, i, o2, tan2) ? 4u : 0u) |
+                                       (mayBend(x, y, z, i, o3, tan2) ? 8u : 0u));
+  const std::uint8_t* ns = near_smooth;
+  for (std::ptrdiff_t i = i0; i < i1; ++i) {
+    const unsigned ends_free =
+        ((ns[i - o0] | ns[i + o0]) ? 0u : 1u) | ((ns[i - o1] | ns[i + o1]) ? 0u : 2u) |
+        ((ns[i - o2] | ns[i + o2]) ? 0u : 4u) | ((ns[i - o3] | ns[i + o3]) ? 0u : 8u);
+    hit[i] = static_cast<std::uint8_t>(hit[i] & (near_block[i] ? 0u : ends_free));
+  }
+}
+
+// The pre-test (preTestRow) of rows [v0, v1): of those, rows s..h-s-1, columns
+// s..w-s-1 of ws.hit are written, and only those are read.
 void
 preTestBends(const Surface& sp, int w, int h, int s, float tan2,
              const std::ptrdiff_t off_s[4], int v0, int v1, Workspace& ws)
 {
-  std::vector<std::uint32_t>& hit = ws.hit;
   for (int v = std::max(s, v0); v < std::min(h - s, v1); ++v) {
-    const std::size_t row = static_cast<std::size_t>(v) * w;
-    for (int k = 0; k < 4; ++k) {
-      const std::ptrdiff_t off = off_s[k];
-      const std::uint32_t bit = 1u << k;
-      const float* __restrict xi = sp.x + row;
-      const float* __restrict yi = sp.y + row;
-      const float* __restrict zi = sp.z + row;
-      const float* __restrict xa = xi - off;
-      const float* __restrict ya = yi - off;
-      const float* __restrict za = zi - off;
-      const float* __restrict xb = xi + off;
-      const float* __restrict yb = yi + off;
-      const float* __restrict zb = zi + off;
-      std::uint32_t* __restrict hr = hit.data() + row;
-      for (int u = s; u < w - s; ++u) {
-        const float mx = xa[u] + xb[u] - 2.0f * xi[u];
-        const float my = ya[u] + yb[u] - 2.0f * yi[u];
-        const float mz = za[u] + zb[u] - 2.0f * zi[u];
-        const float cx = xb[u] - xa[u], cy = yb[u] - ya[u], cz = zb[u] - za[u];
-        const float lhs = mx * mx + my * my + mz * mz;
-        const float rhs = tan2 * (cx * cx + cy * cy + cz * cz);
-        const std::uint32_t b = lhs >= rhs ? bit : 0u;
-        hr[u] = k == 0 ? b : (hr[u] | b);
-      }
-    }
+    const std::ptrdiff_t row = static_cast<std::ptrdiff_t>(v) * w;
+    preTestRow(sp.x, sp.y, sp.z, ws.near_block.data(), ws.near_smooth.data(),
+               ws.hit.data(), row + s, row + w - s, tan2, off_s[0], off_s[1], off_s[2],
+               off_s[3]);
   }
 }
 
@@ -188,19 +209,25 @@ findCandidates(const Surface& sp, int w, int h, int s, float cos_low,
                std::vector<std::size_t>& found, Workspace& ws)
 {
   found.clear();
+  const std::uint8_t* hit = ws.hit.data();
   for (int v = std::max(s, v0); v < std::min(h - s, v1); ++v)
     for (int u = s; u < w - s; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * w + u;
-      if (!ws.hit[i] || ws.near_block[i])
+      if (u + 8 <= w - s) { // skip eight pixels without a hit at once
+        std::uint64_t eight;
+        std::memcpy(&eight, hit + i, 8);
+        if (!eight) {
+          u += 7;
+          continue;
+        }
+      }
+      if (!hit[i])
         continue;
       float best = 2.0f;
       int best_k = 0;
       bool best_convex = false;
       for (int k = 0; k < 4; ++k) {
-        if (!(ws.hit[i] & (1u << k)))
-          continue;
-        const std::size_t a = i - off_s[k], b = i + off_s[k];
-        if (ws.near_smooth[a] || ws.near_smooth[b])
+        if (!(hit[i] & (1u << k)))
           continue;
         bool cv = false;
         const float c = bendCos(sp, i, off_s[k], cv);

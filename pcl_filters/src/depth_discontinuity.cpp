@@ -3,85 +3,164 @@
 #include <edgegrasp/filters/detail/edge_stages.h>
 #include <edgegrasp/filters/edge_label.h>
 
+#include <algorithm>
+#include <cstring>
+
 namespace edgegrasp {
 namespace filters {
 namespace detail {
 
 namespace {
 
-// The jump test on rows [v0, v1): pairs across (to the right) and/or down. Plain values
-// (the parameters copied), so no store to labels can alias what the loop reads.
-template <bool kAcross, bool kDown>
-void
-jumpRows(const float* z, const std::uint8_t* valid, std::uint32_t* labels, int w, int h,
-         const EdgeParams p, int v0, int v1)
+// The jump test between each pixel of row a and its partner at the same index of row
+// b (b is a shifted by one: the right neighbours; or the row below), n pixels: bit 0
+// when the row-a pixel is the nearer by more than the jump threshold (it is the DD,
+// its partner the occluded side), bit 1 when the partner is. Pairs with an invalid
+// pixel get 0. Branch-free on plain values, so it vectorizes; the floats are those of
+// the per-pair test (d = z_b − z_a against jumpThreshold of the nearer).
+EDGEGRASP_ROW_KERNEL void
+pairCodes(const float* __restrict za, const float* __restrict zb,
+          const std::uint8_t* __restrict va, const std::uint8_t* __restrict vb,
+          std::uint8_t* __restrict out, int n, const EdgeParams p)
 {
-  for (int v = v0; v < v1; ++v)
-    for (int u = 0; u < w; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * w + u;
-      if (!valid[i])
-        continue;
-      for (int k = kAcross ? 0 : 1; k < (kDown ? 2 : 1); ++k) {
-        const int uu = u + kDu4[k], vv = v + kDv4[k];
-        if (uu >= w || vv >= h)
-          continue;
-        const std::size_t j = static_cast<std::size_t>(vv) * w + uu;
-        if (!valid[j])
-          continue;
-        const float d = z[j] - z[i];
-        const float t = jumpThreshold(std::min(z[i], z[j]), p);
-        if (d > t) {
-          labels[i] |= EDGE_DD;
-          labels[j] |= EDGE_DD_OCCLUDED;
-        }
-        else if (d < -t) {
-          labels[j] |= EDGE_DD;
-          labels[i] |= EDGE_DD_OCCLUDED;
-        }
-      }
-    }
+  for (int u = 0; u < n; ++u) {
+    const float zi = za[u], zj = zb[u];
+    const float d = zj - zi;
+    const float t = p.jumpThreshold(zj < zi ? zj : zi); // std::min(zi, zj)
+    const bool both = (va[u] != 0) & (vb[u] != 0);
+    out[u] = static_cast<std::uint8_t>((both & (d > t)) | ((both & (d < -t)) << 1));
+  }
 }
 
-// labelMissingDepth on rows [v0, v1), on plain values (see jumpRows).
+// labels |= DD / OCCLUDED of one row from its pairs: right[u] is the code of pair
+// (u − 1, u) (right[0] = 0, right[w] = 0: one longer than the row on each side), down
+// the codes with the row below, up those of the row above with this one.
+EDGEGRASP_ROW_KERNEL void
+combineCodes(const std::uint8_t* __restrict right, const std::uint8_t* __restrict down,
+             const std::uint8_t* __restrict up, std::uint32_t* __restrict labels, int w)
+{
+  for (int u = 0; u < w; ++u) {
+    const unsigned r = right[u + 1], l = right[u], d = down[u], a = up[u];
+    const unsigned dd = (r & 1u) | (l >> 1) | (d & 1u) | (a >> 1);
+    const unsigned occ = (r >> 1) | (l & 1u) | (d >> 1) | (a & 1u);
+    labels[u] |= (dd ? EDGE_DD : 0u) | (occ ? EDGE_DD_OCCLUDED : 0u);
+  }
+}
+
+// The jump test on rows [v0, v1), which writes the labels of those rows only (pairs
+// with the rows beside the band are tested from both bands, each writing its own
+// pixel).
+void
+jumpRows(const float* z, const std::uint8_t* valid, std::uint32_t* labels, int w, int h,
+         const EdgeParams& p, int v0, int v1)
+{
+  const std::size_t wz = static_cast<std::size_t>(w);
+  std::vector<std::uint8_t> right(wz + 2, 0), up(wz, 0), down(wz, 0);
+  auto downCodes = [&](int v, std::uint8_t* out) {
+    const std::size_t row = static_cast<std::size_t>(v) * wz;
+    if (v + 1 < h)
+      pairCodes(z + row, z + row + wz, valid + row, valid + row + wz, out, w, p);
+    else
+      std::fill(out, out + w, std::uint8_t(0));
+  };
+  if (v0 > 0)
+    downCodes(v0 - 1, up.data());
+  for (int v = v0; v < v1; ++v) {
+    const std::size_t row = static_cast<std::size_t>(v) * wz;
+    pairCodes(z + row, z + row + 1, valid + row, valid + row + 1, right.data() + 1,
+              w - 1, p);
+    downCodes(v, down.data());
+    combineCodes(right.data(), down.data(), up.data(), labels + row, w);
+    std::swap(up, down);
+  }
+}
+
+// Whether the pixel at (u, v), valid, borders missing depth: a 4-neighbour inside the
+// frame is invalid.
+inline bool
+bordersGap(const std::uint8_t* valid, int w, int h, int u, int v)
+{
+  const std::size_t i = static_cast<std::size_t>(v) * w + u;
+  return (u > 0 && !valid[i - 1]) || (u + 1 < w && !valid[i + 1]) ||
+         (v > 0 && !valid[i - w]) || (v + 1 < h && !valid[i + w]);
+}
+
+// The gap test of one valid pixel beside missing depth (see labelMissingDepth).
+void
+missingPixel(const float* z, const std::uint8_t* valid, std::uint32_t* labels,
+             std::uint8_t* shadow_dirs, int w, int h, const EdgeParams& p, int u, int v)
+{
+  const std::size_t i = static_cast<std::size_t>(v) * w + u;
+  bool borders_gap = false;
+  for (int k = 0; k < 4; ++k) {
+    const int uu = u + kDu4[k], vv = v + kDv4[k];
+    if (uu < 0 || vv < 0 || uu >= w || vv >= h)
+      continue;
+    if (valid[static_cast<std::size_t>(vv) * w + uu])
+      continue;
+    borders_gap = true;
+    const float t = jumpThreshold(z[i], p);
+    for (int s = 2; s <= p.shadow_search_px; ++s) {
+      const int ru = u + s * kDu4[k], rv = v + s * kDv4[k];
+      if (ru < 0 || rv < 0 || ru >= w || rv >= h)
+        break;
+      const std::size_t r = static_cast<std::size_t>(rv) * w + ru;
+      if (!valid[r])
+        continue;
+      if (z[r] - z[i] > t)
+        shadow_dirs[i] |= static_cast<std::uint8_t>(1u << k);
+      break;
+    }
+  }
+  if (shadow_dirs[i])
+    labels[i] |= EDGE_DD | EDGE_SHADOW;
+  else if (borders_gap && !(labels[i] & EDGE_DD))
+    labels[i] |= EDGE_NAN_BOUNDARY;
+}
+
+// need[u] = 1 for the interior pixels 1 .. w−2 of a row that are valid with an invalid
+// 4-neighbour (rows above and below given; branch-free, so it vectorizes).
+EDGEGRASP_ROW_KERNEL void
+gapCandidates(const std::uint8_t* __restrict mid, const std::uint8_t* __restrict above,
+              const std::uint8_t* __restrict below, std::uint8_t* __restrict need,
+              int w)
+{
+  for (int u = 1; u + 1 < w; ++u)
+    need[u] = (mid[u] != 0) & ((mid[u - 1] == 0) | (mid[u + 1] == 0) | (above[u] == 0) |
+                               (below[u] == 0));
+}
+
+// labelMissingDepth on rows [v0, v1): the gap test runs only on the pixels a vectorized
+// screen finds beside missing depth (few), the rest of the row is skipped 8 at a time.
 void
 missingRows(const float* z, const std::uint8_t* valid, std::uint32_t* labels,
-            std::uint8_t* shadow_dirs, int w, int h, const EdgeParams p, int v0, int v1)
+            std::uint8_t* shadow_dirs, int w, int h, const EdgeParams& p, int v0,
+            int v1)
 {
-  for (int v = v0; v < v1; ++v)
-    for (int u = 0; u < w; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * w + u;
-      if (!valid[i])
-        continue;
-      // Fast path: an interior pixel whose 4-neighbours are all valid borders no gap.
-      if (u > 0 && v > 0 && u < w - 1 && v < h - 1 && valid[i - 1] && valid[i + 1] &&
-          valid[i - w] && valid[i + w])
-        continue;
-      bool borders_gap = false;
-      for (int k = 0; k < 4; ++k) {
-        const int uu = u + kDu4[k], vv = v + kDv4[k];
-        if (uu < 0 || vv < 0 || uu >= w || vv >= h)
-          continue;
-        if (valid[static_cast<std::size_t>(vv) * w + uu])
-          continue;
-        borders_gap = true;
-        const float t = jumpThreshold(z[i], p);
-        for (int s = 2; s <= p.shadow_search_px; ++s) {
-          const int ru = u + s * kDu4[k], rv = v + s * kDv4[k];
-          if (ru < 0 || rv < 0 || ru >= w || rv >= h)
-            break;
-          const std::size_t r = static_cast<std::size_t>(rv) * w + ru;
-          if (!valid[r])
-            continue;
-          if (z[r] - z[i] > t)
-            shadow_dirs[i] |= static_cast<std::uint8_t>(1u << k);
-          break;
-        }
-      }
-      if (shadow_dirs[i])
-        labels[i] |= EDGE_DD | EDGE_SHADOW;
-      else if (borders_gap && !(labels[i] & EDGE_DD))
-        labels[i] |= EDGE_NAN_BOUNDARY;
+  std::vector<std::uint8_t> need(static_cast<std::size_t>(w) + 8, 0);
+  for (int v = v0; v < v1; ++v) {
+    const std::size_t row = static_cast<std::size_t>(v) * w;
+    const std::uint8_t* mid = valid + row;
+    if (v == 0 || v + 1 == h || w < 3) {
+      for (int u = 0; u < w; ++u)
+        if (mid[u] && bordersGap(valid, w, h, u, v))
+          missingPixel(z, valid, labels, shadow_dirs, w, h, p, u, v);
+      continue;
     }
+    gapCandidates(mid, mid - w, mid + w, need.data(), w);
+    need[0] = mid[0] && bordersGap(valid, w, h, 0, v);
+    need[static_cast<std::size_t>(w) - 1] =
+        mid[w - 1] && bordersGap(valid, w, h, w - 1, v);
+    for (int u = 0; u < w; u += 8) {
+      std::uint64_t word;
+      std::memcpy(&word, need.data() + u, 8); // need has 8 bytes of zero past the row
+      if (!word)
+        continue;
+      for (int b = u; b < std::min(w, u + 8); ++b)
+        if (need[static_cast<std::size_t>(b)])
+          missingPixel(z, valid, labels, shadow_dirs, w, h, p, b, v);
+    }
+  }
 }
 
 } // namespace
@@ -93,31 +172,14 @@ labelDepthJumps(const OrganizedXYZ& xyz, const EdgeParams& p,
 {
   const int w = xyz.width, h = xyz.height;
   const std::vector<float>& z = xyz.z;
-  // Scale-aware jump between 4-neighbours; the nearer pixel is the object side. Each
-  // pair is tested once, from its left or upper pixel; a pair only ORs flags in, so
-  // the order the pairs are tested in does not matter. Row v of a band [v0, v1) tests
-  // the pairs down to row v + 1 only for v + 1 < v1, so no two bands write one pixel;
-  // the pairs across band boundaries are tested afterwards.
+  // Scale-aware jump between 4-neighbours; the nearer pixel is the object side. A
+  // band labels its own rows only, testing the pairs with the rows just outside it as
+  // well, so bands never write one pixel; a pair only ORs flags in.
   const float* zp = z.data();
   const std::uint8_t* vp = valid.data();
   std::uint32_t* lp = labels.data();
-  const Bands bands = bandsFor(p, h);
-  std::vector<int> last(static_cast<std::size_t>(bands.count), -1);
-  forEachBand(h, bands, [&](int v0, int v1, int band) {
-    if (v1 <= v0)
-      return;
-    jumpRows<true, true>(zp, vp, lp, w, h, p, v0, v1 - 1);
-    if (band == bands.count - 1)
-      jumpRows<true, true>(zp, vp, lp, w, h, p, v1 - 1, v1);
-    else
-      jumpRows<true, false>(zp, vp, lp, w, h, p, v1 - 1, v1);
-    last[static_cast<std::size_t>(band)] = v1 - 1;
-  });
-  for (int b = 0; b + 1 < bands.count; ++b) {
-    const int v = last[static_cast<std::size_t>(b)];
-    if (v >= 0)
-      jumpRows<false, true>(zp, vp, lp, w, h, p, v, v + 1);
-  }
+  forEachBand(h, bandsFor(p, h),
+              [&](int v0, int v1, int) { jumpRows(zp, vp, lp, w, h, p, v0, v1); });
 }
 
 void

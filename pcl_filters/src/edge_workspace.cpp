@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstring>
 #include <exception>
 #include <mutex>
 #include <thread>
@@ -232,6 +233,32 @@ joinBands(const std::vector<std::vector<std::size_t>>& parts, int bands,
                parts[static_cast<std::size_t>(b)].end());
 }
 
+namespace {
+
+// The eight bytes (0 or 1) of every byte value, in bit order.
+struct ByteBits {
+  std::uint8_t bytes[256][8];
+  constexpr ByteBits() : bytes{}
+  {
+    for (int v = 0; v < 256; ++v)
+      for (int b = 0; b < 8; ++b)
+        bytes[v][b] = static_cast<std::uint8_t>((v >> b) & 1);
+  }
+};
+constexpr ByteBits kByteBits;
+
+} // namespace
+
+void
+unpackBits(std::uint64_t word, std::uint8_t* d, int n)
+{
+  int b = 0;
+  for (; b + 8 <= n; b += 8)
+    std::memcpy(d + b, kByteBits.bytes[(word >> b) & 0xFFu], 8);
+  for (; b < n; ++b)
+    d[b] = static_cast<std::uint8_t>((word >> b) & 1u);
+}
+
 void
 dilateBits(const std::vector<std::uint64_t>& in, int w, int h, int r,
            std::vector<std::uint8_t>& out, Workspace& ws, const Bands& bands)
@@ -282,16 +309,51 @@ dilateBits(const std::vector<std::uint64_t>& in, int w, int h, int r,
           acc[j] |= src[j];
       }
       std::uint8_t* dst = &out[static_cast<std::size_t>(v) * w];
-      for (int j = 0; j < nw; ++j) {
-        const std::uint64_t word = acc[j];
-        const int n = std::min(64, w - 64 * j);
-        std::uint8_t* d = dst + 64 * j;
-        for (int b = 0; b < n; ++b)
-          d[b] = static_cast<std::uint8_t>((word >> b) & 1u);
-      }
+      for (int j = 0; j < nw; ++j)
+        unpackBits(acc[j], dst + 64 * j, std::min(64, w - 64 * j));
     }
   });
 }
+
+namespace {
+
+// One row's window sums (see boxSmooth): padded holds w + 2r floats, zero outside
+// [r, w + r) on entry and after.
+EDGEGRASP_ROW_KERNEL void
+boxRowSums(const float* __restrict z, const std::uint8_t* __restrict valid,
+           float* __restrict padded, double* __restrict acc, float* __restrict out,
+           int w, int r)
+{
+  for (int u = 0; u < w; ++u)
+    padded[u + r] = valid[u] ? z[u] : 0.0f;
+  for (int u = 0; u < w; ++u)
+    acc[u] = padded[u];
+  for (int k = 1; k <= 2 * r; ++k) {
+    const float* in = padded + k;
+    for (int u = 0; u < w; ++u)
+      acc[u] += in[u];
+  }
+  for (int u = 0; u < w; ++u)
+    out[u] = static_cast<float>(acc[u]);
+}
+
+// dst = norm · (the sum of `rows` consecutive rows from src, added in order).
+EDGEGRASP_ROW_KERNEL void
+boxColumnSums(const float* __restrict src, int rows, float* __restrict dst, int w,
+              float norm)
+{
+  for (int u = 0; u < w; ++u)
+    dst[u] = 0.0f;
+  for (int k = 0; k < rows; ++k) {
+    const float* in = src + static_cast<std::size_t>(k) * w;
+    for (int u = 0; u < w; ++u)
+      dst[u] += in[u];
+  }
+  for (int u = 0; u < w; ++u)
+    dst[u] *= norm;
+}
+
+} // namespace
 
 void
 boxSmooth(const std::vector<float>& z, const std::vector<std::uint8_t>& valid, int w,
@@ -320,33 +382,17 @@ boxSmooth(const std::vector<float>& z, const std::vector<std::uint8_t>& valid, i
     std::vector<double> acc(static_cast<std::size_t>(w));
     for (int v = v0; v < v1; ++v) {
       const std::size_t row = static_cast<std::size_t>(v) * w;
-      for (int u = 0; u < w; ++u)
-        padded[static_cast<std::size_t>(u + r)] = valid[row + u] ? z[row + u] : 0.0f;
-      for (int u = 0; u < w; ++u)
-        acc[static_cast<std::size_t>(u)] = padded[static_cast<std::size_t>(u)];
-      for (int k = 1; k <= 2 * r; ++k) {
-        const float* in = padded.data() + k;
-        for (int u = 0; u < w; ++u)
-          acc[static_cast<std::size_t>(u)] += in[u];
-      }
-      for (int u = 0; u < w; ++u)
-        tmp[row + u] = static_cast<float>(acc[static_cast<std::size_t>(u)]);
+      boxRowSums(z.data() + row, valid.data() + row, padded.data(), acc.data(),
+                 tmp.data() + row, w, r);
     }
   });
   // Columns: direct sums of the 2r+1 row sums, walked row by row (cache friendly;
   // running float sums would drift over 480 rows).
   forEachBand(h, bands, [&, w, h, r, norm](int v0, int v1, int) {
     for (int v = v0; v < v1; ++v) {
-      float* dst = &out[static_cast<std::size_t>(v) * w];
-      for (int u = 0; u < w; ++u)
-        dst[u] = 0.0f;
-      for (int k = std::max(0, v - r); k <= std::min(h - 1, v + r); ++k) {
-        const float* src = &tmp[static_cast<std::size_t>(k) * w];
-        for (int u = 0; u < w; ++u)
-          dst[u] += src[u];
-      }
-      for (int u = 0; u < w; ++u)
-        dst[u] *= norm;
+      const int k0 = std::max(0, v - r), k1 = std::min(h - 1, v + r);
+      boxColumnSums(tmp.data() + static_cast<std::size_t>(k0) * w, k1 - k0 + 1,
+                    out.data() + static_cast<std::size_t>(v) * w, w, norm);
     }
     if (rows_done)
       rows_done(v0, v1);

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace edgegrasp {
@@ -38,21 +39,26 @@ namespace {
 // markValid on rows [v0, v1): valid pixels counted, infinite coordinates flagged. A
 // function of plain values, so that the loops vectorize (no captured references that a
 // byte store could alias).
-std::size_t
+EDGEGRASP_ROW_KERNEL std::size_t
 markValidRows(const float* x, const float* y, const float* z, std::uint8_t* valid,
               int w, int v0, int v1, int roi_v0, int roi_v1, int u0, int u1, float zmin,
               float zmax, bool& any_inf)
 {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
   bool inf = false;
   std::size_t n_valid = 0;
   for (int v = v0; v < v1; ++v) {
     const std::size_t row = static_cast<std::size_t>(v) * w;
     const float *xr = x + row, *yr = y + row, *zr = z + row;
     std::uint8_t* out = valid + row;
-    // One finite test of the sum screens out the (rare) non-finite points cheaply.
+    // Branch-free (missing depth is common and would defeat a branch), so it
+    // vectorizes: |c| == inf is false for NaN.
+    std::uint8_t row_inf = 0;
     for (int u = 0; u < w; ++u)
-      if (!std::isfinite(xr[u] + yr[u] + zr[u]))
-        inf |= std::isinf(xr[u]) || std::isinf(yr[u]) || std::isinf(zr[u]);
+      row_inf |= static_cast<std::uint8_t>((std::fabs(xr[u]) == kInf) |
+                                           (std::fabs(yr[u]) == kInf) |
+                                           (std::fabs(zr[u]) == kInf));
+    inf |= row_inf != 0;
     if (!(v >= roi_v0 && v < roi_v1)) {
       std::fill(out, out + w, std::uint8_t(0));
       continue;

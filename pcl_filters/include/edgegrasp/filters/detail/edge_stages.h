@@ -21,6 +21,19 @@
 #include <string>
 #include <vector>
 
+/** Marks a row kernel: a loop on plain values whose pointers are __restrict. Kept out
+ * of line (inlined into its caller, GCC drops the __restrict promises and leaves some
+ * of these loops scalar) and, with GCC on x86-64, compiled twice, for SSE2 and for
+ * AVX2 (never FMA: the floats stay those of separate multiplies and adds), the copy
+ * picked once at load time from the CPU. Objects that share Eigen types with libpcl
+ * are never built for AVX2: only these functions, which take none, are. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
+    defined(__linux__)
+#define EDGEGRASP_ROW_KERNEL __attribute__((noinline, target_clones("avx2", "default")))
+#else
+#define EDGEGRASP_ROW_KERNEL __attribute__((noinline))
+#endif
+
 namespace edgegrasp {
 namespace filters {
 namespace detail {
@@ -47,8 +60,7 @@ jumpThreshold(float z, const EdgeParams& p)
  * values between calls; the rest is overwritten before it is read. */
 struct Workspace {
   std::vector<std::uint8_t> valid, near_block, near_smooth, bend_dir, convex, cand,
-      shadow_dirs, seen;
-  std::vector<std::uint32_t> hit;
+      shadow_dirs, seen, hit;
   std::vector<std::size_t> edge_px, crease_px, dd_px;
   std::vector<float> zs, tmpf, bend_cos, fine_cos, sx, sy;
   std::vector<std::size_t> stack, comp;
@@ -69,6 +81,29 @@ bitWords(int w)
 {
   return (w + 63) / 64;
 }
+
+/** The n <= 64 bytes at p, each 0 or 1, as the bits of one word (bit b = byte b): eight
+ * bytes at a time, gathered by one multiplication (each byte's bit lands in the top
+ * byte, at its own place, without carries). */
+inline std::uint64_t
+packBytes(const std::uint8_t* p, int n)
+{
+  std::uint64_t word = 0;
+  int b = 0;
+  for (; b + 8 <= n; b += 8) {
+    std::uint64_t x = 0;
+    for (int k = 0; k < 8; ++k) // one load on little-endian machines
+      x |= static_cast<std::uint64_t>(p[b + k]) << (8 * k);
+    word |= ((x * 0x0102040810204080ull) >> 56) << b;
+  }
+  for (; b < n; ++b)
+    word |= static_cast<std::uint64_t>(p[b] & 1u) << b;
+  return word;
+}
+
+/** The low n <= 64 bits of word as n bytes 0 or 1 at d (byte b = bit b). */
+void
+unpackBits(std::uint64_t word, std::uint8_t* d, int n);
 
 /** "Any set within Chebyshev radius r" (a (2r+1)² window, cut by the frame's border)
  * of a bit mask (bitWords(w) words a row, no bit set beyond w), written as 0/1 bytes
