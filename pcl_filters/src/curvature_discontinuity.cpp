@@ -196,8 +196,20 @@ aboveNoise(const Surface& sp, std::size_t i, std::ptrdiff_t off, float bend_cos,
   const float dx = sp.x[i] - sp.x[a], dy = sp.y[i] - sp.y[a], dz = sp.z[i] - sp.z[a];
   const float len = std::sqrt(dx * dx + dy * dy + dz * dz);
   const float sigma = p.noiseSigma(sp.z[i]) * p.crease_noise_sigmas;
-  const float floor_rad = 2.0f * std::atan(sigma / std::max(len, 1e-6f));
-  return std::acos(std::max(-1.0f, std::min(1.0f, bend_cos))) > floor_rad;
+  const float x = sigma / std::max(len, 1e-6f);
+  const float c = std::max(-1.0f, std::min(1.0f, bend_cos));
+  // acos(c) > 2·atan(x) exactly when c < cos(2·atan(x)) = (1 − x²) / (1 + x²). Away
+  // from that bound (by 1e-5, where acosf's and atanf's errors of a few 1e-7 rad
+  // cannot reach: |d acos / dc| >= 1) the cosine decides; next to it (or when the
+  // bound is not finite) the angles are compared as they always were, so the result
+  // is that of the angle test on every pixel.
+  const float x2 = x * x;
+  const float cos_floor = (1.0f - x2) / (1.0f + x2);
+  if (x >= 0.0f && c < cos_floor - 1e-5f)
+    return true;
+  if (x >= 0.0f && c > cos_floor + 1e-5f)
+    return false;
+  return std::acos(c) > 2.0f * std::atan(x);
 }
 
 // Every unblocked pixel of rows [v0, v1) whose sharpest bend over step s reaches the
@@ -248,6 +260,59 @@ findCandidates(const Surface& sp, int w, int h, int s, float cos_low,
     }
 }
 
+// acos on [-1, 1] within 5e-7 rad of std::acos (Abramowitz & Stegun 4.4.46, measured
+// against acosf on every 5e-8 step and the 1e7 floats next to ±1), for deciding the
+// scale tests below away from their bounds.
+inline float
+fastAcos(float c)
+{
+  constexpr float kPoly[8] = {1.5707963050f,  -0.2145988016f, 0.0889789874f,
+                              -0.0501743046f, 0.0308918810f,  -0.0170881256f,
+                              0.0066700901f,  -0.0012624911f};
+  const float x = std::fabs(c);
+  float poly = kPoly[7];
+  for (int k = 6; k >= 0; --k)
+    poly = poly * x + kPoly[k];
+  const float a = std::sqrt(1.0f - x) * poly;
+  return c < 0.0f ? 3.14159265f - a : a;
+}
+
+// The scale tests compare bend angles. Where the fast angles differ from the bound by
+// more than 1e-5 rad per unit of scale (20 times fastAcos's error plus the float
+// rounding of the products) they decide; next to the bound the angles are computed
+// as they always were, so every decision is that of std::acos.
+// Wider: acos(c2) > ratio · acos(c) (the bend over twice the baseline grows too much).
+inline bool
+widerBendsMore(float c, float c2, float ratio)
+{
+  c = std::max(-1.0f, c);
+  c2 = std::max(-1.0f, c2);
+  const float d = fastAcos(c2) - ratio * fastAcos(c);
+  const float tol = 1e-5f * (1.0f + std::fabs(ratio));
+  if (d > tol)
+    return true;
+  if (d < -tol)
+    return false;
+  return std::acos(c2) > ratio * std::acos(c);
+}
+
+// Finer: acos(cf) · ratio · s / (2 s_fine) < acos(c) (the bend over the finer step
+// shrinks too much).
+inline bool
+finerBendsLess(float c, float cf, float ratio, int s, int s_fine)
+{
+  c = std::max(-1.0f, c);
+  cf = std::max(-1.0f, cf);
+  const float k = ratio * static_cast<float>(s) / (2.0f * s_fine);
+  const float d = fastAcos(cf) * k - fastAcos(c);
+  const float tol = 1e-5f * (1.0f + std::fabs(k));
+  if (d < -tol)
+    return true;
+  if (d > tol)
+    return false;
+  return std::acos(cf) * ratio * static_cast<float>(s) / (2.0f * s_fine) < std::acos(c);
+}
+
 // Candidates must be creases rather than smooth bends: a smooth surface (a cylinder
 // near its silhouette) bends about twice as much over twice the baseline, a crease
 // about as much. Survivors get ws.fine_cos, the bend over the finer step s/2, whose
@@ -275,23 +340,16 @@ testScale(const Surface& sp, const EdgeParams& p, int w, int h, float cos_low,
       if (!ws.near_smooth[a] && !ws.near_smooth[b]) {
         bool cv;
         const float c2 = bendCos(sp, i, 2 * off_s[k], cv);
-        if (c2 <= 1.0f) {
-          const float a1 = std::acos(std::max(-1.0f, c));
-          const float a2 = std::acos(std::max(-1.0f, c2));
-          if (a2 > p.crease_scale_ratio_max * a1)
-            continue;
-        }
+        if (c2 <= 1.0f && widerBendsMore(c, c2, p.crease_scale_ratio_max))
+          continue;
       }
     }
     bool cv;
     const float cf = bendCos(sp, i, static_cast<std::ptrdiff_t>(s_fine) * off_1[k], cv);
     // The same test at half the baseline, always available: a smooth bend halves.
-    if (cf <= 1.0f && s_fine < s) {
-      const float a1 = std::acos(std::max(-1.0f, c));
-      const float af = std::acos(std::max(-1.0f, cf));
-      if (af * p.crease_scale_ratio_max * static_cast<float>(s) / (2.0f * s_fine) < a1)
-        continue;
-    }
+    if (cf <= 1.0f && s_fine < s &&
+        finerBendsLess(c, cf, p.crease_scale_ratio_max, s, s_fine))
+      continue;
     ws.fine_cos[i] = cf <= 1.0f ? cf : c;
   }
 }

@@ -219,10 +219,8 @@ assignObjectSide(const OrganizedXYZ& xyz, const EdgeParams& p,
   std::vector<std::vector<std::size_t>> band_px(static_cast<std::size_t>(bands.count));
   forEachBand(h, bands, [&](int v0, int v1, int band) {
     std::vector<std::size_t>& mine = band_px[static_cast<std::size_t>(band)];
-    const std::size_t end = static_cast<std::size_t>(v1) * w;
-    for (std::size_t i = static_cast<std::size_t>(v0) * w; i < end; ++i)
-      if (labels[i] & EDGE_DD)
-        mine.push_back(i);
+    appendFlagged(labels.data(), static_cast<std::size_t>(v0) * w,
+                  static_cast<std::size_t>(v1) * w, EDGE_DD, mine);
     for (const std::size_t i : mine) {
       const int u = static_cast<int>(i % w), v = static_cast<int>(i / w);
       labels[i] &= ~(EDGE_DD_OCCLUDED | EDGE_NAN_BOUNDARY);

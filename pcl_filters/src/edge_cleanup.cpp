@@ -74,10 +74,8 @@ removeSmallComponents(std::vector<std::uint32_t>& labels, int w, int h,
   forEachBand(h, bands, [&](int v0, int v1, int band) {
     std::vector<std::size_t>& mine = ws.band_px[static_cast<std::size_t>(band)];
     mine.clear();
-    const std::size_t end = static_cast<std::size_t>(v1) * w;
-    for (std::size_t i = static_cast<std::size_t>(v0) * w; i < end; ++i)
-      if (labels[i] & kinds)
-        mine.push_back(i);
+    appendFlagged(labels.data(), static_cast<std::size_t>(v0) * w,
+                  static_cast<std::size_t>(v1) * w, kinds, mine);
   });
   joinBands(ws.band_px, bands.count, edge_px);
   if (ws.seen.size() != n) // kept all-zero between calls (reset at edge_px below)

@@ -250,6 +250,24 @@ constexpr ByteBits kByteBits;
 } // namespace
 
 void
+appendFlagged(const std::uint32_t* labels, std::size_t i0, std::size_t i1,
+              std::uint32_t mask, std::vector<std::size_t>& out)
+{
+  std::size_t i = i0;
+  for (; i + 8 <= i1; i += 8) {
+    const std::uint32_t* l = labels + i;
+    if (!((l[0] | l[1] | l[2] | l[3] | l[4] | l[5] | l[6] | l[7]) & mask))
+      continue;
+    for (std::size_t k = 0; k < 8; ++k)
+      if (l[k] & mask)
+        out.push_back(i + k);
+  }
+  for (; i < i1; ++i)
+    if (labels[i] & mask)
+      out.push_back(i);
+}
+
+void
 unpackBits(std::uint64_t word, std::uint8_t* d, int n)
 {
   int b = 0;

@@ -101,6 +101,12 @@ packBytes(const std::uint8_t* p, int n)
   return word;
 }
 
+/** Appends to `out`, in order, every index i in [i0, i1) with labels[i] & mask: eight
+ * labels are screened at once (most pixels carry none). */
+void
+appendFlagged(const std::uint32_t* labels, std::size_t i0, std::size_t i1,
+              std::uint32_t mask, std::vector<std::size_t>& out);
+
 /** The low n <= 64 bits of word as n bytes 0 or 1 at d (byte b = bit b). */
 void
 unpackBits(std::uint64_t word, std::uint8_t* d, int n);
