@@ -143,18 +143,17 @@ mayBend(const float* __restrict x, const float* __restrict y, const float* __res
   return mx * mx + my * my + mz * mz >= tan2 * (cx * cx + cy * cy + cz * cz);
 }
 
-// The pre-test of one row's pixels [i0, i1) (i indexes every array alike): bit k of
-// hit[i] is set when direction k may bend past the low threshold, |a + b − 2p| /
-// |b − a| >= tan(θ/2) (true of any bend θ < 90°), and neither chord end's smoothing
-// window is blocked; 0 for blocked pixels. Two branch-free loops on plain values (the
-// float test, then the byte masks), so that both vectorize: GCC does not vectorize
-// them as one.
+// The pre-test of pixels [i0, i1) (i indexes every array alike): bit k of hit[i] is set
+// when direction k may bend past the low threshold, |a + b − 2p| / |b − a| >= tan(θ/2)
+// (true of any bend θ < 90°), and neither chord end's smoothing window is blocked; 0
+// for blocked pixels. Two branch-free loops on plain values (the float test, then the
+// byte masks), so that both vectorize: GCC does not vectorize them as one.
 EDGEGRASP_ROW_KERNEL void
-preTestRow(const float* __restrict x, const float* __restrict y,
-           const float* __restrict z, const std::uint8_t* __restrict near_block,
-           const std::uint8_t* __restrict near_smooth, std::uint8_t* __restrict hit,
-           std::ptrdiff_t i0, std::ptrdiff_t i1, float tan2, std::ptrdiff_t o0,
-           std::ptrdiff_t o1, std::ptrdiff_t o2, std::ptrdiff_t o3)
+preTestSpan(const float* __restrict x, const float* __restrict y,
+            const float* __restrict z, const std::uint8_t* __restrict near_block,
+            const std::uint8_t* __restrict near_smooth, std::uint8_t* __restrict hit,
+            std::ptrdiff_t i0, std::ptrdiff_t i1, float tan2, std::ptrdiff_t o0,
+            std::ptrdiff_t o1, std::ptrdiff_t o2, std::ptrdiff_t o3)
 {
   for (std::ptrdiff_t i = i0; i < i1; ++i)
     hit[i] = static_cast<std::uint8_t>((mayBend(x, y, z, i, o0, tan2) ? 1u : 0u) |
@@ -170,6 +169,36 @@ preTestRow(const float* __restrict x, const float* __restrict y,
   }
 }
 
+// The pre-test (preTestSpan) of one row's pixels [i0, i1), in spans of 32: a span
+// whose pixels are all blocked (40–60 % of the spans on the mOSD frames lie in
+// missing depth or beside depth edges) gets hit 0 without the arithmetic.
+void
+preTestRow(const float* x, const float* y, const float* z,
+           const std::uint8_t* near_block, const std::uint8_t* near_smooth,
+           std::uint8_t* hit, std::ptrdiff_t i0, std::ptrdiff_t i1, float tan2,
+           const std::ptrdiff_t off[4])
+{
+  constexpr std::ptrdiff_t kSpan = 32;
+  constexpr std::uint64_t kAllOnes = 0x0101010101010101ull; // near_block is 0 or 1
+  for (std::ptrdiff_t i = i0; i < i1; i += kSpan) {
+    const std::ptrdiff_t end = std::min(i1, i + kSpan);
+    if (end - i == kSpan) {
+      std::uint64_t all = kAllOnes;
+      for (int q = 0; q < 4; ++q) {
+        std::uint64_t word;
+        std::memcpy(&word, near_block + i + 8 * q, 8);
+        all &= word;
+      }
+      if (all == kAllOnes) {
+        std::memset(hit + i, 0, kSpan);
+        continue;
+      }
+    }
+    preTestSpan(x, y, z, near_block, near_smooth, hit, i, end, tan2, off[0], off[1],
+                off[2], off[3]);
+  }
+}
+
 // The pre-test (preTestRow) of rows [v0, v1): of those, rows s..h-s-1, columns
 // s..w-s-1 of ws.hit are written, and only those are read.
 void
@@ -179,8 +208,7 @@ preTestBends(const Surface& sp, int w, int h, int s, float tan2,
   for (int v = std::max(s, v0); v < std::min(h - s, v1); ++v) {
     const std::ptrdiff_t row = static_cast<std::ptrdiff_t>(v) * w;
     preTestRow(sp.x, sp.y, sp.z, ws.near_block.data(), ws.near_smooth.data(),
-               ws.hit.data(), row + s, row + w - s, tan2, off_s[0], off_s[1], off_s[2],
-               off_s[3]);
+               ws.hit.data(), row + s, row + w - s, tan2, off_s);
   }
 }
 
