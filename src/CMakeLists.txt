@@ -13,6 +13,7 @@ add_library(edgegrasp_core STATIC
   core/planner/interior.cpp
   core/planner/approach_plane.cpp
   core/planner/pcl_sac_plane.cpp
+  core/planner/plane_count.cpp
   core/planner/pose.cpp
   core/planner/collision.cpp
   core/planner/ranking.cpp

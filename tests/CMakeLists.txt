@@ -34,6 +34,7 @@ edgegrasp_add_test(test_planner SOURCES test_planner.cpp test_planner_threads.cp
                    LIBS edgegrasp_io)
 edgegrasp_add_test(test_three_finger SOURCES test_three_finger.cpp LIBS edgegrasp_io)
 edgegrasp_add_test(test_planner_stages SOURCES test_planner_stages.cpp LIBS edgegrasp_io)
+edgegrasp_add_test(test_plane_count SOURCES test_plane_count.cpp LIBS edgegrasp_core pcl_common)
 edgegrasp_add_test(test_planner_real SOURCES test_planner_real.cpp LIBS edgegrasp_io)
 edgegrasp_add_test(test_profiles SOURCES test_profiles.cpp LIBS edgegrasp_io)
 edgegrasp_add_test(test_sensor SOURCES test_sensor.cpp LIBS edgegrasp_io)

@@ -1,5 +1,6 @@
 // The approach plane (METHOD step 10): PCL's SAC plane model with RANSAC through the
 // contact regions and the surface between them.
+#include "plane_count.h"
 #include "plane_ransac.h"
 
 #include <edgegrasp/planner_stages.h>
@@ -35,6 +36,34 @@ nearlyCollinear(const pcl::PointCloud<pcl::PointXYZ>& pts)
 } // namespace
 
 namespace detail {
+
+std::size_t
+QuietPlaneModel::countWithinDistance(const Eigen::VectorXf& model_coefficients,
+                                     const double threshold) const
+{
+  if (!isModelValid(model_coefficients))
+    return 0;
+  // The vectorized count reads the cloud in order: it applies when the indices are
+  // all the points, 0 .. n−1 (as ransacPlane sets them); else PCL's own count.
+  const pcl::Indices& idx = *indices_;
+  if (checked_ != &idx || checked_size_ != idx.size()) {
+    bool in_order = idx.size() == input_->size();
+    for (std::size_t i = 0; in_order && i < idx.size(); ++i)
+      in_order = idx[i] == static_cast<pcl::index_t>(i);
+    checked_ = &idx;
+    checked_size_ = idx.size();
+    in_order_ = in_order;
+  }
+  if (!in_order_)
+    return SampleConsensusModelPlane::countWithinDistance(model_coefficients,
+                                                          threshold);
+  const float c[4] = {model_coefficients[0], model_coefficients[1],
+                      model_coefficients[2], model_coefficients[3]};
+  static_assert(sizeof(pcl::PointXYZ) == 4 * sizeof(float),
+                "pcl::PointXYZ is x, y, z and a pad");
+  return countNearPlane(reinterpret_cast<const float*>(input_->data()), input_->size(),
+                        c, threshold);
+}
 
 bool
 ransacPlane(const pcl::PointCloud<pcl::PointXYZ>::Ptr& pts, double inlier_m,

@@ -14,10 +14,22 @@ namespace detail {
 
 // PCL's plane model, minus its error print for collinear samples: the rows of an
 // organized cloud of a plane are exact 3D lines, so RANSAC draws collinear triples
-// routinely, and rejecting them is normal operation, not an error.
+// routinely, and rejecting them is normal operation, not an error. Its inlier count,
+// RANSAC's inner loop, is PCL's count vectorized (countNearPlane: the same count).
 class QuietPlaneModel : public pcl::SampleConsensusModelPlane<pcl::PointXYZ> {
 public:
   using pcl::SampleConsensusModelPlane<pcl::PointXYZ>::SampleConsensusModelPlane;
+
+  std::size_t
+  countWithinDistance(const Eigen::VectorXf& model_coefficients,
+                      const double threshold) const override;
+
+private:
+  // Whether indices_ are 0 .. n−1, for the indices last checked (PCL replaces the
+  // vector, not its contents, on setIndices and setInputCloud).
+  mutable const pcl::Indices* checked_ = nullptr;
+  mutable std::size_t checked_size_ = 0;
+  mutable bool in_order_ = false;
 
 protected:
   bool
