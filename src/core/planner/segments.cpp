@@ -1,6 +1,7 @@
 // Edge chains → line segments: linking with a gap tolerance, recursive max-deviation
 // split, merging of collinear neighbours, and the object side of DD segments (METHOD
 // step 6).
+#include <edgegrasp/filters/detail/edge_stages.h>
 #include <edgegrasp/filters/edge_label.h>
 #include <edgegrasp/planner_stages.h>
 
@@ -33,9 +34,7 @@ traceChains(const std::vector<std::uint32_t>& labels, int w, int h, std::uint32_
   thread_local std::vector<std::uint8_t> seen;
   seen.resize(n, 0);
   std::vector<std::size_t> pixels;
-  for (std::size_t i = 0; i < n; ++i)
-    if (labels[i] & type)
-      pixels.push_back(i);
+  filters::detail::appendFlagged(labels.data(), 0, n, type, pixels);
   auto at = [&](int u, int v) -> bool {
     return u >= 0 && v >= 0 && u < w && v < h &&
            (labels[static_cast<std::size_t>(v) * w + u] & type);
