@@ -14,6 +14,7 @@ add_library(edgegrasp_core STATIC
   core/planner/approach_plane.cpp
   core/planner/pcl_sac_plane.cpp
   core/planner/plane_count.cpp
+  core/planner/box_count.cpp
   core/planner/pose.cpp
   core/planner/collision.cpp
   core/planner/ranking.cpp

@@ -1,8 +1,11 @@
-// The RANSAC inlier count: the vectorized count (plane_count.cpp) against PCL's own,
-// point for point, including points exactly at the threshold.
+// The planner's vectorized counts against the code they replace, point for point:
+// RANSAC's inlier count (plane_count.cpp) against PCL's, and the collision test's box
+// count (box_count.cpp) against Eigen's transform, boundaries included.
+#include "../src/core/planner/box_count.h"
 #include "../src/core/planner/plane_count.h"
 #include "../src/core/planner/plane_ransac.h"
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -91,6 +94,61 @@ TEST(PlaneCount, NanThresholdCountsNothing)
   const float c[4] = {0.0f, 0.0f, 1.0f, -1.0f};
   EXPECT_EQ(edgegrasp::stages::detail::countNearPlane(pts, 2, c, 0.5), 2u);
   EXPECT_EQ(edgegrasp::stages::detail::countNearPlane(pts, 2, c, std::nan("")), 0u);
+}
+
+TEST(BoxCount, VectorizedCountIsEigensTransformForEveryPoint)
+{
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_real_distribution<float> uf(-0.3f, 0.3f), depth(0.4f, 1.2f);
+  for (int trial = 0; trial < 300; ++trial) {
+    const Eigen::Matrix3d R =
+        Eigen::AngleAxisd(3.0 * u(rng),
+                          Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized())
+            .toRotationMatrix();
+    const Eigen::Vector3d origin(0.1 * u(rng), 0.1 * u(rng), 0.8 + 0.1 * u(rng));
+    const Eigen::Vector3d c(0.02 * u(rng), 0.05 * u(rng), 0.03 * u(rng));
+    Eigen::Vector3d h(0.01 + 0.05 * std::fabs(u(rng)), 0.01 + 0.05 * std::fabs(u(rng)),
+                      0.01 + 0.05 * std::fabs(u(rng)));
+    const int n = 1 + trial % 67;
+    std::vector<float> x(n), y(n), z(n);
+    for (int i = 0; i < n; ++i) {
+      x[i] = uf(rng);
+      y[i] = uf(rng);
+      z[i] = depth(rng);
+    }
+    x[0] = trial % 3 ? x[0] : std::nanf(""); // missing points count as outside
+    const Eigen::Matrix3d Rt = R.transpose();
+    auto local = [&](int i) {
+      return Eigen::Vector3d(Rt * (Eigen::Vector3d(x[i], y[i], z[i]) - origin) - c);
+    };
+    // Put one point exactly on a face, inside on the other axes: it is inside, since
+    // the test is |l| <= half, only when l is rounded as Eigen rounds it.
+    const int on = n - 1;
+    if (std::isfinite(x[on]))
+      for (int a = 0; a < 3; ++a)
+        h[a] = std::fabs(local(on)[a]) + (a == trial % 3 ? 0.0 : 0.01);
+    int expected = 0;
+    for (int i = 0; i < n; ++i) {
+      if (!(std::isfinite(x[i]) && std::isfinite(y[i]) && std::isfinite(z[i])))
+        continue;
+      const Eigen::Vector3d l = local(i);
+      expected += std::fabs(l.x()) <= h.x() && std::fabs(l.y()) <= h.y() &&
+                  std::fabs(l.z()) <= h.z();
+    }
+    edgegrasp::stages::detail::BoxInFrame box;
+    for (int r = 0; r < 3; ++r) {
+      for (int col = 0; col < 3; ++col)
+        box.rt[3 * r + col] = Rt(r, col);
+      box.origin[r] = origin[r];
+      box.centre[r] = c[r];
+      box.half[r] = h[r];
+    }
+    ASSERT_EQ(
+        edgegrasp::stages::detail::countInBox(x.data(), y.data(), z.data(), n, box),
+        expected)
+        << "trial " << trial;
+  }
 }
 
 } // namespace

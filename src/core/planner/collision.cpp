@@ -1,5 +1,7 @@
 // The hand against the observed points (METHOD step 11): finger and palm boxes at the
 // grasp pose and along the approach, the insertion depth and the pre-grasp opening.
+#include "box_count.h"
+
 #include <edgegrasp/planner_stages.h>
 
 #include <algorithm>
@@ -12,7 +14,8 @@ using namespace edgegrasp::filters;
 
 namespace {
 
-// Observed points inside a box (grasp frame centre c, half extents h) of the grasp.
+// Observed points inside a box (grasp frame centre c, half extents h) of the grasp;
+// once stop_at are found the count stops (it is then at least stop_at).
 int
 pointsInBox(const OrganizedXYZ& xyz, const CameraIntrinsics& k,
             const Eigen::Matrix3d& R, const Eigen::Vector3d& origin,
@@ -42,19 +45,23 @@ pointsInBox(const OrganizedXYZ& xyz, const CameraIntrinsics& k,
   const int u1 = std::min(xyz.width - 1, static_cast<int>(std::ceil(umax)));
   const int v0 = std::max(0, static_cast<int>(std::floor(vmin)));
   const int v1 = std::min(xyz.height - 1, static_cast<int>(std::ceil(vmax)));
-  int count = 0;
+  if (u1 < u0)
+    return 0;
+  detail::BoxInFrame box;
   const Eigen::Matrix3d Rt = R.transpose();
-  for (int v = v0; v <= v1; ++v)
-    for (int u = u0; u <= u1; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * xyz.width + u;
-      if (!xyz.finite(i))
-        continue;
-      const Eigen::Vector3d l =
-          Rt * (Eigen::Vector3d(xyz.x[i], xyz.y[i], xyz.z[i]) - origin) - c;
-      if (std::fabs(l.x()) <= h.x() && std::fabs(l.y()) <= h.y() &&
-          std::fabs(l.z()) <= h.z() && ++count >= stop_at)
-        return count;
-    }
+  for (int r = 0; r < 3; ++r) {
+    for (int col = 0; col < 3; ++col)
+      box.rt[3 * r + col] = Rt(r, col);
+    box.origin[r] = origin[r];
+    box.centre[r] = c[r];
+    box.half[r] = h[r];
+  }
+  // Row by row; counting stops after the row where it reaches stop_at.
+  int count = 0;
+  for (int v = v0; v <= v1 && count < stop_at; ++v) {
+    const std::size_t i = static_cast<std::size_t>(v) * xyz.width + u0;
+    count += detail::countInBox(&xyz.x[i], &xyz.y[i], &xyz.z[i], u1 - u0 + 1, box);
+  }
   return count;
 }
 

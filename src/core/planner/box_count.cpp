@@ -1,0 +1,49 @@
+// The collision test's point count (box_count.h): no Eigen here, so the AVX2 copy
+// shares no types with libpcl.
+#include "box_count.h"
+
+#include <edgegrasp/filters/detail/simd.h>
+
+#include <cfloat>
+#include <cmath>
+
+namespace edgegrasp {
+namespace stages {
+namespace detail {
+
+namespace {
+
+EDGEGRASP_ROW_KERNEL int
+countInBoxKernel(const float* __restrict x, const float* __restrict y,
+                 const float* __restrict z, int n, const BoxInFrame b)
+{
+  const double* m = b.rt;
+  int count = 0;
+  for (int u = 0; u < n; ++u) {
+    const bool finite = (std::fabs(x[u]) <= FLT_MAX) & (std::fabs(y[u]) <= FLT_MAX) &
+                        (std::fabs(z[u]) <= FLT_MAX);
+    const double d0 = static_cast<double>(x[u]) - b.origin[0];
+    const double d1 = static_cast<double>(y[u]) - b.origin[1];
+    const double d2 = static_cast<double>(z[u]) - b.origin[2];
+    const double l0 = ((m[0] * d0 + m[1] * d1) + m[2] * d2) - b.centre[0];
+    const double l1 = ((m[3] * d0 + m[4] * d1) + m[5] * d2) - b.centre[1];
+    const double l2 = (m[6] * d0 + (m[7] * d1 + m[8] * d2)) - b.centre[2];
+    count += (finite & (std::fabs(l0) <= b.half[0]) & (std::fabs(l1) <= b.half[1]) &
+              (std::fabs(l2) <= b.half[2]))
+                 ? 1
+                 : 0;
+  }
+  return count;
+}
+
+} // namespace
+
+int
+countInBox(const float* x, const float* y, const float* z, int n, const BoxInFrame& box)
+{
+  return countInBoxKernel(x, y, z, n, box);
+}
+
+} // namespace detail
+} // namespace stages
+} // namespace edgegrasp

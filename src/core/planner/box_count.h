@@ -1,0 +1,27 @@
+// Counting the observed points inside a box of the hand (internal): the collision
+// test's inner loop, vectorized.
+#pragma once
+
+namespace edgegrasp {
+namespace stages {
+namespace detail {
+
+/** A box in the grasp frame: a point p (camera frame) lies inside when l = Rt·(p −
+ * origin) − centre has |l_i| <= half_i for each axis. Rt is row-major. */
+struct BoxInFrame {
+  double rt[9];
+  double origin[3], centre[3], half[3];
+};
+
+/** How many of the n points (x[u], y[u], z[u]), finite, lie inside the box. l is
+ * rounded exactly as Eigen 3.4 rounds `Rt * (Eigen::Vector3d(x, y, z) - origin) -
+ * centre` for a Matrix3d Rt (rows 0 and 1 summed left to right, row 2 as r0 + (r1 +
+ * r2)), so every point is in or out as it is there (test_plane_count checks this). SSE2
+ * or AVX2, picked at load time. */
+int
+countInBox(const float* x, const float* y, const float* z, int n,
+           const BoxInFrame& box);
+
+} // namespace detail
+} // namespace stages
+} // namespace edgegrasp
