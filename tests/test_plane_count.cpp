@@ -79,11 +79,27 @@ TEST(PlaneCount, OtherIndicesUsePclsCount)
   EXPECT_EQ(model.countWithinDistance(c, 0.01), all);
   EXPECT_GT(all, 0u);
   EXPECT_LT(all, some.size());
-  // After the indices change back to every point, the fast count applies again.
+  // Indices set again to every point: a vector of the caller's, so PCL's count still
+  // runs, and still agrees.
   pcl::Indices every(500);
   for (int i = 0; i < 500; ++i)
     every[static_cast<std::size_t>(i)] = i;
   model.setIndices(every);
+  EXPECT_EQ(model.countWithinDistance(c, 0.01),
+            model.PclPlane::countWithinDistance(c, 0.01));
+}
+
+TEST(PlaneCount, ANewCloudUnderTheOldIndicesUsesPclsCount)
+{
+  std::mt19937 rng(13);
+  QuietPlaneModel model(randomCloud(rng, 100));
+  Eigen::VectorXf c(4);
+  c << 0.1f, -0.2f, -1.0f, 1.0f;
+  c.head<3>().normalize();
+  EXPECT_EQ(model.countWithinDistance(c, 0.01),
+            model.PclPlane::countWithinDistance(c, 0.01));
+  // PCL keeps the 100 indices when the cloud is replaced: the count covers those.
+  model.setInputCloud(randomCloud(rng, 200));
   EXPECT_EQ(model.countWithinDistance(c, 0.01),
             model.PclPlane::countWithinDistance(c, 0.01));
 }

@@ -43,18 +43,10 @@ QuietPlaneModel::countWithinDistance(const Eigen::VectorXf& model_coefficients,
 {
   if (!isModelValid(model_coefficients))
     return 0;
-  // The vectorized count reads the cloud in order: it applies when the indices are
-  // all the points, 0 .. n−1 (as ransacPlane sets them); else PCL's own count.
-  const pcl::Indices& idx = *indices_;
-  if (checked_ != &idx || checked_size_ != idx.size()) {
-    bool in_order = idx.size() == input_->size();
-    for (std::size_t i = 0; in_order && i < idx.size(); ++i)
-      in_order = idx[i] == static_cast<pcl::index_t>(i);
-    checked_ = &idx;
-    checked_size_ = idx.size();
-    in_order_ = in_order;
-  }
-  if (!in_order_)
+  // The vectorized count reads the cloud in order: it applies while the model has
+  // its cloud and indices of construction (0 .. n−1); else PCL's own count.
+  if (input_ != whole_input_ || indices_ != whole_indices_ ||
+      indices_->size() != whole_n_ || input_->size() != whole_n_)
     return SampleConsensusModelPlane::countWithinDistance(model_coefficients,
                                                           threshold);
   const float c[4] = {model_coefficients[0], model_coefficients[1],

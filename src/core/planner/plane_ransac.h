@@ -18,18 +18,25 @@ namespace detail {
 // RANSAC's inner loop, is PCL's count vectorized (countNearPlane: the same count).
 class QuietPlaneModel : public pcl::SampleConsensusModelPlane<pcl::PointXYZ> {
 public:
-  using pcl::SampleConsensusModelPlane<pcl::PointXYZ>::SampleConsensusModelPlane;
+  /** The model of every point of `cloud` (PCL sets the indices 0 .. n−1). */
+  explicit QuietPlaneModel(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud)
+  : SampleConsensusModelPlane(cloud), whole_input_(input_), whole_indices_(indices_),
+    whole_n_(indices_->size())
+  {}
 
   std::size_t
   countWithinDistance(const Eigen::VectorXf& model_coefficients,
                       const double threshold) const override;
 
 private:
-  // Whether indices_ are 0 .. n−1, for the indices last checked (PCL replaces the
-  // vector, not its contents, on setIndices and setInputCloud).
-  mutable const pcl::Indices* checked_ = nullptr;
-  mutable std::size_t checked_size_ = 0;
-  mutable bool in_order_ = false;
+  // The cloud and the index vector of construction, held so that their addresses are
+  // never reused: while both are still the model's, the indices are 0 .. n−1 (PCL's
+  // setInputCloud and setIndices replace the vector; only an edit in place through
+  // getIndices() would go unseen) and the vectorized count applies. Set once, so the
+  // model stays as safe to share between RANSAC threads as PCL's.
+  const pcl::PointCloud<pcl::PointXYZ>::ConstPtr whole_input_;
+  const pcl::IndicesPtr whole_indices_;
+  const std::size_t whole_n_;
 
 protected:
   bool
