@@ -1,7 +1,7 @@
 // The planner's vectorized counts against the code they replace, point for point:
 // RANSAC's inlier count (plane_count.cpp) against PCL's, and the collision test's box
 // count (box_count.cpp) against Eigen's transform, boundaries included.
-#include "../src/core/planner/box_count.h"
+#include "../src/core/planner/box_frame.h"
 #include "../src/core/planner/plane_count.h"
 #include "../src/core/planner/plane_ransac.h"
 
@@ -152,14 +152,8 @@ TEST(BoxCount, VectorizedCountIsEigensTransformForEveryPoint)
       expected += std::fabs(l.x()) <= h.x() && std::fabs(l.y()) <= h.y() &&
                   std::fabs(l.z()) <= h.z();
     }
-    edgegrasp::stages::detail::BoxInFrame box;
-    for (int r = 0; r < 3; ++r) {
-      for (int col = 0; col < 3; ++col)
-        box.rt[3 * r + col] = Rt(r, col);
-      box.origin[r] = origin[r];
-      box.centre[r] = c[r];
-      box.half[r] = h[r];
-    }
+    const edgegrasp::stages::detail::BoxInFrame box =
+        edgegrasp::stages::detail::boxInFrame(Rt, origin, c, h);
     ASSERT_EQ(
         edgegrasp::stages::detail::countInBox(x.data(), y.data(), z.data(), n, box),
         expected)

@@ -1,6 +1,6 @@
 // The hand against the observed points (METHOD step 11): finger and palm boxes at the
 // grasp pose and along the approach, the insertion depth and the pre-grasp opening.
-#include "box_count.h"
+#include "box_frame.h"
 
 #include <edgegrasp/planner_stages.h>
 
@@ -47,15 +47,7 @@ pointsInBox(const OrganizedXYZ& xyz, const CameraIntrinsics& k,
   const int v1 = std::min(xyz.height - 1, static_cast<int>(std::ceil(vmax)));
   if (u1 < u0)
     return 0;
-  detail::BoxInFrame box;
-  const Eigen::Matrix3d Rt = R.transpose();
-  for (int r = 0; r < 3; ++r) {
-    for (int col = 0; col < 3; ++col)
-      box.rt[3 * r + col] = Rt(r, col);
-    box.origin[r] = origin[r];
-    box.centre[r] = c[r];
-    box.half[r] = h[r];
-  }
+  const detail::BoxInFrame box = detail::boxInFrame(R.transpose(), origin, c, h);
   // Row by row; counting stops after the row where it reaches stop_at.
   int count = 0;
   for (int v = v0; v <= v1 && count < stop_at; ++v) {
