@@ -74,6 +74,22 @@ TEST_F(Scoring, ContactsOnTwoObjectsAreInvalid)
   EXPECT_EQ(v.why, "contacts on objects 2 and 3");
 }
 
+TEST_F(Scoring, TheObjectSideIsTheSideOfTheRegionsLineFacingTheOtherContact)
+{
+  // A region along object 2's bottom border (row 29, columns 12..22) whose pad touched
+  // 5 px inside it, and a hand centre 3 px inside: seen from the contact pixel the
+  // centre lies below, toward the table; seen from the region's line it lies above.
+  Contact c;
+  c.pixel = Eigen::Vector2d(17, 24);
+  c.pixel_segment = Eigen::Vector4d(12, 29, 22, 29);
+  Contact hub;
+  hub.pixel = Eigen::Vector2d(17, 26);
+  EXPECT_EQ(eval::contactObject(labels_, w_, h_, c, hub), 2);
+  // The other way round, the table is on the other contact's side.
+  hub.pixel = Eigen::Vector2d(17, 34);
+  EXPECT_EQ(eval::contactObject(labels_, w_, h_, c, hub), 1);
+}
+
 TEST_F(Scoring, WidthOutsideTheGripperIsInvalid)
 {
   EXPECT_EQ(eval::judge(labels_, w_, h_, grasp(10, 24, 0.09), gripper_).why,

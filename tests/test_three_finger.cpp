@@ -167,8 +167,10 @@ TEST(ThreeFinger, CylinderFromAboveGetsATripleWithItsFocusInsideTheSection)
       ASSERT_EQ(g.fingers.size(), 3u);
       EXPECT_TRUE(score.verdicts[k].valid) << score.verdicts[k].why;
       for (int f = 0; f < 3; ++f) {
+        // A clean render: each contact is a point the camera saw (the pad's stroke
+        // goes a pixel further, to the silhouette).
         const Eigen::Vector3d w = world(scene, g.contacts[f].point);
-        EXPECT_LT(synth::surfaceDistance(scene.objects[0], w), 0.003);
+        EXPECT_LT(synth::surfaceDistance(scene.objects[0], w), 0.0005);
         EXPECT_GE(g.fingers[f].stroke_m, hand.three.min_stroke_m);
         EXPECT_LE(g.fingers[f].stroke_m, hand.three.max_stroke_m);
         EXPECT_NEAR(g.fingers[f].closing.norm(), 1.0, 1e-9);
@@ -236,7 +238,7 @@ TEST(ThreeFinger, SpheresUpToTheFullReachGetATripleAcrossTheLimbSeenAtAnAngle)
       SCOPED_TRACE("grasp " + std::to_string(k + 1));
       EXPECT_TRUE(score.verdicts[k].valid) << score.verdicts[k].why;
       for (int f = 0; f < 3; ++f) {
-        EXPECT_LT(synth::surfaceDistance(b, world(scene, g.contacts[f].point)), 0.003);
+        EXPECT_LT(synth::surfaceDistance(b, world(scene, g.contacts[f].point)), 0.0005);
         EXPECT_GE(g.fingers[f].stroke_m, hand.three.min_stroke_m);
         EXPECT_LE(g.fingers[f].stroke_m, hand.three.max_stroke_m);
       }
@@ -370,11 +372,12 @@ TEST(ThreeFinger, SyntheticCylindersAndSpheresGetValidTriplesOnTheirSurface)
         kv.first.c_str(), kv.second.first, kv.second.second, 100 * rate,
         valid[kv.first], 100.0 * valid[kv.first] / kv.second.second);
     ASSERT_GT(kv.second.second, 0);
-    // Measured 2026-12-21: 85.2 % (opposed), 60.1 % (centric); 89.2 % and 61.6 % have
-    // a valid one. Of the opposed hand's misses, 13 have no candidate even for the
-    // unconstrained jaws (touching and noisy scenes).
+    // Measured 2026-12-22: 89.2 % (opposed), 61.6 % (centric); 90.1 % and 61.6 % have
+    // a valid one (with the contacts at the silhouette a pixel beyond the observed
+    // points, 85.2 % and 60.1 %). Of the opposed hand's 22 misses, 12 are in the
+    // touching scenes (a side bordering the nearer neighbour has only its depth edge).
     if (kEvery == 1) {
-      EXPECT_GE(rate, kv.first == "three_jaw_centric" ? 0.57 : 0.82) << kv.first;
+      EXPECT_GE(rate, kv.first == "three_jaw_centric" ? 0.59 : 0.87) << kv.first;
     }
   }
 }

@@ -25,12 +25,16 @@ contactObject(const std::vector<std::uint32_t>& labels, int w, int h, const Cont
 {
   const Eigen::Vector2d a(c.pixel_segment[0], c.pixel_segment[1]);
   const Eigen::Vector2d b(c.pixel_segment[2], c.pixel_segment[3]);
-  Eigen::Vector2d inward = other.pixel - c.pixel;
-  const Eigen::Vector2d along = (b - a).norm() > 1e-9
-                                    ? Eigen::Vector2d((b - a).normalized())
-                                    : Eigen::Vector2d(0, 0);
-  inward -=
-      inward.dot(along) * along; // the side of the segment the other contact is on
+  const bool line = (b - a).norm() > 1e-9;
+  // The side of the region's line the other contact is on, seen from the line, not
+  // from the contact pixel: on a curved rim the pad may touch a few pixels inside the
+  // chord its region spans (a noisy sphere's lower arc: 7 px), and from there a hand
+  // centre just inside the chord lies behind it.
+  Eigen::Vector2d inward =
+      other.pixel - (line ? Eigen::Vector2d(0.5 * (a + b)) : c.pixel);
+  const Eigen::Vector2d along =
+      line ? Eigen::Vector2d((b - a).normalized()) : Eigen::Vector2d(0, 0);
+  inward -= inward.dot(along) * along;
   if (inward.norm() < 1e-9)
     return 0;
   inward.normalize();

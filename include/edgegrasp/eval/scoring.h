@@ -21,7 +21,8 @@ int
 objectId(std::uint32_t label);
 
 /** Object a contact region belongs to: the majority id of the valid pixels 2 px inside
- * its object side (toward the other contact), or 0 when no id has a strict majority. */
+ * its object side (the side of the region's line, `pixel_segment`, that the other
+ * contact is on), or 0 when no id has a strict majority. */
 int
 contactObject(const std::vector<std::uint32_t>& labels, int width, int height,
               const Contact& contact, const Contact& other);

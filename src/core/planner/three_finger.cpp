@@ -68,6 +68,10 @@ struct Placement {
   /** Where each contact lies along its finger's direction (linked jaws: up to 2 mm
    * short of the common stroke r) and across it, from the hand centre. */
   std::array<double, 3> rc = {0, 0, 0};
+  /** The part of each stroke beyond the last pixel that sees the object (a DD
+   * contact's silhouette, one pixel; 0 otherwise): the pad stops there, the contact
+   * is the observed point. */
+  std::array<double, 3> silhouette = {0, 0, 0};
   std::array<double, 3> lat = {0, 0, 0};
   /** And its height above the plane. */
   std::array<double, 3> h = {0, 0, 0};
@@ -462,11 +466,14 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
                          pl.h[f]))
             return false;
           // DD: the silhouette lies one pixel beyond the last pixel centre that sees
-          // the object (as placeContacts does for jaws).
+          // the object (as placeContacts does for jaws); the stroke goes there.
+          pl.silhouette[f] = 0;
           if (q.dd) {
             const Eigen::Vector3d d3 = dir3(pl.d[f]);
             const double z = std::max(0.05, to3(pl.c + pl.r[f] * pl.d[f]).z());
-            pl.r[f] += z / camera.fx * std::sqrt(std::max(0.0, 1.0 - d3.z() * d3.z()));
+            pl.silhouette[f] =
+                z / camera.fx * std::sqrt(std::max(0.0, 1.0 - d3.z() * d3.z()));
+            pl.r[f] += pl.silhouette[f];
           }
         }
         return true;
@@ -517,10 +524,14 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
       }
       else
         pl.rc = pl.r;
+      // The contact is the observed point under the pad, not the silhouette beyond
+      // it: on the synthetic cylinders and spheres the silhouette put the contacts
+      // 1.4 mm (clean) and 1.9 mm (noisy) outside the true surface (median), the
+      // observed points 0.0 and 0.1 mm inside.
       for (int f = 0; f < 3; ++f) {
         const Eigen::Vector2d l(-pl.d[f].y(), pl.d[f].x());
         pl.p[f] = pl.c + ell[f] * l + pl.r[f] * pl.d[f];
-        pl.q[f] = pl.c + pl.lat[f] * l + pl.rc[f] * pl.d[f];
+        pl.q[f] = pl.c + pl.lat[f] * l + (pl.rc[f] - pl.silhouette[f]) * pl.d[f];
       }
       // No two pads overlap (two on one edge, or fingers converging at small strokes),
       // and every contact lies under its pad (the linked shift moved the pads).
