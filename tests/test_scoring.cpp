@@ -85,7 +85,11 @@ TEST_F(Scoring, TheObjectSideIsTheSideOfTheRegionsLineFacingTheOtherContact)
   Contact hub;
   hub.pixel = Eigen::Vector2d(17, 26);
   EXPECT_EQ(eval::contactObject(labels_, w_, h_, c, hub), 2);
-  // The other way round, the table is on the other contact's side.
+  // A region of one pixel has no line: the side is seen from the contact pixel.
+  c.pixel = Eigen::Vector2d(17, 29);
+  c.pixel_segment = Eigen::Vector4d(17, 29, 17, 29);
+  hub.pixel = Eigen::Vector2d(17, 20);
+  EXPECT_EQ(eval::contactObject(labels_, w_, h_, c, hub), 2);
   hub.pixel = Eigen::Vector2d(17, 34);
   EXPECT_EQ(eval::contactObject(labels_, w_, h_, c, hub), 1);
 }

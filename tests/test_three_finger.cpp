@@ -274,6 +274,7 @@ TEST(ThreeFinger, PlanningIsDeterministicAndTheDocumentHasThreeContacts)
   EXPECT_EQ(ca.dump(), cb.dump());
   EXPECT_EQ(ja.at("gripper").at("kind"), "three_finger");
   EXPECT_EQ(ja.at("gripper").at("layout"), "opposed");
+  EXPECT_EQ(ja.at("gripper").at("friction_margin_deg"), 0.0);
   for (const auto& g : ja.at("grasps")) {
     EXPECT_EQ(g.at("contacts").size(), 3u);
     EXPECT_EQ(g.at("fingers").size(), 3u);
@@ -290,6 +291,36 @@ TEST(ThreeFinger, PlanningIsDeterministicAndTheDocumentHasThreeContacts)
     EXPECT_EQ(g.at("contacts").size(), 2u);
     EXPECT_FALSE(g.contains("fingers"));
   }
+}
+
+TEST(ThreeFinger, LinkedJawsKeepTheirFrictionMarginOnABox)
+{
+  // Centric jaws at 120° on a square box seen from above: at best two of them push
+  // 30° off their faces' normals, inside the 31° cone (μ = 0.6) but not inside the
+  // shipped profile's 3° margin. Round parts keep their grasps (the cylinder test
+  // above uses the same profile).
+  GripperProfile hand = shipped("three_jaw_centric");
+  ASSERT_DOUBLE_EQ(hand.three.friction_margin_deg, 3.0);
+  synth::Scene scene = uprightCylinderFromAbove(0.03);
+  scene.objects[0].type = synth::Primitive::Type::Box;
+  scene.objects[0].size = Eigen::Vector3d(0.05, 0.05, 0.10);
+  synth::Rendering r;
+  std::string error;
+  ASSERT_TRUE(synth::render(scene, r, error)) << error;
+  PlanResult res;
+  ASSERT_TRUE(
+      GraspPlanner(PlannerParams{}, hand).plan(r.xyz, &scene.camera, res, error))
+      << error;
+  EXPECT_TRUE(res.grasps.empty()) << res.grasps.size() << " grasps";
+  hand.three.friction_margin_deg = 0.0;
+  ASSERT_TRUE(
+      GraspPlanner(PlannerParams{}, hand).plan(r.xyz, &scene.camera, res, error))
+      << error;
+  ASSERT_FALSE(res.grasps.empty()) << res.stats.reason();
+  const eval::SceneScore score =
+      eval::scoreScene(r.labels, r.xyz.width, r.xyz.height, res.grasps, hand);
+  EXPECT_TRUE(score.verdicts[0].valid) << score.verdicts[0].why;
+  EXPECT_GT(res.grasps[0].friction_angle_deg, 28.0);
 }
 
 TEST(ThreeFinger, HandBoxesFollowTheLayout)
@@ -372,12 +403,12 @@ TEST(ThreeFinger, SyntheticCylindersAndSpheresGetValidTriplesOnTheirSurface)
         kv.first.c_str(), kv.second.first, kv.second.second, 100 * rate,
         valid[kv.first], 100.0 * valid[kv.first] / kv.second.second);
     ASSERT_GT(kv.second.second, 0);
-    // Measured 2026-12-22: 89.2 % (opposed), 61.6 % (centric); 90.1 % and 61.6 % have
-    // a valid one (with the contacts at the silhouette a pixel beyond the observed
-    // points, 85.2 % and 60.1 %). Of the opposed hand's 22 misses, 12 are in the
-    // touching scenes (a side bordering the nearer neighbour has only its depth edge).
+    // Measured 2026-12-22: 89.2 % (opposed), 57.6 % (centric, with its 3° friction
+    // margin; 61.6 % without); 90.1 % and 57.6 % have a valid one (with the contacts
+    // at the silhouette a pixel beyond the observed points, opposed 85.2 %). Of the
+    // opposed hand's 22 misses, 12 are in the touching scenes.
     if (kEvery == 1) {
-      EXPECT_GE(rate, kv.first == "three_jaw_centric" ? 0.59 : 0.87) << kv.first;
+      EXPECT_GE(rate, kv.first == "three_jaw_centric" ? 0.55 : 0.87) << kv.first;
     }
   }
 }
@@ -424,6 +455,13 @@ TEST(ThreeFingerProfile, EveryBadValueNamesItsKey)
          "linked", "together");
   expect("layout: centric\nlinked: maybe\nmin_stroke_m: 0\nmax_stroke_m: 0.045\n",
          "linked", "");
+  // The margin lies inside the cone: atan(0.5) = 26.6°.
+  expect("layout: centric\nfriction_margin_deg: 27\nfriction_coefficient: 0.5\n"
+         "min_stroke_m: 0\nmax_stroke_m: 0.045\n",
+         "friction_margin_deg", "friction cone");
+  expect("layout: centric\nfriction_margin_deg: -1\nmin_stroke_m: 0\n"
+         "max_stroke_m: 0.045\n",
+         "friction_margin_deg", "");
   try {
     io::parseGripperProfile("h.yaml", "name: h\nkind: four_finger\n");
     ADD_FAILURE() << "kind four_finger accepted";

@@ -40,6 +40,11 @@ struct ThreeFingerLayout {
   double max_stroke_m = 0.05;
   /** The fingers move together (one stroke for all three). */
   bool linked = false;
+  /** Each finger's closing direction at least this far inside its contact's friction
+   * cone (deg; below atan(friction_coefficient)). Linked jaws push with one force each
+   * and cannot load one jaw more than another: in simulation centric jaws on a box,
+   * two of them 30° off the faces' normals against a 31° cone, mostly slipped. */
+  double friction_margin_deg = 0.0;
 
   /** Angle of finger k (deg) and the offset of its line of action (m). */
   double

@@ -7,6 +7,10 @@ layout: centric
 min_stroke_m: 0.005
 max_stroke_m: 0.0425
 linked: true
+# Each jaw's push at least 3 deg inside its contact's friction cone: linked jaws cannot
+# load one jaw more than another (simulated, rank 1: 62 % held without the margin, 87 %
+# with it).
+friction_margin_deg: 3
 finger_width_m: 0.015
 finger_thickness_m: 0.01
 finger_length_m: 0.05

@@ -53,6 +53,12 @@ validateThree(const GripperProfile& g)
          "thumb";
   else if (t.kind == ThreeFingerLayout::Kind::Centric && !t.linked)
     e << "gripper layout centric moves its jaws together: linked must be true";
+  else if (!(t.friction_margin_deg >= 0 &&
+             t.friction_margin_deg < std::atan(g.friction_coefficient) * 180.0 / M_PI))
+    e << "gripper friction_margin_deg must be in [0, "
+      << std::atan(g.friction_coefficient) * 180.0 / M_PI
+      << ") deg (inside the friction cone of friction_coefficient "
+      << g.friction_coefficient << "), got " << t.friction_margin_deg;
   else if (std::abs(g.min_opening_m - 2 * t.min_stroke_m) > 1e-9 ||
            std::abs(g.max_opening_m - 2 * t.max_stroke_m) > 1e-9)
     e << "gripper min/max_opening_m of a three_finger hand are twice its strokes";

@@ -182,6 +182,7 @@ planToJson(const PlanResult& r, const GripperProfile& gripper, const std::string
     jg["min_stroke_m"] = t.min_stroke_m;
     jg["max_stroke_m"] = t.max_stroke_m;
     jg["linked"] = t.linked;
+    jg["friction_margin_deg"] = t.friction_margin_deg;
     nlohmann::json angles = nlohmann::json::array();
     for (int k = 0; k < 3; ++k)
       angles.push_back(t.angleDeg(k));

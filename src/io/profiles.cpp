@@ -52,6 +52,8 @@ gripperFrom(const YAML::Node& root, const std::string& path)
     t.max_stroke_m = m.number("max_stroke_m", 0.001, 0.5);
     const bool linked_default = t.kind == ThreeFingerLayout::Kind::Centric;
     t.linked = m.boolean("linked", &linked_default);
+    t.friction_margin_deg =
+        m.number("friction_margin_deg", 0, 90, &dt.friction_margin_deg);
     g.min_opening_m = 2 * t.min_stroke_m;
     g.max_opening_m = 2 * t.max_stroke_m;
   }

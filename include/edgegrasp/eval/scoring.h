@@ -21,8 +21,10 @@ int
 objectId(std::uint32_t label);
 
 /** Object a contact region belongs to: the majority id of the valid pixels 2 px inside
- * its object side (the side of the region's line, `pixel_segment`, that the other
- * contact is on), or 0 when no id has a strict majority. */
+ * its object side, or 0 when no id has a strict majority. The object side is the side
+ * of the region's line (`pixel_segment`; the contact pixel when the segment is a
+ * point) that `other` is on: the other contact of a pair, the mean of the three
+ * contact pixels for three fingers. */
 int
 contactObject(const std::vector<std::uint32_t>& labels, int width, int height,
               const Contact& contact, const Contact& other);

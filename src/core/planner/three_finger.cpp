@@ -65,16 +65,17 @@ struct Placement {
    * touch). */
   std::array<Eigen::Vector2d, 3> d, p, q;
   std::array<double, 3> r = {0, 0, 0};
-  /** Where each contact lies along its finger's direction (linked jaws: up to 2 mm
-   * short of the common stroke r) and across it, from the hand centre. */
+  /** Where each pad touches along its finger's direction (linked jaws: up to 2 mm
+   * short of the common stroke r) and where its contact lies across it, from the hand
+   * centre. */
   std::array<double, 3> rc = {0, 0, 0};
-  /** The part of each stroke beyond the last pixel that sees the object (a DD
-   * contact's silhouette, one pixel; 0 otherwise): the pad stops there, the contact
-   * is the observed point. */
-  std::array<double, 3> silhouette = {0, 0, 0};
   std::array<double, 3> lat = {0, 0, 0};
-  /** And its height above the plane. */
+  /** And the contact's height above the plane. */
   std::array<double, 3> h = {0, 0, 0};
+  /** The part of rc beyond the last pixel that sees the object (a DD contact's
+   * silhouette, one pixel; 0 otherwise): the contact, the observed point, lies that
+   * much short of where the pad touches. */
+  std::array<double, 3> silhouette = {0, 0, 0};
   std::array<double, 3> friction_deg = {0, 0, 0};
   std::array<int, 3> region = {0, 1, 2};
   bool strokes_ok = false;
@@ -362,9 +363,11 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
 
   // The hand: every assignment of fingers to regions, every rotation about the
   // approach (1° steps) that keeps each finger's closing direction inside its
-  // contact's friction cone, the centre that puts every line of action through its
-  // region's middle (least squares), the pads at the outermost points under them.
+  // contact's friction cone (by the profile's friction_margin_deg), the centre that
+  // puts every line of action through its region's middle (least squares), the pads
+  // at the outermost points under them.
   const double phi = angleLimitDeg(P.pairs, gripper);
+  const double phi_hand = std::max(0.0, phi - L.friction_margin_deg);
   const double half_pad = 0.5 * gripper.finger_width_m;
   const double stroke_half = 0.5 * (L.max_stroke_m - L.min_stroke_m);
   std::array<double, 3> alpha, ell;
@@ -392,8 +395,8 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
     double lo = -1e9, hi = 1e9;
     for (int f = 0; f < 3; ++f) {
       const double cf = centre_deg[0] + wrapDeg(centre_deg[f] - centre_deg[0]);
-      lo = std::max(lo, cf - phi);
-      hi = std::min(hi, cf + phi);
+      lo = std::max(lo, cf - phi_hand);
+      hi = std::min(hi, cf + phi_hand);
     }
     if (lo > hi)
       continue;
