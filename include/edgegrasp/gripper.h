@@ -41,7 +41,8 @@ struct ThreeFingerLayout {
   /** The fingers move together (one stroke for all three). */
   bool linked = false;
   /** Each finger's closing direction at least this far inside its contact's friction
-   * cone (deg; below atan(friction_coefficient)). Linked jaws push with one force each
+   * cone (deg; below atan(friction_coefficient)); with PairParams::AngleTest::Fixed it
+   * is taken off angle_tolerance_deg instead. Linked jaws push with one force each
    * and cannot load one jaw more than another: in simulation centric jaws on a box,
    * two of them 30° off the faces' normals against a 31° cone, mostly slipped. */
   double friction_margin_deg = 0.0;
