@@ -212,6 +212,432 @@ balancingShift(const ThreeFingerLayout& L, const std::array<double, 3>& r,
   return best;
 }
 
+// The approach plane's own 2D frame: e1 × e2 = a3, the approach (away from the
+// camera); o is the regions' centroid on the plane.
+struct PlaneFrame {
+  Eigen::Vector3d o, e1, e2, a3;
+  Eigen::Vector2d
+  to2(const Eigen::Vector3d& q) const
+  {
+    return Eigen::Vector2d((q - o).dot(e1), (q - o).dot(e2));
+  }
+  Eigen::Vector3d
+  to3(const Eigen::Vector2d& q) const
+  {
+    return o + q.x() * e1 + q.y() * e2;
+  }
+  Eigen::Vector3d
+  dir3(const Eigen::Vector2d& v) const
+  {
+    return v.x() * e1 + v.y() * e2;
+  }
+};
+
+PlaneFrame
+planeFrame(const ApproachPlane& plane, const std::array<ContactRegion, 3>& r, int count)
+{
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (int k = 0; k < count; ++k)
+    centroid += r[k].centre / count;
+  PlaneFrame F;
+  F.a3 = plane.normal.dot(centroid) > 0 ? plane.normal : Eigen::Vector3d(-plane.normal);
+  F.o = centroid - (plane.normal.dot(centroid) + plane.offset) * plane.normal;
+  F.e1 = Eigen::Vector3d::UnitX() - F.a3.x() * F.a3;
+  if (F.e1.norm() < 1e-3)
+    F.e1 = Eigen::Vector3d::UnitY() - F.a3.y() * F.a3;
+  F.e1.normalize();
+  F.e2 = F.a3.cross(F.e1);
+  return F;
+}
+
+// A shared edge carries two pads side by side: they may stand on the edge beyond the
+// part facing the thumb (region r1), as far as the hand reaches sideways.
+ContactRegion
+sharedEdgeRegion(const OrganizedXYZ& xyz, const Segment& s, const TripleCandidate& t,
+                 const ContactRegion& r1, const CameraIntrinsics& camera,
+                 const GripperProfile& gripper, const PlannerParams& P,
+                 const EdgeParams& edges)
+{
+  const ThreeFingerLayout& L = gripper.three;
+  double side = 0;
+  for (int f = 1; f < 3; ++f)
+    side =
+        std::max(side, std::fabs(L.offsetM(f)) +
+                           L.max_stroke_m * std::fabs(std::sin(L.angleDeg(f) * kDeg)));
+  side += 0.5 * gripper.finger_width_m;
+  const float px = static_cast<float>(side * camera.fx / std::max(0.05, r1.centre.z()));
+  ContactRegion wide;
+  if (!contactRegion(xyz, s, t.n[1], std::max(0.0f, t.lo[1] - px),
+                     std::min(s.lengthPx(), t.hi[1] + px), P.contacts, edges, wide))
+    wide = r1;
+  return wide;
+}
+
+// Each region on the plane: its points and heights (region 1 of a shared edge: the
+// wide one's), mean, direction and inward normal. False when a region has no
+// direction.
+bool
+regionsOnPlane(const std::vector<Segment>& segments, const TripleCandidate& t,
+               const std::array<ContactRegion, 3>& r, const ContactRegion& wide,
+               bool shared, int count, const ApproachPlane& plane, const PlaneFrame& F,
+               const CameraIntrinsics& camera, std::array<Region2, 3>& g2)
+{
+  for (int k = 0; k < count; ++k) {
+    Region2& q = g2[k];
+    q.dd = segments[t.ids[k]].edge_type == EDGE_DD;
+    for (const auto& pt : r[k].points)
+      q.mean += F.to2(pt) / static_cast<double>(r[k].points.size());
+    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+    for (const auto& pt : r[k].points)
+      cov += (F.to2(pt) - q.mean) * (F.to2(pt) - q.mean).transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov);
+    // A short region, or points that (nearly) coincide, have no reliable direction of
+    // their own (points a pixel apart, shifted by the mixed-pixel fix: a 3.4 cm
+    // sphere's two regions came out 116° apart on the plane where their segments are
+    // 150° apart in the image): the segment's, its line through the region's centre
+    // pixel cast onto the plane (its own when the rays graze the plane).
+    const Eigen::Vector4d& ends = r[k].px_segment;
+    const bool own = es.eigenvalues()[1] > 1e-10;
+    bool cast = false;
+    if ((ends.head<2>() - ends.tail<2>()).norm() < kShortRegionPx || !own) {
+      // Each ray meets the plane in front of the camera, not at a grazing angle.
+      const Eigen::Vector2d sd = segments[t.ids[k]].direction().cast<double>();
+      auto onPlane = [&](const Eigen::Vector2d& uv, Eigen::Vector3d& at) {
+        const Eigen::Vector3d ray =
+            Eigen::Vector3d((uv.x() - camera.cx) / camera.fx,
+                            (uv.y() - camera.cy) / camera.fy, 1.0)
+                .normalized();
+        const double cosine = plane.normal.dot(ray);
+        if (!(std::fabs(cosine) > 0.05))
+          return false;
+        const double along = -plane.offset / cosine;
+        at = along * ray;
+        return along > 0;
+      };
+      Eigen::Vector3d a, b;
+      if (onPlane(r[k].centre_px + 2.0 * sd, a) &&
+          onPlane(r[k].centre_px - 2.0 * sd, b)) {
+        q.dir = Eigen::Vector2d((a - b).dot(F.e1), (a - b).dot(F.e2));
+        cast = q.dir.norm() > 1e-12 && q.dir.allFinite();
+      }
+    }
+    if (cast)
+      q.dir.normalize();
+    else if (own)
+      q.dir = es.eigenvectors().col(1).normalized();
+    else
+      return false;
+    for (const auto& pt : (shared && k == 1 ? wide : r[k]).points) {
+      q.pts.push_back(F.to2(pt));
+      q.height.push_back((pt - F.o).dot(F.a3));
+    }
+  }
+  for (int k = 0; k < count; ++k) {
+    Eigen::Vector2d others = Eigen::Vector2d::Zero();
+    for (int j = 0; j < count; ++j)
+      if (j != k)
+        others += g2[j].mean / (count - 1);
+    Eigen::Vector2d nrm(-g2[k].dir.y(), g2[k].dir.x());
+    g2[k].n = nrm.dot(others - g2[k].mean) >= 0 ? nrm : Eigen::Vector2d(-nrm);
+  }
+  return true;
+}
+
+// What every hand placement for one triple shares.
+struct HandContext {
+  const std::array<Region2, 3>& g2;
+  int count;
+  bool shared;
+  const ThreeFingerLayout& L;
+  double finger_width;
+  double half_pad;
+  double stroke_half;
+  /** The friction cone's half-angle (deg), and the same less the profile's margin:
+   * the rotations swept keep every finger within the latter. */
+  double phi, phi_hand;
+  std::array<double, 3> alpha, ell; ///< each finger's angle and line offset
+  const PlaneFrame& F;
+  const CameraIntrinsics& camera;
+};
+
+// The hand centre for the fingers' directions pl.d: each finger's line crosses its
+// region's line at parameter t_f(c) and stroke r_f(c), both linear in c; least
+// squares on t_f = 0 (a shared region: the two fingers' mean) and, weaker, on every
+// r_f at mid-stroke (what the lines leave free, such as the position between two
+// parallel faces, goes to balancing the strokes). False when a finger runs along its
+// region.
+bool
+centreByLeastSquares(const HandContext& h, const std::array<int, 3>& perm,
+                     Placement& pl)
+{
+  Eigen::Matrix2d A = Eigen::Matrix2d::Identity() * 1e-6;
+  Eigen::Vector2d b = Eigen::Vector2d::Zero();
+  std::array<Eigen::Vector2d, 3> grad, rgrad;
+  std::array<double, 3> t0, r0;
+  for (int f = 0; f < 3; ++f) {
+    const Region2& q = h.g2[perm[f]];
+    const Eigen::Vector2d l(-pl.d[f].y(), pl.d[f].x());
+    // c + ell l + rr d = mean + tt dir  →  [d, −dir] [rr; tt] = mean − c − ell l.
+    Eigen::Matrix2d M;
+    M.col(0) = pl.d[f];
+    M.col(1) = -q.dir;
+    if (std::fabs(M.determinant()) < 1e-6)
+      return false;
+    const Eigen::Matrix2d Mi = M.inverse();
+    t0[f] = Mi.row(1).dot(q.mean - h.ell[f] * l);
+    grad[f] = -Mi.row(1).transpose();
+    r0[f] = Mi.row(0).dot(q.mean - h.ell[f] * l);
+    rgrad[f] = -Mi.row(0).transpose();
+  }
+  Eigen::Vector2d mean_all = Eigen::Vector2d::Zero();
+  for (int k = 0; k < h.count; ++k)
+    mean_all += h.g2[k].mean / h.count;
+  b += 1e-6 * mean_all;
+  auto row = [&](const Eigen::Vector2d& gr, double rhs, double w = 1.0) {
+    A += w * gr * gr.transpose();
+    b += w * gr * rhs;
+  };
+  const double mid_stroke = 0.5 * (h.L.min_stroke_m + h.L.max_stroke_m);
+  for (int f = 0; f < 3; ++f)
+    row(rgrad[f], mid_stroke - r0[f], 1.0);
+  if (h.shared) {
+    row(grad[0], -t0[0]);
+    row(0.5 * (grad[1] + grad[2]), -0.5 * (t0[1] + t0[2]));
+  }
+  else
+    for (int f = 0; f < 3; ++f)
+      row(grad[f], -t0[f]);
+  pl.c = A.ldlt().solve(b);
+  return true;
+}
+
+// The pads where they touch for the centre pl.c (padStroke). False when a pad covers
+// fewer than two of its region's points.
+bool
+touchPads(const HandContext& h, Placement& pl, std::vector<Eigen::Vector3d>& buf)
+{
+  for (int f = 0; f < 3; ++f) {
+    const Region2& q = h.g2[pl.region[f]];
+    if (!padStroke(q, pl.c, pl.d[f], h.ell[f], h.half_pad, buf, pl.r[f], pl.lat[f],
+                   pl.h[f]))
+      return false;
+    // DD: the silhouette lies one pixel beyond the last pixel centre that sees the
+    // object (as placeContacts does for jaws); the stroke goes there.
+    pl.silhouette[f] = 0;
+    if (q.dd) {
+      const Eigen::Vector3d d3 = h.F.dir3(pl.d[f]);
+      const double z = std::max(0.05, h.F.to3(pl.c + pl.r[f] * pl.d[f]).z());
+      pl.silhouette[f] =
+          z / h.camera.fx * std::sqrt(std::max(0.0, 1.0 - d3.z() * d3.z()));
+      pl.r[f] += pl.silhouette[f];
+    }
+  }
+  return true;
+}
+
+// The hand at rotation theta_deg with fingers on regions perm: its centre, the pads
+// where they touch, strokes and quality. False when the fingers cannot be placed (no
+// centre, a pad off its region, linked strokes that disagree, pads that overlap).
+bool
+placeAt(const HandContext& h, const std::array<int, 3>& perm, double theta_deg,
+        std::vector<Eigen::Vector3d>& buf, Placement& pl)
+{
+  const ThreeFingerLayout& L = h.L;
+  pl.region = perm;
+  pl.theta_deg = theta_deg;
+  for (int f = 0; f < 3; ++f) {
+    const double ang = (pl.theta_deg - h.alpha[f]) * kDeg;
+    pl.d[f] = Eigen::Vector2d(std::cos(ang), std::sin(ang));
+    pl.friction_deg[f] = angleDeg(-pl.d[f], h.g2[perm[f]].n);
+  }
+  if (!centreByLeastSquares(h, perm, pl))
+    return false;
+  // Linked fingers: shift the centre so every pad touches at once ([d_f, 1] [dc; r] =
+  // r_f) and look again, three times, then accept the strokes when they agree within
+  // 2 mm (the first pad to touch centres the part).
+  bool ok = true;
+  for (int round = 0; round < (L.linked ? 4 : 1); ++round) {
+    ok = touchPads(h, pl, buf);
+    if (!ok || !L.linked || round == 3)
+      break;
+    Eigen::Matrix3d M;
+    Eigen::Vector3d rhs;
+    for (int f = 0; f < 3; ++f) {
+      M.row(f) << pl.d[f].x(), pl.d[f].y(), 1.0;
+      rhs[f] = pl.r[f];
+    }
+    if (std::fabs(M.determinant()) < 1e-6) {
+      ok = false;
+      break;
+    }
+    pl.c += M.partialPivLu().solve(rhs).head<2>();
+  }
+  if (!ok)
+    return false;
+  // Independent fingers with a stroke out of range: the least squares weighs the two
+  // fingers on one side against the thumb (on 4.1–4.4 cm spheres the thumb came out
+  // at 4.5–5.1 cm, its fingers at 3.3–4.0). Shift the centre by the δ that maximizes
+  // the smallest stroke margin (each stroke becomes r_f − d_f·δ; the smallest shift
+  // among equals), and touch again. The shifted placement replaces this one only when
+  // its pads touch with a larger margin (the linear model ignores that the pads slide
+  // across a curved part).
+  const double margin0 = strokeMargin(L, pl.r, pl.d, Eigen::Vector2d::Zero());
+  if (!L.linked && margin0 < 0) {
+    const Eigen::Vector2d shift = balancingShift(L, pl.r, pl.d);
+    if (shift.squaredNorm() > 0) {
+      const Placement before = pl;
+      pl.c += shift;
+      if (!touchPads(h, pl, buf) ||
+          !(strokeMargin(L, pl.r, pl.d, Eigen::Vector2d::Zero()) > margin0))
+        pl = before;
+    }
+  }
+  if (L.linked) {
+    const double r_max = *std::max_element(pl.r.begin(), pl.r.end());
+    const double r_min = *std::min_element(pl.r.begin(), pl.r.end());
+    if (r_max - r_min > 0.002)
+      return false;
+    pl.rc = pl.r;
+    pl.r = {r_max, r_max, r_max};
+  }
+  else
+    pl.rc = pl.r;
+  // The contact is the observed point under the pad, not the silhouette beyond it: on
+  // the synthetic cylinders and spheres the silhouette put the contacts 1.4 mm (clean)
+  // and 1.9 mm (noisy) outside the true surface (median), the observed points 0.0 and
+  // 0.1 mm inside.
+  for (int f = 0; f < 3; ++f) {
+    const Eigen::Vector2d l(-pl.d[f].y(), pl.d[f].x());
+    pl.p[f] = pl.c + h.ell[f] * l + pl.r[f] * pl.d[f];
+    pl.q[f] = pl.c + pl.lat[f] * l + (pl.rc[f] - pl.silhouette[f]) * pl.d[f];
+  }
+  // No two pads overlap (two on one edge, or fingers converging at small strokes), and
+  // every contact lies under its pad (the linked shift moved the pads).
+  for (int a = 0; a < 3; ++a) {
+    if (!(std::fabs(pl.lat[a] - h.ell[a]) <= h.half_pad + 1e-9))
+      return false;
+    for (int b = a + 1; b < 3; ++b)
+      if (!((pl.p[a] - pl.p[b]).norm() >= h.finger_width))
+        return false;
+  }
+  double fric = 1.0, stroke = 1.0;
+  for (int f = 0; f < 3; ++f) {
+    fric = std::min(fric, (h.phi - pl.friction_deg[f]) / h.phi);
+    stroke =
+        std::min(stroke, std::min(pl.r[f] - L.min_stroke_m, L.max_stroke_m - pl.r[f]) /
+                             h.stroke_half);
+  }
+  pl.strokes_ok = stroke >= 0;
+  pl.quality = std::min(fric, std::max(0.0, stroke));
+  return true;
+}
+
+// The hand: every assignment of fingers to regions, every rotation about the approach
+// (1° steps) that keeps each finger's closing direction inside its contact's friction
+// cone (by the profile's friction_margin_deg), placed by placeAt. `best`: the best
+// placement with every stroke in range; `best_any`: the first placement otherwise
+// (quality < 0: none).
+void
+placeHand(const HandContext& h, Placement& best, Placement& best_any)
+{
+  std::vector<std::array<int, 3>> perms;
+  if (h.shared)
+    perms.push_back({0, 1, 1});
+  else {
+    std::array<int, 3> q = {0, 1, 2};
+    do
+      perms.push_back(q);
+    while (std::next_permutation(q.begin(), q.end()));
+  }
+  std::vector<Eigen::Vector3d> buf;
+  for (const auto& perm : perms) {
+    std::array<double, 3> centre_deg;
+    for (int f = 0; f < 3; ++f) {
+      const Eigen::Vector2d& nk = h.g2[perm[f]].n;
+      centre_deg[f] = std::atan2(nk.y(), nk.x()) / kDeg + h.alpha[f] - 180.0;
+    }
+    double lo = -1e9, hi = 1e9;
+    for (int f = 0; f < 3; ++f) {
+      const double cf = centre_deg[0] + wrapDeg(centre_deg[f] - centre_deg[0]);
+      lo = std::max(lo, cf - h.phi_hand);
+      hi = std::min(hi, cf + h.phi_hand);
+    }
+    if (lo > hi)
+      continue;
+    const int steps = std::max(1, static_cast<int>(std::ceil(hi - lo)));
+    for (int s = 0; s <= steps; ++s) {
+      Placement pl;
+      if (!placeAt(h, perm, lo + (hi - lo) * s / steps, buf, pl))
+        continue;
+      if (!pl.strokes_ok) {
+        if (best_any.quality < 0)
+          best_any = pl;
+        continue;
+      }
+      if (pl.quality > best.quality)
+        best = pl;
+    }
+  }
+}
+
+// The grasp of placement `best` (its contacts' normals cn, the force-closure margin).
+void
+graspFromPlacement(const OrganizedXYZ& xyz, const std::vector<Segment>& segments,
+                   const TripleCandidate& t, const std::array<ContactRegion, 3>& r,
+                   int count, bool shared, const ApproachPlane& plane,
+                   const PlaneFrame& F, const Placement& best,
+                   const std::array<Eigen::Vector2d, 3>& cn, double phi, double margin,
+                   const CameraIntrinsics& camera, const GripperProfile& gripper,
+                   Grasp& g)
+{
+  g = Grasp{};
+  g.contacts.resize(3);
+  g.fingers.resize(3);
+  g.segment_length_m.assign(3, 0.0);
+  g.position = F.to3(best.c);
+  g.approach = F.a3;
+  g.closing = F.dir3(-best.d[0]).normalized();
+  g.third = g.closing.cross(g.approach);
+  g.orientation = detail::frameRotation(g.third, g.closing, g.approach);
+  g.pregrasp_position = g.position - gripper.pregrasp_backoff_m * g.approach;
+  Eigen::Vector2d focus;
+  double focus_margin = 0;
+  g.has_focus = forceFocus(best.q, cn, phi, focus, focus_margin);
+  if (g.has_focus)
+    g.focus = F.to3(focus);
+  double worst = 0;
+  for (int f = 0; f < 3; ++f) {
+    const int k = best.region[f];
+    const Segment& s = segments[t.ids[k]];
+    Finger& fi = g.fingers[f];
+    // The hand is rigid: every pad at the plane's height, as its pose and the palm.
+    fi.tip = F.to3(best.p[f]);
+    fi.closing = F.dir3(-best.d[f]).normalized();
+    fi.stroke_m = best.r[f];
+    Contact& ct = g.contacts[f];
+    ct.point = F.to3(best.q[f]) + best.h[f] * F.a3;
+    ct.pixel = Eigen::Vector2d(camera.fx * ct.point.x() / ct.point.z() + camera.cx,
+                               camera.fy * ct.point.y() / ct.point.z() + camera.cy);
+    ct.pixel_segment = r[k].px_segment;
+    ct.edge_type = s.edge_type;
+    ct.segment_id = s.id;
+    g.segment_length_m[f] = segmentLength3d(xyz, s);
+    worst = std::max(worst, best.friction_deg[f]);
+  }
+  for (int a = 0; a < 3; ++a)
+    for (int b = a + 1; b < 3; ++b)
+      g.width_m =
+          std::max(g.width_m, (g.contacts[a].point - g.contacts[b].point).norm());
+  g.plane_rms_m = plane.rms_m;
+  g.plane_inlier_ratio = plane.inlier_ratio;
+  g.friction_angle_deg = std::max(worst, phi - margin);
+  g.overlap_m = r[0].length_m;
+  for (int k = 1; k < count; ++k)
+    g.overlap_m = std::min(g.overlap_m, r[k].length_m / (shared ? 2.0 : 1.0));
+  g.approach_angle_deg =
+      std::acos(clamp01(g.approach.dot(g.position.normalized()))) / kDeg;
+}
+
 } // namespace
 
 bool
@@ -261,309 +687,34 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
       return fail(CandidateStage::Plane);
   ++st.pass_plane;
 
-  // The plane's own 2D frame: e1 × e2 = approach (away from the camera).
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (int k = 0; k < count; ++k)
-    centroid += r[k].centre / count;
-  const Eigen::Vector3d a3 =
-      plane.normal.dot(centroid) > 0 ? plane.normal : Eigen::Vector3d(-plane.normal);
-  const Eigen::Vector3d o =
-      centroid - (plane.normal.dot(centroid) + plane.offset) * plane.normal;
-  Eigen::Vector3d e1 = Eigen::Vector3d::UnitX() - a3.x() * a3;
-  if (e1.norm() < 1e-3)
-    e1 = Eigen::Vector3d::UnitY() - a3.y() * a3;
-  e1.normalize();
-  const Eigen::Vector3d e2 = a3.cross(e1);
-  auto to2 = [&](const Eigen::Vector3d& q) {
-    return Eigen::Vector2d((q - o).dot(e1), (q - o).dot(e2));
-  };
-  auto to3 = [&](const Eigen::Vector2d& q) -> Eigen::Vector3d {
-    return o + q.x() * e1 + q.y() * e2;
-  };
-  auto dir3 = [&](const Eigen::Vector2d& v) -> Eigen::Vector3d {
-    return v.x() * e1 + v.y() * e2;
-  };
-
-  // A shared edge carries two pads side by side: they may stand on the edge beyond the
-  // part facing the thumb, as far as the hand reaches sideways.
-  ContactRegion wide;
-  if (shared) {
-    double side = 0;
-    for (int f = 1; f < 3; ++f)
-      side = std::max(side,
-                      std::fabs(L.offsetM(f)) +
-                          L.max_stroke_m * std::fabs(std::sin(L.angleDeg(f) * kDeg)));
-    side += 0.5 * gripper.finger_width_m;
-    const Segment& s = segments[t.ids[1]];
-    const float px =
-        static_cast<float>(side * camera.fx / std::max(0.05, r[1].centre.z()));
-    if (!contactRegion(xyz, s, t.n[1], std::max(0.0f, t.lo[1] - px),
-                       std::min(s.lengthPx(), t.hi[1] + px), P.contacts, edges, wide))
-      wide = r[1];
-  }
+  const PlaneFrame F = planeFrame(plane, r, count);
+  const ContactRegion wide = shared ? sharedEdgeRegion(xyz, segments[t.ids[1]], t, r[1],
+                                                       camera, gripper, P, edges)
+                                    : ContactRegion{};
   std::array<Region2, 3> g2;
-  for (int k = 0; k < count; ++k) {
-    Region2& q = g2[k];
-    q.dd = segments[t.ids[k]].edge_type == EDGE_DD;
-    for (const auto& pt : r[k].points)
-      q.mean += to2(pt) / static_cast<double>(r[k].points.size());
-    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-    for (const auto& pt : r[k].points)
-      cov += (to2(pt) - q.mean) * (to2(pt) - q.mean).transpose();
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov);
-    // A short region, or points that (nearly) coincide, have no reliable direction of
-    // their own (points a pixel apart, shifted by the mixed-pixel fix: a 3.4 cm
-    // sphere's two regions came out 116° apart on the plane where their segments are
-    // 150° apart in the image): the segment's, its line through the region's centre
-    // pixel cast onto the plane (its own when the rays graze the plane).
-    const Eigen::Vector4d& ends = r[k].px_segment;
-    const bool own = es.eigenvalues()[1] > 1e-10;
-    bool cast = false;
-    if ((ends.head<2>() - ends.tail<2>()).norm() < kShortRegionPx || !own) {
-      // Each ray meets the plane in front of the camera, not at a grazing angle.
-      const Eigen::Vector2d sd = segments[t.ids[k]].direction().cast<double>();
-      auto onPlane = [&](const Eigen::Vector2d& uv, Eigen::Vector3d& at) {
-        const Eigen::Vector3d ray =
-            Eigen::Vector3d((uv.x() - camera.cx) / camera.fx,
-                            (uv.y() - camera.cy) / camera.fy, 1.0)
-                .normalized();
-        const double cosine = plane.normal.dot(ray);
-        if (!(std::fabs(cosine) > 0.05))
-          return false;
-        const double along = -plane.offset / cosine;
-        at = along * ray;
-        return along > 0;
-      };
-      Eigen::Vector3d a, b;
-      if (onPlane(r[k].centre_px + 2.0 * sd, a) &&
-          onPlane(r[k].centre_px - 2.0 * sd, b)) {
-        q.dir = Eigen::Vector2d((a - b).dot(e1), (a - b).dot(e2));
-        cast = q.dir.norm() > 1e-12 && q.dir.allFinite();
-      }
-    }
-    if (cast)
-      q.dir.normalize();
-    else if (own)
-      q.dir = es.eigenvectors().col(1).normalized();
-    else
-      return fail(CandidateStage::Closing);
-    for (const auto& pt : (shared && k == 1 ? wide : r[k]).points) {
-      q.pts.push_back(to2(pt));
-      q.height.push_back((pt - o).dot(a3));
-    }
-  }
-  for (int k = 0; k < count; ++k) {
-    Eigen::Vector2d others = Eigen::Vector2d::Zero();
-    for (int j = 0; j < count; ++j)
-      if (j != k)
-        others += g2[j].mean / (count - 1);
-    Eigen::Vector2d nrm(-g2[k].dir.y(), g2[k].dir.x());
-    g2[k].n = nrm.dot(others - g2[k].mean) >= 0 ? nrm : Eigen::Vector2d(-nrm);
-  }
+  if (!regionsOnPlane(segments, t, r, wide, shared, count, plane, F, camera, g2))
+    return fail(CandidateStage::Closing);
 
-  // The hand: every assignment of fingers to regions, every rotation about the
-  // approach (1° steps) that keeps each finger's closing direction inside its
-  // contact's friction cone (by the profile's friction_margin_deg), the centre that
-  // puts every line of action through its region's middle (least squares), the pads
-  // at the outermost points under them.
   const double phi = angleLimitDeg(P.pairs, gripper);
-  const double phi_hand = std::max(0.0, phi - L.friction_margin_deg);
-  const double half_pad = 0.5 * gripper.finger_width_m;
-  const double stroke_half = 0.5 * (L.max_stroke_m - L.min_stroke_m);
-  std::array<double, 3> alpha, ell;
+  HandContext h{g2,
+                count,
+                shared,
+                L,
+                gripper.finger_width_m,
+                0.5 * gripper.finger_width_m,
+                0.5 * (L.max_stroke_m - L.min_stroke_m),
+                phi,
+                std::max(0.0, phi - L.friction_margin_deg),
+                {},
+                {},
+                F,
+                camera};
   for (int f = 0; f < 3; ++f) {
-    alpha[f] = L.angleDeg(f);
-    ell[f] = L.offsetM(f);
+    h.alpha[f] = L.angleDeg(f);
+    h.ell[f] = L.offsetM(f);
   }
-  std::vector<std::array<int, 3>> perms;
-  if (shared)
-    perms.push_back({0, 1, 1});
-  else {
-    std::array<int, 3> q = {0, 1, 2};
-    do
-      perms.push_back(q);
-    while (std::next_permutation(q.begin(), q.end()));
-  }
-  std::vector<Eigen::Vector3d> buf;
   Placement best, best_any;
-  for (const auto& perm : perms) {
-    std::array<double, 3> centre_deg;
-    for (int f = 0; f < 3; ++f) {
-      const Eigen::Vector2d& nk = g2[perm[f]].n;
-      centre_deg[f] = std::atan2(nk.y(), nk.x()) / kDeg + alpha[f] - 180.0;
-    }
-    double lo = -1e9, hi = 1e9;
-    for (int f = 0; f < 3; ++f) {
-      const double cf = centre_deg[0] + wrapDeg(centre_deg[f] - centre_deg[0]);
-      lo = std::max(lo, cf - phi_hand);
-      hi = std::min(hi, cf + phi_hand);
-    }
-    if (lo > hi)
-      continue;
-    const int steps = std::max(1, static_cast<int>(std::ceil(hi - lo)));
-    for (int s = 0; s <= steps; ++s) {
-      Placement pl;
-      pl.region = perm;
-      pl.theta_deg = lo + (hi - lo) * s / steps;
-      for (int f = 0; f < 3; ++f) {
-        const double ang = (pl.theta_deg - alpha[f]) * kDeg;
-        pl.d[f] = Eigen::Vector2d(std::cos(ang), std::sin(ang));
-        pl.friction_deg[f] = angleDeg(-pl.d[f], g2[perm[f]].n);
-      }
-      // Centre: each finger's line crosses its region's line at parameter t_f(c) and
-      // stroke r_f(c), both linear in c; least squares on t_f = 0 (a shared region:
-      // the two fingers' mean) and, weaker, on every r_f at mid-stroke (what the
-      // lines leave free, such as the position between two parallel faces, goes to
-      // balancing the strokes).
-      Eigen::Matrix2d A = Eigen::Matrix2d::Identity() * 1e-6;
-      Eigen::Vector2d b = Eigen::Vector2d::Zero();
-      std::array<Eigen::Vector2d, 3> grad, rgrad;
-      std::array<double, 3> t0, r0;
-      bool ok = true;
-      for (int f = 0; f < 3 && ok; ++f) {
-        const Region2& q = g2[perm[f]];
-        const Eigen::Vector2d l(-pl.d[f].y(), pl.d[f].x());
-        // c + ell l + rr d = mean + tt dir  →  [d, −dir] [rr; tt] = mean − c − ell l.
-        Eigen::Matrix2d M;
-        M.col(0) = pl.d[f];
-        M.col(1) = -q.dir;
-        if (std::fabs(M.determinant()) < 1e-6) {
-          ok = false;
-          break;
-        }
-        const Eigen::Matrix2d Mi = M.inverse();
-        t0[f] = Mi.row(1).dot(q.mean - ell[f] * l);
-        grad[f] = -Mi.row(1).transpose();
-        r0[f] = Mi.row(0).dot(q.mean - ell[f] * l);
-        rgrad[f] = -Mi.row(0).transpose();
-      }
-      if (!ok)
-        continue;
-      Eigen::Vector2d mean_all = Eigen::Vector2d::Zero();
-      for (int k = 0; k < count; ++k)
-        mean_all += g2[k].mean / count;
-      b += 1e-6 * mean_all;
-      auto row = [&](const Eigen::Vector2d& gr, double rhs, double w = 1.0) {
-        A += w * gr * gr.transpose();
-        b += w * gr * rhs;
-      };
-      const double mid_stroke = 0.5 * (L.min_stroke_m + L.max_stroke_m);
-      for (int f = 0; f < 3; ++f)
-        row(rgrad[f], mid_stroke - r0[f], 1.0);
-      if (shared) {
-        row(grad[0], -t0[0]);
-        row(0.5 * (grad[1] + grad[2]), -0.5 * (t0[1] + t0[2]));
-      }
-      else
-        for (int f = 0; f < 3; ++f)
-          row(grad[f], -t0[f]);
-      pl.c = A.ldlt().solve(b);
-      // The pads where they touch; linked fingers: shift the centre so every pad
-      // touches at once ([d_f, 1] [dc; r] = r_f) and look again, three times, then
-      // accept the strokes when they agree within 2 mm (the first pad to touch centres
-      // the part).
-      auto touch = [&]() {
-        for (int f = 0; f < 3; ++f) {
-          const Region2& q = g2[perm[f]];
-          if (!padStroke(q, pl.c, pl.d[f], ell[f], half_pad, buf, pl.r[f], pl.lat[f],
-                         pl.h[f]))
-            return false;
-          // DD: the silhouette lies one pixel beyond the last pixel centre that sees
-          // the object (as placeContacts does for jaws); the stroke goes there.
-          pl.silhouette[f] = 0;
-          if (q.dd) {
-            const Eigen::Vector3d d3 = dir3(pl.d[f]);
-            const double z = std::max(0.05, to3(pl.c + pl.r[f] * pl.d[f]).z());
-            pl.silhouette[f] =
-                z / camera.fx * std::sqrt(std::max(0.0, 1.0 - d3.z() * d3.z()));
-            pl.r[f] += pl.silhouette[f];
-          }
-        }
-        return true;
-      };
-      for (int round = 0; ok && round < (L.linked ? 4 : 1); ++round) {
-        ok = touch();
-        if (!ok || !L.linked || round == 3)
-          break;
-        Eigen::Matrix3d M;
-        Eigen::Vector3d rhs;
-        for (int f = 0; f < 3; ++f) {
-          M.row(f) << pl.d[f].x(), pl.d[f].y(), 1.0;
-          rhs[f] = pl.r[f];
-        }
-        if (std::fabs(M.determinant()) < 1e-6) {
-          ok = false;
-          break;
-        }
-        pl.c += M.partialPivLu().solve(rhs).head<2>();
-      }
-      // Independent fingers with a stroke out of range: the least squares weighs the
-      // two fingers on one side against the thumb (on 4.1–4.4 cm spheres the thumb
-      // came out at 4.5–5.1 cm, its fingers at 3.3–4.0). Shift the centre by the δ that
-      // maximizes the smallest stroke margin (each stroke becomes r_f − d_f·δ; the
-      // smallest shift among equals), and touch again.
-      // The shifted placement replaces this one only when its pads touch with a larger
-      // margin (the linear model ignores that the pads slide across a curved part).
-      const double margin0 = strokeMargin(L, pl.r, pl.d, Eigen::Vector2d::Zero());
-      if (ok && !L.linked && margin0 < 0) {
-        const Eigen::Vector2d shift = balancingShift(L, pl.r, pl.d);
-        if (shift.squaredNorm() > 0) {
-          const Placement before = pl;
-          pl.c += shift;
-          if (!touch() ||
-              !(strokeMargin(L, pl.r, pl.d, Eigen::Vector2d::Zero()) > margin0))
-            pl = before;
-        }
-      }
-      if (!ok)
-        continue;
-      if (L.linked) {
-        const double r_max = *std::max_element(pl.r.begin(), pl.r.end());
-        const double r_min = *std::min_element(pl.r.begin(), pl.r.end());
-        if (r_max - r_min > 0.002)
-          continue;
-        pl.rc = pl.r;
-        pl.r = {r_max, r_max, r_max};
-      }
-      else
-        pl.rc = pl.r;
-      // The contact is the observed point under the pad, not the silhouette beyond
-      // it: on the synthetic cylinders and spheres the silhouette put the contacts
-      // 1.4 mm (clean) and 1.9 mm (noisy) outside the true surface (median), the
-      // observed points 0.0 and 0.1 mm inside.
-      for (int f = 0; f < 3; ++f) {
-        const Eigen::Vector2d l(-pl.d[f].y(), pl.d[f].x());
-        pl.p[f] = pl.c + ell[f] * l + pl.r[f] * pl.d[f];
-        pl.q[f] = pl.c + pl.lat[f] * l + (pl.rc[f] - pl.silhouette[f]) * pl.d[f];
-      }
-      // No two pads overlap (two on one edge, or fingers converging at small strokes),
-      // and every contact lies under its pad (the linked shift moved the pads).
-      bool apart = true;
-      for (int a = 0; a < 3; ++a) {
-        apart &= std::fabs(pl.lat[a] - ell[a]) <= half_pad + 1e-9;
-        for (int b = a + 1; b < 3; ++b)
-          apart &= (pl.p[a] - pl.p[b]).norm() >= gripper.finger_width_m;
-      }
-      if (!apart)
-        continue;
-      double fric = 1.0, stroke = 1.0;
-      for (int f = 0; f < 3; ++f) {
-        fric = std::min(fric, (phi - pl.friction_deg[f]) / phi);
-        stroke = std::min(stroke,
-                          std::min(pl.r[f] - L.min_stroke_m, L.max_stroke_m - pl.r[f]) /
-                              stroke_half);
-      }
-      pl.strokes_ok = stroke >= 0;
-      pl.quality = std::min(fric, std::max(0.0, stroke));
-      if (!pl.strokes_ok) {
-        if (best_any.quality < 0)
-          best_any = pl;
-        continue;
-      }
-      if (pl.quality > best.quality)
-        best = pl;
-    }
-  }
+  placeHand(h, best, best_any);
   if (best.quality < 0 && best_any.quality < 0)
     return fail(CandidateStage::Closing);
   // The metric force-closure test on the contacts, with their edges' normals.
@@ -578,53 +729,8 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
   if (best.quality < 0)
     return fail(CandidateStage::Width);
   ++st.pass_width;
-
-  g = Grasp{};
-  g.contacts.resize(3);
-  g.fingers.resize(3);
-  g.segment_length_m.assign(3, 0.0);
-  g.position = to3(best.c);
-  g.approach = a3;
-  g.closing = dir3(-best.d[0]).normalized();
-  g.third = g.closing.cross(g.approach);
-  g.orientation = detail::frameRotation(g.third, g.closing, g.approach);
-  g.pregrasp_position = g.position - gripper.pregrasp_backoff_m * g.approach;
-  Eigen::Vector2d focus;
-  double focus_margin = 0;
-  g.has_focus = forceFocus(best.q, cn, phi, focus, focus_margin);
-  if (g.has_focus)
-    g.focus = to3(focus);
-  double worst = 0;
-  for (int f = 0; f < 3; ++f) {
-    const int k = best.region[f];
-    const Segment& s = segments[t.ids[k]];
-    Finger& fi = g.fingers[f];
-    // The hand is rigid: every pad at the plane's height, as its pose and the palm.
-    fi.tip = to3(best.p[f]);
-    fi.closing = dir3(-best.d[f]).normalized();
-    fi.stroke_m = best.r[f];
-    Contact& ct = g.contacts[f];
-    ct.point = to3(best.q[f]) + best.h[f] * a3;
-    ct.pixel = Eigen::Vector2d(camera.fx * ct.point.x() / ct.point.z() + camera.cx,
-                               camera.fy * ct.point.y() / ct.point.z() + camera.cy);
-    ct.pixel_segment = r[k].px_segment;
-    ct.edge_type = s.edge_type;
-    ct.segment_id = s.id;
-    g.segment_length_m[f] = segmentLength3d(xyz, s);
-    worst = std::max(worst, best.friction_deg[f]);
-  }
-  for (int a = 0; a < 3; ++a)
-    for (int b = a + 1; b < 3; ++b)
-      g.width_m =
-          std::max(g.width_m, (g.contacts[a].point - g.contacts[b].point).norm());
-  g.plane_rms_m = plane.rms_m;
-  g.plane_inlier_ratio = plane.inlier_ratio;
-  g.friction_angle_deg = std::max(worst, phi - margin);
-  g.overlap_m = r[0].length_m;
-  for (int k = 1; k < count; ++k)
-    g.overlap_m = std::min(g.overlap_m, r[k].length_m / (shared ? 2.0 : 1.0));
-  g.approach_angle_deg =
-      std::acos(clamp01(g.approach.dot(g.position.normalized()))) / kDeg;
+  graspFromPlacement(xyz, segments, t, r, count, shared, plane, F, best, cn, phi,
+                     margin, camera, gripper, g);
   return true;
 }
 
