@@ -134,6 +134,49 @@ graspToJson(const Grasp& g, int rank)
   return j;
 }
 
+namespace {
+
+// Every profile value a controller (or a re-run) needs.
+nlohmann::json
+gripperToJson(const GripperProfile& gripper)
+{
+  nlohmann::json jg = {{"name", gripper.name},
+                       {"min_opening_m", gripper.min_opening_m},
+                       {"max_opening_m", gripper.max_opening_m},
+                       {"finger_width_m", gripper.finger_width_m},
+                       {"finger_thickness_m", gripper.finger_thickness_m},
+                       {"finger_length_m", gripper.finger_length_m},
+                       {"finger_insertion_m", gripper.finger_insertion_m},
+                       {"clearance_m", gripper.clearance_m},
+                       {"palm_thickness_m", gripper.palm_thickness_m},
+                       {"friction_coefficient", gripper.friction_coefficient},
+                       {"pregrasp_backoff_m", gripper.pregrasp_backoff_m},
+                       {"grip_force_n", gripper.grip_force_n},
+                       {"tcp_from_tip_m", gripper.tcp_from_tip_m},
+                       {"tcp_rotation_xyzw",
+                        {gripper.tcp_rotation_xyzw[0], gripper.tcp_rotation_xyzw[1],
+                         gripper.tcp_rotation_xyzw[2], gripper.tcp_rotation_xyzw[3]}},
+                       {"lift_m", gripper.lift_m},
+                       {"kind", gripper.threeFinger() ? "three_finger" : "parallel"}};
+  if (gripper.threeFinger()) {
+    const ThreeFingerLayout& t = gripper.three;
+    jg["layout"] = t.kind == ThreeFingerLayout::Kind::Centric ? "centric" : "opposed";
+    jg["spread_deg"] = t.spread_deg;
+    jg["finger_spacing_m"] = t.finger_spacing_m;
+    jg["min_stroke_m"] = t.min_stroke_m;
+    jg["max_stroke_m"] = t.max_stroke_m;
+    jg["linked"] = t.linked;
+    jg["friction_margin_deg"] = t.friction_margin_deg;
+    nlohmann::json angles = nlohmann::json::array();
+    for (int k = 0; k < 3; ++k)
+      angles.push_back(t.angleDeg(k));
+    jg["finger_angles_deg"] = angles;
+  }
+  return jg;
+}
+
+} // namespace
+
 nlohmann::json
 planToJson(const PlanResult& r, const GripperProfile& gripper, const std::string& input,
            int top, const Extrinsics* extrinsics)
@@ -154,40 +197,7 @@ planToJson(const PlanResult& r, const GripperProfile& gripper, const std::string
                  {"sensor", r.camera.sensor.kind == SensorModel::Kind::Unspecified
                                 ? nlohmann::json(nullptr)
                                 : nlohmann::json(r.camera.sensor.name)}};
-  // Every profile value a controller (or a re-run) needs.
-  j["gripper"] = {{"name", gripper.name},
-                  {"min_opening_m", gripper.min_opening_m},
-                  {"max_opening_m", gripper.max_opening_m},
-                  {"finger_width_m", gripper.finger_width_m},
-                  {"finger_thickness_m", gripper.finger_thickness_m},
-                  {"finger_length_m", gripper.finger_length_m},
-                  {"finger_insertion_m", gripper.finger_insertion_m},
-                  {"clearance_m", gripper.clearance_m},
-                  {"palm_thickness_m", gripper.palm_thickness_m},
-                  {"friction_coefficient", gripper.friction_coefficient},
-                  {"pregrasp_backoff_m", gripper.pregrasp_backoff_m},
-                  {"grip_force_n", gripper.grip_force_n},
-                  {"tcp_from_tip_m", gripper.tcp_from_tip_m},
-                  {"tcp_rotation_xyzw",
-                   {gripper.tcp_rotation_xyzw[0], gripper.tcp_rotation_xyzw[1],
-                    gripper.tcp_rotation_xyzw[2], gripper.tcp_rotation_xyzw[3]}},
-                  {"lift_m", gripper.lift_m},
-                  {"kind", gripper.threeFinger() ? "three_finger" : "parallel"}};
-  if (gripper.threeFinger()) {
-    const ThreeFingerLayout& t = gripper.three;
-    nlohmann::json& jg = j["gripper"];
-    jg["layout"] = t.kind == ThreeFingerLayout::Kind::Centric ? "centric" : "opposed";
-    jg["spread_deg"] = t.spread_deg;
-    jg["finger_spacing_m"] = t.finger_spacing_m;
-    jg["min_stroke_m"] = t.min_stroke_m;
-    jg["max_stroke_m"] = t.max_stroke_m;
-    jg["linked"] = t.linked;
-    jg["friction_margin_deg"] = t.friction_margin_deg;
-    nlohmann::json angles = nlohmann::json::array();
-    for (int k = 0; k < 3; ++k)
-      angles.push_back(t.angleDeg(k));
-    jg["finger_angles_deg"] = angles;
-  }
+  j["gripper"] = gripperToJson(gripper);
   if (extrinsics) {
     const Extrinsics& x = *extrinsics;
     j["extrinsics"] = {
