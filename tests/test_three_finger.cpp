@@ -323,6 +323,105 @@ TEST(ThreeFinger, LinkedJawsKeepTheirFrictionMarginOnABox)
   EXPECT_GT(res.grasps[0].friction_angle_deg, 28.0);
 }
 
+TEST(ThreeFinger, AHandThatCollidesIsTriedAgainWithItsPadsElsewhere)
+{
+  // threeFingerGrasp on the triples of a cylinder seen from above, with a `later` stage
+  // that reports a collision for every placement: each triple is tried in at most 1 +
+  // three_finger_retries placements, the best first; every later one has a pad that
+  // lies away from every pad of each placement tried before it (farther than a 5° turn
+  // moves it), on the same three contacts, every stroke in range. When the second
+  // placement is kept, it is the grasp returned.
+  for (const char* name : {"three_finger_opposed", "three_jaw_centric"}) {
+    SCOPED_TRACE(name);
+    const GripperProfile hand = shipped(name);
+    const synth::Scene scene = uprightCylinderFromAbove(0.03);
+    synth::Rendering r;
+    std::string error;
+    ASSERT_TRUE(synth::render(scene, r, error)) << error;
+    const PlannerParams P;
+    PlanResult res;
+    ASSERT_TRUE(GraspPlanner(P, hand).plan(r.xyz, &scene.camera, res, error)) << error;
+    ASSERT_FALSE(res.grasps.empty()) << res.stats.reason();
+    const filters::EdgeParams edges =
+        applySensor(scene.camera.sensor, P.edges, res.camera.fx);
+    PlanStats st;
+    const std::vector<stages::TripleCandidate> triples = stages::findTriples(
+        res.segments, stages::longSegments(res.segments, P.segments),
+        stages::segmentDepths(r.xyz, res.segments), res.camera, hand, P.pairs, st);
+    ASSERT_FALSE(triples.empty());
+    const double chord = 2.0 * std::sin(2.5 * M_PI / 180.0);
+    int placed = 0, retried = 0;
+    for (const stages::TripleCandidate& t : triples) {
+      std::vector<Grasp> tried;
+      const auto collides = [&](Grasp& g) {
+        tried.push_back(g);
+        return CandidateStage::Collision;
+      };
+      Grasp g;
+      CandidateStage stage = CandidateStage::Kept;
+      if (!stages::threeFingerGrasp(r.xyz, res.edge_labels, res.segments, t, res.camera,
+                                    hand, P, edges, st, g, &stage, collides))
+        continue;
+      ++placed;
+      EXPECT_EQ(stage, CandidateStage::Collision);
+      ASSERT_GE(tried.size(), 1u);
+      EXPECT_LE(tried.size(), 1u + P.collision.three_finger_retries);
+      EXPECT_TRUE(g.position.isApprox(tried[0].position)) << "not the best placement";
+      retried += tried.size() > 1;
+      for (std::size_t k = 1; k < tried.size(); ++k) {
+        for (int f = 0; f < 3; ++f) {
+          EXPECT_EQ(tried[k].contacts[f].segment_id >= 0, true);
+          EXPECT_GE(tried[k].fingers[f].stroke_m, hand.three.min_stroke_m - 1e-12);
+          EXPECT_LE(tried[k].fingers[f].stroke_m, hand.three.max_stroke_m + 1e-12);
+        }
+        std::vector<int> ids_k, ids_0;
+        for (int f = 0; f < 3; ++f) {
+          ids_k.push_back(tried[k].contacts[f].segment_id);
+          ids_0.push_back(tried[0].contacts[f].segment_id);
+        }
+        std::sort(ids_k.begin(), ids_k.end());
+        std::sort(ids_0.begin(), ids_0.end());
+        EXPECT_EQ(ids_k, ids_0) << "other contacts";
+        for (std::size_t j = 0; j < k; ++j) {
+          bool apart = false;
+          for (int f = 0; f < 3; ++f) {
+            double nearest = 1e9;
+            for (int h = 0; h < 3; ++h)
+              nearest = std::min(
+                  nearest, (tried[k].fingers[f].tip - tried[j].fingers[h].tip).norm());
+            apart |= nearest >= chord * tried[k].fingers[f].stroke_m - 1e-9;
+          }
+          EXPECT_TRUE(apart) << "placement " << k << " repeats placement " << j;
+        }
+      }
+      // Kept on the second call: that placement is returned.
+      if (tried.size() > 1) {
+        int calls = 0;
+        const auto second = [&](Grasp&) {
+          return ++calls == 2 ? CandidateStage::Kept : CandidateStage::Collision;
+        };
+        Grasp kept;
+        ASSERT_TRUE(stages::threeFingerGrasp(r.xyz, res.edge_labels, res.segments, t,
+                                             res.camera, hand, P, edges, st, kept,
+                                             &stage, second));
+        EXPECT_EQ(stage, CandidateStage::Kept);
+        EXPECT_TRUE(kept.position.isApprox(tried[1].position));
+        EXPECT_TRUE(kept.closing.isApprox(tried[1].closing));
+      }
+      // No retries: one call.
+      PlannerParams once = P;
+      once.collision.three_finger_retries = 0;
+      tried.clear();
+      ASSERT_TRUE(stages::threeFingerGrasp(r.xyz, res.edge_labels, res.segments, t,
+                                           res.camera, hand, once, edges, st, g, &stage,
+                                           collides));
+      EXPECT_EQ(tried.size(), 1u);
+    }
+    EXPECT_GT(placed, 0);
+    EXPECT_GT(retried, 0) << "no triple had a second placement";
+  }
+}
+
 TEST(ThreeFinger, HandBoxesFollowTheLayout)
 {
   const GripperProfile hand = shipped("three_jaw_centric");
@@ -403,14 +502,32 @@ TEST(ThreeFinger, SyntheticCylindersAndSpheresGetValidTriplesOnTheirSurface)
         kv.first.c_str(), kv.second.first, kv.second.second, 100 * rate,
         valid[kv.first], 100.0 * valid[kv.first] / kv.second.second);
     ASSERT_GT(kv.second.second, 0);
-    // Measured 2026-12-22: 89.2 % (opposed), 57.6 % (centric, with its 3° friction
-    // margin; 61.6 % without); 90.1 % and 57.6 % have a valid one (with the contacts
-    // at the silhouette a pixel beyond the observed points, opposed 85.2 %). Of the
-    // opposed hand's 22 misses, 12 are in the touching scenes.
+    // Measured 2026-12-23: 89.7 % (opposed), 58.1 % (centric, with its 3° friction
+    // margin); 90.6 % and 58.1 % have a valid one. Without the placements tried again
+    // after a collision (three_finger_retries = 0) 89.2 % and 57.6 %; with the
+    // contacts at the silhouette a pixel beyond the observed points, opposed 85.2 %.
+    // Of the opposed hand's 21 misses, 11 are in the touching scenes.
     if (kEvery == 1) {
-      EXPECT_GE(rate, kv.first == "three_jaw_centric" ? 0.55 : 0.87) << kv.first;
+      EXPECT_GE(rate, kv.first == "three_jaw_centric" ? 0.58 : 0.895) << kv.first;
     }
   }
+}
+
+TEST(ThreeFinger, RetriesOutOfRangeAreNamed)
+{
+  PlannerParams p;
+  p.collision.three_finger_retries = -1;
+  EXPECT_NE(p.validate().find("PlannerParams.collision.three_finger_retries"),
+            std::string::npos)
+      << p.validate();
+  p.collision.three_finger_retries = 0;
+  EXPECT_EQ(p.validate(), "");
+  p.collision.retry_apart_deg = 0.0;
+  EXPECT_NE(p.validate().find("PlannerParams.collision.retry_apart_deg"),
+            std::string::npos)
+      << p.validate();
+  p.collision.retry_apart_deg = std::nan("");
+  EXPECT_NE(p.validate().find("retry_apart_deg"), std::string::npos);
 }
 
 TEST(ThreeFingerProfile, EveryBadValueNamesItsKey)

@@ -125,6 +125,13 @@ struct CollisionParams {
   double insertion_step_m = 0.005;
   /** The palm stays at least this far in front of the contacts (m). */
   double insertion_palm_standoff_m = 0.01;
+  /** A three-finger hand whose best placement on a triple collides is tried in up to
+   * this many other placements on the same contacts, best first (0 = none): its
+   * fingers on other contacts, or the hand rotated about the approach by at least
+   * retry_apart_deg from every placement tried before (within a few degrees the
+   * fingers and the palm cover nearly the same points). */
+  int three_finger_retries = 6;
+  double retry_apart_deg = 5.0;
 
   std::string
   validate() const;

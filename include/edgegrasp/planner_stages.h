@@ -23,6 +23,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace edgegrasp {
@@ -296,6 +297,11 @@ forceClosure(const std::array<Eigen::Vector2d, 3>& p,
              const std::array<Eigen::Vector2d, 3>& n, double angle_deg,
              double& margin_deg);
 
+/** The same test without the margin (one evaluation instead of a bisection). */
+bool
+forceClosure(const std::array<Eigen::Vector2d, 3>& p,
+             const std::array<Eigen::Vector2d, 3>& n, double angle_deg);
+
 /** Three segments that passed the image-space tests for a three-finger hand. Two of
  * the ids are the same when fingers 1 and 2 of an opposed hand share one edge (ids[1]
  * == ids[2]; ids[0] is then the thumb's). */
@@ -305,8 +311,6 @@ struct TripleCandidate {
   std::array<Eigen::Vector2f, 3> n;
   /** Contact region on each segment, in px along its fitted direction from p0. */
   std::array<float, 3> lo = {0, 0, 0}, hi = {0, 0, 0};
-  /** Image-space force-closure margin (deg): how far the cones could narrow. */
-  float margin_deg = 0;
 };
 
 /** All triples of `ids` that pass, in image space: the angle test (the normals'
@@ -346,14 +350,24 @@ contactRegion(const filters::OrganizedXYZ& xyz, const Segment& segment,
  * force-focus point, when there is one, goes to Grasp::focus). Fills the pose,
  * contacts, fingers and measurements of `grasp`; counts pass_contacts, pass_interior,
  * pass_plane, pass_closing (hand placed, in force closure) and pass_width (strokes) in
- * `stats`; when false, `failed` (if given) tells the stage. */
+ * `stats`; when false, `failed` (if given) tells the stage.
+ *
+ * `later` (optional) is the caller's next stages (support, workspace, collision),
+ * returning the stage the grasp reached, CandidateStage::Kept when kept. It is called
+ * on the grasp and, while it returns CandidateStage::Collision, on up to
+ * CollisionParams::three_finger_retries other placements of the hand on the same
+ * contacts, best first, each with its fingers on other contacts or rotated at least
+ * retry_apart_deg about the approach from every placement tried before: a hand whose
+ * best rotation meets a neighbour may clear it further round. `grasp` is then the kept
+ * placement (else the best one), and `failed` the stage it reached. */
 bool
 threeFingerGrasp(const filters::OrganizedXYZ& xyz,
                  const std::vector<std::uint32_t>& labels,
                  const std::vector<Segment>& segments, const TripleCandidate& triple,
                  const CameraIntrinsics& camera, const GripperProfile& gripper,
                  const PlannerParams& params, const filters::EdgeParams& edges,
-                 PlanStats& stats, Grasp& grasp, CandidateStage* failed = nullptr);
+                 PlanStats& stats, Grasp& grasp, CandidateStage* failed = nullptr,
+                 const std::function<CandidateStage(Grasp&)>& later = {});
 
 /** True when at least min_points observed points fall inside a finger box or the palm
  * box: every pad at `open_stroke_m` from the hand axis (at least clearance_m outside

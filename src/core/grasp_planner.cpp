@@ -356,17 +356,25 @@ planTriples(const OrganizedXYZ& frame, const PlannerParams& p,
         Recorder rec(p.record_candidates ? &band.records : nullptr, out.segments,
                      t.ids.data(), 3);
         Grasp g;
-        CandidateStage failed = CandidateStage::Contacts;
-        if (!stages::threeFingerGrasp(frame, out.edge_labels, out.segments, t,
-                                      out.camera, gripper, p, edges, band.counts, g,
-                                      &failed)) {
-          rec.stage(failed);
-          return;
-        }
-        for (int f = 0; f < 3; ++f)
-          rec.contact(f, g.contacts[static_cast<std::size_t>(f)]);
-        rec.stage(keepIfClear(frame, support, p, gripper, phi_deg, out.camera,
-                              band.counts, g, band.kept));
+        CandidateStage stage = CandidateStage::Contacts;
+        // The later stages; a placement tried after the first counts only when kept.
+        int calls = 0;
+        PlanStats again;
+        const auto later = [&](Grasp& h) {
+          const bool first = calls++ == 0;
+          const CandidateStage s =
+              keepIfClear(frame, support, p, gripper, phi_deg, out.camera,
+                          first ? band.counts : again, h, band.kept);
+          if (!first && s == CandidateStage::Kept)
+            ++band.counts.pass_collision;
+          return s;
+        };
+        if (stages::threeFingerGrasp(frame, out.edge_labels, out.segments, t,
+                                     out.camera, gripper, p, edges, band.counts, g,
+                                     &stage, later))
+          for (int f = 0; f < 3; ++f)
+            rec.contact(f, g.contacts[static_cast<std::size_t>(f)]);
+        rec.stage(stage);
       });
   out.timing.geometry_ms = msSince(t);
   rank(grasps, p.ranking, out);

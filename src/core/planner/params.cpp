@@ -111,6 +111,10 @@ CollisionParams::validate() const
     return bad("collision", "insertion_step_m", "0 or in [0.0001, 0.1] m");
   if (!(insertion_palm_standoff_m >= 0 && insertion_palm_standoff_m < 1))
     return bad("collision", "insertion_palm_standoff_m", "in [0, 1) m");
+  if (three_finger_retries < 0 || three_finger_retries > 100)
+    return bad("collision", "three_finger_retries", "in [0, 100]");
+  if (!(retry_apart_deg >= 0.5 && retry_apart_deg <= 120))
+    return bad("collision", "retry_apart_deg", "in [0.5, 120] degrees");
   return {};
 }
 

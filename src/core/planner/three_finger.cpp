@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 namespace edgegrasp {
 namespace stages {
@@ -80,6 +81,43 @@ struct Placement {
   std::array<int, 3> region = {0, 1, 2};
   bool strokes_ok = false;
 };
+
+// What identifies a placement (placeAt(h, region, theta_deg) gives it again), with its
+// fingers: directions, pads and strokes.
+struct PlacementKey {
+  double quality = -1;
+  double theta_deg = 0;
+  std::array<int, 3> region = {0, 1, 2};
+  std::array<Eigen::Vector2d, 3> d, p;
+  std::array<double, 3> r = {0, 0, 0};
+};
+
+PlacementKey
+keyOf(const Placement& pl)
+{
+  return {pl.quality, pl.theta_deg, pl.region, pl.d, pl.p, pl.r};
+}
+
+// Whether some finger of `a` matches no finger of `b`: each of b's lies turned from it
+// by apart_deg or more, or its pad lies farther than that turn moves a pad at a's
+// stroke (the chord). Fingers, not the hand's rotation, are compared: a hand may be
+// symmetric (three linked jaws at 120°, turned by 120° with the contacts handed on, is
+// the same hand), and its fingers turn with it while their pads stay on their contacts.
+bool
+fingersApart(const PlacementKey& a, const PlacementKey& b, double apart_deg)
+{
+  const double chord = 2.0 * std::sin(0.5 * apart_deg * kDeg);
+  const double cos_apart = std::cos(apart_deg * kDeg);
+  for (int f = 0; f < 3; ++f) {
+    bool matched = false;
+    for (int g = 0; g < 3; ++g)
+      matched |=
+          a.d[f].dot(b.d[g]) > cos_apart && (a.p[f] - b.p[g]).norm() < chord * a.r[f];
+    if (!matched)
+      return true;
+  }
+  return false;
+}
 
 // Pixels the plane is fitted to: the contact regions' valid ones, each once, sorted.
 // Not the surface between them: over a curved part (a sphere's cap) the points inside
@@ -536,9 +574,10 @@ placeAt(const HandContext& h, const std::array<int, 3>& perm, double theta_deg,
 // (1° steps) that keeps each finger's closing direction inside its contact's friction
 // cone (by the profile's friction_margin_deg), placed by placeAt. `best`: the best
 // placement with every stroke in range; `best_any`: the first placement otherwise
-// (quality < 0: none).
+// (quality < 0: none); `all` (if given): every placement with its strokes in range.
 void
-placeHand(const HandContext& h, Placement& best, Placement& best_any)
+placeHand(const HandContext& h, Placement& best, Placement& best_any,
+          std::vector<PlacementKey>* all)
 {
   std::vector<std::array<int, 3>> perms;
   if (h.shared)
@@ -576,8 +615,36 @@ placeHand(const HandContext& h, Placement& best, Placement& best_any)
       }
       if (pl.quality > best.quality)
         best = pl;
+      if (all)
+        all->push_back(keyOf(pl));
     }
   }
+}
+
+// Up to `count` placements besides `best`, best first, each with a finger apart from
+// those of every one chosen before it (fingersApart).
+std::vector<PlacementKey>
+alternativePlacements(const Placement& best, const std::vector<PlacementKey>& all,
+                      int count, double apart_deg)
+{
+  std::vector<PlacementKey> chosen = {keyOf(best)};
+  while (static_cast<int>(chosen.size()) <= count) {
+    const PlacementKey* next = nullptr;
+    for (const PlacementKey& k : all) {
+      if (next && !(k.quality > next->quality))
+        continue;
+      bool apart = true;
+      for (const PlacementKey& c : chosen)
+        apart &= fingersApart(k, c, apart_deg);
+      if (apart)
+        next = &k;
+    }
+    if (!next)
+      break;
+    chosen.push_back(*next);
+  }
+  chosen.erase(chosen.begin());
+  return chosen;
 }
 
 // The grasp of placement `best` (its contacts' normals cn, the force-closure margin).
@@ -645,7 +712,8 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
                  const std::vector<Segment>& segments, const TripleCandidate& t,
                  const CameraIntrinsics& camera, const GripperProfile& gripper,
                  const PlannerParams& P, const EdgeParams& edges, PlanStats& st,
-                 Grasp& g, CandidateStage* failed)
+                 Grasp& g, CandidateStage* failed,
+                 const std::function<CandidateStage(Grasp&)>& later)
 {
   auto fail = [failed](CandidateStage stage) {
     if (failed)
@@ -714,7 +782,9 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
     h.ell[f] = L.offsetM(f);
   }
   Placement best, best_any;
-  placeHand(h, best, best_any);
+  std::vector<PlacementKey> all;
+  const int retries = later ? P.collision.three_finger_retries : 0;
+  placeHand(h, best, best_any, retries > 0 ? &all : nullptr);
   if (best.quality < 0 && best_any.quality < 0)
     return fail(CandidateStage::Closing);
   // The metric force-closure test on the contacts, with their edges' normals.
@@ -731,6 +801,34 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
   ++st.pass_width;
   graspFromPlacement(xyz, segments, t, r, count, shared, plane, F, best, cn, phi,
                      margin, camera, gripper, g);
+  if (!later)
+    return true;
+  CandidateStage stage = later(g);
+  if (stage == CandidateStage::Collision) {
+    std::vector<Eigen::Vector3d> buf;
+    for (const PlacementKey& k :
+         alternativePlacements(best, all, retries, P.collision.retry_apart_deg)) {
+      Placement pl;
+      if (!placeAt(h, k.region, k.theta_deg, buf, pl) || !pl.strokes_ok)
+        continue;
+      std::array<Eigen::Vector2d, 3> kn;
+      for (int f = 0; f < 3; ++f)
+        kn[f] = g2[pl.region[f]].n;
+      double m = 0;
+      if (!forceClosure(pl.q, kn, phi, m))
+        continue;
+      Grasp other;
+      graspFromPlacement(xyz, segments, t, r, count, shared, plane, F, pl, kn, phi, m,
+                         camera, gripper, other);
+      if (later(other) == CandidateStage::Kept) {
+        g = std::move(other);
+        stage = CandidateStage::Kept;
+        break;
+      }
+    }
+  }
+  if (failed)
+    *failed = stage;
   return true;
 }
 

@@ -23,10 +23,11 @@ cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b)
   return a.x() * b.y() - a.y() * b.x();
 }
 
+// v turned by the angle whose cosine and sine are c and s (turning by −rad is
+// turning by cos rad and −sin rad: one sincos serves both sides of a cone).
 Eigen::Vector2d
-rotate(const Eigen::Vector2d& v, double rad)
+rotate(const Eigen::Vector2d& v, double c, double s)
 {
-  const double c = std::cos(rad), s = std::sin(rad);
   return Eigen::Vector2d(c * v.x() - s * v.y(), s * v.x() + c * v.y());
 }
 
@@ -67,10 +68,11 @@ focusRegion(const std::array<Eigen::Vector2d, 3>& p,
   poly.assign(p.begin(), p.end());
   if (cross2(p[1] - p[0], p[2] - p[0]) < 0)
     std::swap(poly[1], poly[2]);
+  // Inward normals of each cone's two boundary rays: n turned by ±(angle − 90°).
+  const double c = std::cos(angle_rad - M_PI / 2), s = std::sin(angle_rad - M_PI / 2);
   for (int k = 0; k < 3 && poly.size() >= 3; ++k) {
-    // Inward normals of the cone's two boundary rays.
-    clip(poly, p[k], rotate(n[k], angle_rad - M_PI / 2), tmp);
-    clip(poly, p[k], rotate(n[k], M_PI / 2 - angle_rad), tmp);
+    clip(poly, p[k], rotate(n[k], c, s), tmp);
+    clip(poly, p[k], rotate(n[k], c, -s), tmp);
   }
 }
 
@@ -164,9 +166,10 @@ closureAt(const std::array<Eigen::Vector2d, 3>& p,
   if (!(rho > 0))
     return false;
   std::array<Eigen::Vector3d, 6> w;
+  const double cs = std::cos(angle_rad), sn = std::sin(angle_rad);
   for (int k = 0; k < 3; ++k)
     for (int s = 0; s < 2; ++s) {
-      const Eigen::Vector2d f = rotate(n[k], s == 0 ? angle_rad : -angle_rad);
+      const Eigen::Vector2d f = rotate(n[k], cs, s == 0 ? sn : -sn);
       w[2 * k + s] = Eigen::Vector3d(f.x(), f.y(), cross2(p[k] - o, f) / rho);
     }
   return positivelySpan(w);
@@ -176,15 +179,22 @@ closureAt(const std::array<Eigen::Vector2d, 3>& p,
 
 bool
 forceClosure(const std::array<Eigen::Vector2d, 3>& p,
-             const std::array<Eigen::Vector2d, 3>& n, double angle_deg,
-             double& margin_deg)
+             const std::array<Eigen::Vector2d, 3>& n, double angle_deg)
 {
   // Every contact pushes into the object: toward the other two.
   const Eigen::Vector2d centroid = (p[0] + p[1] + p[2]) / 3.0;
   for (int k = 0; k < 3; ++k)
     if (!(n[k].dot(centroid - p[k]) > 0))
       return false;
-  if (!(angle_deg > 0) || !(angle_deg < 90) || !closureAt(p, n, angle_deg * kDeg))
+  return angle_deg > 0 && angle_deg < 90 && closureAt(p, n, angle_deg * kDeg);
+}
+
+bool
+forceClosure(const std::array<Eigen::Vector2d, 3>& p,
+             const std::array<Eigen::Vector2d, 3>& n, double angle_deg,
+             double& margin_deg)
+{
+  if (!forceClosure(p, n, angle_deg))
     return false;
   double lo = 0.0, hi = angle_deg;
   for (int it = 0; it < 20; ++it) {
@@ -395,10 +405,8 @@ findTriples(const std::vector<Segment>& segments, const std::vector<int>& ids,
           return reject(CandidateStage::ImageWidth, k3.data(), 3);
       }
     ++st.pass_image_distance;
-    double margin = 0;
-    if (!forceClosure(centre, nn, std::min(89.0, phi_deg + slack_deg), margin))
+    if (!forceClosure(centre, nn, std::min(89.0, phi_deg + slack_deg)))
       return reject(CandidateStage::ImageFriction, k3.data(), 3);
-    c.margin_deg = static_cast<float>(margin);
     ++st.pass_friction;
     out.push_back(c);
   };
