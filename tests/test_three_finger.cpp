@@ -351,6 +351,7 @@ TEST(ThreeFinger, AHandThatCollidesIsTriedAgainWithItsPadsElsewhere)
     ASSERT_FALSE(triples.empty());
     const double chord = 2.0 * std::sin(2.5 * M_PI / 180.0);
     int placed = 0, retried = 0;
+    std::size_t most = 0;
     for (const stages::TripleCandidate& t : triples) {
       std::vector<Grasp> tried;
       const auto collides = [&](Grasp& g) {
@@ -368,6 +369,7 @@ TEST(ThreeFinger, AHandThatCollidesIsTriedAgainWithItsPadsElsewhere)
       EXPECT_LE(tried.size(), 1u + P.collision.three_finger_retries);
       EXPECT_TRUE(g.position.isApprox(tried[0].position)) << "not the best placement";
       retried += tried.size() > 1;
+      most = std::max(most, tried.size());
       for (std::size_t k = 1; k < tried.size(); ++k) {
         for (int f = 0; f < 3; ++f) {
           EXPECT_EQ(tried[k].contacts[f].segment_id >= 0, true);
@@ -408,18 +410,56 @@ TEST(ThreeFinger, AHandThatCollidesIsTriedAgainWithItsPadsElsewhere)
         EXPECT_TRUE(kept.position.isApprox(tried[1].position));
         EXPECT_TRUE(kept.closing.isApprox(tried[1].closing));
       }
-      // No retries: one call.
-      PlannerParams once = P;
-      once.collision.three_finger_retries = 0;
-      tried.clear();
-      ASSERT_TRUE(stages::threeFingerGrasp(r.xyz, res.edge_labels, res.segments, t,
-                                           res.camera, hand, once, edges, st, g, &stage,
-                                           collides));
-      EXPECT_EQ(tried.size(), 1u);
+      // No retries: one call; one retry: at most two.
+      for (int n : {0, 1}) {
+        PlannerParams fewer = P;
+        fewer.collision.three_finger_retries = n;
+        tried.clear();
+        ASSERT_TRUE(stages::threeFingerGrasp(r.xyz, res.edge_labels, res.segments, t,
+                                             res.camera, hand, fewer, edges, st, g,
+                                             &stage, collides));
+        EXPECT_LE(tried.size(), 1u + n);
+      }
     }
     EXPECT_GT(placed, 0);
     EXPECT_GT(retried, 0) << "no triple had a second placement";
+    EXPECT_GT(most, 2u) << "no triple was tried more than twice";
   }
+}
+
+TEST(ThreeFinger, RetriesFindTheClearPlacementOfACylinderAmongTouchingParts)
+{
+  // The benchmark's noisy touching scene of 16 parts: a cylinder (object 4) whose best
+  // placements meet its neighbours gets a valid grasp only from a placement tried
+  // again; the counts before the collision stage are the same either way.
+  const std::vector<synth::NamedScene> set = synth::benchmarkSet();
+  const auto it = std::find_if(set.begin(), set.end(), [](const synth::NamedScene& ns) {
+    return ns.name == "bench_47_touching_16_noisy_kinect_one";
+  });
+  ASSERT_NE(it, set.end());
+  synth::Rendering r;
+  std::string error;
+  ASSERT_TRUE(synth::render(it->scene, r, error)) << error;
+  const GripperProfile hand = shipped("three_finger_opposed");
+  std::array<PlanStats, 2> st;
+  std::array<int, 2> on_target = {0, 0};
+  for (int retries : {0, 1}) {
+    PlannerParams P;
+    P.collision.three_finger_retries = retries == 0 ? 0 : 6;
+    PlanResult res;
+    ASSERT_TRUE(GraspPlanner(P, hand).plan(r.xyz, &it->scene.camera, res, error))
+        << error;
+    const eval::SceneScore s =
+        eval::scoreScene(r.labels, r.xyz.width, r.xyz.height, res.grasps, hand);
+    for (std::size_t g = 0; g < res.grasps.size(); ++g)
+      on_target[retries] += s.verdicts[g].valid && s.verdicts[g].object[0] == 4;
+    st[retries] = res.stats;
+  }
+  EXPECT_EQ(on_target[0], 0);
+  EXPECT_GT(on_target[1], 0);
+  EXPECT_EQ(st[1].pass_support, st[0].pass_support);
+  EXPECT_EQ(st[1].pass_workspace, st[0].pass_workspace);
+  EXPECT_GT(st[1].pass_collision, st[0].pass_collision);
 }
 
 TEST(ThreeFinger, HandBoxesFollowTheLayout)

@@ -126,10 +126,12 @@ struct CollisionParams {
   /** The palm stays at least this far in front of the contacts (m). */
   double insertion_palm_standoff_m = 0.01;
   /** A three-finger hand whose best placement on a triple collides is tried in up to
-   * this many other placements on the same contacts, best first (0 = none): its
-   * fingers on other contacts, or the hand rotated about the approach by at least
-   * retry_apart_deg from every placement tried before (within a few degrees the
-   * fingers and the palm cover nearly the same points). */
+   * this many other placements on the same contacts (0 = none), best first, each in
+   * force closure and with a finger apart from every placement tried before: turned by
+   * retry_apart_deg or more, or its pad moved farther than that turn moves it (fingers
+   * are compared, not rotations: a 120°-symmetric hand turned by 120° is the same
+   * hand). A retried placement must clear the observed points with its boxes unshrunk
+   * (margin_m = 0): a turn of a few degrees moves a pad about as far as the margin. */
   int three_finger_retries = 6;
   double retry_apart_deg = 5.0;
 

@@ -354,12 +354,12 @@ contactRegion(const filters::OrganizedXYZ& xyz, const Segment& segment,
  *
  * `later` (optional) is the caller's next stages (support, workspace, collision),
  * returning the stage the grasp reached, CandidateStage::Kept when kept. It is called
- * on the grasp and, while it returns CandidateStage::Collision, on up to
+ * on the grasp; when that returns CandidateStage::Collision, on up to
  * CollisionParams::three_finger_retries other placements of the hand on the same
- * contacts, best first, each with its fingers on other contacts or rotated at least
- * retry_apart_deg about the approach from every placement tried before: a hand whose
- * best rotation meets a neighbour may clear it further round. `grasp` is then the kept
- * placement (else the best one), and `failed` the stage it reached. */
+ * contacts until one is kept: best first, each in force closure and with a finger apart
+ * from every placement tried before (see three_finger_retries). `grasp` is then the
+ * kept placement (else the best one), and `failed` the stage `later` gave the grasp:
+ * Kept, or the best placement's stage when none was kept. */
 bool
 threeFingerGrasp(const filters::OrganizedXYZ& xyz,
                  const std::vector<std::uint32_t>& labels,

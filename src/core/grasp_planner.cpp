@@ -8,6 +8,7 @@
 #include <edgegrasp/planner_stages.h>
 
 #include <chrono>
+#include <functional>
 #include <sstream>
 
 namespace edgegrasp {
@@ -350,6 +351,10 @@ planTriples(const OrganizedXYZ& frame, const PlannerParams& p,
   t = Clock::now();
   const stages::SupportPlane support = supportOf(frame, p.scene, out);
   const double phi_deg = stages::angleLimitDeg(p.pairs, gripper);
+  // A placement tried after one that collided must clear the observed points with its
+  // boxes unshrunk: a turn of a few degrees moves a pad about as far as the margin.
+  PlannerParams retry = p;
+  retry.collision.margin_m = 0;
   std::vector<Grasp> grasps =
       eachCandidate(triples.size(), p, out, [&](std::size_t k, Band& band) {
         const stages::TripleCandidate& t = triples[k];
@@ -357,21 +362,22 @@ planTriples(const OrganizedXYZ& frame, const PlannerParams& p,
                      t.ids.data(), 3);
         Grasp g;
         CandidateStage stage = CandidateStage::Contacts;
-        // The later stages; a placement tried after the first counts only when kept.
+        // The later stages; a placement tried after the first is held to `retry` and
+        // counts only when kept.
         int calls = 0;
         PlanStats again;
-        const auto later = [&](Grasp& h) {
+        auto later = [&](Grasp& h) {
           const bool first = calls++ == 0;
           const CandidateStage s =
-              keepIfClear(frame, support, p, gripper, phi_deg, out.camera,
-                          first ? band.counts : again, h, band.kept);
+              keepIfClear(frame, support, first ? p : retry, gripper, phi_deg,
+                          out.camera, first ? band.counts : again, h, band.kept);
           if (!first && s == CandidateStage::Kept)
             ++band.counts.pass_collision;
           return s;
         };
         if (stages::threeFingerGrasp(frame, out.edge_labels, out.segments, t,
                                      out.camera, gripper, p, edges, band.counts, g,
-                                     &stage, later))
+                                     &stage, std::ref(later)))
           for (int f = 0; f < 3; ++f)
             rec.contact(f, g.contacts[static_cast<std::size_t>(f)]);
         rec.stage(stage);

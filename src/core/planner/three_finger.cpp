@@ -82,37 +82,40 @@ struct Placement {
   bool strokes_ok = false;
 };
 
-// What identifies a placement (placeAt(h, region, theta_deg) gives it again), with its
-// fingers: directions, pads and strokes.
+// What identifies a placement (placeAt(h, region, theta_deg) gives it again), with the
+// hand's centre and its fingers' directions and pads.
 struct PlacementKey {
   double quality = -1;
   double theta_deg = 0;
   std::array<int, 3> region = {0, 1, 2};
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
   std::array<Eigen::Vector2d, 3> d, p;
-  std::array<double, 3> r = {0, 0, 0};
 };
 
 PlacementKey
 keyOf(const Placement& pl)
 {
-  return {pl.quality, pl.theta_deg, pl.region, pl.d, pl.p, pl.r};
+  return {pl.quality, pl.theta_deg, pl.region, pl.c, pl.d, pl.p};
 }
 
-// Whether some finger of `a` matches no finger of `b`: each of b's lies turned from it
-// by apart_deg or more, or its pad lies farther than that turn moves a pad at a's
-// stroke (the chord). Fingers, not the hand's rotation, are compared: a hand may be
-// symmetric (three linked jaws at 120°, turned by 120° with the contacts handed on, is
-// the same hand), and its fingers turn with it while their pads stay on their contacts.
+// Whether some finger of `a` matches no finger of `b`. Two fingers match when their
+// directions lie less than apart_deg apart and their pads less than a turn by apart_deg
+// moves the pad of `a` about its hand's axis (the chord at the pad's distance from the
+// axis, at least `pad_m` — the pad's own width — for a pad at the axis). Fingers, not
+// the hand's rotation, are compared: a hand may be symmetric (three linked jaws at
+// 120°, turned by 120° with the contacts handed on, is the same hand), and its pads may
+// stay on their contacts while the hand turns.
 bool
-fingersApart(const PlacementKey& a, const PlacementKey& b, double apart_deg)
+fingersApart(const PlacementKey& a, const PlacementKey& b, double apart_deg,
+             double pad_m)
 {
   const double chord = 2.0 * std::sin(0.5 * apart_deg * kDeg);
   const double cos_apart = std::cos(apart_deg * kDeg);
   for (int f = 0; f < 3; ++f) {
+    const double moved = chord * std::max((a.p[f] - a.c).norm(), pad_m);
     bool matched = false;
     for (int g = 0; g < 3; ++g)
-      matched |=
-          a.d[f].dot(b.d[g]) > cos_apart && (a.p[f] - b.p[g]).norm() < chord * a.r[f];
+      matched |= a.d[f].dot(b.d[g]) > cos_apart && (a.p[f] - b.p[g]).norm() < moved;
     if (!matched)
       return true;
   }
@@ -621,30 +624,27 @@ placeHand(const HandContext& h, Placement& best, Placement& best_any,
   }
 }
 
-// Up to `count` placements besides `best`, best first, each with a finger apart from
-// those of every one chosen before it (fingersApart).
-std::vector<PlacementKey>
-alternativePlacements(const Placement& best, const std::vector<PlacementKey>& all,
-                      int count, double apart_deg)
+// The index of the best placement of `all` not yet used (quality, then the sweep's
+// order) with a finger apart from every placement in `tried` (fingersApart), marked
+// used; -1 when none is left.
+int
+nextApart(const std::vector<PlacementKey>& all, std::vector<char>& used,
+          const std::vector<PlacementKey>& tried, double apart_deg, double pad_m)
 {
-  std::vector<PlacementKey> chosen = {keyOf(best)};
-  while (static_cast<int>(chosen.size()) <= count) {
-    const PlacementKey* next = nullptr;
-    for (const PlacementKey& k : all) {
-      if (next && !(k.quality > next->quality))
-        continue;
-      bool apart = true;
-      for (const PlacementKey& c : chosen)
-        apart &= fingersApart(k, c, apart_deg);
-      if (apart)
-        next = &k;
-    }
-    if (!next)
-      break;
-    chosen.push_back(*next);
+  int next = -1;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (used[i] || !(all[i].quality >= 0) ||
+        (next >= 0 && !(all[i].quality > all[static_cast<std::size_t>(next)].quality)))
+      continue;
+    bool apart = true;
+    for (const PlacementKey& k : tried)
+      apart = apart && fingersApart(all[i], k, apart_deg, pad_m);
+    if (apart)
+      next = static_cast<int>(i);
   }
-  chosen.erase(chosen.begin());
-  return chosen;
+  if (next >= 0)
+    used[static_cast<std::size_t>(next)] = 1;
+  return next;
 }
 
 // The grasp of placement `best` (its contacts' normals cn, the force-closure margin).
@@ -803,28 +803,35 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
                      margin, camera, gripper, g);
   if (!later)
     return true;
+  // A best placement that collides: the others, best first, each in force closure and
+  // with a finger apart from every one tried before, until one is kept.
   CandidateStage stage = later(g);
-  if (stage == CandidateStage::Collision) {
-    std::vector<Eigen::Vector3d> buf;
-    for (const PlacementKey& k :
-         alternativePlacements(best, all, retries, P.collision.retry_apart_deg)) {
-      Placement pl;
-      if (!placeAt(h, k.region, k.theta_deg, buf, pl) || !pl.strokes_ok)
-        continue;
-      std::array<Eigen::Vector2d, 3> kn;
-      for (int f = 0; f < 3; ++f)
-        kn[f] = g2[pl.region[f]].n;
-      double m = 0;
-      if (!forceClosure(pl.q, kn, phi, m))
-        continue;
-      Grasp other;
-      graspFromPlacement(xyz, segments, t, r, count, shared, plane, F, pl, kn, phi, m,
-                         camera, gripper, other);
-      if (later(other) == CandidateStage::Kept) {
-        g = std::move(other);
-        stage = CandidateStage::Kept;
-        break;
-      }
+  std::vector<PlacementKey> tried = {keyOf(best)};
+  std::vector<char> used(all.size(), 0);
+  std::vector<Eigen::Vector3d> buf;
+  for (int n = 0; stage == CandidateStage::Collision && n < retries;) {
+    const int i = nextApart(all, used, tried, P.collision.retry_apart_deg,
+                            gripper.finger_width_m);
+    if (i < 0)
+      break;
+    const PlacementKey& k = all[static_cast<std::size_t>(i)];
+    Placement pl;
+    std::array<Eigen::Vector2d, 3> kn;
+    double m = 0;
+    if (!placeAt(h, k.region, k.theta_deg, buf, pl) || !pl.strokes_ok)
+      continue;
+    for (int f = 0; f < 3; ++f)
+      kn[f] = g2[pl.region[f]].n;
+    if (!forceClosure(pl.q, kn, phi, m))
+      continue;
+    tried.push_back(keyOf(pl));
+    ++n;
+    Grasp other;
+    graspFromPlacement(xyz, segments, t, r, count, shared, plane, F, pl, kn, phi, m,
+                       camera, gripper, other);
+    if (later(other) == CandidateStage::Kept) {
+      g = std::move(other);
+      stage = CandidateStage::Kept;
     }
   }
   if (failed)
