@@ -705,6 +705,73 @@ graspFromPlacement(const OrganizedXYZ& xyz, const std::vector<Segment>& segments
       std::acos(clamp01(g.approach.dot(g.position.normalized()))) / kDeg;
 }
 
+// The hand's context on the plane frame F for regions g2, with friction cone phi (deg).
+HandContext
+handContext(const std::array<Region2, 3>& g2, int count, bool shared,
+            const GripperProfile& gripper, double phi, const PlaneFrame& F,
+            const CameraIntrinsics& camera)
+{
+  const ThreeFingerLayout& L = gripper.three;
+  HandContext h{g2,
+                count,
+                shared,
+                L,
+                gripper.finger_width_m,
+                0.5 * gripper.finger_width_m,
+                0.5 * (L.max_stroke_m - L.min_stroke_m),
+                phi,
+                std::max(0.0, phi - L.friction_margin_deg),
+                {},
+                {},
+                F,
+                camera};
+  for (int f = 0; f < 3; ++f) {
+    h.alpha[f] = L.angleDeg(f);
+    h.ell[f] = L.offsetM(f);
+  }
+  return h;
+}
+
+// After the best placement collided: the others of `all`, best first, each in force
+// closure and with a finger apart from every one tried before (nextApart), up to
+// `retries` tried, until `later` keeps one (it replaces `g`). `build` makes a
+// placement's grasp. The stage `later` gave the kept one, else Collision.
+template <typename Build>
+CandidateStage
+placeAgain(const HandContext& h, const Placement& best,
+           const std::vector<PlacementKey>& all, int retries, double apart_deg,
+           double pad_m, const Build& build,
+           const std::function<CandidateStage(Grasp&)>& later, Grasp& g)
+{
+  std::vector<PlacementKey> tried = {keyOf(best)};
+  std::vector<char> used(all.size(), 0);
+  std::vector<Eigen::Vector3d> buf;
+  for (int n = 0; n < retries;) {
+    const int i = nextApart(all, used, tried, apart_deg, pad_m);
+    if (i < 0)
+      break;
+    const PlacementKey& k = all[static_cast<std::size_t>(i)];
+    Placement pl;
+    if (!placeAt(h, k.region, k.theta_deg, buf, pl) || !pl.strokes_ok)
+      continue;
+    std::array<Eigen::Vector2d, 3> kn;
+    for (int f = 0; f < 3; ++f)
+      kn[f] = h.g2[pl.region[f]].n;
+    double m = 0;
+    if (!forceClosure(pl.q, kn, h.phi, m))
+      continue;
+    tried.push_back(keyOf(pl));
+    ++n;
+    Grasp other;
+    build(pl, kn, m, other);
+    if (later(other) == CandidateStage::Kept) {
+      g = std::move(other);
+      return CandidateStage::Kept;
+    }
+  }
+  return CandidateStage::Collision;
+}
+
 } // namespace
 
 bool
@@ -764,23 +831,7 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
     return fail(CandidateStage::Closing);
 
   const double phi = angleLimitDeg(P.pairs, gripper);
-  HandContext h{g2,
-                count,
-                shared,
-                L,
-                gripper.finger_width_m,
-                0.5 * gripper.finger_width_m,
-                0.5 * (L.max_stroke_m - L.min_stroke_m),
-                phi,
-                std::max(0.0, phi - L.friction_margin_deg),
-                {},
-                {},
-                F,
-                camera};
-  for (int f = 0; f < 3; ++f) {
-    h.alpha[f] = L.angleDeg(f);
-    h.ell[f] = L.offsetM(f);
-  }
+  const HandContext h = handContext(g2, count, shared, gripper, phi, F, camera);
   Placement best, best_any;
   std::vector<PlacementKey> all;
   const int retries = later ? P.collision.three_finger_retries : 0;
@@ -803,37 +854,16 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
                      margin, camera, gripper, g);
   if (!later)
     return true;
-  // A best placement that collides: the others, best first, each in force closure and
-  // with a finger apart from every one tried before, until one is kept.
   CandidateStage stage = later(g);
-  std::vector<PlacementKey> tried = {keyOf(best)};
-  std::vector<char> used(all.size(), 0);
-  std::vector<Eigen::Vector3d> buf;
-  for (int n = 0; stage == CandidateStage::Collision && n < retries;) {
-    const int i = nextApart(all, used, tried, P.collision.retry_apart_deg,
-                            gripper.finger_width_m);
-    if (i < 0)
-      break;
-    const PlacementKey& k = all[static_cast<std::size_t>(i)];
-    Placement pl;
-    std::array<Eigen::Vector2d, 3> kn;
-    double m = 0;
-    if (!placeAt(h, k.region, k.theta_deg, buf, pl) || !pl.strokes_ok)
-      continue;
-    for (int f = 0; f < 3; ++f)
-      kn[f] = g2[pl.region[f]].n;
-    if (!forceClosure(pl.q, kn, phi, m))
-      continue;
-    tried.push_back(keyOf(pl));
-    ++n;
-    Grasp other;
-    graspFromPlacement(xyz, segments, t, r, count, shared, plane, F, pl, kn, phi, m,
-                       camera, gripper, other);
-    if (later(other) == CandidateStage::Kept) {
-      g = std::move(other);
-      stage = CandidateStage::Kept;
-    }
-  }
+  if (stage == CandidateStage::Collision)
+    stage = placeAgain(
+        h, best, all, retries, P.collision.retry_apart_deg, gripper.finger_width_m,
+        [&](const Placement& pl, const std::array<Eigen::Vector2d, 3>& kn, double m,
+            Grasp& out) {
+          graspFromPlacement(xyz, segments, t, r, count, shared, plane, F, pl, kn, phi,
+                             m, camera, gripper, out);
+        },
+        later, g);
   if (failed)
     *failed = stage;
   return true;
