@@ -251,19 +251,87 @@ TEST(EdgeStages, GapWithAFartherSurfaceAcrossIsAShadowedDepthEdge)
   EXPECT_TRUE(allEqual(ws.shadow_dirs, 0));
 }
 
-TEST(EdgeStages, GapWithNothingFartherAcrossIsANanBoundary)
+TEST(EdgeStages, GapOpenToTheFrameEdgeIsADepthEdgeTowardIt)
 {
   const int w = 40, h = 20;
-  // Near surface, then missing depth up to the image border.
+  // Near surface, then missing depth up to the image border: nothing is seen beyond
+  // column 14, whose pixels are the surface's silhouette.
   const OrganizedXYZ f =
       makeFrame(w, h, [](int u, int) { return u < 15 ? 1.0f : kNan; });
   Workspace ws;
   std::vector<std::uint32_t> labels;
   runDepthStages(f, EdgeParams{}, ws, labels);
+  EXPECT_EQ(countWith(labels, EDGE_DD), static_cast<std::size_t>(h));
+  for (int v = 0; v < h; ++v) {
+    EXPECT_EQ(at(labels, w, 14, v) & EDGE_TYPE_MASK, EDGE_DD | EDGE_OPEN) << "v " << v;
+    float du = 0, dv = 0;
+    ASSERT_TRUE(objectSide(at(labels, w, 14, v), du, dv)) << "v " << v;
+    EXPECT_LT(du, -0.99f); // away from the gap
+  }
+  EXPECT_EQ(countWith(labels, 0xFFFFFFFFu), static_cast<std::size_t>(h));
+  EXPECT_TRUE(allEqual(ws.shadow_dirs, 0));
+  // Off, the same pixels are NaN boundaries.
+  EdgeParams off;
+  off.open_gaps_are_dd = false;
+  runDepthStages(f, off, ws, labels);
   EXPECT_EQ(countWith(labels, EDGE_DD), 0u);
   for (int v = 0; v < h; ++v)
     EXPECT_EQ(at(labels, w, 14, v), static_cast<std::uint32_t>(EDGE_NAN_BOUNDARY));
-  EXPECT_EQ(countWith(labels, 0xFFFFFFFFu), static_cast<std::size_t>(h));
+}
+
+TEST(EdgeStages, GapOpenInOneDirectionOnlyIsADepthEdgeThatWay)
+{
+  // A hole in a surface (columns 15..24 of rows 5..14) that reaches the bottom border
+  // through a channel (columns 18..21 below row 14): the hole's rim sees the surface
+  // again to the left, the right and above, so only pixels whose column is missing all
+  // the way down are open, and only downward.
+  const int w = 40, h = 20;
+  const OrganizedXYZ f = makeFrame(w, h, [](int u, int v) {
+    const bool hole = u >= 15 && u < 25 && v >= 5 && v < 15;
+    const bool channel = u >= 18 && u < 22 && v >= 15;
+    return hole || channel ? kNan : 1.0f;
+  });
+  Workspace ws;
+  std::vector<std::uint32_t> labels;
+  runDepthStages(f, EdgeParams{}, ws, labels);
+  // Above the hole, columns 18..21 are missing from row 5 to the bottom.
+  for (int u = 15; u < 25; ++u) {
+    const bool open = u >= 18 && u < 22;
+    EXPECT_EQ(at(labels, w, u, 4) & EDGE_TYPE_MASK,
+              open ? EDGE_DD | EDGE_OPEN
+                   : static_cast<std::uint32_t>(EDGE_NAN_BOUNDARY))
+        << "u " << u;
+    if (open) {
+      float du = 0, dv = 0;
+      ASSERT_TRUE(objectSide(at(labels, w, u, 4), du, dv)) << "u " << u;
+      EXPECT_LT(dv, -0.99f); // up, away from the gap below
+    }
+  }
+  // The hole's left and right rims see the surface across it: NaN boundaries.
+  EXPECT_EQ(at(labels, w, 14, 10), static_cast<std::uint32_t>(EDGE_NAN_BOUNDARY));
+  EXPECT_EQ(at(labels, w, 25, 10), static_cast<std::uint32_t>(EDGE_NAN_BOUNDARY));
+  // Beside the channel, the gap is to the side, where the surface goes on.
+  EXPECT_EQ(at(labels, w, 17, 18), static_cast<std::uint32_t>(EDGE_NAN_BOUNDARY));
+}
+
+TEST(EdgeStages, TheRoiEdgeIsNoSilhouetteButAGapInsideItCanBeOpen)
+{
+  const int w = 40, h = 20;
+  EdgeParams p;
+  p.roi_width = 30; // columns 30.. count as missing
+  Workspace ws;
+  std::vector<std::uint32_t> labels;
+  // A surface cut by the ROI's edge: column 29 borders only pixels outside the ROI.
+  const OrganizedXYZ flat = makeFrame(w, h, [](int, int) { return 1.0f; });
+  runDepthStages(flat, p, ws, labels);
+  EXPECT_EQ(countWith(labels, EDGE_DD), 0u);
+  EXPECT_EQ(at(labels, w, 29, 10), static_cast<std::uint32_t>(EDGE_NAN_BOUNDARY));
+  // Missing depth inside the ROI from column 15 on: nothing is seen beyond column 14
+  // (out to the ROI's edge and past it).
+  const OrganizedXYZ gap =
+      makeFrame(w, h, [](int u, int) { return u < 15 ? 1.0f : kNan; });
+  runDepthStages(gap, p, ws, labels);
+  EXPECT_EQ(at(labels, w, 14, 10) & EDGE_TYPE_MASK, EDGE_DD | EDGE_OPEN);
 }
 
 TEST(EdgeStages, FartherSurfaceBeyondTheSearchDistanceIsANanBoundary)

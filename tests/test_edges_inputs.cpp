@@ -153,7 +153,7 @@ TEST(EdgeInputs, RejectsInvalidParameters)
   EXPECT_NE(error.find("crease_low_angle_deg"), std::string::npos) << error;
 }
 
-TEST(EdgeInputs, NanGapWithoutFartherSurfaceIsNanBoundaryNotDepthEdge)
+TEST(EdgeInputs, NanGapOpenToTheBorderIsADepthEdgeUnlessOpenGapsAreOff)
 {
   Cloud::Ptr c(new Cloud(64, 48, pcl::PointXYZ(0, 0, 1.0f)));
   const float nan = std::numeric_limits<float>::quiet_NaN();
@@ -164,6 +164,12 @@ TEST(EdgeInputs, NanGapWithoutFartherSurfaceIsNanBoundaryNotDepthEdge)
   labeler.setInputCloud(c);
   pcl::PointCloud<pcl::Label> labels;
   std::vector<pcl::PointIndices> indices;
+  ASSERT_TRUE(labeler.compute(labels, indices));
+  EXPECT_FALSE(indices[edgeTypeIndex(EDGE_DD)].indices.empty());
+  EXPECT_EQ(labels(39, 20).label & EDGE_TYPE_MASK, EDGE_DD | EDGE_OPEN);
+  EdgeParams off;
+  off.open_gaps_are_dd = false;
+  labeler.setParams(off);
   ASSERT_TRUE(labeler.compute(labels, indices));
   EXPECT_TRUE(indices[edgeTypeIndex(EDGE_DD)].indices.empty());
   EXPECT_EQ(labels(39, 20).label & EDGE_TYPE_MASK,

@@ -489,9 +489,14 @@ TEST(PlannerWidths, SyntheticSetWidthsAreExact)
         "mm\n",
         kv.first.c_str(), v.size(), 1e3 * median, 1e3 * p95);
     // Measured when set: median 1.1–1.6 mm clean, 1.5–2.1 mm noisy; the 95th percentile
-    // (6–21 mm) comes from grasps closing obliquely across a box's corner region.
+    // (6–21 mm) comes from grasps closing obliquely across a box's corner region. Since
+    // open gaps are DD (2026-12-23) the cylinders at the table's far edge, seen against
+    // nothing, are grasped too, mostly from their far rim to their near one: 14 clean
+    // grasps with a median |error| of 3.1 mm, 6 noisy with 4.7 mm, nearly all short
+    // (a contact within 3 px of an open DD); the cylinders' medians went 1.6 → 1.9 mm
+    // clean, 1.9 → 2.3 mm noisy, and the other 100 clean grasps have 1.6 mm.
     const bool noisy = kv.first.find("noisy") != std::string::npos;
-    EXPECT_LE(median, noisy ? 0.0025 : 0.0018) << kv.first;
+    EXPECT_LE(median, noisy ? 0.0025 : 0.002) << kv.first;
     EXPECT_LE(p95, 0.025) << kv.first;
   }
 }

@@ -542,13 +542,14 @@ TEST(ThreeFinger, SyntheticCylindersAndSpheresGetValidTriplesOnTheirSurface)
         kv.first.c_str(), kv.second.first, kv.second.second, 100 * rate,
         valid[kv.first], 100.0 * valid[kv.first] / kv.second.second);
     ASSERT_GT(kv.second.second, 0);
-    // Measured 2026-12-23: 89.7 % (opposed), 58.1 % (centric, with its 3° friction
-    // margin); 90.6 % and 58.1 % have a valid one. Without the placements tried again
-    // after a collision (three_finger_retries = 0) 89.2 % and 57.6 %; with the
-    // contacts at the silhouette a pixel beyond the observed points, opposed 85.2 %.
-    // Of the opposed hand's 21 misses, 11 are in the touching scenes.
+    // Measured 2026-12-23: 90.1 % (opposed), 62.1 % (centric, with its 3° friction
+    // margin); 91.1 % and 62.1 % have a valid one. With open gaps off (the far edges of
+    // objects at the table's edge, seen against nothing, then have no depth edge) 89.7
+    // % and 58.1 %; without the placements tried again after a collision 89.2 % and
+    // 57.6 %; with the contacts at the silhouette a pixel beyond the observed points,
+    // opposed 85.2 %. Of the opposed hand's 20 misses, 11 are in the touching scenes.
     if (kEvery == 1) {
-      EXPECT_GE(rate, kv.first == "three_jaw_centric" ? 0.58 : 0.895) << kv.first;
+      EXPECT_GE(rate, kv.first == "three_jaw_centric" ? 0.62 : 0.90) << kv.first;
     }
   }
 }

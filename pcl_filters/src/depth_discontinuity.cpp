@@ -1,5 +1,6 @@
 // Depth discontinuities (DD): jumps between neighbours, jumps across missing depth
-// (shadows) against plain NaN boundaries, and the object side of every DD pixel.
+// (shadows) or onto gaps open to the frame's edge, against plain NaN boundaries, and
+// the object side of every DD pixel.
 #include <edgegrasp/filters/detail/edge_stages.h>
 #include <edgegrasp/filters/edge_label.h>
 
@@ -85,13 +86,86 @@ bordersGap(const std::uint8_t* valid, int w, int h, int u, int v)
          (v > 0 && !valid[i - w]) || (v + 1 < h && !valid[i + w]);
 }
 
-// The gap test of one valid pixel beside missing depth (see labelMissingDepth).
+// Where each row's and column's valid pixels start and end (first = size, last = -1
+// when there is none), and the ROI: a pixel beside missing depth holds no return
+// beyond it, along its row or column, when it is the last valid pixel that way.
+struct ValidExtent {
+  std::vector<int> row_first, row_last, col_first, col_last;
+  int u0 = 0, u1 = 0, v0 = 0, v1 = 0; ///< ROI [u0, u1) × [v0, v1)
+};
+
+void
+validExtent(const std::uint8_t* valid, int w, int h, const EdgeParams& p,
+            ValidExtent& e)
+{
+  const int u_end = p.roi_width > 0 ? std::min(w, p.roi_u0 + p.roi_width) : w;
+  const int v_end = p.roi_height > 0 ? std::min(h, p.roi_v0 + p.roi_height) : h;
+  e.u0 = std::clamp(p.roi_u0, 0, w);
+  e.u1 = std::clamp(u_end, e.u0, w);
+  e.v0 = std::clamp(p.roi_v0, 0, h);
+  e.v1 = std::clamp(v_end, e.v0, h);
+  e.row_first.assign(static_cast<std::size_t>(h), w);
+  e.row_last.assign(static_cast<std::size_t>(h), -1);
+  e.col_first.assign(static_cast<std::size_t>(w), h);
+  e.col_last.assign(static_cast<std::size_t>(w), -1);
+  for (int v = 0; v < h; ++v) {
+    const std::uint8_t* row = valid + static_cast<std::size_t>(v) * w;
+    int a = 0, b = w - 1;
+    while (a < w && !row[a])
+      ++a;
+    while (b >= a && !row[b])
+      --b;
+    e.row_first[static_cast<std::size_t>(v)] = a;
+    e.row_last[static_cast<std::size_t>(v)] = b;
+  }
+  // Columns: rows from the top (and from the bottom) until every column has its first
+  // (last) valid pixel; a column with none costs the whole frame, once.
+  int left = w;
+  for (int v = 0; v < h && left > 0; ++v) {
+    const std::uint8_t* row = valid + static_cast<std::size_t>(v) * w;
+    for (int u = 0; u < w; ++u)
+      if (row[u] && e.col_first[static_cast<std::size_t>(u)] == h) {
+        e.col_first[static_cast<std::size_t>(u)] = v;
+        --left;
+      }
+  }
+  left = w;
+  for (int v = h - 1; v >= 0 && left > 0; --v) {
+    const std::uint8_t* row = valid + static_cast<std::size_t>(v) * w;
+    for (int u = 0; u < w; ++u)
+      if (row[u] && e.col_last[static_cast<std::size_t>(u)] == -1) {
+        e.col_last[static_cast<std::size_t>(u)] = v;
+        --left;
+      }
+  }
+}
+
+// Whether the gap beside valid pixel (u, v) in 4-direction k (its neighbour there
+// missing) is open: the neighbour lies inside the ROI and no valid pixel lies beyond
+// (u, v) that way. A pixel at the ROI's edge is not given a silhouette there.
+inline bool
+openGap(const ValidExtent& e, int u, int v, int k)
+{
+  const int uu = u + kDu4[k], vv = v + kDv4[k];
+  if (uu < e.u0 || uu >= e.u1 || vv < e.v0 || vv >= e.v1)
+    return false;
+  switch (k) {
+  case 0: return u == e.row_last[static_cast<std::size_t>(v)];
+  case 1: return v == e.col_last[static_cast<std::size_t>(u)];
+  case 2: return u == e.row_first[static_cast<std::size_t>(v)];
+  default: return v == e.col_first[static_cast<std::size_t>(u)];
+  }
+}
+
+// The gap test of one valid pixel beside missing depth (see labelMissingDepth);
+// `open` (null: off) tells the open gaps.
 void
 missingPixel(const float* z, const std::uint8_t* valid, std::uint32_t* labels,
-             std::uint8_t* shadow_dirs, int w, int h, const EdgeParams& p, int u, int v)
+             std::uint8_t* shadow_dirs, int w, int h, const EdgeParams& p,
+             const ValidExtent* open, int u, int v)
 {
   const std::size_t i = static_cast<std::size_t>(v) * w + u;
-  bool borders_gap = false;
+  bool borders_gap = false, shadow = false, opens = false;
   for (int k = 0; k < 4; ++k) {
     const int uu = u + kDu4[k], vv = v + kDv4[k];
     if (uu < 0 || vv < 0 || uu >= w || vv >= h)
@@ -99,6 +173,11 @@ missingPixel(const float* z, const std::uint8_t* valid, std::uint32_t* labels,
     if (valid[static_cast<std::size_t>(vv) * w + uu])
       continue;
     borders_gap = true;
+    if (open && openGap(*open, u, v, k)) {
+      shadow_dirs[i] |= static_cast<std::uint8_t>(1u << k);
+      opens = true;
+      continue;
+    }
     const float t = jumpThreshold(z[i], p);
     for (int s = 2; s <= p.shadow_search_px; ++s) {
       const int ru = u + s * kDu4[k], rv = v + s * kDv4[k];
@@ -107,13 +186,15 @@ missingPixel(const float* z, const std::uint8_t* valid, std::uint32_t* labels,
       const std::size_t r = static_cast<std::size_t>(rv) * w + ru;
       if (!valid[r])
         continue;
-      if (z[r] - z[i] > t)
+      if (z[r] - z[i] > t) {
         shadow_dirs[i] |= static_cast<std::uint8_t>(1u << k);
+        shadow = true;
+      }
       break;
     }
   }
   if (shadow_dirs[i])
-    labels[i] |= EDGE_DD | EDGE_SHADOW;
+    labels[i] |= EDGE_DD | (shadow ? EDGE_SHADOW : 0u) | (opens ? EDGE_OPEN : 0u);
   else if (borders_gap && !(labels[i] & EDGE_DD))
     labels[i] |= EDGE_NAN_BOUNDARY;
 }
@@ -134,8 +215,8 @@ gapCandidates(const std::uint8_t* __restrict mid, const std::uint8_t* __restrict
 // screen finds beside missing depth (few), the rest of the row is skipped 8 at a time.
 void
 missingRows(const float* z, const std::uint8_t* valid, std::uint32_t* labels,
-            std::uint8_t* shadow_dirs, int w, int h, const EdgeParams& p, int v0,
-            int v1)
+            std::uint8_t* shadow_dirs, int w, int h, const EdgeParams& p,
+            const ValidExtent* open, int v0, int v1)
 {
   std::vector<std::uint8_t> need(static_cast<std::size_t>(w) + 8, 0);
   for (int v = v0; v < v1; ++v) {
@@ -144,7 +225,7 @@ missingRows(const float* z, const std::uint8_t* valid, std::uint32_t* labels,
     if (v == 0 || v + 1 == h || w < 3) {
       for (int u = 0; u < w; ++u)
         if (mid[u] && bordersGap(valid, w, h, u, v))
-          missingPixel(z, valid, labels, shadow_dirs, w, h, p, u, v);
+          missingPixel(z, valid, labels, shadow_dirs, w, h, p, open, u, v);
       continue;
     }
     gapCandidates(mid, mid - w, mid + w, need.data(), w);
@@ -158,7 +239,7 @@ missingRows(const float* z, const std::uint8_t* valid, std::uint32_t* labels,
         continue;
       for (int b = u; b < std::min(w, u + 8); ++b)
         if (need[static_cast<std::size_t>(b)])
-          missingPixel(z, valid, labels, shadow_dirs, w, h, p, b, v);
+          missingPixel(z, valid, labels, shadow_dirs, w, h, p, open, b, v);
     }
   }
 }
@@ -191,16 +272,21 @@ labelMissingDepth(const OrganizedXYZ& xyz, const EdgeParams& p,
   const int w = xyz.width, h = xyz.height;
   const std::size_t n = xyz.size();
   const std::vector<float>& z = xyz.z;
-  // A shadow when a farther surface lies across the gap, else a NaN boundary.
+  // A shadow when a farther surface lies across the gap, a DD too when nothing lies
+  // beyond it (open), else a NaN boundary.
   if (shadow_dirs.size() != n) // kept all-zero between calls (see assignObjectSide)
     shadow_dirs.assign(n, 0);
+  ValidExtent extent;
+  if (p.open_gaps_are_dd)
+    validExtent(valid.data(), w, h, p, extent);
+  const ValidExtent* open = p.open_gaps_are_dd ? &extent : nullptr;
   // Each pixel writes only its own label and shadow bits: bands run at once.
   const float* zp = z.data();
   const std::uint8_t* vp = valid.data();
   std::uint32_t* lp = labels.data();
   std::uint8_t* sp = shadow_dirs.data();
   forEachBand(h, bandsFor(p, h), [&](int v0, int v1, int) {
-    missingRows(zp, vp, lp, sp, w, h, p, v0, v1);
+    missingRows(zp, vp, lp, sp, w, h, p, open, v0, v1);
   });
 }
 

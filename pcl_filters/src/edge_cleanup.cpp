@@ -47,10 +47,10 @@ removeComponentsOf(std::vector<std::uint32_t>& labels, int w, int h,
         }
     }
     if (static_cast<int>(comp.size()) < min_px) {
-      // A dropped DD takes its shadow flag and object side with it.
+      // A dropped DD takes its shadow and open flags and object side with it.
       std::uint32_t clear = type;
       if (type == EDGE_DD)
-        clear |= EDGE_SHADOW | EDGE_SIDE_VALID | 0xFF00u;
+        clear |= EDGE_SHADOW | EDGE_OPEN | EDGE_SIDE_VALID | 0xFF00u;
       for (std::size_t i : comp)
         labels[i] &= ~clear;
     }

@@ -40,6 +40,15 @@ addThreadsOption(CLI::App& app, int& threads)
       ->check(CLI::Range(0, 256));
 }
 
+void
+addOpenGapsOption(CLI::App& app, bool& no_open_gaps)
+{
+  app.add_flag("--no-open-gaps", no_open_gaps,
+               "missing depth with no return out to the frame's edge is a NaN "
+               "boundary, not the silhouette of what borders it (for clouds cropped "
+               "through the objects)");
+}
+
 int
 parseCommandLine(CLI::App& app, int argc, char** argv, const CommonFlags& flags)
 {

@@ -43,6 +43,12 @@ addCommonFlags(CLI::App& app, CommonFlags& flags);
 void
 addThreadsOption(CLI::App& app, int& threads);
 
+/** Adds --no-open-gaps (sets `no_open_gaps`): missing depth with no return out to the
+ * frame's edge makes NaN boundaries, not silhouettes (EdgeParams::open_gaps_are_dd),
+ * for clouds cropped through the objects. */
+void
+addOpenGapsOption(CLI::App& app, bool& no_open_gaps);
+
 /** Parses the command line. Returns -1 to go on, else the exit code: kExitOk after
  * --help or --version (printed on stdout), kExitUsage after a usage error (one line
  * "NAME: message (run NAME --help)" on stderr). Then applies the flags: progress bars

@@ -55,6 +55,8 @@ runEdges(int argc, char** argv)
   app.add_option("--crease-angle-deg", p.crease_angle_deg, "CD seed bend angle (deg)")
       ->capture_default_str();
   addThreadsOption(app, p.threads);
+  bool no_open_gaps = false;
+  addOpenGapsOption(app, no_open_gaps);
   if (const int rc = parseCommandLine(app, argc, argv, common); rc >= 0)
     return rc;
   if (const int rc = checkPngName(app, "--png", png_path); rc >= 0)
@@ -70,6 +72,7 @@ runEdges(int argc, char** argv)
     const SensorModel& sensor =
         camera && camera->sensor.kind != SensorModel::Kind::Unspecified ? camera->sensor
                                                                         : chosen;
+    p.open_gaps_are_dd = !no_open_gaps;
     p = applySensor(sensor, p, camera ? camera->fx : 0.0);
     std::string error = sensor.validate().empty() ? p.validate() : sensor.validate();
     if (!error.empty())

@@ -270,6 +270,8 @@ runEval(int argc, char** argv)
       "when --camera is given");
   int threads = 1;
   addThreadsOption(app, threads);
+  bool no_open_gaps = false;
+  addOpenGapsOption(app, no_open_gaps);
   if (const int rc = parseCommandLine(app, argc, argv, common); rc >= 0)
     return rc;
   io::installTempCleanup();
@@ -280,6 +282,7 @@ runEval(int argc, char** argv)
     PlannerParams params;
     params.sensor = sensorOption(sensor_name, camera.get());
     params.threads = threads;
+    params.edges.open_gaps_are_dd = !no_open_gaps;
     PlannerParams recording = params;
     recording.record_candidates = true; // why objects were missed, gripper run
     const GraspPlanner planner(recording, gripper), free_planner(params, free);

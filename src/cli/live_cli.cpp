@@ -457,6 +457,8 @@ runLive(int argc, char** argv)
   mirror_flag->excludes(rep);
   int threads = 1;
   addThreadsOption(app, threads);
+  bool no_open_gaps = false;
+  addOpenGapsOption(app, no_open_gaps);
   if (const int rc = parseCommandLine(app, argc, argv, common); rc >= 0)
     return rc;
   const bool use_kinect2 = k2->count() > 0;
@@ -507,6 +509,7 @@ runLive(int argc, char** argv)
     PlannerParams params;
     params.sensor = sensorOption(sensor_name, recorded_camera ? nullptr : camera.get());
     params.threads = threads;
+    params.edges.open_gaps_are_dd = !no_open_gaps;
     if (recorded_camera && !sensor_name.empty())
       camera->sensor = params.sensor;
     std::unique_ptr<Extrinsics> extrinsics;

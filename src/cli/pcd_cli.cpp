@@ -125,6 +125,8 @@ runPcd(int argc, char** argv)
       ->expected(2);
   int threads = 1;
   addThreadsOption(app, threads);
+  bool no_open_gaps = false;
+  addOpenGapsOption(app, no_open_gaps);
   if (const int rc = parseCommandLine(app, argc, argv, common); rc >= 0)
     return rc;
   if (!depth_range.empty() &&
@@ -147,6 +149,7 @@ runPcd(int argc, char** argv)
     PlannerParams params;
     params.sensor = sensorOption(sensor_name, camera.get());
     params.threads = threads;
+    params.edges.open_gaps_are_dd = !no_open_gaps;
     std::unique_ptr<Extrinsics> extrinsics;
     if (!extrinsics_path.empty()) {
       extrinsics = std::make_unique<Extrinsics>(io::loadExtrinsics(extrinsics_path));

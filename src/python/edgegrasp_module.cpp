@@ -432,7 +432,9 @@ planning.)doc");
         py::arg("sensor") = py::none(),
         R"doc(Edge labels of an organized frame: an (H, W) uint32 array of EDGE_* bits
 (EDGE_DD on the object side of depth discontinuities, EDGE_DD_OCCLUDED, EDGE_CD_CONVEX,
-EDGE_CD_CONCAVE, EDGE_NAN_BOUNDARY; EDGE_SIDE_VALID marks a measured object side).)doc");
+EDGE_CD_CONCAVE, EDGE_NAN_BOUNDARY; with EDGE_DD, EDGE_SHADOW across a shadow and
+EDGE_OPEN beside missing depth open to the frame's edge; EDGE_SIDE_VALID marks a
+measured object side).)doc");
   m.def("load_pcd", &loadPcd, py::arg("path"),
         "An organized PCD file as an (H, W, 3) float32 array (edgegrasp's strict "
         "reader; ValueError naming the file and field when it is not readable).");
@@ -469,6 +471,7 @@ EDGE_CD_CONCAVE, EDGE_NAN_BOUNDARY; EDGE_SIDE_VALID marks a measured object side
   m.attr("EDGE_NAN_BOUNDARY") =
       py::int_(static_cast<std::uint32_t>(filters::EDGE_NAN_BOUNDARY));
   m.attr("EDGE_SHADOW") = py::int_(static_cast<std::uint32_t>(filters::EDGE_SHADOW));
+  m.attr("EDGE_OPEN") = py::int_(static_cast<std::uint32_t>(filters::EDGE_OPEN));
   m.attr("EDGE_TYPE_MASK") =
       py::int_(static_cast<std::uint32_t>(filters::EDGE_TYPE_MASK));
   m.attr("EDGE_SIDE_VALID") =

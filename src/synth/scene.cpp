@@ -458,24 +458,26 @@ renderWith(const Scene& s, const RayCaster& cast, Rendering& out, std::string& e
 
   // Ground-truth edges from the exact geometry: a change of surface between
   // 4-neighbours with a depth gap larger than 2 % of depth (or 1 cm) is DD on the
-  // nearer pixel; a change of surface without a gap is a crease, convex within one
-  // solid, concave between solids.
+  // nearer pixel, and so is a surface beside a ray that hits nothing (seen against
+  // nothing); a change of surface without a gap is a crease, convex within one solid,
+  // concave between solids.
   using namespace edgegrasp::filters;
   std::vector<float> su(n, 0.0f), sv(n, 0.0f);
   const int du4[2] = {1, 0}, dv4[2] = {0, 1};
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * w + u;
-      if (out.surface[i] < 0)
-        continue;
       for (int q = 0; q < 2; ++q) {
         const int uu = u + du4[q], vv = v + dv4[q];
         if (uu >= w || vv >= h)
           continue;
         const std::size_t j = static_cast<std::size_t>(vv) * w + uu;
-        if (out.surface[j] < 0 || out.surface[j] == out.surface[i])
+        if ((out.surface[i] < 0 && out.surface[j] < 0) ||
+            out.surface[j] == out.surface[i])
           continue;
-        const double zi = exact_z[i], zj = exact_z[j];
+        const double inf = std::numeric_limits<double>::infinity();
+        const double zi = out.surface[i] < 0 ? inf : exact_z[i],
+                     zj = out.surface[j] < 0 ? inf : exact_z[j];
         const double t = std::max(0.02 * std::min(zi, zj), 0.01);
         if (std::fabs(zi - zj) > t) {
           const std::size_t near = zi < zj ? i : j;

@@ -23,7 +23,8 @@
 namespace edgegrasp {
 namespace filters {
 
-/** Edge-type flags. DD and CD are mutually exclusive; SHADOW only comes with DD. */
+/** Edge-type flags. DD and CD are mutually exclusive; SHADOW and OPEN only come with
+ * DD. */
 enum EdgeType : std::uint32_t {
   EDGE_NONE = 0u,
   /** Depth discontinuity; the pixel lies on the near (object) surface. */
@@ -38,6 +39,11 @@ enum EdgeType : std::uint32_t {
   EDGE_NAN_BOUNDARY = 1u << 4,
   /** Set with EDGE_DD when the jump was found across a shadow (missing returns). */
   EDGE_SHADOW = 1u << 5,
+  /** Set with EDGE_DD when the missing depth beside the pixel holds no return out to
+   * the edge of the frame (or of the ROI) along that row or column: nothing is seen
+   * beyond the pixel, which is then the silhouette of the nearest surface there
+   * (EdgeParams::open_gaps_are_dd). */
+  EDGE_OPEN = 1u << 6,
 };
 
 /** Mask of the edge-type bits. */
@@ -75,6 +81,7 @@ edgeTypeName(std::uint32_t single_type)
   case EDGE_CD_CONCAVE: return "CD_CONCAVE";
   case EDGE_NAN_BOUNDARY: return "NAN_BOUNDARY";
   case EDGE_SHADOW: return "SHADOW";
+  case EDGE_OPEN: return "OPEN";
   default: return "NONE";
   }
 }

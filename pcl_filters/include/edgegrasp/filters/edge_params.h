@@ -38,6 +38,14 @@ struct EdgeParams {
    * whose neighbour is missing is a shadowed DD when the first valid pixel within this
    * distance is farther by more than the jump threshold; otherwise a NaN boundary. */
   int shadow_search_px = 40;
+  /** A valid pixel beside missing depth that holds no return out to the edge of the
+   * frame (or of the ROI) along its row or column is a DD toward the gap (EDGE_DD |
+   * EDGE_OPEN): a surface seen against nothing (a background out of range, or masked
+   * away) has its silhouette there. Off: such pixels are NaN boundaries, as beside any
+   * other gap. Not for clouds cropped through the objects themselves (the crop's edge
+   * would become their silhouette); a gap that only a region of interest ends is not
+   * open. */
+  bool open_gaps_are_dd = true;
   /** Radius (px) of the edge-preserving box smoothing applied before the crease test.
    */
   int smooth_radius_px = 2;

@@ -179,7 +179,9 @@ labelDepthJumps(const OrganizedXYZ& xyz, const EdgeParams& p,
 /** Stage 4: every valid pixel beside missing depth. When the first valid pixel across
  * the gap (within shadow_search_px) is farther by more than the jump threshold, the
  * pixel is a shadowed DD (EDGE_DD | EDGE_SHADOW, bit k of shadow_dirs[i] set for 4-
- * direction k); otherwise, unless it is already a DD, an EDGE_NAN_BOUNDARY.
+ * direction k); with open_gaps_are_dd, when no valid pixel lies beyond it that way out
+ * to the frame's edge (the missing neighbour inside the ROI), an open DD (EDGE_DD |
+ * EDGE_OPEN, bit k set); otherwise, unless it is already a DD, an EDGE_NAN_BOUNDARY.
  * shadow_dirs is kept zero between calls: only assignObjectSide() clears it again. */
 void
 labelMissingDepth(const OrganizedXYZ& xyz, const EdgeParams& p,
