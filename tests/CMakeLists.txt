@@ -41,7 +41,7 @@ edgegrasp_add_test(test_sensor SOURCES test_sensor.cpp LIBS edgegrasp_io)
 edgegrasp_add_test(test_robot SOURCES test_robot.cpp LIBS edgegrasp_io)
 add_dependencies(test_robot edgegrasp_synth edgegrasp_pcd)
 edgegrasp_add_test(test_depth_frame SOURCES test_depth_frame.cpp LIBS edgegrasp_io opencv_calib3d)
-edgegrasp_add_test(test_cli SOURCES test_cli.cpp LIBS edgegrasp_core nlohmann_json::nlohmann_json
+edgegrasp_add_test(test_cli SOURCES test_cli.cpp LIBS edgegrasp_io nlohmann_json::nlohmann_json
                    opencv_imgcodecs opencv_imgproc opencv_core)
 # The CLI tests run the programs themselves.
 add_dependencies(test_cli edgegrasp_synth edgegrasp_edges edgegrasp_pcd edgegrasp_eval)

@@ -5,10 +5,14 @@
 #include "test_util.h"
 #include "x_session.h"
 
+#include <edgegrasp/filters/edge_label.h>
+#include <edgegrasp/io/cloud_io.h>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <pcl/PCLPointCloud2.h>
 
 #include <signal.h>
 #include <sys/wait.h>
@@ -16,6 +20,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -227,6 +232,45 @@ TEST_F(Cli, EdgesAppJoinsTheEdgeLabelFieldAndDrawsThePicture)
       run(app("edgegrasp_edges") + " " + path("none.pcd") + " -o " + path("x.pcd")), 0);
   expectOneLineError("none.pcd");
   EXPECT_FALSE(fs::exists(path("x.pcd")));
+}
+
+TEST_F(Cli, NoOpenGapsTurnsTheSilhouettesAgainstNothingIntoNanBoundaries)
+{
+  // The sample's table ends inside the frame, with nothing behind it: its far edge
+  // and what stands there border missing depth open to the frame's edge.
+  const std::string pcd = sample("box_oblique");
+  auto open_pixels = [&](const std::string& extra) {
+    EXPECT_EQ(run(app("edgegrasp_edges") + " " + pcd + " -o " + path("e.pcd") + extra),
+              0)
+        << err_;
+    const edgegrasp::io::Frame f = edgegrasp::io::loadFrame(path("e.pcd"));
+    std::size_t n = 0, offset = 0;
+    bool found = false;
+    for (const pcl::PCLPointField& field : f.blob->fields)
+      if (field.name == "edge_label") {
+        offset = field.offset;
+        found = true;
+      }
+    EXPECT_TRUE(found);
+    for (std::size_t i = 0; found && i < f.xyz.size(); ++i) {
+      std::uint32_t l = 0;
+      std::memcpy(&l, &f.blob->data[i * f.blob->point_step + offset], 4);
+      n += (l & edgegrasp::filters::EDGE_OPEN) && (l & edgegrasp::filters::EDGE_DD);
+    }
+    return n;
+  };
+  EXPECT_GT(open_pixels(""), 100u);
+  EXPECT_EQ(open_pixels(" --no-open-gaps"), 0u);
+  for (const char* program : {"edgegrasp_pcd", "edgegrasp_eval", "edgegrasp_live"}) {
+    if (!fs::exists(app(program)))
+      continue; // edgegrasp_live is built with the Kinect support only
+    EXPECT_EQ(run(app(program) + " --help"), 0) << program;
+    EXPECT_NE(out_.find("--no-open-gaps"), std::string::npos) << program;
+  }
+  EXPECT_EQ(run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("g.json") +
+                " --no-open-gaps"),
+            0)
+      << err_;
 }
 
 TEST_F(Cli, SensorOptionNamesTheModelAndRefusesConflictsAndUnknownNames)

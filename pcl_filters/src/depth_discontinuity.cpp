@@ -94,6 +94,44 @@ struct ValidExtent {
   int u0 = 0, u1 = 0, v0 = 0, v1 = 0; ///< ROI [u0, u1) × [v0, v1)
 };
 
+// Column extents, one row at a time: first[u] = min(first[u], v) and last[u] = v where
+// row[u] is valid (branch-free, so it vectorizes).
+EDGEGRASP_ROW_KERNEL void
+columnExtentRow(const std::uint8_t* __restrict row, int v, int* __restrict first,
+                int* __restrict last, int w)
+{
+  for (int u = 0; u < w; ++u) {
+    const bool m = row[u] != 0;
+    first[u] = (m & (v < first[u])) ? v : first[u];
+    last[u] = m ? v : last[u];
+  }
+}
+
+// The first (from the left) and last valid index of a row of n flags; n and -1 when
+// none is valid. Eight flags a word.
+void
+rowExtent(const std::uint8_t* row, int n, int& first, int& last)
+{
+  int a = 0;
+  for (std::uint64_t word = 0; a + 8 <= n; a += 8) {
+    std::memcpy(&word, row + a, 8);
+    if (word)
+      break;
+  }
+  while (a < n && !row[a])
+    ++a;
+  int b = n - 1;
+  for (std::uint64_t word = 0; b - 7 > a; b -= 8) {
+    std::memcpy(&word, row + b - 7, 8);
+    if (word)
+      break;
+  }
+  while (b >= a && !row[b])
+    --b;
+  first = a;
+  last = b;
+}
+
 void
 validExtent(const std::uint8_t* valid, int w, int h, const EdgeParams& p,
             ValidExtent& e)
@@ -104,39 +142,17 @@ validExtent(const std::uint8_t* valid, int w, int h, const EdgeParams& p,
   e.u1 = std::clamp(u_end, e.u0, w);
   e.v0 = std::clamp(p.roi_v0, 0, h);
   e.v1 = std::clamp(v_end, e.v0, h);
-  e.row_first.assign(static_cast<std::size_t>(h), w);
-  e.row_last.assign(static_cast<std::size_t>(h), -1);
+  e.row_first.resize(static_cast<std::size_t>(h));
+  e.row_last.resize(static_cast<std::size_t>(h));
   e.col_first.assign(static_cast<std::size_t>(w), h);
   e.col_last.assign(static_cast<std::size_t>(w), -1);
   for (int v = 0; v < h; ++v) {
     const std::uint8_t* row = valid + static_cast<std::size_t>(v) * w;
-    int a = 0, b = w - 1;
-    while (a < w && !row[a])
-      ++a;
-    while (b >= a && !row[b])
-      --b;
-    e.row_first[static_cast<std::size_t>(v)] = a;
-    e.row_last[static_cast<std::size_t>(v)] = b;
-  }
-  // Columns: rows from the top (and from the bottom) until every column has its first
-  // (last) valid pixel; a column with none costs the whole frame, once.
-  int left = w;
-  for (int v = 0; v < h && left > 0; ++v) {
-    const std::uint8_t* row = valid + static_cast<std::size_t>(v) * w;
-    for (int u = 0; u < w; ++u)
-      if (row[u] && e.col_first[static_cast<std::size_t>(u)] == h) {
-        e.col_first[static_cast<std::size_t>(u)] = v;
-        --left;
-      }
-  }
-  left = w;
-  for (int v = h - 1; v >= 0 && left > 0; --v) {
-    const std::uint8_t* row = valid + static_cast<std::size_t>(v) * w;
-    for (int u = 0; u < w; ++u)
-      if (row[u] && e.col_last[static_cast<std::size_t>(u)] == -1) {
-        e.col_last[static_cast<std::size_t>(u)] = v;
-        --left;
-      }
+    rowExtent(row, w, e.row_first[static_cast<std::size_t>(v)],
+              e.row_last[static_cast<std::size_t>(v)]);
+    // A row with no valid pixel changes no column.
+    if (e.row_last[static_cast<std::size_t>(v)] >= 0)
+      columnExtentRow(row, v, e.col_first.data(), e.col_last.data(), w);
   }
 }
 

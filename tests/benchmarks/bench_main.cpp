@@ -137,6 +137,23 @@ BM_EdgesOurs(benchmark::State& state)
 }
 BENCHMARK(BM_EdgesOurs)->Apply(frameArgs)->Unit(benchmark::kMillisecond);
 
+// The same with open gaps off (EdgeParams::open_gaps_are_dd): what telling the gaps
+// open to the frame's edge costs.
+void
+BM_EdgesOursOpenGapsOff(benchmark::State& state)
+{
+  const Frame& f = frame(static_cast<int>(state.range(0)));
+  filters::EdgeParams p;
+  p.open_gaps_are_dd = false;
+  std::vector<std::uint32_t> labels;
+  std::string error;
+  for (auto _ : state) {
+    filters::labelEdges(f.xyz, p, labels, error);
+    benchmark::DoNotOptimize(labels.data());
+  }
+}
+BENCHMARK(BM_EdgesOursOpenGapsOff)->Apply(frameArgs)->Unit(benchmark::kMillisecond);
+
 // The same call on 1 and 2 threads (EdgeParams::threads, labels identical): the ratio
 // BM_EdgesThreads/k/1 over /k/2 in one run is what the second core buys.
 void
