@@ -255,27 +255,32 @@ TEST(EdgeStages, GapOpenToTheFrameEdgeIsADepthEdgeTowardIt)
 {
   const int w = 40, h = 20;
   // Near surface, then missing depth up to the image border: nothing is seen beyond
-  // column 14, whose pixels are the surface's silhouette.
-  const OrganizedXYZ f =
-      makeFrame(w, h, [](int u, int) { return u < 15 ? 1.0f : kNan; });
+  // column 14 in rows 1.., whose pixels are the surface's silhouette. One far return
+  // in the top-right corner (so the gap is no band without depth at the frame's side)
+  // makes row 0's a shadowed DD.
+  const OrganizedXYZ f = makeFrame(w, h, [](int u, int v) {
+    return u < 15 ? 1.0f : (u == w - 1 && v == 0 ? 3.0f : kNan);
+  });
   Workspace ws;
   std::vector<std::uint32_t> labels;
   runDepthStages(f, EdgeParams{}, ws, labels);
-  EXPECT_EQ(countWith(labels, EDGE_DD), static_cast<std::size_t>(h));
-  for (int v = 0; v < h; ++v) {
+  // Column 14, and the far return itself, seen against nothing below it.
+  EXPECT_EQ(countWith(labels, EDGE_DD), static_cast<std::size_t>(h) + 1);
+  EXPECT_EQ(at(labels, w, w - 1, 0) & EDGE_TYPE_MASK, EDGE_DD | EDGE_OPEN);
+  EXPECT_EQ(at(labels, w, 14, 0) & EDGE_TYPE_MASK, EDGE_DD | EDGE_SHADOW);
+  for (int v = 1; v < h; ++v) {
     EXPECT_EQ(at(labels, w, 14, v) & EDGE_TYPE_MASK, EDGE_DD | EDGE_OPEN) << "v " << v;
     float du = 0, dv = 0;
     ASSERT_TRUE(objectSide(at(labels, w, 14, v), du, dv)) << "v " << v;
     EXPECT_LT(du, -0.99f); // away from the gap
   }
-  EXPECT_EQ(countWith(labels, 0xFFFFFFFFu), static_cast<std::size_t>(h));
   EXPECT_TRUE(allEqual(ws.shadow_dirs, 0));
   // Off, the same pixels are NaN boundaries.
   EdgeParams off;
   off.open_gaps_are_dd = false;
   runDepthStages(f, off, ws, labels);
-  EXPECT_EQ(countWith(labels, EDGE_DD), 0u);
-  for (int v = 0; v < h; ++v)
+  EXPECT_EQ(countWith(labels, EDGE_DD), 1u);
+  for (int v = 1; v < h; ++v)
     EXPECT_EQ(at(labels, w, 14, v), static_cast<std::uint32_t>(EDGE_NAN_BOUNDARY));
 }
 
@@ -314,6 +319,66 @@ TEST(EdgeStages, GapOpenInOneDirectionOnlyIsADepthEdgeThatWay)
   EXPECT_EQ(at(labels, w, 17, 18), static_cast<std::uint32_t>(EDGE_NAN_BOUNDARY));
 }
 
+TEST(EdgeStages, OpenGapsAreFoundInEveryDirection)
+{
+  // A square surface in the middle of missing depth: its four sides are open DD, each
+  // with its object side pointing in, away from the gap.
+  const int w = 40, h = 30;
+  const OrganizedXYZ f = makeFrame(w, h, [](int u, int v) {
+    return u >= 10 && u < 30 && v >= 8 && v < 22 ? 1.0f : kNan;
+  });
+  // A valid pixel at the frame's corners keeps the gaps inside the valid pixels' box
+  // (a column with no depth at all at the frame's side is like the frame's edge).
+  OrganizedXYZ g = f;
+  for (const auto& [u, v] : {std::pair<int, int>{0, 0}, {w - 1, h - 1}}) {
+    const std::size_t i = static_cast<std::size_t>(v) * w + u;
+    g.x[i] = 0.0f;
+    g.y[i] = 0.0f;
+    g.z[i] = 3.0f;
+  }
+  Workspace ws;
+  std::vector<std::uint32_t> labels;
+  runDepthStages(g, EdgeParams{}, ws, labels);
+  struct Side {
+    int u, v;
+    float du, dv;
+  };
+  for (const Side& s : {Side{29, 15, -1, 0}, Side{10, 15, 1, 0}, Side{20, 21, 0, -1},
+                        Side{20, 8, 0, 1}}) {
+    const std::uint32_t l = at(labels, w, s.u, s.v);
+    EXPECT_EQ(l & EDGE_TYPE_MASK, EDGE_DD | EDGE_OPEN) << s.u << "," << s.v;
+    float du = 0, dv = 0;
+    ASSERT_TRUE(objectSide(l, du, dv)) << s.u << "," << s.v;
+    EXPECT_GT(du * s.du + dv * s.dv, 0.99f) << s.u << "," << s.v;
+  }
+  // Without the corner pixels the gaps to the left and right lie in columns with no
+  // depth at all (outside the valid pixels' box): those sides are NaN boundaries. Rows
+  // without depth are not a band: above and below, the sides stay open.
+  runDepthStages(f, EdgeParams{}, ws, labels);
+  EXPECT_EQ(at(labels, w, 29, 15), static_cast<std::uint32_t>(EDGE_NAN_BOUNDARY));
+  EXPECT_EQ(at(labels, w, 10, 15), static_cast<std::uint32_t>(EDGE_NAN_BOUNDARY));
+  EXPECT_EQ(at(labels, w, 20, 21) & EDGE_TYPE_MASK, EDGE_DD | EDGE_OPEN);
+  EXPECT_EQ(at(labels, w, 20, 8) & EDGE_TYPE_MASK, EDGE_DD | EDGE_OPEN);
+}
+
+TEST(EdgeStages, ABandWithoutDepthAtTheFramesSideIsNoSilhouette)
+{
+  // A stereo camera leaves columns 0..7 without depth in every row: the surface's
+  // first valid column borders that band, which is like the frame's edge, not a gap.
+  // A notch open to the frame's top is open.
+  const int w = 40, h = 20;
+  const OrganizedXYZ f = makeFrame(w, h, [](int u, int v) {
+    if (u < 8)
+      return kNan;
+    return u >= 20 && u < 26 && v < 6 ? kNan : 1.0f; // a notch open to the top
+  });
+  Workspace ws;
+  std::vector<std::uint32_t> labels;
+  runDepthStages(f, EdgeParams{}, ws, labels);
+  EXPECT_EQ(at(labels, w, 8, 10), static_cast<std::uint32_t>(EDGE_NAN_BOUNDARY));
+  EXPECT_EQ(at(labels, w, 22, 6) & EDGE_TYPE_MASK, EDGE_DD | EDGE_OPEN);
+}
+
 TEST(EdgeStages, TheRoiEdgeIsNoSilhouetteButAGapInsideItCanBeOpen)
 {
   const int w = 40, h = 20;
@@ -326,12 +391,26 @@ TEST(EdgeStages, TheRoiEdgeIsNoSilhouetteButAGapInsideItCanBeOpen)
   runDepthStages(flat, p, ws, labels);
   EXPECT_EQ(countWith(labels, EDGE_DD), 0u);
   EXPECT_EQ(at(labels, w, 29, 10), static_cast<std::uint32_t>(EDGE_NAN_BOUNDARY));
-  // Missing depth inside the ROI from column 15 on: nothing is seen beyond column 14
-  // (out to the ROI's edge and past it).
-  const OrganizedXYZ gap =
-      makeFrame(w, h, [](int u, int) { return u < 15 ? 1.0f : kNan; });
+  // Missing depth inside the ROI from column 15 on, but for a far return at (29, 19):
+  // in rows ..18 nothing is seen beyond column 14 (out to the ROI's edge and past it).
+  const OrganizedXYZ gap = makeFrame(w, h, [](int u, int v) {
+    return u < 15 ? 1.0f : (u == 29 && v == 19 ? 3.0f : kNan);
+  });
   runDepthStages(gap, p, ws, labels);
   EXPECT_EQ(at(labels, w, 14, 10) & EDGE_TYPE_MASK, EDGE_DD | EDGE_OPEN);
+  // The same with the ROI's left and top edges inside the frame: rows 2.. and columns
+  // 3.. only. The surface's top row and first column border the ROI's edges.
+  p.roi_u0 = 3;
+  p.roi_v0 = 2;
+  p.roi_width = 27;
+  p.roi_height = 0; // to the frame's bottom
+  runDepthStages(flat, p, ws, labels);
+  EXPECT_EQ(countWith(labels, EDGE_DD), 0u);
+  EXPECT_EQ(at(labels, w, 3, 10), static_cast<std::uint32_t>(EDGE_NAN_BOUNDARY));
+  EXPECT_EQ(at(labels, w, 10, 2), static_cast<std::uint32_t>(EDGE_NAN_BOUNDARY));
+  runDepthStages(gap, p, ws, labels);
+  EXPECT_EQ(at(labels, w, 14, 10) & EDGE_TYPE_MASK, EDGE_DD | EDGE_OPEN);
+  EXPECT_EQ(at(labels, w, 3, 10), static_cast<std::uint32_t>(EDGE_NAN_BOUNDARY));
 }
 
 TEST(EdgeStages, FartherSurfaceBeyondTheSearchDistanceIsANanBoundary)

@@ -160,6 +160,9 @@ TEST(EdgeInputs, NanGapOpenToTheBorderIsADepthEdgeUnlessOpenGapsAreOff)
   for (int v = 0; v < 48; ++v)
     for (int u = 40; u < 64; ++u)
       (*c)(u, v) = pcl::PointXYZ(nan, nan, nan);
+  // One far return at the top-right corner: the missing columns are no band without
+  // depth at the frame's side (which would count as the frame's edge).
+  (*c)(63, 0) = pcl::PointXYZ(0, 0, 3.0f);
   OrganizedEdgeLabeler<pcl::PointXYZ> labeler;
   labeler.setInputCloud(c);
   pcl::PointCloud<pcl::Label> labels;

@@ -87,11 +87,12 @@ bordersGap(const std::uint8_t* valid, int w, int h, int u, int v)
 }
 
 // Where each row's and column's valid pixels start and end (first = size, last = -1
-// when there is none), and the ROI: a pixel beside missing depth holds no return
-// beyond it, along its row or column, when it is the last valid pixel that way.
+// when there is none), and the box gaps must lie in: a pixel beside missing depth holds
+// no return beyond it, along its row or column, when it is the last valid pixel that
+// way.
 struct ValidExtent {
   std::vector<int> row_first, row_last, col_first, col_last;
-  int u0 = 0, u1 = 0, v0 = 0, v1 = 0; ///< ROI [u0, u1) × [v0, v1)
+  int u0 = 0, u1 = 0, v0 = 0, v1 = 0; ///< the box gaps must lie in, [u0, u1) × [v0, v1)
 };
 
 // Column extents, one row at a time: first[u] = min(first[u], v) and last[u] = v where
@@ -120,6 +121,11 @@ rowExtent(const std::uint8_t* row, int n, int& first, int& last)
   }
   while (a < n && !row[a])
     ++a;
+  if (a == n) {
+    first = n;
+    last = -1;
+    return;
+  }
   int b = n - 1;
   for (std::uint64_t word = 0; b - 7 > a; b -= 8) {
     std::memcpy(&word, row + b - 7, 8);
@@ -132,16 +138,15 @@ rowExtent(const std::uint8_t* row, int n, int& first, int& last)
   last = b;
 }
 
+// The extents of `valid` (which is 0 outside the ROI), and the box gaps must lie in:
+// the ROI's rows, and its columns from the first to the last that has a valid pixel.
+// Columns with no depth in any row at the frame's (or the ROI's) side, such as the band
+// a stereo camera leaves without depth, are like the frame's edge: beside them nothing
+// is open. (Rows without depth are not: above a table, a background out of range.)
 void
 validExtent(const std::uint8_t* valid, int w, int h, const EdgeParams& p,
             ValidExtent& e)
 {
-  const int u_end = p.roi_width > 0 ? std::min(w, p.roi_u0 + p.roi_width) : w;
-  const int v_end = p.roi_height > 0 ? std::min(h, p.roi_v0 + p.roi_height) : h;
-  e.u0 = std::clamp(p.roi_u0, 0, w);
-  e.u1 = std::clamp(u_end, e.u0, w);
-  e.v0 = std::clamp(p.roi_v0, 0, h);
-  e.v1 = std::clamp(v_end, e.v0, h);
   e.row_first.resize(static_cast<std::size_t>(h));
   e.row_last.resize(static_cast<std::size_t>(h));
   e.col_first.assign(static_cast<std::size_t>(w), h);
@@ -154,11 +159,22 @@ validExtent(const std::uint8_t* valid, int w, int h, const EdgeParams& p,
     if (e.row_last[static_cast<std::size_t>(v)] >= 0)
       columnExtentRow(row, v, e.col_first.data(), e.col_last.data(), w);
   }
+  e.u0 = w;
+  e.u1 = 0;
+  for (int v = 0; v < h; ++v)
+    if (e.row_last[static_cast<std::size_t>(v)] >= 0) {
+      e.u0 = std::min(e.u0, e.row_first[static_cast<std::size_t>(v)]);
+      e.u1 = std::max(e.u1, e.row_last[static_cast<std::size_t>(v)] + 1);
+    }
+  const int v_end = p.roi_height > 0 ? std::min(h, p.roi_v0 + p.roi_height) : h;
+  e.v0 = std::clamp(p.roi_v0, 0, h);
+  e.v1 = std::clamp(v_end, e.v0, h);
 }
 
 // Whether the gap beside valid pixel (u, v) in 4-direction k (its neighbour there
-// missing) is open: the neighbour lies inside the ROI and no valid pixel lies beyond
-// (u, v) that way. A pixel at the ROI's edge is not given a silhouette there.
+// missing) is open: the neighbour lies inside the box (so inside the ROI) and no valid
+// pixel lies beyond (u, v) that way. A pixel at the ROI's edge is not given a
+// silhouette there, nor one beside a band of columns with no depth at all.
 inline bool
 openGap(const ValidExtent& e, int u, int v, int k)
 {

@@ -35,7 +35,8 @@ enum EdgeType : std::uint32_t {
   EDGE_CD_CONVEX = 1u << 2,
   /** Curvature discontinuity bending toward the camera (a valley, not reachable). */
   EDGE_CD_CONCAVE = 1u << 3,
-  /** Valid pixel beside missing depth with no farther surface behind the gap. */
+  /** Valid pixel beside missing depth with no farther surface behind the gap, and the
+   * gap not open (EDGE_OPEN) either. */
   EDGE_NAN_BOUNDARY = 1u << 4,
   /** Set with EDGE_DD when the jump was found across a shadow (missing returns). */
   EDGE_SHADOW = 1u << 5,

@@ -42,9 +42,10 @@ struct EdgeParams {
    * frame (or of the ROI) along its row or column is a DD toward the gap (EDGE_DD |
    * EDGE_OPEN): a surface seen against nothing (a background out of range, or masked
    * away) has its silhouette there. Off: such pixels are NaN boundaries, as beside any
-   * other gap. Not for clouds cropped through the objects themselves (the crop's edge
-   * would become their silhouette); a gap that only a region of interest ends is not
-   * open. */
+   * other gap. Never open: a pixel whose missing neighbour lies outside the ROI, or in
+   * a column with no depth in any row at the frame's (or ROI's) side, the band a stereo
+   * camera leaves without depth: both are like the frame's edge. Not for clouds cropped
+   * through the objects themselves (the crop's edge would become their silhouette). */
   bool open_gaps_are_dd = true;
   /** Radius (px) of the edge-preserving box smoothing applied before the crease test.
    */

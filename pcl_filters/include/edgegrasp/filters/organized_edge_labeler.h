@@ -27,8 +27,9 @@ namespace filters {
  * the nearer pixel is the object side and carries the direction from free space into
  * the object. Where depth is missing beside a valid pixel, the labeller looks across
  * the gap: a farther surface within shadow_search_px makes the pixel a shadowed DD
- * (object on this side, the METHOD's shadow rule), otherwise it is a NaN boundary and
- * never a contact.
+ * (object on this side, the METHOD's shadow rule); a gap with no return beyond the
+ * pixel out to the frame's edge along its row or column makes it an open DD
+ * (EdgeParams::open_gaps_are_dd); otherwise it is a NaN boundary and never a contact.
  *
  * CD: instead of the authors' Canny on a gradient-direction image (not scale-aware, and
  * its convex/concave decision needs a separate window test), the bend angle between the

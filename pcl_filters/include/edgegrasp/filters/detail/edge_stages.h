@@ -180,9 +180,10 @@ labelDepthJumps(const OrganizedXYZ& xyz, const EdgeParams& p,
  * the gap (within shadow_search_px) is farther by more than the jump threshold, the
  * pixel is a shadowed DD (EDGE_DD | EDGE_SHADOW, bit k of shadow_dirs[i] set for 4-
  * direction k); with open_gaps_are_dd, when no valid pixel lies beyond it that way out
- * to the frame's edge (the missing neighbour inside the ROI), an open DD (EDGE_DD |
- * EDGE_OPEN, bit k set); otherwise, unless it is already a DD, an EDGE_NAN_BOUNDARY.
- * shadow_dirs is kept zero between calls: only assignObjectSide() clears it again. */
+ * to the frame's edge (the missing neighbour inside the ROI and in a column that has
+ * depth somewhere), an open DD (EDGE_DD | EDGE_OPEN, bit k set); otherwise, unless it
+ * is already a DD, an EDGE_NAN_BOUNDARY. shadow_dirs is kept zero between calls: only
+ * assignObjectSide() clears it again. */
 void
 labelMissingDepth(const OrganizedXYZ& xyz, const EdgeParams& p,
                   const std::vector<std::uint8_t>& valid,
