@@ -166,9 +166,9 @@ validExtent(const std::uint8_t* valid, int w, int h, const EdgeParams& p,
       e.u0 = std::min(e.u0, e.row_first[static_cast<std::size_t>(v)]);
       e.u1 = std::max(e.u1, e.row_last[static_cast<std::size_t>(v)] + 1);
     }
-  const int v_end = p.roi_height > 0 ? std::min(h, p.roi_v0 + p.roi_height) : h;
-  e.v0 = std::clamp(p.roi_v0, 0, h);
-  e.v1 = std::clamp(v_end, e.v0, h);
+  const RoiBox roi = roiBox(p, w, h);
+  e.v0 = roi.v0;
+  e.v1 = roi.v1;
 }
 
 // Whether the gap beside valid pixel (u, v) in 4-direction k (its neighbour there

@@ -88,13 +88,11 @@ markValid(const OrganizedXYZ& xyz, const EdgeParams& p,
           std::vector<std::uint8_t>& valid, bool& any_inf)
 {
   const int w = xyz.width, h = xyz.height;
-  const int u_end = p.roi_width > 0 ? std::min(w, p.roi_u0 + p.roi_width) : w;
-  const int v_end = p.roi_height > 0 ? std::min(h, p.roi_v0 + p.roi_height) : h;
+  const RoiBox roi = roiBox(p, w, h);
   valid.resize(xyz.size());
   const std::vector<float>& z = xyz.z;
   any_inf = false;
   const float zmin = p.min_depth_m, zmax = p.max_depth_m;
-  const int u0 = std::clamp(p.roi_u0, 0, w), u1 = std::clamp(u_end, u0, w);
   const Bands bands = bandsFor(p, h);
   std::vector<std::size_t> band_valid(static_cast<std::size_t>(bands.count), 0);
   std::vector<char> band_inf(static_cast<std::size_t>(bands.count), 0);
@@ -102,7 +100,7 @@ markValid(const OrganizedXYZ& xyz, const EdgeParams& p,
     bool inf = false;
     band_valid[static_cast<std::size_t>(band)] =
         markValidRows(xyz.x.data(), xyz.y.data(), z.data(), valid.data(), w, v0, v1,
-                      p.roi_v0, v_end, u0, u1, zmin, zmax, inf);
+                      roi.v0, roi.v1, roi.u0, roi.u1, zmin, zmax, inf);
     band_inf[static_cast<std::size_t>(band)] = inf;
   });
   std::size_t n_valid = 0;

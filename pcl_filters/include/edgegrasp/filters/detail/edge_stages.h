@@ -161,6 +161,25 @@ boxSmooth(const std::vector<float>& z, const std::vector<std::uint8_t>& valid, i
 bool
 checkInput(const OrganizedXYZ& xyz, const EdgeParams& p, std::string& error);
 
+/** The ROI of `p` in a w × h frame, clamped to it: columns [u0, u1), rows [v0, v1)
+ * (roi_width/height 0: up to the frame's edge). */
+struct RoiBox {
+  int u0 = 0, u1 = 0, v0 = 0, v1 = 0;
+};
+
+inline RoiBox
+roiBox(const EdgeParams& p, int w, int h)
+{
+  const int u_end = p.roi_width > 0 ? std::min(w, p.roi_u0 + p.roi_width) : w;
+  const int v_end = p.roi_height > 0 ? std::min(h, p.roi_v0 + p.roi_height) : h;
+  RoiBox r;
+  r.u0 = std::clamp(p.roi_u0, 0, w);
+  r.u1 = std::clamp(u_end, r.u0, w);
+  r.v0 = std::clamp(p.roi_v0, 0, h);
+  r.v1 = std::clamp(v_end, r.v0, h);
+  return r;
+}
+
 /** Stage 2: valid[i] = 1 for pixels inside the ROI with finite x, y and depth within
  * [min_depth_m, max_depth_m]. Returns how many are valid; `any_inf` tells whether some
  * coordinate is infinite (an input error, see findInfinite()). */
