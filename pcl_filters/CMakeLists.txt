@@ -17,6 +17,12 @@ target_include_directories(edgegrasp_filters SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
 target_link_libraries(edgegrasp_filters PUBLIC pcl_common pcl_filters Eigen3::Eigen)
 set_target_properties(edgegrasp_filters PROPERTIES EXPORT_NAME filters)
 edgegrasp_target_defaults(edgegrasp_filters)
+# The crease test's batch kernels vectorize only when GCC may compute both sides of a
+# select (no floating-point traps are ever enabled here) and sqrt needs no errno; both
+# leave every value as it was: the same correctly rounded operations, no fusing or
+# reordering (that would take -ffp-contract or -fassociative-math).
+set_source_files_properties(src/curvature_discontinuity.cpp PROPERTIES
+                            COMPILE_OPTIONS "-fno-trapping-math;-fno-math-errno")
 install(TARGETS edgegrasp_filters EXPORT edgegraspTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -249,57 +249,9 @@ aboveNoise(const Surface& sp, std::size_t i, std::ptrdiff_t off, float bend_cos,
   return std::acos(c) > 2.0f * std::atan(x);
 }
 
-// Every unblocked pixel of rows [v0, v1) whose sharpest bend over step s reaches the
-// low threshold becomes a crease candidate (appended to `found`) with that bend's
-// cosine, direction and convexity.
-void
-findCandidates(const Surface& sp, int w, int h, int s, float cos_low,
-               const EdgeParams& p, const std::ptrdiff_t off_s[4], int v0, int v1,
-               std::vector<std::size_t>& found, Workspace& ws)
-{
-  found.clear();
-  const std::uint8_t* hit = ws.hit.data();
-  for (int v = std::max(s, v0); v < std::min(h - s, v1); ++v)
-    for (int u = s; u < w - s; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * w + u;
-      if (u + 8 <= w - s) { // skip eight pixels without a hit at once
-        std::uint64_t eight;
-        std::memcpy(&eight, hit + i, 8);
-        if (!eight) {
-          u += 7;
-          continue;
-        }
-      }
-      if (!hit[i])
-        continue;
-      float best = 2.0f;
-      int best_k = 0;
-      bool best_convex = false;
-      for (int k = 0; k < 4; ++k) {
-        if (!(hit[i] & (1u << k)))
-          continue;
-        bool cv = false;
-        const float c = bendCos(sp, i, off_s[k], cv);
-        if (c < best) {
-          best = c;
-          best_k = k;
-          best_convex = cv;
-        }
-      }
-      if (best > cos_low)
-        continue;
-      if (p.crease_noise_sigmas > 0.0f && !aboveNoise(sp, i, off_s[best_k], best, p))
-        continue;
-      found.push_back(i);
-      ws.bend_cos[i] = best;
-      ws.bend_dir[i] = static_cast<std::uint8_t>(best_k);
-      ws.convex[i] = best_convex;
-    }
-}
-
 // acos on [-1, 1] within 5e-7 rad of std::acos (Abramowitz & Stegun 4.4.46, measured
 // against acosf on every 5e-8 step and the 1e7 floats next to ±1), for deciding the
-// scale tests below away from their bounds.
+// scale tests below away from their bounds. Branch-free: it vectorizes.
 inline float
 fastAcos(float c)
 {
@@ -350,45 +302,328 @@ finerBendsLess(float c, float cf, float ratio, int s, int s_fine)
   return std::acos(cf) * ratio * static_cast<float>(s) / (2.0f * s_fine) < std::acos(c);
 }
 
+// The chord step k's pixel offsets (see labelCreases).
+struct ChordOffsets {
+  std::ptrdiff_t s[4], one[4];
+};
+
+// Where candidate i (at u, v, sharpest bend along k) may take the wider test: its chord
+// ends 2s away lie in the frame, with unblocked smoothing windows.
+inline bool
+wideUsable(int u, int v, int k, int w, int h, int s, const Workspace& ws)
+{
+  const int ua = u - 2 * s * kDuDir[k], va = v - 2 * s * kDvDir[k];
+  const int ub = u + 2 * s * kDuDir[k], vb = v + 2 * s * kDvDir[k];
+  if (!(ua >= 0 && ub >= 0 && ua < w && ub < w && va >= 0 && vb >= 0 && va < h &&
+        vb < h))
+    return false;
+  const std::size_t a = static_cast<std::size_t>(va) * w + ua;
+  const std::size_t b = static_cast<std::size_t>(vb) * w + ub;
+  return !ws.near_smooth[a] && !ws.near_smooth[b];
+}
+
 // Candidates must be creases rather than smooth bends: a smooth surface (a cylinder
 // near its silhouette) bends about twice as much over twice the baseline, a crease
-// about as much. Survivors get ws.fine_cos, the bend over the finer step s/2, whose
-// response peaks within a pixel (for localization). Reads and writes the candidates'
-// own pixels only.
+// about as much. A survivor gets ws.fine_cos, the bend over the finer step s/2, whose
+// response peaks within a pixel (for localization). Reads and writes candidate i's own
+// pixel only. The batch kernel (scaleBends) decides the same away from the bounds.
 void
 testScale(const Surface& sp, const EdgeParams& p, int w, int h, float cos_low,
-          const std::ptrdiff_t off_s[4], const std::ptrdiff_t off_1[4],
-          const std::vector<std::size_t>& candidates, Workspace& ws)
+          const ChordOffsets& off, std::size_t i, Workspace& ws)
 {
   const int s = p.crease_step_px;
   const int s_fine = std::max(1, s / 2);
-  for (const std::size_t i : candidates) {
-    const int u = static_cast<int>(i % w), v = static_cast<int>(i / w);
-    const float c = ws.bend_cos[i];
-    if (c > cos_low)
-      continue;
-    const int k = ws.bend_dir[i];
-    const int ua = u - 2 * s * kDuDir[k], va = v - 2 * s * kDvDir[k];
-    const int ub = u + 2 * s * kDuDir[k], vb = v + 2 * s * kDvDir[k];
-    if (ua >= 0 && ub >= 0 && ua < w && ub < w && va >= 0 && vb >= 0 && va < h &&
-        vb < h) {
-      const std::size_t a = static_cast<std::size_t>(va) * w + ua;
-      const std::size_t b = static_cast<std::size_t>(vb) * w + ub;
-      if (!ws.near_smooth[a] && !ws.near_smooth[b]) {
-        bool cv;
-        const float c2 = bendCos(sp, i, 2 * off_s[k], cv);
-        if (c2 <= 1.0f && widerBendsMore(c, c2, p.crease_scale_ratio_max))
-          continue;
-      }
-    }
+  const int u = static_cast<int>(i % w), v = static_cast<int>(i / w);
+  const float c = ws.bend_cos[i];
+  if (c > cos_low)
+    return;
+  const int k = ws.bend_dir[i];
+  if (wideUsable(u, v, k, w, h, s, ws)) {
     bool cv;
-    const float cf = bendCos(sp, i, static_cast<std::ptrdiff_t>(s_fine) * off_1[k], cv);
-    // The same test at half the baseline, always available: a smooth bend halves.
-    if (cf <= 1.0f && s_fine < s &&
-        finerBendsLess(c, cf, p.crease_scale_ratio_max, s, s_fine))
-      continue;
-    ws.fine_cos[i] = cf <= 1.0f ? cf : c;
+    const float c2 = bendCos(sp, i, 2 * off.s[k], cv);
+    if (c2 <= 1.0f && widerBendsMore(c, c2, p.crease_scale_ratio_max))
+      return;
   }
+  bool cv;
+  const float cf = bendCos(sp, i, static_cast<std::ptrdiff_t>(s_fine) * off.one[k], cv);
+  // The same test at half the baseline, always available: a smooth bend halves.
+  if (cf <= 1.0f && s_fine < s &&
+      finerBendsLess(c, cf, p.crease_scale_ratio_max, s, s_fine))
+    return;
+  ws.fine_cos[i] = cf <= 1.0f ? cf : c;
+}
+
+// The batch kernels take candidates kChunk at a time, their chord ends copied into
+// one array per coordinate (so that their loads are contiguous: the kernels then
+// vectorize without gathers) in a block that stays in L1.
+constexpr int kChunk = 64;
+
+// A chunk's points for the sharpest-bend test: the pixel p and, per direction k, the
+// chord ends a = p − off_s[k] and b = p + off_s[k], and on[k] 1 when the pre-test
+// kept k (else 0).
+struct BendChunk {
+  float p[3][kChunk];
+  float a[4][3][kChunk], b[4][3][kChunk];
+  float on[4][kChunk];
+};
+
+// A chunk's points for the scale tests: p, the ends of the wider chords (p itself when
+// the wider test is unusable: the chord then has no length), of the finer ones, and
+// the sharpest bend's cosine c.
+struct ScaleChunk {
+  float p[3][kChunk], a2[3][kChunk], b2[3][kChunk], af[3][kChunk], bf[3][kChunk];
+  float c[kChunk];
+};
+
+// bendCos's arithmetic without its branches, in the same operations: the cosine (2
+// when a chord has no length), the convexity and |a − p|².
+inline float
+bendOf(float px, float py, float pz, float ax, float ay, float az, float bx, float by,
+       float bz, bool& convex, float& na_out)
+{
+  const float vax = px - ax, vay = py - ay, vaz = pz - az;
+  const float vbx = bx - px, vby = by - py, vbz = bz - pz;
+  const float na = vax * vax + vay * vay + vaz * vaz,
+              nb = vbx * vbx + vby * vby + vbz * vbz;
+  convex = ((vbx - vax) * px + (vby - vay) * py + (vbz - vaz) * pz) > 0.0f;
+  na_out = na;
+  const float c = (vax * vbx + vay * vby + vaz * vbz) / std::sqrt(na * nb);
+  return ((na > 0.0f) & (nb > 0.0f)) ? c : 2.0f;
+}
+
+// bendOf's cosine before its select, and whether both chords have a length (as 0/1: a
+// select on a bool here would not vectorize).
+inline float
+bendRaw(float px, float py, float pz, float ax, float ay, float az, float bx, float by,
+        float bz, unsigned& ok)
+{
+  const float vax = px - ax, vay = py - ay, vaz = pz - az;
+  const float vbx = bx - px, vby = by - py, vbz = bz - pz;
+  const float na = vax * vax + vay * vay + vaz * vaz,
+              nb = vbx * vbx + vby * vby + vbz * vbz;
+  ok = static_cast<unsigned>(na > 0.0f) & static_cast<unsigned>(nb > 0.0f);
+  return (vax * vbx + vay * vby + vaz * vbz) / std::sqrt(na * nb);
+}
+
+// The noise model's terms of aboveNoise, for the batch kernel.
+struct NoiseBound {
+  float sigma_const, sigma_quad, sigmas;
+};
+
+// findCandidates's tests of a chunk's n candidates: the sharpest bend among each one's
+// pre-tested directions (the first of equal ones, as findCandidates's scalar loop
+// took), and code 1 when it reaches cos_low and stands out of the noise, 0 when it does
+// not, 2 when it lies within 1e-5 of aboveNoise's bound (aboveNoise decides those).
+EDGEGRASP_ROW_KERNEL void
+bestBends(const BendChunk* __restrict ch, int n, float cos_low, NoiseBound nbd,
+          float* __restrict best_cos, std::uint8_t* __restrict best_dir,
+          std::uint8_t* __restrict best_convex, std::uint8_t* __restrict code)
+{
+  const bool noise = nbd.sigmas > 0.0f;
+  for (int j = 0; j < n; ++j) {
+    const float px = ch->p[0][j], py = ch->p[1][j], pz = ch->p[2][j];
+    float best = 2.0f, na_best = 0.0f;
+    unsigned k_best = 0, cv_best = 0;
+#pragma GCC unroll 4
+    for (int k = 0; k < 4; ++k) {
+      bool cv;
+      float na;
+      const float c = bendOf(px, py, pz, ch->a[k][0][j], ch->a[k][1][j], ch->a[k][2][j],
+                             ch->b[k][0][j], ch->b[k][1][j], ch->b[k][2][j], cv, na);
+      const bool take = (ch->on[k][j] > 0.5f) & (c < best);
+      best = take ? c : best;
+      k_best = take ? static_cast<unsigned>(k) : k_best;
+      cv_best = take ? static_cast<unsigned>(cv) : cv_best;
+      na_best = take ? na : na_best;
+    }
+    // aboveNoise's bound, in its operations (its chord is p − a, of length √na).
+    const float len = std::sqrt(na_best);
+    const float sigma = (nbd.sigma_const + nbd.sigma_quad * pz * pz) * nbd.sigmas;
+    const float x = sigma / (len < 1e-6f ? 1e-6f : len);
+    const float c_hi = best < 1.0f ? best : 1.0f;
+    const float c = -1.0f < c_hi ? c_hi : -1.0f;
+    const float x2 = x * x;
+    const float cos_floor = (1.0f - x2) / (1.0f + x2);
+    const unsigned above = (x >= 0.0f) & (c < cos_floor - 1e-5f);
+    const unsigned below = (x >= 0.0f) & (c > cos_floor + 1e-5f);
+    const unsigned noise_code = noise ? (above | ((1u - above - below) << 1)) : 1u;
+    best_cos[j] = best;
+    best_dir[j] = static_cast<std::uint8_t>(k_best);
+    best_convex[j] = static_cast<std::uint8_t>(cv_best);
+    code[j] =
+        static_cast<std::uint8_t>(static_cast<unsigned>(best <= cos_low) * noise_code);
+  }
+}
+
+// testScale's tests of a chunk's n candidates: code 1 and the fine cosine when they
+// keep a candidate, 0 when they drop it, 2 when an angle lies within the tolerance of
+// its bound (testScale decides those). ratio is crease_scale_ratio_max; k_fine the
+// finer test's scale, when there is one (has_fine: s_fine < s).
+EDGEGRASP_ROW_KERNEL void
+scaleBends(const ScaleChunk* __restrict ch, int n, float ratio, bool has_fine,
+           float k_fine, float* __restrict fine, std::uint32_t* __restrict code)
+{
+  const float tol_wide = 1e-5f * (1.0f + std::fabs(ratio));
+  const float tol_fine = 1e-5f * (1.0f + std::fabs(k_fine));
+  for (int j = 0; j < n; ++j) {
+    const float px = ch->p[0][j], py = ch->p[1][j], pz = ch->p[2][j];
+    // bendCos's cosines (raw: valid where ok2, okf; bendCos returns 2 elsewhere).
+    unsigned ok2, okf;
+    const float c2 = bendRaw(px, py, pz, ch->a2[0][j], ch->a2[1][j], ch->a2[2][j],
+                             ch->b2[0][j], ch->b2[1][j], ch->b2[2][j], ok2);
+    const float cf = bendRaw(px, py, pz, ch->af[0][j], ch->af[1][j], ch->af[2][j],
+                             ch->bf[0][j], ch->bf[1][j], ch->bf[2][j], okf);
+    const float c = ch->c[j];
+    const float cc = -1.0f < c ? c : -1.0f;
+    const float acos_c = fastAcos(cc);
+    const float c2c = -1.0f < c2 ? c2 : -1.0f;
+    const float d_wide = fastAcos(c2c) - ratio * acos_c;
+    const float cfc = -1.0f < cf ? cf : -1.0f;
+    const float d_fine = fastAcos(cfc) * k_fine - acos_c;
+    // Each test drops, passes or (neither, NaN included) is undecided; 0/1 values in
+    // unsigned arithmetic (bool negations would not vectorize).
+    const unsigned fine_real = okf & static_cast<unsigned>(cf <= 1.0f);
+    const unsigned wide_on = ok2 & static_cast<unsigned>(c2 <= 1.0f);
+    const unsigned fine_on = static_cast<unsigned>(has_fine) & fine_real;
+    const unsigned wide_drop_raw = d_wide > tol_wide, wide_pass = d_wide < -tol_wide;
+    const unsigned fine_drop_raw = d_fine<-tol_fine, fine_pass = d_fine> tol_fine;
+    const unsigned wide_drop = wide_on & wide_drop_raw;
+    const unsigned wide_near = wide_on & (1u - wide_drop_raw - wide_pass);
+    const unsigned fine_drop = fine_on & fine_drop_raw;
+    const unsigned fine_near = fine_on & (1u - fine_drop_raw - fine_pass);
+    // Dropped by the wider test; else undecided by either (the finer one is not reached
+    // when the wider one drops).
+    const unsigned near = (1u - wide_drop) & (wide_near | fine_near);
+    const unsigned keep = (1u - wide_drop - wide_near) & (1u - fine_drop - fine_near);
+    fine[j] = fine_real ? cf : c;
+    code[j] = keep | (near << 1);
+  }
+}
+
+// Copies point i's coordinates into column j of a chunk's rows dst[0..2].
+inline void
+putPoint(const float* __restrict x, const float* __restrict y,
+         const float* __restrict z, std::size_t i, float (*__restrict dst)[kChunk],
+         int j)
+{
+  dst[0][j] = x[i];
+  dst[1][j] = y[i];
+  dst[2][j] = z[i];
+}
+
+// A chunk of pre-tested pixels on their way through the batch kernels: the pixels,
+// their columns and rows, and the kernels' inputs and outputs.
+struct CandidateChunk {
+  std::size_t px[kChunk];
+  int u[kChunk], v[kChunk];
+  int n = 0;
+  BendChunk bend;
+  float best_cos[kChunk];
+  std::uint8_t best_dir[kChunk], best_convex[kChunk], code[kChunk];
+  // The survivors of the first tests (their index into px), and the scale tests'.
+  int kept[kChunk];
+  ScaleChunk scale;
+  float fine[kChunk];
+  std::uint32_t scale_code[kChunk];
+};
+
+// The tests of a full (or the last) chunk: the sharpest bend and the noise test
+// (bestBends, aboveNoise next to its bound); the survivors, appended to `found` with
+// their bend in ws, then take the scale tests (scaleBends, testScale next to a bound).
+void
+testChunk(const Surface& sp, int w, int h, float cos_low, const EdgeParams& p,
+          const ChordOffsets& off, CandidateChunk& ch, std::vector<std::size_t>& found,
+          Workspace& ws)
+{
+  const NoiseBound nbd{p.noise_sigma_const_m, p.noise_sigma_quad_m,
+                       p.crease_noise_sigmas};
+  bestBends(&ch.bend, ch.n, cos_low, nbd, ch.best_cos, ch.best_dir, ch.best_convex,
+            ch.code);
+  const int s = p.crease_step_px;
+  const int s_fine = std::max(1, s / 2);
+  int m = 0;
+  for (int j = 0; j < ch.n; ++j) {
+    const std::size_t i = ch.px[j];
+    const int k = ch.best_dir[j];
+    if (ch.code[j] == 0 ||
+        (ch.code[j] == 2 && !aboveNoise(sp, i, off.s[k], ch.best_cos[j], p)))
+      continue;
+    found.push_back(i);
+    ws.bend_cos[i] = ch.best_cos[j];
+    ws.bend_dir[i] = static_cast<std::uint8_t>(k);
+    ws.convex[i] = ch.best_convex[j];
+    const std::ptrdiff_t o2 =
+        wideUsable(ch.u[j], ch.v[j], k, w, h, s, ws) ? 2 * off.s[k] : 0;
+    const std::ptrdiff_t of = static_cast<std::ptrdiff_t>(s_fine) * off.one[k];
+    putPoint(sp.x, sp.y, sp.z, i, ch.scale.p, m);
+    putPoint(sp.x, sp.y, sp.z, i - o2, ch.scale.a2, m);
+    putPoint(sp.x, sp.y, sp.z, i + o2, ch.scale.b2, m);
+    putPoint(sp.x, sp.y, sp.z, i - of, ch.scale.af, m);
+    putPoint(sp.x, sp.y, sp.z, i + of, ch.scale.bf, m);
+    ch.scale.c[m] = ch.best_cos[j];
+    ch.kept[m++] = j;
+  }
+  if (m > 0) {
+    const float k_fine =
+        p.crease_scale_ratio_max * static_cast<float>(s) / (2.0f * s_fine);
+    scaleBends(&ch.scale, m, p.crease_scale_ratio_max, s_fine < s, k_fine, ch.fine,
+               ch.scale_code);
+  }
+  for (int q = 0; q < m; ++q) {
+    const std::size_t i = ch.px[ch.kept[q]];
+    if (ch.scale_code[q] == 1)
+      ws.fine_cos[i] = ch.fine[q];
+    else if (ch.scale_code[q] == 2)
+      testScale(sp, p, w, h, cos_low, off, i, ws);
+  }
+  ch.n = 0;
+}
+
+// Every unblocked pixel of rows [v0, v1) whose sharpest bend over step s reaches the
+// low threshold becomes a crease candidate (appended to `found`, in row order) with
+// that bend's cosine, direction and convexity, and then takes the scale tests. The
+// pre-tested pixels go through the batch kernels a chunk at a time (testChunk).
+void
+testCandidates(const Surface& sp, int w, int h, float cos_low, const EdgeParams& p,
+               const ChordOffsets& off, int v0, int v1, std::vector<std::size_t>& found,
+               Workspace& ws)
+{
+  const int s = p.crease_step_px;
+  found.clear();
+  const std::uint8_t* hit = ws.hit.data();
+  CandidateChunk ch;
+  const auto add = [&](std::size_t i, int u, int v) {
+    const int n = ch.n;
+    ch.px[n] = i;
+    ch.u[n] = u;
+    ch.v[n] = v;
+    putPoint(sp.x, sp.y, sp.z, i, ch.bend.p, n);
+    for (int k = 0; k < 4; ++k) {
+      putPoint(sp.x, sp.y, sp.z, i - off.s[k], ch.bend.a[k], n);
+      putPoint(sp.x, sp.y, sp.z, i + off.s[k], ch.bend.b[k], n);
+      ch.bend.on[k][n] = (hit[i] >> k) & 1u ? 1.0f : 0.0f;
+    }
+    if (++ch.n == kChunk)
+      testChunk(sp, w, h, cos_low, p, off, ch, found, ws);
+  };
+  for (int v = std::max(s, v0); v < std::min(h - s, v1); ++v) {
+    const std::size_t row = static_cast<std::size_t>(v) * w;
+    int u = s;
+    // Eight pixels a word; most words have no hit (about 5 % of the pixels do).
+    for (; u + 8 <= w - s; u += 8) {
+      std::uint64_t word;
+      std::memcpy(&word, hit + row + u, 8);
+      if (word)
+        for (int b = 0; b < 8; ++b)
+          if (hit[row + u + b])
+            add(row + u + b, u + b, v);
+    }
+    for (; u < w - s; ++u)
+      if (hit[row + u])
+        add(row + u, u, v);
+  }
+  if (ch.n > 0)
+    testChunk(sp, w, h, cos_low, p, off, ch, found, ws);
 }
 
 // Non-maximum suppression across the crease, on the given candidates (their fine_cos
@@ -466,10 +701,10 @@ labelCreases(const OrganizedXYZ& xyz, const EdgeParams& p,
   if (ws.band_seeds.size() < static_cast<std::size_t>(bands.count))
     ws.band_seeds.resize(static_cast<std::size_t>(bands.count));
   // Pixel offsets of one chord (s steps) and of one step along each direction.
-  std::ptrdiff_t off_s[4], off_1[4];
+  ChordOffsets off;
   for (int k = 0; k < 4; ++k) {
-    off_s[k] = static_cast<std::ptrdiff_t>(kDvDir[k]) * s * w + kDuDir[k] * s;
-    off_1[k] = static_cast<std::ptrdiff_t>(kDvDir[k]) * w + kDuDir[k];
+    off.s[k] = static_cast<std::ptrdiff_t>(kDvDir[k]) * s * w + kDuDir[k] * s;
+    off.one[k] = static_cast<std::ptrdiff_t>(kDvDir[k]) * w + kDuDir[k];
   }
   const float deg = 3.14159265f / 180.0f;
   const float cos_high = std::cos(p.crease_angle_deg * deg);
@@ -487,12 +722,11 @@ labelCreases(const OrganizedXYZ& xyz, const EdgeParams& p,
   // all bands; the trace runs alone from the seeds in row order.
   forEachBand(h, bands, [&](int v0, int v1, int band) {
     std::vector<std::size_t>& mine = ws.band_px[static_cast<std::size_t>(band)];
-    preTestBends(sp, w, h, s, cos2, off_s, v0, v1, ws);
-    findCandidates(sp, w, h, s, cos_low, p, off_s, v0, v1, mine, ws);
-    testScale(sp, p, w, h, cos_low, off_s, off_1, mine, ws);
+    preTestBends(sp, w, h, s, cos2, off.s, v0, v1, ws);
+    testCandidates(sp, w, h, cos_low, p, off, v0, v1, mine, ws);
   });
   forEachBand(h, bands, [&](int, int, int band) {
-    suppress(cos_high, off_1, ws.band_px[static_cast<std::size_t>(band)],
+    suppress(cos_high, off.one, ws.band_px[static_cast<std::size_t>(band)],
              ws.band_seeds[static_cast<std::size_t>(band)], ws);
   });
   joinBands(ws.band_px, bands.count, ws.crease_px);
