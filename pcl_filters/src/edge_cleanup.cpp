@@ -11,7 +11,10 @@ namespace {
 // Removes components of `type` with fewer than min_px pixels; pixels within Chebyshev
 // distance `reach` are connected (1 = 8-connectivity; 2 bridges one-pixel gaps).
 // `edge_px` lists every labelled pixel, so the scan never visits the (mostly empty)
-// rest of the frame. Marks visited pixels in `seen` with the type's bit.
+// rest of the frame. Marks visited pixels in `seen` with the type's bit. A component is
+// the same set in any visiting order; the stack holds pixels as (v << 32) | u, so no
+// division finds a pixel's row and column, and pixels at least `reach` from the frame's
+// sides take their neighbours by offset, without bounds tests.
 void
 removeComponentsOf(std::vector<std::uint32_t>& labels, int w, int h,
                    const std::vector<std::size_t>& edge_px, std::uint32_t type,
@@ -23,26 +26,56 @@ removeComponentsOf(std::vector<std::uint32_t>& labels, int w, int h,
   std::vector<std::size_t>& stack = ws.stack;
   std::vector<std::size_t>& comp = ws.comp;
   const std::uint8_t mark = static_cast<std::uint8_t>(type & 0xFFu);
+  std::uint8_t* seen_px = seen.data();
+  const std::uint32_t* label_px = labels.data();
+  // The neighbourhood's offsets, centre excluded (it is always seen).
+  std::vector<std::ptrdiff_t> offsets;
+  for (int dv = -reach; dv <= reach; ++dv)
+    for (int du = -reach; du <= reach; ++du)
+      if (du != 0 || dv != 0)
+        offsets.push_back(static_cast<std::ptrdiff_t>(dv) * w + du);
+  static_assert(sizeof(std::size_t) >= 8, "pixels are packed as (v << 32) | u");
+  const auto pack = [](std::size_t u, std::size_t v) {
+    return (v << 32) | u;
+  };
   for (const std::size_t s : edge_px) {
-    if ((seen[s] & mark) || !(labels[s] & type))
+    if ((seen_px[s] & mark) || !(label_px[s] & type))
       continue;
-    stack.assign(1, s);
+    stack.assign(
+        1, pack(s % static_cast<std::size_t>(w), s / static_cast<std::size_t>(w)));
     comp.clear();
-    seen[s] |= mark;
+    seen_px[s] |= mark;
     while (!stack.empty()) {
-      const std::size_t i = stack.back();
+      const std::size_t uv = stack.back();
       stack.pop_back();
+      const int u = static_cast<int>(uv & 0xFFFFFFFFu), v = static_cast<int>(uv >> 32);
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
       comp.push_back(i);
-      const int u = static_cast<int>(i % w), v = static_cast<int>(i / w);
+      if (u >= reach && v >= reach && u < w - reach && v < h - reach) {
+        std::size_t k = 0;
+        for (int dv = -reach; dv <= reach; ++dv)
+          for (int du = -reach; du <= reach; ++du) {
+            if (du == 0 && dv == 0)
+              continue;
+            const std::size_t j = i + offsets[k++];
+            if (!(seen_px[j] & mark) && (label_px[j] & type)) {
+              seen_px[j] |= mark;
+              stack.push_back(pack(static_cast<std::size_t>(u + du),
+                                   static_cast<std::size_t>(v + dv)));
+            }
+          }
+        continue;
+      }
       for (int dv = -reach; dv <= reach; ++dv)
         for (int du = -reach; du <= reach; ++du) {
           const int uu = u + du, vv = v + dv;
           if (uu < 0 || vv < 0 || uu >= w || vv >= h)
             continue;
           const std::size_t j = static_cast<std::size_t>(vv) * w + uu;
-          if (!(seen[j] & mark) && (labels[j] & type)) {
-            seen[j] |= mark;
-            stack.push_back(j);
+          if (!(seen_px[j] & mark) && (label_px[j] & type)) {
+            seen_px[j] |= mark;
+            stack.push_back(
+                pack(static_cast<std::size_t>(uu), static_cast<std::size_t>(vv)));
           }
         }
     }

@@ -66,6 +66,31 @@ traceChains(const std::vector<std::uint32_t>& labels, int w, int h, std::uint32_
         c += (du || dv) && at(u + du, v + dv);
     return c;
   };
+  // The rings r = 1..gap around a pixel, each in the walk's order (rows, then columns),
+  // with their squared distances and pixel offsets; ring r is [ring_end[r-1],
+  // ring_end[r]). Pixels at least `gap` from the frame's sides read them without bounds
+  // tests.
+  struct RingStep {
+    int du, dv, d;
+    std::ptrdiff_t off;
+  };
+  std::vector<RingStep> ring;
+  std::vector<std::size_t> ring_end(1, 0);
+  for (int r = 1; r <= std::max(gap, 1); ++r) { // ring 1 always: innerNeighbours
+    for (int dv = -r; dv <= r; ++dv)
+      for (int du = -r; du <= r; ++du)
+        if (std::max(std::abs(du), std::abs(dv)) == r)
+          ring.push_back(
+              {du, dv, du * du + dv * dv, static_cast<std::ptrdiff_t>(dv) * w + du});
+    ring_end.push_back(ring.size());
+  }
+  // neighbours() of a pixel at least one from the frame's sides: ring 1, by offset.
+  auto innerNeighbours = [&](std::size_t i) {
+    int c = 0;
+    for (std::size_t k = 0; k < ring_end[1]; ++k)
+      c += (labels[i + ring[k].off] & type) != 0;
+    return c;
+  };
   std::vector<std::vector<Px>> chains;
   auto walk = [&](int u0, int v0) {
     std::vector<Px> chain;
@@ -74,21 +99,28 @@ traceChains(const std::vector<std::uint32_t>& labels, int w, int h, std::uint32_
     chain.push_back({u, v});
     for (;;) {
       int best_u = -1, best_v = -1, best_d = 1 << 30;
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      const bool inner = u >= gap && v >= gap && u < w - gap && v < h - gap;
       for (int r = 1; r <= gap && best_u < 0; ++r)
-        for (int dv = -r; dv <= r; ++dv)
-          for (int du = -r; du <= r; ++du) {
-            if (std::max(std::abs(du), std::abs(dv)) != r)
+        for (std::size_t k = ring_end[static_cast<std::size_t>(r - 1)];
+             k < ring_end[static_cast<std::size_t>(r)]; ++k) {
+          const RingStep& st = ring[k];
+          if (inner) {
+            const std::size_t j = i + st.off;
+            if (!(labels[j] & type) || seen[j])
               continue;
-            const int uu = u + du, vv = v + dv;
+          }
+          else {
+            const int uu = u + st.du, vv = v + st.dv;
             if (!at(uu, vv) || seen[static_cast<std::size_t>(vv) * w + uu])
               continue;
-            const int d = du * du + dv * dv;
-            if (d < best_d) {
-              best_d = d;
-              best_u = uu;
-              best_v = vv;
-            }
           }
+          if (st.d < best_d) {
+            best_d = st.d;
+            best_u = u + st.du;
+            best_v = v + st.dv;
+          }
+        }
       if (best_u < 0)
         break;
       u = best_u;
@@ -104,7 +136,9 @@ traceChains(const std::vector<std::uint32_t>& labels, int w, int h, std::uint32_
       if (seen[i])
         continue;
       const int u = static_cast<int>(i % w), v = static_cast<int>(i / w);
-      if (pass == 0 && neighbours(u, v) > 1)
+      if (pass == 0 &&
+          (u >= 1 && v >= 1 && u < w - 1 && v < h - 1 ? innerNeighbours(i) > 1
+                                                      : neighbours(u, v) > 1))
         continue;
       walk(u, v);
     }
