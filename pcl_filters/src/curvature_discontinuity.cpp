@@ -189,23 +189,29 @@ preTestRow(const float* x, const float* y, const float* z,
 {
   constexpr std::ptrdiff_t kSpan = 32;
   constexpr std::uint64_t kAllOnes = 0x0101010101010101ull; // near_block is 0 or 1
+  // Consecutive spans that are not all blocked run as one call (longer vector loops).
+  std::ptrdiff_t run = i0;
   for (std::ptrdiff_t i = i0; i < i1; i += kSpan) {
     const std::ptrdiff_t end = std::min(i1, i + kSpan);
-    if (end - i == kSpan) {
-      std::uint64_t all = kAllOnes;
-      for (int q = 0; q < 4; ++q) {
-        std::uint64_t word;
-        std::memcpy(&word, near_block + i + 8 * q, 8);
-        all &= word;
-      }
-      if (all == kAllOnes) {
-        std::memset(hit + i, 0, kSpan);
-        continue;
-      }
+    if (end - i < kSpan)
+      break;
+    std::uint64_t all = kAllOnes;
+    for (int q = 0; q < 4; ++q) {
+      std::uint64_t word;
+      std::memcpy(&word, near_block + i + 8 * q, 8);
+      all &= word;
     }
-    preTestSpan(x, y, z, near_block, near_smooth, hit, i, end, cos2, off[0], off[1],
-                off[2], off[3]);
+    if (all != kAllOnes)
+      continue;
+    if (run < i)
+      preTestSpan(x, y, z, near_block, near_smooth, hit, run, i, cos2, off[0], off[1],
+                  off[2], off[3]);
+    std::memset(hit + i, 0, kSpan);
+    run = end;
   }
+  if (run < i1)
+    preTestSpan(x, y, z, near_block, near_smooth, hit, run, i1, cos2, off[0], off[1],
+                off[2], off[3]);
 }
 
 // The pre-test (preTestRow) of rows [v0, v1): of those, rows s..h-s-1, columns
@@ -592,19 +598,27 @@ testCandidates(const Surface& sp, int w, int h, float cos_low, const EdgeParams&
   found.clear();
   const std::uint8_t* hit = ws.hit.data();
   CandidateChunk ch;
+  // Local copies: the chunk's stores could otherwise alias them, and they would be
+  // reloaded for every pixel.
+  const float *x = sp.x, *y = sp.y, *z = sp.z;
+  const std::ptrdiff_t o[4] = {off.s[0], off.s[1], off.s[2], off.s[3]};
+  int n = 0;
   const auto add = [&](std::size_t i, int u, int v) {
-    const int n = ch.n;
     ch.px[n] = i;
     ch.u[n] = u;
     ch.v[n] = v;
-    putPoint(sp.x, sp.y, sp.z, i, ch.bend.p, n);
+    putPoint(x, y, z, i, ch.bend.p, n);
+    const unsigned dirs = hit[i];
     for (int k = 0; k < 4; ++k) {
-      putPoint(sp.x, sp.y, sp.z, i - off.s[k], ch.bend.a[k], n);
-      putPoint(sp.x, sp.y, sp.z, i + off.s[k], ch.bend.b[k], n);
-      ch.bend.on[k][n] = (hit[i] >> k) & 1u ? 1.0f : 0.0f;
+      putPoint(x, y, z, i - o[k], ch.bend.a[k], n);
+      putPoint(x, y, z, i + o[k], ch.bend.b[k], n);
+      ch.bend.on[k][n] = (dirs >> k) & 1u ? 1.0f : 0.0f;
     }
-    if (++ch.n == kChunk)
+    if (++n == kChunk) {
+      ch.n = n;
       testChunk(sp, w, h, cos_low, p, off, ch, found, ws);
+      n = 0;
+    }
   };
   for (int v = std::max(s, v0); v < std::min(h - s, v1); ++v) {
     const std::size_t row = static_cast<std::size_t>(v) * w;
@@ -613,15 +627,28 @@ testCandidates(const Surface& sp, int w, int h, float cos_low, const EdgeParams&
     for (; u + 8 <= w - s; u += 8) {
       std::uint64_t word;
       std::memcpy(&word, hit + row + u, 8);
-      if (word)
-        for (int b = 0; b < 8; ++b)
-          if (hit[row + u + b])
-            add(row + u + b, u + b, v);
+      if (!word)
+        continue;
+#if defined(__GNUC__) && defined(__BYTE_ORDER__) && \
+    __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+      // The high bit of each nonzero byte, lowest address first.
+      constexpr std::uint64_t kLow7 = 0x7f7f7f7f7f7f7f7full;
+      std::uint64_t nonzero = (((word & kLow7) + kLow7) | word) & ~kLow7;
+      for (; nonzero; nonzero &= nonzero - 1) {
+        const int b = __builtin_ctzll(nonzero) >> 3;
+        add(row + u + b, u + b, v);
+      }
+#else
+      for (int b = 0; b < 8; ++b)
+        if (hit[row + u + b])
+          add(row + u + b, u + b, v);
+#endif
     }
     for (; u < w - s; ++u)
       if (hit[row + u])
         add(row + u, u, v);
   }
+  ch.n = n;
   if (ch.n > 0)
     testChunk(sp, w, h, cos_low, p, off, ch, found, ws);
 }
