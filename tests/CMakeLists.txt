@@ -29,7 +29,7 @@ if(TARGET edgegrasp_large_pages)
   target_compile_definitions(test_large_pages PRIVATE EDGEGRASP_LARGE_PAGES)
 endif()
 edgegrasp_add_test(test_edges_real SOURCES test_edges_real.cpp test_edges_threads.cpp
-                   LIBS edgegrasp_io)
+                   test_crease_batch.cpp LIBS edgegrasp_io)
 edgegrasp_add_test(test_planner SOURCES test_planner.cpp test_planner_threads.cpp
                    LIBS edgegrasp_io)
 edgegrasp_add_test(test_three_finger SOURCES test_three_finger.cpp LIBS edgegrasp_io)

@@ -416,10 +416,10 @@ struct NoiseBound {
   float sigma_const, sigma_quad, sigmas;
 };
 
-// findCandidates's tests of a chunk's n candidates: the sharpest bend among each one's
-// pre-tested directions (the first of equal ones, as findCandidates's scalar loop
-// took), and code 1 when it reaches cos_low and stands out of the noise, 0 when it does
-// not, 2 when it lies within 1e-5 of aboveNoise's bound (aboveNoise decides those).
+// The first tests of a chunk's n pre-tested pixels: the sharpest bend among each one's
+// pre-tested directions (bendCos; the first of equal ones, in direction order), and
+// code 1 when it reaches cos_low and stands out of the noise, 0 when it does not, 2
+// when it lies within 1e-5 of aboveNoise's bound (aboveNoise decides those).
 EDGEGRASP_ROW_KERNEL void
 bestBends(const BendChunk* __restrict ch, int n, float cos_low, NoiseBound nbd,
           float* __restrict best_cos, std::uint8_t* __restrict best_dir,
@@ -491,8 +491,10 @@ scaleBends(const ScaleChunk* __restrict ch, int n, float ratio, bool has_fine,
     const unsigned fine_real = okf & static_cast<unsigned>(cf <= 1.0f);
     const unsigned wide_on = ok2 & static_cast<unsigned>(c2 <= 1.0f);
     const unsigned fine_on = static_cast<unsigned>(has_fine) & fine_real;
-    const unsigned wide_drop_raw = d_wide > tol_wide, wide_pass = d_wide < -tol_wide;
-    const unsigned fine_drop_raw = d_fine<-tol_fine, fine_pass = d_fine> tol_fine;
+    const unsigned wide_drop_raw = d_wide > tol_wide;
+    const unsigned wide_pass = d_wide < -tol_wide;
+    const unsigned fine_drop_raw = d_fine < -tol_fine;
+    const unsigned fine_pass = d_fine > tol_fine;
     const unsigned wide_drop = wide_on & wide_drop_raw;
     const unsigned wide_near = wide_on & (1u - wide_drop_raw - wide_pass);
     const unsigned fine_drop = fine_on & fine_drop_raw;
@@ -522,7 +524,6 @@ putPoint(const float* __restrict x, const float* __restrict y,
 struct CandidateChunk {
   std::size_t px[kChunk];
   int u[kChunk], v[kChunk];
-  int n = 0;
   BendChunk bend;
   float best_cos[kChunk];
   std::uint8_t best_dir[kChunk], best_convex[kChunk], code[kChunk];
@@ -533,22 +534,22 @@ struct CandidateChunk {
   std::uint32_t scale_code[kChunk];
 };
 
-// The tests of a full (or the last) chunk: the sharpest bend and the noise test
+// The tests of the first n pixels of a chunk: the sharpest bend and the noise test
 // (bestBends, aboveNoise next to its bound); the survivors, appended to `found` with
 // their bend in ws, then take the scale tests (scaleBends, testScale next to a bound).
 void
 testChunk(const Surface& sp, int w, int h, float cos_low, const EdgeParams& p,
-          const ChordOffsets& off, CandidateChunk& ch, std::vector<std::size_t>& found,
-          Workspace& ws)
+          const ChordOffsets& off, CandidateChunk& ch, int n,
+          std::vector<std::size_t>& found, Workspace& ws)
 {
   const NoiseBound nbd{p.noise_sigma_const_m, p.noise_sigma_quad_m,
                        p.crease_noise_sigmas};
-  bestBends(&ch.bend, ch.n, cos_low, nbd, ch.best_cos, ch.best_dir, ch.best_convex,
+  bestBends(&ch.bend, n, cos_low, nbd, ch.best_cos, ch.best_dir, ch.best_convex,
             ch.code);
   const int s = p.crease_step_px;
   const int s_fine = std::max(1, s / 2);
   int m = 0;
-  for (int j = 0; j < ch.n; ++j) {
+  for (int j = 0; j < n; ++j) {
     const std::size_t i = ch.px[j];
     const int k = ch.best_dir[j];
     if (ch.code[j] == 0 ||
@@ -582,7 +583,6 @@ testChunk(const Surface& sp, int w, int h, float cos_low, const EdgeParams& p,
     else if (ch.scale_code[q] == 2)
       testScale(sp, p, w, h, cos_low, off, i, ws);
   }
-  ch.n = 0;
 }
 
 // Every unblocked pixel of rows [v0, v1) whose sharpest bend over step s reaches the
@@ -615,8 +615,7 @@ testCandidates(const Surface& sp, int w, int h, float cos_low, const EdgeParams&
       ch.bend.on[k][n] = (dirs >> k) & 1u ? 1.0f : 0.0f;
     }
     if (++n == kChunk) {
-      ch.n = n;
-      testChunk(sp, w, h, cos_low, p, off, ch, found, ws);
+      testChunk(sp, w, h, cos_low, p, off, ch, n, found, ws);
       n = 0;
     }
   };
@@ -648,9 +647,50 @@ testCandidates(const Surface& sp, int w, int h, float cos_low, const EdgeParams&
       if (hit[row + u])
         add(row + u, u, v);
   }
-  ch.n = n;
-  if (ch.n > 0)
-    testChunk(sp, w, h, cos_low, p, off, ch, found, ws);
+  if (n > 0)
+    testChunk(sp, w, h, cos_low, p, off, ch, n, found, ws);
+}
+
+// testCandidates's reference (CreaseTests::OneByOne): each pre-tested pixel through
+// the scalar tests, bendCos, aboveNoise and testScale.
+void
+testCandidatesOneByOne(const Surface& sp, int w, int h, float cos_low,
+                       const EdgeParams& p, const ChordOffsets& off, int v0, int v1,
+                       std::vector<std::size_t>& found, Workspace& ws)
+{
+  const int s = p.crease_step_px;
+  found.clear();
+  for (int v = std::max(s, v0); v < std::min(h - s, v1); ++v)
+    for (int u = s; u < w - s; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      const unsigned dirs = ws.hit[i];
+      if (!dirs)
+        continue;
+      float best = 2.0f;
+      int best_k = 0;
+      bool best_convex = false;
+      for (int k = 0; k < 4; ++k) {
+        if (!(dirs & (1u << k)))
+          continue;
+        bool cv = false;
+        const float c = bendCos(sp, i, off.s[k], cv);
+        if (c < best) {
+          best = c;
+          best_k = k;
+          best_convex = cv;
+        }
+      }
+      if (best > cos_low)
+        continue;
+      if (p.crease_noise_sigmas > 0.0f && !aboveNoise(sp, i, off.s[best_k], best, p))
+        continue;
+      found.push_back(i);
+      ws.bend_cos[i] = best;
+      ws.bend_dir[i] = static_cast<std::uint8_t>(best_k);
+      ws.convex[i] = best_convex;
+    }
+  for (const std::size_t i : found)
+    testScale(sp, p, w, h, cos_low, off, i, ws);
 }
 
 // Non-maximum suppression across the crease, on the given candidates (their fine_cos
@@ -704,7 +744,7 @@ trace(int w, int h, std::vector<std::uint32_t>& labels, Workspace& ws)
 void
 labelCreases(const OrganizedXYZ& xyz, const EdgeParams& p,
              const std::vector<std::uint8_t>& valid, std::vector<std::uint32_t>& labels,
-             Workspace& ws)
+             Workspace& ws, CreaseTests tests)
 {
   const int w = xyz.width, h = xyz.height;
   const std::size_t n = xyz.size();
@@ -750,7 +790,10 @@ labelCreases(const OrganizedXYZ& xyz, const EdgeParams& p,
   forEachBand(h, bands, [&](int v0, int v1, int band) {
     std::vector<std::size_t>& mine = ws.band_px[static_cast<std::size_t>(band)];
     preTestBends(sp, w, h, s, cos2, off.s, v0, v1, ws);
-    testCandidates(sp, w, h, cos_low, p, off, v0, v1, mine, ws);
+    if (tests == CreaseTests::Batch)
+      testCandidates(sp, w, h, cos_low, p, off, v0, v1, mine, ws);
+    else
+      testCandidatesOneByOne(sp, w, h, cos_low, p, off, v0, v1, mine, ws);
   });
   forEachBand(h, bands, [&](int, int, int band) {
     suppress(cos_high, off.one, ws.band_px[static_cast<std::size_t>(band)],

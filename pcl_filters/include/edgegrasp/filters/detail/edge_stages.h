@@ -220,6 +220,11 @@ assignObjectSide(const OrganizedXYZ& xyz, const EdgeParams& p,
                  std::vector<std::uint8_t>& shadow_dirs,
                  std::vector<std::size_t>& dd_px);
 
+/** How labelCreases tests the pixels its pre-test keeps: in batch kernels (what
+ * labelEdges runs), or one at a time with the scalar tests, the reference the kernels
+ * must match label for label (for tests). */
+enum class CreaseTests { Batch, OneByOne };
+
 /** Stage 6: CD creases, EDGE_CD_CONVEX or EDGE_CD_CONCAVE, from the bend between 3D
  * chords of the smoothed surface, tested only away from DD, occluded sides, NaN
  * boundaries and missing depth (so labels must hold stages 3-5). Uses every crease
@@ -227,7 +232,7 @@ assignObjectSide(const OrganizedXYZ& xyz, const EdgeParams& p,
 void
 labelCreases(const OrganizedXYZ& xyz, const EdgeParams& p,
              const std::vector<std::uint8_t>& valid, std::vector<std::uint32_t>& labels,
-             Workspace& ws);
+             Workspace& ws, CreaseTests tests = CreaseTests::Batch);
 
 /** Stage 7: drop DD components (8-connected) below min_component_px, with their
  * shadow and object-side bits, and CD components of one type (pixels within 2 px
