@@ -1,8 +1,9 @@
 // The crease stage's batch kernels (bestBends, scaleBends) against the scalar tests
 // they replace (detail::CreaseTests::OneByOne): the same labels, pixel for pixel, on
 // generated scenes, with parameters that take every branch of the kernels, and on every
-// real mOSD frame when ../shared/data is there (about 150 of their candidates lie next
-// to a bound, where the scalar tests decide).
+// real mOSD frame when ../shared/data is there (where some candidates lie next to a
+// bound, and the scalar tests decide: without those, the mOSD test fails, and with the
+// noise test's left out, the generated one too).
 #include "test_util.h"
 
 #include <edgegrasp/filters/detail/edge_stages.h>
@@ -19,9 +20,11 @@ using namespace edgegrasp::filters::detail;
 
 namespace {
 
-// The labels after the crease stage, its candidates tested one way or the other.
+// The labels after the crease stage, its candidates tested one way or the other, and
+// the candidates that passed the sharpest-bend and noise tests (in row order).
 std::vector<std::uint32_t>
-creaseLabels(const OrganizedXYZ& f, const EdgeParams& p, CreaseTests tests)
+creaseLabels(const OrganizedXYZ& f, const EdgeParams& p, CreaseTests tests,
+             std::vector<std::size_t>* candidates = nullptr)
 {
   Workspace ws;
   std::vector<std::uint32_t> labels;
@@ -32,16 +35,24 @@ creaseLabels(const OrganizedXYZ& f, const EdgeParams& p, CreaseTests tests)
   labelMissingDepth(f, p, ws.valid, labels, ws.shadow_dirs);
   assignObjectSide(f, p, ws.valid, labels, ws.shadow_dirs, ws.dd_px);
   labelCreases(f, p, ws.valid, labels, ws, tests);
+  if (candidates)
+    *candidates = ws.crease_px;
   return labels;
 }
 
-// Both ways alike; returns the crease pixels, so that a caller can see the test bites.
+// Both ways alike, candidates and labels; returns the candidates, so that a caller can
+// see there was something to compare.
 std::size_t
 expectBatchMatchesOneByOne(const OrganizedXYZ& f, const EdgeParams& p,
                            const std::string& what)
 {
-  const std::vector<std::uint32_t> batch = creaseLabels(f, p, CreaseTests::Batch);
-  const std::vector<std::uint32_t> one = creaseLabels(f, p, CreaseTests::OneByOne);
+  std::vector<std::size_t> batch_px, one_px;
+  const std::vector<std::uint32_t> batch =
+      creaseLabels(f, p, CreaseTests::Batch, &batch_px);
+  const std::vector<std::uint32_t> one =
+      creaseLabels(f, p, CreaseTests::OneByOne, &one_px);
+  EXPECT_EQ(batch_px, one_px) << what << ": " << batch_px.size() << " against "
+                              << one_px.size() << " candidates";
   std::size_t differ = 0, first = one.size(), creases = 0;
   for (std::size_t i = 0; i < one.size(); ++i) {
     creases += (one[i] & (EDGE_CD_CONVEX | EDGE_CD_CONCAVE)) != 0;
@@ -52,7 +63,7 @@ expectBatchMatchesOneByOne(const OrganizedXYZ& f, const EdgeParams& p,
   }
   EXPECT_EQ(differ, 0u) << what << ": " << differ << " pixels differ, the first at "
                         << first << " (of " << creases << " crease pixels)";
-  return creases;
+  return one_px.size();
 }
 
 OrganizedXYZ
@@ -72,27 +83,31 @@ TEST(CreaseBatch, GeneratedScenesMatchTheScalarTests)
 {
   for (const char* scene : {"table_mixed.yaml", "cylinder.yaml", "box_oblique.yaml"}) {
     const OrganizedXYZ f = rendered(scene);
-    EXPECT_GT(expectBatchMatchesOneByOne(f, EdgeParams{}, scene), 0u) << scene;
-    // No noise test; a step of 1 (no finer test); a tight scale ratio (most
-    // candidates dropped by the wider test); low thresholds (many candidates); and
-    // the widest windows.
-    EdgeParams p;
-    p.crease_noise_sigmas = 0.0f;
-    expectBatchMatchesOneByOne(f, p, std::string(scene) + ", noise test off");
-    p = EdgeParams{};
-    p.crease_step_px = 1;
-    expectBatchMatchesOneByOne(f, p, std::string(scene) + ", step 1");
-    p = EdgeParams{};
-    p.crease_scale_ratio_max = 1.05f;
-    expectBatchMatchesOneByOne(f, p, std::string(scene) + ", scale ratio 1.05");
-    p = EdgeParams{};
-    p.crease_low_angle_deg = 5.0f;
-    p.crease_angle_deg = 10.0f;
-    expectBatchMatchesOneByOne(f, p, std::string(scene) + ", low thresholds");
-    p = EdgeParams{};
-    p.smooth_radius_px = 20;
-    p.crease_step_px = 50;
-    expectBatchMatchesOneByOne(f, p, std::string(scene) + ", widest windows");
+    // The defaults; no noise test; a step of 1 (no finer test); a tight scale ratio
+    // (most candidates dropped by the wider test); low thresholds (many candidates,
+    // and on table_mixed one next to the noise bound); wide windows; bands on
+    // two threads.
+    std::vector<std::pair<std::string, EdgeParams>> sets(7);
+    sets[0].first = "defaults";
+    sets[1].first = "noise test off";
+    sets[1].second.crease_noise_sigmas = 0.0f;
+    sets[2].first = "step 1";
+    sets[2].second.crease_step_px = 1;
+    sets[3].first = "scale ratio 1.05";
+    sets[3].second.crease_scale_ratio_max = 1.05f;
+    sets[4].first = "low thresholds";
+    sets[4].second.crease_low_angle_deg = 5.0f;
+    sets[4].second.crease_angle_deg = 10.0f;
+    sets[5].first = "wide windows";
+    sets[5].second.smooth_radius_px = 6;
+    sets[5].second.crease_step_px = 12;
+    sets[6].first = "two threads";
+    sets[6].second.threads = 2;
+    for (const auto& [name, p] : sets) {
+      const std::string what = std::string(scene) + ", " + name;
+      EXPECT_GT(expectBatchMatchesOneByOne(f, p, what), 0u)
+          << what << ": no candidates";
+    }
   }
 }
 

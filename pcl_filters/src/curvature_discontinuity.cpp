@@ -209,9 +209,24 @@ preTestRow(const float* x, const float* y, const float* z,
     std::memset(hit + i, 0, kSpan);
     run = end;
   }
-  if (run < i1)
+  // The row's last run. Its pixels past a multiple of 16, or all of it when it is
+  // shorter than 32, would go to the kernel's scalar remainder loop (about 16 times
+  // slower a pixel): the run stops at a multiple of 16 and the row's last 32 pixels
+  // are tested again, whole. Every pixel's result depends on that pixel alone, and a
+  // blocked pixel's is 0, as the memset left it.
+  const std::ptrdiff_t len = i1 - run, rest = len % 16;
+  if (len <= 0)
+    return;
+  if (i1 - i0 < 32 || (rest == 0 && len >= 32)) {
     preTestSpan(x, y, z, near_block, near_smooth, hit, run, i1, cos2, off[0], off[1],
                 off[2], off[3]);
+    return;
+  }
+  if (len >= 32)
+    preTestSpan(x, y, z, near_block, near_smooth, hit, run, i1 - rest, cos2, off[0],
+                off[1], off[2], off[3]);
+  preTestSpan(x, y, z, near_block, near_smooth, hit, i1 - 32, i1, cos2, off[0], off[1],
+              off[2], off[3]);
 }
 
 // The pre-test (preTestRow) of rows [v0, v1): of those, rows s..h-s-1, columns
@@ -308,7 +323,7 @@ finerBendsLess(float c, float cf, float ratio, int s, int s_fine)
   return std::acos(cf) * ratio * static_cast<float>(s) / (2.0f * s_fine) < std::acos(c);
 }
 
-// The chord step k's pixel offsets (see labelCreases).
+// The pixel offsets of each direction k: one chord (s steps) and one step.
 struct ChordOffsets {
   std::ptrdiff_t s[4], one[4];
 };
@@ -365,7 +380,7 @@ testScale(const Surface& sp, const EdgeParams& p, int w, int h, float cos_low,
 constexpr int kChunk = 64;
 
 // A chunk's points for the sharpest-bend test: the pixel p and, per direction k, the
-// chord ends a = p − off_s[k] and b = p + off_s[k], and on[k] 1 when the pre-test
+// chord ends a = p − off.s[k] and b = p + off.s[k], and on[k] 1 when the pre-test
 // kept k (else 0).
 struct BendChunk {
   float p[3][kChunk];
@@ -419,7 +434,8 @@ struct NoiseBound {
 // The first tests of a chunk's n pre-tested pixels: the sharpest bend among each one's
 // pre-tested directions (bendCos; the first of equal ones, in direction order), and
 // code 1 when it reaches cos_low and stands out of the noise, 0 when it does not, 2
-// when it lies within 1e-5 of aboveNoise's bound (aboveNoise decides those).
+// when it lies within 1e-5 of aboveNoise's bound or that bound is not finite
+// (aboveNoise decides those).
 EDGEGRASP_ROW_KERNEL void
 bestBends(const BendChunk* __restrict ch, int n, float cos_low, NoiseBound nbd,
           float* __restrict best_cos, std::uint8_t* __restrict best_dir,
@@ -531,7 +547,7 @@ struct CandidateChunk {
   int kept[kChunk];
   ScaleChunk scale;
   float fine[kChunk];
-  std::uint32_t scale_code[kChunk];
+  std::uint32_t scale_code[kChunk]; // 32-bit: a byte-wide code would not vectorize
 };
 
 // The tests of the first n pixels of a chunk: the sharpest bend and the noise test
