@@ -4,6 +4,7 @@
 // real mOSD frame when ../shared/data is there (where some candidates lie next to a
 // bound, and the scalar tests decide: without those, the mOSD test fails, and with the
 // noise test's left out, the generated one too).
+#include "edge_stage_util.h"
 #include "test_util.h"
 
 #include <edgegrasp/filters/detail/edge_stages.h>
@@ -28,12 +29,7 @@ creaseLabels(const OrganizedXYZ& f, const EdgeParams& p, CreaseTests tests,
 {
   Workspace ws;
   std::vector<std::uint32_t> labels;
-  bool any_inf = false;
-  markValid(f, p, ws.valid, any_inf);
-  labels.assign(f.size(), 0u);
-  labelDepthJumps(f, p, ws.valid, labels);
-  labelMissingDepth(f, p, ws.valid, labels, ws.shadow_dirs);
-  assignObjectSide(f, p, ws.valid, labels, ws.shadow_dirs, ws.dd_px);
+  test::runDepthStages(f, p, ws, labels);
   labelCreases(f, p, ws.valid, labels, ws, tests);
   if (candidates)
     *candidates = ws.crease_px;
@@ -113,15 +109,9 @@ TEST(CreaseBatch, GeneratedScenesMatchTheScalarTests)
 
 TEST(CreaseBatch, MosdFramesMatchTheScalarTests)
 {
-  const std::vector<std::string> files = test::mosdFiles();
+  const std::vector<std::string> files = test::mosdSample(1, 8);
   if (files.empty())
-    GTEST_SKIP() << "../shared/data/mosd not found (set EDGEGRASP_DATA): real frames "
-                    "skipped";
-#ifdef EDGEGRASP_SANITIZED
-  const std::size_t every = 8;
-#else
-  const std::size_t every = 1;
-#endif
-  for (std::size_t k = 0; k < files.size(); k += every)
-    expectBatchMatchesOneByOne(io::loadFrame(files[k]).xyz, EdgeParams{}, files[k]);
+    GTEST_SKIP() << test::kNoMosd;
+  for (const std::string& file : files)
+    expectBatchMatchesOneByOne(io::loadFrame(file).xyz, EdgeParams{}, file);
 }

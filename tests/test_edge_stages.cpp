@@ -1,5 +1,7 @@
 // The edge-labelling stages one at a time (detail/edge_stages.h), on small hand-built
 // frames whose answer is known: steps, gaps, roofs, valleys, specks, the border band.
+#include "edge_stage_util.h"
+
 #include <edgegrasp/filters/detail/edge_stages.h>
 #include <edgegrasp/filters/edge_label.h>
 #include <edgegrasp/filters/edge_params.h>
@@ -15,6 +17,7 @@
 
 using namespace edgegrasp::filters;
 using namespace edgegrasp::filters::detail;
+using edgegrasp::test::runDepthStages;
 
 namespace {
 
@@ -57,20 +60,6 @@ std::uint32_t
 at(const std::vector<std::uint32_t>& labels, int w, int u, int v)
 {
   return labels[static_cast<std::size_t>(v) * w + u];
-}
-
-// Runs stages 2-5 (valid mask and every DD stage) the way labelEdges() does.
-void
-runDepthStages(const OrganizedXYZ& f, const EdgeParams& p, Workspace& ws,
-               std::vector<std::uint32_t>& labels)
-{
-  bool any_inf = true;
-  ASSERT_GT(markValid(f, p, ws.valid, any_inf), 0u);
-  ASSERT_FALSE(any_inf);
-  labels.assign(f.size(), 0u);
-  labelDepthJumps(f, p, ws.valid, labels);
-  labelMissingDepth(f, p, ws.valid, labels, ws.shadow_dirs);
-  assignObjectSide(f, p, ws.valid, labels, ws.shadow_dirs, ws.dd_px);
 }
 
 std::size_t

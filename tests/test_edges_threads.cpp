@@ -120,17 +120,11 @@ TEST(EdgesThreads, BandsOfAFewRowsAndHolesAcrossTheirBoundaries)
 
 TEST(EdgesThreads, MosdFramesGiveTheSameLabelsOnAnyThreadCount)
 {
-  const std::vector<std::string> files = test::mosdFiles();
+  const std::vector<std::string> files = test::mosdSample(1, 8);
   if (files.empty())
-    GTEST_SKIP() << "../shared/data/mosd not found (set EDGEGRASP_DATA): real frames "
-                    "skipped";
-#ifdef EDGEGRASP_SANITIZED
-  const std::size_t every = 8;
-#else
-  const std::size_t every = 1;
-#endif
-  for (std::size_t k = 0; k < files.size(); k += every)
-    expectSameForEveryThreadCount(io::loadFrame(files[k]).xyz, EdgeParams{}, files[k]);
+    GTEST_SKIP() << test::kNoMosd;
+  for (const std::string& file : files)
+    expectSameForEveryThreadCount(io::loadFrame(file).xyz, EdgeParams{}, file);
 }
 
 TEST(EdgesThreads, ThreadCountOutOfRangeIsNamed)

@@ -69,17 +69,11 @@ TEST(PlannerThreads, GeneratedScenesGiveTheSamePlanOnAnyThreadCount)
 
 TEST(PlannerThreads, MosdFramesGiveTheSamePlanOnAnyThreadCount)
 {
-  const std::vector<std::string> files = test::mosdFiles();
+  const std::vector<std::string> files = test::mosdSample(4, 16);
   if (files.empty())
-    GTEST_SKIP() << "../shared/data/mosd not found (set EDGEGRASP_DATA): real frames "
-                    "skipped";
-#ifdef EDGEGRASP_SANITIZED
-  const std::size_t every = 16;
-#else
-  const std::size_t every = 4;
-#endif
-  for (std::size_t k = 0; k < files.size(); k += every)
-    expectSameForEveryThreadCount(io::loadFrame(files[k]).xyz, files[k]);
+    GTEST_SKIP() << test::kNoMosd;
+  for (const std::string& file : files)
+    expectSameForEveryThreadCount(io::loadFrame(file).xyz, file);
 }
 
 TEST(PlannerThreads, ThreadCountOutOfRangeIsNamed)

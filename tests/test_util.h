@@ -41,6 +41,27 @@ mosdFiles()
   return out;
 }
 
+/** Why a test on the mOSD frames is skipped: GTEST_SKIP() << test::kNoMosd. */
+inline constexpr const char* kNoMosd =
+    "../shared/data/mosd not found (set EDGEGRASP_DATA): real frames skipped";
+
+/** Every `every`-th mOSD file, or every `every_sanitized`-th in sanitizer builds (10-20
+ * times slower); empty when the data folder is absent. */
+inline std::vector<std::string>
+mosdSample(std::size_t every, std::size_t every_sanitized)
+{
+#ifdef EDGEGRASP_SANITIZED
+  const std::size_t step = every_sanitized;
+#else
+  const std::size_t step = every;
+#endif
+  const std::vector<std::string> all = mosdFiles();
+  std::vector<std::string> out;
+  for (std::size_t k = 0; k < all.size(); k += step)
+    out.push_back(all[k]);
+  return out;
+}
+
 /** A box resting on the table, seen obliquely (0.9 m away) or from nearly above. */
 inline synth::Scene
 boxScene(bool oblique, double width_x = 0.06, double yaw_deg = 20.0)
