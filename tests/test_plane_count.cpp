@@ -1,7 +1,9 @@
 // The planner's vectorized counts against the code they replace, point for point:
 // RANSAC's inlier count (plane_count.cpp) against PCL's, and the collision test's box
-// count (box_count.cpp) against Eigen's transform, boundaries included.
+// count (box_count.cpp) against Eigen's transform, boundaries included; and its inline
+// rounding of pixel coordinates against std::lround.
 #include "../src/core/planner/box_frame.h"
+#include "../src/core/planner/frame_access.h"
 #include "../src/core/planner/plane_count.h"
 #include "../src/core/planner/plane_ransac.h"
 
@@ -159,6 +161,85 @@ TEST(BoxCount, VectorizedCountIsEigensTransformForEveryPoint)
         expected)
         << "trial " << trial;
   }
+}
+
+// The collision test's one call per box: the rows' countInBox counts summed, up to
+// the row where the sum reaches stop_at, on rows of a wider frame (its stride).
+TEST(BoxCount, RowsCountIsTheSumOfTheRowCountsUpToTheStop)
+{
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_real_distribution<float> uf(-0.3f, 0.3f), depth(0.6f, 1.0f);
+  const int w = 41, h = 13;
+  std::vector<float> x(w * h), y(w * h), z(w * h);
+  for (int i = 0; i < w * h; ++i) {
+    x[i] = uf(rng);
+    y[i] = uf(rng);
+    z[i] = i % 17 ? depth(rng) : std::nanf("");
+  }
+  int stopped = 0, full = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const Eigen::Matrix3d Rt =
+        Eigen::AngleAxisd(3.0 * u(rng),
+                          Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized())
+            .toRotationMatrix()
+            .transpose();
+    const Eigen::Vector3d origin(0.05 * u(rng), 0.05 * u(rng), 0.8);
+    const Eigen::Vector3d c(0.05 * u(rng), 0.05 * u(rng), 0.05 * u(rng));
+    const Eigen::Vector3d half(0.05 + 0.2 * std::fabs(u(rng)),
+                               0.05 + 0.2 * std::fabs(u(rng)),
+                               0.05 + 0.2 * std::fabs(u(rng)));
+    const edgegrasp::stages::detail::BoxInFrame box =
+        edgegrasp::stages::detail::boxInFrame(Rt, origin, c, half);
+    const int v0 = static_cast<int>(rng() % h), u0 = static_cast<int>(rng() % w);
+    const int rows = static_cast<int>(rng() % (h - v0 + 1)); // 0 rows too
+    const int cols = 1 + static_cast<int>(rng() % (w - u0));
+    const int stop_at = 1 + static_cast<int>(rng() % 12);
+    int expected = 0;
+    for (int r = 0; r < rows && expected < stop_at; ++r) {
+      const std::size_t i = static_cast<std::size_t>(v0 + r) * w + u0;
+      expected += edgegrasp::stages::detail::countInBox(&x[i], &y[i], &z[i], cols, box);
+    }
+    (expected >= stop_at ? stopped : full) += 1;
+    const std::size_t i0 = static_cast<std::size_t>(v0) * w + u0;
+    ASSERT_EQ(edgegrasp::stages::detail::countInBoxRows(&x[i0], &y[i0], &z[i0], w, rows,
+                                                        cols, box, stop_at),
+              expected)
+        << "trial " << trial;
+  }
+  // Both endings happen: the stop and every row counted.
+  EXPECT_GT(stopped, 50);
+  EXPECT_GT(full, 50);
+}
+
+// roundPx (the planner's inline std::lround) against std::lround: every half-way
+// value between -3000 and 3000 and its float and double neighbours, random
+// coordinates, signed zeros and values beyond 2^22 (lround's own).
+TEST(RoundPx, IsLroundForPixelCoordinates)
+{
+  using edgegrasp::stages::detail::roundPx;
+  auto check = [](auto x) {
+    ASSERT_EQ(roundPx(x), static_cast<int>(std::lround(x))) << std::hexfloat << x;
+  };
+  for (int k = -3000; k <= 3000; ++k) {
+    const float hf = static_cast<float>(k) + 0.5f;
+    const double hd = static_cast<double>(k) + 0.5;
+    for (const float f : {hf, std::nextafter(hf, 1e9f), std::nextafter(hf, -1e9f),
+                          static_cast<float>(k)})
+      check(f);
+    for (const double d : {hd, std::nextafter(hd, 1e9), std::nextafter(hd, -1e9)})
+      check(d);
+  }
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> small(-2000.0, 2000.0), large(-3e7, 3e7);
+  for (int i = 0; i < 200000; ++i) {
+    check(static_cast<float>(small(rng)));
+    check(small(rng));
+    check(static_cast<float>(large(rng)));
+    check(large(rng));
+  }
+  for (const float f : {0.0f, -0.0f, 0.49999997f, -0.49999997f, 4194303.5f, 4194304.5f})
+    check(f);
 }
 
 } // namespace

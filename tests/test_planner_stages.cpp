@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace edgegrasp;
@@ -244,6 +245,60 @@ TEST(StageContacts, MixedPixelFixStepsOntoTheNearSurface)
   EXPECT_EQ(fixMixedPixel(xyz, 80, 60, Eigen::Vector2f(-1, 0), false, ContactParams{},
                           filters::EdgeParams{}),
             Eigen::Vector2i(80, 60));
+}
+
+// The fixes a frame's triples share (MixedPixelFixes) give every region exactly what
+// fixing it anew gives: along either normal, on a segment listed against its own
+// direction (so a fix read for the wrong pixel would show), for every range; nothing
+// is kept for a crease or a normal that is not the segment's.
+TEST(StageContacts, SharedFixesGiveTheRegionsOfFreshFixes)
+{
+  // A disc 0.6 m away on a 1.0 m background, with a ring of mixed depths.
+  const auto xyz = frameFrom([](int u, int v) {
+    const float r = std::hypot(u - 80.0f, v - 60.0f);
+    return r < 30.0f ? 0.6f : r < 31.5f ? 0.9f : 1.0f;
+  });
+  const Eigen::Vector2f d = Eigen::Vector2f(0.8f, 0.6f);
+  const Eigen::Vector2f n(-d.y(), d.x());
+  // A chord of the rim at an angle, its pixels from p1 back to p0.
+  Segment s = segment(0, Eigen::Vector2f(80, 60) + 30.5f * n - 12.0f * d,
+                      Eigen::Vector2f(80, 60) + 30.5f * n + 12.0f * d, -n);
+  std::reverse(s.pixels.begin(), s.pixels.end());
+  Segment crease = s;
+  crease.id = 1;
+  crease.edge_type = filters::EDGE_CD_CONVEX;
+  const ContactParams cp;
+  const filters::EdgeParams ep;
+  MixedPixelFixes fixes;
+  fixes.add(xyz, s, -n, cp, ep);
+  fixes.add(xyz, s, n, cp, ep);
+  fixes.add(xyz, crease, -n, cp, ep);
+  fixes.add(xyz, s, Eigen::Vector2f(1, 0), cp, ep);
+  EXPECT_NE(fixes.find(s, -n), nullptr);
+  EXPECT_NE(fixes.find(s, n), nullptr);
+  EXPECT_EQ(fixes.find(crease, -n), nullptr);
+  EXPECT_EQ(fixes.find(s, Eigen::Vector2f(1, 0)), nullptr);
+  int moved = 0, regions = 0;
+  for (const Eigen::Vector2f& along : {Eigen::Vector2f(-n), n})
+    for (float lo = 0; lo < 20; lo += 3.5f) {
+      ContactRegion fresh, shared;
+      const bool ok_fresh = contactRegion(xyz, s, along, lo, lo + 6, cp, ep, fresh);
+      const bool ok_shared =
+          contactRegion(xyz, s, along, lo, lo + 6, cp, ep, shared, &fixes);
+      ASSERT_EQ(ok_fresh, ok_shared) << lo;
+      if (!ok_fresh)
+        continue;
+      ++regions;
+      ASSERT_EQ(fresh.pixels, shared.pixels) << lo;
+      ASSERT_EQ(fresh.points.size(), shared.points.size());
+      EXPECT_EQ(fresh.centre, shared.centre);
+      EXPECT_EQ(fresh.length_m, shared.length_m);
+      for (const Eigen::Vector2i& q : fresh.pixels)
+        moved += std::hypot(q.x() - 80.0, q.y() - 60.0) < 30.0;
+    }
+  // Regions along the inward normal, whose fixes step off the mixed ring onto the disc.
+  EXPECT_GE(regions, 5);
+  EXPECT_GT(moved, 20);
 }
 
 TEST(StageContacts, ContactsOnAnArcAreItsOuterPointsNotItsChord)

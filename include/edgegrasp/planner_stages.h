@@ -146,6 +146,29 @@ Eigen::Vector2i
 fixMixedPixel(const filters::OrganizedXYZ& xyz, int u, int v, const Eigen::Vector2f& n,
               bool dd, const ContactParams& params, const filters::EdgeParams& edges);
 
+/** fixMixedPixel of every pixel of some DD segments, each along one or both of its
+ * normals (±Segment::normal), for the candidates that share a segment: a frame's
+ * triples fix each pixel several times over (mOSD test57, three_finger_opposed: 10 199
+ * fixes of 2 875 distinct pixels). Filled before the candidates are planned;
+ * read-only, and so safe to share between threads, after. */
+class MixedPixelFixes {
+public:
+  /** Fixes the pixels of segment s (segments[s.id]) along n, once; nothing when s is
+   * not DD or n is neither s.normal nor −s.normal. */
+  void
+  add(const filters::OrganizedXYZ& xyz, const Segment& s, const Eigen::Vector2f& n,
+      const ContactParams& params, const filters::EdgeParams& edges);
+
+  /** s's pixels fixed along n, in the order of s.pixels; null when not added. */
+  const std::vector<Eigen::Vector2i>*
+  find(const Segment& s, const Eigen::Vector2f& n) const;
+
+private:
+  /** Per segment id: the pixels fixed along +normal and along −normal (empty: not
+   * added). */
+  std::vector<std::array<std::vector<Eigen::Vector2i>, 2>> fixed_;
+};
+
 /** Both contact regions of `pair`; false when either has too few valid points or is
  * longer than max_contact_length_m. */
 bool
@@ -333,11 +356,13 @@ findTriples(const std::vector<Segment>& segments, const std::vector<int>& ids,
             std::vector<CandidateRecord>* rejected = nullptr);
 
 /** The contact region of one segment between lo and hi (px along it), after the
- * mixed-pixel fix along `n`; false when too few of its pixels have depth. */
+ * mixed-pixel fix along `n` (read from `fixes` when it holds the segment along n,
+ * fixed with these params and edges); false when too few of its pixels have depth. */
 bool
 contactRegion(const filters::OrganizedXYZ& xyz, const Segment& segment,
               const Eigen::Vector2f& n, float lo, float hi, const ContactParams& params,
-              const filters::EdgeParams& edges, ContactRegion& region);
+              const filters::EdgeParams& edges, ContactRegion& region,
+              const MixedPixelFixes* fixes = nullptr);
 
 /** The whole metric stage of a triple (the analogue of contactRegions …
  * scoreGrasp for a pair, minus support, workspace and collision): contact regions,
@@ -359,7 +384,8 @@ contactRegion(const filters::OrganizedXYZ& xyz, const Segment& segment,
  * contacts until one is kept: best first, each in force closure and with a finger apart
  * from every placement tried before (see three_finger_retries). `grasp` is then the
  * kept placement (else the best one), and `failed` the stage `later` gave the grasp:
- * Kept, or the best placement's stage when none was kept. */
+ * Kept, or the best placement's stage when none was kept. `fixes` (optional) as for
+ * contactRegion, fixed with params.contacts and edges. */
 bool
 threeFingerGrasp(const filters::OrganizedXYZ& xyz,
                  const std::vector<std::uint32_t>& labels,
@@ -367,7 +393,8 @@ threeFingerGrasp(const filters::OrganizedXYZ& xyz,
                  const CameraIntrinsics& camera, const GripperProfile& gripper,
                  const PlannerParams& params, const filters::EdgeParams& edges,
                  PlanStats& stats, Grasp& grasp, CandidateStage* failed = nullptr,
-                 const std::function<CandidateStage(Grasp&)>& later = {});
+                 const std::function<CandidateStage(Grasp&)>& later = {},
+                 const MixedPixelFixes* fixes = nullptr);
 
 /** True when at least min_points observed points fall inside a finger box or the palm
  * box: every pad at `open_stroke_m` from the hand axis (at least clearance_m outside

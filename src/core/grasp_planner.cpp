@@ -355,6 +355,12 @@ planTriples(const OrganizedXYZ& frame, const PlannerParams& p,
   // boxes unshrunk: a turn of a few degrees moves a pad about as far as the margin.
   PlannerParams retry = p;
   retry.collision.margin_m = 0;
+  // The mixed-pixel fix of every segment side the triples use, once (a segment takes
+  // part in many triples).
+  stages::MixedPixelFixes fixes;
+  for (const stages::TripleCandidate& t : triples)
+    for (int k = 0; k < (t.ids[1] == t.ids[2] ? 2 : 3); ++k)
+      fixes.add(frame, out.segments[t.ids[k]], t.n[k], p.contacts, edges);
   std::vector<Grasp> grasps =
       eachCandidate(triples.size(), p, out, [&](std::size_t k, Band& band) {
         const stages::TripleCandidate& t = triples[k];
@@ -377,7 +383,7 @@ planTriples(const OrganizedXYZ& frame, const PlannerParams& p,
         };
         if (stages::threeFingerGrasp(frame, out.edge_labels, out.segments, t,
                                      out.camera, gripper, p, edges, band.counts, g,
-                                     &stage, std::ref(later)))
+                                     &stage, std::ref(later), &fixes))
           for (int f = 0; f < 3; ++f)
             rec.contact(f, g.contacts[static_cast<std::size_t>(f)]);
         rec.stage(stage);

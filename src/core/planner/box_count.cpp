@@ -13,9 +13,10 @@ namespace detail {
 
 namespace {
 
-EDGEGRASP_ROW_KERNEL int
-countInBoxKernel(const float* __restrict x, const float* __restrict y,
-                 const float* __restrict z, int n, const BoxInFrame b)
+// countInBoxKernel's loop, inlined into each copy of the kernels.
+inline int
+countInBoxLoop(const float* __restrict x, const float* __restrict y,
+               const float* __restrict z, int n, const BoxInFrame& b)
 {
   const double* m = b.rt;
   int count = 0;
@@ -36,12 +37,39 @@ countInBoxKernel(const float* __restrict x, const float* __restrict y,
   return count;
 }
 
+EDGEGRASP_ROW_KERNEL int
+countInBoxKernel(const float* __restrict x, const float* __restrict y,
+                 const float* __restrict z, int n, const BoxInFrame b)
+{
+  return countInBoxLoop(x, y, z, n, b);
+}
+
+EDGEGRASP_ROW_KERNEL int
+countInBoxRowsKernel(const float* __restrict x, const float* __restrict y,
+                     const float* __restrict z, std::size_t stride, int rows, int cols,
+                     const BoxInFrame b, int stop_at)
+{
+  int count = 0;
+  for (int r = 0; r < rows && count < stop_at; ++r) {
+    const std::size_t i = static_cast<std::size_t>(r) * stride;
+    count += countInBoxLoop(x + i, y + i, z + i, cols, b);
+  }
+  return count;
+}
+
 } // namespace
 
 int
 countInBox(const float* x, const float* y, const float* z, int n, const BoxInFrame& box)
 {
   return countInBoxKernel(x, y, z, n, box);
+}
+
+int
+countInBoxRows(const float* x, const float* y, const float* z, std::size_t stride,
+               int rows, int cols, const BoxInFrame& box, int stop_at)
+{
+  return countInBoxRowsKernel(x, y, z, stride, rows, cols, box, stop_at);
 }
 
 } // namespace detail

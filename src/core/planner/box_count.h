@@ -2,6 +2,8 @@
 // test's inner loop, vectorized.
 #pragma once
 
+#include <cstddef>
+
 namespace edgegrasp {
 namespace stages {
 namespace detail {
@@ -21,6 +23,14 @@ struct BoxInFrame {
 int
 countInBox(const float* x, const float* y, const float* z, int n,
            const BoxInFrame& box);
+
+/** countInBox over `rows` rows of `cols` points each, row r starting at x + r·stride
+ * (and y, z likewise), summed; it stops after the row where the sum reaches stop_at.
+ * One call for the box's rows (the collision test's boxes span 30–40 short rows, and
+ * a call per row cost about as much as the rows). */
+int
+countInBoxRows(const float* x, const float* y, const float* z, std::size_t stride,
+               int rows, int cols, const BoxInFrame& box, int stop_at);
 
 } // namespace detail
 } // namespace stages

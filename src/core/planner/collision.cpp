@@ -49,12 +49,10 @@ pointsInBox(const OrganizedXYZ& xyz, const CameraIntrinsics& k,
     return 0;
   const detail::BoxInFrame box = detail::boxInFrame(R.transpose(), origin, c, h);
   // Row by row; counting stops after the row where it reaches stop_at.
-  int count = 0;
-  for (int v = v0; v <= v1 && count < stop_at; ++v) {
-    const std::size_t i = static_cast<std::size_t>(v) * xyz.width + u0;
-    count += detail::countInBox(&xyz.x[i], &xyz.y[i], &xyz.z[i], u1 - u0 + 1, box);
-  }
-  return count;
+  const std::size_t i = static_cast<std::size_t>(std::max(v0, 0)) * xyz.width + u0;
+  return detail::countInBoxRows(&xyz.x[i], &xyz.y[i], &xyz.z[i],
+                                static_cast<std::size_t>(xyz.width), v1 - v0 + 1,
+                                u1 - u0 + 1, box, stop_at);
 }
 
 } // namespace

@@ -19,29 +19,49 @@ using detail::validAt;
 
 namespace {
 
+// Which of s's normals n is: 0 for +normal, 1 for −normal, -1 for neither.
+int
+normalSide(const Segment& s, const Eigen::Vector2f& n)
+{
+  return n == s.normal ? 0 : n == -s.normal ? 1 : -1;
+}
+
+// A pixel of a segment picked for a region: where it lies along the segment, its
+// index in the frame and its place in the segment's pixels.
+struct Picked {
+  float t;
+  int idx, at;
+};
+
 bool
 buildRegion(const OrganizedXYZ& xyz, const Segment& s, const Eigen::Vector2f& n,
             float lo, float hi, const ContactParams& p, const EdgeParams& edges,
-            ContactRegion& r)
+            ContactRegion& r, const MixedPixelFixes* fixes)
 {
   const Eigen::Vector2f d = s.direction();
-  std::vector<std::pair<float, int>> picked;
-  for (int idx : s.pixels) {
+  std::vector<Picked> picked;
+  for (std::size_t k = 0; k < s.pixels.size(); ++k) {
+    const int idx = s.pixels[k];
     const Eigen::Vector2f q(static_cast<float>(idx % xyz.width),
                             static_cast<float>(idx / xyz.width));
     const float t = (q - s.p0).dot(d);
     if (t >= lo - 0.5f && t <= hi + 0.5f)
-      picked.emplace_back(t, idx);
+      picked.push_back({t, idx, static_cast<int>(k)});
   }
   if (picked.empty())
     return false;
-  std::sort(picked.begin(), picked.end());
+  // Along the segment, then by pixel index.
+  std::sort(picked.begin(), picked.end(), [](const Picked& a, const Picked& b) {
+    return a.t < b.t || (!(b.t < a.t) && a.idx < b.idx);
+  });
+  const std::vector<Eigen::Vector2i>* fixed = fixes ? fixes->find(s, n) : nullptr;
   std::size_t valid = 0;
   Eigen::Vector2d sum_px = Eigen::Vector2d::Zero();
-  for (const auto& tp : picked) {
-    const int u = tp.second % xyz.width, v = tp.second / xyz.width;
+  for (const Picked& tp : picked) {
+    const int u = tp.idx % xyz.width, v = tp.idx / xyz.width;
     const Eigen::Vector2i q =
-        fixMixedPixel(xyz, u, v, n, s.edge_type == EDGE_DD, p, edges);
+        fixed ? (*fixed)[static_cast<std::size_t>(tp.at)]
+              : fixMixedPixel(xyz, u, v, n, s.edge_type == EDGE_DD, p, edges);
     r.pixels.push_back(q);
     if (validAt(xyz, q.x(), q.y())) {
       r.points.push_back(pointAt(xyz, q.x(), q.y()));
@@ -64,13 +84,43 @@ buildRegion(const OrganizedXYZ& xyz, const Segment& s, const Eigen::Vector2f& n,
 
 } // namespace
 
+void
+MixedPixelFixes::add(const OrganizedXYZ& xyz, const Segment& s,
+                     const Eigen::Vector2f& n, const ContactParams& p,
+                     const EdgeParams& edges)
+{
+  const int side = normalSide(s, n);
+  if (s.edge_type != EDGE_DD || side < 0 || s.id < 0)
+    return;
+  if (fixed_.size() <= static_cast<std::size_t>(s.id))
+    fixed_.resize(static_cast<std::size_t>(s.id) + 1);
+  std::vector<Eigen::Vector2i>& out = fixed_[static_cast<std::size_t>(s.id)][side];
+  if (!out.empty())
+    return;
+  out.reserve(s.pixels.size());
+  for (const int idx : s.pixels)
+    out.push_back(
+        fixMixedPixel(xyz, idx % xyz.width, idx / xyz.width, n, true, p, edges));
+}
+
+const std::vector<Eigen::Vector2i>*
+MixedPixelFixes::find(const Segment& s, const Eigen::Vector2f& n) const
+{
+  const int side = normalSide(s, n);
+  if (s.edge_type != EDGE_DD || side < 0 || s.id < 0 ||
+      static_cast<std::size_t>(s.id) >= fixed_.size())
+    return nullptr;
+  const std::vector<Eigen::Vector2i>& f = fixed_[static_cast<std::size_t>(s.id)][side];
+  return f.size() == s.pixels.size() && !f.empty() ? &f : nullptr;
+}
+
 bool
 contactRegion(const OrganizedXYZ& xyz, const Segment& s, const Eigen::Vector2f& n,
               float lo, float hi, const ContactParams& p, const EdgeParams& edges,
-              ContactRegion& r)
+              ContactRegion& r, const MixedPixelFixes* fixes)
 {
   r = ContactRegion{};
-  return buildRegion(xyz, s, n, lo, hi, p, edges, r) &&
+  return buildRegion(xyz, s, n, lo, hi, p, edges, r, fixes) &&
          r.length_m <= p.max_contact_length_m;
 }
 
@@ -92,8 +142,8 @@ fixMixedPixel(const OrganizedXYZ& xyz, int u, int v, const Eigen::Vector2f& n, b
   float prev_z = NAN;
   bool gap_outside = false;
   for (int k = -1; k <= p.mixed_pixel_search_px; ++k) {
-    const int uu = static_cast<int>(std::lround(u + k * n.x()));
-    const int vv = static_cast<int>(std::lround(v + k * n.y()));
+    const int uu = detail::roundPx(u + k * n.x());
+    const int vv = detail::roundPx(v + k * n.y());
     if (!validAt(xyz, uu, vv)) {
       gap_outside |= k == -1;
       continue;
@@ -107,11 +157,11 @@ fixMixedPixel(const OrganizedXYZ& xyz, int u, int v, const Eigen::Vector2f& n, b
     prev_z = z;
   }
   const int k = std::max(0, best_k) + p.contact_inset_px;
-  int uu = static_cast<int>(std::lround(u + k * n.x()));
-  int vv = static_cast<int>(std::lround(v + k * n.y()));
+  int uu = detail::roundPx(u + k * n.x());
+  int vv = detail::roundPx(v + k * n.y());
   if (!validAt(xyz, uu, vv)) {
-    uu = static_cast<int>(std::lround(u + std::max(0, best_k) * n.x()));
-    vv = static_cast<int>(std::lround(v + std::max(0, best_k) * n.y()));
+    uu = detail::roundPx(u + std::max(0, best_k) * n.x());
+    vv = detail::roundPx(v + std::max(0, best_k) * n.y());
   }
   return Eigen::Vector2i(uu, vv);
 }
@@ -122,8 +172,10 @@ contactRegions(const OrganizedXYZ& xyz, const std::vector<Segment>& segments,
                std::array<ContactRegion, 2>& r)
 {
   r = {};
-  return buildRegion(xyz, segments[c.i], c.n[0], c.lo[0], c.hi[0], p, edges, r[0]) &&
-         buildRegion(xyz, segments[c.j], c.n[1], c.lo[1], c.hi[1], p, edges, r[1]) &&
+  return buildRegion(xyz, segments[c.i], c.n[0], c.lo[0], c.hi[0], p, edges, r[0],
+                     nullptr) &&
+         buildRegion(xyz, segments[c.j], c.n[1], c.lo[1], c.hi[1], p, edges, r[1],
+                     nullptr) &&
          r[0].length_m <= p.max_contact_length_m &&
          r[1].length_m <= p.max_contact_length_m;
 }

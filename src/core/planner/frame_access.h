@@ -41,6 +41,21 @@ clamp01(double x)
   return std::min(1.0, std::max(0.0, x));
 }
 
+/** std::lround(x) as an int, for pixel coordinates: inline (libm's lround is a call,
+ * 2 % of a three-finger frame), the same integer for every x. Below 2^22 in magnitude
+ * x − trunc(x) is exact, so the half-way test is; beyond that (and NaN) lround
+ * decides. */
+template <class Real>
+inline int
+roundPx(Real x)
+{
+  if (!(std::fabs(x) < static_cast<Real>(4194304)))
+    return static_cast<int>(std::lround(x));
+  const int t = static_cast<int>(x); // toward zero
+  const Real f = x - static_cast<Real>(t);
+  return t + (f >= static_cast<Real>(0.5)) - (f <= static_cast<Real>(-0.5));
+}
+
 /** Inside the frame and finite. */
 inline bool
 validAt(const filters::OrganizedXYZ& xyz, int u, int v)

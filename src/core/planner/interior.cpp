@@ -37,8 +37,7 @@ sampleAt(const OrganizedXYZ& xyz, const Eigen::Vector2d& e0, const Eigen::Vector
          int k, int steps)
 {
   const Eigen::Vector2d q = e0 + (e1 - e0) * (static_cast<double>(k) / steps);
-  const int u = static_cast<int>(std::lround(q.x())),
-            v = static_cast<int>(std::lround(q.y()));
+  const int u = detail::roundPx(q.x()), v = detail::roundPx(q.y());
   return validAt(xyz, u, v) ? static_cast<long>(v) * xyz.width + u : -1;
 }
 
@@ -49,8 +48,7 @@ depthNear(const OrganizedXYZ& xyz, const Eigen::Vector2d& from,
   const int steps = static_cast<int>(std::ceil((to - from).norm()));
   for (int k = 0; k <= std::min(3, steps); ++k) {
     const Eigen::Vector2d q = from + (to - from) * (static_cast<double>(k) / steps);
-    const int u = static_cast<int>(std::lround(q.x())),
-              v = static_cast<int>(std::lround(q.y()));
+    const int u = detail::roundPx(q.x()), v = detail::roundPx(q.y());
     if (validAt(xyz, u, v))
       return xyz.z[static_cast<std::size_t>(v) * xyz.width + u];
   }
@@ -204,8 +202,7 @@ approachPlanePixels(const OrganizedXYZ& xyz, const std::array<ContactRegion, 2>&
     for (int ic = 1; ic < nc; ++ic) {
       const double q = static_cast<double>(ic) / nc;
       const Eigen::Vector2d px = e0 + q * (e1 - e0);
-      const int u = static_cast<int>(std::lround(px.x())),
-                v = static_cast<int>(std::lround(px.y()));
+      const int u = detail::roundPx(px.x()), v = detail::roundPx(px.y());
       if (!validAt(xyz, u, v))
         continue;
       if (skip_nearer && std::isfinite(z0) && std::isfinite(z1)) {

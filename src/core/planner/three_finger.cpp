@@ -297,7 +297,7 @@ ContactRegion
 sharedEdgeRegion(const OrganizedXYZ& xyz, const Segment& s, const TripleCandidate& t,
                  const ContactRegion& r1, const CameraIntrinsics& camera,
                  const GripperProfile& gripper, const PlannerParams& P,
-                 const EdgeParams& edges)
+                 const EdgeParams& edges, const MixedPixelFixes* fixes)
 {
   const ThreeFingerLayout& L = gripper.three;
   double side = 0;
@@ -309,7 +309,8 @@ sharedEdgeRegion(const OrganizedXYZ& xyz, const Segment& s, const TripleCandidat
   const float px = static_cast<float>(side * camera.fx / std::max(0.05, r1.centre.z()));
   ContactRegion wide;
   if (!contactRegion(xyz, s, t.n[1], std::max(0.0f, t.lo[1] - px),
-                     std::min(s.lengthPx(), t.hi[1] + px), P.contacts, edges, wide))
+                     std::min(s.lengthPx(), t.hi[1] + px), P.contacts, edges, wide,
+                     fixes))
     wide = r1;
   return wide;
 }
@@ -780,7 +781,8 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
                  const CameraIntrinsics& camera, const GripperProfile& gripper,
                  const PlannerParams& P, const EdgeParams& edges, PlanStats& st,
                  Grasp& g, CandidateStage* failed,
-                 const std::function<CandidateStage(Grasp&)>& later)
+                 const std::function<CandidateStage(Grasp&)>& later,
+                 const MixedPixelFixes* fixes)
 {
   auto fail = [failed](CandidateStage stage) {
     if (failed)
@@ -793,7 +795,7 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
   std::array<ContactRegion, 3> r;
   for (int k = 0; k < count; ++k)
     if (!contactRegion(xyz, segments[t.ids[k]], t.n[k], t.lo[k], t.hi[k], P.contacts,
-                       edges, r[k]))
+                       edges, r[k], fixes))
       return fail(CandidateStage::Contacts);
   ++st.pass_contacts;
   const double reach = 2.0 * L.max_stroke_m;
@@ -824,7 +826,7 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
 
   const PlaneFrame F = planeFrame(plane, r, count);
   const ContactRegion wide = shared ? sharedEdgeRegion(xyz, segments[t.ids[1]], t, r[1],
-                                                       camera, gripper, P, edges)
+                                                       camera, gripper, P, edges, fixes)
                                     : ContactRegion{};
   std::array<Region2, 3> g2;
   if (!regionsOnPlane(segments, t, r, wide, shared, count, plane, F, camera, g2))
