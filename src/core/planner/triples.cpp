@@ -39,7 +39,7 @@ clip(Poly& poly, const Eigen::Vector2d& a, const Eigen::Vector2d& m, Poly& tmp)
   const std::size_t n = poly.size();
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector2d& p = poly[i];
-    const Eigen::Vector2d& q = poly[(i + 1) % n];
+    const Eigen::Vector2d& q = poly[i + 1 == n ? 0 : i + 1]; // no division
     const double dp = m.dot(p - a), dq = m.dot(q - a);
     if (dp >= 0)
       tmp.push_back(p);
@@ -54,7 +54,7 @@ area(const Poly& poly)
 {
   double a = 0;
   for (std::size_t i = 0; i < poly.size(); ++i)
-    a += cross2(poly[i], poly[(i + 1) % poly.size()]);
+    a += cross2(poly[i], poly[i + 1 == poly.size() ? 0 : i + 1]);
   return 0.5 * a;
 }
 
@@ -108,7 +108,7 @@ forceFocus(const std::array<Eigen::Vector2d, 3>& p,
   double a = 0;
   for (std::size_t i = 0; i < poly.size(); ++i) {
     const Eigen::Vector2d& s = poly[i];
-    const Eigen::Vector2d& t = poly[(i + 1) % poly.size()];
+    const Eigen::Vector2d& t = poly[i + 1 == poly.size() ? 0 : i + 1];
     const double w = cross2(s, t);
     c += (s + t) * w;
     a += w;
