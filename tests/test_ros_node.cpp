@@ -268,6 +268,34 @@ TEST_F(RosNode, TriggerPlansOnlyTheNextFrame)
   EXPECT_FALSE(poses.next(2.0)) << "one trigger planned two frames";
 }
 
+// ~open_gaps false is the programs' --no-open-gaps: the sample scene's DD pixels as
+// edgegrasp_pcd counts them with it (fewer than with open gaps).
+TEST_F(RosNode, OpenGapsOffIsThePcdProgramsNoOpenGaps)
+{
+  const std::string json = world_->dir() + "/pcd_no_open_gaps.json";
+  run(kBin + "edgegrasp_pcd " + scene_ + " -o " + json + " --no-open-gaps >/dev/null");
+  const nlohmann::json expected = readJson(json);
+  const std::string json_on = world_->dir() + "/pcd_open_gaps.json";
+  run(kBin + "edgegrasp_pcd " + scene_ + " -o " + json_on + " >/dev/null");
+  ASSERT_LT(expected["stats"]["dd_pixels"].get<int>(),
+            readJson(json_on)["stats"]["dd_pixels"].get<int>())
+      << "the sample scene should have open gaps";
+
+  auto node = startNode("gaps", {{"open_gaps", XmlRpc::XmlRpcValue(false)}});
+  ros::Publisher pub = nh_.advertise<sensor_msgs::PointCloud2>("/gaps/points", 1);
+  test::Latest<std_msgs::String> doc(nh_, "/gaps/grasps_json");
+  ASSERT_TRUE(connected(*node, pub)) << node->output();
+  ASSERT_TRUE(doc.connected(30.0));
+  pub.publish(sceneCloud());
+  const auto d = doc.take(60.0);
+  ASSERT_TRUE(d) << "no document within 60 s\n" << node->output();
+  const nlohmann::json got = nlohmann::json::parse(d->data);
+  EXPECT_EQ(got["stats"]["dd_pixels"], expected["stats"]["dd_pixels"]);
+  EXPECT_EQ(got["grasps"].size(), expected["grasps"].size());
+  node->stop();
+  EXPECT_EQ(node->exitCode(), 0) << node->output();
+}
+
 TEST_F(RosNode, BadOrUnknownParameterStopsTheNodeNamingIt)
 {
   {

@@ -294,7 +294,8 @@ toPython(const nlohmann::json& j)
 
 py::object
 plan(const py::handle& points, const py::handle& camera, const py::handle& gripper,
-     const py::handle& sensor, const py::handle& extrinsics, int top, bool full)
+     const py::handle& sensor, const py::handle& extrinsics, int top, bool full,
+     bool open_gaps)
 {
   if (top < 0)
     throw py::value_error("top: expected >= 0 (0 = every grasp), got " +
@@ -305,6 +306,7 @@ plan(const py::handle& points, const py::handle& camera, const py::handle& gripp
   const auto ext = extrinsicsFrom(extrinsics);
   PlannerParams params;
   params.sensor = sensorFrom(sensor, cam.get());
+  params.edges.open_gaps_are_dd = open_gaps;
   if (ext)
     params.scene.robot = *ext;
   const GraspPlanner planner(params, g);
@@ -322,7 +324,8 @@ plan(const py::handle& points, const py::handle& camera, const py::handle& gripp
 }
 
 py::array_t<std::uint32_t>
-labelEdges(const py::handle& points, const py::handle& camera, const py::handle& sensor)
+labelEdges(const py::handle& points, const py::handle& camera, const py::handle& sensor,
+           bool open_gaps)
 {
   filters::OrganizedXYZ xyz = toXyz(points);
   const auto cam = cameraFrom(camera);
@@ -331,8 +334,9 @@ labelEdges(const py::handle& points, const py::handle& camera, const py::handle&
   const SensorModel m = cam && cam->sensor.kind != SensorModel::Kind::Unspecified
                             ? cam->sensor
                             : sensorFrom(sensor, cam.get());
-  const filters::EdgeParams p =
-      applySensor(m, filters::EdgeParams{}, cam ? cam->fx : 0.0);
+  filters::EdgeParams base;
+  base.open_gaps_are_dd = open_gaps;
+  const filters::EdgeParams p = applySensor(m, base, cam ? cam->fx : 0.0);
   std::vector<std::uint32_t> labels;
   std::string error;
   bool ok = false;
@@ -407,6 +411,7 @@ PYBIND11_MODULE(edgegrasp, m)
   m.def("plan", &plan, py::arg("points"), py::arg("camera") = py::none(),
         py::arg("gripper") = py::none(), py::arg("sensor") = py::none(),
         py::arg("extrinsics") = py::none(), py::arg("top") = 0, py::arg("full") = false,
+        py::arg("open_gaps") = true,
         R"doc(Plan grasps on one organized frame.
 
 points: numpy array (H, W, 3) of x, y, z in metres, NaN = no depth; a C-contiguous
@@ -423,18 +428,22 @@ extrinsics: None, a YAML path or a dict (translation_m, rotation_xyzw[, parent_f
   child_frame, workspace]): every TCP pose also in the robot base frame.
 top: keep the best `top` grasps (0 = all). full: return the whole document (camera,
   gripper, stats, reason, support plane, timing) instead of the grasp list.
+open_gaps: a valid pixel beside missing depth that stays missing out to the frame's
+  edge is a depth edge toward it (True, as the programs by default), or a NaN boundary
+  (False, the programs' --no-open-gaps: for clouds cropped through an object).
 
 Returns the grasps best first, each a dict of the JSON document's fields (README,
 "Output JSON") with vectors as float64 numpy arrays. Raises ValueError (bad input, with
 the reason) or KeyError (an unknown profile or sensor name). The GIL is released while
 planning.)doc");
   m.def("label_edges", &labelEdges, py::arg("points"), py::arg("camera") = py::none(),
-        py::arg("sensor") = py::none(),
+        py::arg("sensor") = py::none(), py::arg("open_gaps") = true,
         R"doc(Edge labels of an organized frame: an (H, W) uint32 array of EDGE_* bits
 (EDGE_DD on the object side of depth discontinuities, EDGE_DD_OCCLUDED, EDGE_CD_CONVEX,
 EDGE_CD_CONCAVE, EDGE_NAN_BOUNDARY; with EDGE_DD, EDGE_SHADOW across a shadow and
 EDGE_OPEN beside missing depth open to the frame's edge; EDGE_SIDE_VALID marks a
-measured object side).)doc");
+measured object side). camera and sensor as for plan(); open_gaps False labels those
+open pixels NaN boundaries instead (edgegrasp_edges --no-open-gaps).)doc");
   m.def("load_pcd", &loadPcd, py::arg("path"),
         "An organized PCD file as an (H, W, 3) float32 array (edgegrasp's strict "
         "reader; ValueError naming the file and field when it is not readable).");

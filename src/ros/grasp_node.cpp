@@ -35,7 +35,7 @@ msSince(Clock::time_point t0)
 const char* const kParams[] = {"gripper",         "camera",        "use_camera_info",
                                "sensor",          "max_grasps",    "target_frame",
                                "tf_timeout",      "workspace_min", "workspace_max",
-                               "workspace_depth", "continuous"};
+                               "workspace_depth", "continuous",    "open_gaps"};
 
 std::string
 knownParams()
@@ -226,6 +226,7 @@ readConfig(const ros::NodeHandle& pnh)
                        ": expected [MIN, MAX] with 0 <= MIN < MAX metres");
   }
   in.flag("continuous", c.continuous);
+  in.flag("open_gaps", c.params.edges.open_gaps_are_dd);
   const std::string e = c.params.validate();
   if (!e.empty())
     throw InputError("planner parameters: " + e);

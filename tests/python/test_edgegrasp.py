@@ -107,6 +107,33 @@ def test_label_edges_matches_the_edges_program(frame, tmp_path):
     assert f", CD concave {concave}, " in run.stdout, run.stdout
 
 
+def test_open_gaps_off_is_the_programs_no_open_gaps(frame, tmp_path):
+    """open_gaps=False in both calls is --no-open-gaps: the sample scene's silhouettes
+    against missing depth out to the frame's edge become NaN boundaries."""
+    pcd, _ = frame
+    points = edgegrasp.load_pcd(pcd)
+    on = edgegrasp.label_edges(points)
+    off = edgegrasp.label_edges(points, open_gaps=False)
+    assert np.count_nonzero(on & edgegrasp.EDGE_OPEN) > 100
+    assert np.count_nonzero(off & edgegrasp.EDGE_OPEN) == 0
+    run = subprocess.run([os.path.join(BIN, "edgegrasp_edges"), pcd, "-o",
+                          str(tmp_path / "e.pcd"), "--no-open-gaps"],
+                         check=True, capture_output=True, text=True)
+    dd = int(np.count_nonzero(off & edgegrasp.EDGE_DD))
+    nan = int(np.count_nonzero(off & edgegrasp.EDGE_NAN_BOUNDARY))
+    assert dd < np.count_nonzero(on & edgegrasp.EDGE_DD)
+    assert f": DD {dd}, " in run.stdout, run.stdout
+    assert f", NaN boundary {nan} px" in run.stdout, run.stdout
+    out = str(tmp_path / "g.json")
+    subprocess.run([os.path.join(BIN, "edgegrasp_pcd"), pcd, "-o", out,
+                    "--no-open-gaps"], check=True, capture_output=True)
+    with open(out) as f:
+        expected = json.load(f)
+    doc = edgegrasp.plan(points, full=True, open_gaps=False)
+    assert doc["stats"]["dd_pixels"] == expected["stats"]["dd_pixels"] == dd
+    assert edgegrasp.plan(points, full=True)["stats"]["dd_pixels"] > dd
+
+
 def test_bad_input_raises_with_the_reason():
     with pytest.raises(ValueError, match=r"shape \(H, W, 3\)"):
         edgegrasp.plan(np.zeros((10, 10), dtype=np.float32))
