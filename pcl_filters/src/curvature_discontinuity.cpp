@@ -804,16 +804,19 @@ labelCreases(const OrganizedXYZ& xyz, const EdgeParams& p,
   // band's own pixels); suppression reads the neighbours' fine bends, so it waits for
   // all bands; the trace runs alone from the seeds in row order.
   forEachBand(h, bands, [&](int v0, int v1, int band) {
-    std::vector<std::size_t>& mine = ws.band_px[static_cast<std::size_t>(band)];
-    preTestBends(sp, w, h, s, cos2, off.s, v0, v1, ws);
-    if (tests == CreaseTests::Batch)
-      testCandidates(sp, w, h, cos_low, p, off, v0, v1, mine, ws);
-    else
-      testCandidatesOneByOne(sp, w, h, cos_low, p, off, v0, v1, mine, ws);
+    withBandList(ws.band_px, band, [&](std::vector<std::size_t>& mine) {
+      preTestBends(sp, w, h, s, cos2, off.s, v0, v1, ws);
+      if (tests == CreaseTests::Batch)
+        testCandidates(sp, w, h, cos_low, p, off, v0, v1, mine, ws);
+      else
+        testCandidatesOneByOne(sp, w, h, cos_low, p, off, v0, v1, mine, ws);
+    });
   });
   forEachBand(h, bands, [&](int, int, int band) {
-    suppress(cos_high, off.one, ws.band_px[static_cast<std::size_t>(band)],
-             ws.band_seeds[static_cast<std::size_t>(band)], ws);
+    withBandList(ws.band_seeds, band, [&](std::vector<std::size_t>& seeds) {
+      suppress(cos_high, off.one, ws.band_px[static_cast<std::size_t>(band)], seeds,
+               ws);
+    });
   });
   joinBands(ws.band_px, bands.count, ws.crease_px);
   joinBands(ws.band_seeds, bands.count, ws.stack);

@@ -336,7 +336,7 @@ assignObjectSide(const OrganizedXYZ& xyz, const EdgeParams& p,
   const Bands bands = bandsFor(p, h);
   std::vector<std::vector<std::size_t>> band_px(static_cast<std::size_t>(bands.count));
   forEachBand(h, bands, [&](int v0, int v1, int band) {
-    std::vector<std::size_t>& mine = band_px[static_cast<std::size_t>(band)];
+    std::vector<std::size_t> mine; // a list of its own (withBandList)
     appendFlagged(labels.data(), static_cast<std::size_t>(v0) * w,
                   static_cast<std::size_t>(v1) * w, EDGE_DD, mine);
     for (const std::size_t i : mine) {
@@ -366,6 +366,7 @@ assignObjectSide(const OrganizedXYZ& xyz, const EdgeParams& p,
     // for the next frame without a full-frame memset.
     for (const std::size_t i : mine)
       shadow_dirs[i] = 0;
+    band_px[static_cast<std::size_t>(band)].swap(mine);
   });
   joinBands(band_px, bands.count, dd_px);
 }

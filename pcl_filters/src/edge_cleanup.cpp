@@ -105,10 +105,11 @@ removeSmallComponents(std::vector<std::uint32_t>& labels, int w, int h,
   if (ws.band_px.size() < static_cast<std::size_t>(bands.count))
     ws.band_px.resize(static_cast<std::size_t>(bands.count));
   forEachBand(h, bands, [&](int v0, int v1, int band) {
-    std::vector<std::size_t>& mine = ws.band_px[static_cast<std::size_t>(band)];
-    mine.clear();
-    appendFlagged(labels.data(), static_cast<std::size_t>(v0) * w,
-                  static_cast<std::size_t>(v1) * w, kinds, mine);
+    withBandList(ws.band_px, band, [&](std::vector<std::size_t>& mine) {
+      mine.clear();
+      appendFlagged(labels.data(), static_cast<std::size_t>(v0) * w,
+                    static_cast<std::size_t>(v1) * w, kinds, mine);
+    });
   });
   joinBands(ws.band_px, bands.count, edge_px);
   if (ws.seen.size() != n) // kept all-zero between calls (reset at edge_px below)

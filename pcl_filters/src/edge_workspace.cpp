@@ -94,12 +94,15 @@ public:
       job_ = &job;
       count_ = count;
       helpers_ = helpers;
-      next_.store(0, std::memory_order_relaxed);
+      if (claimed_.size() < static_cast<std::size_t>(count))
+        claimed_ = std::vector<std::atomic<bool>>(static_cast<std::size_t>(count));
+      for (int b = 0; b < count; ++b)
+        claimed_[static_cast<std::size_t>(b)].store(false, std::memory_order_relaxed);
       remaining_.store(helpers, std::memory_order_relaxed);
       generation_.fetch_add(1, std::memory_order_release);
     }
     wake_.notify_all();
-    take(job, count);
+    take(job, count, 0, helpers + 1);
     if (!spinUntil([&] { return remaining_.load(std::memory_order_acquire) == 0; })) {
       std::unique_lock<std::mutex> lock(m_);
       done_.wait(lock, [&] { return remaining_.load(std::memory_order_acquire) == 0; });
@@ -107,12 +110,31 @@ public:
   }
 
 private:
-  // Bands in turn until none is left.
+  // Participant `who` of `of` (0: the caller) runs its own share of the bands, the
+  // same rows in every section of a frame, so that the rows a thread wrote stay in its
+  // core's cache for its next section: with bands taken first come, first served, a
+  // band's rows went back and forth between the cores (on the project's machine every
+  // stage that read another core's rows ran 1.5–3.5 times slower, and two threads were
+  // no faster than one). Then it helps with the bands not yet started.
   void
-  take(const std::function<void(int)>& job, int count)
+  take(const std::function<void(int)>& job, int count, int who, int of)
   {
-    for (int b; (b = next_.fetch_add(1, std::memory_order_relaxed)) < count;)
+    const int first = static_cast<int>(static_cast<long long>(count) * who / of);
+    const int last = static_cast<int>(static_cast<long long>(count) * (who + 1) / of);
+    for (int b = first; b < last && claim(b); ++b)
       job(b);
+    // From the end: the bands another thread will come to last.
+    for (int b = count - 1; b >= 0; --b)
+      if (claim(b))
+        job(b);
+  }
+
+  // Whether this thread is the first to ask for band b of the section.
+  bool
+  claim(int b)
+  {
+    return !claimed_[static_cast<std::size_t>(b)].exchange(true,
+                                                           std::memory_order_acq_rel);
   }
 
   template <class Ready>
@@ -153,7 +175,7 @@ private:
       }
       if (index >= helpers)
         continue;
-      take(*job, count);
+      take(*job, count, index + 1, helpers + 1);
       if (remaining_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
         std::lock_guard<std::mutex> lock(m_);
         done_.notify_one();
@@ -166,7 +188,8 @@ private:
   std::vector<std::thread> threads_;
   const std::function<void(int)>* job_ = nullptr;
   int count_ = 0, helpers_ = 0;
-  std::atomic<int> next_{0};
+  /** Per band of the section: taken by some thread. */
+  std::vector<std::atomic<bool>> claimed_;
   std::atomic<std::uint64_t> generation_{0};
   std::atomic<int> remaining_{0};
 };

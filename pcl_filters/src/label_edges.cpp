@@ -117,20 +117,28 @@ bool
 labelEdges(const OrganizedXYZ& xyz, const EdgeParams& p,
            std::vector<std::uint32_t>& labels, std::string& error)
 {
-  labels.clear();
-  if (!detail::checkInput(xyz, p, error))
+  if (!detail::checkInput(xyz, p, error)) {
+    labels.clear();
     return false;
+  }
   detail::Workspace& ws = detail::workspace();
   bool any_inf = false;
   const std::size_t n_valid = detail::markValid(xyz, p, ws.valid, any_inf);
   if (any_inf) {
+    labels.clear();
     error = findInfinite(xyz);
     return false;
   }
-  labels.assign(xyz.size(), 0u);
+  const int w = xyz.width, h = xyz.height;
+  // All zero, each band's rows by the thread that labels them next (a frame's worth of
+  // labels zeroed on one thread had to come from the other core's cache).
+  labels.resize(xyz.size());
+  detail::forEachBand(h, detail::bandsFor(p, h), [&](int v0, int v1, int) {
+    std::fill(labels.begin() + static_cast<std::ptrdiff_t>(v0) * w,
+              labels.begin() + static_cast<std::ptrdiff_t>(v1) * w, 0u);
+  });
   if (n_valid == 0)
     return true;
-  const int w = xyz.width, h = xyz.height;
   // Depth discontinuities first: the crease test must stay clear of them.
   detail::labelDepthJumps(xyz, p, ws.valid, labels);
   detail::labelMissingDepth(xyz, p, ws.valid, labels, ws.shadow_dirs);

@@ -35,6 +35,21 @@ bandsFor(const EdgeParams& p, int h);
 void
 forEachBand(int h, const Bands& bands, const std::function<void(int, int, int)>& fn);
 
+/** A band's own list while it fills it: parts[band]'s storage moves into a vector on
+ * this thread's stack, fn fills that, and it moves back. Lists side by side in `parts`
+ * share cache lines, and every push_back writes its list's end: two threads pushing
+ * into neighbouring lists would pass the line back and forth on every push (with two
+ * threads the labeller ran no faster than with one). */
+template <class Fn>
+void
+withBandList(std::vector<std::vector<std::size_t>>& parts, int band, Fn&& fn)
+{
+  std::vector<std::size_t> mine;
+  mine.swap(parts[static_cast<std::size_t>(band)]);
+  fn(mine);
+  mine.swap(parts[static_cast<std::size_t>(band)]);
+}
+
 /** Joins the first `bands` lists of `parts` in order into `out`. */
 void
 joinBands(const std::vector<std::vector<std::size_t>>& parts, int bands,
