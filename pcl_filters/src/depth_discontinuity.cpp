@@ -336,7 +336,7 @@ assignObjectSide(const OrganizedXYZ& xyz, const EdgeParams& p,
   const Bands bands = bandsFor(p, h);
   std::vector<std::vector<std::size_t>> band_px(static_cast<std::size_t>(bands.count));
   forEachBand(h, bands, [&](int v0, int v1, int band) {
-    std::vector<std::size_t> mine; // a list of its own (withBandList)
+    std::vector<std::size_t> mine; // on this thread's stack (see withBandList)
     appendFlagged(labels.data(), static_cast<std::size_t>(v0) * w,
                   static_cast<std::size_t>(v1) * w, EDGE_DD, mine);
     for (const std::size_t i : mine) {

@@ -69,9 +69,9 @@ public:
     return *pool;
   }
 
-  // job(b) for b in [0, count), taken in turn by this thread and workers 0 ..
-  // threads − 2 (fewer when no more threads can be started: none means all here).
-  // Throws nothing once the section is published.
+  // job(b) for b in [0, count), shared between this thread and workers 0 .. threads
+  // − 2 (fewer when no more threads can be started: none means all here; take() says
+  // who runs which). Throws nothing once the section is published.
   void
   run(int count, int threads, const std::function<void(int)>& job)
   {
@@ -84,6 +84,14 @@ public:
     } catch (...) {
       helpers = static_cast<int>(threads_.size());
     }
+    // The flags of the bands (no worker reads them between sections).
+    if (helpers > 0 && claimed_.size() < static_cast<std::size_t>(count)) {
+      try {
+        claimed_ = std::vector<std::atomic<bool>>(static_cast<std::size_t>(count));
+      } catch (...) {
+        helpers = 0; // no memory for them: the bands run here
+      }
+    }
     if (helpers == 0) {
       for (int b = 0; b < count; ++b)
         job(b);
@@ -94,8 +102,6 @@ public:
       job_ = &job;
       count_ = count;
       helpers_ = helpers;
-      if (claimed_.size() < static_cast<std::size_t>(count))
-        claimed_ = std::vector<std::atomic<bool>>(static_cast<std::size_t>(count));
       for (int b = 0; b < count; ++b)
         claimed_[static_cast<std::size_t>(b)].store(false, std::memory_order_relaxed);
       remaining_.store(helpers, std::memory_order_relaxed);

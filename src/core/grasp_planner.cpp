@@ -358,9 +358,9 @@ planTriples(const OrganizedXYZ& frame, const PlannerParams& p,
   // The mixed-pixel fix of every segment side the triples use, once (a segment takes
   // part in many triples).
   stages::MixedPixelFixes fixes;
-  for (const stages::TripleCandidate& t : triples)
-    for (int k = 0; k < (t.ids[1] == t.ids[2] ? 2 : 3); ++k)
-      fixes.add(frame, out.segments[t.ids[k]], t.n[k], p.contacts, edges);
+  for (const stages::TripleCandidate& tc : triples)
+    for (int k = 0; k < (tc.ids[1] == tc.ids[2] ? 2 : 3); ++k)
+      fixes.add(frame, out.segments[tc.ids[k]], tc.n[k], p.contacts, edges);
   std::vector<Grasp> grasps =
       eachCandidate(triples.size(), p, out, [&](std::size_t k, Band& band) {
         const stages::TripleCandidate& t = triples[k];

@@ -14,7 +14,7 @@ namespace detail {
 namespace {
 
 // countInBoxKernel's loop, inlined into each copy of the kernels.
-inline int
+[[gnu::always_inline]] inline int
 countInBoxLoop(const float* __restrict x, const float* __restrict y,
                const float* __restrict z, int n, const BoxInFrame& b)
 {

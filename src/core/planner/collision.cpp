@@ -45,11 +45,11 @@ pointsInBox(const OrganizedXYZ& xyz, const CameraIntrinsics& k,
   const int u1 = std::min(xyz.width - 1, static_cast<int>(std::ceil(umax)));
   const int v0 = std::max(0, static_cast<int>(std::floor(vmin)));
   const int v1 = std::min(xyz.height - 1, static_cast<int>(std::ceil(vmax)));
-  if (u1 < u0)
+  if (u1 < u0 || v1 < v0) // beside or beyond the frame
     return 0;
   const detail::BoxInFrame box = detail::boxInFrame(R.transpose(), origin, c, h);
   // Row by row; counting stops after the row where it reaches stop_at.
-  const std::size_t i = static_cast<std::size_t>(std::max(v0, 0)) * xyz.width + u0;
+  const std::size_t i = static_cast<std::size_t>(v0) * xyz.width + u0;
   return detail::countInBoxRows(&xyz.x[i], &xyz.y[i], &xyz.z[i],
                                 static_cast<std::size_t>(xyz.width), v1 - v0 + 1,
                                 u1 - u0 + 1, box, stop_at);

@@ -42,9 +42,9 @@ clamp01(double x)
 }
 
 /** std::lround(x) as an int, for pixel coordinates: inline (libm's lround is a call,
- * 2 % of a three-finger frame), the same integer for every x. Below 2^22 in magnitude
- * x − trunc(x) is exact, so the half-way test is; beyond that (and NaN) lround
- * decides. */
+ * 2 % of a three-finger frame), the same integer for every x. x − trunc(x) is exact,
+ * so the half-way test is; below 2^22 in magnitude the truncation to int is defined,
+ * beyond that (and for NaN and infinities) lround decides, as before. */
 template <class Real>
 inline int
 roundPx(Real x)

@@ -1,8 +1,8 @@
 /**
  * \file bands.h
  * \brief Internal: work on bands of consecutive items (rows of a frame, candidate
- * pairs) taken in turn by a kept pool of threads. Results gathered per band and
- * joined in band order are the same for any number of threads.
+ * pairs) shared out to a kept pool of threads. Results gathered per band and joined in
+ * band order are the same for any number of threads.
  */
 #pragma once
 
@@ -28,7 +28,8 @@ Bands
 bandsFor(const EdgeParams& p, int h);
 
 /** Runs fn(v0, v1, band) on bands.count consecutive ranges covering [0, h) (rows, or
- * any items), taken in turn by bands.threads threads (the calling one among them);
+ * any items) on bands.threads threads (the calling one among them): each thread its
+ * own share of consecutive bands, the same in every call, then any band not yet begun;
  * returns when all are done, rethrowing the first exception any of them threw. The
  * ranges depend on h and the count only, so results gathered per band and joined in
  * band order do not depend on the threads. */
