@@ -5,12 +5,12 @@
 // bound, and the scalar tests decide: without those, the mOSD test fails, and with the
 // noise test's left out, the generated one too).
 #include "edge_stage_util.h"
+#include "sample_scene.h"
 #include "test_util.h"
 
 #include <edgegrasp/filters/detail/edge_stages.h>
 #include <edgegrasp/filters/edge_label.h>
 #include <edgegrasp/io/cloud_io.h>
-#include <edgegrasp/io/scene_yaml.h>
 #include <edgegrasp/synth/scene.h>
 
 #include <gtest/gtest.h>
@@ -62,23 +62,12 @@ expectBatchMatchesOneByOne(const OrganizedXYZ& f, const EdgeParams& p,
   return one_px.size();
 }
 
-OrganizedXYZ
-rendered(const std::string& scene)
-{
-  synth::Rendering r;
-  std::string error;
-  EXPECT_TRUE(synth::render(
-      io::loadScene(test::sourceDir() + "/samples/scenes/" + scene), r, error))
-      << error;
-  return r.xyz;
-}
-
 } // namespace
 
 TEST(CreaseBatch, GeneratedScenesMatchTheScalarTests)
 {
   for (const char* scene : {"table_mixed.yaml", "cylinder.yaml", "box_oblique.yaml"}) {
-    const OrganizedXYZ f = rendered(scene);
+    const OrganizedXYZ f = test::renderSample(scene).xyz;
     // The defaults; no noise test; a step of 1 (no finer test); a tight scale ratio
     // (most candidates dropped by the wider test); low thresholds (many candidates,
     // and on table_mixed one next to the noise bound); wide windows; bands on

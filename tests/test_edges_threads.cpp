@@ -1,13 +1,13 @@
 // EdgeParams::threads: the labels are the same, word for word, for every thread count,
 // on generated frames (always) and on every real mOSD frame (when ../shared/data is
 // there), including frames so short that the bands are a few rows each.
+#include "sample_scene.h"
 #include "test_util.h"
 
 #include <edgegrasp/filters/detail/bands.h>
 #include <edgegrasp/filters/edge_label.h>
 #include <edgegrasp/filters/edge_params.h>
 #include <edgegrasp/io/cloud_io.h>
-#include <edgegrasp/io/scene_yaml.h>
 
 #include <gtest/gtest.h>
 
@@ -51,17 +51,6 @@ expectSameForEveryThreadCount(const OrganizedXYZ& xyz, const EdgeParams& base,
   }
 }
 
-synth::Rendering
-rendered(const std::string& scene)
-{
-  synth::Rendering r;
-  std::string error;
-  EXPECT_TRUE(synth::render(
-      io::loadScene(test::sourceDir() + "/samples/scenes/" + scene), r, error))
-      << error;
-  return r;
-}
-
 // Rows v0 .. v0 + rows - 1 of a frame, as a frame of their own.
 OrganizedXYZ
 rowsOf(const OrganizedXYZ& xyz, int v0, int rows)
@@ -82,14 +71,14 @@ rowsOf(const OrganizedXYZ& xyz, int v0, int rows)
 TEST(EdgesThreads, GeneratedScenesGiveTheSameLabelsOnAnyThreadCount)
 {
   for (const char* scene : {"table_mixed.yaml", "cylinder.yaml", "box_oblique.yaml"}) {
-    const synth::Rendering r = rendered(scene);
+    const synth::Rendering r = test::renderSample(scene);
     expectSameForEveryThreadCount(r.xyz, EdgeParams{}, scene);
   }
 }
 
 TEST(EdgesThreads, BandsOfAFewRowsAndHolesAcrossTheirBoundaries)
 {
-  synth::Rendering r = rendered("table_mixed.yaml");
+  synth::Rendering r = test::renderSample("table_mixed.yaml");
   // Missing depth in stripes across every band boundary of 2..7 bands, and a wide
   // hole: shadows, NaN boundaries and DD all meet the boundaries.
   const int w = r.xyz.width, h = r.xyz.height;
@@ -189,8 +178,8 @@ TEST(EdgesThreads, TwoCallersAtOnceGetTheirOwnLabels)
 {
   // Two threads labelling different frames at the same time, each asking for 2
   // threads: the pool serves one section at a time, each caller has its own scratch.
-  const synth::Rendering a = rendered("table_mixed.yaml"),
-                         b = rendered("cylinder.yaml");
+  const synth::Rendering a = test::renderSample("table_mixed.yaml"),
+                         b = test::renderSample("cylinder.yaml");
   std::vector<std::uint32_t> ref_a, ref_b;
   std::string error;
   ASSERT_TRUE(labelEdges(a.xyz, EdgeParams{}, ref_a, error)) << error;

@@ -1,6 +1,7 @@
 // PlannerParams::threads: the same grasps, in the same order, with the same counts, for
 // every thread count; jaws and three fingers, generated frames (always) and mOSD
 // frames (when ../shared/data is there).
+#include "sample_scene.h"
 #include "test_util.h"
 
 #include <edgegrasp/grasp_planner.h>
@@ -54,11 +55,8 @@ TEST(PlannerThreads, GeneratedScenesGiveTheSamePlanOnAnyThreadCount)
 {
   std::size_t with_grasps = 0;
   for (const char* scene : {"table_mixed.yaml", "cylinder.yaml", "box_oblique.yaml"}) {
-    synth::Rendering r;
-    std::string error;
-    ASSERT_TRUE(synth::render(
-        io::loadScene(test::sourceDir() + "/samples/scenes/" + scene), r, error))
-        << error;
+    const synth::Rendering r = test::renderSample(scene);
+    ASSERT_FALSE(testing::Test::HasFailure()) << scene;
     std::size_t n = 0;
     planText(r.xyz, io::gripperByNameOrPath("robotiq_2f85"), 1, n);
     with_grasps += n > 0;
