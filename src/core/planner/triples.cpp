@@ -239,20 +239,105 @@ maxGapDeg(const std::array<Eigen::Vector2d, 3>& n)
   return std::max({a[1] - a[0], a[2] - a[1], 360.0 - (a[2] - a[0])});
 }
 
-} // namespace
-
-std::vector<TripleCandidate>
-findTriples(const std::vector<Segment>& segments, const std::vector<int>& ids,
-            const std::vector<float>& depth_m, const CameraIntrinsics& camera,
-            const GripperProfile& gripper, const PairParams& p, PlanStats& st,
-            std::vector<CandidateRecord>* rejected)
+// The finger force direction on each of a triple's segments (shared: the second
+// carries two fingers): its measured object side, or toward the other segments.
+std::array<Eigen::Vector2d, 3>
+tripleNormals(const std::array<const SegInfo*, 3>& seg, bool shared)
 {
-  const double phi_deg = angleLimitDeg(p, gripper);
-  const double slack_deg = 5.0;
-  const bool opposed = gripper.three.kind == ThreeFingerLayout::Kind::Opposed;
-  const std::size_t n = ids.size();
-  std::vector<SegInfo> info(n);
-  for (std::size_t a = 0; a < n; ++a) {
+  const int distinct = shared ? 2 : 3;
+  std::array<Eigen::Vector2d, 3> nn;
+  for (int k = 0; k < distinct; ++k) {
+    const SegInfo& s = *seg[k];
+    Eigen::Vector2d others = Eigen::Vector2d::Zero();
+    for (int j = 0; j < distinct; ++j)
+      if (j != k)
+        others += seg[j]->mid / (distinct - 1);
+    nn[k] = s.has_side || s.n.dot(others - s.mid) >= 0 ? s.n : Eigen::Vector2d(-s.n);
+  }
+  if (shared)
+    nn[2] = nn[1];
+  return nn;
+}
+
+// The overlap test of a triple's segments (shared: two, the second taking two pads):
+// their projection strips intersected in `poly` (tmp: scratch) and projected back onto
+// each segment, a region of at least min_overlap_px on each. Fills the candidate's
+// ranges and normals (nn) and the regions' centres; not its ids.
+bool
+overlapRegions(const std::array<const SegInfo*, 3>& seg,
+               const std::array<Eigen::Vector2d, 3>& nn, bool shared,
+               double min_overlap_px, Poly& poly, Poly& tmp, TripleCandidate& c,
+               std::array<Eigen::Vector2d, 3>& centre)
+{
+  const int distinct = shared ? 2 : 3;
+  Eigen::Vector2d lo_box(1e9, 1e9), hi_box(-1e9, -1e9);
+  for (int k = 0; k < distinct; ++k)
+    for (const Eigen::Vector2d& q : {seg[k]->p0, seg[k]->p1}) {
+      lo_box = lo_box.cwiseMin(q);
+      hi_box = hi_box.cwiseMax(q);
+    }
+  lo_box.array() -= 1.0;
+  hi_box.array() += 1.0;
+  poly = {lo_box, Eigen::Vector2d(hi_box.x(), lo_box.y()), hi_box,
+          Eigen::Vector2d(lo_box.x(), hi_box.y())};
+  for (int k = 0; k < distinct && poly.size() >= 3; ++k) {
+    const SegInfo& s = *seg[k];
+    clip(poly, s.p0, s.d, tmp);
+    clip(poly, s.p1, -s.d, tmp);
+    clip(poly, s.p0, nn[k], tmp);
+  }
+  if (poly.size() < 3)
+    return false;
+  for (int k = 0; k < distinct; ++k) {
+    const SegInfo& s = *seg[k];
+    double lo = 1e9, hi = -1e9;
+    if (shared) {
+      // Two edges: as for jaws (findPairs), the part of each that the other projects
+      // onto, so a pair's regions are the same for either hand.
+      const SegInfo& o = *seg[1 - k];
+      lo = std::min((o.p0 - s.p0).dot(s.d), (o.p1 - s.p0).dot(s.d));
+      hi = std::max((o.p0 - s.p0).dot(s.d), (o.p1 - s.p0).dot(s.d));
+    }
+    else
+      for (const auto& q : poly) {
+        const double t = (q - s.p0).dot(s.d);
+        lo = std::min(lo, t);
+        hi = std::max(hi, t);
+      }
+    lo = std::max(0.0, lo);
+    hi = std::min(s.length, hi);
+    // A shared edge carries two pads, but the metric stage looks for their room
+    // along the whole edge (as far as the hand reaches sideways): the image asks of
+    // it what it asks of any region. Asking twice the overlap lost small spheres,
+    // whose facing chords overlap by less than 12 px.
+    if (hi - lo < min_overlap_px)
+      return false;
+    c.lo[k] = static_cast<float>(lo);
+    c.hi[k] = static_cast<float>(hi);
+    c.n[k] = nn[k].cast<float>();
+    centre[k] = s.p0 + s.d * (0.5 * (lo + hi));
+  }
+  if (shared) {
+    c.lo[2] = c.lo[1];
+    c.hi[2] = c.hi[1];
+    c.n[2] = c.n[1];
+    // The two pads' guesses: the centres of the region's halves.
+    const SegInfo& s = *seg[1];
+    const double q1 = 0.25 * (3.0 * c.lo[1] + c.hi[1]),
+                 q2 = 0.25 * (c.lo[1] + 3.0 * c.hi[1]);
+    centre[1] = s.p0 + s.d * q1;
+    centre[2] = s.p0 + s.d * q2;
+  }
+  return true;
+}
+
+// The segments of `ids` with their directions, midpoints, lengths and depths.
+std::vector<SegInfo>
+segInfos(const std::vector<Segment>& segments, const std::vector<int>& ids,
+         const std::vector<float>& depth_m)
+{
+  std::vector<SegInfo> info(ids.size());
+  for (std::size_t a = 0; a < ids.size(); ++a) {
     const Segment& s = segments[ids[a]];
     SegInfo& f = info[a];
     f.p0 = s.p0.cast<double>();
@@ -265,6 +350,22 @@ findTriples(const std::vector<Segment>& segments, const std::vector<int>& ids,
     f.has_side = s.has_side;
     f.depth = std::max(0.05f, depth_m[s.id]);
   }
+  return info;
+}
+
+} // namespace
+
+std::vector<TripleCandidate>
+findTriples(const std::vector<Segment>& segments, const std::vector<int>& ids,
+            const std::vector<float>& depth_m, const CameraIntrinsics& camera,
+            const GripperProfile& gripper, const PairParams& p, PlanStats& st,
+            std::vector<CandidateRecord>* rejected)
+{
+  const double phi_deg = angleLimitDeg(p, gripper);
+  const double slack_deg = 5.0;
+  const bool opposed = gripper.three.kind == ThreeFingerLayout::Kind::Opposed;
+  const std::size_t n = ids.size();
+  const std::vector<SegInfo> info = segInfos(segments, ids, depth_m);
   auto reachPx = [&](const SegInfo& a, const SegInfo& b) {
     if (p.max_pair_distance_px > 0)
       return static_cast<double>(p.max_pair_distance_px);
@@ -276,8 +377,6 @@ findTriples(const std::vector<Segment>& segments, const std::vector<int>& ids,
   auto behind = [](const SegInfo& a, const SegInfo& b) {
     return a.has_side && a.n.dot(b.p0 - a.mid) <= 0 && a.n.dot(b.p1 - a.mid) <= 0;
   };
-  // adj[a]: the later segments in reach of a, ascending (no n × n table: a hostile
-  // frame may hold thousands of segments).
   // A failed candidate's record: its segments and their midpoints.
   auto reject = [&](CandidateStage stage, const std::size_t* at, int count) {
     if (!rejected)
@@ -287,6 +386,8 @@ findTriples(const std::vector<Segment>& segments, const std::vector<int>& ids,
       index[k] = ids[at[k]];
     rejected->push_back(detail::segmentRecord(stage, segments, index, count));
   };
+  // adj[a]: the later segments in reach of a, ascending (no n × n table: a hostile
+  // frame may hold thousands of segments).
   std::vector<std::vector<std::size_t>> adj(n);
   for (std::size_t a = 0; a < n; ++a)
     for (std::size_t b = a + 1; b < n; ++b) {
@@ -308,87 +409,20 @@ findTriples(const std::vector<Segment>& segments, const std::vector<int>& ids,
   std::array<std::size_t, 3> k3;
   auto test = [&](bool shared) {
     ++st.pairs_tried;
-    const int distinct = shared ? 2 : 3;
-    // Normals: the measured side, or toward the other segments.
-    std::array<Eigen::Vector2d, 3> nn;
-    for (int k = 0; k < distinct; ++k) {
-      const SegInfo& s = info[k3[k]];
-      Eigen::Vector2d others = Eigen::Vector2d::Zero();
-      for (int j = 0; j < distinct; ++j)
-        if (j != k)
-          others += info[k3[j]].mid / (distinct - 1);
-      nn[k] = s.has_side || s.n.dot(others - s.mid) >= 0 ? s.n : Eigen::Vector2d(-s.n);
-    }
-    if (shared)
-      nn[2] = nn[1];
+    const std::array<const SegInfo*, 3> three = {&info[k3[0]], &info[k3[1]],
+                                                 &info[k3[2]]};
+    const std::array<Eigen::Vector2d, 3> nn = tripleNormals(three, shared);
     // Angle test: the three cones positively span the plane.
     if (!(maxGapDeg(nn) < 180.0 + 2.0 * (phi_deg + slack_deg)))
       return reject(CandidateStage::Angle, k3.data(), 3);
     ++st.pass_angle;
-    // Overlap test: the projection strips of the segments, intersected, and projected
-    // back onto each segment.
-    Eigen::Vector2d lo_box(1e9, 1e9), hi_box(-1e9, -1e9);
-    for (int k = 0; k < distinct; ++k)
-      for (const Eigen::Vector2d& q : {info[k3[k]].p0, info[k3[k]].p1}) {
-        lo_box = lo_box.cwiseMin(q);
-        hi_box = hi_box.cwiseMax(q);
-      }
-    lo_box.array() -= 1.0;
-    hi_box.array() += 1.0;
-    poly = {lo_box, Eigen::Vector2d(hi_box.x(), lo_box.y()), hi_box,
-            Eigen::Vector2d(lo_box.x(), hi_box.y())};
-    for (int k = 0; k < distinct && poly.size() >= 3; ++k) {
-      const SegInfo& s = info[k3[k]];
-      clip(poly, s.p0, s.d, tmp);
-      clip(poly, s.p1, -s.d, tmp);
-      clip(poly, s.p0, nn[k], tmp);
-    }
-    if (poly.size() < 3)
-      return reject(CandidateStage::Overlap, k3.data(), 3);
+    // Overlap test.
     TripleCandidate c;
     std::array<Eigen::Vector2d, 3> centre;
-    for (int k = 0; k < distinct; ++k) {
-      const SegInfo& s = info[k3[k]];
-      double lo = 1e9, hi = -1e9;
-      if (shared) {
-        // Two edges: as for jaws (findPairs), the part of each that the other projects
-        // onto, so a pair's regions are the same for either hand.
-        const SegInfo& o = info[k3[1 - k]];
-        lo = std::min((o.p0 - s.p0).dot(s.d), (o.p1 - s.p0).dot(s.d));
-        hi = std::max((o.p0 - s.p0).dot(s.d), (o.p1 - s.p0).dot(s.d));
-      }
-      else
-        for (const auto& q : poly) {
-          const double t = (q - s.p0).dot(s.d);
-          lo = std::min(lo, t);
-          hi = std::max(hi, t);
-        }
-      lo = std::max(0.0, lo);
-      hi = std::min(s.length, hi);
-      // A shared edge carries two pads, but the metric stage looks for their room
-      // along the whole edge (as far as the hand reaches sideways): the image asks of
-      // it what it asks of any region. Asking twice the overlap lost small spheres,
-      // whose facing chords overlap by less than 12 px.
-      if (hi - lo < p.min_overlap_px)
-        return reject(CandidateStage::Overlap, k3.data(), 3);
+    if (!overlapRegions(three, nn, shared, p.min_overlap_px, poly, tmp, c, centre))
+      return reject(CandidateStage::Overlap, k3.data(), 3);
+    for (int k = 0; k < 3; ++k)
       c.ids[k] = segments[ids[k3[k]]].id;
-      c.lo[k] = static_cast<float>(lo);
-      c.hi[k] = static_cast<float>(hi);
-      c.n[k] = nn[k].cast<float>();
-      centre[k] = s.p0 + s.d * (0.5 * (lo + hi));
-    }
-    if (shared) {
-      c.ids[2] = c.ids[1];
-      c.lo[2] = c.lo[1];
-      c.hi[2] = c.hi[1];
-      c.n[2] = c.n[1];
-      // The two pads' guesses: the centres of the region's halves.
-      const SegInfo& s = info[k3[1]];
-      const double q1 = 0.25 * (3.0 * c.lo[1] + c.hi[1]),
-                   q2 = 0.25 * (c.lo[1] + 3.0 * c.hi[1]);
-      centre[1] = s.p0 + s.d * q1;
-      centre[2] = s.p0 + s.d * q2;
-    }
     ++st.pass_overlap;
     // Relative position: every normal faces the other contacts.
     for (int k = 0; k < 3; ++k)
