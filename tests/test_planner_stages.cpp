@@ -5,6 +5,7 @@
 #include <edgegrasp/filters/edge_label.h>
 #include <edgegrasp/filters/edge_params.h>
 #include <edgegrasp/planner_stages.h>
+#include <edgegrasp/synth/scene.h>
 
 #include <gtest/gtest.h>
 
@@ -574,4 +575,72 @@ TEST(StageSupport, ContactsOnOrBeneathTheSupportAreOnItAboveAreNot)
   s.found = false;
   g.contacts[1].point = at(0.0, 0.03);
   EXPECT_FALSE(onSupport(g, s, params));
+}
+
+TEST(StageBeneath, AJawUnderTheUpperOfTwoStackedBoxesIsBeneathOneInTheOpenIsNot)
+{
+  // Two flat boxes stacked on the table, the upper one 1.5 cm back from the lower's
+  // front; the sample scenes' oblique camera.
+  synth::Scene scene;
+  synth::Primitive lower, upper;
+  lower.center = Eigen::Vector3d(0, 0, 0.025);
+  lower.size = Eigen::Vector3d(0.20, 0.15, 0.05);
+  upper.center = Eigen::Vector3d(0, 0.0075, 0.07);
+  upper.size = Eigen::Vector3d(0.16, 0.135, 0.04);
+  scene.objects = {lower, upper};
+  synth::Rendering r;
+  std::string error;
+  ASSERT_TRUE(synth::render(scene, r, error)) << error;
+  const Eigen::Matrix3d to_world = synth::cameraRotation(scene);
+  auto at = [&](double x, double y, double z) -> Eigen::Vector3d {
+    return to_world.transpose() * (Eigen::Vector3d(x, y, z) - scene.camera_position);
+  };
+  auto along = [&](double x, double y, double z) -> Eigen::Vector3d {
+    return to_world.transpose() * Eigen::Vector3d(x, y, z);
+  };
+  const SceneParams sp;
+  SupportPlane support = findSupportPlane(r.xyz, sp);
+  ASSERT_TRUE(support.found);
+  const GripperProfile gr; // 0–7 cm jaws, 1 cm thick
+  CollisionParams p;
+  // The upper box pinched top to bottom at its front face (world y = −6 cm), approached
+  // level from the front: the lower jaw lies between the two boxes.
+  Grasp g;
+  g.position = at(0, -0.06, 0.07);
+  g.approach = along(0, 1, 0);
+  g.closing = along(0, 0, 1);
+  g.third = g.closing.cross(g.approach);
+  g.width_m = 0.04;
+  g.insertion_m = gr.finger_insertion_m;
+  EXPECT_TRUE(beneathObject(r.xyz, scene.camera, support, sp, gr, p, g));
+  // The closing axis the other way round: the same two jaws.
+  Grasp flipped = g;
+  flipped.closing = -g.closing;
+  flipped.third = flipped.closing.cross(flipped.approach);
+  EXPECT_TRUE(beneathObject(r.xyz, scene.camera, support, sp, gr, p, flipped));
+  // Tilted 30° toward the boxes: the lower jaw still looks up at the upper box.
+  Grasp tilted = g;
+  tilted.closing = along(0, std::sin(M_PI / 6), std::cos(M_PI / 6));
+  tilted.third = tilted.closing.cross(tilted.approach);
+  EXPECT_TRUE(beneathObject(r.xyz, scene.camera, support, sp, gr, p, tilted));
+  // The same hand 30 cm to the side, over the bare table: nothing stands above the
+  // lower jaw.
+  Grasp aside = g;
+  aside.position = at(0.30, -0.06, 0.07);
+  EXPECT_FALSE(beneathObject(r.xyz, scene.camera, support, sp, gr, p, aside));
+  // Level jaws across the upper box's 16 cm width from above (too wide for this hand,
+  // but the test is geometric): the pads face sideways, nothing is beneath.
+  Grasp level = g;
+  level.position = at(0, 0.0075, 0.085);
+  level.approach = along(0, 0, -1);
+  level.closing = along(1, 0, 0);
+  level.third = level.closing.cross(level.approach);
+  level.width_m = 0.16;
+  EXPECT_FALSE(beneathObject(r.xyz, scene.camera, support, sp, gr, p, level));
+  // Switched off, and without a support plane, nothing is beneath.
+  p.beneath_check = false;
+  EXPECT_FALSE(beneathObject(r.xyz, scene.camera, support, sp, gr, p, g));
+  p.beneath_check = true;
+  support.found = false;
+  EXPECT_FALSE(beneathObject(r.xyz, scene.camera, support, sp, gr, p, g));
 }

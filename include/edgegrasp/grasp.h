@@ -155,8 +155,8 @@ struct PlanStats {
   std::size_t pairs_tried = 0, pass_angle = 0, pass_overlap = 0, pass_relative = 0,
               pass_image_distance = 0, pass_friction = 0, pass_contacts = 0,
               pass_width = 0, pass_interior = 0, pass_plane = 0, pass_closing = 0,
-              pass_collision = 0, pass_support = 0, pass_workspace = 0, grasps = 0,
-              suppressed = 0;
+              pass_collision = 0, pass_support = 0, pass_workspace = 0,
+              pass_beneath = 0, grasps = 0, suppressed = 0;
   /** Pixels the sensor pre-filter removed (prefilterDepth()). */
   std::size_t flying_pixels = 0, speckle_pixels = 0;
   /** The first stage that left nothing, or empty when grasps were found. */
@@ -173,7 +173,9 @@ struct PlanStats {
  * TooWide: contact regions far wider apart than the hand spans (jaws) or reaches
  * (three fingers), tested before the interior; Width: the placed contacts' width
  * (jaws) or strokes (three fingers) outside the hand's range; Closing: no closing
- * axis, or a three-finger hand that cannot be placed on the contacts. */
+ * axis, or a three-finger hand that cannot be placed on the contacts. Beneath: clear
+ * of the observed points, but a finger lies beneath points standing on the support
+ * (CollisionParams::beneath_check). */
 enum class CandidateStage : std::uint8_t {
   Angle,
   Overlap,
@@ -189,6 +191,7 @@ enum class CandidateStage : std::uint8_t {
   Support,
   Workspace,
   Collision,
+  Beneath,
   Kept
 };
 

@@ -6,9 +6,10 @@
  * plan() is exactly: labelEdges → extractSegments → findPairs → findSupportPlane → for
  * every pair (contactRegions → centreDistance → interiorContinuity →
  * approachPlanePixels → fitApproachPlane → closingAxis → placeContacts → graspPose →
- * onSupport → inWorkspace → clearHand → scoreGrasp) → rankGrasps. With a three-finger
- * hand, findTriples and for every triple (threeFingerGrasp → onSupport → inWorkspace →
- * clearThreeFingerHand → scoreGrasp) stand in for the pairs. No PCL header is
+ * onSupport → inWorkspace → clearHand → beneathObject → scoreGrasp) → rankGrasps. With
+ * a three-finger hand, findTriples and for every triple (threeFingerGrasp → onSupport →
+ * inWorkspace → clearThreeFingerHand → beneathObject → scoreGrasp) stand in for the
+ * pairs. No PCL header is
  * included here.
  */
 #pragma once
@@ -377,9 +378,10 @@ contactRegion(const filters::OrganizedXYZ& xyz, const Segment& segment,
  * pass_plane, pass_closing (hand placed, in force closure) and pass_width (strokes) in
  * `stats`; when false, `failed` (if given) tells the stage.
  *
- * `later` (optional) is the caller's next stages (support, workspace, collision),
- * returning the stage the grasp reached, CandidateStage::Kept when kept. It is called
- * on the grasp; when that returns CandidateStage::Collision, on up to
+ * `later` (optional) is the caller's next stages (support, workspace, collision,
+ * beneath), returning the stage the grasp reached, CandidateStage::Kept when kept. It
+ * is called on the grasp; when that returns CandidateStage::Collision or Beneath, on up
+ * to
  * CollisionParams::three_finger_retries other placements of the hand on the same
  * contacts until one is kept: best first, each in force closure and with a finger apart
  * from every placement tried before (see three_finger_retries). `grasp` is then the
@@ -415,6 +417,18 @@ bool
 clearThreeFingerHand(const filters::OrganizedXYZ& xyz, const CameraIntrinsics& camera,
                      const GripperProfile& gripper, const CollisionParams& params,
                      Grasp& grasp);
+
+/** CollisionParams::beneath_check on the hand as clearHand or clearThreeFingerHand
+ * left it, at the grasp pose (jaws at width + 2·clearance, or pads clearance_m outside
+ * their contacts; the tips insertion_m past the contacts): true when a finger has at
+ * least min_points observed points standing on the support above its pad, within
+ * beneath_search_m, their columns down to the support meeting the pad face (the finger
+ * would press up from under what rests there). False without a support plane. */
+bool
+beneathObject(const filters::OrganizedXYZ& xyz, const CameraIntrinsics& camera,
+              const SupportPlane& support, const SceneParams& scene,
+              const GripperProfile& gripper, const CollisionParams& params,
+              const Grasp& grasp);
 
 // --- step 12: ranking --------------------------------------------------------------
 

@@ -133,8 +133,8 @@ supportOf(const OrganizedXYZ& frame, const SceneParams& scene, PlanResult& out)
 
 // The stages every candidate grasp goes through once it has a pose, for either hand:
 // not all on the support (a crease or noise on the table, not an object) nor beneath
-// it (the floor beyond its edge), inside the workspace, clear of the observed points;
-// then scored and kept.
+// it (the floor beyond its edge), inside the workspace, clear of the observed points,
+// no finger beneath what stands on the support; then scored and kept.
 CandidateStage
 keepIfClear(const OrganizedXYZ& frame, const stages::SupportPlane& support,
             const PlannerParams& p, const GripperProfile& gripper, double phi_deg,
@@ -152,6 +152,9 @@ keepIfClear(const OrganizedXYZ& frame, const stages::SupportPlane& support,
           : !stages::clearHand(frame, camera, gripper, p.collision, g))
     return CandidateStage::Collision;
   ++st.pass_collision;
+  if (stages::beneathObject(frame, camera, support, p.scene, gripper, p.collision, g))
+    return CandidateStage::Beneath;
+  ++st.pass_beneath;
   stages::scoreGrasp(gripper, phi_deg, p.plane, p.ranking, g);
   grasps.push_back(g);
   return CandidateStage::Kept;
@@ -218,6 +221,7 @@ addGeometryCounts(const PlanStats& part, PlanStats& st)
   st.pass_support += part.pass_support;
   st.pass_workspace += part.pass_workspace;
   st.pass_collision += part.pass_collision;
+  st.pass_beneath += part.pass_beneath;
 }
 
 // Runs geometry(k, band) for the n candidates on p.threads threads: each band of
@@ -372,13 +376,19 @@ planTriples(const OrganizedXYZ& frame, const PlannerParams& p,
         // counts only when kept.
         int calls = 0;
         PlanStats again;
+        CandidateStage first_stage = CandidateStage::Kept;
         auto later = [&](Grasp& h) {
           const bool first = calls++ == 0;
           const CandidateStage s =
               keepIfClear(frame, support, first ? p : retry, gripper, phi_deg,
                           out.camera, first ? band.counts : again, h, band.kept);
-          if (!first && s == CandidateStage::Kept)
-            ++band.counts.pass_collision;
+          if (first)
+            first_stage = s;
+          else if (s == CandidateStage::Kept) { // the stages the first placement failed
+            if (first_stage == CandidateStage::Collision)
+              ++band.counts.pass_collision;
+            ++band.counts.pass_beneath;
+          }
           return s;
         };
         if (stages::threeFingerGrasp(frame, out.edge_labels, out.segments, t,
@@ -412,6 +422,7 @@ stageName(CandidateStage stage)
   case CandidateStage::Support: return "support";
   case CandidateStage::Workspace: return "workspace";
   case CandidateStage::Collision: return "collision";
+  case CandidateStage::Beneath: return "beneath";
   case CandidateStage::Kept: return "kept";
   }
   return "?";
@@ -444,7 +455,9 @@ PlanStats::reason() const
         {pass_support,
          "every candidate has all contacts on or beneath the support plane"},
         {pass_workspace, "every candidate lies outside the workspace"},
-        {pass_collision, "every candidate collides with observed points"}};
+        {pass_collision, "every candidate collides with observed points"},
+        {pass_beneath,
+         "every candidate has a finger beneath what stands on the support"}};
     for (const auto& s : stages3)
       if (s.first == 0)
         return s.second;
@@ -466,7 +479,9 @@ PlanStats::reason() const
       {pass_support,
        "every candidate has both contacts on or beneath the support plane"},
       {pass_workspace, "every candidate lies outside the workspace"},
-      {pass_collision, "every candidate collides with observed points"}};
+      {pass_collision, "every candidate collides with observed points"},
+      {pass_beneath,
+       "every candidate has a finger beneath what stands on the support"}};
   for (const auto& s : stages)
     if (s.first == 0)
       return s.second;

@@ -242,6 +242,7 @@ planToJson(const PlanResult& r, const GripperProfile& gripper, const std::string
                 {"pass_collision", s.pass_collision},
                 {"pass_support", s.pass_support},
                 {"pass_workspace", s.pass_workspace},
+                {"pass_beneath", s.pass_beneath},
                 {"flying_pixels", s.flying_pixels},
                 {"speckle_pixels", s.speckle_pixels},
                 {"suppressed", s.suppressed},

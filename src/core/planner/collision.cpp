@@ -1,5 +1,6 @@
 // The hand against the observed points (METHOD step 11): finger and palm boxes at the
-// grasp pose and along the approach, the insertion depth and the pre-grasp opening.
+// grasp pose and along the approach, the insertion depth and the pre-grasp opening;
+// and the fingers against what stands on the support (the space beneath it is solid).
 #include "box_frame.h"
 
 #include <edgegrasp/planner_stages.h>
@@ -14,21 +15,78 @@ using namespace edgegrasp::filters;
 
 namespace {
 
-// Observed points inside a box (grasp frame centre c, half extents h) of the grasp;
-// once stop_at are found the count stops (it is then at least stop_at).
-int
-pointsInBox(const OrganizedXYZ& xyz, const CameraIntrinsics& k,
-            const Eigen::Matrix3d& R, const Eigen::Vector3d& origin,
-            const Eigen::Vector3d& c, const Eigen::Vector3d& h, int stop_at)
+// A box of the hand: centre c and half extents h in the frame whose axes are R's
+// columns, with its origin at `origin` (camera frame).
+struct HandBoxAt {
+  Eigen::Matrix3d R;
+  Eigen::Vector3d origin, c, h;
+};
+
+// The grasp frame: x along `third`, y the closing axis, z the approach.
+Eigen::Matrix3d
+graspFrame(const Grasp& g)
 {
-  if ((h.array() <= 0).any())
-    return 0;
+  Eigen::Matrix3d R;
+  R.col(0) = g.third;
+  R.col(1) = g.closing;
+  R.col(2) = g.approach;
+  return R;
+}
+
+// Half extents of a finger box, shrunk by the margin m, from z_back to z_tip along the
+// approach.
+Eigen::Vector3d
+fingerHalf(const GripperProfile& gr, double m, double z_tip, double z_back)
+{
+  return Eigen::Vector3d(0.5 * gr.finger_width_m - m, 0.5 * gr.finger_thickness_m - m,
+                         0.5 * (z_tip - z_back) - m);
+}
+
+// Jaw s (−1 or +1) with the jaws at `opening`.
+HandBoxAt
+jawBox(const Grasp& g, const GripperProfile& gr, double m, double opening, double z_tip,
+       double z_back, int s)
+{
+  return {graspFrame(g), g.position,
+          Eigen::Vector3d(0, s * (0.5 * opening + 0.5 * gr.finger_thickness_m),
+                          0.5 * (z_tip + z_back)),
+          fingerHalf(gr, m, z_tip, z_back)};
+}
+
+// A three-finger hand's finger, its pad `open_stroke_m` from the hand axis (at least
+// clearance_m outside its contact). Finger frame: x across the pad, y outward (away
+// from the hand axis), z the approach; the tip's line of action passes the contact.
+HandBoxAt
+threeFingerBox(const Grasp& g, const Finger& fi, const GripperProfile& gr, double m,
+               double open_stroke_m, double z_tip, double z_back)
+{
+  HandBoxAt b;
+  b.R.col(1) = -fi.closing;
+  b.R.col(2) = g.approach;
+  b.R.col(0) = b.R.col(1).cross(b.R.col(2));
+  b.origin = fi.tip;
+  const double pad = std::max(open_stroke_m, fi.stroke_m + gr.clearance_m);
+  b.c = Eigen::Vector3d(0, pad - fi.stroke_m + 0.5 * gr.finger_thickness_m,
+                        0.5 * (z_tip + z_back));
+  b.h = fingerHalf(gr, m, z_tip, z_back);
+  return b;
+}
+
+// The pixel rectangle [u0, u1] × [v0, v1] that holds the projections of the box's
+// corners and, with lift_m > 0, of the corners moved lift_m along `up`; false when
+// it lies beside or beyond the frame. A corner within 5 cm of the camera plane takes
+// the whole frame.
+bool
+pixelBounds(const OrganizedXYZ& xyz, const CameraIntrinsics& k, const HandBoxAt& b,
+            const Eigen::Vector3d& up, double lift_m, int& u0, int& u1, int& v0,
+            int& v1)
+{
   double umin = 1e9, umax = -1e9, vmin = 1e9, vmax = -1e9;
-  for (int corner = 0; corner < 8; ++corner) {
-    const Eigen::Vector3d l(c.x() + ((corner & 1) ? h.x() : -h.x()),
-                            c.y() + ((corner & 2) ? h.y() : -h.y()),
-                            c.z() + ((corner & 4) ? h.z() : -h.z()));
-    const Eigen::Vector3d pc = origin + R * l;
+  for (int corner = 0; corner < (lift_m > 0 ? 16 : 8); ++corner) {
+    const Eigen::Vector3d l(b.c.x() + ((corner & 1) ? b.h.x() : -b.h.x()),
+                            b.c.y() + ((corner & 2) ? b.h.y() : -b.h.y()),
+                            b.c.z() + ((corner & 4) ? b.h.z() : -b.h.z()));
+    const Eigen::Vector3d pc = b.origin + b.R * l + ((corner & 8) ? lift_m : 0.0) * up;
     if (pc.z() < 0.05) {
       umin = vmin = 0;
       umax = k.width - 1;
@@ -41,18 +99,93 @@ pointsInBox(const OrganizedXYZ& xyz, const CameraIntrinsics& k,
     vmin = std::min(vmin, v);
     vmax = std::max(vmax, v);
   }
-  const int u0 = std::max(0, static_cast<int>(std::floor(umin)));
-  const int u1 = std::min(xyz.width - 1, static_cast<int>(std::ceil(umax)));
-  const int v0 = std::max(0, static_cast<int>(std::floor(vmin)));
-  const int v1 = std::min(xyz.height - 1, static_cast<int>(std::ceil(vmax)));
-  if (u1 < u0 || v1 < v0) // beside or beyond the frame
+  u0 = std::max(0, static_cast<int>(std::floor(umin)));
+  u1 = std::min(xyz.width - 1, static_cast<int>(std::ceil(umax)));
+  v0 = std::max(0, static_cast<int>(std::floor(vmin)));
+  v1 = std::min(xyz.height - 1, static_cast<int>(std::ceil(vmax)));
+  return u1 >= u0 && v1 >= v0;
+}
+
+// Observed points inside a box of the hand; once stop_at are found the count stops (it
+// is then at least stop_at).
+int
+pointsInBox(const OrganizedXYZ& xyz, const CameraIntrinsics& k, const HandBoxAt& b,
+            int stop_at)
+{
+  const Eigen::Vector3d& h = b.h;
+  if ((h.array() <= 0).any())
     return 0;
-  const detail::BoxInFrame box = detail::boxInFrame(R.transpose(), origin, c, h);
+  int u0, u1, v0, v1;
+  if (!pixelBounds(xyz, k, b, Eigen::Vector3d::Zero(), 0.0, u0, u1, v0, v1))
+    return 0;
+  const detail::BoxInFrame box = detail::boxInFrame(b.R.transpose(), b.origin, b.c, h);
   // Row by row; counting stops after the row where it reaches stop_at.
   const std::size_t i = static_cast<std::size_t>(v0) * xyz.width + u0;
   return detail::countInBoxRows(&xyz.x[i], &xyz.y[i], &xyz.z[i],
                                 static_cast<std::size_t>(xyz.width), v1 - v0 + 1,
                                 u1 - u0 + 1, box, stop_at);
+}
+
+// Observed points standing on the support (farther from it than its inlier distance)
+// above a finger's pad: their column down to the support enters the box through the pad
+// face (the box's y face on the side `pad_side`, −1 or +1), at most search_m below
+// them. The count stops at stop_at.
+int
+pointsAbovePad(const OrganizedXYZ& xyz, const CameraIntrinsics& k,
+               const SupportPlane& support, const SceneParams& scene,
+               const HandBoxAt& b, int pad_side, double min_tilt_rad, double search_m,
+               int stop_at)
+{
+  const Eigen::Vector3d& h = b.h;
+  if ((h.array() <= 0).any())
+    return 0;
+  const Eigen::Matrix3d Rt = b.R.transpose();
+  const Eigen::Vector3d up = Rt * support.normal; // box axes
+  // Only a pad that looks up by min_tilt or more lies beneath what it touches.
+  if (!(pad_side * up.y() >= std::sin(min_tilt_rad)))
+    return 0;
+  int u0, u1, v0, v1;
+  if (!pixelBounds(xyz, k, b, support.normal, search_m, u0, u1, v0, v1))
+    return 0;
+  const Eigen::Vector3d shift = Rt * b.origin + b.c;
+  int count = 0;
+  for (int v = v0; v <= v1; ++v)
+    for (int u = u0; u <= u1; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * xyz.width + u;
+      if (!xyz.finite(i))
+        continue;
+      const Eigen::Vector3d P(xyz.x[i], xyz.y[i], xyz.z[i]);
+      const double height = support.distance(P);
+      if (height <= supportTolerance(P, scene))
+        continue;
+      // P − t·n crosses the pad face's plane at t = ty and must be inside the face's
+      // rectangle there, above the support and within search_m.
+      const Eigen::Vector3d l = Rt * P - shift;
+      if (!(pad_side * l.y() > h.y()))
+        continue;
+      const double ty = (l.y() - pad_side * h.y()) / up.y();
+      if (!(ty > 0 && ty <= std::min(height, search_m)))
+        continue;
+      if (!(std::abs(l.x() - ty * up.x()) <= h.x() &&
+            std::abs(l.z() - ty * up.z()) <= h.z()))
+        continue;
+      // Where the column meets the pad: solid only when hidden there, behind an
+      // observed surface or where the sensor has no depth. Seen free, it is air (the
+      // near side of a ball's or a bowl's bulge).
+      const Eigen::Vector3d E = P - ty * support.normal;
+      if (E.z() > 0.05) {
+        const int eu = static_cast<int>(std::lround(k.fx * E.x() / E.z() + k.cx));
+        const int ev = static_cast<int>(std::lround(k.fy * E.y() / E.z() + k.cy));
+        if (eu >= 0 && ev >= 0 && eu < xyz.width && ev < xyz.height) {
+          const std::size_t j = static_cast<std::size_t>(ev) * xyz.width + eu;
+          if (xyz.finite(j) && xyz.z[j] >= E.z() - supportTolerance(E, scene))
+            continue;
+        }
+      }
+      if (++count >= stop_at)
+        return count;
+    }
+  return count;
 }
 
 } // namespace
@@ -64,33 +197,22 @@ collides(const OrganizedXYZ& xyz, const CameraIntrinsics& k, const Grasp& g,
          const GripperProfile& gr, const CollisionParams& p, double opening,
          double sweep_m, double insertion_m)
 {
-  Eigen::Matrix3d R;
-  R.col(0) = g.third;
-  R.col(1) = g.closing;
-  R.col(2) = g.approach;
   const double m = p.margin_m;
-  const double half_open = 0.5 * opening;
   const double z_tip = insertion_m, z_back = insertion_m - gr.finger_length_m - sweep_m;
-  const Eigen::Vector3d finger_half(0.5 * gr.finger_width_m - m,
-                                    0.5 * gr.finger_thickness_m - m,
-                                    0.5 * (z_tip - z_back) - m);
-  for (int s = -1; s <= 1; s += 2) {
-    const Eigen::Vector3d c(0, s * (half_open + 0.5 * gr.finger_thickness_m),
-                            0.5 * (z_tip + z_back));
-    if (pointsInBox(xyz, k, R, g.position, c, finger_half, p.min_points) >=
-        p.min_points)
+  for (int s = -1; s <= 1; s += 2)
+    if (pointsInBox(xyz, k, jawBox(g, gr, m, opening, z_tip, z_back, s),
+                    p.min_points) >= p.min_points)
       return true;
-  }
   if (gr.palm_thickness_m <= 0)
     return false;
   const double palm_front = insertion_m - gr.finger_length_m;
   const double palm_back = palm_front - gr.palm_thickness_m - sweep_m;
-  const Eigen::Vector3d palm_c(0, 0, 0.5 * (palm_front + palm_back));
-  const Eigen::Vector3d palm_half(0.5 * gr.finger_width_m - m,
-                                  half_open + gr.finger_thickness_m - m,
-                                  0.5 * (palm_front - palm_back) - m);
-  return pointsInBox(xyz, k, R, g.position, palm_c, palm_half, p.min_points) >=
-         p.min_points;
+  const HandBoxAt palm{graspFrame(g), g.position,
+                       Eigen::Vector3d(0, 0, 0.5 * (palm_front + palm_back)),
+                       Eigen::Vector3d(0.5 * gr.finger_width_m - m,
+                                       0.5 * opening + gr.finger_thickness_m - m,
+                                       0.5 * (palm_front - palm_back) - m)};
+  return pointsInBox(xyz, k, palm, p.min_points) >= p.min_points;
 }
 
 bool
@@ -130,49 +252,33 @@ collidesThreeFinger(const OrganizedXYZ& xyz, const CameraIntrinsics& k, const Gr
 {
   const double m = p.margin_m;
   const double z_tip = insertion_m, z_back = insertion_m - gr.finger_length_m - sweep_m;
-  const Eigen::Vector3d finger_half(0.5 * gr.finger_width_m - m,
-                                    0.5 * gr.finger_thickness_m - m,
-                                    0.5 * (z_tip - z_back) - m);
-  Eigen::Matrix3d G;
-  G.col(0) = g.third;
-  G.col(1) = g.closing;
-  G.col(2) = g.approach;
+  const Eigen::Matrix3d G = graspFrame(g);
   // The palm covers the fingers' footprint (grasp x and y).
   Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
-  for (std::size_t f = 0; f < g.fingers.size(); ++f) {
-    const Finger& fi = g.fingers[f];
-    // Finger frame: x across the pad, y outward (away from the hand axis), z approach.
-    Eigen::Matrix3d R;
-    R.col(1) = -fi.closing;
-    R.col(2) = g.approach;
-    R.col(0) = R.col(1).cross(R.col(2));
-    const double pad = std::max(open_stroke_m, fi.stroke_m + gr.clearance_m);
-    // The tip's line of action passes the contact; the pad face stands `pad` from the
-    // axis along it.
-    const Eigen::Vector3d c(0, pad - fi.stroke_m + 0.5 * gr.finger_thickness_m,
-                            0.5 * (z_tip + z_back));
+  for (const Finger& fi : g.fingers) {
+    const HandBoxAt b = threeFingerBox(g, fi, gr, m, open_stroke_m, z_tip, z_back);
     for (int corner = 0; corner < 4; ++corner) {
       const Eigen::Vector3d l(
           ((corner & 1) ? 0.5 : -0.5) * gr.finger_width_m,
-          c.y() + ((corner & 2) ? 0.5 : -0.5) * gr.finger_thickness_m, 0.0);
-      const Eigen::Vector3d q = G.transpose() * (fi.tip + R * l - g.position);
+          b.c.y() + ((corner & 2) ? 0.5 : -0.5) * gr.finger_thickness_m, 0.0);
+      const Eigen::Vector3d q = G.transpose() * (fi.tip + b.R * l - g.position);
       lo = lo.cwiseMin(q.head<2>());
       hi = hi.cwiseMax(q.head<2>());
     }
-    if (pointsInBox(xyz, k, R, fi.tip, c, finger_half, p.min_points) >= p.min_points)
+    if (pointsInBox(xyz, k, b, p.min_points) >= p.min_points)
       return true;
   }
   if (gr.palm_thickness_m <= 0)
     return false;
   const double palm_front = insertion_m - gr.finger_length_m;
   const double palm_back = palm_front - gr.palm_thickness_m - sweep_m;
-  const Eigen::Vector3d palm_c(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()),
-                               0.5 * (palm_front + palm_back));
-  const Eigen::Vector3d palm_half(0.5 * (hi.x() - lo.x()) - m,
-                                  0.5 * (hi.y() - lo.y()) - m,
-                                  0.5 * (palm_front - palm_back) - m);
-  return pointsInBox(xyz, k, G, g.position, palm_c, palm_half, p.min_points) >=
-         p.min_points;
+  const HandBoxAt palm{G, g.position,
+                       Eigen::Vector3d(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()),
+                                       0.5 * (palm_front + palm_back)),
+                       Eigen::Vector3d(0.5 * (hi.x() - lo.x()) - m,
+                                       0.5 * (hi.y() - lo.y()) - m,
+                                       0.5 * (palm_front - palm_back) - m)};
+  return pointsInBox(xyz, k, palm, p.min_points) >= p.min_points;
 }
 
 bool
@@ -211,6 +317,35 @@ clearThreeFingerHand(const OrganizedXYZ& xyz, const CameraIntrinsics& camera,
   }
   g.pregrasp_opening_m = 2.0 * widest;
   return true;
+}
+
+bool
+beneathObject(const OrganizedXYZ& xyz, const CameraIntrinsics& camera,
+              const SupportPlane& support, const SceneParams& scene,
+              const GripperProfile& gr, const CollisionParams& p, const Grasp& g)
+{
+  if (!p.beneath_check || !support.found)
+    return false;
+  const double m = p.margin_m;
+  const double z_tip = g.insertion_m, z_back = g.insertion_m - gr.finger_length_m;
+  auto beneath = [&](const HandBoxAt& b, int pad_side) {
+    return pointsAbovePad(xyz, camera, support, scene, b, pad_side,
+                          p.beneath_min_tilt_deg * M_PI / 180.0, p.beneath_search_m,
+                          p.min_points) >= p.min_points;
+  };
+  if (gr.threeFinger()) {
+    // A finger's y points away from the hand axis: its pad faces −y.
+    for (const Finger& fi : g.fingers)
+      if (beneath(threeFingerBox(g, fi, gr, m, 0.0, z_tip, z_back), -1))
+        return true;
+    return false;
+  }
+  // Jaw s stands at s·y of the closing axis; its pad faces the other jaw.
+  const double tight = std::min(gr.max_opening_m, g.width_m + 2 * gr.clearance_m);
+  for (int s = -1; s <= 1; s += 2)
+    if (beneath(jawBox(g, gr, m, tight, z_tip, z_back, s), -s))
+      return true;
+  return false;
 }
 
 } // namespace stages

@@ -115,6 +115,10 @@ CollisionParams::validate() const
     return bad("collision", "three_finger_retries", "in [0, 100]");
   if (!(retry_apart_deg >= 0.5 && retry_apart_deg <= 120))
     return bad("collision", "retry_apart_deg", "in [0.5, 120] degrees");
+  if (!(beneath_search_m > 0 && beneath_search_m <= 5))
+    return bad("collision", "beneath_search_m", "in (0, 5] m");
+  if (!(beneath_min_tilt_deg >= 0 && beneath_min_tilt_deg < 90))
+    return bad("collision", "beneath_min_tilt_deg", "in [0, 90) degrees");
   return {};
 }
 

@@ -733,16 +733,17 @@ handContext(const std::array<Region2, 3>& g2, int count, bool shared,
   return h;
 }
 
-// After the best placement collided: the others of `all`, best first, each in force
+// After the best placement collided (or put a finger beneath an object): the others of `all`, best first, each in force
 // closure and with a finger apart from every one tried before (nextApart), up to
 // `retries` tried, until `later` keeps one (it replaces `g`). `build` makes a
-// placement's grasp. The stage `later` gave the kept one, else Collision.
+// placement's grasp. Kept when one is kept, else `first` (the best placement's stage).
 template <typename Build>
 CandidateStage
 placeAgain(const HandContext& h, const Placement& best,
            const std::vector<PlacementKey>& all, int retries, double apart_deg,
            double pad_m, const Build& build,
-           const std::function<CandidateStage(Grasp&)>& later, Grasp& g)
+           const std::function<CandidateStage(Grasp&)>& later, CandidateStage first,
+           Grasp& g)
 {
   std::vector<PlacementKey> tried = {keyOf(best)};
   std::vector<char> used(all.size(), 0);
@@ -770,7 +771,7 @@ placeAgain(const HandContext& h, const Placement& best,
       return CandidateStage::Kept;
     }
   }
-  return CandidateStage::Collision;
+  return first;
 }
 
 } // namespace
@@ -857,7 +858,7 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
   if (!later)
     return true;
   CandidateStage stage = later(g);
-  if (stage == CandidateStage::Collision)
+  if (stage == CandidateStage::Collision || stage == CandidateStage::Beneath)
     stage = placeAgain(
         h, best, all, retries, P.collision.retry_apart_deg, gripper.finger_width_m,
         [&](const Placement& pl, const std::array<Eigen::Vector2d, 3>& kn, double m,
@@ -865,7 +866,7 @@ threeFingerGrasp(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labe
           graspFromPlacement(xyz, segments, t, r, count, shared, plane, F, pl, kn, phi,
                              m, camera, gripper, out);
         },
-        later, g);
+        later, stage, g);
   if (failed)
     *failed = stage;
   return true;
