@@ -733,10 +733,11 @@ handContext(const std::array<Region2, 3>& g2, int count, bool shared,
   return h;
 }
 
-// After the best placement collided (or put a finger beneath an object): the others of `all`, best first, each in force
-// closure and with a finger apart from every one tried before (nextApart), up to
-// `retries` tried, until `later` keeps one (it replaces `g`). `build` makes a
-// placement's grasp. Kept when one is kept, else `first` (the best placement's stage).
+// After the best placement collided (or put a finger beneath an object): the others of
+// `all`, best first, each in force closure and with a finger apart from every one tried
+// before (nextApart), up to `retries` tried, until `later` keeps one (it replaces `g`).
+// `build` makes a placement's grasp. Kept when one is kept, else `first` (the best
+// placement's stage).
 template <typename Build>
 CandidateStage
 placeAgain(const HandContext& h, const Placement& best,
