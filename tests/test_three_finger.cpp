@@ -544,12 +544,13 @@ TEST(ThreeFinger, SyntheticCylindersAndSpheresGetValidTriplesOnTheirSurface)
     ASSERT_GT(kv.second.second, 0);
     // Measured 2026-12-23: 90.1 % (opposed), 62.1 % (centric, with its 3° friction
     // margin); 91.1 % and 62.1 % have a valid one. With the beneath check
-    // (CollisionParams, 2026-12-24) the centric hand has 61.6 %: a finger beneath the
-    // hidden far side of a ball counts as under what rests there. With open gaps off (the far edges of
-    // objects at the table's edge, seen against nothing, then have no depth edge) 89.7
-    // % and 58.1 %; without the placements tried again after a collision 89.2 % and
-    // 57.6 %; with the contacts at the silhouette a pixel beyond the observed points,
-    // opposed 85.2 %. Of the opposed hand's 20 misses, 11 are in the touching scenes.
+    // (CollisionParams, 2026-12-24) the centric hand has 61.6 %, one object fewer: its
+    // only valid triples had a pad under the object, where it is hidden. With open gaps
+    // off (the far edges of objects at the table's edge, seen against nothing, then
+    // have no depth edge) 89.7 % and 58.1 %; without the placements tried again after a
+    // collision 89.2 % and 57.6 %; with the contacts at the silhouette a pixel beyond
+    // the observed points, opposed 85.2 %. Of the opposed hand's 20 misses, 11 are in
+    // the touching scenes.
     if (kEvery == 1) {
       EXPECT_GE(rate, kv.first == "three_jaw_centric" ? 0.61 : 0.90) << kv.first;
     }
