@@ -105,17 +105,17 @@ TEST(PlannerRealData, MosdScoreMeetsTheStatedFloor)
   // Measured when the floors were set (2026-12-24, with the beneath check: no jaw
   // pressing up from under a flat box on the table or the upper of two stacked ones):
   // Baxter 35.3 % detected at 100 % precision (most mOSD objects are wider than its
-  // 7 cm), Robotiq 2F-85 50.9 % at 100 %, unconstrained 84.1 % at 98.9 %. Before the
-  // beneath check Baxter had 42.2 % and the Robotiq 59.5 %, 16 and 20 objects of them
+  // 7 cm), Robotiq 2F-85 56.0 % at 100 %, unconstrained 84.1 % at 98.9 %. Before the
+  // beneath check Baxter had 42.2 % and the Robotiq 59.5 %, 16 and 8 objects of them
   // only by such grasps.
   EXPECT_GE(baxter.objectsDetected(), 0.35);
   EXPECT_GE(baxter.precision(), 0.98);
-  EXPECT_GE(robotiq.objectsDetected(), 0.50);
+  EXPECT_GE(robotiq.objectsDetected(), 0.55);
   EXPECT_GE(robotiq.precision(), 0.98);
   EXPECT_GE(free.objectsDetected(), 0.80);
   EXPECT_GE(free.precision(), 0.97);
   // Three fingers with a reach like the 2F-85's find at least as many objects (59.5 %
-  // against 58.2 % at 100 % precision when this was set; 53.4 % against 50.9 % with the
+  // against 58.2 % at 100 % precision when this was set; 58.2 % against 56.0 % with the
   // beneath check).
   EXPECT_GE(three.detected, robotiq.detected);
   EXPECT_GE(three.precision(), 0.97);

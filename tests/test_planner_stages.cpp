@@ -637,10 +637,60 @@ TEST(StageBeneath, AJawUnderTheUpperOfTwoStackedBoxesIsBeneathOneInTheOpenIsNot)
   level.third = level.closing.cross(level.approach);
   level.width_m = 0.16;
   EXPECT_FALSE(beneathObject(r.xyz, scene.camera, support, sp, gr, p, level));
+  // Here the lower jaw also meets the lower box's front face: clearHand refuses it as a
+  // collision, before asking what rests above.
+  {
+    BeneathCheck check{support, sp};
+    Grasp h = g;
+    EXPECT_FALSE(clearHand(r.xyz, scene.camera, gr, p, h, &check));
+    EXPECT_FALSE(check.found);
+  }
   // Switched off, and without a support plane, nothing is beneath.
   p.beneath_check = false;
   EXPECT_FALSE(beneathObject(r.xyz, scene.camera, support, sp, gr, p, g));
   p.beneath_check = true;
   support.found = false;
   EXPECT_FALSE(beneathObject(r.xyz, scene.camera, support, sp, gr, p, g));
+}
+
+TEST(StageBeneath, ClearHandRefusesAJawHiddenUnderAnOverhangAndSaysWhy)
+{
+  // The upper box overhangs the lower one by 3 cm at the back, away from the camera;
+  // pinched top to bottom there, approached from behind, the lower jaw meets no
+  // observed point, but what it presses up against hides the space it is in.
+  synth::Scene scene;
+  synth::Primitive lower, upper;
+  lower.center = Eigen::Vector3d(0, 0, 0.025);
+  lower.size = Eigen::Vector3d(0.20, 0.15, 0.05);
+  upper.center = Eigen::Vector3d(0, 0.03, 0.07);
+  upper.size = Eigen::Vector3d(0.16, 0.15, 0.04);
+  scene.objects = {lower, upper};
+  synth::Rendering r;
+  std::string error;
+  ASSERT_TRUE(synth::render(scene, r, error)) << error;
+  const Eigen::Matrix3d to_world = synth::cameraRotation(scene);
+  const SceneParams sp;
+  const SupportPlane support = findSupportPlane(r.xyz, sp);
+  ASSERT_TRUE(support.found);
+  GripperProfile gr; // 0–7 cm jaws
+  const CollisionParams p;
+  Grasp g;
+  g.position =
+      to_world.transpose() * (Eigen::Vector3d(0, 0.105, 0.07) - scene.camera_position);
+  g.approach = to_world.transpose() * Eigen::Vector3d(0, -1, 0);
+  g.closing = to_world.transpose() * Eigen::Vector3d(0, 0, 1);
+  g.third = g.closing.cross(g.approach);
+  g.width_m = 0.04;
+  ASSERT_TRUE(clearHand(r.xyz, scene.camera, gr, p, g)); // no observed point in the way
+  BeneathCheck check{support, sp};
+  Grasp h = g;
+  EXPECT_FALSE(clearHand(r.xyz, scene.camera, gr, p, h, &check));
+  EXPECT_TRUE(check.found);
+  // Switched off, the hand clears as without the check.
+  CollisionParams off = p;
+  off.beneath_check = false;
+  BeneathCheck unchecked{support, sp};
+  Grasp k = g;
+  EXPECT_TRUE(clearHand(r.xyz, scene.camera, gr, off, k, &unchecked));
+  EXPECT_FALSE(unchecked.found);
 }

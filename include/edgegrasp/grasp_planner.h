@@ -136,17 +136,20 @@ struct CollisionParams {
   double retry_apart_deg = 5.0;
   /** What stands on the support rests on something: the space beneath an observed
    * point that stands on the support plane (farther from it than its inlier distance),
-   * down to the plane, is taken as solid. A grasp with a finger whose pad, at the
-   * grasp pose, lies in that space is dropped: at least min_points such points above
-   * the pad, within beneath_search_m, their columns down to the support meeting the pad
-   * face. Such a finger would press up from under an object that lies on the table or
-   * on another object, where one view sees nothing (a flat box pinched top to bottom,
-   * the upper of two stacked boxes). Only pads that look up by beneath_min_tilt_deg or
-   * more are checked: columns graze a steeper pad, and what stands beside it is the
-   * collision test's (within margin_m). Needs the support plane; the rest of the hand
-   * and the approach path are checked against the observed points only. */
+   * down to the plane, is taken as solid where the camera cannot see it. A pad lies
+   * beneath what rests there when at least min_points such points stand within
+   * beneath_search_m above it, their columns down to the support meeting the pad face
+   * where it is hidden (behind an observed surface, or without depth). Such a finger
+   * would press up from under an object that lies on the table or on another object (a
+   * flat box pinched top to bottom, the upper of two stacked boxes). Only pads that
+   * look up by beneath_min_tilt_deg or more are checked: columns graze a steeper pad,
+   * and what stands beside it is the collision test's (within margin_m). When the
+   * deepest insertion clear of the observed points puts a pad beneath, the profile's
+   * finger_insertion_m is taken instead; the grasp is dropped when that one does too.
+   * Needs the support plane; the rest of the hand and the approach path are checked
+   * against the observed points only. */
   bool beneath_check = true;
-  double beneath_search_m = 0.25;
+  double beneath_search_m = 0.10;
   double beneath_min_tilt_deg = 20.0;
 
   std::string

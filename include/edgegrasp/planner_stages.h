@@ -6,10 +6,10 @@
  * plan() is exactly: labelEdges → extractSegments → findPairs → findSupportPlane → for
  * every pair (contactRegions → centreDistance → interiorContinuity →
  * approachPlanePixels → fitApproachPlane → closingAxis → placeContacts → graspPose →
- * onSupport → inWorkspace → clearHand → beneathObject → scoreGrasp) → rankGrasps. With
- * a three-finger hand, findTriples and for every triple (threeFingerGrasp → onSupport →
- * inWorkspace → clearThreeFingerHand → beneathObject → scoreGrasp) stand in for the
- * pairs. No PCL header is
+ * onSupport → inWorkspace → clearHand (with beneathObject) → scoreGrasp) → rankGrasps.
+ * With a three-finger hand, findTriples and for every triple (threeFingerGrasp →
+ * onSupport → inWorkspace → clearThreeFingerHand (with beneathObject) → scoreGrasp)
+ * stand in for the pairs. No PCL header is
  * included here.
  */
 #pragma once
@@ -287,12 +287,24 @@ collides(const filters::OrganizedXYZ& xyz, const CameraIntrinsics& camera,
          const CollisionParams& params, double opening_m, double sweep_m,
          double insertion_m);
 
+/** With clearHand or clearThreeFingerHand: the support and scene that beneathObject
+ * needs; `found` tells whether the hand was refused for a finger beneath what rests on
+ * the support. */
+struct BeneathCheck {
+  const SupportPlane& support;
+  const SceneParams& scene;
+  bool found = false;
+};
+
 /** Checks the hand at the grasp pose (jaws at width + 2·clearance, the profile's
  * insertion) and returns false on collision; otherwise sets insertion_m (deepest clear)
- * and pregrasp_opening_m (widest clear along the approach). */
+ * and pregrasp_opening_m (widest clear along the approach). With `beneath`, the
+ * deepest clear insertion must also pass beneathObject, else the profile's insertion is
+ * taken, and false is returned (beneath->found) when that one fails it too. */
 bool
 clearHand(const filters::OrganizedXYZ& xyz, const CameraIntrinsics& camera,
-          const GripperProfile& gripper, const CollisionParams& params, Grasp& grasp);
+          const GripperProfile& gripper, const CollisionParams& params, Grasp& grasp,
+          BeneathCheck* beneath = nullptr);
 
 // --- three-finger hands (GripperProfile::Kind::ThreeFinger) ------------------------
 
@@ -410,20 +422,22 @@ collidesThreeFinger(const filters::OrganizedXYZ& xyz, const CameraIntrinsics& ca
                     double insertion_m);
 
 /** clearHand for three fingers: false on collision at the grasp pose (pads
- * clearance_m outside their contacts); otherwise sets insertion_m, every finger's
+ * clearance_m outside their contacts) or, with `beneath`, as for clearHand; otherwise
+ * sets insertion_m, every finger's
  * pregrasp_stroke_m (the widest clear along the approach, up to max_stroke_m, one for
  * all) and pregrasp_opening_m (twice it). */
 bool
 clearThreeFingerHand(const filters::OrganizedXYZ& xyz, const CameraIntrinsics& camera,
                      const GripperProfile& gripper, const CollisionParams& params,
-                     Grasp& grasp);
+                     Grasp& grasp, BeneathCheck* beneath = nullptr);
 
-/** CollisionParams::beneath_check on the hand as clearHand or clearThreeFingerHand
- * left it, at the grasp pose (jaws at width + 2·clearance, or pads clearance_m outside
- * their contacts; the tips insertion_m past the contacts): true when a finger has at
- * least min_points observed points standing on the support above its pad, within
- * beneath_search_m, their columns down to the support meeting the pad face (the finger
- * would press up from under what rests there). False without a support plane. */
+/** CollisionParams::beneath_check at the grasp pose (jaws at width + 2·clearance, or
+ * pads clearance_m outside their contacts; the tips grasp.insertion_m past the
+ * contacts): true when a pad that looks up by beneath_min_tilt_deg or more has at least
+ * min_points observed points standing on the support above it, within
+ * beneath_search_m, their columns down to the support meeting the pad face where the
+ * camera cannot see it (the finger would press up from under what rests there). False
+ * without a support plane or with the check off. */
 bool
 beneathObject(const filters::OrganizedXYZ& xyz, const CameraIntrinsics& camera,
               const SupportPlane& support, const SceneParams& scene,

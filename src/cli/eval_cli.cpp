@@ -525,8 +525,10 @@ runEval(int argc, char** argv)
           "width\": farther apart than the hand spans at that depth, or closer than "
           "min_pair_distance_px; \"image friction\"), then in metres (\"too wide\": "
           "contacts far wider apart than the hand spans; \"width\": the placed width "
-          "or strokes outside the hand's range); \"kept\" — a grasp was planned on it "
-          "but ranked out or judged invalid.\n\n| stage | objects |\n|---|---|\n";
+          "or strokes outside the hand's range; \"collision\": the hand meets observed "
+          "points; \"beneath\": clear of them, but a finger would press up from under "
+          "what rests on the support); \"kept\" — a grasp was planned on it but ranked "
+          "out or judged invalid.\n\n| stage | objects |\n|---|---|\n";
     for (const auto& kv : misses)
       md << "| " << kv.first << " | " << kv.second << " |\n";
     md << "\n";

@@ -147,13 +147,17 @@ keepIfClear(const OrganizedXYZ& frame, const stages::SupportPlane& support,
   if (!stages::inWorkspace(g, p.scene))
     return CandidateStage::Workspace;
   ++st.pass_workspace;
+  stages::BeneathCheck beneath{support, p.scene};
   if (gripper.threeFinger()
-          ? !stages::clearThreeFingerHand(frame, camera, gripper, p.collision, g)
-          : !stages::clearHand(frame, camera, gripper, p.collision, g))
-    return CandidateStage::Collision;
-  ++st.pass_collision;
-  if (stages::beneathObject(frame, camera, support, p.scene, gripper, p.collision, g))
+          ? !stages::clearThreeFingerHand(frame, camera, gripper, p.collision, g,
+                                          &beneath)
+          : !stages::clearHand(frame, camera, gripper, p.collision, g, &beneath)) {
+    if (!beneath.found)
+      return CandidateStage::Collision;
+    ++st.pass_collision;
     return CandidateStage::Beneath;
+  }
+  ++st.pass_collision;
   ++st.pass_beneath;
   stages::scoreGrasp(gripper, phi_deg, p.plane, p.ranking, g);
   grasps.push_back(g);

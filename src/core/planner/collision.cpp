@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace edgegrasp {
 namespace stages {
@@ -73,20 +74,18 @@ threeFingerBox(const Grasp& g, const Finger& fi, const GripperProfile& gr, doubl
 }
 
 // The pixel rectangle [u0, u1] × [v0, v1] that holds the projections of the box's
-// corners and, with lift_m > 0, of the corners moved lift_m along `up`; false when
-// it lies beside or beyond the frame. A corner within 5 cm of the camera plane takes
-// the whole frame.
+// corners; false when it lies beside or beyond the frame. A corner within 5 cm of the
+// camera plane takes the whole frame.
 bool
 pixelBounds(const OrganizedXYZ& xyz, const CameraIntrinsics& k, const HandBoxAt& b,
-            const Eigen::Vector3d& up, double lift_m, int& u0, int& u1, int& v0,
-            int& v1)
+            int& u0, int& u1, int& v0, int& v1)
 {
   double umin = 1e9, umax = -1e9, vmin = 1e9, vmax = -1e9;
-  for (int corner = 0; corner < (lift_m > 0 ? 16 : 8); ++corner) {
+  for (int corner = 0; corner < 8; ++corner) {
     const Eigen::Vector3d l(b.c.x() + ((corner & 1) ? b.h.x() : -b.h.x()),
                             b.c.y() + ((corner & 2) ? b.h.y() : -b.h.y()),
                             b.c.z() + ((corner & 4) ? b.h.z() : -b.h.z()));
-    const Eigen::Vector3d pc = b.origin + b.R * l + ((corner & 8) ? lift_m : 0.0) * up;
+    const Eigen::Vector3d pc = b.origin + b.R * l;
     if (pc.z() < 0.05) {
       umin = vmin = 0;
       umax = k.width - 1;
@@ -116,7 +115,7 @@ pointsInBox(const OrganizedXYZ& xyz, const CameraIntrinsics& k, const HandBoxAt&
   if ((h.array() <= 0).any())
     return 0;
   int u0, u1, v0, v1;
-  if (!pixelBounds(xyz, k, b, Eigen::Vector3d::Zero(), 0.0, u0, u1, v0, v1))
+  if (!pixelBounds(xyz, k, b, u0, u1, v0, v1))
     return 0;
   const detail::BoxInFrame box = detail::boxInFrame(b.R.transpose(), b.origin, b.c, h);
   // Row by row; counting stops after the row where it reaches stop_at.
@@ -126,10 +125,94 @@ pointsInBox(const OrganizedXYZ& xyz, const CameraIntrinsics& k, const HandBoxAt&
                                 u1 - u0 + 1, box, stop_at);
 }
 
+// The pixel rows v0..v1 of the convex polygon `poly` (image points, in order around
+// it) and, per row, its columns [lo, hi] over the row's band v ± 1.5 px, widened by
+// 1.5 px: a point near the polygon's edge may sit up to a pixel off its own pixel
+// centre (estimated intrinsics). Returns false when no row lies in the frame.
+bool
+polygonRows(const std::vector<Eigen::Vector2d>& poly, int width, int height, int& v0,
+            int& v1, std::vector<int>& lo, std::vector<int>& hi)
+{
+  double vmin = 1e300, vmax = -1e300;
+  for (const Eigen::Vector2d& p : poly) {
+    vmin = std::min(vmin, p.y());
+    vmax = std::max(vmax, p.y());
+  }
+  v0 = std::max(0, static_cast<int>(std::floor(vmin - 1.5)));
+  v1 = std::min(height - 1, static_cast<int>(std::ceil(vmax + 1.5)));
+  if (v1 < v0)
+    return false;
+  lo.assign(static_cast<std::size_t>(v1 - v0 + 1), width);
+  hi.assign(static_cast<std::size_t>(v1 - v0 + 1), -1);
+  const std::size_t n = poly.size();
+  for (int v = v0; v <= v1; ++v) {
+    const double y0 = v - 1.5, y1 = v + 1.5;
+    double umin = 1e300, umax = -1e300;
+    for (std::size_t e = 0; e < n; ++e) {
+      const Eigen::Vector2d& a = poly[e];
+      const Eigen::Vector2d& b = poly[e + 1 < n ? e + 1 : 0];
+      // The part of edge a–b inside the band.
+      const double ya = a.y(), yb = b.y();
+      double t0 = 0, t1 = 1;
+      if (std::abs(yb - ya) > 1e-12) {
+        double s0 = (y0 - ya) / (yb - ya), s1 = (y1 - ya) / (yb - ya);
+        if (s0 > s1)
+          std::swap(s0, s1);
+        t0 = std::max(t0, s0);
+        t1 = std::min(t1, s1);
+      }
+      else if (ya < y0 || ya > y1) {
+        continue;
+      }
+      if (t0 > t1)
+        continue;
+      for (const double t : {t0, t1}) {
+        const double u = a.x() + t * (b.x() - a.x());
+        umin = std::min(umin, u);
+        umax = std::max(umax, u);
+      }
+    }
+    if (umax < umin)
+      continue;
+    const std::size_t r = static_cast<std::size_t>(v - v0);
+    lo[r] = std::max(0, static_cast<int>(std::floor(umin - 1.5)));
+    hi[r] = std::min(width - 1, static_cast<int>(std::ceil(umax + 1.5)));
+  }
+  return true;
+}
+
+// Convex hull of a few image points, counter-clockwise in image coordinates.
+std::vector<Eigen::Vector2d>
+hull2d(std::vector<Eigen::Vector2d> p)
+{
+  std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a,
+                  const Eigen::Vector2d& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  std::vector<Eigen::Vector2d> h(2 * p.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0)
+      --k;
+    h[k++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && cross(h[k - 2], h[k - 1], p[i]) <= 0)
+      --k;
+    h[k++] = p[i];
+  }
+  h.resize(k > 1 ? k - 1 : k);
+  return h;
+}
+
 // Observed points standing on the support (farther from it than its inlier distance)
 // above a finger's pad: their column down to the support enters the box through the pad
 // face (the box's y face on the side `pad_side`, −1 or +1), at most search_m below
-// them. The count stops at stop_at.
+// them, where the camera cannot see. The count stops at stop_at. Only the pixels of the
+// prism the pad face sweeps when lifted search_m are read.
 int
 pointsAbovePad(const OrganizedXYZ& xyz, const CameraIntrinsics& k,
                const SupportPlane& support, const SceneParams& scene,
@@ -144,30 +227,59 @@ pointsAbovePad(const OrganizedXYZ& xyz, const CameraIntrinsics& k,
   // Only a pad that looks up by min_tilt or more lies beneath what it touches.
   if (!(pad_side * up.y() >= std::sin(min_tilt_rad)))
     return 0;
-  int u0, u1, v0, v1;
-  if (!pixelBounds(xyz, k, b, support.normal, search_m, u0, u1, v0, v1))
+  thread_local std::vector<Eigen::Vector2d> corners;
+  thread_local std::vector<int> lo, hi;
+  corners.clear();
+  bool near_camera = false;
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d l(b.c.x() + ((c & 1) ? h.x() : -h.x()),
+                            b.c.y() + pad_side * h.y(),
+                            b.c.z() + ((c & 2) ? h.z() : -h.z()));
+    const Eigen::Vector3d pc =
+        b.origin + b.R * l + ((c & 4) ? search_m : 0.0) * support.normal;
+    if (pc.z() < 0.05) {
+      near_camera = true;
+      break;
+    }
+    corners.emplace_back(k.fx * pc.x() / pc.z() + k.cx, k.fy * pc.y() / pc.z() + k.cy);
+  }
+  int v0 = 0, v1 = xyz.height - 1;
+  if (near_camera) { // the whole frame
+    lo.assign(static_cast<std::size_t>(xyz.height), 0);
+    hi.assign(static_cast<std::size_t>(xyz.height), xyz.width - 1);
+  }
+  else if (!polygonRows(hull2d(corners), xyz.width, xyz.height, v0, v1, lo, hi)) {
     return 0;
+  }
   const Eigen::Vector3d shift = Rt * b.origin + b.c;
+  const double inv_up_y = 1.0 / up.y();
+  // Rows from the pad's end of the prism first: what rests on the pad is usually right
+  // above it, and the count stops at stop_at.
+  const Eigen::Vector3d pad =
+      b.origin + b.R * (b.c + Eigen::Vector3d(0, pad_side * h.y(), 0));
+  const bool pad_low = near_camera || pad.z() < 0.05 ||
+                       k.fy * pad.y() / pad.z() + k.cy > 0.5 * (v0 + v1);
   int count = 0;
-  for (int v = v0; v <= v1; ++v)
-    for (int u = u0; u <= u1; ++u) {
+  for (int n = 0; n <= v1 - v0; ++n) {
+    const int v = pad_low ? v1 - n : v0 + n;
+    const std::size_t r = static_cast<std::size_t>(v - v0);
+    for (int u = lo[r]; u <= hi[r]; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * xyz.width + u;
-      if (!xyz.finite(i))
-        continue;
       const Eigen::Vector3d P(xyz.x[i], xyz.y[i], xyz.z[i]);
-      const double height = support.distance(P);
-      if (height <= supportTolerance(P, scene))
-        continue;
       // P − t·n crosses the pad face's plane at t = ty and must be inside the face's
-      // rectangle there, above the support and within search_m.
-      const Eigen::Vector3d l = Rt * P - shift;
-      if (!(pad_side * l.y() > h.y()))
+      // rectangle there, above the support and within search_m. A point without depth
+      // (NaN) fails the first comparison.
+      const double ly = Rt.row(1).dot(P) - shift.y();
+      if (!(pad_side * ly > h.y()))
         continue;
-      const double ty = (l.y() - pad_side * h.y()) / up.y();
-      if (!(ty > 0 && ty <= std::min(height, search_m)))
+      const double ty = (ly - pad_side * h.y()) * inv_up_y;
+      if (!(ty > 0 && ty <= search_m))
         continue;
-      if (!(std::abs(l.x() - ty * up.x()) <= h.x() &&
-            std::abs(l.z() - ty * up.z()) <= h.z()))
+      if (!(std::abs(Rt.row(0).dot(P) - shift.x() - ty * up.x()) <= h.x() &&
+            std::abs(Rt.row(2).dot(P) - shift.z() - ty * up.z()) <= h.z()))
+        continue;
+      const double height = support.distance(P);
+      if (height <= supportTolerance(P, scene) || ty > height)
         continue;
       // Where the column meets the pad: solid only when hidden there, behind an
       // observed surface or where the sensor has no depth. Seen free, it is air (the
@@ -185,7 +297,51 @@ pointsAbovePad(const OrganizedXYZ& xyz, const CameraIntrinsics& k,
       if (++count >= stop_at)
         return count;
     }
+  }
   return count;
+}
+
+// beneathObject with the tips insertion_m past the contacts.
+bool
+beneathAt(const OrganizedXYZ& xyz, const CameraIntrinsics& camera,
+          const BeneathCheck& beneath, const GripperProfile& gripper,
+          const CollisionParams& p, const Grasp& g, double insertion_m)
+{
+  Grasp at = g;
+  at.insertion_m = insertion_m;
+  return beneathObject(xyz, camera, beneath.support, beneath.scene, gripper, p, at);
+}
+
+// Sets g.insertion_m to the deepest insertion, from finger_length_m − the palm standoff
+// down in insertion_step_m steps, where the hand clears the observed points
+// (collides_at(insertion) false), else to the profile's finger_insertion_m (its
+// collision already tested). With `beneath`, the deepest clear one must have no finger
+// beneath what rests on the support, or else the profile's insertion is taken; false
+// when a finger is beneath there too (beneath->found).
+template <typename CollidesAt>
+bool
+chooseInsertion(const OrganizedXYZ& xyz, const CameraIntrinsics& camera,
+                const GripperProfile& gripper, const CollisionParams& p,
+                BeneathCheck* beneath, Grasp& g, CollidesAt collides_at)
+{
+  auto beneath_at = [&](double ins) {
+    return beneath && beneathAt(xyz, camera, *beneath, gripper, p, g, ins);
+  };
+  if (p.insertion_step_m > 0)
+    for (double ins = gripper.finger_length_m - p.insertion_palm_standoff_m;
+         ins > gripper.finger_insertion_m; ins -= p.insertion_step_m)
+      if (!collides_at(ins)) {
+        if (beneath_at(ins))
+          break;
+        g.insertion_m = ins;
+        return true;
+      }
+  g.insertion_m = gripper.finger_insertion_m;
+  if (beneath_at(g.insertion_m)) {
+    beneath->found = true;
+    return false;
+  }
+  return true;
 }
 
 } // namespace
@@ -217,21 +373,19 @@ collides(const OrganizedXYZ& xyz, const CameraIntrinsics& k, const Grasp& g,
 
 bool
 clearHand(const OrganizedXYZ& xyz, const CameraIntrinsics& camera,
-          const GripperProfile& gripper, const CollisionParams& p, Grasp& g)
+          const GripperProfile& gripper, const CollisionParams& p, Grasp& g,
+          BeneathCheck* beneath)
 {
   const double tight =
       std::min(gripper.max_opening_m, g.width_m + 2 * gripper.clearance_m);
   if (collides(xyz, camera, g, gripper, p, tight, 0.0, gripper.finger_insertion_m))
     return false;
-  // Insertion: as deep as the fingers and the palm stay clear of observed points.
-  g.insertion_m = gripper.finger_insertion_m;
-  if (p.insertion_step_m > 0)
-    for (double ins = gripper.finger_length_m - p.insertion_palm_standoff_m;
-         ins > gripper.finger_insertion_m; ins -= p.insertion_step_m)
-      if (!collides(xyz, camera, g, gripper, p, tight, 0.0, ins)) {
-        g.insertion_m = ins;
-        break;
-      }
+  // Insertion: as deep as the fingers and the palm stay clear of observed points (and
+  // of what rests on the support).
+  if (!chooseInsertion(xyz, camera, gripper, p, beneath, g, [&](double ins) {
+        return collides(xyz, camera, g, gripper, p, tight, 0.0, ins);
+      }))
+    return false;
   // Pre-grasp opening: as wide as the jaws go while the opened fingers and the palm, on
   // their way in from the pre-grasp pose, clear every observed point; a jaw opened only
   // to the contact width plus clearance turns small pose errors into pushes.
@@ -283,19 +437,16 @@ collidesThreeFinger(const OrganizedXYZ& xyz, const CameraIntrinsics& k, const Gr
 
 bool
 clearThreeFingerHand(const OrganizedXYZ& xyz, const CameraIntrinsics& camera,
-                     const GripperProfile& gripper, const CollisionParams& p, Grasp& g)
+                     const GripperProfile& gripper, const CollisionParams& p, Grasp& g,
+                     BeneathCheck* beneath)
 {
   if (collidesThreeFinger(xyz, camera, g, gripper, p, 0.0, 0.0,
                           gripper.finger_insertion_m))
     return false;
-  g.insertion_m = gripper.finger_insertion_m;
-  if (p.insertion_step_m > 0)
-    for (double ins = gripper.finger_length_m - p.insertion_palm_standoff_m;
-         ins > gripper.finger_insertion_m; ins -= p.insertion_step_m)
-      if (!collidesThreeFinger(xyz, camera, g, gripper, p, 0.0, 0.0, ins)) {
-        g.insertion_m = ins;
-        break;
-      }
+  if (!chooseInsertion(xyz, camera, gripper, p, beneath, g, [&](double ins) {
+        return collidesThreeFinger(xyz, camera, g, gripper, p, 0.0, 0.0, ins);
+      }))
+    return false;
   // Pre-grasp: every pad as far out as it goes while the opened hand, on its way in,
   // clears every observed point (each pad at least clearance_m outside its contact).
   double tight = 0;
