@@ -604,7 +604,8 @@ TEST(StageBeneath, AJawUnderTheUpperOfTwoStackedBoxesIsBeneathOneInTheOpenIsNot)
   const GripperProfile gr; // 0–7 cm jaws, 1 cm thick
   CollisionParams p;
   // The upper box pinched top to bottom at its front face (world y = −6 cm), approached
-  // level from the front: the lower jaw lies between the two boxes.
+  // level from the front: the lower jaw lies under the upper box, where the lower one
+  // is.
   Grasp g;
   g.position = at(0, -0.06, 0.07);
   g.approach = along(0, 1, 0);
@@ -628,8 +629,8 @@ TEST(StageBeneath, AJawUnderTheUpperOfTwoStackedBoxesIsBeneathOneInTheOpenIsNot)
   Grasp aside = g;
   aside.position = at(0.30, -0.06, 0.07);
   EXPECT_FALSE(beneathObject(r.xyz, scene.camera, support, sp, gr, p, aside));
-  // Level jaws across the upper box's 16 cm width from above (too wide for this hand,
-  // but the test is geometric): the pads face sideways, nothing is beneath.
+  // Level jaws from above: the pads face sideways, and the tilt limit leaves them to
+  // the collision test.
   Grasp level = g;
   level.position = at(0, 0.0075, 0.085);
   level.approach = along(0, 0, -1);

@@ -125,7 +125,8 @@ struct CollisionParams {
   double insertion_step_m = 0.005;
   /** The palm stays at least this far in front of the contacts (m). */
   double insertion_palm_standoff_m = 0.01;
-  /** A three-finger hand whose best placement on a triple collides is tried in up to
+  /** A three-finger hand whose best placement on a triple collides (or has a pad
+   * beneath what rests on the support) is tried in up to
    * this many other placements on the same contacts (0 = none), best first, each in
    * force closure and with a finger apart from every placement tried before: turned by
    * retry_apart_deg or more, or its pad moved farther than that turn moves it (fingers
@@ -139,11 +140,14 @@ struct CollisionParams {
    * down to the plane, is taken as solid where the camera cannot see it. A pad lies
    * beneath what rests there when at least min_points such points stand within
    * beneath_search_m above it, their columns down to the support meeting the pad face
-   * where it is hidden (behind an observed surface, or without depth). Such a finger
+   * where it is hidden (behind an observed surface, without depth, or outside the
+   * frame). The pad face is the finger box's, shrunk by margin_m like the collision
+   * test's (unshrunk for a three-finger hand's retried placements). Such a finger
    * would press up from under an object that lies on the table or on another object (a
    * flat box pinched top to bottom, the upper of two stacked boxes). Only pads that
-   * look up by beneath_min_tilt_deg or more are checked: columns graze a steeper pad,
-   * and what stands beside it is the collision test's (within margin_m). When the
+   * look up by beneath_min_tilt_deg or more are checked: columns graze a steeper pad
+   * (points within the margin of it would count), and what stands beside it is left to
+   * the collision test. When the
    * deepest insertion clear of the observed points puts a pad beneath, the profile's
    * finger_insertion_m is taken instead; the grasp is dropped when that one does too.
    * Needs the support plane; the rest of the hand and the approach path are checked

@@ -435,8 +435,9 @@ clearThreeFingerHand(const filters::OrganizedXYZ& xyz, const CameraIntrinsics& c
  * pads clearance_m outside their contacts; the tips grasp.insertion_m past the
  * contacts): true when a pad that looks up by beneath_min_tilt_deg or more has at least
  * min_points observed points standing on the support above it, within
- * beneath_search_m, their columns down to the support meeting the pad face where the
- * camera cannot see it (the finger would press up from under what rests there). False
+ * beneath_search_m, their columns down to the support meeting the (margin-shrunk) pad
+ * face where the camera cannot see it: behind an observed surface, without depth or
+ * outside the frame (the finger would press up from under what rests there). False
  * without a support plane or with the check off. */
 bool
 beneathObject(const filters::OrganizedXYZ& xyz, const CameraIntrinsics& camera,
