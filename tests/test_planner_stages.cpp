@@ -577,26 +577,53 @@ TEST(StageSupport, ContactsOnOrBeneathTheSupportAreOnItAboveAreNot)
   EXPECT_FALSE(onSupport(g, s, params));
 }
 
+namespace {
+
+// A flat 20 × 15 × 5 cm box on the table with a 16 cm wide, 4 cm high box on it,
+// centred at world y = upper_y and upper_depth deep; the sample scenes' oblique camera.
+// at() and along() take world points and directions into the camera frame.
+struct StackedBoxes {
+  synth::Scene scene;
+  synth::Rendering r;
+  Eigen::Matrix3d to_world;
+
+  StackedBoxes(double upper_y, double upper_depth)
+  {
+    synth::Primitive lower, upper;
+    lower.center = Eigen::Vector3d(0, 0, 0.025);
+    lower.size = Eigen::Vector3d(0.20, 0.15, 0.05);
+    upper.center = Eigen::Vector3d(0, upper_y, 0.07);
+    upper.size = Eigen::Vector3d(0.16, upper_depth, 0.04);
+    scene.objects = {lower, upper};
+    std::string error;
+    EXPECT_TRUE(synth::render(scene, r, error)) << error;
+    to_world = synth::cameraRotation(scene);
+  }
+  Eigen::Vector3d
+  at(double x, double y, double z) const
+  {
+    return to_world.transpose() * (Eigen::Vector3d(x, y, z) - scene.camera_position);
+  }
+  Eigen::Vector3d
+  along(double x, double y, double z) const
+  {
+    return to_world.transpose() * Eigen::Vector3d(x, y, z);
+  }
+};
+
+} // namespace
+
 TEST(StageBeneath, AJawUnderTheUpperOfTwoStackedBoxesIsBeneathOneInTheOpenIsNot)
 {
-  // Two flat boxes stacked on the table, the upper one 1.5 cm back from the lower's
-  // front; the sample scenes' oblique camera.
-  synth::Scene scene;
-  synth::Primitive lower, upper;
-  lower.center = Eigen::Vector3d(0, 0, 0.025);
-  lower.size = Eigen::Vector3d(0.20, 0.15, 0.05);
-  upper.center = Eigen::Vector3d(0, 0.0075, 0.07);
-  upper.size = Eigen::Vector3d(0.16, 0.135, 0.04);
-  scene.objects = {lower, upper};
-  synth::Rendering r;
-  std::string error;
-  ASSERT_TRUE(synth::render(scene, r, error)) << error;
-  const Eigen::Matrix3d to_world = synth::cameraRotation(scene);
-  auto at = [&](double x, double y, double z) -> Eigen::Vector3d {
-    return to_world.transpose() * (Eigen::Vector3d(x, y, z) - scene.camera_position);
+  // The upper box 1.5 cm back from the lower's front.
+  const StackedBoxes boxes(0.0075, 0.135);
+  const synth::Scene& scene = boxes.scene;
+  const synth::Rendering& r = boxes.r;
+  auto at = [&](double x, double y, double z) {
+    return boxes.at(x, y, z);
   };
-  auto along = [&](double x, double y, double z) -> Eigen::Vector3d {
-    return to_world.transpose() * Eigen::Vector3d(x, y, z);
+  auto along = [&](double x, double y, double z) {
+    return boxes.along(x, y, z);
   };
   const SceneParams sp;
   SupportPlane support = findSupportPlane(r.xyz, sp);
@@ -659,27 +686,18 @@ TEST(StageBeneath, ClearHandRefusesAJawHiddenUnderAnOverhangAndSaysWhy)
   // The upper box overhangs the lower one by 3 cm at the back, away from the camera;
   // pinched top to bottom there, approached from behind, the lower jaw meets no
   // observed point, but what it presses up against hides the space it is in.
-  synth::Scene scene;
-  synth::Primitive lower, upper;
-  lower.center = Eigen::Vector3d(0, 0, 0.025);
-  lower.size = Eigen::Vector3d(0.20, 0.15, 0.05);
-  upper.center = Eigen::Vector3d(0, 0.03, 0.07);
-  upper.size = Eigen::Vector3d(0.16, 0.15, 0.04);
-  scene.objects = {lower, upper};
-  synth::Rendering r;
-  std::string error;
-  ASSERT_TRUE(synth::render(scene, r, error)) << error;
-  const Eigen::Matrix3d to_world = synth::cameraRotation(scene);
+  const StackedBoxes boxes(0.03, 0.15);
+  const synth::Scene& scene = boxes.scene;
+  const synth::Rendering& r = boxes.r;
   const SceneParams sp;
   const SupportPlane support = findSupportPlane(r.xyz, sp);
   ASSERT_TRUE(support.found);
   GripperProfile gr; // 0–7 cm jaws
   const CollisionParams p;
   Grasp g;
-  g.position =
-      to_world.transpose() * (Eigen::Vector3d(0, 0.105, 0.07) - scene.camera_position);
-  g.approach = to_world.transpose() * Eigen::Vector3d(0, -1, 0);
-  g.closing = to_world.transpose() * Eigen::Vector3d(0, 0, 1);
+  g.position = boxes.at(0, 0.105, 0.07);
+  g.approach = boxes.along(0, -1, 0);
+  g.closing = boxes.along(0, 0, 1);
   g.third = g.closing.cross(g.approach);
   g.width_m = 0.04;
   ASSERT_TRUE(clearHand(r.xyz, scene.camera, gr, p, g)); // no observed point in the way

@@ -301,15 +301,35 @@ pointsAbovePad(const OrganizedXYZ& xyz, const CameraIntrinsics& k,
   return count;
 }
 
-// beneathObject with the tips insertion_m past the contacts.
+// beneathObject with the tips insertion_m past the contacts (g.insertion_m unread).
 bool
 beneathAt(const OrganizedXYZ& xyz, const CameraIntrinsics& camera,
-          const BeneathCheck& beneath, const GripperProfile& gripper,
-          const CollisionParams& p, const Grasp& g, double insertion_m)
+          const SupportPlane& support, const SceneParams& scene,
+          const GripperProfile& gr, const CollisionParams& p, const Grasp& g,
+          double insertion_m)
 {
-  Grasp at = g;
-  at.insertion_m = insertion_m;
-  return beneathObject(xyz, camera, beneath.support, beneath.scene, gripper, p, at);
+  if (!p.beneath_check || !support.found)
+    return false;
+  const double m = p.margin_m;
+  const double z_tip = insertion_m, z_back = insertion_m - gr.finger_length_m;
+  auto beneath = [&](const HandBoxAt& b, int pad_side) {
+    return pointsAbovePad(xyz, camera, support, scene, b, pad_side,
+                          p.beneath_min_tilt_deg * M_PI / 180.0, p.beneath_search_m,
+                          p.min_points) >= p.min_points;
+  };
+  if (gr.threeFinger()) {
+    // A finger's y points away from the hand axis: its pad faces −y.
+    for (const Finger& fi : g.fingers)
+      if (beneath(threeFingerBox(g, fi, gr, m, 0.0, z_tip, z_back), -1))
+        return true;
+    return false;
+  }
+  // Jaw s stands at s·y of the closing axis; its pad faces the other jaw.
+  const double tight = std::min(gr.max_opening_m, g.width_m + 2 * gr.clearance_m);
+  for (int s = -1; s <= 1; s += 2)
+    if (beneath(jawBox(g, gr, m, tight, z_tip, z_back, s), -s))
+      return true;
+  return false;
 }
 
 // Sets g.insertion_m to the deepest insertion, from finger_length_m − the palm standoff
@@ -325,7 +345,8 @@ chooseInsertion(const OrganizedXYZ& xyz, const CameraIntrinsics& camera,
                 BeneathCheck* beneath, Grasp& g, CollidesAt collides_at)
 {
   auto beneath_at = [&](double ins) {
-    return beneath && beneathAt(xyz, camera, *beneath, gripper, p, g, ins);
+    return beneath &&
+           beneathAt(xyz, camera, beneath->support, beneath->scene, gripper, p, g, ins);
   };
   if (p.insertion_step_m > 0)
     for (double ins = gripper.finger_length_m - p.insertion_palm_standoff_m;
@@ -475,28 +496,7 @@ beneathObject(const OrganizedXYZ& xyz, const CameraIntrinsics& camera,
               const SupportPlane& support, const SceneParams& scene,
               const GripperProfile& gr, const CollisionParams& p, const Grasp& g)
 {
-  if (!p.beneath_check || !support.found)
-    return false;
-  const double m = p.margin_m;
-  const double z_tip = g.insertion_m, z_back = g.insertion_m - gr.finger_length_m;
-  auto beneath = [&](const HandBoxAt& b, int pad_side) {
-    return pointsAbovePad(xyz, camera, support, scene, b, pad_side,
-                          p.beneath_min_tilt_deg * M_PI / 180.0, p.beneath_search_m,
-                          p.min_points) >= p.min_points;
-  };
-  if (gr.threeFinger()) {
-    // A finger's y points away from the hand axis: its pad faces −y.
-    for (const Finger& fi : g.fingers)
-      if (beneath(threeFingerBox(g, fi, gr, m, 0.0, z_tip, z_back), -1))
-        return true;
-    return false;
-  }
-  // Jaw s stands at s·y of the closing axis; its pad faces the other jaw.
-  const double tight = std::min(gr.max_opening_m, g.width_m + 2 * gr.clearance_m);
-  for (int s = -1; s <= 1; s += 2)
-    if (beneath(jawBox(g, gr, m, tight, z_tip, z_back, s), -s))
-      return true;
-  return false;
+  return beneathAt(xyz, camera, support, scene, gr, p, g, g.insertion_m);
 }
 
 } // namespace stages
