@@ -65,6 +65,52 @@ TEST(PlaneCount, VectorizedCountIsPclsCountForEveryPlaneAndThreshold)
   }
 }
 
+// A model whose selection's distances can be read.
+class SeenPlaneModel : public QuietPlaneModel {
+public:
+  using QuietPlaneModel::QuietPlaneModel;
+  const std::vector<double>&
+  distances() const
+  {
+    return error_sqr_dists_;
+  }
+};
+
+TEST(PlaneCount, VectorizedSelectionIsPclsSelectionForEveryPlaneAndThreshold)
+{
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::size_t selected = 0;
+  for (const std::size_t n : {1u, 3u, 8u, 9u, 31u, 1000u, 4099u}) {
+    const auto cloud = randomCloud(rng, n);
+    SeenPlaneModel ours(cloud), pcls(cloud);
+    for (int t = 0; t < 40; ++t) {
+      Eigen::VectorXf c(4);
+      if (t % 2)
+        c << u(rng), u(rng), u(rng), u(rng);
+      else {
+        Eigen::Vector3f nrm(0.1f + 0.05f * u(rng), -0.2f + 0.05f * u(rng), -1.0f);
+        nrm.normalize();
+        c << nrm[0], nrm[1], nrm[2], 1.0f + 0.01f * u(rng);
+      }
+      const pcl::PointXYZ& q = (*cloud)[static_cast<std::size_t>(t) % n];
+      const float d = (c[0] * q.x + c[2] * q.z) + (c[1] * q.y + c[3]);
+      for (const double thr :
+           {0.0, 0.004, 0.02, 1.0, static_cast<double>(std::fabs(d)),
+            std::nextafter(static_cast<double>(std::fabs(d)), 1.0),
+            std::nextafter(static_cast<double>(std::fabs(d)), 0.0), std::nan("")}) {
+        pcl::Indices a{42}, b{42}; // both cleared first
+        ours.selectWithinDistance(c, thr, a);
+        pcls.PclPlane::selectWithinDistance(c, thr, b);
+        ASSERT_EQ(a, b) << "n " << n << " plane " << t << " threshold " << thr;
+        ASSERT_EQ(ours.distances(), pcls.distances()) << "n " << n << " plane " << t;
+        selected += a.size();
+      }
+    }
+  }
+  EXPECT_GT(selected, 1000u); // planes through the cloud, not only misses
+}
+
 TEST(PlaneCount, OtherIndicesUsePclsCount)
 {
   std::mt19937 rng(11);

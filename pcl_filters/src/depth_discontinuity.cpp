@@ -322,6 +322,43 @@ labelMissingDepth(const OrganizedXYZ& xyz, const EdgeParams& p,
   });
 }
 
+namespace {
+
+// withObjectSide's side bits (the side byte and EDGE_SIDE_VALID) for every set of
+// farther 8-neighbours (bits 0–7, in kDu8 order) and shadow gaps (bits 8–11, kDu4
+// order), from the sum assignObjectSide forms, term by term in the same order: the
+// same floats, so the same side, without an atan2 and a rounding for every DD pixel.
+struct SideTable {
+  std::uint32_t bits[1u << 12];
+};
+
+const SideTable&
+sideTable()
+{
+  static const SideTable table = [] {
+    SideTable t{};
+    for (unsigned m = 0; m < (1u << 12); ++m) {
+      float su = 0.0f, sv = 0.0f;
+      for (int k = 0; k < 8; ++k)
+        if (m & (1u << k)) {
+          const float norm = (kDu8[k] != 0 && kDv8[k] != 0) ? 0.70710678f : 1.0f;
+          su -= kDu8[k] * norm;
+          sv -= kDv8[k] * norm;
+        }
+      for (int k = 0; k < 4; ++k)
+        if (m & (1u << (8 + k))) {
+          su -= kDu4[k];
+          sv -= kDv4[k];
+        }
+      t.bits[m] = withObjectSide(0u, su, sv);
+    }
+    return t;
+  }();
+  return table;
+}
+
+} // namespace
+
 void
 assignObjectSide(const OrganizedXYZ& xyz, const EdgeParams& p,
                  const std::vector<std::uint8_t>& valid,
@@ -339,28 +376,30 @@ assignObjectSide(const OrganizedXYZ& xyz, const EdgeParams& p,
     std::vector<std::size_t> mine; // on this thread's stack (see withBandList)
     appendFlagged(labels.data(), static_cast<std::size_t>(v0) * w,
                   static_cast<std::size_t>(v1) * w, EDGE_DD, mine);
+    const SideTable& sides = sideTable();
+    // `mine` is in row order: its rows follow without a division.
+    int v = v0;
+    std::size_t row = static_cast<std::size_t>(v0) * w;
     for (const std::size_t i : mine) {
-      const int u = static_cast<int>(i % w), v = static_cast<int>(i / w);
-      labels[i] &= ~(EDGE_DD_OCCLUDED | EDGE_NAN_BOUNDARY);
+      while (i >= row + static_cast<std::size_t>(w)) {
+        ++v;
+        row += static_cast<std::size_t>(w);
+      }
+      const int u = static_cast<int>(i - row);
       const float t = jumpThreshold(z[i], p);
-      float su = 0.0f, sv = 0.0f;
+      unsigned farther = 0;
       for (int k = 0; k < 8; ++k) {
         const int uu = u + kDu8[k], vv = v + kDv8[k];
         if (uu < 0 || vv < 0 || uu >= w || vv >= h)
           continue;
         const std::size_t j = static_cast<std::size_t>(vv) * w + uu;
-        if (valid[j] && z[j] - z[i] > t) {
-          const float norm = (kDu8[k] != 0 && kDv8[k] != 0) ? 0.70710678f : 1.0f;
-          su -= kDu8[k] * norm;
-          sv -= kDv8[k] * norm;
-        }
+        if (valid[j] && z[j] - z[i] > t)
+          farther |= 1u << k;
       }
-      for (int k = 0; k < 4; ++k)
-        if (shadow_dirs[i] & (1u << k)) {
-          su -= kDu4[k];
-          sv -= kDv4[k];
-        }
-      labels[i] = withObjectSide(labels[i], su, sv);
+      const unsigned m = farther | (static_cast<unsigned>(shadow_dirs[i] & 0xFu) << 8);
+      labels[i] = (labels[i] & ~(EDGE_DD_OCCLUDED | EDGE_NAN_BOUNDARY |
+                                 EDGE_SIDE_VALID | 0xFF00u)) |
+                  sides.bits[m];
     }
     // Only shadowed DD pixels have shadow bits: clearing those leaves the buffer zero
     // for the next frame without a full-frame memset.

@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <cmath>
+#include <vector>
 
 namespace edgegrasp {
 namespace stages {
@@ -45,8 +46,7 @@ QuietPlaneModel::countWithinDistance(const Eigen::VectorXf& model_coefficients,
     return 0;
   // The vectorized count reads the cloud in order: it applies while the model has
   // its cloud and indices of construction (0 .. n−1); else PCL's own count.
-  if (input_ != whole_input_ || indices_ != whole_indices_ ||
-      indices_->size() != whole_n_ || input_->size() != whole_n_)
+  if (!whole())
     return SampleConsensusModelPlane::countWithinDistance(model_coefficients,
                                                           threshold);
   const float c[4] = {model_coefficients[0], model_coefficients[1],
@@ -55,6 +55,33 @@ QuietPlaneModel::countWithinDistance(const Eigen::VectorXf& model_coefficients,
                 "pcl::PointXYZ is x, y, z and a pad");
   return countNearPlane(reinterpret_cast<const float*>(input_->data()), input_->size(),
                         c, threshold);
+}
+
+void
+QuietPlaneModel::selectWithinDistance(const Eigen::VectorXf& model_coefficients,
+                                      const double threshold, pcl::Indices& inliers)
+{
+  if (!isModelValid(model_coefficients) || !whole()) {
+    SampleConsensusModelPlane::selectWithinDistance(model_coefficients, threshold,
+                                                    inliers);
+    return;
+  }
+  const float c[4] = {model_coefficients[0], model_coefficients[1],
+                      model_coefficients[2], model_coefficients[3]};
+  const std::size_t n = input_->size();
+  thread_local std::vector<float> dist;
+  dist.resize(n);
+  planeDistances(reinterpret_cast<const float*>(input_->data()), n, c, dist.data());
+  const float t = floatBelowBound(threshold);
+  inliers.clear();
+  error_sqr_dists_.clear();
+  inliers.reserve(n);
+  error_sqr_dists_.reserve(n);
+  for (std::size_t i = 0; i < n; ++i)
+    if (dist[i] < t) { // false for every point when t is NaN, as PCL's compare
+      inliers.push_back(static_cast<pcl::index_t>(i));
+      error_sqr_dists_.push_back(static_cast<double>(dist[i]));
+    }
 }
 
 bool

@@ -39,13 +39,20 @@ findPairs(const std::vector<Segment>& segments, const std::vector<int>& ids,
       std::min(89.0, p.angle_test == PairParams::AngleTest::FrictionCone ? 2 * phi_deg
                                                                          : phi_deg) *
       kDeg));
+  // Each segment's direction and length once, not once per pair (the same floats).
+  std::vector<Eigen::Vector2f> dir(ids.size());
+  std::vector<float> len(ids.size());
+  for (std::size_t a = 0; a < ids.size(); ++a) {
+    dir[a] = segments[ids[a]].direction();
+    len[a] = segments[ids[a]].lengthPx();
+  }
   std::vector<PairCandidate> cands;
   for (std::size_t a = 0; a < ids.size(); ++a)
     for (std::size_t b = a + 1; b < ids.size(); ++b) {
       const Segment& si = segments[ids[a]];
       const Segment& sj = segments[ids[b]];
       ++st.pairs_tried;
-      const Eigen::Vector2f di = si.direction(), dj = sj.direction();
+      const Eigen::Vector2f di = dir[a], dj = dir[b];
       if (std::fabs(di.dot(dj)) < cos_parallel) {
         reject(CandidateStage::Angle, si, sj);
         continue;
@@ -53,7 +60,7 @@ findPairs(const std::vector<Segment>& segments, const std::vector<int>& ids,
       ++st.pass_angle;
       // Overlap: each segment's part that the other projects onto is its contact
       // region.
-      const float li = si.lengthPx(), lj = sj.lengthPx();
+      const float li = len[a], lj = len[b];
       const float ti0 = (sj.p0 - si.p0).dot(di), ti1 = (sj.p1 - si.p0).dot(di);
       const float tj0 = (si.p0 - sj.p0).dot(dj), tj1 = (si.p1 - sj.p0).dot(dj);
       PairCandidate c;

@@ -16,6 +16,17 @@ namespace detail {
 std::size_t
 countNearPlane(const float* xyzw, std::size_t n, const float c[4], double threshold);
 
+/** The n points' distances |c0·x + c1·y + c2·z + c3| (layout as countNearPlane's),
+ * rounded as countNearPlane's, which are the floats PCL's selectWithinDistance
+ * computes, into out[0 .. n). SSE2 or AVX2, picked at load time. */
+void
+planeDistances(const float* xyzw, std::size_t n, const float c[4], float* out);
+
+/** The float t for which a float f satisfies f < threshold (compared in double) exactly
+ * when f < t; NaN when no float does (threshold NaN). */
+float
+floatBelowBound(double threshold);
+
 } // namespace detail
 } // namespace stages
 } // namespace edgegrasp

@@ -28,7 +28,23 @@ public:
   countWithinDistance(const Eigen::VectorXf& model_coefficients,
                       const double threshold) const override;
 
+  /** PCL's selection (the inliers in index order, their distances in
+   * error_sqr_dists_), its distances computed by a vectorized kernel: the same floats,
+   * so the same inliers. */
+  void
+  selectWithinDistance(const Eigen::VectorXf& model_coefficients,
+                       const double threshold, pcl::Indices& inliers) override;
+
 private:
+  // Whether the model still has its cloud and indices of construction (0 .. n−1), so
+  // that the vectorized kernels, which read the cloud in order, apply.
+  bool
+  whole() const
+  {
+    return input_ == whole_input_ && indices_ == whole_indices_ &&
+           indices_->size() == whole_n_ && input_->size() == whole_n_;
+  }
+
   // The cloud and the index vector of construction, held so that their addresses are
   // never reused: while both are still the model's, the indices are 0 .. n−1 (PCL's
   // setInputCloud and setIndices replace the vector; only an edit in place through

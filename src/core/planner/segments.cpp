@@ -222,14 +222,35 @@ struct Piece {
   Eigen::Vector2f side; // mean object-side vector (DD)
 };
 
+// objectSide's direction for each of the 256 side bytes (the same floats, without a
+// sine and cosine for every pixel).
+struct SideDirections {
+  float du[256], dv[256];
+};
+
+const SideDirections&
+sideDirections()
+{
+  static const SideDirections table = [] {
+    SideDirections t{};
+    for (std::uint32_t q = 0; q < 256; ++q)
+      objectSide(EDGE_SIDE_VALID | (q << 8), t.du[q], t.dv[q]);
+    return t;
+  }();
+  return table;
+}
+
 Eigen::Vector2f
 meanSide(const std::vector<Px>& pts, const std::vector<std::uint32_t>& labels, int w)
 {
+  const SideDirections& dirs = sideDirections();
   Eigen::Vector2f s = Eigen::Vector2f::Zero();
   for (const Px& p : pts) {
-    float du, dv;
-    if (objectSide(labels[static_cast<std::size_t>(p.v) * w + p.u], du, dv))
-      s += Eigen::Vector2f(du, dv);
+    const std::uint32_t l = labels[static_cast<std::size_t>(p.v) * w + p.u];
+    if (l & EDGE_SIDE_VALID) {
+      const std::uint32_t q = (l >> 8) & 0xFFu;
+      s += Eigen::Vector2f(dirs.du[q], dirs.dv[q]);
+    }
   }
   return pts.empty() ? s : Eigen::Vector2f(s / static_cast<float>(pts.size()));
 }
