@@ -1,8 +1,10 @@
 // Bad inputs to the edge filters, and composition with PCL's own filters.
 #include "test_util.h"
 
+#include <edgegrasp/filters/edge_params.h>
 #include <edgegrasp/filters/edge_type_filter.h>
 #include <edgegrasp/filters/organized_edge_labeler.h>
+#include <edgegrasp/filters/organized_xyz.h>
 
 #include <gtest/gtest.h>
 #include <pcl/filters/extract_indices.h>
@@ -134,6 +136,32 @@ TEST(EdgeInputs, AllNanFrameSucceedsWithNoEdges)
   ASSERT_TRUE(labeler.compute(labels, indices));
   for (const auto& l : labels)
     EXPECT_EQ(l.label, 0u);
+}
+
+TEST(EdgeInputs, AReusedLabelVectorKeepsNothingOfWhatItHeld)
+{
+  // The labeller writes every label of a frame (no zero fill first): a vector full of
+  // set bits, or holding another frame's labels, comes out as a fresh one.
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  OrganizedXYZ square, empty, holes;
+  toOrganizedXYZ(*nearSquare(), square);
+  toOrganizedXYZ(Cloud(64, 48, pcl::PointXYZ(nan, nan, nan)), empty);
+  Cloud::Ptr c = nearSquare();
+  for (int v = 10; v < 20; ++v)
+    for (int u = 30; u < 50; ++u)
+      (*c)(u, v) = pcl::PointXYZ(nan, nan, nan);
+  toOrganizedXYZ(*c, holes);
+  const EdgeParams p;
+  std::string error;
+  for (const OrganizedXYZ* f : {&square, &empty, &holes}) {
+    std::vector<std::uint32_t> fresh, reused(f->size(), 0xFFFFFFFFu), after;
+    ASSERT_TRUE(labelEdges(*f, p, fresh, error)) << error;
+    ASSERT_TRUE(labelEdges(*f, p, reused, error)) << error;
+    EXPECT_EQ(reused, fresh);
+    ASSERT_TRUE(labelEdges(f == &square ? holes : square, p, after, error)) << error;
+    ASSERT_TRUE(labelEdges(*f, p, after, error)) << error;
+    EXPECT_EQ(after, fresh);
+  }
 }
 
 TEST(EdgeInputs, RejectsInvalidParameters)

@@ -33,9 +33,10 @@ pairCodes(const float* __restrict za, const float* __restrict zb,
   }
 }
 
-// labels |= DD / OCCLUDED of one row from its pairs: right[u] is the code of pair
-// (u − 1, u) (right[0] = 0, right[w] = 0: one longer than the row on each side), down
-// the codes with the row below, up those of the row above with this one.
+// labels = DD / OCCLUDED of one row from its pairs (every label of the row written: the
+// frame's labels start here): right[u] is the code of pair (u − 1, u) (right[0] = 0,
+// right[w] = 0: one longer than the row on each side), down the codes with the row
+// below, up those of the row above with this one.
 EDGEGRASP_ROW_KERNEL void
 combineCodes(const std::uint8_t* __restrict right, const std::uint8_t* __restrict down,
              const std::uint8_t* __restrict up, std::uint32_t* __restrict labels, int w)
@@ -44,7 +45,7 @@ combineCodes(const std::uint8_t* __restrict right, const std::uint8_t* __restric
     const unsigned r = right[u + 1], l = right[u], d = down[u], a = up[u];
     const unsigned dd = (r & 1u) | (l >> 1) | (d & 1u) | (a >> 1);
     const unsigned occ = (r >> 1) | (l & 1u) | (d >> 1) | (a & 1u);
-    labels[u] |= (dd ? EDGE_DD : 0u) | (occ ? EDGE_DD_OCCLUDED : 0u);
+    labels[u] = (dd ? EDGE_DD : 0u) | (occ ? EDGE_DD_OCCLUDED : 0u);
   }
 }
 
@@ -287,7 +288,7 @@ labelDepthJumps(const OrganizedXYZ& xyz, const EdgeParams& p,
   const std::vector<float>& z = xyz.z;
   // Scale-aware jump between 4-neighbours; the nearer pixel is the object side. A
   // band labels its own rows only, testing the pairs with the rows just outside it as
-  // well, so bands never write one pixel; a pair only ORs flags in.
+  // well, so bands never write one pixel.
   const float* zp = z.data();
   const std::uint8_t* vp = valid.data();
   std::uint32_t* lp = labels.data();

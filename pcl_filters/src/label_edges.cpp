@@ -130,16 +130,14 @@ labelEdges(const OrganizedXYZ& xyz, const EdgeParams& p,
     return false;
   }
   const int w = xyz.width, h = xyz.height;
-  // All zero, each band's rows by the thread that labels them next (a frame's worth of
-  // labels zeroed on one thread had to come from the other core's cache).
   labels.resize(xyz.size());
-  detail::forEachBand(h, detail::bandsFor(p, h), [&](int v0, int v1, int) {
-    std::fill(labels.begin() + static_cast<std::ptrdiff_t>(v0) * w,
-              labels.begin() + static_cast<std::ptrdiff_t>(v1) * w, 0u);
-  });
-  if (n_valid == 0)
+  if (n_valid == 0) {
+    std::fill(labels.begin(), labels.end(), 0u);
     return true;
-  // Depth discontinuities first: the crease test must stay clear of them.
+  }
+  // Depth discontinuities first: the crease test must stay clear of them. The jump
+  // test writes every label (each band's rows by the thread that labels them next;
+  // no zero fill before it).
   detail::labelDepthJumps(xyz, p, ws.valid, labels);
   detail::labelMissingDepth(xyz, p, ws.valid, labels, ws.shadow_dirs);
   detail::assignObjectSide(xyz, p, ws.valid, labels, ws.shadow_dirs, ws.dd_px);

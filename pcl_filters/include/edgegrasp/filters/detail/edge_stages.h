@@ -189,7 +189,8 @@ markValid(const OrganizedXYZ& xyz, const EdgeParams& p,
 
 /** Stage 3: DD between valid 4-neighbours whose depths differ by more than
  * jumpThreshold() of the nearer: EDGE_DD on the nearer pixel, EDGE_DD_OCCLUDED on the
- * farther. `labels` holds one word per pixel. */
+ * farther. `labels` holds one word per pixel, every one of them written (the labels
+ * start here: what they held before is gone). */
 void
 labelDepthJumps(const OrganizedXYZ& xyz, const EdgeParams& p,
                 const std::vector<std::uint8_t>& valid,
