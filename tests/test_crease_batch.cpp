@@ -104,3 +104,43 @@ TEST(CreaseBatch, MosdFramesMatchTheScalarTests)
   for (const std::string& file : files)
     expectBatchMatchesOneByOne(io::loadFrame(file).xyz, EdgeParams{}, file);
 }
+
+namespace {
+
+// The labelled pixels listed from the stages' own lists (listEdgePixels, which
+// labelEdges uses instead of a scan) are those a scan of the frame finds, in order.
+void
+expectListedAsScanned(const OrganizedXYZ& f, const EdgeParams& p,
+                      const std::string& what)
+{
+  Workspace ws;
+  std::vector<std::uint32_t> labels;
+  test::runDepthStages(f, p, ws, labels);
+  labelCreases(f, p, ws.valid, labels, ws);
+  std::vector<std::size_t> scanned;
+  appendFlagged(labels.data(), 0, labels.size(),
+                EDGE_DD | EDGE_CD_CONVEX | EDGE_CD_CONCAVE, scanned);
+  listEdgePixels(labels, ws);
+  EXPECT_EQ(ws.edge_px, scanned) << what;
+  std::size_t creases = 0;
+  for (const std::size_t i : scanned)
+    creases += (labels[i] & (EDGE_CD_CONVEX | EDGE_CD_CONCAVE)) != 0;
+  EXPECT_GT(creases, 0u) << what << ": no crease to list";
+  EXPECT_GT(scanned.size(), creases) << what << ": no depth edge to list";
+}
+
+} // namespace
+
+TEST(EdgeList, TheStagesListsGiveTheLabelledPixelsAScanFinds)
+{
+  EdgeParams two;
+  two.threads = 2;
+  for (const char* scene : {"table_mixed.yaml", "cylinder.yaml", "box_oblique.yaml"})
+    for (const EdgeParams& p : {EdgeParams{}, two})
+      expectListedAsScanned(test::renderSample(scene).xyz, p, scene);
+  const std::vector<std::string> files = test::mosdSample(1, 8);
+  if (files.empty())
+    GTEST_SKIP() << test::kNoMosd;
+  for (const std::string& file : files)
+    expectListedAsScanned(io::loadFrame(file).xyz, EdgeParams{}, file);
+}

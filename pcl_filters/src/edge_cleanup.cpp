@@ -2,6 +2,8 @@
 #include <edgegrasp/filters/detail/edge_stages.h>
 #include <edgegrasp/filters/edge_label.h>
 
+#include <algorithm>
+
 namespace edgegrasp {
 namespace filters {
 namespace detail {
@@ -96,7 +98,6 @@ void
 removeSmallComponents(std::vector<std::uint32_t>& labels, int w, int h,
                       const EdgeParams& p, Workspace& ws)
 {
-  const std::size_t n = labels.size();
   std::vector<std::size_t>& edge_px = ws.edge_px;
   const std::uint32_t kinds = EDGE_DD | EDGE_CD_CONVEX | EDGE_CD_CONCAVE;
   // The list of labelled pixels in row order, gathered band by band; the components
@@ -112,6 +113,29 @@ removeSmallComponents(std::vector<std::uint32_t>& labels, int w, int h,
     });
   });
   joinBands(ws.band_px, bands.count, edge_px);
+  removeSmallComponentsListed(labels, w, h, p, ws);
+}
+
+void
+listEdgePixels(const std::vector<std::uint32_t>& labels, Workspace& ws)
+{
+  constexpr std::uint32_t kCd = EDGE_CD_CONVEX | EDGE_CD_CONCAVE;
+  std::vector<std::size_t>& creases = ws.comp; // scratch until the components
+  creases.clear();
+  for (const std::size_t i : ws.crease_px)
+    if (labels[i] & kCd)
+      creases.push_back(i);
+  ws.edge_px.resize(ws.dd_px.size() + creases.size());
+  std::merge(ws.dd_px.begin(), ws.dd_px.end(), creases.begin(), creases.end(),
+             ws.edge_px.begin());
+}
+
+void
+removeSmallComponentsListed(std::vector<std::uint32_t>& labels, int w, int h,
+                            const EdgeParams& p, Workspace& ws)
+{
+  const std::size_t n = labels.size();
+  const std::vector<std::size_t>& edge_px = ws.edge_px;
   if (ws.seen.size() != n) // kept all-zero between calls (reset at edge_px below)
     ws.seen.assign(n, 0);
   removeComponentsOf(labels, w, h, edge_px, EDGE_DD, p.min_component_px, 1, ws);

@@ -399,11 +399,21 @@ boxRowSums(const float* __restrict z, const std::uint8_t* __restrict valid,
     out[u] = static_cast<float>(acc[u]);
 }
 
-// dst = norm · (the sum of `rows` consecutive rows from src, added in order).
+// dst = norm · (the sum of `rows` consecutive rows from src, added in order, from 0).
+// The row sums are never −0 (sums of depths and zeros), so 0 + the first row is the
+// first row itself. Five rows (radius 2, the default) in one pass, in registers.
 EDGEGRASP_ROW_KERNEL void
 boxColumnSums(const float* __restrict src, int rows, float* __restrict dst, int w,
               float norm)
 {
+  const std::size_t wz = static_cast<std::size_t>(w);
+  if (rows == 5) {
+    const float *r0 = src, *r1 = src + wz, *r2 = src + 2 * wz, *r3 = src + 3 * wz,
+                *r4 = src + 4 * wz;
+    for (int u = 0; u < w; ++u)
+      dst[u] = ((((r0[u] + r1[u]) + r2[u]) + r3[u]) + r4[u]) * norm;
+    return;
+  }
   for (int u = 0; u < w; ++u)
     dst[u] = 0.0f;
   for (int k = 0; k < rows; ++k) {

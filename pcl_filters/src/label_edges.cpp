@@ -142,7 +142,8 @@ labelEdges(const OrganizedXYZ& xyz, const EdgeParams& p,
   detail::labelMissingDepth(xyz, p, ws.valid, labels, ws.shadow_dirs);
   detail::assignObjectSide(xyz, p, ws.valid, labels, ws.shadow_dirs, ws.dd_px);
   detail::labelCreases(xyz, p, ws.valid, labels, ws);
-  detail::removeSmallComponents(labels, w, h, p, ws);
+  detail::listEdgePixels(labels, ws);
+  detail::removeSmallComponentsListed(labels, w, h, p, ws);
   detail::clearBorder(labels, w, h, p.border_px);
   return true;
 }

@@ -243,6 +243,20 @@ void
 removeSmallComponents(std::vector<std::uint32_t>& labels, int w, int h,
                       const EdgeParams& p, Workspace& ws);
 
+/** removeSmallComponents on ws.edge_px as given: every pixel with a DD or CD bit, in
+ * index order (labelEdges lists them with listEdgePixels instead of scanning the frame
+ * for them). */
+void
+removeSmallComponentsListed(std::vector<std::uint32_t>& labels, int w, int h,
+                            const EdgeParams& p, Workspace& ws);
+
+/** ws.edge_px = every pixel with a DD or CD bit, in index order, from the lists the
+ * stages before made: ws.dd_px (assignObjectSide: every DD pixel) and the crease
+ * candidates ws.crease_px (labelCreases: every CD pixel is one, and none is a DD
+ * pixel), without a scan of the frame. */
+void
+listEdgePixels(const std::vector<std::uint32_t>& labels, Workspace& ws);
+
 /** Stage 8: clear every label within border_px of the image border. */
 void
 clearBorder(std::vector<std::uint32_t>& labels, int w, int h, int border_px);
