@@ -380,7 +380,8 @@ dilateBits(const std::vector<std::uint64_t>& in, int w, int h, int r,
 namespace {
 
 // One row's window sums (see boxSmooth): padded holds w + 2r floats, zero outside
-// [r, w + r) on entry and after.
+// [r, w + r) on entry and after; acc w doubles. Radius 2 (the default) in one pass, in
+// registers: the same exact sums, so the same floats.
 EDGEGRASP_ROW_KERNEL void
 boxRowSums(const float* __restrict z, const std::uint8_t* __restrict valid,
            float* __restrict padded, double* __restrict acc, float* __restrict out,
@@ -388,6 +389,16 @@ boxRowSums(const float* __restrict z, const std::uint8_t* __restrict valid,
 {
   for (int u = 0; u < w; ++u)
     padded[u + r] = valid[u] ? z[u] : 0.0f;
+  if (r == 2) {
+    const float* p = padded;
+    for (int u = 0; u < w; ++u)
+      out[u] = static_cast<float>(
+          (((static_cast<double>(p[u]) + static_cast<double>(p[u + 1])) +
+            static_cast<double>(p[u + 2])) +
+           static_cast<double>(p[u + 3])) +
+          static_cast<double>(p[u + 4]));
+    return;
+  }
   for (int u = 0; u < w; ++u)
     acc[u] = padded[u];
   for (int k = 1; k <= 2 * r; ++k) {
