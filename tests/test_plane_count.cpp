@@ -209,6 +209,85 @@ TEST(BoxCount, VectorizedCountIsEigensTransformForEveryPoint)
   }
 }
 
+// The beneath check's prism test (flagInPadPrism) against the Eigen expressions it
+// replaces in pointsAbovePad, point for point, with points placed on the faces.
+TEST(BoxCount, PadPrismFlagsAreEigensTestsForEveryPoint)
+{
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_real_distribution<float> uf(-0.3f, 0.3f), depth(0.4f, 1.2f);
+  int flagged = 0, on_face = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const Eigen::Matrix3d Rt =
+        Eigen::AngleAxisd(3.0 * u(rng),
+                          Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized())
+            .toRotationMatrix()
+            .transpose();
+    const Eigen::Vector3d shift(0.1 * u(rng), 0.1 * u(rng), 0.8 + 0.1 * u(rng));
+    const Eigen::Vector3d up =
+        Eigen::Vector3d(0.3 * u(rng), 0.5 + 0.5 * std::fabs(u(rng)), 0.3 * u(rng))
+            .normalized();
+    const int side = trial % 2 ? 1 : -1;
+    const double search = 0.2 + 0.3 * std::fabs(u(rng));
+    const int n = 2 + trial % 67;
+    std::vector<float> x(n), y(n), z(n);
+    for (int i = 0; i < n; ++i) {
+      x[i] = uf(rng);
+      y[i] = uf(rng);
+      z[i] = depth(rng);
+    }
+    x[0] = trial % 3 ? x[0] : std::nanf(""); // a point without depth is never flagged
+    auto P = [&](int i) {
+      return Eigen::Vector3d(x[i], y[i], z[i]);
+    };
+    // Half extents around the points, and one point on a face (the boundary, where the
+    // rounding decides).
+    Eigen::Vector3d h(0.2 + 0.3 * std::fabs(u(rng)), 0.0,
+                      0.2 + 0.3 * std::fabs(u(rng)));
+    h.y() = std::max(0.0, side * (Rt.row(1).dot(P(n - 1)) - shift.y()) - 0.02);
+    const int on = n - 1;
+    const double ly_on = Rt.row(1).dot(P(on)) - shift.y();
+    const double ty_on = (ly_on - side * h.y()) / up.y();
+    if (trial % 4 == 1)
+      h.x() = std::abs(Rt.row(0).dot(P(on)) - shift.x() - ty_on * up.x());
+    if (trial % 4 == 2)
+      h.z() = std::abs(Rt.row(2).dot(P(on)) - shift.z() - ty_on * up.z());
+    if (trial % 4 == 3)
+      h.y() = side * ly_on; // side·ly > h.y fails exactly there
+    edgegrasp::stages::detail::PadPrism prism;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c)
+        prism.rt[3 * r + c] = Rt(r, c);
+      prism.shift[r] = shift[r];
+      prism.half[r] = h[r];
+    }
+    prism.up_x = up.x();
+    prism.up_z = up.z();
+    prism.side = side;
+    prism.inv_up_y = 1.0 / up.y();
+    prism.search = search;
+    std::vector<unsigned char> flags(n, 7);
+    const int count = edgegrasp::stages::detail::flagInPadPrism(
+        x.data(), y.data(), z.data(), n, prism, flags.data());
+    int expected = 0;
+    for (int i = 0; i < n; ++i) {
+      const double ly = Rt.row(1).dot(P(i)) - shift.y();
+      const double ty = (ly - side * h.y()) * prism.inv_up_y;
+      const bool in =
+          side * ly > h.y() && ty > 0 && ty <= search &&
+          std::abs(Rt.row(0).dot(P(i)) - shift.x() - ty * up.x()) <= h.x() &&
+          std::abs(Rt.row(2).dot(P(i)) - shift.z() - ty * up.z()) <= h.z();
+      ASSERT_EQ(flags[i], in ? 1 : 0) << "trial " << trial << " point " << i;
+      expected += in;
+      on_face += in && i == on && (trial % 4 == 1 || trial % 4 == 2);
+    }
+    ASSERT_EQ(count, expected) << "trial " << trial;
+    flagged += count;
+  }
+  EXPECT_GT(flagged, 300); // prisms that hold points, not only misses
+  EXPECT_GT(on_face, 20);  // and points exactly on a face, flagged
+}
+
 // The collision test's one call per box: the rows' countInBox counts summed, up to
 // the row where the sum reaches stop_at, on rows of a wider frame (its stride).
 TEST(BoxCount, RowsCountIsTheSumOfTheRowCountsUpToTheStop)

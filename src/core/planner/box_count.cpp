@@ -57,7 +57,36 @@ countInBoxRowsKernel(const float* __restrict x, const float* __restrict y,
   return count;
 }
 
+EDGEGRASP_ROW_KERNEL int
+padPrismKernel(const float* __restrict x, const float* __restrict y,
+               const float* __restrict z, int n, const PadPrism b,
+               unsigned char* __restrict flags)
+{
+  const double* m = b.rt;
+  int count = 0;
+  for (int u = 0; u < n; ++u) {
+    const double p0 = x[u], p1 = y[u], p2 = z[u];
+    const double l0 = (m[0] * p0 + (m[1] * p1 + m[2] * p2)) - b.shift[0];
+    const double l1 = (m[3] * p0 + (m[4] * p1 + m[5] * p2)) - b.shift[1];
+    const double l2 = (m[6] * p0 + (m[7] * p1 + m[8] * p2)) - b.shift[2];
+    const double ty = (l1 - b.side * b.half[1]) * b.inv_up_y;
+    const bool in = (b.side * l1 > b.half[1]) & (ty > 0.0) & (ty <= b.search) &
+                    (std::fabs(l0 - ty * b.up_x) <= b.half[0]) &
+                    (std::fabs(l2 - ty * b.up_z) <= b.half[2]);
+    flags[u] = in ? 1 : 0;
+    count += in ? 1 : 0;
+  }
+  return count;
+}
+
 } // namespace
+
+int
+flagInPadPrism(const float* x, const float* y, const float* z, int n,
+               const PadPrism& prism, unsigned char* flags)
+{
+  return padPrismKernel(x, y, z, n, prism, flags);
+}
 
 int
 countInBox(const float* x, const float* y, const float* z, int n, const BoxInFrame& box)

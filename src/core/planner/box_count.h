@@ -32,6 +32,27 @@ int
 countInBoxRows(const float* x, const float* y, const float* z, std::size_t stride,
                int rows, int cols, const BoxInFrame& box, int stop_at);
 
+/** The prism a finger's pad face sweeps when lifted along the support normal (the
+ * beneath check, collision.cpp): for a point p, l = Rt·p − shift, each row rounded as
+ * Eigen 3.4 rounds a Matrix3d row's dot with a Vector3d, r0·p0 + (r1·p1 + r2·p2), and
+ * ty = (l1 − side·half_y)·inv_up_y, the lift at which p's column down meets the face.
+ * Rt is row-major; side is −1 or +1. */
+struct PadPrism {
+  double rt[9];
+  double shift[3];
+  double up_x, up_z;
+  double half[3];
+  double side, inv_up_y, search;
+};
+
+/** flags[u] = 1 for each of the n points (x[u], y[u], z[u]) above the pad face within
+ * the prism: side·l1 > half_y, 0 < ty <= search, |l0 − shift_x … − ty·up_x| <= half_x
+ * and |l2 − ty·up_z| <= half_z (in that order of operations; a point without depth is
+ * never flagged), else 0. Returns how many. SSE2 or AVX2, picked at load time. */
+int
+flagInPadPrism(const float* x, const float* y, const float* z, int n,
+               const PadPrism& prism, unsigned char* flags);
+
 } // namespace detail
 } // namespace stages
 } // namespace edgegrasp

@@ -259,25 +259,42 @@ pointsAbovePad(const OrganizedXYZ& xyz, const CameraIntrinsics& k,
       b.origin + b.R * (b.c + Eigen::Vector3d(0, pad_side * h.y(), 0));
   const bool pad_low = near_camera || pad.z() < 0.05 ||
                        k.fy * pad.y() / pad.z() + k.cy > 0.5 * (v0 + v1);
+  // P − t·n crosses the pad face's plane at t = ty and must be inside the face's
+  // rectangle there, above the support and within search_m: the prism's tests run on
+  // a row at a time (detail::flagInPadPrism, the same doubles as Rt.row(k).dot(P)), the
+  // rest on the points they flag. A point without depth (NaN) is never flagged.
+  detail::PadPrism prism;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c)
+      prism.rt[3 * r + c] = Rt(r, c);
+    prism.shift[r] = shift[r];
+    prism.half[r] = h[r];
+  }
+  prism.up_x = up.x();
+  prism.up_z = up.z();
+  prism.side = pad_side;
+  prism.inv_up_y = inv_up_y;
+  prism.search = search_m;
+  thread_local std::vector<unsigned char> flags;
+  flags.resize(static_cast<std::size_t>(xyz.width));
   int count = 0;
   for (int n = 0; n <= v1 - v0; ++n) {
     const int v = pad_low ? v1 - n : v0 + n;
     const std::size_t r = static_cast<std::size_t>(v - v0);
+    if (hi[r] < lo[r])
+      continue;
+    const std::size_t row = static_cast<std::size_t>(v) * xyz.width;
+    if (detail::flagInPadPrism(&xyz.x[row + lo[r]], &xyz.y[row + lo[r]],
+                               &xyz.z[row + lo[r]], hi[r] - lo[r] + 1, prism,
+                               flags.data()) == 0)
+      continue;
     for (int u = lo[r]; u <= hi[r]; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * xyz.width + u;
+      if (!flags[static_cast<std::size_t>(u - lo[r])])
+        continue;
+      const std::size_t i = row + u;
       const Eigen::Vector3d P(xyz.x[i], xyz.y[i], xyz.z[i]);
-      // P − t·n crosses the pad face's plane at t = ty and must be inside the face's
-      // rectangle there, above the support and within search_m. A point without depth
-      // (NaN) fails the first comparison.
       const double ly = Rt.row(1).dot(P) - shift.y();
-      if (!(pad_side * ly > h.y()))
-        continue;
       const double ty = (ly - pad_side * h.y()) * inv_up_y;
-      if (!(ty > 0 && ty <= search_m))
-        continue;
-      if (!(std::abs(Rt.row(0).dot(P) - shift.x() - ty * up.x()) <= h.x() &&
-            std::abs(Rt.row(2).dot(P) - shift.z() - ty * up.z()) <= h.z()))
-        continue;
       const double height = support.distance(P);
       if (height <= supportTolerance(P, scene) || ty > height)
         continue;
