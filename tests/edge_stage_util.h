@@ -11,7 +11,8 @@
 namespace edgegrasp {
 namespace test {
 
-/** Runs stages 2-5 (valid mask and every DD stage) the way labelEdges() does. */
+/** Runs stages 2-5 (valid mask and every DD stage) as labelEdges() does, on labels
+ * zeroed first (the jump test writes every label either way). */
 inline void
 runDepthStages(const filters::OrganizedXYZ& f, const filters::EdgeParams& p,
                filters::detail::Workspace& ws, std::vector<std::uint32_t>& labels)

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <utility>
 #include <vector>
@@ -684,4 +685,82 @@ TEST(EdgeStages, AppendFlaggedListsEveryFlaggedIndexInOrderAcrossChunks)
       appendFlagged(labels.data(), i0, i1, mask, got);
       EXPECT_EQ(got, want) << "span [" << i0 << ", " << i1 << ") mask " << mask;
     }
+}
+
+// --- Shared helpers: exact to the bit ----------------------------------------------
+
+TEST(EdgeStages, BoxSmoothIsEachRowsExactSumThenTheRowSumsInOrder)
+{
+  // The reference: each row's window sum exact in double (any order gives it), rounded
+  // to float, then the 2r+1 row sums added in float from the top and scaled; the
+  // radius-2 paths must give these floats bit for bit, on 1 and 2 threads.
+  std::srand(11);
+  for (const int w : {37, 64, 70})
+    for (const int r : {1, 2, 3}) {
+      const int h = 31;
+      const std::size_t n = static_cast<std::size_t>(w) * h;
+      std::vector<float> z(n);
+      std::vector<std::uint8_t> valid(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        z[i] = 0.4f + 2.6f * static_cast<float>(std::rand()) / RAND_MAX;
+        valid[i] = std::rand() % 7 != 0;
+      }
+      std::vector<float> rows(n), want(n);
+      for (int v = 0; v < h; ++v)
+        for (int u = 0; u < w; ++u) {
+          double sum = 0;
+          for (int k = std::max(0, u - r); k <= std::min(w - 1, u + r); ++k) {
+            const std::size_t j = static_cast<std::size_t>(v) * w + k;
+            sum += valid[j] ? static_cast<double>(z[j]) : 0.0;
+          }
+          rows[static_cast<std::size_t>(v) * w + u] = static_cast<float>(sum);
+        }
+      const float norm = 1.0f / static_cast<float>((2 * r + 1) * (2 * r + 1));
+      for (int v = 0; v < h; ++v)
+        for (int u = 0; u < w; ++u) {
+          float acc = 0.0f;
+          for (int k = std::max(0, v - r); k <= std::min(h - 1, v + r); ++k)
+            acc += rows[static_cast<std::size_t>(k) * w + u];
+          want[static_cast<std::size_t>(v) * w + u] = acc * norm;
+        }
+      for (const int threads : {1, 2}) {
+        EdgeParams p;
+        p.threads = threads;
+        Workspace ws;
+        std::vector<float> got;
+        boxSmooth(z, valid, w, h, r, got, ws, bandsFor(p, h));
+        ASSERT_EQ(got.size(), n);
+        std::size_t differ = 0;
+        for (std::size_t i = 0; i < n; ++i)
+          differ += std::memcmp(&got[i], &want[i], sizeof(float)) != 0;
+        EXPECT_EQ(differ, 0u) << "w " << w << " r " << r << " threads " << threads;
+      }
+    }
+}
+
+TEST(EdgeStages, ObjectSideBitsAreTheSumOfTheSidesForEverySet)
+{
+  // Every set of farther 8-neighbours and shadow gaps: the side the summed unit steps
+  // away from them give (withObjectSide), as assignObjectSide summed them per pixel.
+  std::size_t with_side = 0;
+  for (unsigned farther = 0; farther < 256; ++farther)
+    for (unsigned shadow = 0; shadow < 16; ++shadow) {
+      float su = 0.0f, sv = 0.0f;
+      for (int k = 0; k < 8; ++k)
+        if (farther & (1u << k)) {
+          const float norm = (kDu8[k] != 0 && kDv8[k] != 0) ? 0.70710678f : 1.0f;
+          su -= kDu8[k] * norm;
+          sv -= kDv8[k] * norm;
+        }
+      for (int k = 0; k < 4; ++k)
+        if (shadow & (1u << k)) {
+          su -= kDu4[k];
+          sv -= kDv4[k];
+        }
+      const std::uint32_t want = withObjectSide(0u, su, sv);
+      ASSERT_EQ(objectSideBits(farther, shadow), want)
+          << "farther " << farther << " shadow " << shadow;
+      with_side += (want & EDGE_SIDE_VALID) != 0;
+    }
+  EXPECT_GT(with_side, 3000u); // most sets give a side; opposite ones cancel
 }

@@ -360,6 +360,12 @@ sideTable()
 
 } // namespace
 
+std::uint32_t
+objectSideBits(unsigned farther, unsigned shadow)
+{
+  return sideTable().bits[(farther & 0xFFu) | ((shadow & 0xFu) << 8)];
+}
+
 void
 assignObjectSide(const OrganizedXYZ& xyz, const EdgeParams& p,
                  const std::vector<std::uint8_t>& valid,

@@ -136,8 +136,8 @@ labelEdges(const OrganizedXYZ& xyz, const EdgeParams& p,
     return true;
   }
   // Depth discontinuities first: the crease test must stay clear of them. The jump
-  // test writes every label (each band's rows by the thread that labels them next;
-  // no zero fill before it).
+  // test writes every label, each band's rows on the thread that labels them next (a
+  // reused vector is not filled first; a new one is zeroed by its resize).
   detail::labelDepthJumps(xyz, p, ws.valid, labels);
   detail::labelMissingDepth(xyz, p, ws.valid, labels, ws.shadow_dirs);
   detail::assignObjectSide(xyz, p, ws.valid, labels, ws.shadow_dirs, ws.dd_px);

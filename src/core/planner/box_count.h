@@ -46,9 +46,9 @@ struct PadPrism {
 };
 
 /** flags[u] = 1 for each of the n points (x[u], y[u], z[u]) above the pad face within
- * the prism: side·l1 > half_y, 0 < ty <= search, |l0 − shift_x … − ty·up_x| <= half_x
- * and |l2 − ty·up_z| <= half_z (in that order of operations; a point without depth is
- * never flagged), else 0. Returns how many. SSE2 or AVX2, picked at load time. */
+ * the prism: side·l1 > half_y, 0 < ty <= search, |l0 − ty·up_x| <= half_x and
+ * |l2 − ty·up_z| <= half_z (in that order of operations; a point without depth is never
+ * flagged), else 0. Returns how many. SSE2, AVX2 or AVX-512, picked at load time. */
 int
 flagInPadPrism(const float* x, const float* y, const float* z, int n,
                const PadPrism& prism, unsigned char* flags);

@@ -12,13 +12,13 @@ namespace detail {
  * pad, 16 bytes a point) satisfy |c0·x + c1·y + c2·z + c3| < threshold, with the dot
  * product rounded exactly as Eigen's 4-float dot in PCL's portable count,
  * (c0·x + c2·z) + (c1·y + c3·1), and the threshold compared in double: the same count,
- * point for point. SSE2 or AVX2, picked at load time. */
+ * point for point. SSE2, AVX2 or AVX-512, picked at load time. */
 std::size_t
 countNearPlane(const float* xyzw, std::size_t n, const float c[4], double threshold);
 
 /** The n points' distances |c0·x + c1·y + c2·z + c3| (layout as countNearPlane's),
  * rounded as countNearPlane's, which are the floats PCL's selectWithinDistance
- * computes, into out[0 .. n). SSE2 or AVX2, picked at load time. */
+ * computes, into out[0 .. n). SSE2, AVX2 or AVX-512, picked at load time. */
 void
 planeDistances(const float* xyzw, std::size_t n, const float c[4], float* out);
 

@@ -146,6 +146,9 @@ dilateBits(const std::vector<std::uint64_t>& in, int w, int h, int r,
 
 /** Box mean of depth over a (2r+1)² window; invalid pixels count as 0, so only windows
  * free of missing depth are exact (the crease stage reads no others). r <= 0 copies z.
+ * Valid depths are > 0 (markValid with EdgeParams::validate()'s min_depth_m > 0): the
+ * sums, each row's exact in double, then the 2r+1 row sums in float from the top, are
+ * then never −0, which the radius-2 paths rely on.
  * Over `bands` bands of rows, the same floats for any number; rows_done(v0, v1), when
  * given, runs on each band's thread once its rows of `out` are final (while they are
  * in cache). Uses ws.tmpf. */
@@ -154,7 +157,8 @@ boxSmooth(const std::vector<float>& z, const std::vector<std::uint8_t>& valid, i
           int h, int r, std::vector<float>& out, Workspace& ws, const Bands& bands = {},
           const std::function<void(int, int)>& rows_done = nullptr);
 
-// --- The stages, in the order labelEdges() runs them. --------------------------------
+// --- The stages, in the order labelEdges() runs them (stage 7 as listEdgePixels, then
+// removeSmallComponentsListed). ------------------------------------------------------
 
 /** Stage 1: array sizes, the 3 x 3 minimum and the parameters. False with `error` set
  * when any is wrong. */
@@ -243,9 +247,9 @@ void
 removeSmallComponents(std::vector<std::uint32_t>& labels, int w, int h,
                       const EdgeParams& p, Workspace& ws);
 
-/** removeSmallComponents on ws.edge_px as given: every pixel with a DD or CD bit, in
- * index order (labelEdges lists them with listEdgePixels instead of scanning the frame
- * for them). */
+/** Stage 7 as labelEdges runs it: removeSmallComponents on ws.edge_px as given, every
+ * pixel with a DD or CD bit, in index order (listEdgePixels lists them without a scan
+ * of the frame). Uses ws.stack, ws.comp and ws.seen (kept zero between calls). */
 void
 removeSmallComponentsListed(std::vector<std::uint32_t>& labels, int w, int h,
                             const EdgeParams& p, Workspace& ws);
@@ -253,10 +257,16 @@ removeSmallComponentsListed(std::vector<std::uint32_t>& labels, int w, int h,
 /** ws.edge_px = every pixel with a DD or CD bit, in index order, from the lists the
  * stages before made: ws.dd_px (assignObjectSide: every DD pixel) and the crease
  * candidates ws.crease_px (labelCreases: every CD pixel is one, and none is a DD
- * pixel), without a scan of the frame. */
+ * pixel), without a scan of the frame. Uses ws.comp as scratch. */
 void
 listEdgePixels(const std::vector<std::uint32_t>& labels, Workspace& ws);
 
+/** The side bits (the side byte and EDGE_SIDE_VALID, as withObjectSide sets them) that
+ * assignObjectSide gives a DD pixel whose farther valid 8-neighbours are the set bits
+ * of `farther` (bit k: kDu8[k], kDv8[k]) and whose shadow gaps are those of `shadow`
+ * (bit k: kDu4[k], kDv4[k]), from its table. */
+std::uint32_t
+objectSideBits(unsigned farther, unsigned shadow);
 /** Stage 8: clear every label within border_px of the image border. */
 void
 clearBorder(std::vector<std::uint32_t>& labels, int w, int h, int border_px);
