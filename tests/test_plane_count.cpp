@@ -32,27 +32,41 @@ randomCloud(std::mt19937& rng, std::size_t n)
   return cloud;
 }
 
+// Plane t of a test: unit normals near randomCloud's plane (even t), arbitrary
+// unnormalized ones (odd t).
+Eigen::VectorXf
+randomPlane(std::mt19937& rng, int t)
+{
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  Eigen::VectorXf c(4);
+  if (t % 2)
+    c << u(rng), u(rng), u(rng), u(rng);
+  else {
+    Eigen::Vector3f nrm(0.1f + 0.05f * u(rng), -0.2f + 0.05f * u(rng), -1.0f);
+    nrm.normalize();
+    c << nrm[0], nrm[1], nrm[2], 1.0f + 0.01f * u(rng);
+  }
+  return c;
+}
+
+// q's signed distance to plane c, rounded as PCL's count rounds it.
+float
+pclDistance(const Eigen::VectorXf& c, const pcl::PointXYZ& q)
+{
+  return (c[0] * q.x + c[2] * q.z) + (c[1] * q.y + c[3]);
+}
+
 TEST(PlaneCount, VectorizedCountIsPclsCountForEveryPlaneAndThreshold)
 {
   std::mt19937 rng(7);
-  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
   for (const std::size_t n : {1u, 3u, 7u, 8u, 9u, 31u, 1000u, 4099u}) {
     const auto cloud = randomCloud(rng, n);
     QuietPlaneModel model(cloud);
     for (int t = 0; t < 60; ++t) {
-      Eigen::VectorXf c(4);
-      // Unit normals near the cloud's plane, and arbitrary unnormalized ones.
-      if (t % 2)
-        c << u(rng), u(rng), u(rng), u(rng);
-      else {
-        Eigen::Vector3f nrm(0.1f + 0.05f * u(rng), -0.2f + 0.05f * u(rng), -1.0f);
-        nrm.normalize();
-        c << nrm[0], nrm[1], nrm[2], 1.0f + 0.01f * u(rng);
-      }
+      const Eigen::VectorXf c = randomPlane(rng, t);
       // Thresholds at exact point distances (the boundary: strictly below counts),
       // between floats, and plain ones.
-      const pcl::PointXYZ& q = (*cloud)[static_cast<std::size_t>(t) % n];
-      const float d = (c[0] * q.x + c[2] * q.z) + (c[1] * q.y + c[3]);
+      const float d = pclDistance(c, (*cloud)[static_cast<std::size_t>(t) % n]);
       for (const double thr :
            {0.0, 0.001, 0.004, 0.02, 1.0, static_cast<double>(std::fabs(d)),
             std::nextafter(static_cast<double>(std::fabs(d)), 1.0),
@@ -79,22 +93,13 @@ public:
 TEST(PlaneCount, VectorizedSelectionIsPclsSelectionForEveryPlaneAndThreshold)
 {
   std::mt19937 rng(5);
-  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
   std::size_t selected = 0;
   for (const std::size_t n : {1u, 3u, 8u, 9u, 31u, 1000u, 4099u}) {
     const auto cloud = randomCloud(rng, n);
     SeenPlaneModel ours(cloud), pcls(cloud);
     for (int t = 0; t < 40; ++t) {
-      Eigen::VectorXf c(4);
-      if (t % 2)
-        c << u(rng), u(rng), u(rng), u(rng);
-      else {
-        Eigen::Vector3f nrm(0.1f + 0.05f * u(rng), -0.2f + 0.05f * u(rng), -1.0f);
-        nrm.normalize();
-        c << nrm[0], nrm[1], nrm[2], 1.0f + 0.01f * u(rng);
-      }
-      const pcl::PointXYZ& q = (*cloud)[static_cast<std::size_t>(t) % n];
-      const float d = (c[0] * q.x + c[2] * q.z) + (c[1] * q.y + c[3]);
+      const Eigen::VectorXf c = randomPlane(rng, t);
+      const float d = pclDistance(c, (*cloud)[static_cast<std::size_t>(t) % n]);
       for (const double thr :
            {0.0, 0.004, 0.02, 1.0, static_cast<double>(std::fabs(d)),
             std::nextafter(static_cast<double>(std::fabs(d)), 1.0),
@@ -254,18 +259,8 @@ TEST(BoxCount, PadPrismFlagsAreEigensTestsForEveryPoint)
       h.z() = std::abs(Rt.row(2).dot(P(on)) - shift.z() - ty_on * up.z());
     if (trial % 4 == 3)
       h.y() = side * ly_on; // side·ly > h.y fails exactly there
-    edgegrasp::stages::detail::PadPrism prism;
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c)
-        prism.rt[3 * r + c] = Rt(r, c);
-      prism.shift[r] = shift[r];
-      prism.half[r] = h[r];
-    }
-    prism.up_x = up.x();
-    prism.up_z = up.z();
-    prism.side = side;
-    prism.inv_up_y = 1.0 / up.y();
-    prism.search = search;
+    const edgegrasp::stages::detail::PadPrism prism =
+        edgegrasp::stages::detail::padPrism(Rt, shift, h, up, side, search);
     std::vector<unsigned char> flags(n, 7);
     const int count = edgegrasp::stages::detail::flagInPadPrism(
         x.data(), y.data(), z.data(), n, prism, flags.data());

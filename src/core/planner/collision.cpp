@@ -263,18 +263,7 @@ pointsAbovePad(const OrganizedXYZ& xyz, const CameraIntrinsics& k,
   // rectangle there, above the support and within search_m: the prism's tests run on
   // a row at a time (detail::flagInPadPrism, the same doubles as Rt.row(k).dot(P)), the
   // rest on the points they flag. A point without depth (NaN) is never flagged.
-  detail::PadPrism prism;
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c)
-      prism.rt[3 * r + c] = Rt(r, c);
-    prism.shift[r] = shift[r];
-    prism.half[r] = h[r];
-  }
-  prism.up_x = up.x();
-  prism.up_z = up.z();
-  prism.side = pad_side;
-  prism.inv_up_y = inv_up_y;
-  prism.search = search_m;
+  const detail::PadPrism prism = detail::padPrism(Rt, shift, h, up, pad_side, search_m);
   thread_local std::vector<unsigned char> flags;
   flags.resize(static_cast<std::size_t>(xyz.width));
   int count = 0;
