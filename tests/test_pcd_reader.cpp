@@ -17,12 +17,14 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <vector>
 
 using namespace edgegrasp;
 namespace fs = std::filesystem;
@@ -296,6 +298,115 @@ TEST(PcdReader, LzfRefusesEveryOutOfBoundsStream)
   EXPECT_FALSE(io::lzfDecompress(far, 4, out, 4));
   const unsigned char cut[] = {0, 'a', 0xe0}; // long back reference without its bytes
   EXPECT_FALSE(io::lzfDecompress(cut, 3, out, 16));
+}
+
+namespace {
+
+// LZF decoded by its definition, one byte at a time (the reference the reader's
+// chunked copies must equal).
+bool
+lzfByDefinition(const std::vector<unsigned char>& in, std::vector<unsigned char>& out,
+                std::size_t out_n)
+{
+  out.assign(out_n, 0);
+  std::size_t ip = 0, op = 0;
+  while (ip < in.size()) {
+    const unsigned ctrl = in[ip++];
+    std::size_t len = 0, back = 0;
+    if (ctrl < 32) {
+      len = ctrl + 1;
+      if (ip + len > in.size() || op + len > out_n)
+        return false;
+      for (std::size_t k = 0; k < len; ++k)
+        out[op++] = in[ip++];
+      continue;
+    }
+    len = ctrl >> 5;
+    if (len == 7) {
+      if (ip >= in.size())
+        return false;
+      len += in[ip++];
+    }
+    if (ip >= in.size())
+      return false;
+    back = ((ctrl & 0x1fu) << 8) + in[ip++] + 1;
+    len += 2;
+    if (back > op || op + len > out_n)
+      return false;
+    for (std::size_t k = 0; k < len; ++k, ++op)
+      out[op] = out[op - back];
+  }
+  return op == out_n;
+}
+
+// A valid LZF stream of random literal runs and back references: distances 1–8192
+// (short ones, which repeat a pattern, often), lengths 3–264.
+std::vector<unsigned char>
+randomLzf(std::mt19937& rng, std::size_t& out_n)
+{
+  std::vector<unsigned char> in;
+  std::size_t op = 0;
+  const int runs = std::uniform_int_distribution<int>(1, 400)(rng);
+  for (int r = 0; r < runs; ++r) {
+    if (op == 0 || rng() % 3 == 0) {
+      const unsigned len = 1 + rng() % 32;
+      in.push_back(static_cast<unsigned char>(len - 1));
+      for (unsigned k = 0; k < len; ++k)
+        in.push_back(static_cast<unsigned char>(rng()));
+      op += len;
+      continue;
+    }
+    const std::size_t max_back = std::min<std::size_t>(op, 8192);
+    const std::size_t back = rng() % 2 ? 1 + rng() % std::min<std::size_t>(max_back, 9)
+                                       : 1 + rng() % max_back;
+    const std::size_t len = rng() % 4 ? 3 + rng() % 20 : 3 + rng() % 262;
+    const std::size_t l2 = len - 2, d = back - 1;
+    if (l2 < 7) {
+      in.push_back(static_cast<unsigned char>((l2 << 5) | (d >> 8)));
+    }
+    else {
+      in.push_back(static_cast<unsigned char>((7u << 5) | (d >> 8)));
+      in.push_back(static_cast<unsigned char>(l2 - 7));
+    }
+    in.push_back(static_cast<unsigned char>(d & 0xFFu));
+    op += len;
+  }
+  out_n = op;
+  return in;
+}
+
+} // namespace
+
+TEST(PcdReader, LzfChunkedCopiesDecodeAsTheDefinition)
+{
+  std::mt19937 rng(20261224);
+  int valid = 0, refused = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::size_t out_n = 0;
+    std::vector<unsigned char> in = randomLzf(rng, out_n);
+    // A third of the streams are damaged: a byte changed, the end cut, or a wrong
+    // output size. Both decoders must then agree on refusing them.
+    if (trial % 3 == 1)
+      in[rng() % in.size()] = static_cast<unsigned char>(rng());
+    else if (trial % 3 == 2 && rng() % 2)
+      in.resize(rng() % in.size());
+    else if (trial % 3 == 2)
+      out_n += rng() % 2 ? 1 : static_cast<std::size_t>(-1);
+    std::vector<unsigned char> want;
+    const bool ok = lzfByDefinition(in, want, out_n);
+    // Room for the chunks' overrun is not needed: the buffer is exactly out_n long.
+    std::vector<unsigned char> got(out_n, 0xAB);
+    const bool got_ok = io::lzfDecompress(in.data(), in.size(), got.data(), out_n);
+    ASSERT_EQ(got_ok, ok) << "trial " << trial;
+    if (ok) {
+      ASSERT_EQ(got, want) << "trial " << trial;
+      ++valid;
+    }
+    else
+      ++refused;
+  }
+  EXPECT_GT(valid, 1000);
+  EXPECT_GT(refused, 300);
 }
 
 // Random byte flips of a good file: every outcome is a load or an InputError.

@@ -14,6 +14,7 @@
 #include <memory>
 #include <set>
 #include <string_view>
+#include <type_traits>
 
 namespace edgegrasp {
 namespace io {
@@ -217,6 +218,69 @@ decodeAscii(const std::string& name, const PcdHeader& h, const char* bytes,
 
 } // namespace
 
+namespace {
+
+// Copies of LZF runs, each writing exactly the bytes the run defines when the output
+// has room for the chunk that overruns it (kChunk − 1 bytes past the run at most).
+// Bytes written past a run are rewritten by the runs that follow, in order, before
+// anything reads them: every run reads only output before its own start or bytes of
+// its own that it has already written.
+constexpr std::size_t kChunk = 8;
+
+// A back reference's `len` bytes from `back` bytes behind d (d[i] = d[i − back] for
+// i < len, so a reference shorter than its distance repeats the last `back` bytes).
+inline void
+copyBack(unsigned char* d, std::size_t back, std::size_t len, bool room)
+{
+  if (!room) {
+    for (std::size_t k = 0; k < len; ++k)
+      d[k] = d[k - back]; // the definition, byte by byte
+    return;
+  }
+  // A period of at least kChunk bytes that the run repeats: `back` itself, or its
+  // first multiple of kChunk or more when the run repeats a short pattern.
+  std::size_t period = back, k = 0;
+  if (back < kChunk) {
+    period = back * ((kChunk + back - 1) / back);
+    for (; k < std::min(len, period); ++k)
+      d[k] = d[k - back];
+  }
+  for (; k < len; k += kChunk)
+    std::memcpy(d + k, d + k - period, kChunk); // source wholly before d + k
+}
+
+// Field bytes of n points, fb each, packed in `from`, to every `step` bytes of `to`.
+// The common sizes take fixed-size copies (plain loads and stores, not a memcpy call
+// per point).
+void
+interleaveField(const unsigned char* from, std::size_t fb, std::size_t n,
+                unsigned char* to, std::size_t step)
+{
+  const auto each = [&](auto size) {
+    for (std::size_t i = 0; i < n; ++i)
+      std::memcpy(to + i * step, from + i * size, size);
+  };
+  switch (fb) {
+  case 1: each(std::integral_constant<std::size_t, 1>{}); break;
+  case 2: each(std::integral_constant<std::size_t, 2>{}); break;
+  case 4: each(std::integral_constant<std::size_t, 4>{}); break;
+  case 8: each(std::integral_constant<std::size_t, 8>{}); break;
+  case 12: each(std::integral_constant<std::size_t, 12>{}); break;
+  case 16: each(std::integral_constant<std::size_t, 16>{}); break;
+  default:
+    for (std::size_t i = 0; i < n; ++i)
+      std::memcpy(to + i * step, from + i * fb, fb);
+  }
+}
+
+} // namespace
+
+// LZF as liblzf writes it: a control byte below 32 starts a literal run of that many
+// bytes plus one; above, its top 3 bits are the length − 2 (7: one more length byte
+// follows) and its low 5 bits with the next byte the distance − 1. Literal runs are
+// at most 32 bytes and references at most 264, so the chunked copies (up to 32 and 271
+// bytes) run wherever the output has that much room left, and the last runs fall back
+// to exact copies.
 bool
 lzfDecompress(const unsigned char* in, std::size_t in_n, unsigned char* out,
               std::size_t out_n)
@@ -228,7 +292,10 @@ lzfDecompress(const unsigned char* in, std::size_t in_n, unsigned char* out,
       const std::size_t len = ctrl + 1;
       if (len > in_n - ip || len > out_n - op)
         return false;
-      std::memcpy(out + op, in + ip, len);
+      if (in_n - ip >= 32 && out_n - op >= 32)
+        std::memcpy(out + op, in + ip, 32); // one fixed-size copy for every length
+      else
+        std::memcpy(out + op, in + ip, len);
       ip += len;
       op += len;
     }
@@ -245,13 +312,8 @@ lzfDecompress(const unsigned char* in, std::size_t in_n, unsigned char* out,
       len += 2;
       if (back > op || len > out_n - op)
         return false;
-      if (back >= len) { // source and destination do not overlap
-        std::memcpy(out + op, out + op - back, len);
-        op += len;
-      }
-      else
-        for (std::size_t k = 0; k < len; ++k, ++op) // overlapping run: byte by byte
-          out[op] = out[op - back];
+      copyBack(out + op, back, len, out_n - op >= len + kChunk);
+      op += len;
     }
   }
   return op == out_n;
@@ -530,8 +592,8 @@ decodePcd(const std::string& name, const char* bytes, std::size_t n,
     const std::size_t npts = h.points();
     for (const PcdField& f : h.fields) {
       const std::size_t fb = static_cast<std::size_t>(f.size) * f.count;
-      for (std::size_t i = 0; i < npts; ++i, src += fb)
-        std::memcpy(&data[i * h.point_bytes + f.offset], &soa[src], fb);
+      interleaveField(soa.get() + src, fb, npts, data.data() + f.offset, h.point_bytes);
+      src += fb * npts;
     }
     break;
   }
