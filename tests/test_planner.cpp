@@ -11,8 +11,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <limits>
 #include <map>
 #include <random>
+#include <sstream>
 
 using namespace edgegrasp;
 
@@ -360,6 +363,120 @@ TEST(Intrinsics, RecoveredFromRenderedKinectOneFrame)
   ASSERT_EQ(a.grasps.size(), b.grasps.size());
   for (std::size_t k = 0; k < a.grasps.size(); ++k)
     EXPECT_LT((a.grasps[k].position - b.grasps[k].position).norm(), 1e-9);
+}
+
+namespace {
+
+// estimateIntrinsics as the two plain pixel loops it was written as: the reference its
+// row kernels and integer sums must equal to the last bit.
+bool
+intrinsicsByPixelLoops(const filters::OrganizedXYZ& xyz, CameraIntrinsics& k,
+                       double& rms_px)
+{
+  double n = 0, sxx = 0, sx = 0, su = 0, sxu = 0, syy = 0, sy = 0, sv = 0, syv = 0;
+  for (int v = 0; v < xyz.height; ++v)
+    for (int u = 0; u < xyz.width; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * xyz.width + u;
+      if (!xyz.finite(i) || !(xyz.z[i] > 0.0f))
+        continue;
+      const double rx = xyz.x[i] / xyz.z[i], ry = xyz.y[i] / xyz.z[i];
+      n += 1;
+      sxx += rx * rx;
+      sx += rx;
+      su += u;
+      sxu += rx * u;
+      syy += ry * ry;
+      sy += ry;
+      sv += v;
+      syv += ry * v;
+    }
+  const double det_x = n * sxx - sx * sx, det_y = n * syy - sy * sy;
+  if (n < 16 || !(std::fabs(det_x) > 1e-12 * n * n) ||
+      !(std::fabs(det_y) > 1e-12 * n * n))
+    return false;
+  k.fx = (n * sxu - sx * su) / det_x;
+  k.cx = (su - k.fx * sx) / n;
+  k.fy = (n * syv - sy * sv) / det_y;
+  k.cy = (sv - k.fy * sy) / n;
+  double ss = 0;
+  for (int v = 0; v < xyz.height; ++v)
+    for (int u = 0; u < xyz.width; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * xyz.width + u;
+      if (!xyz.finite(i) || !(xyz.z[i] > 0.0f))
+        continue;
+      const double du = k.fx * xyz.x[i] / xyz.z[i] + k.cx - u;
+      const double dv = k.fy * xyz.y[i] / xyz.z[i] + k.cy - v;
+      ss += du * du + dv * dv;
+    }
+  rms_px = std::sqrt(ss / n);
+  return true;
+}
+
+} // namespace
+
+TEST(Intrinsics, RowKernelsGiveThePixelLoopsBits)
+{
+  synth::Scene s = test::boxScene(true);
+  synth::Rendering r;
+  std::string error;
+  ASSERT_TRUE(synth::render(s, r, error)) << error;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> jitter(-1.0f, 1.0f);
+  const float kNan = std::numeric_limits<float>::quiet_NaN();
+  const float kInf = std::numeric_limits<float>::infinity();
+  for (int variant = 0; variant < 5; ++variant) {
+    filters::OrganizedXYZ xyz = r.xyz;
+    // 1: noise off the pinhole (an rms of about 0.15 px); 2: also missing depth, NaN
+    // x, infinite y, zero and negative depth, which the fit must skip; 3: that frame
+    // cut to a width no vector length divides; 4: noise beyond the accepted rms.
+    const float amplitude = variant == 0 ? 0.0f : variant == 4 ? 0.004f : 0.0005f;
+    for (std::size_t i = 0; i < xyz.size(); ++i) {
+      xyz.x[i] += amplitude * jitter(rng) * xyz.z[i];
+      if (variant == 2 || variant == 3)
+        switch (rng() % 16) {
+        case 0: xyz.z[i] = kNan; break;
+        case 1: xyz.x[i] = kNan; break;
+        case 2: xyz.y[i] = kInf; break;
+        case 3: xyz.z[i] = 0.0f; break;
+        case 4: xyz.z[i] = -xyz.z[i]; break;
+        default: break;
+        }
+    }
+    if (variant == 3) {
+      filters::OrganizedXYZ cut;
+      cut.resize(xyz.width - 3, xyz.height - 1);
+      for (int v = 0; v < cut.height; ++v)
+        for (int u = 0; u < cut.width; ++u) {
+          const std::size_t from = static_cast<std::size_t>(v) * xyz.width + u;
+          const std::size_t to = static_cast<std::size_t>(v) * cut.width + u;
+          cut.x[to] = xyz.x[from];
+          cut.y[to] = xyz.y[from];
+          cut.z[to] = xyz.z[from];
+        }
+      xyz = cut;
+    }
+    SCOPED_TRACE(variant);
+    CameraIntrinsics want;
+    double want_rms = 0;
+    ASSERT_TRUE(intrinsicsByPixelLoops(xyz, want, want_rms));
+    IntrinsicsFit fit;
+    // Variant 4 lies off one pinhole by more than estimateIntrinsics accepts: its fit
+    // is still made and reported in the error.
+    const bool accepted = estimateIntrinsics(xyz, fit, error);
+    EXPECT_EQ(accepted, variant != 4) << error;
+    EXPECT_EQ(accepted, want_rms <= kMaxIntrinsicsRmsPx) << error;
+    if (!accepted) {
+      std::ostringstream rms;
+      rms << "rms " << want_rms << " px";
+      EXPECT_NE(error.find(rms.str()), std::string::npos) << error;
+      continue;
+    }
+    EXPECT_EQ(std::memcmp(&fit.intrinsics.fx, &want.fx, sizeof(double)), 0);
+    EXPECT_EQ(std::memcmp(&fit.intrinsics.fy, &want.fy, sizeof(double)), 0);
+    EXPECT_EQ(std::memcmp(&fit.intrinsics.cx, &want.cx, sizeof(double)), 0);
+    EXPECT_EQ(std::memcmp(&fit.intrinsics.cy, &want.cy, sizeof(double)), 0);
+    EXPECT_EQ(std::memcmp(&fit.rms_px, &want_rms, sizeof(double)), 0);
+  }
 }
 
 namespace {

@@ -1,7 +1,9 @@
 #include <edgegrasp/camera.h>
+#include <edgegrasp/filters/detail/simd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 #include <vector>
 
@@ -70,6 +72,40 @@ fitLine(double srr, double sr, double sa, double sra, double n, double& f, doubl
   c = (sa - f * sr) / n;
   return true;
 }
+
+// The pixels of one row that estimateIntrinsics uses (x, y and z finite, z > 0) and
+// their rays x/z, y/z, each computed as the float division it always was. Every pixel
+// is divided and the unused ones masked after (a conditional division would not
+// vectorize): x·0 is 0 exactly when x is finite.
+EDGEGRASP_ROW_KERNEL void
+raysOfRow(const float* __restrict x, const float* __restrict y,
+          const float* __restrict z, int w, std::uint8_t* __restrict ok,
+          float* __restrict rx, float* __restrict ry)
+{
+  for (int u = 0; u < w; ++u) {
+    ok[u] = static_cast<std::uint8_t>((x[u] * 0.0f == 0.0f) & (y[u] * 0.0f == 0.0f) &
+                                      (z[u] * 0.0f == 0.0f) & (z[u] > 0.0f));
+    rx[u] = x[u] / z[u];
+    ry[u] = y[u] / z[u];
+  }
+}
+
+struct Residuals {
+  double fx, fy, cx, cy, v;
+};
+
+// du² + dv² of one row's pixels against intrinsics k (du = fx·x/z + cx − u, in
+// doubles, in that order) for every pixel: those raysOfRow did not mark hold garbage.
+EDGEGRASP_ROW_KERNEL void
+residualsOfRow(const float* __restrict x, const float* __restrict y,
+               const float* __restrict z, int w, Residuals k, double* __restrict sq)
+{
+  for (int u = 0; u < w; ++u) {
+    const double du = k.fx * x[u] / z[u] + k.cx - u;
+    const double dv = k.fy * y[u] / z[u] + k.cy - k.v;
+    sq[u] = du * du + dv * dv;
+  }
+}
 } // namespace
 
 double
@@ -99,23 +135,39 @@ estimateIntrinsics(const filters::OrganizedXYZ& xyz, IntrinsicsFit& fit,
                    std::string& error)
 {
   fit = IntrinsicsFit{};
-  double n = 0, sxx = 0, sx = 0, su = 0, sxu = 0, syy = 0, sy = 0, sv = 0, syv = 0;
-  for (int v = 0; v < xyz.height; ++v)
-    for (int u = 0; u < xyz.width; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * xyz.width + u;
-      if (!xyz.finite(i) || !(xyz.z[i] > 0.0f))
+  const int w = xyz.width;
+  std::vector<std::uint8_t> ok(xyz.size()); // the pixels used, for both passes
+  std::vector<float> rx_row(static_cast<std::size_t>(w)), ry_row(rx_row.size());
+  std::vector<double> sq_row(rx_row.size());
+  // n, Σu and Σv are sums of integers far below 2^53, so integer sums give the same
+  // doubles; the other sums run in pixel order, as they always did.
+  std::uint64_t n_int = 0, su_int = 0, sv_int = 0;
+  double sxx = 0, sx = 0, sxu = 0, syy = 0, sy = 0, syv = 0;
+  for (int v = 0; v < xyz.height; ++v) {
+    const std::size_t row = static_cast<std::size_t>(v) * w;
+    std::uint8_t* row_ok = ok.data() + row;
+    raysOfRow(xyz.x.data() + row, xyz.y.data() + row, xyz.z.data() + row, w, row_ok,
+              rx_row.data(), ry_row.data());
+    std::uint64_t row_n = 0;
+    for (int u = 0; u < w; ++u) {
+      if (!row_ok[u])
         continue;
-      const double rx = xyz.x[i] / xyz.z[i], ry = xyz.y[i] / xyz.z[i];
-      n += 1;
+      const double rx = rx_row[static_cast<std::size_t>(u)];
+      const double ry = ry_row[static_cast<std::size_t>(u)];
+      ++row_n;
+      su_int += static_cast<std::uint64_t>(u);
       sxx += rx * rx;
       sx += rx;
-      su += u;
       sxu += rx * u;
       syy += ry * ry;
       sy += ry;
-      sv += v;
       syv += ry * v;
     }
+    n_int += row_n;
+    sv_int += row_n * static_cast<std::uint64_t>(v);
+  }
+  const double n = static_cast<double>(n_int), su = static_cast<double>(su_int),
+               sv = static_cast<double>(sv_int);
   if (n < 16) {
     error = "cannot recover intrinsics: fewer than 16 valid points";
     return false;
@@ -130,15 +182,16 @@ estimateIntrinsics(const filters::OrganizedXYZ& xyz, IntrinsicsFit& fit,
     return false;
   }
   double ss = 0;
-  for (int v = 0; v < xyz.height; ++v)
-    for (int u = 0; u < xyz.width; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * xyz.width + u;
-      if (!xyz.finite(i) || !(xyz.z[i] > 0.0f))
-        continue;
-      const double du = k.fx * xyz.x[i] / xyz.z[i] + k.cx - u;
-      const double dv = k.fy * xyz.y[i] / xyz.z[i] + k.cy - v;
-      ss += du * du + dv * dv;
-    }
+  for (int v = 0; v < xyz.height; ++v) {
+    const std::size_t row = static_cast<std::size_t>(v) * w;
+    const Residuals r{k.fx, k.fy, k.cx, k.cy, static_cast<double>(v)};
+    residualsOfRow(xyz.x.data() + row, xyz.y.data() + row, xyz.z.data() + row, w, r,
+                   sq_row.data());
+    const std::uint8_t* row_ok = ok.data() + row;
+    for (int u = 0; u < w; ++u)
+      if (row_ok[u])
+        ss += sq_row[static_cast<std::size_t>(u)];
+  }
   fit.intrinsics = k;
   fit.rms_px = std::sqrt(ss / n);
   fit.points_used = static_cast<std::size_t>(n);

@@ -234,7 +234,7 @@ BENCHMARK(BM_EdgesPclOrganizedEdgeFromNormals)
 // intrinsics.
 void
 pipeline(benchmark::State& state, const PlannerParams& params,
-         const GripperProfile& gripper = GripperProfile{})
+         const GripperProfile& gripper = GripperProfile{}, bool known_camera = true)
 {
   const Frame& f = frame(static_cast<int>(state.range(0)));
   const GraspPlanner planner(params, gripper);
@@ -243,7 +243,7 @@ pipeline(benchmark::State& state, const PlannerParams& params,
   std::string error;
   double edges = 0, segments = 0, pairs = 0, geometry = 0, ranking = 0;
   for (auto _ : state) {
-    planner.plan(f.xyz, &k, r, error);
+    planner.plan(f.xyz, known_camera ? &k : nullptr, r, error);
     edges += r.timing.edges_ms;
     segments += r.timing.segments_ms;
     pairs += r.timing.pairs_ms;
@@ -265,6 +265,17 @@ BM_PipelineOurs(benchmark::State& state)
   pipeline(state, PlannerParams{});
 }
 BENCHMARK(BM_PipelineOurs)->Apply(frameArgs)->Unit(benchmark::kMillisecond);
+
+// The same without a camera profile: the intrinsics recovered from the cloud first
+// (estimateIntrinsics), as edgegrasp_pcd and edgegrasp_eval do without --camera.
+void
+BM_PipelineOursRecoveredIntrinsics(benchmark::State& state)
+{
+  pipeline(state, PlannerParams{}, GripperProfile{}, false);
+}
+BENCHMARK(BM_PipelineOursRecoveredIntrinsics)
+    ->Apply(frameArgs)
+    ->Unit(benchmark::kMillisecond);
 
 // Frame to ranked grasps on 1 and 2 threads (PlannerParams::threads: edges and the
 // pairs' geometry; the grasps are identical). Real time: the second thread's work is
