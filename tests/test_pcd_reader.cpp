@@ -23,6 +23,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -138,6 +139,37 @@ TEST(PcdReader, ReadsTheValidReproducerBase)
   EXPECT_EQ(f.xyz.width, 3);
   EXPECT_EQ(f.xyz.height, 3);
   EXPECT_FLOAT_EQ(f.xyz.z[8], 0.5f + 0.01f * 26);
+}
+
+// Missing depth is NaN (the cloud is then not dense); an infinite coordinate is refused
+// with the first such point and its coordinate, whichever field holds it.
+TEST(PcdReader, InfiniteCoordinatesAreNamedAndNanIsMissingDepth)
+{
+  const float kInf = std::numeric_limits<float>::infinity();
+  const float kNan = std::numeric_limits<float>::quiet_NaN();
+  const std::string good = header() + body();
+  EXPECT_TRUE(io::frameFromPcd("in.pcd", good.data(), good.size()).blob->is_dense);
+  std::string holes = good;
+  const std::size_t at = header().size();              // the first point's x
+  std::memcpy(&holes[at + (4 * 3 + 2) * 4], &kNan, 4); // point 4's z
+  const io::Frame f = io::frameFromPcd("in.pcd", holes.data(), holes.size());
+  EXPECT_FALSE(f.blob->is_dense);
+  EXPECT_TRUE(std::isnan(f.xyz.z[4]));
+  const struct {
+    int point, axis;
+    float value;
+    const char* text;
+  } cases[] = {{7, 1, kInf, "point 7 (u 1, v 2) has an infinite y"},
+               {0, 0, -kInf, "point 0 (u 0, v 0) has an infinite x"},
+               {5, 2, kInf, "point 5 (u 2, v 1) has an infinite z"}};
+  for (const auto& c : cases) {
+    std::string bad = holes;
+    std::memcpy(&bad[at + static_cast<std::size_t>(c.point * 3 + c.axis) * 4], &c.value,
+                4);
+    if (c.point == 5) // a later point's infinite x: the first point is named
+      std::memcpy(&bad[at + (8 * 3 + 0) * 4], &kInf, 4);
+    EXPECT_REFUSED(bad, c.text);
+  }
 }
 
 // Row 1: an unknown keyword before FIELDS crashed PCL's reader.

@@ -77,19 +77,25 @@ frameFromPcd(const std::string& name, const char* bytes, std::size_t n)
   f.xyz.resize(static_cast<int>(c.width), static_cast<int>(c.height));
   const std::size_t n_pts = f.xyz.size();
   std::vector<float>* dst[3] = {&f.xyz.x, &f.xyz.y, &f.xyz.z};
-  bool dense = true;
+  bool dense = true, finite_or_nan = true;
   for (int a = 0; a < 3; ++a) {
     const std::size_t off = c.fields[xyz_k[a]].offset;
     float* out = dst[a]->data();
+    const unsigned char* in = c.data.data() + off;
+    bool nan = false, inf = false; // branch-free per point
     for (std::size_t i = 0; i < n_pts; ++i) {
-      std::memcpy(&out[i], &c.data[i * c.point_step + off], 4);
-      dense = dense && !std::isnan(out[i]);
+      float v;
+      std::memcpy(&v, in + i * c.point_step, 4);
+      out[i] = v;
+      nan |= v != v;
+      inf |= std::fabs(v) == std::numeric_limits<float>::infinity();
     }
+    dense = dense && !nan;
+    finite_or_nan = finite_or_nan && !inf;
   }
   f.blob->is_dense = dense;
-  const std::string inf = filters::findInfinite(f.xyz);
-  if (!inf.empty())
-    throw InputError(name + ": " + inf);
+  if (!finite_or_nan) // which point, and which of its coordinates
+    throw InputError(name + ": " + filters::findInfinite(f.xyz));
   const int lk = fieldIndex(c, "label");
   if (lk >= 0 && c.fields[lk].datatype == pcl::PCLPointField::UINT32) {
     f.has_labels = true;
