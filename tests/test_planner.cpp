@@ -559,6 +559,7 @@ TEST(PlannerWidths, SyntheticSetWidthsAreExact)
   const GripperProfile free = GripperProfile::unconstrained();
   const GraspPlanner planner(PlannerParams{}, free);
   std::map<std::string, std::vector<double>> abs_err;
+  std::size_t faces = 0, faces_found = 0;
 #ifdef EDGEGRASP_SANITIZED
   // Rendering 48 scenes in a Debug + ASan build takes over 15 minutes: there, six
   // scenes check memory safety and the exact-width identity; the accuracy bounds below
@@ -584,6 +585,10 @@ TEST(PlannerWidths, SyntheticSetWidthsAreExact)
       EXPECT_NEAR(g.width_m, (g.contacts[1].point - g.contacts[0].point).dot(g.closing),
                   1e-9)
           << ns.name;
+    const std::vector<synth::FacePair> pairs =
+        synth::graspableFacePairs(ns.scene, r.labels, free);
+    faces += pairs.size();
+    faces_found += synth::facePairsFound(ns.scene, pairs, res.grasps, objects);
     for (const synth::WidthError& e :
          synth::widthErrors(ns.scene, res.grasps, objects)) {
       const char* kind = e.type == synth::Primitive::Type::Box        ? "box"
@@ -596,6 +601,12 @@ TEST(PlannerWidths, SyntheticSetWidthsAreExact)
   if (kEvery > 1)
     GTEST_SKIP() << "accuracy bounds are asserted in the Release build only (sanitizer "
                     "build: six scenes, exactness only)";
+  // Graspable-face recall (every box's two face pairs, every diameter, that fit): 354
+  // of 519 with the authors' 80 % approach-plane inliers, 365 since 60 % (2026-12-24),
+  // which keeps pairs across a box's top and side faces (a quarter of the surface
+  // between the contacts off its dominant plane).
+  std::printf("[ metric   ] graspable faces found: %zu of %zu\n", faces_found, faces);
+  EXPECT_GE(static_cast<double>(faces_found), 0.70 * static_cast<double>(faces));
   ASSERT_EQ(abs_err.size(), 6u);
   for (auto& kv : abs_err) {
     std::vector<double>& v = kv.second;

@@ -94,8 +94,12 @@ struct ContactParams {
 struct PlaneParams {
   /** RANSAC inlier distance of PCL's SAC plane model (m). */
   double inlier_m = 0.018;
-  /** At least this fraction of the sampled points must be inliers. */
-  double min_inlier_ratio = 0.8;
+  /** At least this fraction of the sampled points must be inliers. The authors' 0.8
+   * dropped pairs across a box's top and side faces (69–78 % of the surface between the
+   * contacts on the top); 0.6 found 11 more of the synthetic set's 519 graspable face
+   * pairs at the same precision, and in simulation 19 more of 768 object poses got a
+   * grasp at the same success (README, Evaluation). */
+  double min_inlier_ratio = 0.6;
   int ransac_max_iterations = 200;
   /** Grid step (px) when sampling the region between the contact regions. */
   int interior_step_px = 3;
