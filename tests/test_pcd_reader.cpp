@@ -24,6 +24,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -426,9 +427,14 @@ TEST(PcdReader, LzfChunkedCopiesDecodeAsTheDefinition)
       out_n += rng() % 2 ? 1 : static_cast<std::size_t>(-1);
     std::vector<unsigned char> want;
     const bool ok = lzfByDefinition(in, want, out_n);
-    // Room for the chunks' overrun is not needed: the buffer is exactly out_n long.
-    std::vector<unsigned char> got(out_n, 0xAB);
-    const bool got_ok = io::lzfDecompress(in.data(), in.size(), got.data(), out_n);
+    // Both buffers exactly as long as told (a shrunk vector keeps its capacity), so
+    // that a sanitizer build sees any read past the stream or write past the output.
+    std::unique_ptr<unsigned char[]> stream(new unsigned char[in.size()]);
+    std::copy(in.begin(), in.end(), stream.get());
+    std::unique_ptr<unsigned char[]> out_bytes(new unsigned char[out_n]);
+    const bool got_ok =
+        io::lzfDecompress(stream.get(), in.size(), out_bytes.get(), out_n);
+    const std::vector<unsigned char> got(out_bytes.get(), out_bytes.get() + out_n);
     ASSERT_EQ(got_ok, ok) << "trial " << trial;
     if (ok) {
       ASSERT_EQ(got, want) << "trial " << trial;

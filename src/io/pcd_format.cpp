@@ -232,9 +232,11 @@ constexpr std::size_t kChunk = 8;
 inline void
 copyBack(unsigned char* d, std::size_t back, std::size_t len, bool room)
 {
+  const unsigned char* from =
+      d - back; // the run's source, at or after the output's start
   if (!room) {
     for (std::size_t k = 0; k < len; ++k)
-      d[k] = d[k - back]; // the definition, byte by byte
+      d[k] = from[k]; // the definition, byte by byte
     return;
   }
   // A period of at least kChunk bytes that the run repeats: `back` itself, or its
@@ -243,7 +245,7 @@ copyBack(unsigned char* d, std::size_t back, std::size_t len, bool room)
   if (back < kChunk) {
     period = back * ((kChunk + back - 1) / back);
     for (; k < std::min(len, period); ++k)
-      d[k] = d[k - back];
+      d[k] = from[k];
   }
   for (; k < len; k += kChunk)
     std::memcpy(d + k, d + k - period, kChunk); // source wholly before d + k

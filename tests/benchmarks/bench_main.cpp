@@ -243,7 +243,10 @@ pipeline(benchmark::State& state, const PlannerParams& params,
   std::string error;
   double edges = 0, segments = 0, pairs = 0, geometry = 0, ranking = 0;
   for (auto _ : state) {
-    planner.plan(f.xyz, known_camera ? &k : nullptr, r, error);
+    if (!planner.plan(f.xyz, known_camera ? &k : nullptr, r, error)) {
+      state.SkipWithError(error.c_str()); // an early exit is no frame's time
+      return;
+    }
     edges += r.timing.edges_ms;
     segments += r.timing.segments_ms;
     pairs += r.timing.pairs_ms;
