@@ -10,6 +10,23 @@ namespace edgegrasp {
 namespace stages {
 namespace detail {
 
+/** m row-major into out[9]. */
+inline void
+rowMajor(const Eigen::Matrix3d& m, double* out)
+{
+  for (int r = 0; r < 3; ++r)
+    for (int col = 0; col < 3; ++col)
+      out[3 * r + col] = m(r, col);
+}
+
+/** v's coordinates into out[3]. */
+inline void
+coordinates(const Eigen::Vector3d& v, double* out)
+{
+  for (int r = 0; r < 3; ++r)
+    out[r] = v[r];
+}
+
 /** The box of centre c and half extents h in the frame whose points p map to
  * Rt·(p − origin). */
 inline BoxInFrame
@@ -17,13 +34,10 @@ boxInFrame(const Eigen::Matrix3d& Rt, const Eigen::Vector3d& origin,
            const Eigen::Vector3d& c, const Eigen::Vector3d& h)
 {
   BoxInFrame box;
-  for (int r = 0; r < 3; ++r) {
-    for (int col = 0; col < 3; ++col)
-      box.rt[3 * r + col] = Rt(r, col);
-    box.origin[r] = origin[r];
-    box.centre[r] = c[r];
-    box.half[r] = h[r];
-  }
+  rowMajor(Rt, box.rt);
+  coordinates(origin, box.origin);
+  coordinates(c, box.centre);
+  coordinates(h, box.half);
   return box;
 }
 
@@ -34,12 +48,9 @@ padPrism(const Eigen::Matrix3d& Rt, const Eigen::Vector3d& shift,
          const Eigen::Vector3d& h, const Eigen::Vector3d& up, int side, double search)
 {
   PadPrism prism;
-  for (int r = 0; r < 3; ++r) {
-    for (int col = 0; col < 3; ++col)
-      prism.rt[3 * r + col] = Rt(r, col);
-    prism.shift[r] = shift[r];
-    prism.half[r] = h[r];
-  }
+  rowMajor(Rt, prism.rt);
+  coordinates(shift, prism.shift);
+  coordinates(h, prism.half);
   prism.up_x = up.x();
   prism.up_z = up.z();
   prism.side = side;
