@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -592,7 +593,6 @@ TEST(EdgeStages, SmallComponentsAreRemovedPerType)
   EXPECT_EQ(at(labels, w, 23, 24), 0u);
   EXPECT_EQ(at(labels, w, 30, 24), static_cast<std::uint32_t>(EDGE_NAN_BOUNDARY));
   EXPECT_EQ(countWith(labels, 0xFFFFFFFFu), 10u + 14u + 2u);
-  EXPECT_TRUE(allEqual(ws.seen, 0)); // left zero for the next frame
 
   // Minimum sizes of 0 or 1 px keep even a single pixel.
   EdgeParams keep;
@@ -603,6 +603,109 @@ TEST(EdgeStages, SmallComponentsAreRemovedPerType)
   const std::vector<std::uint32_t> before = labels;
   removeSmallComponents(labels, w, h, keep, ws);
   EXPECT_EQ(labels, before);
+}
+
+// The component removal against the definition: a breadth-first flood over the labels
+// (Chebyshev reach 1 for depth edges, 2 for creases), on random frames whose widths are
+// and are not multiples of 64 (components across word boundaries and along every side),
+// sparse and dense, with a Workspace kept across frames and the pixel list in index
+// order and shuffled.
+TEST(EdgeStages, ComponentRemovalIsTheFloodFillByDefinition)
+{
+  auto byDefinition = [](std::vector<std::uint32_t> labels, int w, int h,
+                         const EdgeParams& p) {
+    const std::uint32_t types[3] = {EDGE_DD, EDGE_CD_CONVEX, EDGE_CD_CONCAVE};
+    const int min_px[3] = {p.min_component_px, p.min_cd_component_px,
+                           p.min_cd_component_px};
+    for (int t = 0; t < 3; ++t) {
+      const int reach = t == 0 ? 1 : 2;
+      std::vector<char> done(labels.size(), 0);
+      for (std::size_t s = 0; s < labels.size(); ++s) {
+        if (done[s] || !(labels[s] & types[t]))
+          continue;
+        std::vector<std::size_t> comp{s};
+        done[s] = 1;
+        for (std::size_t k = 0; k < comp.size(); ++k) {
+          const int u = static_cast<int>(comp[k] % w),
+                    v = static_cast<int>(comp[k] / w);
+          for (int dv = -reach; dv <= reach; ++dv)
+            for (int du = -reach; du <= reach; ++du) {
+              const int uu = u + du, vv = v + dv;
+              if (uu < 0 || vv < 0 || uu >= w || vv >= h)
+                continue;
+              const std::size_t j = static_cast<std::size_t>(vv) * w + uu;
+              if (!done[j] && (labels[j] & types[t])) {
+                done[j] = 1;
+                comp.push_back(j);
+              }
+            }
+        }
+        if (static_cast<int>(comp.size()) < min_px[t] && min_px[t] > 1) {
+          std::uint32_t clear = types[t];
+          if (t == 0)
+            clear |= EDGE_SHADOW | EDGE_OPEN | EDGE_SIDE_VALID | 0xFF00u;
+          for (const std::size_t i : comp)
+            labels[i] &= ~clear;
+        }
+      }
+    }
+    return labels;
+  };
+  Workspace ws;
+  std::srand(23);
+  EdgeParams p;
+  std::size_t changed = 0, kept = 0;
+  for (const auto& [w, h] : {std::pair{640, 48},
+                             {65, 33},
+                             {63, 7},
+                             {3, 3},
+                             {130, 70},
+                             {128, 20},
+                             {1, 40},
+                             {40, 1}}) {
+    for (const int density : {3, 12, 40}) {
+      std::vector<std::uint32_t> labels(static_cast<std::size_t>(w) * h, 0u);
+      for (auto& l : labels) {
+        const int r = std::rand() % 100;
+        if (r < density / 3)
+          l = EDGE_DD | (std::rand() % 2 ? EDGE_SHADOW : 0u) |
+              static_cast<std::uint32_t>(std::rand() % 256) << 8 | EDGE_SIDE_VALID;
+        else if (r < 2 * density / 3)
+          l = EDGE_CD_CONVEX;
+        else if (r < density)
+          l = EDGE_CD_CONCAVE | (std::rand() % 4 == 0 ? EDGE_CD_CONVEX : 0u);
+        else if (r < density + 2)
+          l = EDGE_NAN_BOUNDARY;
+      }
+      p.min_component_px = 2 + std::rand() % 8;
+      p.min_cd_component_px = std::rand() % 3 == 0 ? 1 : 2 + std::rand() % 14;
+      const std::vector<std::uint32_t> want = byDefinition(labels, w, h, p);
+      for (int listed = 0; listed < 2; ++listed) {
+        std::vector<std::uint32_t> got = labels;
+        const std::string what = std::to_string(w) + " x " + std::to_string(h) +
+                                 ", density " + std::to_string(density) +
+                                 (listed ? ", shuffled list" : "");
+        if (listed) {
+          ws.edge_px.clear();
+          for (std::size_t i = 0; i < got.size(); ++i)
+            if (got[i] & (EDGE_DD | EDGE_CD_CONVEX | EDGE_CD_CONCAVE))
+              ws.edge_px.push_back(i);
+          for (std::size_t i = ws.edge_px.size(); i > 1; --i)
+            std::swap(ws.edge_px[i - 1],
+                      ws.edge_px[static_cast<std::size_t>(std::rand()) % i]);
+          removeSmallComponentsListed(got, w, h, p, ws);
+        }
+        else
+          removeSmallComponents(got, w, h, p, ws);
+        EXPECT_EQ(got, want) << what;
+      }
+      for (std::size_t i = 0; i < labels.size(); ++i)
+        (labels[i] != want[i] ? changed : kept) += labels[i] != 0;
+    }
+  }
+  // The frames hold components on both sides of the sizes.
+  EXPECT_GT(changed, 1000u);
+  EXPECT_GT(kept, 1000u);
 }
 
 TEST(EdgeStages, BorderBandIsCleared)

@@ -10,86 +10,65 @@ namespace detail {
 
 namespace {
 
-// Removes components of `type` with fewer than min_px pixels; pixels within Chebyshev
-// distance `reach` are connected (1 = 8-connectivity; 2 bridges one-pixel gaps).
-// `edge_px` lists every labelled pixel, so the scan never visits the (mostly empty)
-// rest of the frame. Marks visited pixels in `seen` with the type's bit. A component is
-// the same set in any visiting order; the stack holds pixels as (v << 32) | u, so no
-// division finds a pixel's row and column, and pixels at least `reach` from the frame's
-// sides take their neighbours by offset, without bounds tests.
+// The components of one type (see removeSmallComponentsListed): the pixels of the type
+// not yet visited are the set bits of `open` (bitWords(w) words a row), and those of a
+// component of fewer than min_px pixels lose `clear`. Pixels within Chebyshev distance
+// `reach` (1 .. 31) are connected: a pixel's neighbours in one row are one shift of at
+// most two words, instead of a label and a visited flag for each of the (2·reach + 1)²
+// − 1 of them. A component is the same set in any visiting order; the stack holds
+// pixels as (v << 32) | u, so no division finds a pixel's row and column.
 void
 removeComponentsOf(std::vector<std::uint32_t>& labels, int w, int h,
-                   const std::vector<std::size_t>& edge_px, std::uint32_t type,
-                   int min_px, int reach, Workspace& ws)
+                   std::uint64_t* open, std::uint32_t clear, int min_px, int reach,
+                   Workspace& ws)
 {
-  if (min_px <= 1)
-    return;
-  std::vector<std::uint8_t>& seen = ws.seen;
+  const int nw = bitWords(w);
   std::vector<std::size_t>& stack = ws.stack;
   std::vector<std::size_t>& comp = ws.comp;
-  const std::uint8_t mark = static_cast<std::uint8_t>(type & 0xFFu);
-  std::uint8_t* seen_px = seen.data();
-  const std::uint32_t* label_px = labels.data();
-  // The neighbourhood's offsets, centre excluded (it is always seen).
-  std::vector<std::ptrdiff_t> offsets;
-  for (int dv = -reach; dv <= reach; ++dv)
-    for (int du = -reach; du <= reach; ++du)
-      if (du != 0 || dv != 0)
-        offsets.push_back(static_cast<std::ptrdiff_t>(dv) * w + du);
   static_assert(sizeof(std::size_t) >= 8, "pixels are packed as (v << 32) | u");
-  const auto pack = [](std::size_t u, std::size_t v) {
-    return (v << 32) | u;
+  const auto pack = [](int u, int v) {
+    return (static_cast<std::size_t>(v) << 32) | static_cast<std::size_t>(u);
   };
-  for (const std::size_t s : edge_px) {
-    if ((seen_px[s] & mark) || !(label_px[s] & type))
-      continue;
-    stack.assign(
-        1, pack(s % static_cast<std::size_t>(w), s / static_cast<std::size_t>(w)));
-    comp.clear();
-    seen_px[s] |= mark;
-    while (!stack.empty()) {
-      const std::size_t uv = stack.back();
-      stack.pop_back();
-      const int u = static_cast<int>(uv & 0xFFFFFFFFu), v = static_cast<int>(uv >> 32);
-      const std::size_t i = static_cast<std::size_t>(v) * w + u;
-      comp.push_back(i);
-      if (u >= reach && v >= reach && u < w - reach && v < h - reach) {
-        std::size_t k = 0;
-        for (int dv = -reach; dv <= reach; ++dv)
-          for (int du = -reach; du <= reach; ++du) {
-            if (du == 0 && dv == 0)
+  for (int sv = 0; sv < h; ++sv)
+    for (int j = 0; j < nw; ++j) {
+      std::uint64_t& seed_word = open[static_cast<std::size_t>(sv) * nw + j];
+      while (seed_word) { // the flood below clears this word's bits as it visits them
+        const int su = 64 * j + __builtin_ctzll(seed_word);
+        seed_word &= seed_word - 1;
+        stack.assign(1, pack(su, sv));
+        comp.clear();
+        while (!stack.empty()) {
+          const std::size_t uv = stack.back();
+          stack.pop_back();
+          const int u = static_cast<int>(uv & 0xFFFFFFFFu),
+                    v = static_cast<int>(uv >> 32);
+          comp.push_back(static_cast<std::size_t>(v) * w + u);
+          const int u0 = std::max(0, u - reach), u1 = std::min(w - 1, u + reach);
+          const int j0 = u0 / 64, off = u0 % 64, j1 = u1 / 64;
+          const std::uint64_t len_mask = (std::uint64_t(2) << (u1 - u0)) - 1;
+          const int vv1 = std::min(h - 1, v + reach);
+          for (int vv = std::max(0, v - reach); vv <= vv1; ++vv) {
+            std::uint64_t* row = open + static_cast<std::size_t>(vv) * nw;
+            // Pixels u0 .. u1 of row vv not yet visited, as bits 0 .. u1 − u0 (they
+            // straddle two words only when off > 0).
+            std::uint64_t m = row[j0] >> off;
+            if (j1 != j0)
+              m |= row[j1] << (64 - off);
+            m &= len_mask;
+            if (!m)
               continue;
-            const std::size_t j = i + offsets[k++];
-            if (!(seen_px[j] & mark) && (label_px[j] & type)) {
-              seen_px[j] |= mark;
-              stack.push_back(pack(static_cast<std::size_t>(u + du),
-                                   static_cast<std::size_t>(v + dv)));
-            }
-          }
-        continue;
-      }
-      for (int dv = -reach; dv <= reach; ++dv)
-        for (int du = -reach; du <= reach; ++du) {
-          const int uu = u + du, vv = v + dv;
-          if (uu < 0 || vv < 0 || uu >= w || vv >= h)
-            continue;
-          const std::size_t j = static_cast<std::size_t>(vv) * w + uu;
-          if (!(seen_px[j] & mark) && (label_px[j] & type)) {
-            seen_px[j] |= mark;
-            stack.push_back(
-                pack(static_cast<std::size_t>(uu), static_cast<std::size_t>(vv)));
+            row[j0] &= ~(m << off);
+            if (j1 != j0)
+              row[j1] &= ~(m >> (64 - off));
+            for (; m; m &= m - 1)
+              stack.push_back(pack(u0 + __builtin_ctzll(m), vv));
           }
         }
+        if (static_cast<int>(comp.size()) < min_px)
+          for (const std::size_t i : comp)
+            labels[i] &= ~clear;
+      }
     }
-    if (static_cast<int>(comp.size()) < min_px) {
-      // A dropped DD takes its shadow and open flags and object side with it.
-      std::uint32_t clear = type;
-      if (type == EDGE_DD)
-        clear |= EDGE_SHADOW | EDGE_OPEN | EDGE_SIDE_VALID | 0xFF00u;
-      for (std::size_t i : comp)
-        labels[i] &= ~clear;
-    }
-  }
 }
 
 } // namespace
@@ -134,18 +113,46 @@ void
 removeSmallComponentsListed(std::vector<std::uint32_t>& labels, int w, int h,
                             const EdgeParams& p, Workspace& ws)
 {
-  const std::size_t n = labels.size();
-  const std::vector<std::size_t>& edge_px = ws.edge_px;
-  if (ws.seen.size() != n) // kept all-zero between calls (reset at edge_px below)
-    ws.seen.assign(n, 0);
-  removeComponentsOf(labels, w, h, edge_px, EDGE_DD, p.min_component_px, 1, ws);
-  // Creases are joined across one-pixel gaps (reach 2); depth edges only 8-connected.
-  removeComponentsOf(labels, w, h, edge_px, EDGE_CD_CONVEX, p.min_cd_component_px, 2,
-                     ws);
-  removeComponentsOf(labels, w, h, edge_px, EDGE_CD_CONCAVE, p.min_cd_component_px, 2,
-                     ws);
-  for (const std::size_t i : edge_px)
-    ws.seen[i] = 0;
+  // One bit mask per type, of its pixels, from the list in one pass (it is in index
+  // order: the row follows without a division). Removing a DD component clears no CD
+  // bit, so the three masks can be made before any is used.
+  constexpr std::uint32_t kTypes[3] = {EDGE_DD, EDGE_CD_CONVEX, EDGE_CD_CONCAVE};
+  const int min_px[3] = {p.min_component_px, p.min_cd_component_px,
+                         p.min_cd_component_px};
+  const std::size_t plane = static_cast<std::size_t>(bitWords(w)) * h;
+  const std::size_t nw = static_cast<std::size_t>(bitWords(w));
+  std::vector<std::uint64_t>& open = ws.bits;
+  open.assign(3 * plane, 0);
+  const std::size_t wz = static_cast<std::size_t>(w);
+  std::size_t row = 0, row_start = 0;
+  for (const std::size_t i : ws.edge_px) {
+    if (i < row_start || i - row_start >= 8 * wz) { // out of order, or far ahead
+      row = i / wz;
+      row_start = row * wz;
+    }
+    while (i - row_start >= wz) {
+      ++row;
+      row_start += wz;
+    }
+    const std::size_t u = i - row_start;
+    const std::size_t word = row * nw + u / 64;
+    const std::uint64_t bit = std::uint64_t(1) << (u % 64);
+    const std::uint32_t l = labels[i];
+    for (int t = 0; t < 3; ++t)
+      if (l & kTypes[t])
+        open[static_cast<std::size_t>(t) * plane + word] |= bit;
+  }
+  // Depth edges are 8-connected (reach 1); creases are joined across one-pixel gaps
+  // (reach 2). A dropped DD takes its shadow and open flags and object side with it.
+  for (int t = 0; t < 3; ++t) {
+    if (min_px[t] <= 1)
+      continue;
+    const std::uint32_t clear =
+        t == 0 ? EDGE_DD | EDGE_SHADOW | EDGE_OPEN | EDGE_SIDE_VALID | 0xFF00u
+               : kTypes[t];
+    removeComponentsOf(labels, w, h, open.data() + static_cast<std::size_t>(t) * plane,
+                       clear, min_px[t], t == 0 ? 1 : 2, ws);
+  }
 }
 
 void

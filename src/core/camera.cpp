@@ -112,8 +112,12 @@ double
 profileMedianResidualPx(const filters::OrganizedXYZ& xyz, const CameraIntrinsics& k,
                         std::size_t& points)
 {
+  // The squared residuals: the root is monotonic, so the root of their median is the
+  // median of the roots, bit for bit, with one root instead of one a point.
   std::vector<double> r;
   const int step = std::max(1, std::min(xyz.width, xyz.height) / 60);
+  r.reserve(static_cast<std::size_t>((xyz.width + step - 1) / step) *
+            static_cast<std::size_t>((xyz.height + step - 1) / step));
   for (int v = 0; v < xyz.height; v += step)
     for (int u = 0; u < xyz.width; u += step) {
       const std::size_t i = static_cast<std::size_t>(v) * xyz.width + u;
@@ -121,13 +125,13 @@ profileMedianResidualPx(const filters::OrganizedXYZ& xyz, const CameraIntrinsics
         continue;
       const double du = k.fx * xyz.x[i] / xyz.z[i] + k.cx - u;
       const double dv = k.fy * xyz.y[i] / xyz.z[i] + k.cy - v;
-      r.push_back(std::sqrt(du * du + dv * dv));
+      r.push_back(du * du + dv * dv);
     }
   points = r.size();
   if (r.empty())
     return 0.0;
   std::nth_element(r.begin(), r.begin() + static_cast<long>(r.size() / 2), r.end());
-  return r[r.size() / 2];
+  return std::sqrt(r[r.size() / 2]);
 }
 
 bool

@@ -131,17 +131,30 @@ traceChains(const std::vector<std::uint32_t>& labels, int w, int h, std::uint32_
     if (static_cast<int>(chain.size()) >= min_px)
       chains.push_back(std::move(chain));
   };
-  for (int pass = 0; pass < 2; ++pass)
+  // The pixels are in index order: each one's row follows from the last one's, without
+  // a division (a division per pixel was a fifth of the tracing).
+  const std::size_t wz = static_cast<std::size_t>(w);
+  for (int pass = 0; pass < 2; ++pass) {
+    std::size_t row = 0, row_start = 0;
     for (const std::size_t i : pixels) {
       if (seen[i])
         continue;
-      const int u = static_cast<int>(i % w), v = static_cast<int>(i / w);
+      if (i < row_start || i - row_start >= 4 * wz) { // out of order, or rows ahead
+        row = i / wz;
+        row_start = row * wz;
+      }
+      while (i - row_start >= wz) {
+        ++row;
+        row_start += wz;
+      }
+      const int u = static_cast<int>(i - row_start), v = static_cast<int>(row);
       if (pass == 0 &&
           (u >= 1 && v >= 1 && u < w - 1 && v < h - 1 ? innerNeighbours(i) > 1
                                                       : neighbours(u, v) > 1))
         continue;
       walk(u, v);
     }
+  }
   for (const std::size_t i : pixels)
     seen[i] = 0;
   return chains;
@@ -188,12 +201,19 @@ fitSegment(const std::vector<Px>& pts, Segment& s)
   for (const Px& p : pts)
     mean += Eigen::Vector2f(static_cast<float>(p.u), static_cast<float>(p.v));
   mean /= static_cast<float>(pts.size());
-  Eigen::Matrix2f cov = Eigen::Matrix2f::Zero();
+  // The covariance's three sums in plain floats, in pixel order: the same additions as
+  // Eigen's cov += d·dᵀ, whose element-wise stores each iteration read back as a vector
+  // (a store-forwarding stall per pixel).
+  const float mu = mean.x(), mv = mean.y();
+  float cuu = 0.0f, cuv = 0.0f, cvv = 0.0f;
   for (const Px& p : pts) {
-    const Eigen::Vector2f d =
-        Eigen::Vector2f(static_cast<float>(p.u), static_cast<float>(p.v)) - mean;
-    cov += d * d.transpose();
+    const float du = static_cast<float>(p.u) - mu, dv = static_cast<float>(p.v) - mv;
+    cuu += du * du;
+    cuv += du * dv;
+    cvv += dv * dv;
   }
+  Eigen::Matrix2f cov;
+  cov << cuu, cuv, cuv, cvv;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2f> es(cov);
   Eigen::Vector2f dir = es.eigenvectors().col(1);
   // Orient along the pixel order so that p0 is the first pixel's end.

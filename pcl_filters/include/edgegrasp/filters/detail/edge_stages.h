@@ -45,15 +45,16 @@ jumpThreshold(float z, const EdgeParams& p)
 
 /** Scratch buffers reused across calls on one thread: a 640x480 frame needs about 10 MB
  * of them, and allocating (and page-faulting) that on every frame cost as much as the
- * work. shadow_dirs, seen, cand (0) and bend_cos, fine_cos (2.0) are kept at those
+ * work. shadow_dirs, cand (0) and bend_cos, fine_cos (2.0) are kept at those
  * values between calls; the rest is overwritten before it is read. */
 struct Workspace {
   std::vector<std::uint8_t> valid, near_block, near_smooth, bend_dir, convex, cand,
-      shadow_dirs, seen, hit;
+      shadow_dirs, hit;
   std::vector<std::size_t> edge_px, crease_px, dd_px;
   std::vector<float> zs, tmpf, bend_cos, fine_cos, sx, sy;
   std::vector<std::size_t> stack, comp;
-  /** Bit masks, (w + 63) / 64 words a row (dilateBits). */
+  /** Bit masks, (w + 63) / 64 words a row (dilateBits, and the component removal's
+   * unvisited pixels). */
   std::vector<std::uint64_t> bits, bits_tmp;
   /** Per band of rows (forEachBand): pixel lists gathered in row order, joined in band
    * order so that every list equals the one-thread list. */
@@ -241,15 +242,15 @@ labelCreases(const OrganizedXYZ& xyz, const EdgeParams& p,
 
 /** Stage 7: drop DD components (8-connected) below min_component_px, with their
  * shadow and object-side bits, and CD components of one type (pixels within 2 px
- * connected) below min_cd_component_px. Uses ws.edge_px, ws.stack, ws.comp and ws.seen
- * (kept zero between calls). */
+ * connected) below min_cd_component_px. Uses ws.edge_px, ws.stack, ws.comp and
+ * ws.bits. */
 void
 removeSmallComponents(std::vector<std::uint32_t>& labels, int w, int h,
                       const EdgeParams& p, Workspace& ws);
 
 /** Stage 7 as labelEdges runs it: removeSmallComponents on ws.edge_px as given, every
  * pixel with a DD or CD bit, in index order (listEdgePixels lists them without a scan
- * of the frame). Uses ws.stack, ws.comp and ws.seen (kept zero between calls). */
+ * of the frame). Uses ws.stack, ws.comp and ws.bits. */
 void
 removeSmallComponentsListed(std::vector<std::uint32_t>& labels, int w, int h,
                             const EdgeParams& p, Workspace& ws);
