@@ -421,6 +421,85 @@ TEST(EdgeStages, FartherSurfaceBeyondTheSearchDistanceIsANanBoundary)
   EXPECT_EQ(at(labels, w, 14, 10) & EDGE_TYPE_MASK, EDGE_DD | EDGE_SHADOW);
 }
 
+// The shadow search against its definition, step by step: across each gap, the first
+// valid pixel 2 .. shadow_search_px away inside the frame decides. Random frames with
+// holes of every size (rows as short as 1 px, widths that are and are not multiples of
+// 8), search distances from none to beyond the frame, depth edges already set.
+TEST(EdgeStages, ShadowSearchIsTheStepByStepSearch)
+{
+  std::srand(29);
+  std::size_t shadows = 0, nan_boundaries = 0;
+  for (const auto& [w, h] :
+       {std::pair{64, 40}, {77, 31}, {5, 9}, {1, 12}, {12, 1}, {200, 6}}) {
+    for (const int reach : {0, 1, 2, 3, 9, 40, 200}) {
+      EdgeParams p;
+      p.open_gaps_are_dd = false;
+      p.shadow_search_px = reach;
+      const int hole = 1 + std::rand() % 12;
+      // Every other frame has no depth in its last rows and columns, so that searches
+      // run into the frame's sides.
+      const bool open_sides = reach % 2 == 1;
+      const OrganizedXYZ f = makeFrame(w, h, [&](int u, int v) {
+        if ((u / hole + v / hole + std::rand() % 3) % 4 == 0 ||
+            (open_sides && (u >= w - 3 || v >= h - 3) && u > 0 && v > 0))
+          return kNan;
+        return 0.8f + 0.1f * static_cast<float>(std::rand() % 8);
+      });
+      Workspace ws;
+      bool any_inf = false;
+      markValid(f, p, ws.valid, any_inf);
+      const std::size_t n = f.size();
+      std::vector<std::uint32_t> labels(n, 0u);
+      for (std::size_t i = 0; i < n; ++i)
+        if (std::rand() % 10 == 0)
+          labels[i] = EDGE_DD;
+      std::vector<std::uint32_t> want = labels;
+      std::vector<std::uint8_t> want_dirs(n, 0), dirs;
+      const std::vector<std::uint8_t>& valid = ws.valid;
+      for (int v = 0; v < h; ++v)
+        for (int u = 0; u < w; ++u) {
+          const std::size_t i = static_cast<std::size_t>(v) * w + u;
+          if (!valid[i])
+            continue;
+          bool gap = false, shadow = false;
+          for (int k = 0; k < 4; ++k) {
+            const int uu = u + kDu4[k], vv = v + kDv4[k];
+            if (uu < 0 || vv < 0 || uu >= w || vv >= h ||
+                valid[static_cast<std::size_t>(vv) * w + uu])
+              continue;
+            gap = true;
+            for (int st = 2; st <= reach; ++st) {
+              const int ru = u + st * kDu4[k], rv = v + st * kDv4[k];
+              if (ru < 0 || rv < 0 || ru >= w || rv >= h)
+                break;
+              const std::size_t r = static_cast<std::size_t>(rv) * w + ru;
+              if (!valid[r])
+                continue;
+              if (f.z[r] - f.z[i] > p.jumpThreshold(f.z[i])) {
+                want_dirs[i] |= static_cast<std::uint8_t>(1u << k);
+                shadow = true;
+              }
+              break;
+            }
+          }
+          if (shadow)
+            want[i] |= EDGE_DD | EDGE_SHADOW;
+          else if (gap && !(want[i] & EDGE_DD))
+            want[i] |= EDGE_NAN_BOUNDARY;
+        }
+      labelMissingDepth(f, p, ws.valid, labels, dirs);
+      const std::string what = std::to_string(w) + " x " + std::to_string(h) +
+                               ", reach " + std::to_string(reach);
+      EXPECT_EQ(labels, want) << what;
+      EXPECT_EQ(dirs, want_dirs) << what;
+      shadows += countWith(want, EDGE_SHADOW);
+      nan_boundaries += countWith(want, EDGE_NAN_BOUNDARY);
+    }
+  }
+  EXPECT_GT(shadows, 500u);
+  EXPECT_GT(nan_boundaries, 500u);
+}
+
 // --- Stage 6: creases
 // -----------------------------------------------------------------
 

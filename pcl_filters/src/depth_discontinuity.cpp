@@ -190,15 +190,60 @@ openGap(const ValidExtent& e, int u, int v, int k)
   }
 }
 
+// The index of the first valid byte of valid[a .. b] from a upward (a <= b + 1), or −1;
+// eight bytes at a time (a valid byte is 1, the others 0).
+inline std::ptrdiff_t
+firstValidFrom(const std::uint8_t* valid, std::ptrdiff_t a, std::ptrdiff_t b)
+{
+#if defined(__GNUC__) && defined(__BYTE_ORDER__) && \
+    __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  for (; a + 7 <= b; a += 8) {
+    std::uint64_t word;
+    std::memcpy(&word, valid + a, 8);
+    if (word) // the lowest address is the lowest byte
+      return a + (__builtin_ctzll(word) >> 3);
+  }
+#endif
+  for (; a <= b; ++a)
+    if (valid[a])
+      return a;
+  return -1;
+}
+
+// The index of the first valid byte of valid[a .. b] from b downward, or −1.
+inline std::ptrdiff_t
+lastValidFrom(const std::uint8_t* valid, std::ptrdiff_t a, std::ptrdiff_t b)
+{
+#if defined(__GNUC__) && defined(__BYTE_ORDER__) && \
+    __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  for (; b - 7 >= a; b -= 8) {
+    std::uint64_t word;
+    std::memcpy(&word, valid + b - 7, 8);
+    if (word) // the highest address is the highest byte
+      return b - (__builtin_clzll(word) >> 3);
+  }
+#endif
+  for (; b >= a; --b)
+    if (valid[b])
+      return b;
+  return -1;
+}
+
 // The gap test of one valid pixel beside missing depth (see labelMissingDepth);
-// `open` (null: off) tells the open gaps.
+// `open` (null: off) tells the open gaps. Across a gap in 4-direction k the first valid
+// pixel 2 .. shadow_search_px away inside the frame decides: a shadow when it is
+// farther by more than the jump threshold. Along the row that pixel is found eight
+// bytes at a time.
 void
 missingPixel(const float* z, const std::uint8_t* valid, std::uint32_t* labels,
              std::uint8_t* shadow_dirs, int w, int h, const EdgeParams& p,
              const ValidExtent* open, int u, int v)
 {
   const std::size_t i = static_cast<std::size_t>(v) * w + u;
+  const std::ptrdiff_t ii = static_cast<std::ptrdiff_t>(i);
   bool borders_gap = false, shadow = false, opens = false;
+  const int reach = p.shadow_search_px;
+  const float t = jumpThreshold(z[i], p);
   for (int k = 0; k < 4; ++k) {
     const int uu = u + kDu4[k], vv = v + kDv4[k];
     if (uu < 0 || vv < 0 || uu >= w || vv >= h)
@@ -211,19 +256,24 @@ missingPixel(const float* z, const std::uint8_t* valid, std::uint32_t* labels,
       opens = true;
       continue;
     }
-    const float t = jumpThreshold(z[i], p);
-    for (int s = 2; s <= p.shadow_search_px; ++s) {
-      const int ru = u + s * kDu4[k], rv = v + s * kDv4[k];
-      if (ru < 0 || rv < 0 || ru >= w || rv >= h)
-        break;
-      const std::size_t r = static_cast<std::size_t>(rv) * w + ru;
-      if (!valid[r])
-        continue;
-      if (z[r] - z[i] > t) {
-        shadow_dirs[i] |= static_cast<std::uint8_t>(1u << k);
-        shadow = true;
-      }
-      break;
+    std::ptrdiff_t r = -1;
+    switch (k) {
+    case 0: r = firstValidFrom(valid, ii + 2, ii + std::min(reach, w - 1 - u)); break;
+    case 2: r = lastValidFrom(valid, ii - std::min(reach, u), ii - 2); break;
+    default: {
+      const int dv = kDv4[k];
+      const int steps = std::min(reach, dv > 0 ? h - 1 - v : v);
+      const std::ptrdiff_t stride = static_cast<std::ptrdiff_t>(dv) * w;
+      for (int s = 2; s <= steps; ++s)
+        if (valid[ii + s * stride]) {
+          r = ii + s * stride;
+          break;
+        }
+    }
+    }
+    if (r >= 0 && z[r] - z[i] > t) {
+      shadow_dirs[i] |= static_cast<std::uint8_t>(1u << k);
+      shadow = true;
     }
   }
   if (shadow_dirs[i])
