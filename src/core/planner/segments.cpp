@@ -91,6 +91,11 @@ traceChains(const std::vector<std::uint32_t>& labels, int w, int h, std::uint32_
       c += (labels[i + ring[k].off] & type) != 0;
     return c;
   };
+  // Ring 1's 4-neighbours (squared distance 1; the diagonals have 2), as bits of its
+  // eight steps.
+  unsigned ring1_orth = 0;
+  for (std::size_t k = 0; k < ring_end[1]; ++k)
+    ring1_orth |= (ring[k].d == 1 ? 1u : 0u) << k;
   std::vector<std::vector<Px>> chains;
   auto walk = [&](int u0, int v0) {
     std::vector<Px> chain;
@@ -101,7 +106,28 @@ traceChains(const std::vector<std::uint32_t>& labels, int w, int h, std::uint32_
       int best_u = -1, best_v = -1, best_d = 1 << 30;
       const std::size_t i = static_cast<std::size_t>(v) * w + u;
       const bool inner = u >= gap && v >= gap && u < w - gap && v < h - gap;
-      for (int r = 1; r <= gap && best_u < 0; ++r)
+      int r = 1;
+      if (inner && gap >= 1) {
+        // Ring 1 without a branch per step (they mispredicted): the unvisited pixels of
+        // the type as bits, and of them the first 4-neighbour in the ring's order, else
+        // the first diagonal, the one the scan below would take.
+        unsigned open = 0;
+        for (std::size_t k = 0; k < 8; ++k) {
+          const std::size_t j = i + ring[k].off;
+          open |= (static_cast<unsigned>((labels[j] & type) != 0) &
+                   static_cast<unsigned>(seen[j] == 0))
+                  << k;
+        }
+        if (open) {
+          const unsigned orth = open & ring1_orth;
+          const RingStep& st =
+              ring[static_cast<std::size_t>(__builtin_ctz(orth ? orth : open))];
+          best_u = u + st.du;
+          best_v = v + st.dv;
+        }
+        r = 2;
+      }
+      for (; r <= gap && best_u < 0; ++r)
         for (std::size_t k = ring_end[static_cast<std::size_t>(r - 1)];
              k < ring_end[static_cast<std::size_t>(r)]; ++k) {
           const RingStep& st = ring[k];
