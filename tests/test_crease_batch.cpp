@@ -127,6 +127,20 @@ expectListedAsScanned(const OrganizedXYZ& f, const EdgeParams& p,
     creases += (labels[i] & (EDGE_CD_CONVEX | EDGE_CD_CONCAVE)) != 0;
   EXPECT_GT(creases, 0u) << what << ": no crease to list";
   EXPECT_GT(scanned.size(), creases) << what << ": no depth edge to list";
+
+  // labelEdges' own list, after the cleanup: the same labels as without it, and the
+  // pixels a scan of them finds, in order.
+  std::vector<std::uint32_t> plain, listed_labels;
+  std::vector<std::size_t> listed{12345}, final_scan;
+  std::string error;
+  ASSERT_TRUE(labelEdges(f, p, plain, error)) << error;
+  ASSERT_TRUE(labelEdges(f, p, listed_labels, listed, error)) << error;
+  EXPECT_EQ(listed_labels, plain) << what;
+  appendFlagged(plain.data(), 0, plain.size(),
+                EDGE_DD | EDGE_CD_CONVEX | EDGE_CD_CONCAVE, final_scan);
+  EXPECT_EQ(listed, final_scan) << what;
+  EXPECT_LT(final_scan.size(), scanned.size())
+      << what << ": the cleanup removed nothing";
 }
 
 } // namespace

@@ -132,6 +132,24 @@ TEST(StageSegments, CountsEveryTypeAndGivesTheSameSegmentsWithOrWithoutCounting)
   std::size_t chains_with = 0, chains_without = 0;
   extractSegments(xyz, labels, SegmentParams{}, with, chains_with, &counts);
   extractSegments(xyz, labels, SegmentParams{}, without, chains_without);
+  // The same from the list of the pixels with a type bit instead of the frame's scan.
+  std::vector<std::size_t> listed;
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    if (labels[i] &
+        (filters::EDGE_DD | filters::EDGE_CD_CONVEX | filters::EDGE_CD_CONCAVE))
+      listed.push_back(i);
+  EdgePixelCounts listed_counts;
+  std::vector<Segment> from_list;
+  std::size_t chains_listed = 0;
+  extractSegments(xyz, labels, SegmentParams{}, from_list, chains_listed,
+                  &listed_counts, &listed);
+  EXPECT_EQ(listed_counts.dd, 86u);
+  EXPECT_EQ(listed_counts.cd_convex, 86u);
+  EXPECT_EQ(listed_counts.cd_concave, 86u);
+  EXPECT_EQ(chains_listed, chains_with);
+  ASSERT_EQ(from_list.size(), with.size());
+  for (std::size_t k = 0; k < with.size(); ++k)
+    EXPECT_EQ(from_list[k].pixels, with[k].pixels) << "segment " << k;
   EXPECT_EQ(counts.dd, 86u);
   EXPECT_EQ(counts.cd_convex, 86u);
   EXPECT_EQ(counts.cd_concave, 86u);

@@ -75,13 +75,15 @@ struct EdgePixelCounts {
 };
 
 /** Chains → segments. `labels` as from filters::labelEdges. `counts`, when given, gets
- * the labelled pixels of each type, counted in the same pass over the labels that
- * gathers the chains' pixels. */
+ * the labelled pixels of each type, counted in the same pass that gathers the chains'
+ * pixels. `edge_pixels`, when given, lists every pixel with a DD or CD bit in index
+ * order (as labelEdges lists them): the pass then walks it instead of the frame. */
 void
 extractSegments(const filters::OrganizedXYZ& xyz,
                 const std::vector<std::uint32_t>& labels, const SegmentParams& params,
                 std::vector<Segment>& segments, std::size_t& chains,
-                EdgePixelCounts* counts = nullptr);
+                EdgePixelCounts* counts = nullptr,
+                const std::vector<std::size_t>* edge_pixels = nullptr);
 
 /** Ids of the segments at least min_segment_px long, in id order. */
 std::vector<int>

@@ -2,6 +2,7 @@
 // (depth_discontinuity.cpp, curvature_discontinuity.cpp, edge_cleanup.cpp) and is
 // declared, with the scratch buffers the stages share, in detail/edge_stages.h.
 #include <edgegrasp/filters/detail/edge_stages.h>
+#include <edgegrasp/filters/edge_label.h>
 #include <edgegrasp/filters/edge_params.h>
 
 #include <algorithm>
@@ -113,10 +114,16 @@ markValid(const OrganizedXYZ& xyz, const EdgeParams& p,
 
 } // namespace detail
 
+namespace {
+
+// labelEdges, and the edge pixels' list when `listed` is given.
 bool
-labelEdges(const OrganizedXYZ& xyz, const EdgeParams& p,
-           std::vector<std::uint32_t>& labels, std::string& error)
+labelEdgesImpl(const OrganizedXYZ& xyz, const EdgeParams& p,
+               std::vector<std::uint32_t>& labels, std::vector<std::size_t>* listed,
+               std::string& error)
 {
+  if (listed)
+    listed->clear();
   if (!detail::checkInput(xyz, p, error)) {
     labels.clear();
     return false;
@@ -145,7 +152,33 @@ labelEdges(const OrganizedXYZ& xyz, const EdgeParams& p,
   detail::listEdgePixels(labels, ws);
   detail::removeSmallComponentsListed(labels, w, h, p, ws);
   detail::clearBorder(labels, w, h, p.border_px);
+  if (listed) {
+    // Every pixel with a DD or CD bit is in ws.edge_px (in index order); the cleanup
+    // only cleared bits.
+    constexpr std::uint32_t kKinds = EDGE_DD | EDGE_CD_CONVEX | EDGE_CD_CONCAVE;
+    listed->reserve(ws.edge_px.size());
+    for (const std::size_t i : ws.edge_px)
+      if (labels[i] & kKinds)
+        listed->push_back(i);
+  }
   return true;
+}
+
+} // namespace
+
+bool
+labelEdges(const OrganizedXYZ& xyz, const EdgeParams& p,
+           std::vector<std::uint32_t>& labels, std::string& error)
+{
+  return labelEdgesImpl(xyz, p, labels, nullptr, error);
+}
+
+bool
+labelEdges(const OrganizedXYZ& xyz, const EdgeParams& p,
+           std::vector<std::uint32_t>& labels, std::vector<std::size_t>& edge_pixels,
+           std::string& error)
+{
+  return labelEdgesImpl(xyz, p, labels, &edge_pixels, error);
 }
 
 } // namespace filters

@@ -524,7 +524,10 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
   st.triples = gripper_.threeFinger();
 
   // --- edges (steps 1–5)
-  if (!labelEdges(frame, edges, out.edge_labels, error))
+  // The edge pixels' list comes with the labels, so the segments need not scan the
+  // frame for them (a buffer kept per thread: it is rebuilt for every frame).
+  thread_local std::vector<std::size_t> edge_pixels;
+  if (!labelEdges(frame, edges, out.edge_labels, edge_pixels, error))
     return false;
   out.timing.edges_ms = msSince(t);
 
@@ -532,7 +535,7 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
   t = Clock::now();
   stages::EdgePixelCounts counts;
   stages::extractSegments(frame, out.edge_labels, p.segments, out.segments, st.chains,
-                          &counts);
+                          &counts, &edge_pixels);
   st.dd_pixels = counts.dd;
   st.cd_convex_pixels = counts.cd_convex;
   st.cd_concave_pixels = counts.cd_concave;

@@ -23,23 +23,30 @@ struct Px {
 constexpr std::uint32_t kTypeBits = EDGE_DD | EDGE_CD_CONVEX | EDGE_CD_CONCAVE;
 
 // The DD and the CD-convex pixels of the frame in index order, and the count of each
-// type, from one pass over the labels (forEachFlagged).
+// type, from one pass over the labels (forEachFlagged), or over `listed` (every pixel
+// with a type bit, in index order) when given.
 void
-gatherEdgePixels(const std::vector<std::uint32_t>& labels, std::vector<std::size_t>& dd,
+gatherEdgePixels(const std::vector<std::uint32_t>& labels,
+                 const std::vector<std::size_t>* listed, std::vector<std::size_t>& dd,
                  std::vector<std::size_t>& convex, stages::EdgePixelCounts& counts)
 {
-  filters::detail::forEachFlagged(labels.data(), 0, labels.size(), kTypeBits,
-                                  [&](std::size_t i, std::uint8_t code) {
-                                    if (code & EDGE_DD) {
-                                      dd.push_back(i);
-                                      ++counts.dd;
-                                    }
-                                    if (code & EDGE_CD_CONVEX) {
-                                      convex.push_back(i);
-                                      ++counts.cd_convex;
-                                    }
-                                    counts.cd_concave += (code & EDGE_CD_CONCAVE) != 0;
-                                  });
+  auto take = [&](std::size_t i, std::uint32_t code) {
+    if (code & EDGE_DD) {
+      dd.push_back(i);
+      ++counts.dd;
+    }
+    if (code & EDGE_CD_CONVEX) {
+      convex.push_back(i);
+      ++counts.cd_convex;
+    }
+    counts.cd_concave += (code & EDGE_CD_CONCAVE) != 0;
+  };
+  if (listed) {
+    for (const std::size_t i : *listed)
+      take(i, labels[i] & kTypeBits);
+    return;
+  }
+  filters::detail::forEachFlagged(labels.data(), 0, labels.size(), kTypeBits, take);
 }
 
 // Traces the pixels of one edge type into ordered chains. Chains start at end points
@@ -351,14 +358,15 @@ namespace stages {
 void
 extractSegments(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
                 const SegmentParams& p, std::vector<Segment>& segments,
-                std::size_t& n_chains, EdgePixelCounts* counts)
+                std::size_t& n_chains, EdgePixelCounts* counts,
+                const std::vector<std::size_t>* edge_pixels)
 {
   segments.clear();
   n_chains = 0;
   const int w = xyz.width, h = xyz.height;
   std::vector<std::size_t> dd, convex;
   EdgePixelCounts found;
-  gatherEdgePixels(labels, dd, convex, found);
+  gatherEdgePixels(labels, edge_pixels, dd, convex, found);
   if (counts)
     *counts = found;
   for (std::uint32_t type : {static_cast<std::uint32_t>(EDGE_DD),

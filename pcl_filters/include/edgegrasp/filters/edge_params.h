@@ -121,6 +121,14 @@ bool
 labelEdges(const OrganizedXYZ& xyz, const EdgeParams& params,
            std::vector<std::uint32_t>& labels, std::string& error);
 
+/** labelEdges(), and `edge_pixels` the indices of the pixels with a DD or CD bit
+ * (EDGE_DD, EDGE_CD_CONVEX, EDGE_CD_CONCAVE), in index order, from the lists the stages
+ * keep: a consumer of the edges need not scan the frame for them. Empty on failure. */
+bool
+labelEdges(const OrganizedXYZ& xyz, const EdgeParams& params,
+           std::vector<std::uint32_t>& labels, std::vector<std::size_t>& edge_pixels,
+           std::string& error);
+
 /** Name of the first invalid (inf) coordinate, or empty: NaN is "missing", inf is an
  * error. */
 std::string
