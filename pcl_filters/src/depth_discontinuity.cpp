@@ -434,6 +434,9 @@ assignObjectSide(const OrganizedXYZ& xyz, const EdgeParams& p,
     appendFlagged(labels.data(), static_cast<std::size_t>(v0) * w,
                   static_cast<std::size_t>(v1) * w, EDGE_DD, mine);
     const SideTable& sides = sideTable();
+    std::ptrdiff_t off8[8];
+    for (int k = 0; k < 8; ++k)
+      off8[k] = static_cast<std::ptrdiff_t>(kDv8[k]) * w + kDu8[k];
     // `mine` is in row order: its rows follow without a division.
     int v = v0;
     std::size_t row = static_cast<std::size_t>(v0) * w;
@@ -445,14 +448,26 @@ assignObjectSide(const OrganizedXYZ& xyz, const EdgeParams& p,
       const int u = static_cast<int>(i - row);
       const float t = jumpThreshold(z[i], p);
       unsigned farther = 0;
-      for (int k = 0; k < 8; ++k) {
-        const int uu = u + kDu8[k], vv = v + kDv8[k];
-        if (uu < 0 || vv < 0 || uu >= w || vv >= h)
-          continue;
-        const std::size_t j = static_cast<std::size_t>(vv) * w + uu;
-        if (valid[j] && z[j] - z[i] > t)
-          farther |= 1u << k;
+      if (u > 0 && v > 0 && u + 1 < w && v + 1 < h) {
+        // Inside the frame's rim: every neighbour exists, and the test is one bit each,
+        // without a branch (they mispredicted; an invalid neighbour's depth, NaN or
+        // not, is masked by its valid byte).
+        for (int k = 0; k < 8; ++k) {
+          const std::size_t j = i + off8[k];
+          farther |= (static_cast<unsigned>(valid[j] != 0) &
+                      static_cast<unsigned>(z[j] - z[i] > t))
+                     << k;
+        }
       }
+      else
+        for (int k = 0; k < 8; ++k) {
+          const int uu = u + kDu8[k], vv = v + kDv8[k];
+          if (uu < 0 || vv < 0 || uu >= w || vv >= h)
+            continue;
+          const std::size_t j = static_cast<std::size_t>(vv) * w + uu;
+          if (valid[j] && z[j] - z[i] > t)
+            farther |= 1u << k;
+        }
       const unsigned m = farther | (static_cast<unsigned>(shadow_dirs[i] & 0xFu) << 8);
       labels[i] = (labels[i] & ~(EDGE_DD_OCCLUDED | EDGE_NAN_BOUNDARY |
                                  EDGE_SIDE_VALID | 0xFF00u)) |
