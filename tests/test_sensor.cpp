@@ -223,6 +223,114 @@ TEST(Prefilter, StereoSpecklesGoAndObjectsStay)
   EXPECT_TRUE(xyz.finite(100 * 640 + 100));
 }
 
+namespace {
+
+// The speckle filter by its definition: a flood fill of every pixel of positive depth
+// over the 4-neighbour joins (a step within the jump threshold of the nearer, from a
+// pixel of positive depth), each region of fewer than max_px pixels cleared.
+std::size_t
+specklesByFloodFill(const EdgeParams& e, int max_px, OrganizedXYZ& xyz)
+{
+  const int w = xyz.width, h = xyz.height;
+  const std::size_t n = xyz.size();
+  std::vector<float> z(xyz.z);
+  for (std::size_t i = 0; i < n; ++i)
+    if (!xyz.finite(i))
+      z[i] = std::numeric_limits<float>::quiet_NaN();
+  auto joined = [&](std::size_t i, std::size_t j) {
+    return z[i] > 0.0f &&
+           std::fabs(z[j] - z[i]) <= e.jumpThreshold(std::min(z[i], z[j]));
+  };
+  std::vector<char> seen(n, 0);
+  std::vector<std::size_t> drop;
+  for (std::size_t s = 0; s < n; ++s) {
+    if (seen[s] || !(z[s] > 0.0f))
+      continue;
+    std::vector<std::size_t> region{s};
+    seen[s] = 1;
+    for (std::size_t k = 0; k < region.size(); ++k) {
+      const std::size_t i = region[k];
+      const int u = static_cast<int>(i % w), v = static_cast<int>(i / w);
+      const std::size_t wz = static_cast<std::size_t>(w);
+      const bool links[4] = {u + 1 < w && joined(i, i + 1),
+                             v + 1 < h && joined(i, i + wz), u > 0 && joined(i - 1, i),
+                             v > 0 && joined(i - wz, i)};
+      const std::size_t to[4] = {i + 1, i + wz, i - 1, i - wz};
+      for (int d = 0; d < 4; ++d)
+        if (links[d] && !seen[to[d]]) {
+          seen[to[d]] = 1;
+          region.push_back(to[d]);
+        }
+    }
+    if (static_cast<int>(region.size()) < max_px)
+      drop.insert(drop.end(), region.begin(), region.end());
+  }
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (const std::size_t i : drop)
+    xyz.x[i] = xyz.y[i] = xyz.z[i] = nan;
+  return drop.size();
+}
+
+} // namespace
+
+// The speckle filter against its definition on random frames: blocks of depth with and
+// without jumps between them, single-pixel islands, missing, zero and negative depth, a
+// non-finite x, frames from 1 px wide to 640 x 480 (so speckle sizes from 4 to 60 px).
+TEST(Prefilter, StereoSpecklesAreTheFloodFillsSmallRegions)
+{
+  const SensorModel d435 = SensorModel::realsenseD435();
+  const EdgeParams e = applySensor(d435, EdgeParams{});
+  std::mt19937 rng(41);
+  std::size_t removed = 0, kept = 0;
+  for (const auto& [w, h] : {std::pair{640, 480},
+                             {320, 240},
+                             {97, 33},
+                             {64, 48},
+                             {1, 50},
+                             {50, 1},
+                             {3, 3}}) {
+    for (const int block : {1, 2, 3, 5, 9}) {
+      OrganizedXYZ xyz = plane(w, h, 1.0f, 0.0005f, static_cast<unsigned>(rng()));
+      std::vector<float> level(static_cast<std::size_t>(w / block + 1) *
+                               static_cast<std::size_t>(h / block + 1));
+      for (float& l : level)
+        l = 0.7f + 0.03f * static_cast<float>(rng() % 8);
+      for (int v = 0; v < h; ++v)
+        for (int u = 0; u < w; ++u) {
+          const std::size_t i = static_cast<std::size_t>(v) * w + u;
+          const float z = level[static_cast<std::size_t>(v / block) * (w / block + 1) +
+                                static_cast<std::size_t>(u / block)] +
+                          0.0005f * static_cast<float>(rng() % 5);
+          const unsigned r = rng() % 200;
+          xyz.z[i] = r < 8    ? std::numeric_limits<float>::quiet_NaN()
+                     : r < 10 ? 0.0f
+                     : r < 11 ? -0.2f
+                              : z;
+          if (r == 11)
+            xyz.x[i] = std::numeric_limits<float>::quiet_NaN();
+        }
+      const double area = double(w) * h / (640.0 * 480.0);
+      const int max_px =
+          std::max(4, static_cast<int>(std::lround(kMaxSpecklePx * area)));
+      OrganizedXYZ want = xyz;
+      const std::size_t n_want = specklesByFloodFill(e, max_px, want);
+      const PrefilterCounts c = prefilterDepth(d435, e, xyz);
+      const std::string what = std::to_string(w) + " x " + std::to_string(h) +
+                               ", blocks of " + std::to_string(block);
+      EXPECT_EQ(c.speckle, n_want) << what;
+      bool same = true;
+      for (std::size_t i = 0; i < xyz.size() && same; ++i)
+        same = xyz.finite(i) == want.finite(i) &&
+               (!want.finite(i) || xyz.z[i] == want.z[i]);
+      EXPECT_TRUE(same) << what;
+      removed += n_want;
+      kept += xyz.size() - n_want;
+    }
+  }
+  EXPECT_GT(removed, 10000u);
+  EXPECT_GT(kept, 100000u);
+}
+
 TEST(SensorProfiles, SensorBlocksParseStrictly)
 {
   const CameraIntrinsics k = io::parseCameraProfile(

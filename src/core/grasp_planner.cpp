@@ -517,7 +517,9 @@ GraspPlanner::plan(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
   // --- the sensor: thresholds from its noise, its artefacts removed
   auto t = Clock::now();
   filters::EdgeParams edges;
-  OrganizedXYZ filtered;
+  // The pre-filtered copy of the frame (time of flight, stereo) is kept per thread: a
+  // new 3.7 MB copy for every frame was page-faulted in again each time.
+  thread_local OrganizedXYZ filtered;
   const OrganizedXYZ& frame = sensorFrame(xyz, camera, p, out, edges, filtered);
   edges.threads = p.threads;
   PlanStats& st = out.stats;

@@ -1,3 +1,4 @@
+#include <edgegrasp/filters/detail/simd.h>
 #include <edgegrasp/sensor.h>
 
 #include <algorithm>
@@ -258,68 +259,166 @@ removeFlyingPixels(const EdgeParams& edges, OrganizedXYZ& xyz)
   return drop.size();
 }
 
-// 4-connected regions of valid pixels whose neighbour steps stay within the jump
-// threshold; regions under max_px pixels are cleared.
+// One row's joins (see removeSpeckles): bit 0 when pixel u is joined to u + 1, bit 1
+// when it is joined to the pixel below; z and below are the rows' depths (NaN where
+// invalid; below null for the last row). Branch-free on plain values, so it
+// vectorizes; the same floats as the per-pixel test (a select for std::min).
+EDGEGRASP_ROW_KERNEL void
+joinRow(const float* __restrict z, const float* __restrict below,
+        std::uint8_t* __restrict join, int w, const EdgeParams p)
+{
+  for (int u = 0; u + 1 < w; ++u) {
+    const float zi = z[u], zj = z[u + 1];
+    const float t = p.jumpThreshold(zj < zi ? zj : zi); // std::min(zi, zj)
+    join[u] = static_cast<std::uint8_t>((zi > 0.0f) & (std::fabs(zj - zi) <= t));
+  }
+  join[w - 1] = 0;
+  if (!below)
+    return;
+  for (int u = 0; u < w; ++u) {
+    const float zi = z[u], zj = below[u];
+    const float t = p.jumpThreshold(zj < zi ? zj : zi);
+    join[u] = static_cast<std::uint8_t>(
+        join[u] | (((zi > 0.0f) & (std::fabs(zj - zi) <= t)) << 1));
+  }
+}
+
+// out[u] = z[u] where x, y and z are finite, else NaN (OrganizedXYZ::finite): x·0 +
+// y·0 + z·0 is 0 exactly when all three are finite. Branch-free, so it vectorizes.
+EDGEGRASP_ROW_KERNEL void
+depthOrNanRow(const float* __restrict x, const float* __restrict y,
+              const float* __restrict z, float* __restrict out, int w)
+{
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int u = 0; u < w; ++u) {
+    const float finite = x[u] * 0.0f + y[u] * 0.0f + z[u] * 0.0f;
+    out[u] = finite == 0.0f ? z[u] : nan;
+  }
+}
+
+// Disjoint sets of row runs, joined by size with path halving.
+struct RunSets {
+  std::vector<int> parent, size;
+  std::vector<std::uint8_t> positive;
+
+  int
+  add(int length, bool pos)
+  {
+    parent.push_back(static_cast<int>(parent.size()));
+    size.push_back(length);
+    positive.push_back(pos ? 1 : 0);
+    return parent.back();
+  }
+  int
+  root(int a)
+  {
+    while (parent[a] != a) {
+      parent[a] = parent[parent[a]];
+      a = parent[a];
+    }
+    return a;
+  }
+  void
+  join(int a, int b)
+  {
+    a = root(a);
+    b = root(b);
+    if (a == b)
+      return;
+    if (size[a] < size[b])
+      std::swap(a, b);
+    parent[b] = a;
+    size[a] += size[b];
+    positive[a] |= positive[b];
+  }
+};
+
+// The regions of the graph whose edges join 4-neighbours without a jump (a step within
+// the jump threshold of the nearer, from a pixel of positive depth); a region holding a
+// pixel of positive depth and under max_px pixels is cleared. The regions are unions of
+// row runs (pixels joined along the row): one set per run, runs joined where a pixel is
+// joined to the one below it. The same regions as a flood fill of the pixels, in any
+// order, with a set operation per run instead of a stack operation per pixel.
 std::size_t
 removeSpeckles(const EdgeParams& edges, int max_px, OrganizedXYZ& xyz)
 {
   const int w = xyz.width, h = xyz.height;
-  const std::size_t n = static_cast<std::size_t>(w) * h;
-  const std::vector<float> z = validDepths(xyz);
-  // Joined to the right / below: no jump between the two (both valid).
-  std::vector<std::uint8_t> join(n, 0);
-  for (int v = 0; v < h; ++v)
-    for (int u = 0; u < w; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * w + u;
-      const float zi = z[i];
-      if (!(zi > 0.0f))
-        continue;
-      std::uint8_t j = 0;
-      if (u + 1 < w &&
-          std::fabs(z[i + 1] - zi) <= edges.jumpThreshold(std::min(zi, z[i + 1])))
-        j |= 1;
-      if (v + 1 < h &&
-          std::fabs(z[i + w] - zi) <= edges.jumpThreshold(std::min(zi, z[i + w])))
-        j |= 2;
-      join[i] = j;
-    }
-  std::vector<std::uint8_t> seen(n, 0);
-  std::vector<std::size_t> stack, region;
-  std::size_t removed = 0;
+  if (w <= 0 || h <= 0)
+    return 0;
+  const std::size_t wz = static_cast<std::size_t>(w);
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  for (std::size_t s = 0; s < n; ++s) {
-    if (seen[s] || !(z[s] > 0.0f))
-      continue;
-    seen[s] = 1;
-    stack.assign(1, s);
-    region.clear();
-    std::size_t size = 0;
-    while (!stack.empty()) {
-      const std::size_t i = stack.back();
-      stack.pop_back();
-      if (++size < static_cast<std::size_t>(max_px))
-        region.push_back(i);
-      auto visit = [&](std::size_t j) {
-        if (!seen[j]) {
-          seen[j] = 1;
-          stack.push_back(j);
-        }
-      };
-      if (join[i] & 1)
-        visit(i + 1);
-      if (join[i] & 2)
-        visit(i + w);
-      const int u = static_cast<int>(i % w);
-      if (u > 0 && (join[i - 1] & 1))
-        visit(i - 1);
-      if (i >= static_cast<std::size_t>(w) && (join[i - w] & 2))
-        visit(i - w);
+  // Two rows of depths (NaN where the pixel is invalid) and of run ids (−1 at NaN),
+  // and the joins of the row above.
+  std::vector<float> z_cur(wz), z_next(wz);
+  std::vector<int> run_up(wz, -1), run_cur(wz, -1);
+  std::vector<std::uint8_t> join_up(wz, 0), join_cur(wz, 0);
+  struct Run {
+    int v, u0, u1; // [u0, u1)
+  };
+  std::vector<Run> runs;
+  RunSets sets;
+  auto loadRow = [&](int v, std::vector<float>& out) {
+    const std::size_t row = static_cast<std::size_t>(v) * wz;
+    depthOrNanRow(xyz.x.data() + row, xyz.y.data() + row, xyz.z.data() + row,
+                  out.data(), w);
+  };
+  loadRow(0, z_cur);
+  for (int v = 0; v < h; ++v) {
+    if (v + 1 < h)
+      loadRow(v + 1, z_next);
+    joinRow(z_cur.data(), v + 1 < h ? z_next.data() : nullptr, join_cur.data(), w,
+            edges);
+    // The row's runs: a pixel starts one unless it is joined from its left (NaN pixels
+    // are in none: nothing joins them).
+    for (int u = 0; u < w;) {
+      const float zu = z_cur[static_cast<std::size_t>(u)];
+      if (std::isnan(zu)) {
+        run_cur[static_cast<std::size_t>(u)] = -1;
+        ++u;
+        continue;
+      }
+      int e = u;
+      bool pos = false;
+      while (true) {
+        pos = pos || z_cur[static_cast<std::size_t>(e)] > 0.0f;
+        if (!(join_cur[static_cast<std::size_t>(e)] & 1u))
+          break;
+        ++e;
+      }
+      const int id = sets.add(e + 1 - u, pos);
+      runs.push_back({v, u, e + 1});
+      for (int k = u; k <= e; ++k)
+        run_cur[static_cast<std::size_t>(k)] = id;
+      u = e + 1;
     }
-    if (size >= static_cast<std::size_t>(max_px))
+    if (v > 0) {
+      int last_a = -1, last_b = -1;
+      for (int u = 0; u < w; ++u) {
+        if (!(join_up[static_cast<std::size_t>(u)] & 2u))
+          continue;
+        const int a = run_up[static_cast<std::size_t>(u)],
+                  b = run_cur[static_cast<std::size_t>(u)];
+        if (a == last_a && b == last_b)
+          continue; // the same two runs along their overlap
+        sets.join(a, b);
+        last_a = a;
+        last_b = b;
+      }
+    }
+    std::swap(run_up, run_cur);
+    std::swap(join_up, join_cur);
+    std::swap(z_cur, z_next);
+  }
+  std::size_t removed = 0;
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    const int root = sets.root(static_cast<int>(r));
+    if (!sets.positive[static_cast<std::size_t>(root)] ||
+        sets.size[static_cast<std::size_t>(root)] >= max_px)
       continue;
-    for (std::size_t i : region)
-      xyz.x[i] = xyz.y[i] = xyz.z[i] = nan;
-    removed += region.size();
+    const std::size_t row = static_cast<std::size_t>(runs[r].v) * wz;
+    for (int u = runs[r].u0; u < runs[r].u1; ++u)
+      xyz.x[row + u] = xyz.y[row + u] = xyz.z[row + u] = nan;
+    removed += static_cast<std::size_t>(runs[r].u1 - runs[r].u0);
   }
   return removed;
 }
