@@ -271,7 +271,93 @@ specklesByFloodFill(const EdgeParams& e, int max_px, OrganizedXYZ& xyz)
   return drop.size();
 }
 
+// The flying-pixel filter by its definition, pixel by pixel: positive depth, and along
+// a row, column or diagonal, at one or at two pixels, one side nearer by more than the
+// jump threshold of the nearer and the other farther by more than the pixel's (and both
+// by more than the threshold's floor); the 2-pixel border left alone.
+std::size_t
+flyingByDefinition(const EdgeParams& e, OrganizedXYZ& xyz)
+{
+  const int w = xyz.width, h = xyz.height;
+  std::vector<float> z(xyz.z);
+  for (std::size_t i = 0; i < z.size(); ++i)
+    if (!xyz.finite(i))
+      z[i] = std::numeric_limits<float>::quiet_NaN();
+  const std::ptrdiff_t axes[4] = {1, w, w + 1, w - 1};
+  const float floor = std::max(e.depth_jump_min_m, 1e-6f);
+  std::vector<std::size_t> drop;
+  for (int v = 2; v < h - 2; ++v)
+    for (int u = 2; u < w - 2; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      if (!(z[i] > 0.0f))
+        continue;
+      bool fly = false;
+      for (int k = 0; k < 4; ++k)
+        for (std::ptrdiff_t r = 1; r <= 2; ++r) {
+          const float a = z[i - r * axes[k]], b = z[i + r * axes[k]];
+          const float lo = a < b ? a : b, hi = a < b ? b : a;
+          fly = fly ||
+                (z[i] - lo > floor && hi - z[i] > floor &&
+                 z[i] - lo > e.jumpThreshold(lo) && hi - z[i] > e.jumpThreshold(z[i]));
+        }
+      if (fly)
+        drop.push_back(i);
+    }
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (const std::size_t i : drop)
+    xyz.x[i] = xyz.y[i] = xyz.z[i] = nan;
+  return drop.size();
+}
+
 } // namespace
+
+// The flying-pixel filter against its definition on random frames: surfaces at several
+// depths whose borders hold pixels between them, missing, zero and negative depth, a
+// non-finite y, frames from 4 x 4 to 640 x 480.
+TEST(Prefilter, FlyingPixelsAreThePixelByPixelTest)
+{
+  const SensorModel tof = SensorModel::kinectOne();
+  const EdgeParams e = applySensor(tof, EdgeParams{});
+  std::mt19937 rng(43);
+  std::size_t removed = 0;
+  for (const auto& [w, h] :
+       {std::pair{640, 480}, {97, 33}, {5, 5}, {4, 4}, {6, 40}, {40, 6}}) {
+    for (const int block : {2, 3, 7}) {
+      OrganizedXYZ xyz = plane(w, h, 1.0f, 0.0005f, static_cast<unsigned>(rng()));
+      for (int v = 0; v < h; ++v)
+        for (int u = 0; u < w; ++u) {
+          const std::size_t i = static_cast<std::size_t>(v) * w + u;
+          // Blocks at 0.8, 1.0 or 1.2 m.
+          const unsigned level =
+              static_cast<unsigned>((u / block) * 7 + (v / block) * 3) % 3;
+          float z = 0.8f + 0.2f * static_cast<float>(level);
+          // A pixel in three off its block's depth by up to ±10 cm, so that steps fall
+          // on either side of the thresholds.
+          if (rng() % 3 == 0)
+            z += 0.1f * (static_cast<float>(rng() % 2001) / 1000.0f - 1.0f);
+          const unsigned r = rng() % 200;
+          xyz.z[i] = r < 6   ? std::numeric_limits<float>::quiet_NaN()
+                     : r < 8 ? 0.0f
+                     : r < 9 ? -0.3f
+                             : z;
+          if (r == 9)
+            xyz.y[i] = std::numeric_limits<float>::infinity();
+        }
+      OrganizedXYZ want = xyz;
+      const std::size_t n_want = flyingByDefinition(e, want);
+      const PrefilterCounts c = prefilterDepth(tof, e, xyz);
+      const std::string what = std::to_string(w) + " x " + std::to_string(h) +
+                               ", blocks of " + std::to_string(block);
+      EXPECT_EQ(c.flying, n_want) << what;
+      bool same = true;
+      for (std::size_t i = 0; i < xyz.size() && same; ++i)
+        same = xyz.finite(i) == want.finite(i);
+      EXPECT_TRUE(same) << what;
+      removed += n_want;
+    }
+  }
+  EXPECT_GT(removed, 10000u);
+}
 
 // The speckle filter against its definition on random frames: blocks of depth with and
 // without jumps between them, single-pixel islands, missing, zero and negative depth, a

@@ -210,15 +210,73 @@ namespace {
 using filters::EdgeParams;
 using filters::OrganizedXYZ;
 
+// out[u] = z[u] where x, y and z are finite, else NaN (OrganizedXYZ::finite): x·0 +
+// y·0 + z·0 is 0 exactly when all three are finite. Branch-free, so it vectorizes.
+EDGEGRASP_ROW_KERNEL void
+depthOrNanRow(const float* __restrict x, const float* __restrict y,
+              const float* __restrict z, float* __restrict out, int w)
+{
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int u = 0; u < w; ++u) {
+    const float finite = x[u] * 0.0f + y[u] * 0.0f + z[u] * 0.0f;
+    out[u] = finite == 0.0f ? z[u] : nan;
+  }
+}
+
 // Depths with every invalid pixel as NaN (x or y not finite counts as invalid too).
 std::vector<float>
 validDepths(const OrganizedXYZ& xyz)
 {
-  std::vector<float> z(xyz.z);
-  for (std::size_t i = 0; i < z.size(); ++i)
-    if (!xyz.finite(i))
-      z[i] = std::numeric_limits<float>::quiet_NaN();
+  std::vector<float> z(xyz.z.size());
+  const std::size_t wz = static_cast<std::size_t>(xyz.width);
+  for (int v = 0; v < xyz.height; ++v) {
+    const std::size_t row = static_cast<std::size_t>(v) * wz;
+    depthOrNanRow(xyz.x.data() + row, xyz.y.data() + row, xyz.z.data() + row,
+                  z.data() + row, xyz.width);
+  }
   return z;
+}
+
+// The flying-pixel test of row c's pixels 2 .. w − 3 (see removeFlyingPixels), rows
+// m2, m1, p1, p2 two and one above and below it: out[u] 1 when the pixel has positive
+// depth and, along a row, column or diagonal, its two neighbours at one or at two
+// pixels lie one nearer and one farther than it by more than the jump threshold (of the
+// nearer of the two for the step down, of the pixel for the step up) and than min_jump.
+// Every pair is tested (the per-pixel loop stopped at the first that held: the same
+// answer), one pair at a time across the row, without a branch, so that the loops
+// vectorize along u; the same floats. t_up is scratch of w floats.
+EDGEGRASP_ROW_KERNEL void
+flyingRow(const float* __restrict m2, const float* __restrict m1,
+          const float* __restrict c, const float* __restrict p1,
+          const float* __restrict p2, std::uint8_t* __restrict out,
+          float* __restrict t_up, int w, const EdgeParams p, float min_jump)
+{
+  for (int u = 2; u + 2 < w; ++u) {
+    t_up[u] = p.jumpThreshold(c[u]);
+    out[u] = 0;
+  }
+  // Pair k: a at row ra shifted by da, b at row rb shifted by db.
+  const float* const ra[8] = {c, c, m1, m2, m1, m2, m1, m2};
+  const float* const rb[8] = {c, c, p1, p2, p1, p2, p1, p2};
+  constexpr int da[8] = {-1, -2, 0, 0, -1, -2, 1, 2};
+  constexpr int db[8] = {1, 2, 0, 0, 1, 2, -1, -2};
+  for (int k = 0; k < 8; ++k) {
+    const float* __restrict a = ra[k] + da[k];
+    const float* __restrict b = rb[k] + db[k];
+    for (int u = 2; u + 2 < w; ++u) {
+      const float zi = c[u], za = a[u], zb = b[u];
+      const float lo = za < zb ? za : zb;
+      const float hi = za < zb ? zb : za;
+      // NaN on either side fails every comparison.
+      out[u] |= static_cast<std::uint8_t>(
+          static_cast<unsigned>(zi - lo > min_jump) &
+          static_cast<unsigned>(hi - zi > min_jump) &
+          static_cast<unsigned>(zi - lo > p.jumpThreshold(lo)) &
+          static_cast<unsigned>(hi - zi > t_up[u]));
+    }
+  }
+  for (int u = 2; u + 2 < w; ++u)
+    out[u] = static_cast<std::uint8_t>(out[u] & static_cast<unsigned>(c[u] > 0.0f));
 }
 
 // Flying pixels: a pixel separated by a depth jump from both sides along a row, column
@@ -228,31 +286,24 @@ std::size_t
 removeFlyingPixels(const EdgeParams& edges, OrganizedXYZ& xyz)
 {
   const int w = xyz.width, h = xyz.height;
+  if (w < 5 || h < 5)
+    return 0;
   const std::vector<float> z = validDepths(xyz);
-  const std::ptrdiff_t axes[4] = {1, w, w + 1, w - 1};
+  const std::size_t wz = static_cast<std::size_t>(w);
   // Both steps exceed the jump threshold, which is never below depth_jump_min_m nor
   // depth_jump_ratio·z: a cheap first test.
   const float min_jump = std::max(edges.depth_jump_min_m, 1e-6f);
+  std::vector<std::uint8_t> fly(wz, 0);
+  std::vector<float> t_up(wz);
   std::vector<std::size_t> drop;
-  for (int v = 2; v < h - 2; ++v)
-    for (int u = 2; u < w - 2; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * w + u;
-      const float zi = z[i];
-      if (!(zi > 0.0f))
-        continue;
-      bool fly = false;
-      for (int k = 0; k < 4 && !fly; ++k)
-        for (std::ptrdiff_t r = 1; r <= 2 && !fly; ++r) {
-          const float za = z[i - r * axes[k]], zb = z[i + r * axes[k]];
-          const float lo = za < zb ? za : zb, hi = za < zb ? zb : za;
-          // NaN on either side fails both comparisons.
-          if (!(zi - lo > min_jump && hi - zi > min_jump))
-            continue;
-          fly = zi - lo > edges.jumpThreshold(lo) && hi - zi > edges.jumpThreshold(zi);
-        }
-      if (fly)
-        drop.push_back(i);
-    }
+  for (int v = 2; v < h - 2; ++v) {
+    const float* c = z.data() + static_cast<std::size_t>(v) * wz;
+    flyingRow(c - 2 * wz, c - wz, c, c + wz, c + 2 * wz, fly.data(), t_up.data(), w,
+              edges, min_jump);
+    for (int u = 2; u < w - 2; ++u)
+      if (fly[static_cast<std::size_t>(u)])
+        drop.push_back(static_cast<std::size_t>(v) * wz + u);
+  }
   const float nan = std::numeric_limits<float>::quiet_NaN();
   for (std::size_t i : drop)
     xyz.x[i] = xyz.y[i] = xyz.z[i] = nan;
@@ -280,19 +331,6 @@ joinRow(const float* __restrict z, const float* __restrict below,
     const float t = p.jumpThreshold(zj < zi ? zj : zi);
     join[u] = static_cast<std::uint8_t>(
         join[u] | (((zi > 0.0f) & (std::fabs(zj - zi) <= t)) << 1));
-  }
-}
-
-// out[u] = z[u] where x, y and z are finite, else NaN (OrganizedXYZ::finite): x·0 +
-// y·0 + z·0 is 0 exactly when all three are finite. Branch-free, so it vectorizes.
-EDGEGRASP_ROW_KERNEL void
-depthOrNanRow(const float* __restrict x, const float* __restrict y,
-              const float* __restrict z, float* __restrict out, int w)
-{
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  for (int u = 0; u < w; ++u) {
-    const float finite = x[u] * 0.0f + y[u] * 0.0f + z[u] * 0.0f;
-    out[u] = finite == 0.0f ? z[u] : nan;
   }
 }
 
