@@ -6,6 +6,7 @@
 #include <edgegrasp/grasp_planner.h>
 #include <edgegrasp/io/cloud_io.h>
 #include <edgegrasp/io/depth_frame.h>
+#include <edgegrasp/io/profiles.h>
 #include <edgegrasp/io/scene_yaml.h>
 #include <edgegrasp/io/shipped_profiles.h>
 #include <edgegrasp/synth/benchmark_set.h>
@@ -327,6 +328,46 @@ BM_PipelineOursSensor(benchmark::State& state)
 BENCHMARK(BM_PipelineOursSensor)
     ->ArgsProduct({{0, 1, 2, 3, 4}, {0, 1, 2}})
     ->Unit(benchmark::kMillisecond);
+
+// A real active-stereo frame to ranked grasps: the shared RealSense D4xx depth PNGs
+// with the D435 camera profile that ships in samples/ (its sensor model: thresholds
+// from the noise, the speckle filter), the Robotiq 2F-85, as `edgegrasp_pcd` runs them.
+// Skipped without the shared data.
+void
+BM_PipelineRealSense(benchmark::State& state)
+{
+  static const char* const names[] = {"000000", "000001", "000002",
+                                      "000003", "000005", "000007"};
+  const std::string path =
+      dataDir() + "/ucn_realsense_demo/" + names[state.range(0)] + "-depth.png";
+  if (!std::filesystem::exists(path)) {
+    state.SkipWithError(
+        "no shared RealSense frames (../shared/data/ucn_realsense_demo)");
+    return;
+  }
+  static std::map<int, filters::OrganizedXYZ> cache;
+  const CameraIntrinsics camera =
+      io::loadCameraProfile(std::string(EDGEGRASP_SOURCE_DIR) +
+                            "/samples/cameras/realsense_d435_640x480.yaml");
+  if (!cache.count(static_cast<int>(state.range(0))))
+    cache[static_cast<int>(state.range(0))] = io::loadDepthImage(path, camera).xyz;
+  const filters::OrganizedXYZ& xyz = cache[static_cast<int>(state.range(0))];
+  const GraspPlanner planner(PlannerParams{}, io::gripperByNameOrPath("robotiq_2f85"));
+  PlanResult r;
+  std::string error;
+  double edges = 0;
+  for (auto _ : state) {
+    if (!planner.plan(xyz, &camera, r, error)) {
+      state.SkipWithError(error.c_str());
+      return;
+    }
+    edges += r.timing.edges_ms;
+  }
+  state.SetLabel(names[state.range(0)]);
+  state.counters["edges_ms"] = edges / static_cast<double>(state.iterations());
+  state.counters["grasps"] = static_cast<double>(r.grasps.size());
+}
+BENCHMARK(BM_PipelineRealSense)->DenseRange(0, 5)->Unit(benchmark::kMillisecond);
 
 // The pre-filter alone (a copy of the frame, then flying pixels for time of flight,
 // speckles for stereo).
