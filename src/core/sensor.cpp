@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <vector>
@@ -334,6 +335,23 @@ joinRow(const float* __restrict z, const float* __restrict below,
   }
 }
 
+// starts[u] 1 where pixel u of a row is joined to the one above it (bit 1 of the row
+// above's join) and u − 1 is not, or is but with another run above or here: the first
+// pixel of each stretch whose two runs are the same. Every byte is 0 or 1, so a word of
+// eight is zero exactly when none starts. Branch-free, so it vectorizes.
+EDGEGRASP_ROW_KERNEL void
+unionStarts(const std::uint8_t* __restrict join_up, const int* __restrict run_up,
+            const int* __restrict run_cur, std::uint8_t* __restrict starts, int w)
+{
+  starts[0] = static_cast<std::uint8_t>((join_up[0] >> 1) & 1u);
+  for (int u = 1; u < w; ++u) {
+    const unsigned here = (join_up[u] >> 1) & 1u, before = (join_up[u - 1] >> 1) & 1u;
+    const unsigned other = static_cast<unsigned>(run_up[u] != run_up[u - 1]) |
+                           static_cast<unsigned>(run_cur[u] != run_cur[u - 1]);
+    starts[u] = static_cast<std::uint8_t>(here & ((before ^ 1u) | other));
+  }
+}
+
 // Disjoint sets of row runs, joined by size with path halving.
 struct RunSets {
   std::vector<int> parent, size;
@@ -389,7 +407,7 @@ removeSpeckles(const EdgeParams& edges, int max_px, OrganizedXYZ& xyz)
   // and the joins of the row above.
   std::vector<float> z_cur(wz), z_next(wz);
   std::vector<int> run_up(wz, -1), run_cur(wz, -1);
-  std::vector<std::uint8_t> join_up(wz, 0), join_cur(wz, 0);
+  std::vector<std::uint8_t> join_up(wz, 0), join_cur(wz, 0), starts(wz + 8, 0);
   struct Run {
     int v, u0, u1; // [u0, u1)
   };
@@ -430,17 +448,17 @@ removeSpeckles(const EdgeParams& edges, int max_px, OrganizedXYZ& xyz)
       u = e + 1;
     }
     if (v > 0) {
-      int last_a = -1, last_b = -1;
-      for (int u = 0; u < w; ++u) {
-        if (!(join_up[static_cast<std::size_t>(u)] & 2u))
-          continue;
-        const int a = run_up[static_cast<std::size_t>(u)],
-                  b = run_cur[static_cast<std::size_t>(u)];
-        if (a == last_a && b == last_b)
-          continue; // the same two runs along their overlap
-        sets.join(a, b);
-        last_a = a;
-        last_b = b;
+      // One union for each stretch of pixels joined to the row above with the same two
+      // runs (unionStarts marks where a stretch starts), eight pixels a word.
+      unionStarts(join_up.data(), run_up.data(), run_cur.data(), starts.data(), w);
+      for (int u = 0; u < w; u += 8) {
+        std::uint64_t word;
+        std::memcpy(&word, starts.data() + u, 8); // starts has 8 zero bytes past w
+        for (; word; word &= word - 1) {
+          const std::size_t k = static_cast<std::size_t>(u) +
+                                (static_cast<unsigned>(__builtin_ctzll(word)) >> 3);
+          sets.join(run_up[k], run_cur[k]);
+        }
       }
     }
     std::swap(run_up, run_cur);
