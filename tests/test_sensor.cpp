@@ -379,8 +379,10 @@ TEST(Prefilter, StereoSpecklesAreTheFloodFillsSmallRegions)
       OrganizedXYZ xyz = plane(w, h, 1.0f, 0.0005f, static_cast<unsigned>(rng()));
       std::vector<float> level(static_cast<std::size_t>(w / block + 1) *
                                static_cast<std::size_t>(h / block + 1));
+      // One block in eight barely above zero: its zero-depth pixels are joined from
+      // their positive neighbours (they count in the region and go with it).
       for (float& l : level)
-        l = 0.7f + 0.03f * static_cast<float>(rng() % 8);
+        l = rng() % 8 == 0 ? 0.002f : 0.7f + 0.03f * static_cast<float>(rng() % 8);
       for (int v = 0; v < h; ++v)
         for (int u = 0; u < w; ++u) {
           const std::size_t i = static_cast<std::size_t>(v) * w + u;

@@ -190,8 +190,8 @@ openGap(const ValidExtent& e, int u, int v, int k)
   }
 }
 
-// The index of the first valid byte of valid[a .. b] from a upward (a <= b + 1), or −1;
-// eight bytes at a time (a valid byte is 1, the others 0).
+// The index of the first valid byte of valid[a .. b] from a upward, or −1 (also when
+// a > b); eight bytes at a time (a valid byte is 1, the others 0).
 inline std::ptrdiff_t
 firstValidFrom(const std::uint8_t* valid, std::ptrdiff_t a, std::ptrdiff_t b)
 {
@@ -210,7 +210,8 @@ firstValidFrom(const std::uint8_t* valid, std::ptrdiff_t a, std::ptrdiff_t b)
   return -1;
 }
 
-// The index of the first valid byte of valid[a .. b] from b downward, or −1.
+// The index of the first valid byte of valid[a .. b] from b downward, or −1 (also when
+// a > b).
 inline std::ptrdiff_t
 lastValidFrom(const std::uint8_t* valid, std::ptrdiff_t a, std::ptrdiff_t b)
 {

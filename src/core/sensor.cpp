@@ -256,16 +256,18 @@ flyingRow(const float* __restrict m2, const float* __restrict m1,
     t_up[u] = p.jumpThreshold(c[u]);
     out[u] = 0;
   }
-  // Pair k: a at row ra shifted by da, b at row rb shifted by db.
+  // Pair k: a at row ra shifted by da, b at row rb shifted by db (indexed from the
+  // row's start: u + da >= 0 for every u tested).
   const float* const ra[8] = {c, c, m1, m2, m1, m2, m1, m2};
   const float* const rb[8] = {c, c, p1, p2, p1, p2, p1, p2};
   constexpr int da[8] = {-1, -2, 0, 0, -1, -2, 1, 2};
   constexpr int db[8] = {1, 2, 0, 0, 1, 2, -1, -2};
   for (int k = 0; k < 8; ++k) {
-    const float* __restrict a = ra[k] + da[k];
-    const float* __restrict b = rb[k] + db[k];
+    const float* __restrict a = ra[k];
+    const float* __restrict b = rb[k];
+    const int sa = da[k], sb = db[k];
     for (int u = 2; u + 2 < w; ++u) {
-      const float zi = c[u], za = a[u], zb = b[u];
+      const float zi = c[u], za = a[u + sa], zb = b[u + sb];
       const float lo = za < zb ? za : zb;
       const float hi = za < zb ? zb : za;
       // NaN on either side fails every comparison.
@@ -454,11 +456,21 @@ removeSpeckles(const EdgeParams& edges, int max_px, OrganizedXYZ& xyz)
       for (int u = 0; u < w; u += 8) {
         std::uint64_t word;
         std::memcpy(&word, starts.data() + u, 8); // starts has 8 zero bytes past w
-        for (; word; word &= word - 1) {
+        if (!word)
+          continue;
+#if defined(__GNUC__) && defined(__BYTE_ORDER__) && \
+    __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+        for (; word; word &= word - 1) { // the lowest address is the lowest byte
           const std::size_t k = static_cast<std::size_t>(u) +
                                 (static_cast<unsigned>(__builtin_ctzll(word)) >> 3);
           sets.join(run_up[k], run_cur[k]);
         }
+#else
+        for (int k = u; k < std::min(w, u + 8); ++k)
+          if (starts[static_cast<std::size_t>(k)])
+            sets.join(run_up[static_cast<std::size_t>(k)],
+                      run_cur[static_cast<std::size_t>(k)]);
+#endif
       }
     }
     std::swap(run_up, run_cur);
