@@ -113,7 +113,7 @@ profileMedianResidualPx(const filters::OrganizedXYZ& xyz, const CameraIntrinsics
                         std::size_t& points)
 {
   // The squared residuals: the root is monotonic, so the root of their median is the
-  // median of the roots, bit for bit, with one root instead of one a point.
+  // median of the roots, bit for bit, with one root instead of a root per point.
   std::vector<double> r;
   const int step = std::max(1, std::min(xyz.width, xyz.height) / 60);
   r.reserve(static_cast<std::size_t>((xyz.width + step - 1) / step) *
