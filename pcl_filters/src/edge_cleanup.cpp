@@ -123,19 +123,11 @@ removeSmallComponentsListed(std::vector<std::uint32_t>& labels, int w, int h,
   const std::size_t nw = static_cast<std::size_t>(bitWords(w));
   std::vector<std::uint64_t>& open = ws.bits;
   open.assign(3 * plane, 0);
-  const std::size_t wz = static_cast<std::size_t>(w);
-  std::size_t row = 0, row_start = 0;
+  RowCursor cursor(static_cast<std::size_t>(w));
   for (const std::size_t i : ws.edge_px) {
-    if (i < row_start || i - row_start >= 8 * wz) { // out of order, or far ahead
-      row = i / wz;
-      row_start = row * wz;
-    }
-    while (i - row_start >= wz) {
-      ++row;
-      row_start += wz;
-    }
-    const std::size_t u = i - row_start;
-    const std::size_t word = row * nw + u / 64;
+    cursor.at(i);
+    const std::size_t u = cursor.col();
+    const std::size_t word = cursor.row() * nw + u / 64;
     const std::uint64_t bit = std::uint64_t(1) << (u % 64);
     const std::uint32_t l = labels[i];
     for (int t = 0; t < 3; ++t)

@@ -49,6 +49,35 @@ gatherEdgePixels(const std::vector<std::uint32_t>& labels,
   filters::detail::forEachFlagged(labels.data(), 0, labels.size(), kTypeBits, take);
 }
 
+// The rings r = 1..gap around a pixel (ring 1 always), each in the walk's order (rows,
+// then columns), with their squared distances and pixel offsets in a frame w wide;
+// ring r is [end[r-1], end[r]). Pixels at least `gap` from the frame's sides read them
+// without bounds tests. ring1_orth: ring 1's 4-neighbours (squared distance 1; the
+// diagonals have 2), as bits of its eight steps.
+struct Rings {
+  struct Step {
+    int du, dv, d;
+    std::ptrdiff_t off;
+  };
+  std::vector<Step> steps;
+  std::vector<std::size_t> end{0};
+  unsigned ring1_orth = 0;
+
+  Rings(int w, int gap)
+  {
+    for (int r = 1; r <= std::max(gap, 1); ++r) {
+      for (int dv = -r; dv <= r; ++dv)
+        for (int du = -r; du <= r; ++du)
+          if (std::max(std::abs(du), std::abs(dv)) == r)
+            steps.push_back(
+                {du, dv, du * du + dv * dv, static_cast<std::ptrdiff_t>(dv) * w + du});
+      end.push_back(steps.size());
+    }
+    for (std::size_t k = 0; k < end[1]; ++k)
+      ring1_orth |= (steps[k].d == 1 ? 1u : 0u) << k;
+  }
+};
+
 // Traces the pixels of one edge type into ordered chains. Chains start at end points
 // (one neighbour or none) so open edges are walked end to end; what remains (closed
 // loops) is traced from its first pixel. A walk that runs out of 8-neighbours jumps to
@@ -73,24 +102,10 @@ traceChains(const std::vector<std::uint32_t>& labels, int w, int h, std::uint32_
         c += (du || dv) && at(u + du, v + dv);
     return c;
   };
-  // The rings r = 1..gap around a pixel, each in the walk's order (rows, then columns),
-  // with their squared distances and pixel offsets; ring r is [ring_end[r-1],
-  // ring_end[r]). Pixels at least `gap` from the frame's sides read them without bounds
-  // tests.
-  struct RingStep {
-    int du, dv, d;
-    std::ptrdiff_t off;
-  };
-  std::vector<RingStep> ring;
-  std::vector<std::size_t> ring_end(1, 0);
-  for (int r = 1; r <= std::max(gap, 1); ++r) { // ring 1 always: innerNeighbours
-    for (int dv = -r; dv <= r; ++dv)
-      for (int du = -r; du <= r; ++du)
-        if (std::max(std::abs(du), std::abs(dv)) == r)
-          ring.push_back(
-              {du, dv, du * du + dv * dv, static_cast<std::ptrdiff_t>(dv) * w + du});
-    ring_end.push_back(ring.size());
-  }
+  const Rings rings(w, gap);
+  const std::vector<Rings::Step>& ring = rings.steps;
+  const std::vector<std::size_t>& ring_end = rings.end;
+  const unsigned ring1_orth = rings.ring1_orth;
   // neighbours() of a pixel at least one from the frame's sides: ring 1, by offset.
   auto innerNeighbours = [&](std::size_t i) {
     int c = 0;
@@ -98,11 +113,6 @@ traceChains(const std::vector<std::uint32_t>& labels, int w, int h, std::uint32_
       c += (labels[i + ring[k].off] & type) != 0;
     return c;
   };
-  // Ring 1's 4-neighbours (squared distance 1; the diagonals have 2), as bits of its
-  // eight steps.
-  unsigned ring1_orth = 0;
-  for (std::size_t k = 0; k < ring_end[1]; ++k)
-    ring1_orth |= (ring[k].d == 1 ? 1u : 0u) << k;
   std::vector<std::vector<Px>> chains;
   auto walk = [&](int u0, int v0) {
     std::vector<Px> chain;
@@ -127,7 +137,7 @@ traceChains(const std::vector<std::uint32_t>& labels, int w, int h, std::uint32_
         }
         if (open) {
           const unsigned orth = open & ring1_orth;
-          const RingStep& st =
+          const Rings::Step& st =
               ring[static_cast<std::size_t>(__builtin_ctz(orth ? orth : open))];
           best_u = u + st.du;
           best_v = v + st.dv;
@@ -137,7 +147,7 @@ traceChains(const std::vector<std::uint32_t>& labels, int w, int h, std::uint32_
       for (; r <= gap && best_u < 0; ++r)
         for (std::size_t k = ring_end[static_cast<std::size_t>(r - 1)];
              k < ring_end[static_cast<std::size_t>(r)]; ++k) {
-          const RingStep& st = ring[k];
+          const Rings::Step& st = ring[k];
           if (inner) {
             const std::size_t j = i + st.off;
             if (!(labels[j] & type) || seen[j])
@@ -166,21 +176,13 @@ traceChains(const std::vector<std::uint32_t>& labels, int w, int h, std::uint32_
   };
   // The pixels are in index order: each one's row follows from the last one's, without
   // a division (a division per pixel was a fifth of the tracing).
-  const std::size_t wz = static_cast<std::size_t>(w);
   for (int pass = 0; pass < 2; ++pass) {
-    std::size_t row = 0, row_start = 0;
+    filters::detail::RowCursor cursor(static_cast<std::size_t>(w));
     for (const std::size_t i : pixels) {
       if (seen[i])
         continue;
-      if (i < row_start || i - row_start >= 4 * wz) { // out of order, or rows ahead
-        row = i / wz;
-        row_start = row * wz;
-      }
-      while (i - row_start >= wz) {
-        ++row;
-        row_start += wz;
-      }
-      const int u = static_cast<int>(i - row_start), v = static_cast<int>(row);
+      cursor.at(i);
+      const int u = static_cast<int>(cursor.col()), v = static_cast<int>(cursor.row());
       if (pass == 0 &&
           (u >= 1 && v >= 1 && u < w - 1 && v < h - 1 ? innerNeighbours(i) > 1
                                                       : neighbours(u, v) > 1))

@@ -65,6 +65,40 @@ struct Workspace {
 Workspace&
 workspace();
 
+/** The row and column of pixel indices met in index order, without a division per
+ * pixel: at(i) moves the row forward from the last index (an index behind the last one,
+ * or rows ahead, is divided). Any order gives the right answer. */
+class RowCursor {
+public:
+  explicit RowCursor(std::size_t width) : w_(width) {}
+  void
+  at(std::size_t i)
+  {
+    if (i < start_ || i - start_ >= 8 * w_) {
+      row_ = i / w_;
+      start_ = row_ * w_;
+    }
+    while (i - start_ >= w_) {
+      ++row_;
+      start_ += w_;
+    }
+    col_ = i - start_;
+  }
+  std::size_t
+  row() const
+  {
+    return row_;
+  }
+  std::size_t
+  col() const
+  {
+    return col_;
+  }
+
+private:
+  std::size_t w_, row_ = 0, start_ = 0, col_ = 0;
+};
+
 /** Words of one row of a bit mask w pixels wide: bit b of word j is pixel 64·j + b. */
 inline int
 bitWords(int w)
