@@ -15,6 +15,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <string>
+
 using namespace edgegrasp;
 using namespace edgegrasp::filters;
 using namespace edgegrasp::filters::detail;
@@ -22,7 +25,8 @@ using namespace edgegrasp::filters::detail;
 namespace {
 
 // The labels after the crease stage, its candidates tested one way or the other, and
-// the candidates that passed the sharpest-bend and noise tests (in row order).
+// the candidates that passed every test before the suppression (the sharpest bend,
+// the noise and the scale tests; in row order).
 std::vector<std::uint32_t>
 creaseLabels(const OrganizedXYZ& f, const EdgeParams& p, CreaseTests tests,
              std::vector<std::size_t>* candidates = nullptr)
@@ -93,6 +97,31 @@ TEST(CreaseBatch, GeneratedScenesMatchTheScalarTests)
       EXPECT_GT(expectBatchMatchesOneByOne(f, p, what), 0u)
           << what << ": no candidates";
     }
+  }
+}
+
+// Frames whose creases reach the last tested columns of every row, at every width
+// that leaves a different remainder after the kernels' 16-pixel spans: a fold along a
+// jagged line across the frame, a different row at each column, so that a pixel whose
+// span was not computed would keep another row's results (or none).
+TEST(CreaseBatch, CreasesAtTheRowEndsMatchTheScalarTests)
+{
+  const EdgeParams p;
+  for (int w = 30; w <= 62; ++w) {
+    const int h = 40;
+    OrganizedXYZ f;
+    f.resize(w, h);
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u) {
+        const std::size_t i = static_cast<std::size_t>(v) * w + u;
+        const int fold = h / 2 + (u / 4) % 3 - 1;
+        const float z = 1.0f + 0.001f * static_cast<float>(std::abs(v - fold));
+        f.x[i] = (static_cast<float>(u) - 0.5f * w) * z / 525.0f;
+        f.y[i] = (static_cast<float>(v) - 0.5f * h) * z / 525.0f;
+        f.z[i] = z;
+      }
+    const std::string what = "fold frame " + std::to_string(w) + " px wide";
+    EXPECT_GT(expectBatchMatchesOneByOne(f, p, what), 0u) << what << ": no candidates";
   }
 }
 

@@ -330,71 +330,49 @@ struct ChordOffsets {
 
 // Where candidate i (at u, v, sharpest bend along k) may take the wider test: its chord
 // ends 2s away lie in the frame, with unblocked smoothing windows.
+// Without a branch (which mispredicted often on the mOSD frames): an end outside the
+// frame reads pixel (u, v) instead, and the answer is false.
 inline bool
 wideUsable(int u, int v, int k, int w, int h, int s, const Workspace& ws)
 {
   const int ua = u - 2 * s * kDuDir[k], va = v - 2 * s * kDvDir[k];
   const int ub = u + 2 * s * kDuDir[k], vb = v + 2 * s * kDvDir[k];
-  if (!(ua >= 0 && ub >= 0 && ua < w && ub < w && va >= 0 && vb >= 0 && va < h &&
-        vb < h))
-    return false;
-  const std::size_t a = static_cast<std::size_t>(va) * w + ua;
-  const std::size_t b = static_cast<std::size_t>(vb) * w + ub;
-  return !ws.near_smooth[a] && !ws.near_smooth[b];
+  const bool inside = (ua >= 0) & (ub >= 0) & (ua < w) & (ub < w) & (va >= 0) &
+                      (vb >= 0) & (va < h) & (vb < h);
+  const std::size_t a =
+      static_cast<std::size_t>(inside ? va : v) * w + (inside ? ua : u);
+  const std::size_t b =
+      static_cast<std::size_t>(inside ? vb : v) * w + (inside ? ub : u);
+  return inside & ((ws.near_smooth[a] | ws.near_smooth[b]) == 0);
 }
 
 // Candidates must be creases rather than smooth bends: a smooth surface (a cylinder
 // near its silhouette) bends about twice as much over twice the baseline, a crease
-// about as much. A survivor gets ws.fine_cos, the bend over the finer step s/2, whose
-// response peaks within a pixel (for localization). Reads and writes candidate i's own
-// pixel only. The batch kernel (scaleBends) decides the same away from the bounds.
-void
-testScale(const Surface& sp, const EdgeParams& p, int w, int h, float cos_low,
-          const ChordOffsets& off, std::size_t i, Workspace& ws)
+// about as much. Candidate i's sharpest bend has cosine c (at most the low threshold)
+// along direction k. Returns the bend over the finer step s/2 for a survivor, whose
+// response peaks within a pixel (for localization), and 2 for a candidate dropped.
+// The batch kernel (scaleBends) decides the same away from the bounds.
+float
+testScale(const Surface& sp, const EdgeParams& p, int w, int h, const ChordOffsets& off,
+          std::size_t i, float c, int k, const Workspace& ws)
 {
   const int s = p.crease_step_px;
   const int s_fine = std::max(1, s / 2);
   const int u = static_cast<int>(i % w), v = static_cast<int>(i / w);
-  const float c = ws.bend_cos[i];
-  if (c > cos_low)
-    return;
-  const int k = ws.bend_dir[i];
   if (wideUsable(u, v, k, w, h, s, ws)) {
     bool cv;
     const float c2 = bendCos(sp, i, 2 * off.s[k], cv);
     if (c2 <= 1.0f && widerBendsMore(c, c2, p.crease_scale_ratio_max))
-      return;
+      return 2.0f;
   }
   bool cv;
   const float cf = bendCos(sp, i, static_cast<std::ptrdiff_t>(s_fine) * off.one[k], cv);
   // The same test at half the baseline, always available: a smooth bend halves.
   if (cf <= 1.0f && s_fine < s &&
       finerBendsLess(c, cf, p.crease_scale_ratio_max, s, s_fine))
-    return;
-  ws.fine_cos[i] = cf <= 1.0f ? cf : c;
+    return 2.0f;
+  return cf <= 1.0f ? cf : c;
 }
-
-// The batch kernels take candidates kChunk at a time, their chord ends copied into
-// one array per coordinate (so that their loads are contiguous: the kernels then
-// vectorize without gathers) in a block that stays in L1.
-constexpr int kChunk = 64;
-
-// A chunk's points for the sharpest-bend test: the pixel p and, per direction k, the
-// chord ends a = p − off.s[k] and b = p + off.s[k], and on[k] 1 when the pre-test
-// kept k (else 0).
-struct BendChunk {
-  float p[3][kChunk];
-  float a[4][3][kChunk], b[4][3][kChunk];
-  float on[4][kChunk];
-};
-
-// A chunk's points for the scale tests: p, the ends of the wider chords (p itself when
-// the wider test is unusable: the chord then has no length), of the finer ones, and
-// the sharpest bend's cosine c.
-struct ScaleChunk {
-  float p[3][kChunk], a2[3][kChunk], b2[3][kChunk], af[3][kChunk], bf[3][kChunk];
-  float c[kChunk];
-};
 
 // bendCos's arithmetic without its branches, in the same operations: the cosine (2
 // when a chord has no length), the convexity and |a − p|².
@@ -431,51 +409,78 @@ struct NoiseBound {
   float sigma_const, sigma_quad, sigmas;
 };
 
-// The first tests of a chunk's n pre-tested pixels: the sharpest bend among each one's
-// pre-tested directions (bendCos; the first of equal ones, in direction order), and
-// code 1 when it reaches cos_low and stands out of the noise, 0 when it does not, 2
-// when it lies within 1e-5 of aboveNoise's bound or that bound is not finite
-// (aboveNoise decides those).
+// The first tests of the n pixels of a row span (x, y, z and hit point at its first
+// pixel; the chord ends lie o_k away): the sharpest bend among each pixel's pre-tested
+// directions, the bits of hit (bendCos; the first of equal ones, in direction order),
+// and code 1 when it reaches cos_low and stands out of the noise, 0 when it does not
+// (and for a pixel without a pre-tested direction), 2 when it lies within 1e-5 of
+// aboveNoise's bound or that bound is not finite (aboveNoise decides those). Every
+// pixel of the span is computed, the ones without a hit too (their code is 0): the
+// loads are then contiguous and the loop vectorizes, where gathering the hits' chord
+// ends into a batch took more time than the arithmetic (test57 has 19 k hits, 2.8
+// span pixels a hit).
 EDGEGRASP_ROW_KERNEL void
-bestBends(const BendChunk* __restrict ch, int n, float cos_low, NoiseBound nbd,
-          float* __restrict best_cos, std::uint8_t* __restrict best_dir,
-          std::uint8_t* __restrict best_convex, std::uint8_t* __restrict code)
+bestBendsSpan(const float* __restrict x, const float* __restrict y,
+              const float* __restrict z, const std::int32_t* __restrict hit,
+              std::ptrdiff_t n, std::ptrdiff_t o0, std::ptrdiff_t o1, std::ptrdiff_t o2,
+              std::ptrdiff_t o3, float cos_low, NoiseBound nbd,
+              float* __restrict best_cos, std::uint32_t* __restrict info)
 {
   const bool noise = nbd.sigmas > 0.0f;
-  for (int j = 0; j < n; ++j) {
-    const float px = ch->p[0][j], py = ch->p[1][j], pz = ch->p[2][j];
+  for (std::ptrdiff_t j = 0; j < n; ++j) {
+    const float px = x[j], py = y[j], pz = z[j];
+    const int dirs = hit[j];
     float best = 2.0f, na_best = 0.0f;
     unsigned k_best = 0, cv_best = 0;
-#pragma GCC unroll 4
-    for (int k = 0; k < 4; ++k) {
+    // Direction k, its chord ends o away (written out four times: a loop over the
+    // offsets would not vectorize).
+    const auto consider = [&](std::ptrdiff_t o, unsigned k) {
       bool cv;
       float na;
-      const float c = bendOf(px, py, pz, ch->a[k][0][j], ch->a[k][1][j], ch->a[k][2][j],
-                             ch->b[k][0][j], ch->b[k][1][j], ch->b[k][2][j], cv, na);
-      const bool take = (ch->on[k][j] > 0.5f) & (c < best);
+      const std::ptrdiff_t a = j - o, b = j + o;
+      const float c = bendOf(px, py, pz, x[a], y[a], z[a], x[b], y[b], z[b], cv, na);
+      // The bit as a float: a byte-wide condition beside float ones would not
+      // vectorize.
+      const float on = static_cast<float>((dirs >> k) & 1);
+      const bool take = (on > 0.5f) & (c < best);
       best = take ? c : best;
-      k_best = take ? static_cast<unsigned>(k) : k_best;
+      k_best = take ? k : k_best;
       cv_best = take ? static_cast<unsigned>(cv) : cv_best;
       na_best = take ? na : na_best;
-    }
+    };
+    consider(o0, 0);
+    consider(o1, 1);
+    consider(o2, 2);
+    consider(o3, 3);
     // aboveNoise's bound, in its operations (its chord is p − a, of length √na).
     const float len = std::sqrt(na_best);
     const float sigma = (nbd.sigma_const + nbd.sigma_quad * pz * pz) * nbd.sigmas;
-    const float x = sigma / (len < 1e-6f ? 1e-6f : len);
+    const float xr = sigma / (len < 1e-6f ? 1e-6f : len);
     const float c_hi = best < 1.0f ? best : 1.0f;
     const float c = -1.0f < c_hi ? c_hi : -1.0f;
-    const float x2 = x * x;
+    const float x2 = xr * xr;
     const float cos_floor = (1.0f - x2) / (1.0f + x2);
-    const unsigned above = (x >= 0.0f) & (c < cos_floor - 1e-5f);
-    const unsigned below = (x >= 0.0f) & (c > cos_floor + 1e-5f);
+    const unsigned above = (xr >= 0.0f) & (c < cos_floor - 1e-5f);
+    const unsigned below = (xr >= 0.0f) & (c > cos_floor + 1e-5f);
     const unsigned noise_code = noise ? (above | ((1u - above - below) << 1)) : 1u;
     best_cos[j] = best;
-    best_dir[j] = static_cast<std::uint8_t>(k_best);
-    best_convex[j] = static_cast<std::uint8_t>(cv_best);
-    code[j] =
-        static_cast<std::uint8_t>(static_cast<unsigned>(best <= cos_low) * noise_code);
+    info[j] = (static_cast<unsigned>(best <= cos_low) * noise_code) | (k_best << 2) |
+              (cv_best << 4);
   }
 }
+
+// The scale tests take candidates kChunk at a time, their chord ends copied into one
+// array per coordinate (so that the kernel's loads are contiguous: it then vectorizes
+// without gathers) in a block that stays in L1.
+constexpr int kChunk = 64;
+
+// A chunk's points for the scale tests: p, the ends of the wider chords (p itself when
+// the wider test is unusable: the chord then has no length), of the finer ones, and
+// the sharpest bend's cosine c.
+struct ScaleChunk {
+  float p[3][kChunk], a2[3][kChunk], b2[3][kChunk], af[3][kChunk], bf[3][kChunk];
+  float c[kChunk];
+};
 
 // testScale's tests of a chunk's n candidates: code 1 and the fine cosine when they
 // keep a candidate, 0 when they drop it, 2 when an angle lies within the tolerance of
@@ -535,76 +540,83 @@ putPoint(const float* __restrict x, const float* __restrict y,
   dst[2][j] = z[i];
 }
 
-// A chunk of pre-tested pixels on their way through the batch kernels: the pixels,
-// their columns and rows, and the kernels' inputs and outputs.
-struct CandidateChunk {
+// A survivor of the first tests: the pixel, its sharpest bend's direction k and
+// convexity, and its finer bend, the crease it stands for; appended to `found` and
+// recorded in ws (the arrays suppression and the trace read).
+inline void
+keepCandidate(std::size_t i, float c, int k, bool convex, float fine,
+              std::vector<std::size_t>& found, Workspace& ws)
+{
+  found.push_back(i);
+  ws.bend_cos[i] = c;
+  ws.bend_dir[i] = static_cast<std::uint8_t>(k);
+  ws.convex[i] = convex;
+  ws.fine_cos[i] = fine;
+}
+
+// The candidates that passed the first tests, on their way through the scale tests a
+// chunk at a time (scaleBends; testScale next to a bound).
+struct ScaleBatch {
+  ScaleChunk in;
   std::size_t px[kChunk];
-  int u[kChunk], v[kChunk];
-  BendChunk bend;
-  float best_cos[kChunk];
-  std::uint8_t best_dir[kChunk], best_convex[kChunk], code[kChunk];
-  // The survivors of the first tests (their index into px), and the scale tests'.
-  int kept[kChunk];
-  ScaleChunk scale;
+  std::uint8_t dir[kChunk], convex[kChunk];
   float fine[kChunk];
-  std::uint32_t scale_code[kChunk]; // 32-bit: a byte-wide code would not vectorize
+  std::uint32_t code[kChunk]; // 32-bit: a byte-wide code would not vectorize
+  int n = 0;
 };
 
-// The tests of the first n pixels of a chunk: the sharpest bend and the noise test
-// (bestBends, aboveNoise next to its bound); the survivors, appended to `found` with
-// their bend in ws, then take the scale tests (scaleBends, testScale next to a bound).
+// The scale tests of the batch's candidates; the survivors are kept (keepCandidate),
+// in the batch's order.
 void
-testChunk(const Surface& sp, int w, int h, float cos_low, const EdgeParams& p,
-          const ChordOffsets& off, CandidateChunk& ch, int n,
-          std::vector<std::size_t>& found, Workspace& ws)
+flushScaleTests(const Surface& sp, int w, int h, const EdgeParams& p,
+                const ChordOffsets& off, ScaleBatch& sb,
+                std::vector<std::size_t>& found, Workspace& ws)
 {
-  const NoiseBound nbd{p.noise_sigma_const_m, p.noise_sigma_quad_m,
-                       p.crease_noise_sigmas};
-  bestBends(&ch.bend, n, cos_low, nbd, ch.best_cos, ch.best_dir, ch.best_convex,
-            ch.code);
   const int s = p.crease_step_px;
   const int s_fine = std::max(1, s / 2);
-  int m = 0;
-  for (int j = 0; j < n; ++j) {
-    const std::size_t i = ch.px[j];
-    const int k = ch.best_dir[j];
-    if (ch.code[j] == 0 ||
-        (ch.code[j] == 2 && !aboveNoise(sp, i, off.s[k], ch.best_cos[j], p)))
-      continue;
-    found.push_back(i);
-    ws.bend_cos[i] = ch.best_cos[j];
-    ws.bend_dir[i] = static_cast<std::uint8_t>(k);
-    ws.convex[i] = ch.best_convex[j];
-    const std::ptrdiff_t o2 =
-        wideUsable(ch.u[j], ch.v[j], k, w, h, s, ws) ? 2 * off.s[k] : 0;
-    const std::ptrdiff_t of = static_cast<std::ptrdiff_t>(s_fine) * off.one[k];
-    putPoint(sp.x, sp.y, sp.z, i, ch.scale.p, m);
-    putPoint(sp.x, sp.y, sp.z, i - o2, ch.scale.a2, m);
-    putPoint(sp.x, sp.y, sp.z, i + o2, ch.scale.b2, m);
-    putPoint(sp.x, sp.y, sp.z, i - of, ch.scale.af, m);
-    putPoint(sp.x, sp.y, sp.z, i + of, ch.scale.bf, m);
-    ch.scale.c[m] = ch.best_cos[j];
-    ch.kept[m++] = j;
+  const float k_fine =
+      p.crease_scale_ratio_max * static_cast<float>(s) / (2.0f * s_fine);
+  scaleBends(&sb.in, sb.n, p.crease_scale_ratio_max, s_fine < s, k_fine, sb.fine,
+             sb.code);
+  for (int q = 0; q < sb.n; ++q) {
+    const std::size_t i = sb.px[q];
+    const float c = sb.in.c[q];
+    const int k = sb.dir[q];
+    const float fine = sb.code[q] == 1   ? sb.fine[q]
+                       : sb.code[q] == 2 ? testScale(sp, p, w, h, off, i, c, k, ws)
+                                         : 2.0f;
+    if (fine <= 1.0f)
+      keepCandidate(i, c, k, sb.convex[q] != 0, fine, found, ws);
   }
-  if (m > 0) {
-    const float k_fine =
-        p.crease_scale_ratio_max * static_cast<float>(s) / (2.0f * s_fine);
-    scaleBends(&ch.scale, m, p.crease_scale_ratio_max, s_fine < s, k_fine, ch.fine,
-               ch.scale_code);
-  }
-  for (int q = 0; q < m; ++q) {
-    const std::size_t i = ch.px[ch.kept[q]];
-    if (ch.scale_code[q] == 1)
-      ws.fine_cos[i] = ch.fine[q];
-    else if (ch.scale_code[q] == 2)
-      testScale(sp, p, w, h, cos_low, off, i, ws);
-  }
+  sb.n = 0;
+}
+
+// The row span [u0, u1) of row `row` through bestBendsSpan, its results at [u0, u1) of
+// the row buffers.
+struct RowBends {
+  std::vector<std::int32_t> hit; // the span's, widened (see bestBendsOf)
+  std::vector<float> cos;
+  std::vector<std::uint32_t> info; // bestBendsSpan's
+};
+
+inline void
+bestBendsOf(const Surface& sp, const std::uint8_t* hit, std::size_t row, int u0, int u1,
+            const std::ptrdiff_t o[4], float cos_low, NoiseBound nbd, RowBends& rb)
+{
+  const std::size_t i = row + u0;
+  // 32-bit: with a byte among its inputs, GCC vectorizes the kernel 64 pixels a
+  // vector step (AVX-512), longer than most spans, which then ran scalar.
+  for (int u = u0; u < u1; ++u)
+    rb.hit[static_cast<std::size_t>(u)] = hit[row + u];
+  bestBendsSpan(sp.x + i, sp.y + i, sp.z + i, rb.hit.data() + u0, u1 - u0, o[0], o[1],
+                o[2], o[3], cos_low, nbd, rb.cos.data() + u0, rb.info.data() + u0);
 }
 
 // Every unblocked pixel of rows [v0, v1) whose sharpest bend over step s reaches the
-// low threshold becomes a crease candidate (appended to `found`, in row order) with
-// that bend's cosine, direction and convexity, and then takes the scale tests. The
-// pre-tested pixels go through the batch kernels a chunk at a time (testChunk).
+// low threshold and stands out of the noise is a crease candidate; those that pass
+// the scale tests too are appended to `found` (in row order) and recorded in ws. A
+// row's pre-tested pixels take the first tests in spans of 16 pixels that hold any
+// (bestBendsSpan), the survivors the scale tests a chunk at a time.
 void
 testCandidates(const Surface& sp, int w, int h, float cos_low, const EdgeParams& p,
                const ChordOffsets& off, int v0, int v1, std::vector<std::size_t>& found,
@@ -613,33 +625,86 @@ testCandidates(const Surface& sp, int w, int h, float cos_low, const EdgeParams&
   const int s = p.crease_step_px;
   found.clear();
   const std::uint8_t* hit = ws.hit.data();
-  CandidateChunk ch;
-  // Local copies: the chunk's stores could otherwise alias them, and they would be
+  const NoiseBound nbd{p.noise_sigma_const_m, p.noise_sigma_quad_m,
+                       p.crease_noise_sigmas};
+  const int s_fine = std::max(1, s / 2);
+  RowBends rb;
+  rb.cos.resize(static_cast<std::size_t>(w));
+  rb.hit.resize(static_cast<std::size_t>(w));
+  rb.info.resize(static_cast<std::size_t>(w));
+  ScaleBatch sb;
+  // Local copies: the batch's stores could otherwise alias them, and they would be
   // reloaded for every pixel.
   const float *x = sp.x, *y = sp.y, *z = sp.z;
   const std::ptrdiff_t o[4] = {off.s[0], off.s[1], off.s[2], off.s[3]};
-  int n = 0;
-  const auto add = [&](std::size_t i, int u, int v) {
-    ch.px[n] = i;
-    ch.u[n] = u;
-    ch.v[n] = v;
-    putPoint(x, y, z, i, ch.bend.p, n);
-    const unsigned dirs = hit[i];
-    for (int k = 0; k < 4; ++k) {
-      putPoint(x, y, z, i - o[k], ch.bend.a[k], n);
-      putPoint(x, y, z, i + o[k], ch.bend.b[k], n);
-      ch.bend.on[k][n] = (dirs >> k) & 1u ? 1.0f : 0.0f;
-    }
-    if (++n == kChunk) {
-      testChunk(sp, w, h, cos_low, p, off, ch, n, found, ws);
-      n = 0;
-    }
+  constexpr int kSpan = 16;
+  const auto candidate = [&](std::size_t i, int u, int v) {
+    const unsigned info = rb.info[static_cast<std::size_t>(u)];
+    const unsigned code = info & 3u;
+    if (code == 0)
+      return;
+    const float c = rb.cos[static_cast<std::size_t>(u)];
+    const int k = static_cast<int>((info >> 2) & 3u);
+    if (code == 2 && !aboveNoise(sp, i, off.s[k], c, p))
+      return;
+    const std::ptrdiff_t o2 = wideUsable(u, v, k, w, h, s, ws) ? 2 * off.s[k] : 0;
+    const std::ptrdiff_t of = static_cast<std::ptrdiff_t>(s_fine) * off.one[k];
+    const int m = sb.n;
+    putPoint(x, y, z, i, sb.in.p, m);
+    putPoint(x, y, z, i - o2, sb.in.a2, m);
+    putPoint(x, y, z, i + o2, sb.in.b2, m);
+    putPoint(x, y, z, i - of, sb.in.af, m);
+    putPoint(x, y, z, i + of, sb.in.bf, m);
+    sb.in.c[m] = c;
+    sb.px[m] = i;
+    sb.dir[m] = static_cast<std::uint8_t>(k);
+    sb.convex[m] = static_cast<std::uint8_t>(info >> 4);
+    if (++sb.n == kChunk)
+      flushScaleTests(sp, w, h, p, off, sb, found, ws);
   };
   for (int v = std::max(s, v0); v < std::min(h - s, v1); ++v) {
     const std::size_t row = static_cast<std::size_t>(v) * w;
+    // The first tests, on the spans that hold a pre-tested pixel: consecutive ones as
+    // one call. A last span shorter than kSpan is the row's last kSpan pixels instead
+    // (a vector loop's scalar remainder is many times slower a pixel; every result
+    // depends on its own pixel alone, so a pixel computed twice gets the same).
+    const int u_end = w - s;
+    int run = -1;
+    for (int u = s; u < u_end; u += kSpan) {
+      const int e = std::min(u_end, u + kSpan);
+      bool any = false;
+      if (e - u == kSpan) {
+        std::uint64_t a, b;
+        std::memcpy(&a, hit + row + u, 8);
+        std::memcpy(&b, hit + row + u + 8, 8);
+        any = (a | b) != 0;
+      }
+      else {
+        for (int q = u; q < e; ++q)
+          any |= hit[row + q] != 0;
+      }
+      if (any) {
+        if (run < 0)
+          run = u;
+        if (e - u < kSpan) {
+          // The row's short last span.
+          if (run < u)
+            bestBendsOf(sp, hit, row, run, u, o, cos_low, nbd, rb);
+          bestBendsOf(sp, hit, row, std::max(s, u_end - kSpan), u_end, o, cos_low, nbd,
+                      rb);
+          run = -1;
+        }
+      }
+      else if (run >= 0) {
+        bestBendsOf(sp, hit, row, run, u, o, cos_low, nbd, rb);
+        run = -1;
+      }
+    }
+    if (run >= 0)
+      bestBendsOf(sp, hit, row, run, u_end, o, cos_low, nbd, rb);
     int u = s;
     // Eight pixels a word; most words have no hit (about 5 % of the pixels do).
-    for (; u + 8 <= w - s; u += 8) {
+    for (; u + 8 <= u_end; u += 8) {
       std::uint64_t word;
       std::memcpy(&word, hit + row + u, 8);
       if (!word)
@@ -651,20 +716,20 @@ testCandidates(const Surface& sp, int w, int h, float cos_low, const EdgeParams&
       std::uint64_t nonzero = (((word & kLow7) + kLow7) | word) & ~kLow7;
       for (; nonzero; nonzero &= nonzero - 1) {
         const int b = __builtin_ctzll(nonzero) >> 3;
-        add(row + u + b, u + b, v);
+        candidate(row + u + b, u + b, v);
       }
 #else
       for (int b = 0; b < 8; ++b)
         if (hit[row + u + b])
-          add(row + u + b, u + b, v);
+          candidate(row + u + b, u + b, v);
 #endif
     }
-    for (; u < w - s; ++u)
+    for (; u < u_end; ++u)
       if (hit[row + u])
-        add(row + u, u, v);
+        candidate(row + u, u, v);
   }
-  if (n > 0)
-    testChunk(sp, w, h, cos_low, p, off, ch, n, found, ws);
+  if (sb.n > 0)
+    flushScaleTests(sp, w, h, p, off, sb, found, ws);
 }
 
 // testCandidates's reference (CreaseTests::OneByOne): each pre-tested pixel through
@@ -700,18 +765,15 @@ testCandidatesOneByOne(const Surface& sp, int w, int h, float cos_low,
         continue;
       if (p.crease_noise_sigmas > 0.0f && !aboveNoise(sp, i, off.s[best_k], best, p))
         continue;
-      found.push_back(i);
-      ws.bend_cos[i] = best;
-      ws.bend_dir[i] = static_cast<std::uint8_t>(best_k);
-      ws.convex[i] = best_convex;
+      const float fine = testScale(sp, p, w, h, off, i, best, best_k, ws);
+      if (fine <= 1.0f)
+        keepCandidate(i, best, best_k, best_convex, fine, found, ws);
     }
-  for (const std::size_t i : found)
-    testScale(sp, p, w, h, cos_low, off, i, ws);
 }
-
 // Non-maximum suppression across the crease, on the given candidates (their fine_cos
-// and their neighbours' final): ws.cand 1 weak, 2 strong (bend beyond
-// crease_angle_deg), the strong ones appended to `seeds` in order.
+// and their neighbours' final; the candidates' are at most 1, every other pixel's 2):
+// ws.cand 1 weak, 2 strong (bend beyond crease_angle_deg), the strong ones appended to
+// `seeds` in order.
 void
 suppress(float cos_high, const std::ptrdiff_t off_1[4],
          const std::vector<std::size_t>& candidates, std::vector<std::size_t>& seeds,
@@ -720,8 +782,6 @@ suppress(float cos_high, const std::ptrdiff_t off_1[4],
   seeds.clear();
   for (const std::size_t i : candidates) {
     const float c = ws.fine_cos[i];
-    if (c > 1.0f)
-      continue;
     const std::ptrdiff_t off = off_1[ws.bend_dir[i]];
     if (!(c <= ws.fine_cos[i + off] && c < ws.fine_cos[i - off]))
       continue;
