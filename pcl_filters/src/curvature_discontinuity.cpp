@@ -161,20 +161,25 @@ EDGEGRASP_ROW_KERNEL void
 preTestSpan(const float* __restrict x, const float* __restrict y,
             const float* __restrict z, const std::uint8_t* __restrict near_block,
             const std::uint8_t* __restrict near_smooth, std::uint8_t* __restrict hit,
-            std::ptrdiff_t i0, std::ptrdiff_t i1, float cos2, std::ptrdiff_t o0,
-            std::ptrdiff_t o1, std::ptrdiff_t o2, std::ptrdiff_t o3)
+            std::uint32_t* __restrict bends, std::ptrdiff_t i0, std::ptrdiff_t i1,
+            float cos2, std::ptrdiff_t o0, std::ptrdiff_t o1, std::ptrdiff_t o2,
+            std::ptrdiff_t o3)
 {
+  // The float test's bits go through a 32-bit scratch: stored as bytes they made GCC
+  // run the loop 64 pixels a step (AVX-512), four registers for each of its values,
+  // and spill them.
   for (std::ptrdiff_t i = i0; i < i1; ++i)
-    hit[i] = static_cast<std::uint8_t>((mayBend(x, y, z, i, o0, cos2) ? 1u : 0u) |
-                                       (mayBend(x, y, z, i, o1, cos2) ? 2u : 0u) |
-                                       (mayBend(x, y, z, i, o2, cos2) ? 4u : 0u) |
-                                       (mayBend(x, y, z, i, o3, cos2) ? 8u : 0u));
+    bends[i - i0] = (mayBend(x, y, z, i, o0, cos2) ? 1u : 0u) |
+                    (mayBend(x, y, z, i, o1, cos2) ? 2u : 0u) |
+                    (mayBend(x, y, z, i, o2, cos2) ? 4u : 0u) |
+                    (mayBend(x, y, z, i, o3, cos2) ? 8u : 0u);
   const std::uint8_t* ns = near_smooth;
   for (std::ptrdiff_t i = i0; i < i1; ++i) {
     const unsigned ends_free =
         ((ns[i - o0] | ns[i + o0]) ? 0u : 1u) | ((ns[i - o1] | ns[i + o1]) ? 0u : 2u) |
         ((ns[i - o2] | ns[i + o2]) ? 0u : 4u) | ((ns[i - o3] | ns[i + o3]) ? 0u : 8u);
-    hit[i] = static_cast<std::uint8_t>(hit[i] & (near_block[i] ? 0u : ends_free));
+    hit[i] =
+        static_cast<std::uint8_t>(bends[i - i0] & (near_block[i] ? 0u : ends_free));
   }
 }
 
@@ -184,8 +189,8 @@ preTestSpan(const float* __restrict x, const float* __restrict y,
 void
 preTestRow(const float* x, const float* y, const float* z,
            const std::uint8_t* near_block, const std::uint8_t* near_smooth,
-           std::uint8_t* hit, std::ptrdiff_t i0, std::ptrdiff_t i1, float cos2,
-           const std::ptrdiff_t off[4])
+           std::uint8_t* hit, std::uint32_t* bends, std::ptrdiff_t i0,
+           std::ptrdiff_t i1, float cos2, const std::ptrdiff_t off[4])
 {
   constexpr std::ptrdiff_t kSpan = 32;
   constexpr std::uint64_t kAllOnes = 0x0101010101010101ull; // near_block is 0 or 1
@@ -204,8 +209,8 @@ preTestRow(const float* x, const float* y, const float* z,
     if (all != kAllOnes)
       continue;
     if (run < i)
-      preTestSpan(x, y, z, near_block, near_smooth, hit, run, i, cos2, off[0], off[1],
-                  off[2], off[3]);
+      preTestSpan(x, y, z, near_block, near_smooth, hit, bends, run, i, cos2, off[0],
+                  off[1], off[2], off[3]);
     std::memset(hit + i, 0, kSpan);
     run = end;
   }
@@ -218,15 +223,15 @@ preTestRow(const float* x, const float* y, const float* z,
   if (len <= 0)
     return;
   if (i1 - i0 < 32 || (rest == 0 && len >= 32)) {
-    preTestSpan(x, y, z, near_block, near_smooth, hit, run, i1, cos2, off[0], off[1],
-                off[2], off[3]);
+    preTestSpan(x, y, z, near_block, near_smooth, hit, bends, run, i1, cos2, off[0],
+                off[1], off[2], off[3]);
     return;
   }
   if (len >= 32)
-    preTestSpan(x, y, z, near_block, near_smooth, hit, run, i1 - rest, cos2, off[0],
-                off[1], off[2], off[3]);
-  preTestSpan(x, y, z, near_block, near_smooth, hit, i1 - 32, i1, cos2, off[0], off[1],
-              off[2], off[3]);
+    preTestSpan(x, y, z, near_block, near_smooth, hit, bends, run, i1 - rest, cos2,
+                off[0], off[1], off[2], off[3]);
+  preTestSpan(x, y, z, near_block, near_smooth, hit, bends, i1 - 32, i1, cos2, off[0],
+              off[1], off[2], off[3]);
 }
 
 // The pre-test (preTestRow) of rows [v0, v1): of those, rows s..h-s-1, columns
@@ -235,10 +240,11 @@ void
 preTestBends(const Surface& sp, int w, int h, int s, float cos2,
              const std::ptrdiff_t off_s[4], int v0, int v1, Workspace& ws)
 {
+  std::vector<std::uint32_t> bends(static_cast<std::size_t>(w)); // preTestSpan's
   for (int v = std::max(s, v0); v < std::min(h - s, v1); ++v) {
     const std::ptrdiff_t row = static_cast<std::ptrdiff_t>(v) * w;
     preTestRow(sp.x, sp.y, sp.z, ws.near_block.data(), ws.near_smooth.data(),
-               ws.hit.data(), row + s, row + w - s, cos2, off_s);
+               ws.hit.data(), bends.data(), row + s, row + w - s, cos2, off_s);
   }
 }
 
