@@ -1,4 +1,4 @@
-// The crease stage's batch kernels (bestBends, scaleBends) against the scalar tests
+// The crease stage's batch kernels (bestBendsSpan, scaleBends) against the scalar tests
 // they replace (detail::CreaseTests::OneByOne): the same labels, pixel for pixel, on
 // generated scenes, with parameters that take every branch of the kernels, and on every
 // real mOSD frame when ../shared/data is there (where some candidates lie next to a
@@ -15,6 +15,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <string>
 
@@ -101,13 +102,16 @@ TEST(CreaseBatch, GeneratedScenesMatchTheScalarTests)
 }
 
 // Frames whose creases reach the last tested columns of every row, at every width
-// that leaves a different remainder after the kernels' 16-pixel spans: a fold along a
-// jagged line across the frame, a different row at each column, so that a pixel whose
-// span was not computed would keep another row's results (or none).
+// that leaves a different remainder after the kernels' 16-pixel spans (rows shorter
+// than a span among them): a fold along a jagged line across the frame, its row
+// changing every four columns, so that a pixel whose span was not computed would keep
+// another row's results (or none). Each frame must have a candidate among the columns
+// only the row's short last span covers.
 TEST(CreaseBatch, CreasesAtTheRowEndsMatchTheScalarTests)
 {
   const EdgeParams p;
-  for (int w = 30; w <= 62; ++w) {
+  const int s = p.crease_step_px;
+  for (int w = 20; w <= 62; ++w) {
     const int h = 40;
     OrganizedXYZ f;
     f.resize(w, h);
@@ -122,7 +126,103 @@ TEST(CreaseBatch, CreasesAtTheRowEndsMatchTheScalarTests)
       }
     const std::string what = "fold frame " + std::to_string(w) + " px wide";
     EXPECT_GT(expectBatchMatchesOneByOne(f, p, what), 0u) << what << ": no candidates";
+    // The columns past the last whole span: [u_end − rest, u_end), the whole row when
+    // it is shorter than a span.
+    const int u_end = w - s, rest = (w - 2 * s) % 16;
+    if (rest == 0)
+      continue;
+    std::vector<std::size_t> batch_px;
+    creaseLabels(f, p, CreaseTests::Batch, &batch_px);
+    std::size_t in_rest = 0;
+    for (const std::size_t i : batch_px) {
+      const int u = static_cast<int>(i % static_cast<std::size_t>(w));
+      in_rest += u >= u_end - rest && u < u_end;
+    }
+    EXPECT_GT(in_rest, 0u) << what << ": no candidate in the last " << rest
+                           << " tested columns";
   }
+}
+
+namespace {
+
+// The crease pre-test (ws.hit, which both ways above take as given) keeps every
+// direction a candidate may bend along: at an unblocked pixel of the tested rows and
+// columns, each direction whose chord ends' smoothing windows are unblocked and whose
+// bend over the step reaches the low threshold (recomputed here, a little inside it
+// for the rounding); no direction with a blocked end; nothing at a blocked pixel.
+// Returns how many directions it checked were kept, so that a caller can see there
+// were some.
+std::size_t
+expectPreTestKeepsTheBends(const OrganizedXYZ& f, const EdgeParams& p,
+                           const std::string& what)
+{
+  Workspace ws;
+  std::vector<std::uint32_t> labels;
+  test::runDepthStages(f, p, ws, labels);
+  labelCreases(f, p, ws.valid, labels, ws);
+  const int w = f.width, h = f.height, s = p.crease_step_px;
+  const int du[4] = {1, 0, 1, 1}, dv[4] = {0, 1, 1, -1};
+  const double cos_low = std::cos(p.crease_low_angle_deg * 3.14159265358979 / 180.0);
+  std::size_t bends = 0, missed = 0, extra = 0;
+  for (int v = s; v < h - s; ++v)
+    for (int u = s; u < w - s; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      const unsigned hit = ws.hit[i];
+      if (ws.near_block[i]) {
+        extra += hit != 0;
+        continue;
+      }
+      for (int k = 0; k < 4; ++k) {
+        const std::size_t a =
+            static_cast<std::size_t>(v - s * dv[k]) * w + (u - s * du[k]);
+        const std::size_t b =
+            static_cast<std::size_t>(v + s * dv[k]) * w + (u + s * du[k]);
+        const bool kept = (hit >> k) & 1u;
+        if (ws.near_smooth[a] || ws.near_smooth[b]) {
+          extra += kept;
+          continue;
+        }
+        const double pa[3] = {ws.sx[a], ws.sy[a], ws.zs[a]};
+        const double pi[3] = {ws.sx[i], ws.sy[i], ws.zs[i]};
+        const double pb[3] = {ws.sx[b], ws.sy[b], ws.zs[b]};
+        double dot = 0, na = 0, nb = 0;
+        for (int q = 0; q < 3; ++q) {
+          const double va = pi[q] - pa[q], vb = pb[q] - pi[q];
+          dot += va * vb;
+          na += va * va;
+          nb += vb * vb;
+        }
+        if (!(na > 0 && nb > 0) || dot / std::sqrt(na * nb) > cos_low - 1e-5)
+          continue;
+        ++bends;
+        missed += !kept;
+      }
+    }
+  EXPECT_EQ(missed, 0u) << what << ": " << missed << " of " << bends
+                        << " bends past the low threshold not pre-tested";
+  EXPECT_EQ(extra, 0u) << what << ": " << extra
+                       << " directions kept at blocked pixels or with blocked ends";
+  return bends - missed;
+}
+
+} // namespace
+
+TEST(CreaseBatch, PreTestKeepsEveryBendPastTheLowThreshold)
+{
+  for (const char* scene : {"table_mixed.yaml", "cylinder.yaml", "box_oblique.yaml"}) {
+    EdgeParams two_threads;
+    two_threads.threads = 2;
+    for (const EdgeParams& p : {EdgeParams{}, two_threads}) {
+      const std::string what =
+          std::string(scene) + (p.threads == 2 ? ", two threads" : ", one thread");
+      EXPECT_GT(expectPreTestKeepsTheBends(test::renderSample(scene).xyz, p, what), 0u)
+          << what << ": no bends";
+    }
+  }
+  for (const std::string& file : test::mosdSample(8, 31))
+    EXPECT_GT(expectPreTestKeepsTheBends(io::loadFrame(file).xyz, EdgeParams{}, file),
+              0u)
+        << file << ": no bends";
 }
 
 TEST(CreaseBatch, MosdFramesMatchTheScalarTests)
