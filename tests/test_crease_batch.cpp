@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 using namespace edgegrasp;
 using namespace edgegrasp::filters;
@@ -71,7 +72,15 @@ expectBatchMatchesOneByOne(const OrganizedXYZ& f, const EdgeParams& p,
 
 TEST(CreaseBatch, GeneratedScenesMatchTheScalarTests)
 {
-  for (const char* scene : {"table_mixed.yaml", "cylinder.yaml", "box_oblique.yaml"}) {
+#ifdef EDGEGRASP_SANITIZED
+  // Rendering table_mixed takes 25 s in a Debug + ASan build: one smaller scene there
+  // checks memory safety, the Release run all three.
+  const std::vector<const char*> scenes = {"box_oblique.yaml"};
+#else
+  const std::vector<const char*> scenes = {"table_mixed.yaml", "cylinder.yaml",
+                                           "box_oblique.yaml"};
+#endif
+  for (const char* scene : scenes) {
     const OrganizedXYZ f = test::renderSample(scene).xyz;
     // The defaults; no noise test; a step of 1 (no finer test); a tight scale ratio
     // (most candidates dropped by the wider test); low thresholds (many candidates,
@@ -209,14 +218,22 @@ expectPreTestKeepsTheBends(const OrganizedXYZ& f, const EdgeParams& p,
 
 TEST(CreaseBatch, PreTestKeepsEveryBendPastTheLowThreshold)
 {
-  for (const char* scene : {"table_mixed.yaml", "cylinder.yaml", "box_oblique.yaml"}) {
+#ifdef EDGEGRASP_SANITIZED
+  // Rendering table_mixed takes 25 s in a Debug + ASan build: one smaller scene there
+  // checks memory safety, the Release run all three.
+  const std::vector<const char*> scenes = {"box_oblique.yaml"};
+#else
+  const std::vector<const char*> scenes = {"table_mixed.yaml", "cylinder.yaml",
+                                           "box_oblique.yaml"};
+#endif
+  for (const char* scene : scenes) {
+    const OrganizedXYZ f = test::renderSample(scene).xyz;
     EdgeParams two_threads;
     two_threads.threads = 2;
     for (const EdgeParams& p : {EdgeParams{}, two_threads}) {
       const std::string what =
           std::string(scene) + (p.threads == 2 ? ", two threads" : ", one thread");
-      EXPECT_GT(expectPreTestKeepsTheBends(test::renderSample(scene).xyz, p, what), 0u)
-          << what << ": no bends";
+      EXPECT_GT(expectPreTestKeepsTheBends(f, p, what), 0u) << what << ": no bends";
     }
   }
   for (const std::string& file : test::mosdSample(8, 31))
