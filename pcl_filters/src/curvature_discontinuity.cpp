@@ -335,9 +335,9 @@ struct ChordOffsets {
 };
 
 // Where candidate i (at u, v, sharpest bend along k) may take the wider test: its chord
-// ends 2s away lie in the frame, with unblocked smoothing windows.
-// Without a branch (which mispredicted often on the mOSD frames): an end outside the
-// frame reads pixel (u, v) instead, and the answer is false.
+// ends 2s away lie in the frame, with unblocked smoothing windows. No branch (one
+// mispredicted often on the mOSD frames): an end outside the frame reads pixel (u, v)
+// instead, and the answer is false.
 inline bool
 wideUsable(int u, int v, int k, int w, int h, int s, const Workspace& ws)
 {
@@ -597,14 +597,15 @@ flushScaleTests(const Surface& sp, int w, int h, const EdgeParams& p,
   sb.n = 0;
 }
 
-// The row span [u0, u1) of row `row` through bestBendsSpan, its results at [u0, u1) of
-// the row buffers.
+// One row's pre-test bits and first-test results (bestBendsSpan's), by column.
 struct RowBends {
-  std::vector<std::int32_t> hit; // the span's, widened (see bestBendsOf)
+  std::vector<std::int32_t> hit; // widened (see bestBendsOf)
   std::vector<float> cos;
-  std::vector<std::uint32_t> info; // bestBendsSpan's
+  std::vector<std::uint32_t> info;
 };
 
+// The span [u0, u1) of row `row` through bestBendsSpan, its results at [u0, u1) of the
+// row buffers.
 inline void
 bestBendsOf(const Surface& sp, const std::uint8_t* hit, std::size_t row, int u0, int u1,
             const std::ptrdiff_t o[4], float cos_low, NoiseBound nbd, RowBends& rb)
