@@ -72,15 +72,7 @@ expectBatchMatchesOneByOne(const OrganizedXYZ& f, const EdgeParams& p,
 
 TEST(CreaseBatch, GeneratedScenesMatchTheScalarTests)
 {
-#ifdef EDGEGRASP_SANITIZED
-  // Rendering table_mixed takes 25 s in a Debug + ASan build: one smaller scene there
-  // checks memory safety, the Release run all three.
-  const std::vector<const char*> scenes = {"box_oblique.yaml"};
-#else
-  const std::vector<const char*> scenes = {"table_mixed.yaml", "cylinder.yaml",
-                                           "box_oblique.yaml"};
-#endif
-  for (const char* scene : scenes) {
+  for (const char* scene : {"table_mixed.yaml", "cylinder.yaml", "box_oblique.yaml"}) {
     const OrganizedXYZ f = test::renderSample(scene).xyz;
     // The defaults; no noise test; a step of 1 (no finer test); a tight scale ratio
     // (most candidates dropped by the wider test); low thresholds (many candidates,

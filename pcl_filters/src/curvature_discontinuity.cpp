@@ -619,11 +619,57 @@ bestBendsOf(const Surface& sp, const std::uint8_t* hit, std::size_t row, int u0,
                 o[2], o[3], cos_low, nbd, rb.cos.data() + u0, rb.info.data() + u0);
 }
 
+// The first tests (bestBendsOf) of row `row`'s columns [s, u_end) that lie in a span of
+// 16 holding a pre-tested pixel: consecutive spans as one call. A last span shorter
+// than kSpan is the row's last kSpan pixels instead (a vector loop's scalar remainder
+// is many times slower a pixel; every result depends on its own pixel alone, so a pixel
+// computed twice gets the same).
+void
+bestBendsOfRow(const Surface& sp, const std::uint8_t* hit, std::size_t row, int s,
+               int u_end, const std::ptrdiff_t o[4], float cos_low, NoiseBound nbd,
+               RowBends& rb)
+{
+  constexpr int kSpan = 16;
+  int run = -1;
+  for (int u = s; u < u_end; u += kSpan) {
+    const int e = std::min(u_end, u + kSpan);
+    bool any = false;
+    if (e - u == kSpan) {
+      std::uint64_t a, b;
+      std::memcpy(&a, hit + row + u, 8);
+      std::memcpy(&b, hit + row + u + 8, 8);
+      any = (a | b) != 0;
+    }
+    else {
+      for (int q = u; q < e; ++q)
+        any |= hit[row + q] != 0;
+    }
+    if (any) {
+      if (run < 0)
+        run = u;
+      if (e - u < kSpan) {
+        // The row's short last span.
+        if (run < u)
+          bestBendsOf(sp, hit, row, run, u, o, cos_low, nbd, rb);
+        bestBendsOf(sp, hit, row, std::max(s, u_end - kSpan), u_end, o, cos_low, nbd,
+                    rb);
+        run = -1;
+      }
+    }
+    else if (run >= 0) {
+      bestBendsOf(sp, hit, row, run, u, o, cos_low, nbd, rb);
+      run = -1;
+    }
+  }
+  if (run >= 0)
+    bestBendsOf(sp, hit, row, run, u_end, o, cos_low, nbd, rb);
+}
+
 // Every unblocked pixel of rows [v0, v1) whose sharpest bend over step s reaches the
 // low threshold and stands out of the noise is a crease candidate; those that pass
 // the scale tests too are appended to `found` (in row order) and recorded in ws. A
 // row's pre-tested pixels take the first tests in spans of 16 pixels that hold any
-// (bestBendsSpan), the survivors the scale tests a chunk at a time.
+// (bestBendsOfRow), the survivors the scale tests a chunk at a time.
 void
 testCandidates(const Surface& sp, int w, int h, float cos_low, const EdgeParams& p,
                const ChordOffsets& off, int v0, int v1, std::vector<std::size_t>& found,
@@ -644,7 +690,6 @@ testCandidates(const Surface& sp, int w, int h, float cos_low, const EdgeParams&
   // reloaded for every pixel.
   const float *x = sp.x, *y = sp.y, *z = sp.z;
   const std::ptrdiff_t o[4] = {off.s[0], off.s[1], off.s[2], off.s[3]};
-  constexpr int kSpan = 16;
   const auto candidate = [&](std::size_t i, int u, int v) {
     const unsigned info = rb.info[static_cast<std::size_t>(u)];
     const unsigned code = info & 3u;
@@ -671,44 +716,8 @@ testCandidates(const Surface& sp, int w, int h, float cos_low, const EdgeParams&
   };
   for (int v = std::max(s, v0); v < std::min(h - s, v1); ++v) {
     const std::size_t row = static_cast<std::size_t>(v) * w;
-    // The first tests, on the spans that hold a pre-tested pixel: consecutive ones as
-    // one call. A last span shorter than kSpan is the row's last kSpan pixels instead
-    // (a vector loop's scalar remainder is many times slower a pixel; every result
-    // depends on its own pixel alone, so a pixel computed twice gets the same).
     const int u_end = w - s;
-    int run = -1;
-    for (int u = s; u < u_end; u += kSpan) {
-      const int e = std::min(u_end, u + kSpan);
-      bool any = false;
-      if (e - u == kSpan) {
-        std::uint64_t a, b;
-        std::memcpy(&a, hit + row + u, 8);
-        std::memcpy(&b, hit + row + u + 8, 8);
-        any = (a | b) != 0;
-      }
-      else {
-        for (int q = u; q < e; ++q)
-          any |= hit[row + q] != 0;
-      }
-      if (any) {
-        if (run < 0)
-          run = u;
-        if (e - u < kSpan) {
-          // The row's short last span.
-          if (run < u)
-            bestBendsOf(sp, hit, row, run, u, o, cos_low, nbd, rb);
-          bestBendsOf(sp, hit, row, std::max(s, u_end - kSpan), u_end, o, cos_low, nbd,
-                      rb);
-          run = -1;
-        }
-      }
-      else if (run >= 0) {
-        bestBendsOf(sp, hit, row, run, u, o, cos_low, nbd, rb);
-        run = -1;
-      }
-    }
-    if (run >= 0)
-      bestBendsOf(sp, hit, row, run, u_end, o, cos_low, nbd, rb);
+    bestBendsOfRow(sp, hit, row, s, u_end, o, cos_low, nbd, rb);
     int u = s;
     // Eight pixels a word; most words have no hit (about 5 % of the pixels do).
     for (; u + 8 <= u_end; u += 8) {
