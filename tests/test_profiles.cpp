@@ -21,13 +21,20 @@ namespace {
 
 class Profiles : public ::testing::Test {
 protected:
+  // The files a test writes go to one directory of this process, removed when the test ends.
+  const fs::path dir_ =
+      fs::temp_directory_path() / ("edgegrasp_profiles_" + std::to_string(::getpid()));
+  void
+  TearDown() override
+  {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
   std::string
   write(const std::string& name, const std::string& text)
   {
-    const fs::path dir = fs::temp_directory_path() /
-                         ("edgegrasp_profiles_" + std::to_string(::getpid()));
-    fs::create_directories(dir);
-    const std::string path = (dir / name).string();
+    fs::create_directories(dir_);
+    const std::string path = (dir_ / name).string();
     std::ofstream(path) << text;
     return path;
   }
