@@ -21,7 +21,8 @@ namespace {
 
 class Profiles : public ::testing::Test {
 protected:
-  // The files a test writes go to one directory of this process, removed when the test ends.
+  // The files a test writes go to one directory of this process, removed when the test
+  // ends.
   const fs::path dir_ =
       fs::temp_directory_path() / ("edgegrasp_profiles_" + std::to_string(::getpid()));
   void

@@ -571,8 +571,12 @@ struct ScaleBatch {
   int n = 0;
 };
 
-// The scale tests of the batch's candidates; the survivors are kept (keepCandidate),
-// in the batch's order.
+// The scale tests of the batch's candidates; the survivors are kept, in the batch's
+// order, as keepCandidate keeps them. Without a branch on the outcome (about 40 % of
+// the candidates survive, so it was mispredicted often): a dropped candidate's bend_cos
+// and fine_cos get 2, the value they hold (a pixel is a candidate once a frame, and
+// only the survivors' are reset), its bend_dir and convex are read for survivors only,
+// and its index is written past found's end.
 void
 flushScaleTests(const Surface& sp, int w, int h, const EdgeParams& p,
                 const ChordOffsets& off, ScaleBatch& sb,
@@ -584,16 +588,30 @@ flushScaleTests(const Surface& sp, int w, int h, const EdgeParams& p,
       p.crease_scale_ratio_max * static_cast<float>(s) / (2.0f * s_fine);
   scaleBends(&sb.in, sb.n, p.crease_scale_ratio_max, s_fine < s, k_fine, sb.fine,
              sb.code);
+  std::size_t n = found.size();
+  found.resize(n + static_cast<std::size_t>(sb.n));
+  std::size_t* out = found.data();
+  float* bend_cos = ws.bend_cos.data();
+  float* fine_cos = ws.fine_cos.data();
+  std::uint8_t* bend_dir = ws.bend_dir.data();
+  std::uint8_t* convex = ws.convex.data();
   for (int q = 0; q < sb.n; ++q) {
     const std::size_t i = sb.px[q];
     const float c = sb.in.c[q];
     const int k = sb.dir[q];
-    const float fine = sb.code[q] == 1   ? sb.fine[q]
-                       : sb.code[q] == 2 ? testScale(sp, p, w, h, off, i, c, k, ws)
-                                         : 2.0f;
-    if (fine <= 1.0f)
-      keepCandidate(i, c, k, sb.convex[q] != 0, fine, found, ws);
+    const std::uint32_t code = sb.code[q];
+    const float fine = code == 2   ? testScale(sp, p, w, h, off, i, c, k, ws)
+                       : code == 1 ? sb.fine[q]
+                                   : 2.0f;
+    const bool keep = fine <= 1.0f;
+    out[n] = i;
+    n += keep;
+    bend_cos[i] = keep ? c : 2.0f;
+    fine_cos[i] = keep ? fine : 2.0f;
+    bend_dir[i] = static_cast<std::uint8_t>(k);
+    convex[i] = sb.convex[q] != 0;
   }
+  found.resize(n);
   sb.n = 0;
 }
 
@@ -795,34 +813,42 @@ suppress(float cos_high, const std::ptrdiff_t off_1[4],
          const std::vector<std::size_t>& candidates, std::vector<std::size_t>& seeds,
          Workspace& ws)
 {
-  seeds.clear();
+  // Without a branch on the outcomes (each went either way often): a candidate that is
+  // not a local minimum gets cand 0, the value it holds, and every index is written
+  // past the seeds' end.
+  seeds.resize(candidates.size());
+  std::size_t n = 0;
+  const float* fine_cos = ws.fine_cos.data();
   for (const std::size_t i : candidates) {
-    const float c = ws.fine_cos[i];
+    const float c = fine_cos[i];
     const std::ptrdiff_t off = off_1[ws.bend_dir[i]];
-    if (!(c <= ws.fine_cos[i + off] && c < ws.fine_cos[i - off]))
-      continue;
-    ws.cand[i] = ws.bend_cos[i] <= cos_high ? 2 : 1;
-    if (ws.cand[i] == 2)
-      seeds.push_back(i);
+    const unsigned peak = (c <= fine_cos[i + off]) & (c < fine_cos[i - off]);
+    const unsigned strong = ws.bend_cos[i] <= cos_high;
+    ws.cand[i] = static_cast<std::uint8_t>(peak * (1u + strong));
+    seeds[n] = i;
+    n += peak & strong;
   }
+  seeds.resize(n);
 }
 
 // Hysteresis from the strong pixels in ws.stack through 8-connected weak ones: the
 // labels are those of every candidate connected to a seed, whatever the seeds' order.
+// Every pixel on the stack is a candidate, at least crease_step_px >= 1 pixels inside
+// the frame, so its 8 neighbours lie in the frame: they are index offsets, no row and
+// column needed.
 void
-trace(int w, int h, std::vector<std::uint32_t>& labels, Workspace& ws)
+trace(int w, std::vector<std::uint32_t>& labels, Workspace& ws)
 {
+  std::ptrdiff_t off8[8];
+  for (int k = 0; k < 8; ++k)
+    off8[k] = static_cast<std::ptrdiff_t>(kDv8[k]) * w + kDu8[k];
   std::vector<std::size_t>& stack = ws.stack;
   while (!stack.empty()) {
     const std::size_t i = stack.back();
     stack.pop_back();
     labels[i] |= ws.convex[i] ? EDGE_CD_CONVEX : EDGE_CD_CONCAVE;
-    const int u = static_cast<int>(i % w), v = static_cast<int>(i / w);
     for (int k = 0; k < 8; ++k) {
-      const int uu = u + kDu8[k], vv = v + kDv8[k];
-      if (uu < 0 || vv < 0 || uu >= w || vv >= h)
-        continue;
-      const std::size_t j = static_cast<std::size_t>(vv) * w + uu;
+      const std::size_t j = i + off8[k];
       if (ws.cand[j] == 1) {
         ws.cand[j] = 2;
         stack.push_back(j);
@@ -896,7 +922,7 @@ labelCreases(const OrganizedXYZ& xyz, const EdgeParams& p,
   });
   joinBands(ws.band_px, bands.count, ws.crease_px);
   joinBands(ws.band_seeds, bands.count, ws.stack);
-  trace(w, h, labels, ws);
+  trace(w, labels, ws);
   for (const std::size_t i : ws.crease_px) {
     ws.bend_cos[i] = 2.0f;
     ws.fine_cos[i] = 2.0f;
