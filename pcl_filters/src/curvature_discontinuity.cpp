@@ -573,10 +573,8 @@ struct ScaleBatch {
 
 // The scale tests of the batch's candidates; the survivors are kept, in the batch's
 // order, as keepCandidate keeps them. Without a branch on the outcome (about 40 % of
-// the candidates survive, so it was mispredicted often): a dropped candidate's bend_cos
-// and fine_cos get 2, the value they hold (a pixel is a candidate once a frame, and
-// only the survivors' are reset), its bend_dir and convex are read for survivors only,
-// and its index is written past found's end.
+// the candidates survive, so it was mispredicted often): a dropped candidate's values
+// are written to a sink of one pixel, and its index past found's end.
 void
 flushScaleTests(const Surface& sp, int w, int h, const EdgeParams& p,
                 const ChordOffsets& off, ScaleBatch& sb,
@@ -591,10 +589,16 @@ flushScaleTests(const Surface& sp, int w, int h, const EdgeParams& p,
   std::size_t n = found.size();
   found.resize(n + static_cast<std::size_t>(sb.n));
   std::size_t* out = found.data();
-  float* bend_cos = ws.bend_cos.data();
-  float* fine_cos = ws.fine_cos.data();
-  std::uint8_t* bend_dir = ws.bend_dir.data();
-  std::uint8_t* convex = ws.convex.data();
+  struct Sink {
+    float* bend_cos;
+    float* fine_cos;
+    std::uint8_t *bend_dir, *convex;
+  };
+  float sink_c, sink_f;
+  std::uint8_t sink_d, sink_v;
+  Sink frame{ws.bend_cos.data(), ws.fine_cos.data(), ws.bend_dir.data(),
+             ws.convex.data()};
+  Sink sink{&sink_c, &sink_f, &sink_d, &sink_v};
   for (int q = 0; q < sb.n; ++q) {
     const std::size_t i = sb.px[q];
     const float c = sb.in.c[q];
@@ -606,10 +610,14 @@ flushScaleTests(const Surface& sp, int w, int h, const EdgeParams& p,
     const bool keep = fine <= 1.0f;
     out[n] = i;
     n += keep;
-    bend_cos[i] = keep ? c : 2.0f;
-    fine_cos[i] = keep ? fine : 2.0f;
-    bend_dir[i] = static_cast<std::uint8_t>(k);
-    convex[i] = sb.convex[q] != 0;
+    // A dropped candidate's values go to the sink, which stays in L1 (stores to the
+    // frame-sized arrays missed the cache often).
+    const std::size_t at = keep ? i : 0;
+    Sink& to = keep ? frame : sink;
+    to.bend_cos[at] = c;
+    to.fine_cos[at] = fine;
+    to.bend_dir[at] = static_cast<std::uint8_t>(k);
+    to.convex[at] = sb.convex[q] != 0;
   }
   found.resize(n);
   sb.n = 0;
