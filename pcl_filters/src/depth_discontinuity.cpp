@@ -321,9 +321,18 @@ missingRows(const float* z, const std::uint8_t* valid, std::uint32_t* labels,
       std::memcpy(&word, need.data() + u, 8); // need has 8 bytes of zero past the row
       if (!word)
         continue;
+#if defined(__GNUC__) && defined(__BYTE_ORDER__) && \
+    __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+      // need's bytes are 0 or 1, so the word's set bits are its pixels, lowest address
+      // first (no branch on each byte, mispredicted often).
+      for (; word; word &= word - 1)
+        missingPixel(z, valid, labels, shadow_dirs, w, h, p, open,
+                     u + (__builtin_ctzll(word) >> 3), v);
+#else
       for (int b = u; b < std::min(w, u + 8); ++b)
         if (need[static_cast<std::size_t>(b)])
           missingPixel(z, valid, labels, shadow_dirs, w, h, p, open, b, v);
+#endif
     }
   }
 }
