@@ -77,14 +77,15 @@ jumpRows(const float* z, const std::uint8_t* valid, std::uint32_t* labels, int w
   }
 }
 
-// Whether the pixel at (u, v), valid, borders missing depth: a 4-neighbour inside the
-// frame is invalid.
-inline bool
-bordersGap(const std::uint8_t* valid, int w, int h, int u, int v)
+// The 4-directions k (bit k; kDu4, kDv4) in which the pixel at (u, v) borders missing
+// depth: its neighbour that way lies inside the frame and is invalid.
+inline unsigned
+gapDirs(const std::uint8_t* valid, int w, int h, int u, int v)
 {
   const std::size_t i = static_cast<std::size_t>(v) * w + u;
-  return (u > 0 && !valid[i - 1]) || (u + 1 < w && !valid[i + 1]) ||
-         (v > 0 && !valid[i - w]) || (v + 1 < h && !valid[i + w]);
+  return (u + 1 < w && !valid[i + 1] ? 1u : 0u) |
+         (v + 1 < h && !valid[i + w] ? 2u : 0u) | (u > 0 && !valid[i - 1] ? 4u : 0u) |
+         (v > 0 && !valid[i - w] ? 8u : 0u);
 }
 
 // Where each row's and column's valid pixels start and end (first = size, last = -1
@@ -230,69 +231,72 @@ lastValidFrom(const std::uint8_t* valid, std::ptrdiff_t a, std::ptrdiff_t b)
   return -1;
 }
 
-// The gap test of one valid pixel beside missing depth (see labelMissingDepth);
-// `open` (null: off) tells the open gaps. Across a gap in 4-direction k the first valid
-// pixel 2 .. shadow_search_px away inside the frame decides: a shadow when it is
-// farther by more than the jump threshold. Along the row that pixel is found eight
-// bytes at a time.
+// The gap test of one valid pixel beside missing depth (see labelMissingDepth), in the
+// 4-directions of `gaps` (gapDirs, not 0); `open` (null: off) tells the open gaps.
+// Across a gap in direction k the first valid pixel 2 .. shadow_search_px away inside
+// the frame decides: a shadow when it is farther by more than the jump threshold.
+// Along the row that pixel is found eight bytes at a time. The directions are written
+// out, one test each (a loop over the four, with a test of the neighbour and a switch
+// on k, took four mispredicted branches a pixel).
 void
 missingPixel(const float* z, const std::uint8_t* valid, std::uint32_t* labels,
              std::uint8_t* shadow_dirs, int w, int h, const EdgeParams& p,
-             const ValidExtent* open, int u, int v)
+             const ValidExtent* open, int u, int v, unsigned gaps)
 {
   const std::size_t i = static_cast<std::size_t>(v) * w + u;
   const std::ptrdiff_t ii = static_cast<std::ptrdiff_t>(i);
-  bool borders_gap = false, shadow = false, opens = false;
+  bool shadow = false, opens = false;
   const int reach = p.shadow_search_px;
   const float t = jumpThreshold(z[i], p);
-  for (int k = 0; k < 4; ++k) {
-    const int uu = u + kDu4[k], vv = v + kDv4[k];
-    if (uu < 0 || vv < 0 || uu >= w || vv >= h)
-      continue;
-    if (valid[static_cast<std::size_t>(vv) * w + uu])
-      continue;
-    borders_gap = true;
+  // Whether the gap in direction k is open; if not, whether the first valid pixel
+  // beyond it, r (−1: none), makes it a shadow.
+  const auto across = [&](int k, auto&& first_beyond) {
     if (open && openGap(*open, u, v, k)) {
       shadow_dirs[i] |= static_cast<std::uint8_t>(1u << k);
       opens = true;
-      continue;
+      return;
     }
-    std::ptrdiff_t r = -1;
-    switch (k) {
-    case 0: r = firstValidFrom(valid, ii + 2, ii + std::min(reach, w - 1 - u)); break;
-    case 2: r = lastValidFrom(valid, ii - std::min(reach, u), ii - 2); break;
-    default: {
-      const int dv = kDv4[k];
-      const int steps = std::min(reach, dv > 0 ? h - 1 - v : v);
-      const std::ptrdiff_t stride = static_cast<std::ptrdiff_t>(dv) * w;
-      for (int s = 2; s <= steps; ++s)
-        if (valid[ii + s * stride]) {
-          r = ii + s * stride;
-          break;
-        }
-    }
-    }
+    const std::ptrdiff_t r = first_beyond();
     if (r >= 0 && z[r] - z[i] > t) {
       shadow_dirs[i] |= static_cast<std::uint8_t>(1u << k);
       shadow = true;
     }
-  }
+  };
+  const auto down_column = [&](int dv) {
+    const int steps = std::min(reach, dv > 0 ? h - 1 - v : v);
+    const std::ptrdiff_t stride = static_cast<std::ptrdiff_t>(dv) * w;
+    for (int s = 2; s <= steps; ++s)
+      if (valid[ii + s * stride])
+        return ii + s * stride;
+    return std::ptrdiff_t{-1};
+  };
+  if (gaps & 1u)
+    across(0, [&] {
+      return firstValidFrom(valid, ii + 2, ii + std::min(reach, w - 1 - u));
+    });
+  if (gaps & 2u)
+    across(1, [&] { return down_column(1); });
+  if (gaps & 4u)
+    across(2, [&] { return lastValidFrom(valid, ii - std::min(reach, u), ii - 2); });
+  if (gaps & 8u)
+    across(3, [&] { return down_column(-1); });
   if (shadow_dirs[i])
     labels[i] |= EDGE_DD | (shadow ? EDGE_SHADOW : 0u) | (opens ? EDGE_OPEN : 0u);
-  else if (borders_gap && !(labels[i] & EDGE_DD))
+  else if (!(labels[i] & EDGE_DD))
     labels[i] |= EDGE_NAN_BOUNDARY;
 }
 
-// need[u] = 1 for the interior pixels 1 .. w−2 of a row that are valid with an invalid
-// 4-neighbour (rows above and below given; branch-free, so it vectorizes).
+// need[u] = gapDirs of the interior pixels 1 .. w−2 of a row, 0 for the invalid ones
+// (rows above and below given; branch-free, so it vectorizes).
 EDGEGRASP_ROW_KERNEL void
 gapCandidates(const std::uint8_t* __restrict mid, const std::uint8_t* __restrict above,
               const std::uint8_t* __restrict below, std::uint8_t* __restrict need,
               int w)
 {
   for (int u = 1; u + 1 < w; ++u)
-    need[u] = (mid[u] != 0) & ((mid[u - 1] == 0) | (mid[u + 1] == 0) | (above[u] == 0) |
-                               (below[u] == 0));
+    need[u] = static_cast<std::uint8_t>(
+        (mid[u] != 0) * ((mid[u + 1] == 0) | ((below[u] == 0) << 1) |
+                         ((mid[u - 1] == 0) << 2) | ((above[u] == 0) << 3)));
 }
 
 // labelMissingDepth on rows [v0, v1): the gap test runs only on the pixels a vectorized
@@ -308,14 +312,15 @@ missingRows(const float* z, const std::uint8_t* valid, std::uint32_t* labels,
     const std::uint8_t* mid = valid + row;
     if (v == 0 || v + 1 == h || w < 3) {
       for (int u = 0; u < w; ++u)
-        if (mid[u] && bordersGap(valid, w, h, u, v))
-          missingPixel(z, valid, labels, shadow_dirs, w, h, p, open, u, v);
+        if (mid[u])
+          if (const unsigned gaps = gapDirs(valid, w, h, u, v))
+            missingPixel(z, valid, labels, shadow_dirs, w, h, p, open, u, v, gaps);
       continue;
     }
     gapCandidates(mid, mid - w, mid + w, need.data(), w);
-    need[0] = mid[0] && bordersGap(valid, w, h, 0, v);
+    need[0] = static_cast<std::uint8_t>(mid[0] ? gapDirs(valid, w, h, 0, v) : 0u);
     need[static_cast<std::size_t>(w) - 1] =
-        mid[w - 1] && bordersGap(valid, w, h, w - 1, v);
+        static_cast<std::uint8_t>(mid[w - 1] ? gapDirs(valid, w, h, w - 1, v) : 0u);
     for (int u = 0; u < w; u += 8) {
       std::uint64_t word;
       std::memcpy(&word, need.data() + u, 8); // need has 8 bytes of zero past the row
@@ -323,15 +328,20 @@ missingRows(const float* z, const std::uint8_t* valid, std::uint32_t* labels,
         continue;
 #if defined(__GNUC__) && defined(__BYTE_ORDER__) && \
     __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-      // need's bytes are 0 or 1, so the word's set bits are its pixels, lowest address
-      // first (no branch on each byte, mispredicted often).
-      for (; word; word &= word - 1)
-        missingPixel(z, valid, labels, shadow_dirs, w, h, p, open,
-                     u + (__builtin_ctzll(word) >> 3), v);
+      // need's bytes are at most 15: adding 0x7f to each sets its high bit exactly when
+      // it is not 0 (no carry leaves a byte). The pixels are then the set bits, lowest
+      // address first, without a branch on each byte (mispredicted often).
+      constexpr std::uint64_t kLow7 = 0x7f7f7f7f7f7f7f7full;
+      for (std::uint64_t nz = (word + kLow7) & ~kLow7; nz; nz &= nz - 1) {
+        const int b = u + (__builtin_ctzll(nz) >> 3);
+        missingPixel(z, valid, labels, shadow_dirs, w, h, p, open, b, v,
+                     need[static_cast<std::size_t>(b)]);
+      }
 #else
       for (int b = u; b < std::min(w, u + 8); ++b)
         if (need[static_cast<std::size_t>(b)])
-          missingPixel(z, valid, labels, shadow_dirs, w, h, p, open, b, v);
+          missingPixel(z, valid, labels, shadow_dirs, w, h, p, open, b, v,
+                       need[static_cast<std::size_t>(b)]);
 #endif
     }
   }

@@ -130,9 +130,10 @@ removeSmallComponentsListed(std::vector<std::uint32_t>& labels, int w, int h,
     const std::size_t word = cursor.row() * nw + u / 64;
     const std::uint64_t bit = std::uint64_t(1) << (u % 64);
     const std::uint32_t l = labels[i];
+    // No branch on the pixel's types (they vary from pixel to pixel).
     for (int t = 0; t < 3; ++t)
-      if (l & kTypes[t])
-        open[static_cast<std::size_t>(t) * plane + word] |= bit;
+      open[static_cast<std::size_t>(t) * plane + word] |=
+          bit & (std::uint64_t{0} - static_cast<std::uint64_t>((l & kTypes[t]) != 0));
   }
   // Depth edges are 8-connected (reach 1); creases are joined across one-pixel gaps
   // (reach 2). A dropped DD takes its shadow and open flags and object side with it.
