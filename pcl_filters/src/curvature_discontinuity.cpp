@@ -489,9 +489,9 @@ struct ScaleChunk {
 };
 
 // testScale's tests of a chunk's n candidates: code 1 and the fine cosine when they
-// keep a candidate, 0 when they drop it, 2 when an angle lies within the tolerance of
-// its bound (testScale decides those). ratio is crease_scale_ratio_max; k_fine the
-// finer test's scale, when there is one (has_fine: s_fine < s).
+// keep a candidate, 0 and 2 when they drop it, 2 when an angle lies within the
+// tolerance of its bound (testScale decides those). ratio is crease_scale_ratio_max;
+// k_fine the finer test's scale, when there is one (has_fine: s_fine < s).
 EDGEGRASP_ROW_KERNEL void
 scaleBends(const ScaleChunk* __restrict ch, int n, float ratio, bool has_fine,
            float k_fine, float* __restrict fine, std::uint32_t* __restrict code)
@@ -530,7 +530,8 @@ scaleBends(const ScaleChunk* __restrict ch, int n, float ratio, bool has_fine,
     // when the wider one drops).
     const unsigned near = (1u - wide_drop) & (wide_near | fine_near);
     const unsigned keep = (1u - wide_drop - wide_near) & (1u - fine_drop - fine_near);
-    fine[j] = fine_real ? cf : c;
+    // 2 for a candidate dropped (code 0), so that the caller needs no branch on it.
+    fine[j] = keep ? (fine_real ? cf : c) : 2.0f;
     code[j] = keep | (near << 1);
   }
 }
@@ -574,10 +575,11 @@ struct ScaleBatch {
 // The scale tests of the batch's candidates; the survivors are kept, in the batch's
 // order, as keepCandidate keeps them. Without a branch on the outcome (about 40 % of
 // the candidates survive, so it was mispredicted often): a dropped candidate's values
-// are written to a sink of one pixel, and its index past found's end.
+// are written to index `sink` of the arrays (past the frame's pixels, one per band;
+// stores to the frame's missed the cache often), its index past found's end.
 void
 flushScaleTests(const Surface& sp, int w, int h, const EdgeParams& p,
-                const ChordOffsets& off, ScaleBatch& sb,
+                const ChordOffsets& off, std::size_t sink, ScaleBatch& sb,
                 std::vector<std::size_t>& found, Workspace& ws)
 {
   const int s = p.crease_step_px;
@@ -589,35 +591,27 @@ flushScaleTests(const Surface& sp, int w, int h, const EdgeParams& p,
   std::size_t n = found.size();
   found.resize(n + static_cast<std::size_t>(sb.n));
   std::size_t* out = found.data();
-  struct Sink {
-    float* bend_cos;
-    float* fine_cos;
-    std::uint8_t *bend_dir, *convex;
-  };
-  float sink_c, sink_f;
-  std::uint8_t sink_d, sink_v;
-  Sink frame{ws.bend_cos.data(), ws.fine_cos.data(), ws.bend_dir.data(),
-             ws.convex.data()};
-  Sink sink{&sink_c, &sink_f, &sink_d, &sink_v};
+  float* bend_cos = ws.bend_cos.data();
+  float* fine_cos = ws.fine_cos.data();
+  std::uint8_t* bend_dir = ws.bend_dir.data();
+  std::uint8_t* convex = ws.convex.data();
   for (int q = 0; q < sb.n; ++q) {
     const std::size_t i = sb.px[q];
     const float c = sb.in.c[q];
     const int k = sb.dir[q];
     const std::uint32_t code = sb.code[q];
-    const float fine = code == 2   ? testScale(sp, p, w, h, off, i, c, k, ws)
-                       : code == 1 ? sb.fine[q]
-                                   : 2.0f;
-    const bool keep = fine <= 1.0f;
+    float fine = sb.fine[q]; // 2 when dropped
+    if (code == 2)           // rare: a bend within the tolerance of its bound
+      fine = testScale(sp, p, w, h, off, i, c, k, ws);
+    const std::size_t keep = fine <= 1.0f;
     out[n] = i;
     n += keep;
-    // A dropped candidate's values go to the sink, which stays in L1 (stores to the
-    // frame-sized arrays missed the cache often).
-    const std::size_t at = keep ? i : 0;
-    Sink& to = keep ? frame : sink;
-    to.bend_cos[at] = c;
-    to.fine_cos[at] = fine;
-    to.bend_dir[at] = static_cast<std::uint8_t>(k);
-    to.convex[at] = sb.convex[q] != 0;
+    // i when kept, else the sink (masks: GCC made a select here a branch).
+    const std::size_t at = sink ^ ((i ^ sink) & (std::size_t{0} - keep));
+    bend_cos[at] = c;
+    fine_cos[at] = fine;
+    bend_dir[at] = static_cast<std::uint8_t>(k);
+    convex[at] = sb.convex[q] != 0;
   }
   found.resize(n);
   sb.n = 0;
@@ -698,8 +692,8 @@ bestBendsOfRow(const Surface& sp, const std::uint8_t* hit, std::size_t row, int 
 // (bestBendsOfRow), the survivors the scale tests a chunk at a time.
 void
 testCandidates(const Surface& sp, int w, int h, float cos_low, const EdgeParams& p,
-               const ChordOffsets& off, int v0, int v1, std::vector<std::size_t>& found,
-               Workspace& ws)
+               const ChordOffsets& off, int v0, int v1, std::size_t sink,
+               std::vector<std::size_t>& found, Workspace& ws)
 {
   const int s = p.crease_step_px;
   found.clear();
@@ -738,7 +732,7 @@ testCandidates(const Surface& sp, int w, int h, float cos_low, const EdgeParams&
     sb.dir[m] = static_cast<std::uint8_t>(k);
     sb.convex[m] = static_cast<std::uint8_t>(info >> 4);
     if (++sb.n == kChunk)
-      flushScaleTests(sp, w, h, p, off, sb, found, ws);
+      flushScaleTests(sp, w, h, p, off, sink, sb, found, ws);
   };
   for (int v = std::max(s, v0); v < std::min(h - s, v1); ++v) {
     const std::size_t row = static_cast<std::size_t>(v) * w;
@@ -771,7 +765,7 @@ testCandidates(const Surface& sp, int w, int h, float cos_low, const EdgeParams&
         candidate(row + u, u, v);
   }
   if (sb.n > 0)
-    flushScaleTests(sp, w, h, p, off, sb, found, ws);
+    flushScaleTests(sp, w, h, p, off, sink, sb, found, ws);
 }
 
 // testCandidates's reference (CreaseTests::OneByOne): each pre-tested pixel through
@@ -881,13 +875,15 @@ labelCreases(const OrganizedXYZ& xyz, const EdgeParams& p,
   // bend_cos, fine_cos and cand are kept at their defaults between calls: only the
   // crease candidates are written, and they are reset at the end (saves ~4 MB of memset
   // a frame).
-  if (ws.bend_cos.size() != n) {
-    ws.bend_cos.assign(n, 2.0f);
-    ws.fine_cos.assign(n, 2.0f);
+  // Past the frame's pixels, one sink a band (see flushScaleTests).
+  const std::size_t n_sink = n + static_cast<std::size_t>(bands.count);
+  if (ws.bend_cos.size() != n_sink) {
+    ws.bend_cos.assign(n_sink, 2.0f);
+    ws.fine_cos.assign(n_sink, 2.0f);
     ws.cand.assign(n, 0);
   }
-  ws.bend_dir.resize(n);
-  ws.convex.resize(n);
+  ws.bend_dir.resize(n_sink);
+  ws.convex.resize(n_sink);
   ws.hit.resize(n);
   if (ws.band_px.size() < static_cast<std::size_t>(bands.count))
     ws.band_px.resize(static_cast<std::size_t>(bands.count));
@@ -917,7 +913,8 @@ labelCreases(const OrganizedXYZ& xyz, const EdgeParams& p,
     withBandList(ws.band_px, band, [&](std::vector<std::size_t>& mine) {
       preTestBends(sp, w, h, s, cos2, off.s, v0, v1, ws);
       if (tests == CreaseTests::Batch)
-        testCandidates(sp, w, h, cos_low, p, off, v0, v1, mine, ws);
+        testCandidates(sp, w, h, cos_low, p, off, v0, v1,
+                       n + static_cast<std::size_t>(band), mine, ws);
       else
         testCandidatesOneByOne(sp, w, h, cos_low, p, off, v0, v1, mine, ws);
     });
@@ -936,6 +933,10 @@ labelCreases(const OrganizedXYZ& xyz, const EdgeParams& p,
     ws.fine_cos[i] = 2.0f;
     ws.cand[i] = 0;
   }
+  std::fill(ws.bend_cos.begin() + static_cast<std::ptrdiff_t>(n), ws.bend_cos.end(),
+            2.0f);
+  std::fill(ws.fine_cos.begin() + static_cast<std::ptrdiff_t>(n), ws.fine_cos.end(),
+            2.0f);
 }
 
 } // namespace detail
