@@ -640,17 +640,19 @@ bestBendsOf(const Surface& sp, const std::uint8_t* hit, std::size_t row, int u0,
 }
 
 // The first tests (bestBendsOf) of row `row`'s columns [s, u_end) that lie in a span of
-// 16 holding a pre-tested pixel: consecutive spans as one call. A last span shorter
+// kSpan holding a pre-tested pixel: consecutive spans as one call. A last span shorter
 // than kSpan is the row's last kSpan pixels instead (a vector loop's scalar remainder
 // is many times slower a pixel; every result depends on its own pixel alone, so a pixel
-// computed twice gets the same).
-void
+// computed twice gets the same). The spans' first columns are written to `spans`, in
+// order, and counted.
+constexpr int kSpan = 16;
+
+int
 bestBendsOfRow(const Surface& sp, const std::uint8_t* hit, std::size_t row, int s,
                int u_end, const std::ptrdiff_t o[4], float cos_low, NoiseBound nbd,
-               RowBends& rb)
+               RowBends& rb, int* spans)
 {
-  constexpr int kSpan = 16;
-  int run = -1;
+  int run = -1, n = 0;
   for (int u = s; u < u_end; u += kSpan) {
     const int e = std::min(u_end, u + kSpan);
     bool any = false;
@@ -665,6 +667,7 @@ bestBendsOfRow(const Surface& sp, const std::uint8_t* hit, std::size_t row, int 
         any |= hit[row + q] != 0;
     }
     if (any) {
+      spans[n++] = u;
       if (run < 0)
         run = u;
       if (e - u < kSpan) {
@@ -683,13 +686,15 @@ bestBendsOfRow(const Surface& sp, const std::uint8_t* hit, std::size_t row, int 
   }
   if (run >= 0)
     bestBendsOf(sp, hit, row, run, u_end, o, cos_low, nbd, rb);
+  return n;
 }
 
 // Every unblocked pixel of rows [v0, v1) whose sharpest bend over step s reaches the
 // low threshold and stands out of the noise is a crease candidate; those that pass
 // the scale tests too are appended to `found` (in row order) and recorded in ws. A
 // row's pre-tested pixels take the first tests in spans of 16 pixels that hold any
-// (bestBendsOfRow), the survivors the scale tests a chunk at a time.
+// (bestBendsOfRow), the survivors the scale tests a chunk at a time; only those spans
+// are searched for them.
 void
 testCandidates(const Surface& sp, int w, int h, float cos_low, const EdgeParams& p,
                const ChordOffsets& off, int v0, int v1, std::size_t sink,
@@ -705,6 +710,7 @@ testCandidates(const Surface& sp, int w, int h, float cos_low, const EdgeParams&
   rb.cos.resize(static_cast<std::size_t>(w));
   rb.hit.resize(static_cast<std::size_t>(w));
   rb.info.resize(static_cast<std::size_t>(w));
+  std::vector<int> spans(static_cast<std::size_t>(w / kSpan + 1));
   ScaleBatch sb;
   // Local copies: the batch's stores could otherwise alias them, and they would be
   // reloaded for every pixel.
@@ -737,32 +743,29 @@ testCandidates(const Surface& sp, int w, int h, float cos_low, const EdgeParams&
   for (int v = std::max(s, v0); v < std::min(h - s, v1); ++v) {
     const std::size_t row = static_cast<std::size_t>(v) * w;
     const int u_end = w - s;
-    bestBendsOfRow(sp, hit, row, s, u_end, o, cos_low, nbd, rb);
-    int u = s;
-    // Eight pixels a word; most words have no hit (about 5 % of the pixels do).
-    for (; u + 8 <= u_end; u += 8) {
-      std::uint64_t word;
-      std::memcpy(&word, hit + row + u, 8);
-      if (!word)
-        continue;
+    const int n_spans =
+        bestBendsOfRow(sp, hit, row, s, u_end, o, cos_low, nbd, rb, spans.data());
+    for (int j = 0; j < n_spans; ++j) {
+      const int e = std::min(u_end, spans[static_cast<std::size_t>(j)] + kSpan);
+      int u = spans[static_cast<std::size_t>(j)];
 #if defined(__GNUC__) && defined(__BYTE_ORDER__) && \
     __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-      // The high bit of each nonzero byte, lowest address first.
-      constexpr std::uint64_t kLow7 = 0x7f7f7f7f7f7f7f7full;
-      std::uint64_t nonzero = (((word & kLow7) + kLow7) | word) & ~kLow7;
-      for (; nonzero; nonzero &= nonzero - 1) {
-        const int b = __builtin_ctzll(nonzero) >> 3;
-        candidate(row + u + b, u + b, v);
-      }
-#else
-      for (int b = 0; b < 8; ++b)
-        if (hit[row + u + b])
+      for (; u + 8 <= e; u += 8) {
+        std::uint64_t word;
+        std::memcpy(&word, hit + row + u, 8);
+        // The high bit of each nonzero byte, lowest address first.
+        constexpr std::uint64_t kLow7 = 0x7f7f7f7f7f7f7f7full;
+        std::uint64_t nonzero = (((word & kLow7) + kLow7) | word) & ~kLow7;
+        for (; nonzero; nonzero &= nonzero - 1) {
+          const int b = __builtin_ctzll(nonzero) >> 3;
           candidate(row + u + b, u + b, v);
+        }
+      }
 #endif
+      for (; u < e; ++u)
+        if (hit[row + u])
+          candidate(row + u, u, v);
     }
-    for (; u < u_end; ++u)
-      if (hit[row + u])
-        candidate(row + u, u, v);
   }
   if (sb.n > 0)
     flushScaleTests(sp, w, h, p, off, sink, sb, found, ws);
