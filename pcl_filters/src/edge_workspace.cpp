@@ -337,6 +337,20 @@ dilateBits(const std::vector<std::uint64_t>& in, int w, int h, int r,
     for (int v = v0; v < v1; ++v) {
       const std::uint64_t* src = &in[static_cast<std::size_t>(v) * nw];
       std::uint64_t* dst = &rows[static_cast<std::size_t>(v) * nw];
+      if (r < 64) {
+        // Shifts within a word and its two neighbours (0 past the row's ends), the
+        // word's OR in a register: no branch, no store until the word is done.
+        for (int j = 0; j < nw; ++j) {
+          const std::uint64_t cur = src[j], prev = j > 0 ? src[j - 1] : 0,
+                              next = j + 1 < nw ? src[j + 1] : 0;
+          std::uint64_t m = cur;
+          for (int k = 1; k <= r; ++k)
+            m |= (cur << k) | (prev >> (64 - k)) | (cur >> k) | (next << (64 - k));
+          dst[j] = m;
+        }
+        dst[nw - 1] &= last;
+        continue;
+      }
       for (int j = 0; j < nw; ++j)
         dst[j] = src[j];
       for (int k = 1; k <= r && k < w; ++k) {
