@@ -100,10 +100,14 @@ listEdgePixels(const std::vector<std::uint32_t>& labels, Workspace& ws)
 {
   constexpr std::uint32_t kCd = EDGE_CD_CONVEX | EDGE_CD_CONCAVE;
   std::vector<std::size_t>& creases = ws.comp; // scratch until the components
-  creases.clear();
-  for (const std::size_t i : ws.crease_px)
-    if (labels[i] & kCd)
-      creases.push_back(i);
+  // No branch on the label (about half the candidates are traced creases).
+  creases.resize(ws.crease_px.size());
+  std::size_t n = 0;
+  for (const std::size_t i : ws.crease_px) {
+    creases[n] = i;
+    n += (labels[i] & kCd) != 0;
+  }
+  creases.resize(n);
   ws.edge_px.resize(ws.dd_px.size() + creases.size());
   std::merge(ws.dd_px.begin(), ws.dd_px.end(), creases.begin(), creases.end(),
              ws.edge_px.begin());
