@@ -639,6 +639,42 @@ bestBendsOf(const Surface& sp, const std::uint8_t* hit, std::size_t row, int u0,
                 o[2], o[3], cos_low, nbd, rb.cos.data() + u0, rb.info.data() + u0);
 }
 
+// Bit b of the result is set when byte b (from the lowest address) of `word` is not 0.
+inline unsigned
+nonzeroBytes(std::uint64_t word)
+{
+  std::uint64_t m;
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+  m = __builtin_bswap64(word);
+#else
+  m = word;
+#endif
+  // The high bit of each nonzero byte, moved to the byte's low bit; the multiply then
+  // gathers the eight bits into the top byte (no carries: one bit each).
+  constexpr std::uint64_t kLow7 = 0x7f7f7f7f7f7f7f7full;
+  m = ((((m & kLow7) + kLow7) | m) & ~kLow7) >> 7;
+  return static_cast<unsigned>((m * 0x0102040810204080ull) >> 56);
+}
+
+// For each 8-bit mask, the positions of its set bits in ascending order, one per
+// 4-bit nibble from the lowest.
+struct SetBitPositions {
+  std::uint32_t at[256];
+};
+constexpr SetBitPositions
+setBitPositions()
+{
+  SetBitPositions t{};
+  for (unsigned m = 0; m < 256; ++m) {
+    unsigned n = 0;
+    for (unsigned b = 0; b < 8; ++b)
+      if (m & (1u << b))
+        t.at[m] |= b << (4 * n++);
+  }
+  return t;
+}
+constexpr SetBitPositions kSetBitPositions = setBitPositions();
+
 // The first tests (bestBendsOf) of row `row`'s columns [s, u_end) that lie in a span of
 // kSpan holding a pre-tested pixel: consecutive spans as one call. A last span shorter
 // than kSpan is the row's last kSpan pixels instead (a vector loop's scalar remainder
@@ -711,6 +747,7 @@ testCandidates(const Surface& sp, int w, int h, float cos_low, const EdgeParams&
   rb.hit.resize(static_cast<std::size_t>(w));
   rb.info.resize(static_cast<std::size_t>(w));
   std::vector<int> spans(static_cast<std::size_t>(w / kSpan + 1));
+  std::vector<int> cols(static_cast<std::size_t>(w) + 8); // 8 written past the last
   ScaleBatch sb;
   // Local copies: the batch's stores could otherwise alias them, and they would be
   // reloaded for every pixel.
@@ -745,26 +782,31 @@ testCandidates(const Surface& sp, int w, int h, float cos_low, const EdgeParams&
     const int u_end = w - s;
     const int n_spans =
         bestBendsOfRow(sp, hit, row, s, u_end, o, cos_low, nbd, rb, spans.data());
+    // The row's pre-tested columns, listed without a branch on each (a loop over a
+    // word's set bits ended at a different count each time, mispredicted): eight
+    // columns are written for each word, of which as many are kept as it has hits.
+    int n_cols = 0;
     for (int j = 0; j < n_spans; ++j) {
       const int e = std::min(u_end, spans[static_cast<std::size_t>(j)] + kSpan);
       int u = spans[static_cast<std::size_t>(j)];
-#if defined(__GNUC__) && defined(__BYTE_ORDER__) && \
-    __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
       for (; u + 8 <= e; u += 8) {
         std::uint64_t word;
         std::memcpy(&word, hit + row + u, 8);
-        // The high bit of each nonzero byte, lowest address first.
-        constexpr std::uint64_t kLow7 = 0x7f7f7f7f7f7f7f7full;
-        std::uint64_t nonzero = (((word & kLow7) + kLow7) | word) & ~kLow7;
-        for (; nonzero; nonzero &= nonzero - 1) {
-          const int b = __builtin_ctzll(nonzero) >> 3;
-          candidate(row + u + b, u + b, v);
-        }
+        const unsigned m = nonzeroBytes(word);
+        const std::uint32_t at = kSetBitPositions.at[m];
+        int* c = cols.data() + n_cols;
+        for (int q = 0; q < 8; ++q)
+          c[q] = u + static_cast<int>((at >> (4 * q)) & 7u);
+        n_cols += __builtin_popcount(m);
       }
-#endif
-      for (; u < e; ++u)
-        if (hit[row + u])
-          candidate(row + u, u, v);
+      for (; u < e; ++u) {
+        cols[static_cast<std::size_t>(n_cols)] = u;
+        n_cols += hit[row + u] != 0;
+      }
+    }
+    for (int q = 0; q < n_cols; ++q) {
+      const int u = cols[static_cast<std::size_t>(q)];
+      candidate(row + u, u, v);
     }
   }
   if (sb.n > 0)
