@@ -753,6 +753,20 @@ testCandidates(const Surface& sp, int w, int h, float cos_low, const EdgeParams&
   // reloaded for every pixel.
   const float *x = sp.x, *y = sp.y, *z = sp.z;
   const std::ptrdiff_t o[4] = {off.s[0], off.s[1], off.s[2], off.s[3]};
+  // wideUsable's test with its terms worked out once for each direction: the wider
+  // chord's ends 2s away lie in the frame when u (for a direction with a step along
+  // the row) and v (with one across) lie at least 2s inside it; the chords' offsets.
+  std::ptrdiff_t o2k[4], ofk[4];
+  int u_lo[4], u_hi[4], v_lo[4], v_hi[4];
+  for (int k = 0; k < 4; ++k) {
+    o2k[k] = 2 * off.s[k];
+    ofk[k] = static_cast<std::ptrdiff_t>(s_fine) * off.one[k];
+    u_lo[k] = kDuDir[k] ? 2 * s : 0;
+    u_hi[k] = kDuDir[k] ? w - 2 * s : w;
+    v_lo[k] = kDvDir[k] ? 2 * s : 0;
+    v_hi[k] = kDvDir[k] ? h - 2 * s : h;
+  }
+  const std::uint8_t* ns = ws.near_smooth.data();
   const auto candidate = [&](std::size_t i, int u, int v) {
     const unsigned info = rb.info[static_cast<std::size_t>(u)];
     const unsigned code = info & 3u;
@@ -762,8 +776,13 @@ testCandidates(const Surface& sp, int w, int h, float cos_low, const EdgeParams&
     const int k = static_cast<int>((info >> 2) & 3u);
     if (code == 2 && !aboveNoise(sp, i, off.s[k], c, p))
       return;
-    const std::ptrdiff_t o2 = wideUsable(u, v, k, w, h, s, ws) ? 2 * off.s[k] : 0;
-    const std::ptrdiff_t of = static_cast<std::ptrdiff_t>(s_fine) * off.one[k];
+    // wideUsable(u, v, k, w, h, s, ws), without a branch: an end outside the frame
+    // reads pixel i instead, and the answer is false.
+    const bool inside = (u >= u_lo[k]) & (u < u_hi[k]) & (v >= v_lo[k]) & (v < v_hi[k]);
+    const std::ptrdiff_t d = o2k[k] & -static_cast<std::ptrdiff_t>(inside);
+    const bool usable = inside & ((ns[i - d] | ns[i + d]) == 0);
+    const std::ptrdiff_t o2 = o2k[k] & -static_cast<std::ptrdiff_t>(usable);
+    const std::ptrdiff_t of = ofk[k];
     const int m = sb.n;
     putPoint(x, y, z, i, sb.in.p, m);
     putPoint(x, y, z, i - o2, sb.in.a2, m);
