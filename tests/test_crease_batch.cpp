@@ -144,6 +144,43 @@ TEST(CreaseBatch, CreasesAtTheRowEndsMatchTheScalarTests)
   }
 }
 
+// Creases along lines close to the frame's edges, where the wider chord's ends leave
+// the frame (the wider test is then unusable), with and without the smoothing window's
+// border (near_smooth, which at radius 0 blocks no column or row); the two ways agree.
+TEST(CreaseBatch, CreasesBesideTheFrameEdgesMatchTheScalarTests)
+{
+  const int w = 64, h = 48;
+  for (const int r : {0, 2}) {
+    EdgeParams p;
+    p.smooth_radius_px = r;
+    const int s = p.crease_step_px;
+    for (const int d : {1, 2, s - 1, s, s + 1, 2 * s - 1, 2 * s}) {
+      // Folds d pixels inside the first tested column and row and the last ones, of
+      // about 40 degrees (a wrongly used wider chord, to a pixel of the next row, then
+      // drops them).
+      OrganizedXYZ f;
+      f.resize(w, h);
+      const int ua = s + d, ub = w - 1 - s - d, va = s + d, vb = h - 1 - s - d;
+      for (int v = 0; v < h; ++v)
+        for (int u = 0; u < w; ++u) {
+          const std::size_t i = static_cast<std::size_t>(v) * w + u;
+          const float fu =
+              static_cast<float>(std::min(std::abs(u - ua), std::abs(u - ub)));
+          const float fv =
+              static_cast<float>(std::min(std::abs(v - va), std::abs(v - vb)));
+          const float z = 1.0f + 0.0007f * fu + 0.0006f * fv;
+          f.x[i] = (static_cast<float>(u) - 0.5f * w) * z / 525.0f;
+          f.y[i] = (static_cast<float>(v) - 0.5f * h) * z / 525.0f;
+          f.z[i] = z;
+        }
+      const std::string what = "folds " + std::to_string(d) +
+                               " px inside, smoothing radius " + std::to_string(r);
+      EXPECT_GT(expectBatchMatchesOneByOne(f, p, what), 0u)
+          << what << ": no candidates";
+    }
+  }
+}
+
 namespace {
 
 // The crease pre-test (ws.hit, which both ways above take as given) keeps every
