@@ -149,18 +149,34 @@ void
 validExtent(const std::uint8_t* valid, int w, int h, const EdgeParams& p,
             ValidExtent& e)
 {
+  const std::size_t wz = static_cast<std::size_t>(w);
   e.row_first.resize(static_cast<std::size_t>(h));
   e.row_last.resize(static_cast<std::size_t>(h));
-  e.col_first.assign(static_cast<std::size_t>(w), h);
-  e.col_last.assign(static_cast<std::size_t>(w), -1);
-  for (int v = 0; v < h; ++v) {
-    const std::uint8_t* row = valid + static_cast<std::size_t>(v) * w;
-    rowExtent(row, w, e.row_first[static_cast<std::size_t>(v)],
-              e.row_last[static_cast<std::size_t>(v)]);
-    // A row with no valid pixel changes no column.
-    if (e.row_last[static_cast<std::size_t>(v)] >= 0)
-      columnExtentRow(row, v, e.col_first.data(), e.col_last.data(), w);
-  }
+  // Each band its own column extents, of its rows; then the first band's first and the
+  // last band's last valid row (bands in row order), column by column.
+  const Bands bands = bandsFor(p, h);
+  std::vector<int> firsts(wz * static_cast<std::size_t>(bands.count), h);
+  std::vector<int> lasts(wz * static_cast<std::size_t>(bands.count), -1);
+  forEachBand(h, bands, [&](int v0, int v1, int band) {
+    int* first = firsts.data() + wz * static_cast<std::size_t>(band);
+    int* last = lasts.data() + wz * static_cast<std::size_t>(band);
+    for (int v = v0; v < v1; ++v) {
+      const std::uint8_t* row = valid + static_cast<std::size_t>(v) * w;
+      rowExtent(row, w, e.row_first[static_cast<std::size_t>(v)],
+                e.row_last[static_cast<std::size_t>(v)]);
+      // A row with no valid pixel changes no column.
+      if (e.row_last[static_cast<std::size_t>(v)] >= 0)
+        columnExtentRow(row, v, first, last, w);
+    }
+  });
+  e.col_first.assign(firsts.begin(), firsts.begin() + static_cast<std::ptrdiff_t>(wz));
+  e.col_last.assign(lasts.begin(), lasts.begin() + static_cast<std::ptrdiff_t>(wz));
+  for (int b = 1; b < bands.count; ++b)
+    for (std::size_t u = 0; u < wz; ++u) {
+      const std::size_t j = wz * static_cast<std::size_t>(b) + u;
+      e.col_first[u] = std::min(e.col_first[u], firsts[j]);
+      e.col_last[u] = std::max(e.col_last[u], lasts[j]);
+    }
   e.u0 = w;
   e.u1 = 0;
   for (int v = 0; v < h; ++v)

@@ -16,15 +16,16 @@ namespace {
 // `reach` (1 .. 31) are connected: a pixel's neighbours in one row are one shift of at
 // most two words, instead of a label and a visited flag for each of the (2·reach + 1)²
 // − 1 of them. A component is the same set in any visiting order; the stack holds
-// pixels as (v << 32) | u, so no division finds a pixel's row and column.
+// pixels as (v << 32) | u, so no division finds a pixel's row and column. `stack` and
+// `comp` are scratch; with `atomic_clear` the bits are cleared by atomic operations (a
+// flood of another type may clear other bits of the same labels at once).
 void
 removeComponentsOf(std::vector<std::uint32_t>& labels, int w, int h,
                    std::uint64_t* open, std::uint32_t clear, int min_px, int reach,
-                   Workspace& ws)
+                   bool atomic_clear, std::vector<std::size_t>& stack,
+                   std::vector<std::size_t>& comp)
 {
   const int nw = bitWords(w);
-  std::vector<std::size_t>& stack = ws.stack;
-  std::vector<std::size_t>& comp = ws.comp;
   static_assert(sizeof(std::size_t) >= 8, "pixels are packed as (v << 32) | u");
   const auto pack = [](int u, int v) {
     return (static_cast<std::size_t>(v) << 32) | static_cast<std::size_t>(u);
@@ -65,8 +66,12 @@ removeComponentsOf(std::vector<std::uint32_t>& labels, int w, int h,
           }
         }
         if (static_cast<int>(comp.size()) < min_px)
-          for (const std::size_t i : comp)
-            labels[i] &= ~clear;
+          for (const std::size_t i : comp) {
+            if (atomic_clear)
+              __atomic_fetch_and(&labels[i], ~clear, __ATOMIC_RELAXED);
+            else
+              labels[i] &= ~clear;
+          }
       }
     }
 }
@@ -141,15 +146,33 @@ removeSmallComponentsListed(std::vector<std::uint32_t>& labels, int w, int h,
   }
   // Depth edges are 8-connected (reach 1); creases are joined across one-pixel gaps
   // (reach 2). A dropped DD takes its shadow and open flags and object side with it.
-  for (int t = 0; t < 3; ++t) {
+  const auto removeOf = [&](int t, bool atomic_clear, std::vector<std::size_t>& stack,
+                            std::vector<std::size_t>& comp) {
     if (min_px[t] <= 1)
-      continue;
+      return;
     const std::uint32_t clear =
         t == 0 ? EDGE_DD | EDGE_SHADOW | EDGE_OPEN | EDGE_SIDE_VALID | 0xFF00u
                : kTypes[t];
     removeComponentsOf(labels, w, h, open.data() + static_cast<std::size_t>(t) * plane,
-                       clear, min_px[t], t == 0 ? 1 : 2, ws);
+                       clear, min_px[t], t == 0 ? 1 : 2, atomic_clear, stack, comp);
+  };
+  // With threads, the depth edges on one and both crease types on another (of about
+  // the same cost on the mOSD frames: fewer pixels, more rows a pixel); the types are
+  // separate masks, and each clears its own bits of the labels.
+  if (bandsFor(p, h).threads > 1) {
+    forEachBand(2, Bands{2, 2}, [&](int, int, int group) {
+      std::vector<std::size_t> stack, comp;
+      if (group == 0)
+        removeOf(0, true, stack, comp);
+      else {
+        removeOf(1, true, stack, comp);
+        removeOf(2, true, stack, comp);
+      }
+    });
+    return;
   }
+  for (int t = 0; t < 3; ++t)
+    removeOf(t, false, ws.stack, ws.comp);
 }
 
 void
