@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <string>
+#include <tuple>
 #include <vector>
 
 using namespace edgegrasp;
@@ -178,6 +179,36 @@ TEST(CreaseBatch, CreasesBesideTheFrameEdgesMatchTheScalarTests)
       EXPECT_GT(expectBatchMatchesOneByOne(f, p, what), 0u)
           << what << ": no candidates";
     }
+  }
+}
+
+// One workspace through frames of other sizes and band counts, two of which give the
+// crease buffers the same length (the frame's pixels plus a sink a band: 64 × 32 on two
+// threads, two bands, and 3 × 683 on one): each frame's labels are a fresh workspace's.
+TEST(CreaseBatch, AWorkspaceReusedAcrossFrameSizesAndBandCountsGivesTheSameLabels)
+{
+  Workspace reused;
+  for (const auto& [w, h, threads] :
+       {std::tuple{64, 32, 2}, {3, 683, 1}, {64, 32, 1}, {40, 20, 2}, {64, 32, 2}}) {
+    OrganizedXYZ f;
+    f.resize(w, h);
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u) {
+        const std::size_t i = static_cast<std::size_t>(v) * w + u;
+        const float z = 1.0f + 0.0007f * static_cast<float>(std::abs(u - w / 2)) +
+                        0.0006f * static_cast<float>(std::abs(v - h / 2));
+        f.x[i] = (static_cast<float>(u) - 0.5f * w) * z / 525.0f;
+        f.y[i] = (static_cast<float>(v) - 0.5f * h) * z / 525.0f;
+        f.z[i] = z;
+      }
+    EdgeParams p;
+    p.threads = threads;
+    std::vector<std::uint32_t> again;
+    test::runDepthStages(f, p, reused, again);
+    labelCreases(f, p, reused.valid, again, reused);
+    EXPECT_EQ(again, creaseLabels(f, p, CreaseTests::Batch))
+        << w << " x " << h << " on " << threads << " threads";
+    EXPECT_EQ(reused.cand.size(), f.size());
   }
 }
 

@@ -939,9 +939,10 @@ labelCreases(const OrganizedXYZ& xyz, const EdgeParams& p,
   // bend_cos, fine_cos and cand are kept at their defaults between calls: only the
   // crease candidates are written, and they are reset at the end (saves ~4 MB of memset
   // a frame).
-  // Past the frame's pixels, one sink a band (see flushScaleTests).
+  // Past the frame's pixels, one sink a band (see flushScaleTests). Both sizes are
+  // tested: another frame size and band count can give the same n_sink.
   const std::size_t n_sink = n + static_cast<std::size_t>(bands.count);
-  if (ws.bend_cos.size() != n_sink) {
+  if (ws.bend_cos.size() != n_sink || ws.cand.size() != n) {
     ws.bend_cos.assign(n_sink, 2.0f);
     ws.fine_cos.assign(n_sink, 2.0f);
     ws.cand.assign(n, 0);
