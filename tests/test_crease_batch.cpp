@@ -147,7 +147,9 @@ TEST(CreaseBatch, CreasesAtTheRowEndsMatchTheScalarTests)
 
 // Creases along lines close to the frame's edges, where the wider chord's ends leave
 // the frame (the wider test is then unusable), with and without the smoothing window's
-// border (near_smooth, which at radius 0 blocks no column or row); the two ways agree.
+// border (near_smooth, which at radius 0 blocks no column or row: only then do the
+// bounds of the wider test decide alone); the two ways agree. At radius 0 some
+// candidates lie in the columns just outside those bounds, 2s − 1 and w − 2s.
 TEST(CreaseBatch, CreasesBesideTheFrameEdgesMatchTheScalarTests)
 {
   const int w = 64, h = 48;
@@ -155,10 +157,12 @@ TEST(CreaseBatch, CreasesBesideTheFrameEdgesMatchTheScalarTests)
     EdgeParams p;
     p.smooth_radius_px = r;
     const int s = p.crease_step_px;
+    std::size_t at_bounds = 0;
     for (const int d : {1, 2, s - 1, s, s + 1, 2 * s - 1, 2 * s}) {
-      // Folds d pixels inside the first tested column and row and the last ones, of
-      // about 40 degrees (a wrongly used wider chord, to a pixel of the next row, then
-      // drops them).
+      // Folds d pixels inside the first tested column and row and the last ones (and
+      // where the folds' slopes meet, mid-frame), of about 40 degrees: a wider chord
+      // used where its end lies past a column bound reaches a pixel of the row before
+      // or after, and drops them.
       OrganizedXYZ f;
       f.resize(w, h);
       const int ua = s + d, ub = w - 1 - s - d, va = s + d, vb = h - 1 - s - d;
@@ -178,18 +182,28 @@ TEST(CreaseBatch, CreasesBesideTheFrameEdgesMatchTheScalarTests)
                                " px inside, smoothing radius " + std::to_string(r);
       EXPECT_GT(expectBatchMatchesOneByOne(f, p, what), 0u)
           << what << ": no candidates";
+      std::vector<std::size_t> px;
+      creaseLabels(f, p, CreaseTests::Batch, &px);
+      for (const std::size_t i : px) {
+        const int u = static_cast<int>(i % static_cast<std::size_t>(w));
+        at_bounds += u == 2 * s - 1 || u == w - 2 * s;
+      }
+    }
+    if (r == 0) {
+      EXPECT_GT(at_bounds, 0u) << "no candidate beside the wider test's column bounds";
     }
   }
 }
 
 // One workspace through frames of other sizes and band counts, two of which give the
-// crease buffers the same length (the frame's pixels plus a sink a band: 64 × 32 on two
-// threads, two bands, and 3 × 683 on one): each frame's labels are a fresh workspace's.
+// crease buffers the same length (the frame's pixels plus 64 a band, for the sinks:
+// 64 × 32 on two threads, two bands, and 66 × 32 on one): each frame's labels are a
+// fresh workspace's.
 TEST(CreaseBatch, AWorkspaceReusedAcrossFrameSizesAndBandCountsGivesTheSameLabels)
 {
   Workspace reused;
   for (const auto& [w, h, threads] :
-       {std::tuple{64, 32, 2}, {3, 683, 1}, {64, 32, 1}, {40, 20, 2}, {64, 32, 2}}) {
+       {std::tuple{64, 32, 2}, {66, 32, 1}, {64, 32, 1}, {40, 20, 2}, {64, 32, 2}}) {
     OrganizedXYZ f;
     f.resize(w, h);
     for (int v = 0; v < h; ++v)

@@ -489,9 +489,10 @@ struct ScaleChunk {
 };
 
 // testScale's tests of a chunk's n candidates: code 1 and the fine cosine when they
-// keep a candidate, 0 and 2 when they drop it, 2 when an angle lies within the
-// tolerance of its bound (testScale decides those). ratio is crease_scale_ratio_max;
-// k_fine the finer test's scale, when there is one (has_fine: s_fine < s).
+// keep a candidate, code 0 and fine 2 when they drop it, code 2 (fine 2) when an angle
+// lies within the tolerance of its bound (testScale decides those). ratio is
+// crease_scale_ratio_max; k_fine the finer test's scale, when there is one (has_fine:
+// s_fine < s).
 EDGEGRASP_ROW_KERNEL void
 scaleBends(const ScaleChunk* __restrict ch, int n, float ratio, bool has_fine,
            float k_fine, float* __restrict fine, std::uint32_t* __restrict code)
@@ -575,8 +576,9 @@ struct ScaleBatch {
 // The scale tests of the batch's candidates; the survivors are kept, in the batch's
 // order, as keepCandidate keeps them. Without a branch on the outcome (about 40 % of
 // the candidates survive, so it was mispredicted often): a dropped candidate's values
-// are written to index `sink` of the arrays (past the frame's pixels, one per band;
-// stores to the frame's missed the cache often), its index past found's end.
+// are written to index `sink` of the arrays (past the frame's pixels, one per band, a
+// cache line apart; stores to the frame's missed the cache often), its index past
+// found's end.
 void
 flushScaleTests(const Surface& sp, int w, int h, const EdgeParams& p,
                 const ChordOffsets& off, std::size_t sink, ScaleBatch& sb,
@@ -937,11 +939,12 @@ labelCreases(const OrganizedXYZ& xyz, const EdgeParams& p,
   markBlocked(valid, labels, w, h, s, r, bands, ws);
   smoothSurface(xyz, valid, r, bands, ws);
   // bend_cos, fine_cos and cand are kept at their defaults between calls: only the
-  // crease candidates are written, and they are reset at the end (saves ~4 MB of memset
-  // a frame).
-  // Past the frame's pixels, one sink a band (see flushScaleTests). Both sizes are
-  // tested: another frame size and band count can give the same n_sink.
-  const std::size_t n_sink = n + static_cast<std::size_t>(bands.count);
+  // crease candidates and the sinks are written, and they are reset at the end (saves
+  // ~4 MB of memset a frame). Past the frame's pixels, one sink a band, kSinkStride
+  // apart so that no two bands' share a cache line (see flushScaleTests). Both sizes
+  // are tested: another frame size and band count can give the same n_sink.
+  constexpr std::size_t kSinkStride = 64;
+  const std::size_t n_sink = n + kSinkStride * static_cast<std::size_t>(bands.count);
   if (ws.bend_cos.size() != n_sink || ws.cand.size() != n) {
     ws.bend_cos.assign(n_sink, 2.0f);
     ws.fine_cos.assign(n_sink, 2.0f);
@@ -979,7 +982,7 @@ labelCreases(const OrganizedXYZ& xyz, const EdgeParams& p,
       preTestBends(sp, w, h, s, cos2, off.s, v0, v1, ws);
       if (tests == CreaseTests::Batch)
         testCandidates(sp, w, h, cos_low, p, off, v0, v1,
-                       n + static_cast<std::size_t>(band), mine, ws);
+                       n + kSinkStride * static_cast<std::size_t>(band), mine, ws);
       else
         testCandidatesOneByOne(sp, w, h, cos_low, p, off, v0, v1, mine, ws);
     });
