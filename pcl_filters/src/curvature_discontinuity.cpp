@@ -641,23 +641,6 @@ bestBendsOf(const Surface& sp, const std::uint8_t* hit, std::size_t row, int u0,
                 o[2], o[3], cos_low, nbd, rb.cos.data() + u0, rb.info.data() + u0);
 }
 
-// Bit b of the result is set when byte b (from the lowest address) of `word` is not 0.
-inline unsigned
-nonzeroBytes(std::uint64_t word)
-{
-  std::uint64_t m;
-#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
-  m = __builtin_bswap64(word);
-#else
-  m = word;
-#endif
-  // The high bit of each nonzero byte, moved to the byte's low bit; the multiply then
-  // gathers the eight bits into the top byte (no carries: one bit each).
-  constexpr std::uint64_t kLow7 = 0x7f7f7f7f7f7f7f7full;
-  m = ((((m & kLow7) + kLow7) | m) & ~kLow7) >> 7;
-  return static_cast<unsigned>((m * 0x0102040810204080ull) >> 56);
-}
-
 // For each 8-bit mask, the positions of its set bits in ascending order, one per
 // 4-bit nibble from the lowest.
 struct SetBitPositions {

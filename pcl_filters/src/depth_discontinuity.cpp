@@ -342,23 +342,13 @@ missingRows(const float* z, const std::uint8_t* valid, std::uint32_t* labels,
       std::memcpy(&word, need.data() + u, 8); // need has 8 bytes of zero past the row
       if (!word)
         continue;
-#if defined(__GNUC__) && defined(__BYTE_ORDER__) && \
-    __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-      // need's bytes are at most 15: adding 0x7f to each sets its high bit exactly when
-      // it is not 0 (no carry leaves a byte). The pixels are then the set bits, lowest
-      // address first, without a branch on each byte (mispredicted often).
-      constexpr std::uint64_t kLow7 = 0x7f7f7f7f7f7f7f7full;
-      for (std::uint64_t nz = (word + kLow7) & ~kLow7; nz; nz &= nz - 1) {
-        const int b = u + (__builtin_ctzll(nz) >> 3);
+      // The pixels are the word's nonzero bytes, lowest address first, taken without a
+      // branch on each byte (mispredicted often).
+      for (unsigned m = nonzeroBytes(word); m; m &= m - 1) {
+        const int b = u + __builtin_ctz(m);
         missingPixel(z, valid, labels, shadow_dirs, w, h, p, open, b, v,
                      need[static_cast<std::size_t>(b)]);
       }
-#else
-      for (int b = u; b < std::min(w, u + 8); ++b)
-        if (need[static_cast<std::size_t>(b)])
-          missingPixel(z, valid, labels, shadow_dirs, w, h, p, open, b, v,
-                       need[static_cast<std::size_t>(b)]);
-#endif
     }
   }
 }

@@ -171,6 +171,25 @@ appendFlagged(const std::uint32_t* labels, std::size_t i0, std::size_t i1,
 void
 unpackBits(std::uint64_t word, std::uint8_t* d, int n);
 
+/** Bit b of the result is set when byte b of `word` (from the lowest address, as it was
+ * loaded from memory) is not 0: a row's nonzero bytes found eight at a time, without a
+ * branch on each. */
+inline unsigned
+nonzeroBytes(std::uint64_t word)
+{
+  std::uint64_t m;
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+  m = __builtin_bswap64(word);
+#else
+  m = word;
+#endif
+  // The high bit of each nonzero byte, moved to the byte's low bit; the multiply then
+  // gathers the eight bits into the top byte (no carries: one bit each).
+  constexpr std::uint64_t kLow7 = 0x7f7f7f7f7f7f7f7full;
+  m = ((((m & kLow7) + kLow7) | m) & ~kLow7) >> 7;
+  return static_cast<unsigned>((m * 0x0102040810204080ull) >> 56);
+}
+
 /** "Any set within Chebyshev radius r" (a (2r+1)² window, cut by the frame's border)
  * of a bit mask (bitWords(w) words a row, no bit set beyond w), written as 0/1 bytes
  * in `out`: separable whole-word shifts and ORs, over `bands` bands of rows (the same
