@@ -554,11 +554,60 @@ TEST_F(Planner, PregraspOpeningNarrowsBesideANeighbour)
 // width_m against each object's true extent along the grasp's closing axis, for every
 // valid unconstrained grasp, by object kind and noise; and width_m is exactly
 // (contact 1 − contact 0)·closing.
+TEST(PlannerWidths, JawSpanIsTheObjectsExtentUnderThePads)
+{
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY(),
+                        z = Eigen::Vector3d::UnitZ();
+  // A 10 cm cube turned 45 deg about z, pads 2 cm wide closing along x from above
+  // (approach −z), their faces from 2 cm above the centre to 1 cm below it.
+  synth::Primitive cube;
+  cube.type = synth::Primitive::Type::Box;
+  cube.size = Eigen::Vector3d(0.1, 0.1, 0.1);
+  cube.center = Eigen::Vector3d(0.2, -0.1, 0.05);
+  cube.yaw_rad = M_PI / 4;
+  const double half_diag = 0.05 * std::sqrt(2.0);
+  // Over the centre line: the diagonal, as the whole extent along x.
+  EXPECT_NEAR(synth::jawSpan(cube, cube.center, x, y, -z, 0.02, -0.02, 0.01),
+              2 * half_diag, 1e-9);
+  EXPECT_NEAR(synth::extentAlong(cube, x), 2 * half_diag, 1e-12);
+  // 5 cm off it, toward a corner: the pads meet the cube over y in [4, 6] cm, where it
+  // is 2·(half diagonal − 4 cm) long along x.
+  EXPECT_NEAR(synth::jawSpan(cube, cube.center + 0.05 * y, x, y, -z, 0.02, -0.02, 0.01),
+              2 * (half_diag - 0.04), 1e-9);
+  // Past the corner the pads miss it.
+  EXPECT_EQ(synth::jawSpan(cube, cube.center + 0.09 * y, x, y, -z, 0.02, -0.02, 0.01),
+            0.0);
+  // A 4 cm sphere, pads 3 cm off its centre across the axis: they reach 2 cm from it,
+  // a chord of 2·sqrt(r² − 2²); within 1 cm they touch the full diameter.
+  synth::Primitive ball;
+  ball.type = synth::Primitive::Type::Sphere;
+  ball.size = Eigen::Vector3d(0.04, 0.04, 0.04);
+  ball.center = Eigen::Vector3d(0, 0, 0.04);
+  EXPECT_NEAR(
+      synth::jawSpan(ball, ball.center + 0.03 * y, x, y, -z, 0.02, -0.005, 0.005),
+      2 * std::sqrt(0.04 * 0.04 - 0.02 * 0.02), 1e-9);
+  EXPECT_NEAR(
+      synth::jawSpan(ball, ball.center + 0.008 * y, x, y, -z, 0.02, -0.005, 0.005),
+      0.08, 1e-9);
+  // An upright 3 cm cylinder 12 cm tall, closed along z (its height) by pads at its
+  // axis, and along x by pads 2 cm off the axis: a chord of its circle.
+  synth::Primitive can;
+  can.type = synth::Primitive::Type::Cylinder;
+  can.size = Eigen::Vector3d(0.03, 0.03, 0.12);
+  can.center = Eigen::Vector3d(0, 0, 0.06);
+  EXPECT_NEAR(synth::jawSpan(can, can.center, z, y, x, 0.01, -0.005, 0.005), 0.12,
+              1e-9);
+  EXPECT_NEAR(synth::jawSpan(can, can.center + 0.02 * y, x, y, -z, 0.0, -0.01, 0.01),
+              2 * std::sqrt(0.03 * 0.03 - 0.02 * 0.02), 1e-9);
+}
+
 TEST(PlannerWidths, SyntheticSetWidthsAreExact)
 {
   const GripperProfile free = GripperProfile::unconstrained();
   const GraspPlanner planner(PlannerParams{}, free);
-  std::map<std::string, std::vector<double>> abs_err;
+  // |error| against the object's whole extent along the axis, and against the span
+  // the pads close on (jawSpan).
+  std::map<std::string, std::vector<double>> abs_err, pad_err;
   std::size_t faces = 0, faces_found = 0;
 #ifdef EDGEGRASP_SANITIZED
   // Rendering 48 scenes in a Debug + ASan build takes over 15 minutes: there, six
@@ -590,12 +639,14 @@ TEST(PlannerWidths, SyntheticSetWidthsAreExact)
     faces += pairs.size();
     faces_found += synth::facePairsFound(ns.scene, pairs, res.grasps, objects);
     for (const synth::WidthError& e :
-         synth::widthErrors(ns.scene, res.grasps, objects)) {
+         synth::widthErrors(ns.scene, res.grasps, objects, free)) {
       const char* kind = e.type == synth::Primitive::Type::Box        ? "box"
                          : e.type == synth::Primitive::Type::Cylinder ? "cylinder"
                                                                       : "sphere";
-      abs_err[std::string(kind) + (ns.scene.noise.enabled ? " noisy" : " clean")]
-          .push_back(std::fabs(e.error_m));
+      const std::string key =
+          std::string(kind) + (ns.scene.noise.enabled ? " noisy" : " clean");
+      abs_err[key].push_back(std::fabs(e.error_m));
+      pad_err[key].push_back(std::fabs(e.jaw_error_m));
     }
   }
   if (kEvery > 1)
@@ -608,23 +659,28 @@ TEST(PlannerWidths, SyntheticSetWidthsAreExact)
   std::printf("[ metric   ] graspable faces found: %zu of %zu\n", faces_found, faces);
   EXPECT_GE(static_cast<double>(faces_found), 0.70 * static_cast<double>(faces));
   ASSERT_EQ(abs_err.size(), 6u);
-  for (auto& kv : abs_err) {
-    std::vector<double>& v = kv.second;
+  ASSERT_EQ(pad_err.size(), 6u);
+  auto stats = [](std::vector<double> v) {
     std::sort(v.begin(), v.end());
-    const double median = v[v.size() / 2], p95 = v[(v.size() * 95) / 100];
-    std::printf(
-        "[ metric   ] width %s: %zu grasps, median |error| %.2f mm, 95th pct %.2f "
-        "mm\n",
-        kv.first.c_str(), v.size(), 1e3 * median, 1e3 * p95);
-    // Measured when set: median 1.1–1.6 mm clean, 1.5–2.1 mm noisy; the 95th percentile
-    // (6–21 mm) comes from grasps closing obliquely across a box's corner region. Since
-    // open gaps are DD (2026-12-23) the cylinders at the table's far edge, seen against
-    // nothing, are grasped too, mostly from their far rim to their near one: 14 clean
-    // grasps with a median |error| of 3.1 mm, 6 noisy with 4.7 mm, nearly all short
-    // (a contact within 3 px of an open DD); the cylinders' medians went 1.6 → 1.9 mm
-    // clean, 1.9 → 2.3 mm noisy, and the other 100 clean grasps have 1.6 mm.
+    return std::make_pair(v[v.size() / 2], v[(v.size() * 95) / 100]);
+  };
+  for (const auto& kv : abs_err) {
+    const auto whole = stats(kv.second), pads = stats(pad_err[kv.first]);
+    std::printf("[ metric   ] width %s: %zu grasps, median |error| %.2f mm, 95th pct "
+                "%.2f mm; under the pads %.2f mm, %.2f mm\n",
+                kv.first.c_str(), kv.second.size(), 1e3 * whole.first,
+                1e3 * whole.second, 1e3 * pads.first, 1e3 * pads.second);
+    // Measured when set (2026-12-25), under the pads: medians 0.90–1.37 mm clean,
+    // 0.98–2.24 mm noisy; 95th percentiles 4.3–9.7 mm clean, 7.9–10.4 mm noisy. Before
+    // round silhouettes closed across the viewing ray the spheres' 95th percentile was
+    // 16.1 mm clean and noisy (their closing axes leaned along the ray, and the jaws
+    // touched them beyond the silhouette points). The whole extent is wider than what
+    // the pads touch on grasps across a box's corner region or a round object off its
+    // centre line: medians 1.3–2.9 mm, 95th percentiles 9–22 mm.
     const bool noisy = kv.first.find("noisy") != std::string::npos;
-    EXPECT_LE(median, noisy ? 0.0025 : 0.002) << kv.first;
-    EXPECT_LE(p95, 0.025) << kv.first;
+    EXPECT_LE(pads.first, noisy ? 0.0025 : 0.0015) << kv.first;
+    EXPECT_LE(pads.second, 0.011) << kv.first;
+    EXPECT_LE(whole.first, 0.0035) << kv.first;
+    EXPECT_LE(whole.second, 0.025) << kv.first;
   }
 }

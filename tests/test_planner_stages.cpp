@@ -444,6 +444,72 @@ TEST(StagePose, FrameFromContactsAndPlane)
   EXPECT_FALSE(closingAxis(stacked, plane, ContactParams{}, 11.0, closing));
 }
 
+TEST(StagePose, RoundSilhouettesCloseAcrossTheViewingRay)
+{
+  // A 4 cm sphere 0.7 m ahead, its silhouette arcs on either side (±40 deg: 9 mm off
+  // their chords, round by isStraight's 3 mm), and a closing axis leaning 30 deg along
+  // the ray, as the approach plane of a round surface gives it.
+  const Eigen::Vector3d centre(0, 0, 0.7);
+  const double r = 0.04;
+  std::array<ContactRegion, 2> arcs;
+  for (int k = 0; k < 2; ++k) {
+    const double side = k == 0 ? -1.0 : 1.0;
+    for (int a = -10; a <= 10; ++a) {
+      const double phi = a * 4.0 * M_PI / 180.0;
+      arcs[k].points.push_back(
+          centre + r * Eigen::Vector3d(side * std::cos(phi), std::sin(phi), 0));
+    }
+    arcs[k].centre = centre + Eigen::Vector3d(side * r, 0, 0);
+  }
+  const Eigen::Vector3d leaning =
+      Eigen::Vector3d(std::cos(M_PI / 6), 0, std::sin(M_PI / 6));
+  Eigen::Vector3d across;
+  ASSERT_TRUE(silhouetteClosing(arcs, leaning, across));
+  EXPECT_LT((across - Eigen::Vector3d::UnitX()).norm(), 1e-12);
+  // The jaws then span the diameter at the silhouette; along the leaning axis the
+  // silhouette points are 2r·cos 30° apart.
+  GripperProfile g;
+  g.finger_width_m = 0.02;
+  std::array<ContactRegion, 2> placed = arcs;
+  EXPECT_NEAR(placeContacts(placed, across, {false, false}, kCam, g), 2 * r, 0.0005);
+  placed = arcs;
+  EXPECT_LT(placeContacts(placed, leaning, {false, false}, kCam, g), 2 * r - 0.008);
+  // The pose keeps that axis and turns the approach off the plane normal to be normal
+  // to it: an orthonormal frame.
+  const auto xyz = frameFrom([](int, int) { return 0.7f; });
+  std::vector<Segment> segs = {segment(0, {60, 30}, {60, 90}, {1, 0}),
+                               segment(1, {100, 30}, {100, 90}, {-1, 0})};
+  PairCandidate pair;
+  pair.i = 0;
+  pair.j = 1;
+  ApproachPlane plane;
+  plane.normal = Eigen::Vector3d(-std::sin(M_PI / 6), 0, std::cos(M_PI / 6));
+  Grasp pose;
+  graspPose(xyz, segs, pair, arcs, 2 * r, plane, across, GripperProfile{}, pose);
+  EXPECT_LT((pose.closing - across).norm(), 1e-12);
+  EXPECT_NEAR(pose.approach.dot(pose.closing), 0.0, 1e-12);
+  EXPECT_NEAR(pose.approach.norm(), 1.0, 1e-12);
+  EXPECT_LT((pose.approach - Eigen::Vector3d::UnitZ()).norm(), 1e-12);
+  EXPECT_NEAR(pose.third.norm(), 1.0, 1e-12);
+  // Straight regions (a box's or an upright cylinder's silhouette) keep the plane's
+  // axis, and so do regions too short to tell.
+  std::array<ContactRegion, 2> lines = arcs;
+  for (int k = 0; k < 2; ++k)
+    for (auto& q : lines[k].points)
+      q.x() = arcs[k].centre.x();
+  EXPECT_FALSE(silhouetteClosing(lines, leaning, across));
+  std::array<ContactRegion, 2> one_straight = arcs;
+  one_straight[1] = lines[1];
+  EXPECT_FALSE(silhouetteClosing(one_straight, leaning, across));
+  std::array<ContactRegion, 2> short_arcs = arcs;
+  short_arcs[0].points.resize(2);
+  EXPECT_FALSE(silhouetteClosing(short_arcs, leaning, across));
+  // An axis mostly along the ray has too little left across it.
+  const Eigen::Vector3d along_ray =
+      Eigen::Vector3d(std::cos(1.2), 0, std::sin(1.2)); // 69 deg toward the ray
+  EXPECT_FALSE(silhouetteClosing(arcs, along_ray, across));
+}
+
 TEST(StageCollision, FingersIntoTheSurfaceCollideAboveItDoNot)
 {
   const auto table = frameFrom([](int, int) { return 0.8f; });

@@ -5,8 +5,9 @@
  *
  * plan() is exactly: labelEdges → extractSegments → findPairs → findSupportPlane → for
  * every pair (contactRegions → centreDistance → interiorContinuity →
- * approachPlanePixels → fitApproachPlane → closingAxis → placeContacts → graspPose →
- * onSupport → inWorkspace → clearHand (with beneathObject) → scoreGrasp) → rankGrasps.
+ * approachPlanePixels → fitApproachPlane → closingAxis → (silhouetteClosing: its axis
+ * first, closingAxis' when that gives no grasp) placeContacts → graspPose → onSupport
+ * → inWorkspace → clearHand (with beneathObject) → scoreGrasp) → rankGrasps.
  * With a three-finger hand, findTriples and for every triple (threeFingerGrasp →
  * onSupport → inWorkspace → clearThreeFingerHand (with beneathObject) → scoreGrasp)
  * stand in for the pairs. No PCL header is
@@ -268,10 +269,25 @@ closingAxis(const std::array<ContactRegion, 2>& regions, const ApproachPlane& pl
             const ContactParams& params, double angle_limit_deg,
             Eigen::Vector3d& closing);
 
+/** Two depth-edge regions that are both arcs (a sphere's silhouette, a lying
+ * cylinder's, a bowl's seen from the side): a jaw closing on a round silhouette first
+ * touches it where the surface is tangent to the viewing ray, so the closing axis must
+ * lie across that ray. `across_ray` is `closing` (from closingAxis) without its part
+ * along the ray through the regions' midpoint. In the approach plane of a round
+ * surface the axis leans along the ray, and the jaws touch the object beyond the
+ * silhouette points: the spheres' widths of the synthetic set came out up to 25 mm
+ * short. False when a region is straight (isStraight: a box's or an upright cylinder's
+ * silhouette, where closingAxis' axis is the faces' normal) or has fewer than three
+ * points, or when the axis mostly runs along the ray (less than half of it is left). */
+bool
+silhouetteClosing(const std::array<ContactRegion, 2>& regions,
+                  const Eigen::Vector3d& closing, Eigen::Vector3d& across_ray);
+
 // --- step 11: pose and collision -----------------------------------------------------
 
 /** The grasp frame: position at the contacts' midpoint, approach along the plane
- * normal away from the camera, the given closing axis (from closingAxis); contacts,
+ * normal away from the camera (without its part along the closing axis when that is
+ * not in the plane: silhouetteClosing's), the given closing axis; contacts,
  * width, pre-grasp position, segment lengths and the measurements behind the score
  * filled in. */
 void

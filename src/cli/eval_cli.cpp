@@ -39,7 +39,7 @@ struct SceneRow {
   bool has_faces = false;
   std::size_t faces = 0, faces_found = 0, free_faces = 0, free_faces_found = 0;
   /** Width errors of the unconstrained run's valid grasps (m), by object kind. */
-  std::map<std::string, std::vector<double>> width_errors;
+  std::map<std::string, std::vector<double>> width_errors, jaw_errors;
   bool noisy = false;
   PlanTiming timing;
   /** The gripper run's missed objects and the furthest stage a candidate reached. */
@@ -364,8 +364,10 @@ runEval(int argc, char** argv)
               synth::facePairsFound(scene, free_pairs, rf.grasps, objectsOf(sf));
           row.noisy = scene.noise.enabled;
           for (const synth::WidthError& e :
-               synth::widthErrors(scene, rf.grasps, objectsOf(sf)))
+               synth::widthErrors(scene, rf.grasps, objectsOf(sf), free)) {
             row.width_errors[kindName(e.type)].push_back(e.error_m);
+            row.jaw_errors[kindName(e.type)].push_back(e.jaw_error_m);
+          }
         }
         std::vector<bool> valid;
         for (const auto& v : s.verdicts)
@@ -406,21 +408,30 @@ runEval(int argc, char** argv)
     for (auto& v : st)
       stage_ms.push_back(median(v));
     // Width error by object kind and noise (synthetic scenes, unconstrained run).
-    std::map<std::string, std::vector<double>> werr;
+    // Against the object's whole extent along the axis, and against what the pads
+    // close on (synth::jawSpan).
+    std::map<std::string, std::vector<double>> werr, jerr;
     for (const SceneRow& r : rows)
-      for (const auto& kv : r.width_errors)
-        werr[kv.first + (r.noisy ? " noisy" : " clean")].insert(
-            werr[kv.first + (r.noisy ? " noisy" : " clean")].end(), kv.second.begin(),
-            kv.second.end());
+      for (const auto* m : {&r.width_errors, &r.jaw_errors})
+        for (const auto& kv : *m) {
+          std::vector<double>& to =
+              (m == &r.width_errors ? werr
+                                    : jerr)[kv.first + (r.noisy ? " noisy" : " clean")];
+          to.insert(to.end(), kv.second.begin(), kv.second.end());
+        }
+    auto errorStats = [](const std::vector<double>& e) {
+      std::vector<double> abs_e;
+      for (double x : e)
+        abs_e.push_back(std::fabs(x));
+      return nlohmann::json{{"median_error_mm", 1e3 * median(e)},
+                            {"median_abs_error_mm", 1e3 * median(abs_e)},
+                            {"p95_abs_error_mm", 1e3 * quantile(abs_e, 0.95)}};
+    };
     nlohmann::json jw = nlohmann::json::object();
     for (const auto& kv : werr) {
-      std::vector<double> abs_e;
-      for (double e : kv.second)
-        abs_e.push_back(std::fabs(e));
-      jw[kv.first] = {{"grasps", kv.second.size()},
-                      {"median_error_mm", 1e3 * median(kv.second)},
-                      {"median_abs_error_mm", 1e3 * median(abs_e)},
-                      {"p95_abs_error_mm", 1e3 * quantile(abs_e, 0.95)}};
+      jw[kv.first] = errorStats(kv.second);
+      jw[kv.first]["grasps"] = kv.second.size();
+      jw[kv.first]["pads"] = errorStats(jerr[kv.first]);
     }
 
     // report.json
@@ -504,16 +515,21 @@ runEval(int argc, char** argv)
          << pct(total.free_faces_found, total.free_faces) << " ("
          << total.free_faces_found << "/" << total.free_faces << ").\n\n";
     if (!werr.empty()) {
-      md << "Width error (synthetic scenes, valid unconstrained grasps, `width_m` − "
-            "the "
-            "object's true extent along the closing axis):\n\n| object | grasps | "
-            "median | median "
-            "abs | 95th pct abs |\n|---|---|---|---|---|\n";
-      for (const auto& kv : jw.items())
-        md << "| " << kv.key() << " | " << kv.value()["grasps"].get<std::size_t>()
-           << " | " << kv.value()["median_error_mm"].get<double>() << " mm | "
-           << kv.value()["median_abs_error_mm"].get<double>() << " mm | "
-           << kv.value()["p95_abs_error_mm"].get<double>() << " mm |\n";
+      md << "Width error (synthetic scenes, valid unconstrained grasps): `width_m` − "
+            "the object's extent along the closing axis (whole object), and − the span "
+            "the grasp's pads close on (pads: the object's extent over the pad faces, "
+            "which is what the jaws touch when the object is wider than the pads, as "
+            "across a box's corner):\n\n| object | grasps | median | median abs | "
+            "95th pct abs | pads: median | pads: median abs | pads: 95th pct abs "
+            "|\n|---|---|---|---|---|---|---|---|\n";
+      for (const auto& kv : jw.items()) {
+        md << "| " << kv.key() << " | " << kv.value()["grasps"].get<std::size_t>();
+        for (const nlohmann::json* v : {&kv.value(), &kv.value()["pads"]})
+          md << " | " << (*v)["median_error_mm"].get<double>() << " mm | "
+             << (*v)["median_abs_error_mm"].get<double>() << " mm | "
+             << (*v)["p95_abs_error_mm"].get<double>() << " mm";
+        md << " |\n";
+      }
       md << "\n";
     }
     md << "## Why objects were missed (gripper run)\n\nEach labelled object without a "

@@ -324,19 +324,35 @@ planPairs(const OrganizedXYZ& frame, const PlannerParams& p,
         if (!stages::closingAxis(regions, plane, p.contacts, phi_deg, closing))
           return;
         ++counts.pass_closing;
-        rec.stage(CandidateStage::Width);
         const std::array<bool, 2> dd = {out.segments[pair.i].edge_type == EDGE_DD,
                                         out.segments[pair.j].edge_type == EDGE_DD};
-        const double width =
-            stages::placeContacts(regions, closing, dd, out.camera, gripper);
-        if (!(width >= min_w && width <= max_w))
-          return;
-        ++counts.pass_width;
-        Grasp g;
-        stages::graspPose(frame, out.segments, pair, regions, width, plane, closing,
-                          gripper, g);
-        rec.stage(keepIfClear(frame, support, p, gripper, phi_deg, out.camera, counts,
-                              g, band.kept));
+        // Contacts along one axis, the grasp's pose and the tests after it.
+        auto place = [&](const Eigen::Vector3d& axis,
+                         std::array<stages::ContactRegion, 2>& rg, PlanStats& c) {
+          const double width = stages::placeContacts(rg, axis, dd, out.camera, gripper);
+          if (!(width >= min_w && width <= max_w))
+            return CandidateStage::Width;
+          ++c.pass_width;
+          Grasp g;
+          stages::graspPose(frame, out.segments, pair, rg, width, plane, axis, gripper,
+                            g);
+          return keepIfClear(frame, support, p, gripper, phi_deg, out.camera, c, g,
+                             band.kept);
+        };
+        // Round silhouettes: across the viewing ray first; the plane's axis when that
+        // gives no grasp (the tilted hand may meet the points around), so no candidate
+        // is lost. The counts are those of the try that decided.
+        Eigen::Vector3d across_ray;
+        if (dd[0] && dd[1] && stages::silhouetteClosing(regions, closing, across_ray)) {
+          PlanStats first;
+          std::array<stages::ContactRegion, 2> rg = regions;
+          if (place(across_ray, rg, first) == CandidateStage::Kept) {
+            addGeometryCounts(first, counts);
+            rec.stage(CandidateStage::Kept);
+            return;
+          }
+        }
+        rec.stage(place(closing, regions, counts));
       });
   out.timing.geometry_ms = msSince(t);
 

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <limits>
 #include <map>
 #include <random>
 
@@ -242,9 +243,90 @@ surfaceDistance(const Primitive& p, const Eigen::Vector3d& q)
   }
 }
 
+namespace {
+
+// The chord of the line o + t·d (local frame of the primitive, d unit) through the
+// solid: [t0, t1], or false when the line misses it.
+bool
+chord(const Primitive& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+      double& t0, double& t1)
+{
+  t0 = -std::numeric_limits<double>::infinity();
+  t1 = std::numeric_limits<double>::infinity();
+  // Slabs: a box's three, a cylinder's axial one.
+  auto slab = [&](double oa, double da, double h) {
+    if (std::fabs(da) < 1e-15)
+      return std::fabs(oa) <= h;
+    double a = (-h - oa) / da, b = (h - oa) / da;
+    if (a > b)
+      std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+    return t0 <= t1;
+  };
+  // Round: |o + t d|² ≤ r² over the first n coordinates.
+  auto round = [&](int n, double r) {
+    double a = 0, b = 0, c = -r * r;
+    for (int i = 0; i < n; ++i) {
+      a += d[i] * d[i];
+      b += o[i] * d[i];
+      c += o[i] * o[i];
+    }
+    if (a < 1e-15)
+      return c <= 0;
+    const double disc = b * b - a * c;
+    if (disc < 0)
+      return false;
+    const double s = std::sqrt(disc);
+    t0 = std::max(t0, (-b - s) / a);
+    t1 = std::min(t1, (-b + s) / a);
+    return t0 <= t1;
+  };
+  switch (p.type) {
+  case Primitive::Type::Box:
+    return slab(o.x(), d.x(), 0.5 * p.size.x()) &&
+           slab(o.y(), d.y(), 0.5 * p.size.y()) && slab(o.z(), d.z(), 0.5 * p.size.z());
+  case Primitive::Type::Cylinder:
+    return slab(o.z(), d.z(), 0.5 * p.size.z()) && round(2, p.size.x());
+  default: return round(3, p.size.x());
+  }
+}
+
+} // namespace
+
+double
+jawSpan(const Primitive& p, const Eigen::Vector3d& centre,
+        const Eigen::Vector3d& closing, const Eigen::Vector3d& third,
+        const Eigen::Vector3d& approach, double pad_width_m, double pad_from_m,
+        double pad_to_m)
+{
+  const Eigen::Matrix3d to_local =
+      Eigen::AngleAxisd(-p.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d d = to_local * closing.normalized();
+  // Lines along the closing axis through the pad face, 0.5 mm apart.
+  const int nx = std::max(1, static_cast<int>(std::ceil(pad_width_m / 0.0005)));
+  const int nz =
+      std::max(1, static_cast<int>(std::ceil((pad_to_m - pad_from_m) / 0.0005)));
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (int i = 0; i <= nx; ++i)
+    for (int k = 0; k <= nz; ++k) {
+      const double x = pad_width_m * (static_cast<double>(i) / nx - 0.5);
+      const double z =
+          pad_from_m + (pad_to_m - pad_from_m) * static_cast<double>(k) / nz;
+      const Eigen::Vector3d o =
+          to_local * (centre + x * third + z * approach - p.center);
+      double t0, t1;
+      if (chord(p, o, d, t0, t1)) {
+        lo = std::min(lo, t0);
+        hi = std::max(hi, t1);
+      }
+    }
+  return hi >= lo ? hi - lo : 0.0;
+}
+
 std::vector<WidthError>
 widthErrors(const Scene& scene, const std::vector<Grasp>& grasps,
-            const std::vector<int>& grasp_objects)
+            const std::vector<int>& grasp_objects, const GripperProfile& gripper)
 {
   const Eigen::Matrix3d R = cameraRotation(scene);
   std::vector<WidthError> out;
@@ -254,7 +336,13 @@ widthErrors(const Scene& scene, const std::vector<Grasp>& grasps,
       continue;
     const Primitive& p = scene.objects[static_cast<std::size_t>(id - 2)];
     const Eigen::Vector3d closing = (R * grasps[g].closing).normalized();
-    out.push_back({id, p.type, grasps[g].width_m - extentAlong(p, closing)});
+    const Grasp& gr = grasps[g];
+    const double span =
+        jawSpan(p, scene.camera_position + R * gr.position, closing, R * gr.third,
+                R * gr.approach, gripper.finger_width_m,
+                gr.insertion_m - gripper.finger_length_m, gr.insertion_m);
+    out.push_back(
+        {id, p.type, gr.width_m - extentAlong(p, closing), gr.width_m - span});
   }
   return out;
 }

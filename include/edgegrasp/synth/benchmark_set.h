@@ -51,6 +51,9 @@ struct WidthError {
   int object = 0;
   Primitive::Type type = Primitive::Type::Box;
   double error_m = 0; ///< width_m − true extent (negative: the grasp is short)
+  /** width_m − the span the grasp's pads close to (jawSpan): what the jaws touch when
+   * the object is wider than the pads, as across a box's corner. */
+  double jaw_error_m = 0;
 };
 
 /** Extent of an object along unit direction `d` (world frame, m): the distance between
@@ -64,11 +67,23 @@ double
 surfaceDistance(const Primitive& p, const Eigen::Vector3d& q);
 
 /** For every grasp on an object of `scene` (grasp_objects[g] >= 2), width_m minus the
- * object's extent along the grasp's closing axis: what a jaw closing along that axis
- * really spans. */
+ * object's extent along the grasp's closing axis (the jaw planes that touch the whole
+ * object), and width_m minus the span its pads close to: jawSpan over the pad faces of
+ * `gripper` (finger_width_m across, from insertion_m − finger_length_m to insertion_m
+ * along the approach, at the grasp's position). */
 std::vector<WidthError>
 widthErrors(const Scene& scene, const std::vector<Grasp>& grasps,
-            const std::vector<int>& grasp_objects);
+            const std::vector<int>& grasp_objects, const GripperProfile& gripper);
+
+/** The span of `p` between two pads closing along `closing` (world frame, unit): the
+ * object's extent along `closing` over the part of it the pads sweep, the faces
+ * |x·third| <= pad_width_m/2, x·approach in [pad_from_m, pad_to_m] around `centre`.
+ * Exact along the axis, sampled every 0.5 mm over the face; 0 when the pads miss it. */
+double
+jawSpan(const Primitive& p, const Eigen::Vector3d& centre,
+        const Eigen::Vector3d& closing, const Eigen::Vector3d& third,
+        const Eigen::Vector3d& approach, double pad_width_m, double pad_from_m,
+        double pad_to_m);
 
 } // namespace synth
 } // namespace edgegrasp

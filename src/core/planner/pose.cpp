@@ -83,6 +83,22 @@ closingAxis(const std::array<ContactRegion, 2>& r, const ApproachPlane& plane,
   return closing.dot(in_plane.normalized()) > 0.5;
 }
 
+bool
+silhouetteClosing(const std::array<ContactRegion, 2>& r, const Eigen::Vector3d& closing,
+                  Eigen::Vector3d& across_ray)
+{
+  for (const ContactRegion& rr : r)
+    if (rr.points.size() < 3 || (rr.points.back() - rr.points.front()).norm() < 1e-6 ||
+        isStraight(rr.points))
+      return false;
+  const Eigen::Vector3d ray = (r[0].centre + r[1].centre).normalized();
+  const Eigen::Vector3d c = closing - closing.dot(ray) * ray;
+  if (!(c.norm() >= 0.5))
+    return false;
+  across_ray = c.normalized();
+  return true;
+}
+
 void
 graspPose(const OrganizedXYZ& xyz, const std::vector<Segment>& segments,
           const PairCandidate& pair, const std::array<ContactRegion, 2>& r,
@@ -93,6 +109,9 @@ graspPose(const OrganizedXYZ& xyz, const std::vector<Segment>& segments,
   g.position = 0.5 * (r[0].centre + r[1].centre);
   g.approach =
       plane.normal.dot(g.position) > 0 ? plane.normal : Eigen::Vector3d(-plane.normal);
+  // closingAxis' axis lies in the plane (to rounding); silhouetteClosing's need not.
+  if (std::fabs(g.approach.dot(closing)) > 1e-9)
+    g.approach = (g.approach - g.approach.dot(closing) * closing).normalized();
   g.closing = closing;
   g.third = g.closing.cross(g.approach);
   g.orientation = detail::frameRotation(g.third, g.closing, g.approach);
