@@ -444,6 +444,48 @@ TEST(StagePose, FrameFromContactsAndPlane)
   EXPECT_FALSE(closingAxis(stacked, plane, ContactParams{}, 11.0, closing));
 }
 
+TEST(StagePose, ARegionPastABoxCornerKeepsTheEdgesDirection)
+{
+  // Two edges along y 6 cm apart; region 1 runs past the box's corner onto the next
+  // edge (along −x, 5 to 15 mm) for its last 3 of 21 points. Its first to last point
+  // leans 24 deg off y; the line through the rest does not, and the axis stays the
+  // face normal x.
+  std::array<ContactRegion, 2> r;
+  r[0].centre = Eigen::Vector3d(-0.03, 0, 0.7);
+  r[1].centre = Eigen::Vector3d(0.03, 0, 0.7);
+  for (int t = 0; t <= 20; ++t) {
+    r[0].points.push_back(r[0].centre + Eigen::Vector3d(0, 0.001 * (t - 10), 0));
+    r[1].points.push_back(t <= 17 ? r[1].centre + Eigen::Vector3d(0, 0.001 * (t - 10), 0)
+                                  : r[1].centre + Eigen::Vector3d(-0.005 * (t - 17),
+                                                                  0.007, 0));
+  }
+  ApproachPlane plane;
+  plane.normal = Eigen::Vector3d(0, 0, -1);
+  ContactParams params;
+  params.min_straight_length_m = 0; // the parallel test is closingAxis' other concern
+  Eigen::Vector3d closing;
+  ASSERT_TRUE(closingAxis(r, plane, params, 11.0, closing));
+  EXPECT_LT((closing - Eigen::Vector3d::UnitX()).norm(), 1e-9);
+  // From first to last point (band 0), as before: off the face normal.
+  params.edge_line_band_m = 0;
+  ASSERT_TRUE(closingAxis(r, plane, params, 11.0, closing));
+  EXPECT_GT((closing - Eigen::Vector3d::UnitX()).norm(), 0.05);
+  // An arc keeps its first to last point: fewer than 80 % of a 40 deg arc of a 4 cm
+  // rim lie within 4 mm of one line... and its chord is the symmetric answer.
+  std::array<ContactRegion, 2> arcs;
+  for (int k = 0; k < 2; ++k) {
+    const double side = k == 0 ? -1.0 : 1.0;
+    arcs[k].centre = Eigen::Vector3d(side * 0.04, 0, 0.7);
+    for (int a = -10; a <= 10; ++a) {
+      const double phi = a * 4.0 * M_PI / 180.0;
+      arcs[k].points.emplace_back(side * 0.04 * std::cos(phi), 0.04 * std::sin(phi), 0.7);
+    }
+  }
+  params = ContactParams{};
+  ASSERT_TRUE(closingAxis(arcs, plane, params, 11.0, closing));
+  EXPECT_LT((closing - Eigen::Vector3d::UnitX()).norm(), 1e-9);
+}
+
 TEST(StagePose, RoundSilhouettesCloseAcrossTheViewingRay)
 {
   // A 4 cm sphere 0.7 m ahead, its silhouette arcs on either side (±40 deg: 9 mm off

@@ -342,7 +342,7 @@ widthErrors(const Scene& scene, const std::vector<Grasp>& grasps,
                 R * gr.approach, gripper.finger_width_m,
                 gr.insertion_m - gripper.finger_length_m, gr.insertion_m);
     out.push_back(
-        {id, p.type, gr.width_m - extentAlong(p, closing), gr.width_m - span});
+        {g, id, p.type, gr.width_m - extentAlong(p, closing), gr.width_m - span});
   }
   return out;
 }

@@ -48,6 +48,7 @@ facePairsFound(const Scene& scene, const std::vector<FacePair>& pairs,
 
 /** Width error of one grasp against the geometry it closes on. */
 struct WidthError {
+  std::size_t grasp = 0; ///< index in the grasps
   int object = 0;
   Primitive::Type type = Primitive::Type::Box;
   double error_m = 0; ///< width_m − true extent (negative: the grasp is short)

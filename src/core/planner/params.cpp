@@ -83,6 +83,10 @@ ContactParams::validate() const
     return bad("contacts", "max_contact_length_m", "> 0 m");
   if (!(min_straight_length_m >= 0))
     return bad("contacts", "min_straight_length_m", ">= 0 m");
+  if (!(edge_line_band_m >= 0 && edge_line_band_m < 1))
+    return bad("contacts", "edge_line_band_m", "in [0, 1) m");
+  if (!(edge_line_min_share > 0 && edge_line_min_share <= 1))
+    return bad("contacts", "edge_line_min_share", "in (0, 1]");
   return {};
 }
 

@@ -3,8 +3,10 @@
 
 #include <edgegrasp/planner_stages.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 
 namespace edgegrasp {
@@ -36,6 +38,55 @@ isStraight(const std::vector<Eigen::Vector3d>& pts)
   return 10 * off <= pts.size();
 }
 
+// The edge's 3D direction along a region (unit, oriented from its first point to its
+// last): the principal axis of the middle half of its points (they are ordered along
+// the segment), fitted again, twice, to all its points within `band` of that line, when
+// those are at least `share` of them. A region that runs past a box's corner onto the
+// next edge has its last few points bent off the line, and its first to last point
+// leans toward that edge by up to 45 deg; the line through the rest keeps the edge's
+// direction. Otherwise (an arc, or band 0) first to last point.
+Eigen::Vector3d
+edgeDirection(const std::vector<Eigen::Vector3d>& pts, double band, double share)
+{
+  const Eigen::Vector3d chord = pts.back() - pts.front();
+  const std::size_t n = pts.size();
+  if (!(band > 0) || n < 4 || chord.norm() < 1e-9)
+    return chord.normalized();
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero(), axis = Eigen::Vector3d::Zero();
+  auto near = [&](const Eigen::Vector3d& q) {
+    const Eigen::Vector3d w = q - centre;
+    return (w - w.dot(axis) * axis).norm() <= band;
+  };
+  for (int fit = 0; fit < 3; ++fit) {
+    // The middle half first, then the points near the last line.
+    auto use = [&](std::size_t k) {
+      return fit == 0 ? (k >= n / 4 && k < n - n / 4) : near(pts[k]);
+    };
+    Eigen::Vector3d m = Eigen::Vector3d::Zero();
+    std::size_t used = 0;
+    for (std::size_t k = 0; k < n; ++k)
+      if (use(k)) {
+        m += pts[k];
+        ++used;
+      }
+    if (used < 2)
+      return chord.normalized();
+    m /= static_cast<double>(used);
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (std::size_t k = 0; k < n; ++k)
+      if (use(k))
+        cov += (pts[k] - m) * (pts[k] - m).transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+    axis = eig.eigenvectors().col(2);
+    centre = m;
+  }
+  const std::size_t kept =
+      static_cast<std::size_t>(std::count_if(pts.begin(), pts.end(), near));
+  if (static_cast<double>(kept) < share * static_cast<double>(n))
+    return chord.normalized();
+  return axis.dot(chord) < 0 ? Eigen::Vector3d(-axis) : axis;
+}
+
 } // namespace
 
 bool
@@ -53,7 +104,9 @@ closingAxis(const std::array<ContactRegion, 2>& r, const ApproachPlane& plane,
     const ContactRegion& rr = r[k];
     if (rr.points.size() < 2)
       continue;
-    Eigen::Vector3d d = rr.points.back() - rr.points.front();
+    Eigen::Vector3d d =
+        (rr.points.back() - rr.points.front()).norm() *
+        edgeDirection(rr.points, params.edge_line_band_m, params.edge_line_min_share);
     if (e.dot(d) < 0)
       d = -d;
     e += d;
