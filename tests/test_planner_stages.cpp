@@ -455,9 +455,9 @@ TEST(StagePose, ARegionPastABoxCornerKeepsTheEdgesDirection)
   r[1].centre = Eigen::Vector3d(0.03, 0, 0.7);
   for (int t = 0; t <= 20; ++t) {
     r[0].points.push_back(r[0].centre + Eigen::Vector3d(0, 0.001 * (t - 10), 0));
-    r[1].points.push_back(t <= 17 ? r[1].centre + Eigen::Vector3d(0, 0.001 * (t - 10), 0)
-                                  : r[1].centre + Eigen::Vector3d(-0.005 * (t - 17),
-                                                                  0.007, 0));
+    r[1].points.push_back(
+        t <= 17 ? r[1].centre + Eigen::Vector3d(0, 0.001 * (t - 10), 0)
+                : r[1].centre + Eigen::Vector3d(-0.005 * (t - 17), 0.007, 0));
   }
   ApproachPlane plane;
   plane.normal = Eigen::Vector3d(0, 0, -1);
@@ -470,15 +470,16 @@ TEST(StagePose, ARegionPastABoxCornerKeepsTheEdgesDirection)
   params.edge_line_band_m = 0;
   ASSERT_TRUE(closingAxis(r, plane, params, 11.0, closing));
   EXPECT_GT((closing - Eigen::Vector3d::UnitX()).norm(), 0.05);
-  // An arc keeps its first to last point: fewer than 80 % of a 40 deg arc of a 4 cm
-  // rim lie within 4 mm of one line... and its chord is the symmetric answer.
+  // An 80 deg arc (±40) of a 4 cm rim: 15 of its 21 points lie within 4 mm of one line,
+  // under 80 %, and it keeps its chord, which is normal to the symmetric axis.
   std::array<ContactRegion, 2> arcs;
   for (int k = 0; k < 2; ++k) {
     const double side = k == 0 ? -1.0 : 1.0;
     arcs[k].centre = Eigen::Vector3d(side * 0.04, 0, 0.7);
     for (int a = -10; a <= 10; ++a) {
       const double phi = a * 4.0 * M_PI / 180.0;
-      arcs[k].points.emplace_back(side * 0.04 * std::cos(phi), 0.04 * std::sin(phi), 0.7);
+      arcs[k].points.emplace_back(side * 0.04 * std::cos(phi), 0.04 * std::sin(phi),
+                                  0.7);
     }
   }
   params = ContactParams{};
