@@ -601,6 +601,63 @@ TEST(PlannerWidths, JawSpanIsTheObjectsExtentUnderThePads)
               2 * std::sqrt(0.03 * 0.03 - 0.02 * 0.02), 1e-9);
 }
 
+TEST(PlannerWidths, SyntheticGraspsAreJudgedOnTheTrueWidthUnderThePads)
+{
+  // An 8 x 5 x 5 cm box on the table; two top-down grasps at its centre, one closing
+  // across its 8 cm, one across its 5 cm, both valid by the labels.
+  synth::Scene scene;
+  synth::Primitive box;
+  box.type = synth::Primitive::Type::Box;
+  box.size = Eigen::Vector3d(0.08, 0.05, 0.05);
+  box.center = Eigen::Vector3d(0.05, 0.02, 0.025);
+  scene.objects.push_back(box);
+  const Eigen::Matrix3d R = synth::cameraRotation(scene);
+  auto grasp = [&](const Eigen::Vector3d& closing_world) {
+    Grasp g;
+    g.position = R.transpose() *
+                 (box.center + Eigen::Vector3d(0, 0, 0.02) - scene.camera_position);
+    g.approach = R.transpose() * Eigen::Vector3d(0, 0, -1);
+    g.closing = R.transpose() * closing_world;
+    g.third = g.closing.cross(g.approach);
+    g.insertion_m = 0.015;
+    return g;
+  };
+  const std::vector<Grasp> grasps = {grasp(Eigen::Vector3d::UnitX()),
+                                     grasp(Eigen::Vector3d::UnitY())};
+  auto labelValid = [&] {
+    eval::SceneScore s;
+    for (std::size_t k = 0; k < grasps.size(); ++k) {
+      eval::Verdict v;
+      v.valid = true;
+      v.object[0] = v.object[1] = v.object[2] = 2;
+      s.verdicts.push_back(v);
+    }
+    s.valid = 2;
+    s.detected = {2};
+    return s;
+  };
+  GripperProfile jaws; // 2–7 cm
+  eval::SceneScore s = labelValid();
+  synth::judgeTrueWidths(scene, grasps, jaws, s);
+  EXPECT_FALSE(s.verdicts[0].valid);
+  EXPECT_NE(s.verdicts[0].why.find("8.0 cm"), std::string::npos) << s.verdicts[0].why;
+  EXPECT_TRUE(s.verdicts[1].valid);
+  EXPECT_EQ(s.valid, 1u);
+  EXPECT_EQ(s.detected, std::vector<int>{2});
+  // Nothing fits a hand that closes to no less than 6 cm and opens to 7.
+  jaws.min_opening_m = 0.06;
+  s = labelValid();
+  synth::judgeTrueWidths(scene, grasps, jaws, s);
+  EXPECT_EQ(s.valid, 0u);
+  EXPECT_TRUE(s.detected.empty());
+  // A three-finger hand keeps the labels' verdicts.
+  GripperProfile three = jaws;
+  three.kind = GripperProfile::Kind::ThreeFinger;
+  s = labelValid();
+  synth::judgeTrueWidths(scene, grasps, three, s);
+  EXPECT_EQ(s.valid, 2u);
+}
+
 TEST(PlannerWidths, SyntheticSetWidthsAreExact)
 {
   const GripperProfile free = GripperProfile::unconstrained();
@@ -655,7 +712,8 @@ TEST(PlannerWidths, SyntheticSetWidthsAreExact)
   // Graspable-face recall (every box's two face pairs, every diameter, that fit): 354
   // of 519 with the authors' 80 % approach-plane inliers, 365 since 60 % (2026-12-24),
   // which keeps pairs across a box's top and side faces (a quarter of the surface
-  // between the contacts off its dominant plane).
+  // between the contacts off its dominant plane); 367 since round silhouettes close
+  // across the viewing ray and edge directions are line fits (2026-12-25).
   std::printf("[ metric   ] graspable faces found: %zu of %zu\n", faces_found, faces);
   EXPECT_GE(static_cast<double>(faces_found), 0.70 * static_cast<double>(faces));
   ASSERT_EQ(abs_err.size(), 6u);

@@ -22,6 +22,7 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 namespace edgegrasp {
@@ -319,10 +320,20 @@ runEval(int argc, char** argv)
         if (!planner.plan(f.xyz, camera.get(), r, error) ||
             !free_planner.plan(f.xyz, camera.get(), rf, error))
           throw io::InputError(f.path + ": " + error);
-        const eval::SceneScore s =
+        eval::SceneScore s =
             eval::scoreScene(labels, f.xyz.width, f.xyz.height, r.grasps, gripper);
-        const eval::SceneScore sf =
+        eval::SceneScore sf =
             eval::scoreScene(labels, f.xyz.width, f.xyz.height, rf.grasps, free);
+        // Synthetic scenes: the grasps judged again on the true widths under their
+        // pads.
+        fs::path yaml = fs::path(dataset) / files[k];
+        yaml.replace_extension(".yaml");
+        std::optional<synth::Scene> truth;
+        if (!unlabelled && fs::exists(yaml)) {
+          truth = io::loadScene(yaml.string());
+          synth::judgeTrueWidths(*truth, r.grasps, gripper, s);
+          synth::judgeTrueWidths(*truth, rf.grasps, free, sf);
+        }
         SceneRow row;
         row.misses = eval::missReasons(labels, f.xyz.width, f.xyz.height, r.candidates,
                                        s.detected);
@@ -344,10 +355,8 @@ runEval(int argc, char** argv)
         row.free_valid = sf.valid;
         row.free_detected = sf.detected.size();
         row.timing = r.timing;
-        fs::path yaml = fs::path(dataset) / files[k];
-        yaml.replace_extension(".yaml");
-        if (fs::exists(yaml)) {
-          const synth::Scene scene = io::loadScene(yaml.string());
+        if (truth) {
+          const synth::Scene& scene = *truth;
           auto objectsOf = [](const eval::SceneScore& sc) {
             std::vector<int> ids;
             for (const auto& v : sc.verdicts)

@@ -3,9 +3,12 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <map>
 #include <random>
+#include <set>
+#include <sstream>
 
 namespace edgegrasp {
 namespace synth {
@@ -324,6 +327,47 @@ jawSpan(const Primitive& p, const Eigen::Vector3d& centre,
   return hi >= lo ? hi - lo : 0.0;
 }
 
+double
+padSpan(const Scene& scene, const Grasp& grasp, int object,
+        const GripperProfile& gripper)
+{
+  const Eigen::Matrix3d R = cameraRotation(scene);
+  const Primitive& p = scene.objects.at(static_cast<std::size_t>(object - 2));
+  return jawSpan(p, scene.camera_position + R * grasp.position,
+                 (R * grasp.closing).normalized(), R * grasp.third, R * grasp.approach,
+                 gripper.finger_width_m, grasp.insertion_m - gripper.finger_length_m,
+                 grasp.insertion_m);
+}
+
+void
+judgeTrueWidths(const Scene& scene, const std::vector<Grasp>& grasps,
+                const GripperProfile& gripper, eval::SceneScore& s)
+{
+  if (gripper.threeFinger())
+    return;
+  std::set<int> detected;
+  s.valid = 0;
+  for (std::size_t g = 0; g < grasps.size() && g < s.verdicts.size(); ++g) {
+    eval::Verdict& v = s.verdicts[g];
+    if (v.valid && v.object[0] >= 2 &&
+        v.object[0] - 2 < static_cast<int>(scene.objects.size())) {
+      const double span = padSpan(scene, grasps[g], v.object[0], gripper);
+      if (span > gripper.max_opening_m || span < gripper.min_opening_m) {
+        v.valid = false;
+        std::ostringstream why;
+        why << "true width under the pads " << std::fixed << std::setprecision(1)
+            << 100 * span << " cm outside the gripper range";
+        v.why = why.str();
+      }
+    }
+    if (v.valid) {
+      ++s.valid;
+      detected.insert(v.object[0]);
+    }
+  }
+  s.detected.assign(detected.begin(), detected.end());
+}
+
 std::vector<WidthError>
 widthErrors(const Scene& scene, const std::vector<Grasp>& grasps,
             const std::vector<int>& grasp_objects, const GripperProfile& gripper)
@@ -337,10 +381,7 @@ widthErrors(const Scene& scene, const std::vector<Grasp>& grasps,
     const Primitive& p = scene.objects[static_cast<std::size_t>(id - 2)];
     const Eigen::Vector3d closing = (R * grasps[g].closing).normalized();
     const Grasp& gr = grasps[g];
-    const double span =
-        jawSpan(p, scene.camera_position + R * gr.position, closing, R * gr.third,
-                R * gr.approach, gripper.finger_width_m,
-                gr.insertion_m - gripper.finger_length_m, gr.insertion_m);
+    const double span = padSpan(scene, gr, id, gripper);
     out.push_back(
         {g, id, p.type, gr.width_m - extentAlong(p, closing), gr.width_m - span});
   }

@@ -5,6 +5,7 @@
  */
 #pragma once
 
+#include <edgegrasp/eval/scoring.h>
 #include <edgegrasp/grasp.h>
 #include <edgegrasp/gripper.h>
 #include <edgegrasp/synth/scene.h>
@@ -75,6 +76,21 @@ surfaceDistance(const Primitive& p, const Eigen::Vector3d& q);
 std::vector<WidthError>
 widthErrors(const Scene& scene, const std::vector<Grasp>& grasps,
             const std::vector<int>& grasp_objects, const GripperProfile& gripper);
+
+/** jawSpan of object `object` (mOSD id, >= 2) of `scene` under the pads of `gripper`
+ * at `grasp` (camera frame): what its jaws close on. */
+double
+padSpan(const Scene& scene, const Grasp& grasp, int object,
+        const GripperProfile& gripper);
+
+/** Synthetic scenes know every object's geometry: a jaw grasp whose pads would close on
+ * more than the hand opens (or less than it closes to) is no grasp, whatever width it
+ * reports. Each grasp of `s` valid by the labels (eval::judge) is judged again on its
+ * padSpan against [min_opening_m, max_opening_m]; `s.valid` and `s.detected` are
+ * counted again. Three-finger hands keep the labels' verdicts. */
+void
+judgeTrueWidths(const Scene& scene, const std::vector<Grasp>& grasps,
+                const GripperProfile& gripper, eval::SceneScore& s);
 
 /** The span of `p` between two pads closing along `closing` (world frame, unit): the
  * object's extent along `closing` over the part of it the pads sweep, the faces
