@@ -102,13 +102,13 @@ TEST(PlannerRealData, MosdScoreMeetsTheStatedFloor)
       scoreMosd(io::loadGripperProfile(test::sourceDir() +
                                        "/samples/grippers/three_finger_opposed.yaml"),
                 false);
-  // Measured when the floors were set (2026-12-25, with round silhouettes closing across
-  // the viewing ray and edge directions from line fits): Baxter 36.2 % detected at 100 %
-  // precision (most mOSD objects are wider than its 7 cm), Robotiq 2F-85 56.0 % at
-  // 100 %, unconstrained 84.1 % at 98.9 %. With the beneath check (2026-12-24: no jaw
-  // pressing up from under a flat box on the table or the upper of two stacked ones)
-  // Baxter had 35.3 %; before it 42.2 % and the Robotiq 59.5 %, 16 and 8 objects of
-  // them only by such grasps.
+  // Measured when the floors were set (2026-12-25, with round silhouettes closing
+  // across the viewing ray and edge directions from line fits): Baxter 36.2 % detected
+  // at 100 % precision (most mOSD objects are wider than its 7 cm), Robotiq 2F-85 56.0
+  // % at 100 %, unconstrained 84.1 % at 98.9 %. With the beneath check (2026-12-24: no
+  // jaw pressing up from under a flat box on the table or the upper of two stacked
+  // ones) Baxter had 35.3 %; before it 42.2 % and the Robotiq 59.5 %, 16 and 8 objects
+  // of them only by such grasps.
   EXPECT_GE(baxter.objectsDetected(), 0.36);
   EXPECT_GE(baxter.precision(), 0.98);
   EXPECT_GE(robotiq.objectsDetected(), 0.55);
