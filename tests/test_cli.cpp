@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -418,16 +419,32 @@ TEST_F(Cli, DepthImagesInEveryApp)
       << err_;
   const auto p = nlohmann::json::parse(slurp(path("p.json")));
   const auto d = nlohmann::json::parse(slurp(path("d.json")));
-  ASSERT_EQ(d.at("grasps").size(), p.at("grasps").size());
-  std::vector<double> wp, wd;
-  for (std::size_t k = 0; k < p.at("grasps").size(); ++k) {
-    wp.push_back(p["grasps"][k].at("width_m").get<double>());
-    wd.push_back(d["grasps"][k].at("width_m").get<double>());
-  }
-  std::sort(wp.begin(), wp.end());
-  std::sort(wd.begin(), wd.end());
-  for (std::size_t k = 0; k < wp.size(); ++k)
-    EXPECT_NEAR(wd[k], wp[k], 0.004) << k;
+  // Each grasp of one whose width is clear of the default gripper's 7 cm limit has one
+  // of the other within 4 mm of its width and 1 cm of its position: millimetre depths
+  // move a width by a few tenths of a millimetre, which decides a grasp at the limit
+  // (the scene's 7 cm sphere, closed on its diameter).
+  auto matched = [](const nlohmann::json& a, const nlohmann::json& b) {
+    std::size_t n = 0;
+    for (const auto& ga : a.at("grasps")) {
+      const double w = ga.at("width_m").get<double>();
+      if (w > 0.07 - 0.004)
+        continue;
+      ++n;
+      bool found = false;
+      for (const auto& gb : b.at("grasps")) {
+        double dp = 0;
+        for (int i = 0; i < 3; ++i)
+          dp = std::max(dp, std::fabs(ga.at("position")[i].get<double>() -
+                                      gb.at("position")[i].get<double>()));
+        found = found ||
+                (std::fabs(gb.at("width_m").get<double>() - w) <= 0.004 && dp <= 0.01);
+      }
+      EXPECT_TRUE(found) << "a grasp " << 100 * w << " cm wide has no match";
+    }
+    return n;
+  };
+  EXPECT_GE(matched(p, d), 2u);
+  EXPECT_GE(matched(d, p), 2u);
   // Without the profile: one line that says what is missing.
   EXPECT_EQ(run(app("edgegrasp_pcd") + " " + path("rgbd/0001-depth.png") + " -o " +
                 path("x.json")),

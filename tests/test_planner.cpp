@@ -728,16 +728,18 @@ TEST(PlannerWidths, SyntheticSetWidthsAreExact)
                 "%.2f mm; under the pads %.2f mm, %.2f mm\n",
                 kv.first.c_str(), kv.second.size(), 1e3 * whole.first,
                 1e3 * whole.second, 1e3 * pads.first, 1e3 * pads.second);
-    // Measured when set (2026-12-25), under the pads: medians 0.90–1.37 mm clean,
-    // 0.98–2.24 mm noisy; 95th percentiles 4.3–9.7 mm clean, 7.9–10.4 mm noisy. Before
-    // round silhouettes closed across the viewing ray the spheres' 95th percentile was
-    // 16.1 mm clean and noisy (their closing axes leaned along the ray, and the jaws
-    // touched them beyond the silhouette points). The whole extent is wider than what
-    // the pads touch on grasps across a box's corner region or a round object off its
-    // centre line: medians 1.3–2.9 mm, 95th percentiles 9–22 mm.
+    // Measured when set (2026-12-25), under the pads: medians 0.82–1.15 mm clean,
+    // 0.53–1.87 mm noisy; 95th percentiles 4.0–5.8 mm clean, 5.5–10.2 mm noisy, the
+    // spheres' 2.1 and 1.6 mm. Before round silhouettes closed across the viewing ray
+    // and on the diameter of the circle through both arcs, the spheres' 95th
+    // percentile was 16.1 mm clean and noisy (their axes leaned along the ray, and
+    // their contacts spanned chords beside the centre). The whole extent is wider than
+    // what the pads touch on grasps across a box's corner region or a cylinder off its
+    // axis: medians 0.9–2.6 mm, 95th percentiles 4–14 mm.
     const bool noisy = kv.first.find("noisy") != std::string::npos;
     EXPECT_LE(pads.first, noisy ? 0.0025 : 0.0015) << kv.first;
-    EXPECT_LE(pads.second, 0.011) << kv.first;
+    EXPECT_LE(pads.second, kv.first.rfind("sphere", 0) == 0 ? 0.004 : 0.011)
+        << kv.first;
     EXPECT_LE(whole.first, 0.0035) << kv.first;
     EXPECT_LE(whole.second, 0.025) << kv.first;
   }

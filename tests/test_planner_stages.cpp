@@ -553,6 +553,60 @@ TEST(StagePose, RoundSilhouettesCloseAcrossTheViewingRay)
   EXPECT_FALSE(silhouetteClosing(arcs, along_ray, across));
 }
 
+TEST(StagePose, ArcsOfOneCircleCloseOnItsDiameter)
+{
+  // A 4 cm circle in the plane z = 0.7 (normal −z), its centre at (0.01, 0.02): two
+  // arcs (60 deg: 5 mm off their chords, round by isStraight) that overlap beside the
+  // centre along the axis x, at 10..70 deg and 110..170 deg.
+  const double r = 0.04;
+  const Eigen::Vector3d c(0.01, 0.02, 0.7);
+  std::array<ContactRegion, 2> arcs;
+  for (int k = 0; k < 2; ++k) {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (int a = 0; a <= 20; ++a) {
+      const double deg = k == 0 ? 170.0 - 3.0 * a : 10.0 + 3.0 * a;
+      const double phi = deg * M_PI / 180.0;
+      arcs[k].points.push_back(c +
+                               r * Eigen::Vector3d(std::cos(phi), std::sin(phi), 0));
+      mean += arcs[k].points.back();
+    }
+    arcs[k].centre = mean / 21.0;
+  }
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), kUp(0, 0, -1);
+  std::array<ContactRegion, 2> placed = arcs;
+  EXPECT_NEAR(rimContacts(placed, x, kUp, {false, false}, kCam), 2 * r, 1e-9);
+  EXPECT_LT((placed[0].centre - (c - r * x)).norm(), 1e-9);
+  EXPECT_LT((placed[1].centre - (c + r * x)).norm(), 1e-9);
+  // The outermost points under 2 cm pads at each region's centre span less.
+  GripperProfile g;
+  g.finger_width_m = 0.02;
+  placed = arcs;
+  EXPECT_LT(placeContacts(placed, x, {false, false}, kCam, g), 2 * r - 0.005);
+  // DD contacts: one pixel's footprint further out on either side (0.7 m / 400 px).
+  placed = arcs;
+  EXPECT_NEAR(rimContacts(placed, x, kUp, {true, true}, kCam), 2 * r + 2 * 0.7 / 400.0,
+              1e-9);
+  // Not one circle: the second arc on a circle of 6 cm.
+  std::array<ContactRegion, 2> two = arcs;
+  for (auto& q : two[1].points)
+    q = c + (q - c) * 1.5;
+  placed = two;
+  EXPECT_LT(rimContacts(placed, x, kUp, {false, false}, kCam), 0.0);
+  EXPECT_EQ(placed[0].centre, two[0].centre);
+  // Both arcs on one side of the centre along the axis.
+  std::array<ContactRegion, 2> one_side = arcs;
+  for (auto& q : one_side[0].points)
+    q.x() = 2 * c.x() - q.x();
+  one_side[0].centre.x() = 2 * c.x() - one_side[0].centre.x();
+  EXPECT_LT(rimContacts(one_side, x, kUp, {false, false}, kCam), 0.0);
+  // Straight regions are no arcs.
+  std::array<ContactRegion, 2> lines;
+  for (int k = 0; k < 2; ++k)
+    for (int t = 0; t <= 20; ++t)
+      lines[k].points.emplace_back(k == 0 ? -0.03 : 0.03, 0.002 * t, 0.7);
+  EXPECT_LT(rimContacts(lines, x, kUp, {false, false}, kCam), 0.0);
+}
+
 TEST(StageCollision, FingersIntoTheSurfaceCollideAboveItDoNot)
 {
   const auto table = frameFrom([](int, int) { return 0.8f; });

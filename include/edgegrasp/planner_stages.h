@@ -6,7 +6,8 @@
  * plan() is exactly: labelEdges → extractSegments → findPairs → findSupportPlane → for
  * every pair (contactRegions → centreDistance → interiorContinuity →
  * approachPlanePixels → fitApproachPlane → closingAxis → (silhouetteClosing: its axis
- * first, closingAxis' when that gives no grasp) placeContacts → graspPose → onSupport
+ * first, closingAxis' when that gives no grasp) rimContacts or else placeContacts →
+ * graspPose → onSupport
  * → inWorkspace → clearHand (with beneathObject) → scoreGrasp) → rankGrasps.
  * With a three-finger hand, findTriples and for every triple (threeFingerGrasp →
  * onSupport → inWorkspace → clearThreeFingerHand (with beneathObject) → scoreGrasp)
@@ -282,6 +283,22 @@ closingAxis(const std::array<ContactRegion, 2>& regions, const ApproachPlane& pl
 bool
 silhouetteClosing(const std::array<ContactRegion, 2>& regions,
                   const Eigen::Vector3d& closing, Eigen::Vector3d& across_ray);
+
+/** Two regions that are arcs of one circle (a sphere's silhouette, a rim seen whole)
+ * close on its diameter: the circle fitted to both regions' points in the plane normal
+ * to `normal` (least squares, algebraic), each region's centre moved onto the line
+ * along `closing` through the circle's centre, at centre ∓ radius (region 0 first), a
+ * DD contact one pixel's footprint further out as in placeContacts. Returns the width,
+ * or −1 (regions unchanged) when a region is straight (isStraight) or has fewer than
+ * five points, when the points lie more than max(1.5 mm, 5 % of the radius) RMS off
+ * the circle, or when the two regions are not on either side of its centre along the
+ * axis (their means at least half a radius from it). Two chords of a round silhouette
+ * that overlap beside its centre put placeContacts' jaws on a chord up to 25 mm short
+ * of the diameter the pads close on. */
+double
+rimContacts(std::array<ContactRegion, 2>& regions, const Eigen::Vector3d& closing,
+            const Eigen::Vector3d& normal, const std::array<bool, 2>& dd,
+            const CameraIntrinsics& camera);
 
 // --- step 11: pose and collision -----------------------------------------------------
 

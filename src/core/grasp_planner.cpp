@@ -327,9 +327,19 @@ planPairs(const OrganizedXYZ& frame, const PlannerParams& p,
         const std::array<bool, 2> dd = {out.segments[pair.i].edge_type == EDGE_DD,
                                         out.segments[pair.j].edge_type == EDGE_DD};
         // Contacts along one axis, the grasp's pose and the tests after it.
+        // Two arcs of one circle: its diameter (in the plane across the viewing ray for
+        // a silhouette, else across the approach plane's normal); else the outermost
+        // points under the pads.
         auto place = [&](const Eigen::Vector3d& axis,
-                         std::array<stages::ContactRegion, 2>& rg, PlanStats& c) {
-          const double width = stages::placeContacts(rg, axis, dd, out.camera, gripper);
+                         std::array<stages::ContactRegion, 2>& rg, PlanStats& c,
+                         bool across_the_ray) {
+          const Eigen::Vector3d across =
+              across_the_ray
+                  ? Eigen::Vector3d((rg[0].centre + rg[1].centre).normalized())
+                  : plane.normal;
+          double width = stages::rimContacts(rg, axis, across, dd, out.camera);
+          if (width < 0)
+            width = stages::placeContacts(rg, axis, dd, out.camera, gripper);
           if (!(width >= min_w && width <= max_w))
             return CandidateStage::Width;
           ++c.pass_width;
@@ -346,13 +356,13 @@ planPairs(const OrganizedXYZ& frame, const PlannerParams& p,
         if (dd[0] && dd[1] && stages::silhouetteClosing(regions, closing, across_ray)) {
           PlanStats first;
           std::array<stages::ContactRegion, 2> rg = regions;
-          if (place(across_ray, rg, first) == CandidateStage::Kept) {
+          if (place(across_ray, rg, first, true) == CandidateStage::Kept) {
             addGeometryCounts(first, counts);
             rec.stage(CandidateStage::Kept);
             return;
           }
         }
-        rec.stage(place(closing, regions, counts));
+        rec.stage(place(closing, regions, counts, false));
       });
   out.timing.geometry_ms = msSince(t);
 

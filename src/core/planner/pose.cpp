@@ -152,6 +152,76 @@ silhouetteClosing(const std::array<ContactRegion, 2>& r, const Eigen::Vector3d& 
   return true;
 }
 
+double
+rimContacts(std::array<ContactRegion, 2>& r, const Eigen::Vector3d& closing,
+            const Eigen::Vector3d& normal, const std::array<bool, 2>& dd,
+            const CameraIntrinsics& camera)
+{
+  for (const ContactRegion& rr : r)
+    if (rr.points.size() < 5 || (rr.points.back() - rr.points.front()).norm() < 1e-6 ||
+        isStraight(rr.points))
+      return -1;
+  // Coordinates in the plane normal to `normal`: u along the axis, v across it.
+  const Eigen::Vector3d u = closing, v = closing.cross(normal).normalized();
+  if (!v.allFinite())
+    return -1;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  std::size_t n = 0;
+  for (const ContactRegion& rr : r)
+    for (const auto& q : rr.points) {
+      mean += Eigen::Vector2d(q.dot(u), q.dot(v));
+      ++n;
+    }
+  mean /= static_cast<double>(n);
+  // Algebraic circle fit: x² + y² + D x + E y + F = 0, least squares.
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  for (const ContactRegion& rr : r)
+    for (const auto& q : rr.points) {
+      const Eigen::Vector2d p = Eigen::Vector2d(q.dot(u), q.dot(v)) - mean;
+      const Eigen::Vector3d row(p.x(), p.y(), 1.0);
+      A += row * row.transpose();
+      b -= row * p.squaredNorm();
+    }
+  const Eigen::Vector3d sol = A.ldlt().solve(b);
+  const Eigen::Vector2d c(-0.5 * sol.x(), -0.5 * sol.y());
+  const double r2 = c.squaredNorm() - sol.z();
+  if (!(r2 > 0) || !sol.allFinite())
+    return -1;
+  const double radius = std::sqrt(r2);
+  double sq = 0;
+  for (const ContactRegion& rr : r)
+    for (const auto& q : rr.points) {
+      const Eigen::Vector2d p = Eigen::Vector2d(q.dot(u), q.dot(v)) - mean;
+      const double e = (p - c).norm() - radius;
+      sq += e * e;
+    }
+  const double rms = std::sqrt(sq / static_cast<double>(n));
+  if (!(rms <= std::max(0.0015, 0.05 * radius)))
+    return -1;
+  // One arc on either side of the centre along the axis, region 0 first.
+  for (int k = 0; k < 2; ++k) {
+    Eigen::Vector2d m = Eigen::Vector2d::Zero();
+    for (const auto& q : r[k].points)
+      m += Eigen::Vector2d(q.dot(u), q.dot(v)) - mean;
+    m /= static_cast<double>(r[k].points.size());
+    if ((k == 0 ? -1.0 : 1.0) * (m.x() - c.x()) < 0.5 * radius)
+      return -1;
+  }
+  for (int k = 0; k < 2; ++k) {
+    const double side = k == 0 ? -1.0 : 1.0;
+    double at_u = mean.x() + c.x() + side * radius;
+    if (dd[k]) {
+      const double z = std::max(0.05, r[k].centre.z());
+      const double lateral = std::sqrt(std::max(0.0, 1.0 - closing.z() * closing.z()));
+      at_u += side * z / camera.fx * lateral;
+    }
+    Eigen::Vector3d& p = r[k].centre;
+    p += (at_u - p.dot(u)) * u + (mean.y() + c.y() - p.dot(v)) * v;
+  }
+  return (r[1].centre - r[0].centre).dot(closing);
+}
+
 void
 graspPose(const OrganizedXYZ& xyz, const std::vector<Segment>& segments,
           const PairCandidate& pair, const std::array<ContactRegion, 2>& r,
