@@ -550,10 +550,6 @@ TEST_F(Planner, PregraspOpeningNarrowsBesideANeighbour)
 
 } // namespace
 
-// Widths on the synthetic benchmark set (samples/scenes/bench, generated in-process):
-// width_m against each object's true extent along the grasp's closing axis, for every
-// valid unconstrained grasp, by object kind and noise; and width_m is exactly
-// (contact 1 − contact 0)·closing.
 TEST(PlannerWidths, JawSpanIsTheObjectsExtentUnderThePads)
 {
   const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY(),
@@ -658,6 +654,10 @@ TEST(PlannerWidths, SyntheticGraspsAreJudgedOnTheTrueWidthUnderThePads)
   EXPECT_EQ(s.valid, 2u);
 }
 
+// Widths on the synthetic benchmark set (samples/scenes/bench, generated in-process):
+// width_m against each object's true extent along the grasp's closing axis and against
+// the span its pads close on, for every valid unconstrained grasp, by object kind and
+// noise; and width_m is exactly (contact 1 − contact 0)·closing.
 TEST(PlannerWidths, SyntheticSetWidthsAreExact)
 {
   const GripperProfile free = GripperProfile::unconstrained();

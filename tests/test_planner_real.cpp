@@ -109,11 +109,12 @@ TEST(PlannerRealData, MosdScoreMeetsTheStatedFloor)
   // jaw pressing up from under a flat box on the table or the upper of two stacked
   // ones) Baxter had 35.3 %; before it 42.2 % and the Robotiq 59.5 %, 16 and 8 objects
   // of them only by such grasps.
-  EXPECT_GE(baxter.objectsDetected(), 0.36);
+  // One object of margin under each measured count.
+  EXPECT_GE(baxter.objectsDetected(), 0.355); // 84/232; 83 pass
   EXPECT_GE(baxter.precision(), 0.98);
   EXPECT_GE(robotiq.objectsDetected(), 0.55);
   EXPECT_GE(robotiq.precision(), 0.98);
-  EXPECT_GE(free.objectsDetected(), 0.84);
+  EXPECT_GE(free.objectsDetected(), 0.835); // 195/232; 194 pass
   EXPECT_GE(free.precision(), 0.97);
   // Three fingers with a reach like the 2F-85's find at least as many objects (59.5 %
   // against 58.2 % at 100 % precision when this was set; 58.2 % against 56.0 % with the

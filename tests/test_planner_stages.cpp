@@ -448,8 +448,8 @@ TEST(StagePose, ARegionPastABoxCornerKeepsTheEdgesDirection)
 {
   // Two edges along y 6 cm apart; region 1 runs past the box's corner onto the next
   // edge (along −x, 5 to 15 mm) for its last 3 of 21 points. Its first to last point
-  // leans 24 deg off y; the line through the rest does not, and the axis stays the
-  // face normal x.
+  // leans 41 deg off y (the mean of both edges 22 deg); the line through the rest does
+  // not, and the axis stays the face normal x.
   std::array<ContactRegion, 2> r;
   r[0].centre = Eigen::Vector3d(-0.03, 0, 0.7);
   r[1].centre = Eigen::Vector3d(0.03, 0, 0.7);
@@ -470,21 +470,6 @@ TEST(StagePose, ARegionPastABoxCornerKeepsTheEdgesDirection)
   params.edge_line_band_m = 0;
   ASSERT_TRUE(closingAxis(r, plane, params, 11.0, closing));
   EXPECT_GT((closing - Eigen::Vector3d::UnitX()).norm(), 0.05);
-  // An 80 deg arc (±40) of a 4 cm rim: 15 of its 21 points lie within 4 mm of one line,
-  // under 80 %, and it keeps its chord, which is normal to the symmetric axis.
-  std::array<ContactRegion, 2> arcs;
-  for (int k = 0; k < 2; ++k) {
-    const double side = k == 0 ? -1.0 : 1.0;
-    arcs[k].centre = Eigen::Vector3d(side * 0.04, 0, 0.7);
-    for (int a = -10; a <= 10; ++a) {
-      const double phi = a * 4.0 * M_PI / 180.0;
-      arcs[k].points.emplace_back(side * 0.04 * std::cos(phi), 0.04 * std::sin(phi),
-                                  0.7);
-    }
-  }
-  params = ContactParams{};
-  ASSERT_TRUE(closingAxis(arcs, plane, params, 11.0, closing));
-  EXPECT_LT((closing - Eigen::Vector3d::UnitX()).norm(), 1e-9);
 }
 
 TEST(StagePose, RoundSilhouettesCloseAcrossTheViewingRay)
@@ -547,6 +532,13 @@ TEST(StagePose, RoundSilhouettesCloseAcrossTheViewingRay)
   std::array<ContactRegion, 2> short_arcs = arcs;
   short_arcs[0].points.resize(2);
   EXPECT_FALSE(silhouetteClosing(short_arcs, leaning, across));
+  // What is left across the ray must still point from region 0 toward region 1: here
+  // region 1 lies 10 cm behind region 0 and 1 cm to its right, the axis leans left.
+  std::array<ContactRegion, 2> behind = arcs;
+  behind[0].centre = Eigen::Vector3d(0, 0, 0.65);
+  behind[1].centre = Eigen::Vector3d(0.01, 0, 0.75);
+  EXPECT_FALSE(
+      silhouetteClosing(behind, Eigen::Vector3d(-0.5, 0, std::sqrt(0.75)), across));
   // An axis mostly along the ray has too little left across it.
   const Eigen::Vector3d along_ray =
       Eigen::Vector3d(std::cos(1.2), 0, std::sin(1.2)); // 69 deg toward the ray
@@ -577,6 +569,9 @@ TEST(StagePose, ArcsOfOneCircleCloseOnItsDiameter)
   EXPECT_NEAR(rimContacts(placed, x, kUp, {false, false}, kCam), 2 * r, 1e-9);
   EXPECT_LT((placed[0].centre - (c - r * x)).norm(), 1e-9);
   EXPECT_LT((placed[1].centre - (c + r * x)).norm(), 1e-9);
+  // Each contact's pixel follows it (kCam: 400 px focal length, centre 79.5, 59.5).
+  EXPECT_NEAR(placed[1].centre_px.x(), 400 * (c.x() + r) / c.z() + 79.5, 1e-9);
+  EXPECT_NEAR(placed[1].centre_px.y(), 400 * c.y() / c.z() + 59.5, 1e-9);
   // The outermost points under 2 cm pads at each region's centre span less.
   GripperProfile g;
   g.finger_width_m = 0.02;

@@ -87,12 +87,12 @@ struct ContactParams {
   double min_straight_length_m = 0.01;
   /** Each region's edge direction (closingAxis) is a line fit: the principal axis of
    * the middle half of its points, fitted again to all those within this band, when
-   * they are at least edge_line_min_share of them; else (an arc) its first to last
-   * point. Two end points carry the sensor's noise and, on a region that runs past a
-   * box's corner onto the next edge, lean toward that edge: the closing axis left the
-   * face normal and the jaws touched the box elsewhere. On the synthetic set the noisy
-   * boxes' 95th percentile of |width error| under the pads fell from 8.5 to 5.5 mm
-   * (README, Evaluation). 0: first to last point. */
+   * they are at least edge_line_min_share of them; else (bent more than that, as a
+   * long arc) its first to last point. Two end points carry the sensor's noise and, on
+   * a region that runs past a box's corner onto the next edge, lean toward that edge:
+   * the closing axis left the face normal and the jaws touched the box elsewhere. On
+   * the synthetic set the noisy boxes' 95th percentile of |width error| under the pads
+   * fell from 8.5 to 5.5 mm (README, Evaluation). 0: first to last point. */
   double edge_line_band_m = 0.004;
   double edge_line_min_share = 0.8;
 

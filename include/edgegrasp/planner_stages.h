@@ -274,12 +274,14 @@ closingAxis(const std::array<ContactRegion, 2>& regions, const ApproachPlane& pl
  * cylinder's, a bowl's seen from the side): a jaw closing on a round silhouette first
  * touches it where the surface is tangent to the viewing ray, so the closing axis must
  * lie across that ray. `across_ray` is `closing` (from closingAxis) without its part
- * along the ray through the regions' midpoint. In the approach plane of a round
- * surface the axis leans along the ray, and the jaws touch the object beyond the
- * silhouette points: the spheres' widths of the synthetic set came out up to 25 mm
- * short. False when a region is straight (isStraight: a box's or an upright cylinder's
- * silhouette, where closingAxis' axis is the faces' normal) or has fewer than three
- * points, or when the axis mostly runs along the ray (less than half of it is left). */
+ * along the ray through the regions' midpoint, pointing from region 0 toward region 1.
+ * In the approach plane of a round surface the axis leans along the ray, and the jaws
+ * touch the object beyond the silhouette points: the spheres' widths of the synthetic
+ * set came out up to 25 mm short. False when a region is straight (isStraight: a box's
+ * or an upright cylinder's silhouette, where closingAxis' axis is the faces' normal) or
+ * has fewer than three points, or when the axis mostly runs along the ray (less than
+ * half of it is left, or what is left no longer points from region 0 toward region 1).
+ */
 bool
 silhouetteClosing(const std::array<ContactRegion, 2>& regions,
                   const Eigen::Vector3d& closing, Eigen::Vector3d& across_ray);
@@ -288,13 +290,16 @@ silhouetteClosing(const std::array<ContactRegion, 2>& regions,
  * close on its diameter: the circle fitted to both regions' points in the plane normal
  * to `normal` (least squares, algebraic), each region's centre moved onto the line
  * along `closing` through the circle's centre, at centre ∓ radius (region 0 first), a
- * DD contact one pixel's footprint further out as in placeContacts. Returns the width,
- * or −1 (regions unchanged) when a region is straight (isStraight) or has fewer than
- * five points, when the points lie more than max(1.5 mm, 5 % of the radius) RMS off
- * the circle, or when the two regions are not on either side of its centre along the
- * axis (their means at least half a radius from it). Two chords of a round silhouette
- * that overlap beside its centre put placeContacts' jaws on a chord up to 25 mm short
- * of the diameter the pads close on. */
+ * DD contact one pixel's footprint further out as in placeContacts; each centre pixel
+ * follows its contact. Returns the width, or −1 (regions unchanged) when a region is
+ * straight (isStraight) or has fewer than five points, when the points lie more than
+ * max(1.5 mm, 5 % of the radius) RMS off the circle, or when the two regions are not
+ * on either side of its centre along the axis (their means at least half a radius from
+ * it). Two straight edges whose regions are not straight by isStraight (a stray end
+ * point) can fit a wide circle within a millimetre; their width then comes out about
+ * L²/(6W) wide (1 mm for 2 cm edges 6 cm apart). Two chords of a round
+ * silhouette that overlap beside its centre put placeContacts' jaws on a chord up to 25
+ * mm short of the diameter the pads close on. */
 double
 rimContacts(std::array<ContactRegion, 2>& regions, const Eigen::Vector3d& closing,
             const Eigen::Vector3d& normal, const std::array<bool, 2>& dd,

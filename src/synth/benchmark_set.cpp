@@ -352,7 +352,11 @@ judgeTrueWidths(const Scene& scene, const std::vector<Grasp>& grasps,
     if (v.valid && v.object[0] >= 2 &&
         v.object[0] - 2 < static_cast<int>(scene.objects.size())) {
       const double span = padSpan(scene, grasps[g], v.object[0], gripper);
-      if (span > gripper.max_opening_m || span < gripper.min_opening_m) {
+      if (!(span > 0)) {
+        v.valid = false;
+        v.why = "the pads miss the object";
+      }
+      else if (span > gripper.max_opening_m || span < gripper.min_opening_m) {
         v.valid = false;
         std::ostringstream why;
         why << "true width under the pads " << std::fixed << std::setprecision(1)

@@ -85,9 +85,10 @@ padSpan(const Scene& scene, const Grasp& grasp, int object,
 
 /** Synthetic scenes know every object's geometry: a jaw grasp whose pads would close on
  * more than the hand opens (or less than it closes to) is no grasp, whatever width it
- * reports. Each grasp of `s` valid by the labels (eval::judge) is judged again on its
- * padSpan against [min_opening_m, max_opening_m]; `s.valid` and `s.detected` are
- * counted again. Three-finger hands keep the labels' verdicts. */
+ * reports, and neither is one whose pads miss the object. Each grasp of `s` valid by
+ * the labels (eval::judge) is judged again on its padSpan against [min_opening_m,
+ * max_opening_m] (0: a miss); `s.valid` and `s.detected` are counted again.
+ * Three-finger hands keep the labels' verdicts. */
 void
 judgeTrueWidths(const Scene& scene, const std::vector<Grasp>& grasps,
                 const GripperProfile& gripper, eval::SceneScore& s);

@@ -212,15 +212,9 @@ placeContacts(std::array<ContactRegion, 2>& r, const Eigen::Vector3d& closing,
       std::nth_element(proj.begin(), proj.begin() + at, proj.end(),
                        std::greater<double>());
     double target = proj[at];
-    if (dd[k]) {
-      // One pixel at the contact's depth, in the closing axis' image-plane share: the
-      // silhouette lies beyond the last pixel centre that sees the object. Half a pixel
-      // (the mean offset of that centre) left the synthetic widths 1.8 mm short
-      // (median), one pixel 0.1–0.8 mm.
-      const double z = std::max(0.05, r[k].centre.z());
-      const double lateral = std::sqrt(std::max(0.0, 1.0 - closing.z() * closing.z()));
-      target += (k == 0 ? -1.0 : 1.0) * z / camera.fx * lateral;
-    }
+    if (dd[k])
+      target += (k == 0 ? -1.0 : 1.0) *
+                detail::silhouetteShift(r[k].centre.z(), closing, camera.fx);
     r[k].centre += (target - r[k].centre.dot(closing)) * closing;
   }
   return (r[1].centre - r[0].centre).dot(closing);

@@ -56,6 +56,18 @@ roundPx(Real x)
   return t + (f >= static_cast<Real>(0.5)) - (f <= static_cast<Real>(-0.5));
 }
 
+/** How far a DD contact lies outward along the closing axis beyond the last pixel
+ * centre that sees the object: one pixel at the contact's depth, in the axis'
+ * image-plane share. Half a pixel (the mean offset of that centre) left the synthetic
+ * widths 1.8 mm short (median), one pixel 0.1–0.8 mm. */
+inline double
+silhouetteShift(double depth_m, const Eigen::Vector3d& closing, double fx)
+{
+  const double z = std::max(0.05, depth_m);
+  const double lateral = std::sqrt(std::max(0.0, 1.0 - closing.z() * closing.z()));
+  return z / fx * lateral;
+}
+
 /** Inside the frame and finite. */
 inline bool
 validAt(const filters::OrganizedXYZ& xyz, int u, int v)

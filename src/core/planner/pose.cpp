@@ -38,13 +38,25 @@ isStraight(const std::vector<Eigen::Vector3d>& pts)
   return 10 * off <= pts.size();
 }
 
+// A region that may be an arc: at least `min_points` points, its ends apart, and not
+// straight by isStraight.
+bool
+isArc(const std::vector<Eigen::Vector3d>& pts, std::size_t min_points)
+{
+  return pts.size() >= min_points && (pts.back() - pts.front()).norm() >= 1e-6 &&
+         !isStraight(pts);
+}
+
 // The edge's 3D direction along a region (unit, oriented from its first point to its
 // last): the principal axis of the middle half of its points (they are ordered along
 // the segment), fitted again, twice, to all its points within `band` of that line, when
 // those are at least `share` of them. A region that runs past a box's corner onto the
 // next edge has its last few points bent off the line, and its first to last point
 // leans toward that edge by up to 45 deg; the line through the rest keeps the edge's
-// direction. Otherwise (an arc, or band 0) first to last point.
+// direction, and it carries less of the sensor's noise than two end points. Otherwise
+// (a region bent more than that, as a long arc; or band 0) first to last point. A
+// shallow arc within the band takes the line, which on a symmetric arc is its chord's
+// direction.
 Eigen::Vector3d
 edgeDirection(const std::vector<Eigen::Vector3d>& pts, double band, double share)
 {
@@ -141,12 +153,12 @@ silhouetteClosing(const std::array<ContactRegion, 2>& r, const Eigen::Vector3d& 
                   Eigen::Vector3d& across_ray)
 {
   for (const ContactRegion& rr : r)
-    if (rr.points.size() < 3 || (rr.points.back() - rr.points.front()).norm() < 1e-6 ||
-        isStraight(rr.points))
+    if (!isArc(rr.points, 3))
       return false;
   const Eigen::Vector3d ray = (r[0].centre + r[1].centre).normalized();
   const Eigen::Vector3d c = closing - closing.dot(ray) * ray;
-  if (!(c.norm() >= 0.5))
+  // Half of the axis left, still from region 0 toward region 1.
+  if (!(c.norm() >= 0.5) || c.dot(r[1].centre - r[0].centre) <= 0)
     return false;
   across_ray = c.normalized();
   return true;
@@ -158,66 +170,66 @@ rimContacts(std::array<ContactRegion, 2>& r, const Eigen::Vector3d& closing,
             const CameraIntrinsics& camera)
 {
   for (const ContactRegion& rr : r)
-    if (rr.points.size() < 5 || (rr.points.back() - rr.points.front()).norm() < 1e-6 ||
-        isStraight(rr.points))
+    if (!isArc(rr.points, 5))
       return -1;
-  // Coordinates in the plane normal to `normal`: u along the axis, v across it.
-  const Eigen::Vector3d u = closing, v = closing.cross(normal).normalized();
-  if (!v.allFinite())
+  // The points in the plane normal to `normal` (x along the axis, y across it), about
+  // their mean.
+  const Eigen::Vector3d u = closing;
+  Eigen::Vector3d v = closing.cross(normal);
+  if (v.norm() < 1e-9)
     return -1;
+  v.normalize();
+  std::array<std::vector<Eigen::Vector2d>, 2> p;
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  std::size_t n = 0;
-  for (const ContactRegion& rr : r)
-    for (const auto& q : rr.points) {
-      mean += Eigen::Vector2d(q.dot(u), q.dot(v));
-      ++n;
+  for (int k = 0; k < 2; ++k)
+    for (const auto& q : r[k].points) {
+      p[k].emplace_back(q.dot(u), q.dot(v));
+      mean += p[k].back();
     }
-  mean /= static_cast<double>(n);
+  const double n = static_cast<double>(p[0].size() + p[1].size());
+  mean /= n;
   // Algebraic circle fit: x² + y² + D x + E y + F = 0, least squares.
   Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
   Eigen::Vector3d b = Eigen::Vector3d::Zero();
-  for (const ContactRegion& rr : r)
-    for (const auto& q : rr.points) {
-      const Eigen::Vector2d p = Eigen::Vector2d(q.dot(u), q.dot(v)) - mean;
-      const Eigen::Vector3d row(p.x(), p.y(), 1.0);
+  for (auto& pk : p)
+    for (Eigen::Vector2d& q : pk) {
+      q -= mean;
+      const Eigen::Vector3d row(q.x(), q.y(), 1.0);
       A += row * row.transpose();
-      b -= row * p.squaredNorm();
+      b -= row * q.squaredNorm();
     }
   const Eigen::Vector3d sol = A.ldlt().solve(b);
   const Eigen::Vector2d c(-0.5 * sol.x(), -0.5 * sol.y());
   const double r2 = c.squaredNorm() - sol.z();
-  if (!(r2 > 0) || !sol.allFinite())
+  if (!sol.allFinite() || !(r2 > 0))
     return -1;
   const double radius = std::sqrt(r2);
-  double sq = 0;
-  for (const ContactRegion& rr : r)
-    for (const auto& q : rr.points) {
-      const Eigen::Vector2d p = Eigen::Vector2d(q.dot(u), q.dot(v)) - mean;
-      const double e = (p - c).norm() - radius;
-      sq += e * e;
-    }
-  const double rms = std::sqrt(sq / static_cast<double>(n));
-  if (!(rms <= std::max(0.0015, 0.05 * radius)))
-    return -1;
-  // One arc on either side of the centre along the axis, region 0 first.
+  double sq_all = 0;
   for (int k = 0; k < 2; ++k) {
     Eigen::Vector2d m = Eigen::Vector2d::Zero();
-    for (const auto& q : r[k].points)
-      m += Eigen::Vector2d(q.dot(u), q.dot(v)) - mean;
-    m /= static_cast<double>(r[k].points.size());
+    for (const Eigen::Vector2d& q : p[k]) {
+      const double e = (q - c).norm() - radius;
+      sq_all += e * e;
+      m += q;
+    }
+    m /= static_cast<double>(p[k].size());
+    // One arc on either side of the centre along the axis, region 0 first.
     if ((k == 0 ? -1.0 : 1.0) * (m.x() - c.x()) < 0.5 * radius)
       return -1;
   }
+  if (!(std::sqrt(sq_all / n) <= std::max(0.0015, 0.05 * radius)))
+    return -1;
   for (int k = 0; k < 2; ++k) {
     const double side = k == 0 ? -1.0 : 1.0;
     double at_u = mean.x() + c.x() + side * radius;
-    if (dd[k]) {
-      const double z = std::max(0.05, r[k].centre.z());
-      const double lateral = std::sqrt(std::max(0.0, 1.0 - closing.z() * closing.z()));
-      at_u += side * z / camera.fx * lateral;
-    }
-    Eigen::Vector3d& p = r[k].centre;
-    p += (at_u - p.dot(u)) * u + (mean.y() + c.y() - p.dot(v)) * v;
+    if (dd[k])
+      at_u += side * detail::silhouetteShift(r[k].centre.z(), closing, camera.fx);
+    Eigen::Vector3d& q = r[k].centre;
+    q += (at_u - q.dot(u)) * u + (mean.y() + c.y() - q.dot(v)) * v;
+    // The contact moved across the axis too: its pixel with it.
+    if (q.z() > 1e-6)
+      r[k].centre_px = Eigen::Vector2d(camera.fx * q.x() / q.z() + camera.cx,
+                                       camera.fy * q.y() / q.z() + camera.cy);
   }
   return (r[1].centre - r[0].centre).dot(closing);
 }
