@@ -7,8 +7,8 @@
  * every pair (contactRegions → centreDistance → interiorContinuity →
  * approachPlanePixels → fitApproachPlane → closingAxis → (silhouetteClosing: its axis
  * first, closingAxis' when that gives no grasp) rimContacts or else placeContacts →
- * graspPose → onSupport
- * → inWorkspace → clearHand (with beneathObject) → scoreGrasp) → rankGrasps.
+ * graspPose → onSupport → inWorkspace → clearHand (with beneathObject) → scoreGrasp) →
+ * rankGrasps.
  * With a three-finger hand, findTriples and for every triple (threeFingerGrasp →
  * onSupport → inWorkspace → clearThreeFingerHand (with beneathObject) → scoreGrasp)
  * stand in for the pairs. No PCL header is
@@ -297,9 +297,9 @@ silhouetteClosing(const std::array<ContactRegion, 2>& regions,
  * on either side of its centre along the axis (their means at least half a radius from
  * it). Two straight edges whose regions are not straight by isStraight (a stray end
  * point) can fit a wide circle within a millimetre; their width then comes out about
- * L²/(6W) wide (1 mm for 2 cm edges 6 cm apart). Two chords of a round
- * silhouette that overlap beside its centre put placeContacts' jaws on a chord up to 25
- * mm short of the diameter the pads close on. */
+ * L²/(6W) too wide (1 mm for 2 cm edges 6 cm apart). Two chords of a round silhouette
+ * that overlap beside its centre put placeContacts' jaws on a chord up to 25 mm short
+ * of the diameter the pads close on. */
 double
 rimContacts(std::array<ContactRegion, 2>& regions, const Eigen::Vector3d& closing,
             const Eigen::Vector3d& normal, const std::array<bool, 2>& dd,
