@@ -67,6 +67,20 @@ segment(int id, Eigen::Vector2f p0, Eigen::Vector2f p1, Eigen::Vector2f normal,
   return s;
 }
 
+// A flat frame at 0.7 m and two facing vertical DD segments 40 px apart, paired: the
+// inputs graspPose needs besides the contact regions.
+struct FacingPair {
+  filters::OrganizedXYZ xyz = frameFrom([](int, int) { return 0.7f; });
+  std::vector<Segment> segs = {segment(0, {60, 30}, {60, 90}, {1, 0}),
+                               segment(1, {100, 30}, {100, 90}, {-1, 0})};
+  PairCandidate pair;
+  FacingPair()
+  {
+    pair.i = 0;
+    pair.j = 1;
+  }
+};
+
 PairParams
 pairParams()
 {
@@ -392,12 +406,7 @@ TEST(StagePlane, TiltedPlaneIsRecoveredAndALineIsNot)
 
 TEST(StagePose, FrameFromContactsAndPlane)
 {
-  const auto xyz = frameFrom([](int, int) { return 0.7f; });
-  std::vector<Segment> segs = {segment(0, {60, 30}, {60, 90}, {1, 0}),
-                               segment(1, {100, 30}, {100, 90}, {-1, 0})};
-  PairCandidate pair;
-  pair.i = 0;
-  pair.j = 1;
+  const FacingPair f;
   std::array<ContactRegion, 2> r;
   r[0].centre = Eigen::Vector3d(-0.03, 0, 0.7);
   r[1].centre = Eigen::Vector3d(0.03, 0, 0.7);
@@ -412,7 +421,7 @@ TEST(StagePose, FrameFromContactsAndPlane)
   ASSERT_TRUE(closingAxis(r, plane, ContactParams{}, 11.0, closing));
   EXPECT_LT((closing - Eigen::Vector3d::UnitX()).norm(), 1e-12);
   Grasp g;
-  graspPose(xyz, segs, pair, r, 0.06, plane, closing, GripperProfile{}, g);
+  graspPose(f.xyz, f.segs, f.pair, r, 0.06, plane, closing, GripperProfile{}, g);
   EXPECT_LT((g.approach - Eigen::Vector3d::UnitZ()).norm(), 1e-12);
   EXPECT_LT((g.closing - Eigen::Vector3d::UnitX()).norm(), 1e-12);
   EXPECT_LT((g.position - Eigen::Vector3d(0, 0, 0.7)).norm(), 1e-12);
@@ -504,16 +513,11 @@ TEST(StagePose, RoundSilhouettesCloseAcrossTheViewingRay)
   EXPECT_LT(placeContacts(placed, leaning, {false, false}, kCam, g), 2 * r - 0.008);
   // The pose keeps that axis and turns the approach off the plane normal to be normal
   // to it: an orthonormal frame.
-  const auto xyz = frameFrom([](int, int) { return 0.7f; });
-  std::vector<Segment> segs = {segment(0, {60, 30}, {60, 90}, {1, 0}),
-                               segment(1, {100, 30}, {100, 90}, {-1, 0})};
-  PairCandidate pair;
-  pair.i = 0;
-  pair.j = 1;
+  const FacingPair f;
   ApproachPlane plane;
   plane.normal = Eigen::Vector3d(-std::sin(M_PI / 6), 0, std::cos(M_PI / 6));
   Grasp pose;
-  graspPose(xyz, segs, pair, arcs, 2 * r, plane, across, GripperProfile{}, pose);
+  graspPose(f.xyz, f.segs, f.pair, arcs, 2 * r, plane, across, GripperProfile{}, pose);
   EXPECT_LT((pose.closing - across).norm(), 1e-12);
   EXPECT_NEAR(pose.approach.dot(pose.closing), 0.0, 1e-12);
   EXPECT_NEAR(pose.approach.norm(), 1.0, 1e-12);
