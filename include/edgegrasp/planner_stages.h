@@ -140,6 +140,10 @@ struct ContactRegion {
   Eigen::Vector4d px_segment = Eigen::Vector4d::Zero();
   /** 3D distance from the first to the last valid point (m). */
   double length_m = 0;
+  /** 3D points of the segments next to the region's one along its edge chain
+   * (chainPoints), which a pad wider than the region touches too; placeContacts
+   * counts them. Empty unless filled. */
+  std::vector<Eigen::Vector3d> beside;
 };
 
 /** METHOD step 9 mixed-pixel fix: from DD pixel (u, v), walk along the inward normal
@@ -186,12 +190,22 @@ contactRegions(const filters::OrganizedXYZ& xyz, const std::vector<Segment>& seg
 double
 centreDistance(const std::array<ContactRegion, 2>& regions);
 
+/** The 3D points of the segments next to segment `id` along its edge chain: those of
+ * its type whose end pixel is its first or last one (extractSegments splits a chain
+ * there), up to `hops` segments each way, each DD pixel moved onto the object by
+ * fixMixedPixel along its own segment's object side. A rim's outline is split into
+ * straight chords; a pad wider than one chord touches the next one too. */
+void
+chainPoints(const filters::OrganizedXYZ& xyz, const std::vector<Segment>& segments,
+            int id, int hops, const ContactParams& params,
+            const filters::EdgeParams& edges, std::vector<Eigen::Vector3d>& out);
+
 /** Moves each region's centre along `closing` (unit, from region 0 toward region 1) to
  * the outermost points under the finger pad (within half a finger width of the centre
- * across the closing axis), where a jaw closing along that axis first touches; DD
- * contacts also move one pixel's footprint outward (the silhouette lies beyond the
- * last pixel centre that sees the object). Returns the width
- * (centre 1 − centre 0)·closing (m). */
+ * across the closing axis; the region's points and those `beside` it), where a jaw
+ * closing along that axis first touches; DD contacts also move one pixel's footprint
+ * outward (the silhouette lies beyond the last pixel centre that sees the object).
+ * Returns the width (centre 1 − centre 0)·closing (m). */
 double
 placeContacts(std::array<ContactRegion, 2>& regions, const Eigen::Vector3d& closing,
               const std::array<bool, 2>& dd, const CameraIntrinsics& camera,

@@ -326,20 +326,29 @@ planPairs(const OrganizedXYZ& frame, const PlannerParams& p,
         ++counts.pass_closing;
         const std::array<bool, 2> dd = {out.segments[pair.i].edge_type == EDGE_DD,
                                         out.segments[pair.j].edge_type == EDGE_DD};
-        // Contacts along one axis, the grasp's pose and the tests after it.
-        // Two arcs of one circle: its diameter (in the plane across the viewing ray for
-        // a silhouette, else across the approach plane's normal); else the outermost
-        // points under the pads.
+        // The chords of a rim next to each region's: a pad wider than the region
+        // touches them too.
+        for (int k = 0; k < 2; ++k)
+          stages::chainPoints(frame, out.segments, ids[k], 2, p.contacts, edges,
+                              regions[k].beside);
+        // Contacts along one axis, the grasp's pose and the tests after it. Two arcs of
+        // one circle: its diameter (fitted in the plane across the viewing ray for a
+        // silhouette, else across the approach plane's normal); else, unless
+        // `circle_only`, the outermost points under the pads. Returns Closing, counting
+        // nothing, when `circle_only` and the arcs fit no circle.
         auto place = [&](const Eigen::Vector3d& axis,
                          std::array<stages::ContactRegion, 2>& rg, PlanStats& c,
-                         bool across_the_ray) {
+                         bool across_the_ray, bool circle_only) {
           const Eigen::Vector3d across =
               across_the_ray
                   ? Eigen::Vector3d((rg[0].centre + rg[1].centre).normalized())
                   : plane.normal;
           double width = stages::rimContacts(rg, axis, across, dd, out.camera);
-          if (width < 0)
+          if (width < 0) {
+            if (circle_only)
+              return CandidateStage::Closing;
             width = stages::placeContacts(rg, axis, dd, out.camera, gripper);
+          }
           if (!(width >= min_w && width <= max_w))
             return CandidateStage::Width;
           ++c.pass_width;
@@ -349,20 +358,29 @@ planPairs(const OrganizedXYZ& frame, const PlannerParams& p,
           return keepIfClear(frame, support, p, gripper, phi_deg, out.camera, c, g,
                              band.kept);
         };
-        // Round silhouettes: across the viewing ray first; the plane's axis when that
-        // gives no grasp (the tilted hand may meet the points around), so no candidate
-        // is lost. The counts are those of the try that decided.
+        // Round silhouettes, in this order: across the viewing ray on the silhouette's
+        // circle (a sphere); the plane's axis on a circle in the plane (a cylinder's
+        // rim, whose silhouette across the ray is an ellipse); across the ray on the
+        // outermost points; the plane's axis on them. The first that keeps a grasp
+        // decides, so no candidate is lost; the counts are those of the try that
+        // decided (the last one when none keeps a grasp).
         Eigen::Vector3d across_ray;
         if (dd[0] && dd[1] && stages::silhouetteClosing(regions, closing, across_ray)) {
-          PlanStats first;
-          std::array<stages::ContactRegion, 2> rg = regions;
-          if (place(across_ray, rg, first, true) == CandidateStage::Kept) {
-            addGeometryCounts(first, counts);
-            rec.stage(CandidateStage::Kept);
-            return;
+          struct Try {
+            bool ray, circle_only;
+          };
+          for (const Try t : {Try{true, true}, Try{false, true}, Try{true, false}}) {
+            PlanStats first;
+            std::array<stages::ContactRegion, 2> rg = regions;
+            if (place(t.ray ? across_ray : closing, rg, first, t.ray, t.circle_only) ==
+                CandidateStage::Kept) {
+              addGeometryCounts(first, counts);
+              rec.stage(CandidateStage::Kept);
+              return;
+            }
           }
         }
-        rec.stage(place(closing, regions, counts, false));
+        rec.stage(place(closing, regions, counts, false, false));
       });
   out.timing.geometry_ms = msSince(t);
 

@@ -180,6 +180,39 @@ contactRegions(const OrganizedXYZ& xyz, const std::vector<Segment>& segments,
          r[1].length_m <= p.max_contact_length_m;
 }
 
+void
+chainPoints(const OrganizedXYZ& xyz, const std::vector<Segment>& segments, int id,
+            int hops, const ContactParams& p, const EdgeParams& edges,
+            std::vector<Eigen::Vector3d>& out)
+{
+  out.clear();
+  const int n = static_cast<int>(segments.size());
+  for (const int step : {-1, 1}) {
+    int at = id;
+    for (int h = 0; h < hops; ++h) {
+      const int next = at + step;
+      if (next < 0 || next >= n)
+        break;
+      const Segment& a = segments[static_cast<std::size_t>(at)];
+      const Segment& b = segments[static_cast<std::size_t>(next)];
+      // extractSegments numbers a chain's pieces in order, each starting on the last
+      // pixel of the one before.
+      if (b.edge_type != a.edge_type || a.pixels.empty() || b.pixels.empty() ||
+          (step > 0 ? a.pixels.back() != b.pixels.front()
+                    : a.pixels.front() != b.pixels.back()))
+        break;
+      for (const int idx : b.pixels) {
+        const Eigen::Vector2i q =
+            fixMixedPixel(xyz, idx % xyz.width, idx / xyz.width, b.normal,
+                          b.edge_type == EDGE_DD, p, edges);
+        if (validAt(xyz, q.x(), q.y()))
+          out.push_back(pointAt(xyz, q.x(), q.y()));
+      }
+      at = next;
+    }
+  }
+}
+
 double
 centreDistance(const std::array<ContactRegion, 2>& r)
 {
@@ -197,12 +230,13 @@ placeContacts(std::array<ContactRegion, 2>& r, const Eigen::Vector3d& closing,
   std::vector<double> proj;
   for (int k = 0; k < 2; ++k) {
     proj.clear();
-    proj.reserve(r[k].points.size());
-    for (const auto& q : r[k].points) {
-      const Eigen::Vector3d d = q - r[k].centre;
-      if ((d - d.dot(closing) * closing).norm() <= 0.5 * gripper.finger_width_m)
-        proj.push_back(q.dot(closing));
-    }
+    proj.reserve(r[k].points.size() + r[k].beside.size());
+    for (const auto* set : {&r[k].points, &r[k].beside})
+      for (const auto& q : *set) {
+        const Eigen::Vector3d d = q - r[k].centre;
+        if ((d - d.dot(closing) * closing).norm() <= 0.5 * gripper.finger_width_m)
+          proj.push_back(q.dot(closing));
+      }
     if (proj.empty())
       continue;
     const std::size_t at = proj.size() / 10;
