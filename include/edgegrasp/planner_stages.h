@@ -201,15 +201,17 @@ chainPoints(const filters::OrganizedXYZ& xyz, const std::vector<Segment>& segmen
             const filters::EdgeParams& edges, std::vector<Eigen::Vector3d>& out);
 
 /** Moves each region's centre along `closing` (unit, from region 0 toward region 1) to
- * the outermost points under the finger pad (within half a finger width of the centre
- * across the closing axis; the region's points and those `beside` it), where a jaw
- * closing along that axis first touches; DD contacts also move one pixel's footprint
+ * the outermost points under the finger pad, where a jaw closing along that axis first
+ * touches: the region's points and those `beside` it that lie on the pad face, which
+ * is finger_width_m wide across the axis and reaches from finger_insertion_m −
+ * finger_length_m to finger_insertion_m along `approach` (unit, normal to `closing`),
+ * on the line through both centres. DD contacts also move one pixel's footprint
  * outward (the silhouette lies beyond the last pixel centre that sees the object).
  * Returns the width (centre 1 − centre 0)·closing (m). */
 double
 placeContacts(std::array<ContactRegion, 2>& regions, const Eigen::Vector3d& closing,
-              const std::array<bool, 2>& dd, const CameraIntrinsics& camera,
-              const GripperProfile& gripper);
+              const Eigen::Vector3d& approach, const std::array<bool, 2>& dd,
+              const CameraIntrinsics& camera, const GripperProfile& gripper);
 
 // --- step 10: interior and approach plane -------------------------------------------
 
@@ -319,11 +321,37 @@ rimContacts(std::array<ContactRegion, 2>& regions, const Eigen::Vector3d& closin
             const Eigen::Vector3d& normal, const std::array<bool, 2>& dd,
             const CameraIntrinsics& camera);
 
+/** An upright round object standing on the support (a can, a cup, a bowl's rim) closes
+ * on its diameter: seen along the support normal, every point of a vertical cylinder's
+ * side and rim lies on one circle. The regions' points and those `beside` them
+ * (chainPoints: the rest of the rim past a chord, the side below it), projected on the
+ * support plane, are fitted with a circle (algebraic least squares, then once more
+ * without the points more than max(3 mm, 2.5 RMS) off it, when they are at most one in
+ * five); each region's centre moves onto the diameter along the axis' level part, at
+ * centre ∓ radius, keeping its height, a DD contact one pixel's footprint further out,
+ * its pixel following. Returns the width (centre 1 − centre 0)·closing, or −1 (regions
+ * unchanged) when no support was found, the axis leans more than 15 deg off the support
+ * plane, a side has fewer than eight points, all points or a region's own lie more than
+ * max(1.5 mm, 5 % of the radius) RMS off the circle, or the regions are not on either
+ * side of its centre (their means at least half a radius from it). A noisy sensor
+ * drops a round object's silhouette at grazing angles: the outermost points a jaw
+ * could touch are missing there, and placeContacts' width came out up to 12 mm short. */
+double
+uprightContacts(std::array<ContactRegion, 2>& regions, const Eigen::Vector3d& closing,
+                const SupportPlane& support, const std::array<bool, 2>& dd,
+                const CameraIntrinsics& camera);
+
 // --- step 11: pose and collision -----------------------------------------------------
 
-/** The grasp frame: position at the contacts' midpoint, approach along the plane
- * normal away from the camera (without its part along the closing axis when that is
- * not in the plane: silhouetteClosing's), the given closing axis; contacts,
+/** The grasp's approach at `position`: the plane normal pointing away from the camera,
+ * without its part along `closing` (unit) when that is not in the plane
+ * (silhouetteClosing's axis). */
+Eigen::Vector3d
+graspApproach(const ApproachPlane& plane, const Eigen::Vector3d& position,
+              const Eigen::Vector3d& closing);
+
+/** The grasp frame: position at the contacts' midpoint, approach graspApproach's, the
+ * given closing axis; contacts,
  * width, pre-grasp position, segment lengths and the measurements behind the score
  * filled in. */
 void

@@ -326,8 +326,7 @@ planPairs(const OrganizedXYZ& frame, const PlannerParams& p,
         ++counts.pass_closing;
         const std::array<bool, 2> dd = {out.segments[pair.i].edge_type == EDGE_DD,
                                         out.segments[pair.j].edge_type == EDGE_DD};
-        // The chords of a rim next to each region's: a pad wider than the region
-        // touches them too.
+        // The rest of each region's outline along its chain (uprightContacts).
         for (int k = 0; k < 2; ++k)
           stages::chainPoints(frame, out.segments, ids[k], 2, p.contacts, edges,
                               regions[k].beside);
@@ -344,10 +343,15 @@ planPairs(const OrganizedXYZ& frame, const PlannerParams& p,
                   ? Eigen::Vector3d((rg[0].centre + rg[1].centre).normalized())
                   : plane.normal;
           double width = stages::rimContacts(rg, axis, across, dd, out.camera);
+          if (width < 0)
+            width = stages::uprightContacts(rg, axis, support, dd, out.camera);
           if (width < 0) {
             if (circle_only)
               return CandidateStage::Closing;
-            width = stages::placeContacts(rg, axis, dd, out.camera, gripper);
+            width = stages::placeContacts(
+                rg, axis,
+                stages::graspApproach(plane, 0.5 * (rg[0].centre + rg[1].centre), axis),
+                dd, out.camera, gripper);
           }
           if (!(width >= min_w && width <= max_w))
             return CandidateStage::Width;

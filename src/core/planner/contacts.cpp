@@ -220,23 +220,31 @@ centreDistance(const std::array<ContactRegion, 2>& r)
 }
 
 // Each region's centre moves along the closing axis to the outermost points (10th
-// percentile, robust to a stray pixel) under the finger pad. On a straight edge normal
-// to the axis this is the edge; on a rim arc it is the arc's apex, not its chord.
+// percentile, robust to a stray pixel) under the finger pad: the pad face,
+// finger_width_m across and from finger_insertion_m − finger_length_m to
+// finger_insertion_m along the approach, on the line through both centres. On a
+// straight edge normal to the axis this is the edge; on a rim arc it is the arc's apex,
+// not its chord.
 double
 placeContacts(std::array<ContactRegion, 2>& r, const Eigen::Vector3d& closing,
-              const std::array<bool, 2>& dd, const CameraIntrinsics& camera,
-              const GripperProfile& gripper)
+              const Eigen::Vector3d& approach, const std::array<bool, 2>& dd,
+              const CameraIntrinsics& camera, const GripperProfile& gripper)
 {
+  const Eigen::Vector3d mid = 0.5 * (r[0].centre + r[1].centre);
+  const Eigen::Vector3d third = closing.cross(approach);
+  const double half_width = 0.5 * gripper.finger_width_m;
+  const double from = gripper.finger_insertion_m - gripper.finger_length_m,
+               to = gripper.finger_insertion_m;
   std::vector<double> proj;
   for (int k = 0; k < 2; ++k) {
     proj.clear();
-    proj.reserve(r[k].points.size() + r[k].beside.size());
-    for (const auto* set : {&r[k].points, &r[k].beside})
-      for (const auto& q : *set) {
-        const Eigen::Vector3d d = q - r[k].centre;
-        if ((d - d.dot(closing) * closing).norm() <= 0.5 * gripper.finger_width_m)
-          proj.push_back(q.dot(closing));
-      }
+    proj.reserve(r[k].points.size());
+    for (const auto& q : r[k].points) {
+      const Eigen::Vector3d d = q - mid;
+      const double along = d.dot(approach);
+      if (std::fabs(d.dot(third)) <= half_width && along >= from && along <= to)
+        proj.push_back(q.dot(closing));
+    }
     if (proj.empty())
       continue;
     const std::size_t at = proj.size() / 10;

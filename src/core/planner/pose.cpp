@@ -99,6 +99,100 @@ edgeDirection(const std::vector<Eigen::Vector3d>& pts, double band, double share
   return axis.dot(chord) < 0 ? Eigen::Vector3d(-axis) : axis;
 }
 
+// A circle in a plane: centre, radius, from an algebraic least-squares fit.
+struct Circle {
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  double radius = 0;
+
+  // RMS distance of the points from the circle.
+  double
+  rms(const std::array<std::vector<Eigen::Vector2d>, 2>& p) const
+  {
+    double sq = 0;
+    std::size_t n = 0;
+    for (const auto& pk : p)
+      for (const Eigen::Vector2d& q : pk) {
+        const double e = (q - centre).norm() - radius;
+        sq += e * e;
+        ++n;
+      }
+    return n ? std::sqrt(sq / static_cast<double>(n)) : 0.0;
+  }
+
+  // One set on either side of the centre along x (the axis), set 0 first: each mean at
+  // least half a radius from it.
+  bool
+  onBothSides(const std::array<std::vector<Eigen::Vector2d>, 2>& p) const
+  {
+    for (int k = 0; k < 2; ++k) {
+      if (p[k].empty())
+        return false;
+      Eigen::Vector2d m = Eigen::Vector2d::Zero();
+      for (const Eigen::Vector2d& q : p[k])
+        m += q;
+      m /= static_cast<double>(p[k].size());
+      if ((k == 0 ? -1.0 : 1.0) * (m.x() - centre.x()) < 0.5 * radius)
+        return false;
+    }
+    return true;
+  }
+
+  // Each region's centre onto the diameter along x (u in 3D; v across it), at centre ∓
+  // radius, a DD contact one pixel's footprint further out; the rest of each centre
+  // (along u × v) unchanged, and its pixel following it.
+  void
+  place(std::array<ContactRegion, 2>& r, const Eigen::Vector3d& u,
+        const Eigen::Vector3d& v, const Eigen::Vector3d& closing,
+        const std::array<bool, 2>& dd, const CameraIntrinsics& camera) const
+  {
+    for (int k = 0; k < 2; ++k) {
+      const double side = k == 0 ? -1.0 : 1.0;
+      double at_u = centre.x() + side * radius;
+      if (dd[k])
+        at_u += side * detail::silhouetteShift(r[k].centre.z(), closing, camera.fx);
+      Eigen::Vector3d& q = r[k].centre;
+      q += (at_u - q.dot(u)) * u + (centre.y() - q.dot(v)) * v;
+      if (q.z() > 1e-6)
+        r[k].centre_px = Eigen::Vector2d(camera.fx * q.x() / q.z() + camera.cx,
+                                         camera.fy * q.y() / q.z() + camera.cy);
+    }
+  }
+};
+
+// Algebraic circle fit (x² + y² + D x + E y + F = 0, least squares, about the points'
+// mean) to both sets together; false when it has no real radius.
+bool
+fitCircle(const std::array<std::vector<Eigen::Vector2d>, 2>& p, Circle& out)
+{
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  std::size_t n = 0;
+  for (const auto& pk : p)
+    for (const Eigen::Vector2d& q : pk) {
+      mean += q;
+      ++n;
+    }
+  if (n < 3)
+    return false;
+  mean /= static_cast<double>(n);
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  for (const auto& pk : p)
+    for (const Eigen::Vector2d& q0 : pk) {
+      const Eigen::Vector2d q = q0 - mean;
+      const Eigen::Vector3d row(q.x(), q.y(), 1.0);
+      A += row * row.transpose();
+      b -= row * q.squaredNorm();
+    }
+  const Eigen::Vector3d sol = A.ldlt().solve(b);
+  const Eigen::Vector2d c(-0.5 * sol.x(), -0.5 * sol.y());
+  const double r2 = c.squaredNorm() - sol.z();
+  if (!sol.allFinite() || !(r2 > 0))
+    return false;
+  out.centre = mean + c;
+  out.radius = std::sqrt(r2);
+  return true;
+}
+
 } // namespace
 
 bool
@@ -172,66 +266,82 @@ rimContacts(std::array<ContactRegion, 2>& r, const Eigen::Vector3d& closing,
   for (const ContactRegion& rr : r)
     if (!isArc(rr.points, 5))
       return -1;
-  // The points in the plane normal to `normal` (x along the axis, y across it), about
-  // their mean.
+  // The points in the plane normal to `normal` (x along the axis, y across it).
   const Eigen::Vector3d u = closing;
   Eigen::Vector3d v = closing.cross(normal);
   if (v.norm() < 1e-9)
     return -1;
   v.normalize();
   std::array<std::vector<Eigen::Vector2d>, 2> p;
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
   for (int k = 0; k < 2; ++k)
-    for (const auto& q : r[k].points) {
+    for (const auto& q : r[k].points)
       p[k].emplace_back(q.dot(u), q.dot(v));
-      mean += p[k].back();
-    }
-  const double n = static_cast<double>(p[0].size() + p[1].size());
-  mean /= n;
-  // Algebraic circle fit: x² + y² + D x + E y + F = 0, least squares.
-  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d b = Eigen::Vector3d::Zero();
-  for (auto& pk : p)
-    for (Eigen::Vector2d& q : pk) {
-      q -= mean;
-      const Eigen::Vector3d row(q.x(), q.y(), 1.0);
-      A += row * row.transpose();
-      b -= row * q.squaredNorm();
-    }
-  const Eigen::Vector3d sol = A.ldlt().solve(b);
-  const Eigen::Vector2d c(-0.5 * sol.x(), -0.5 * sol.y());
-  const double r2 = c.squaredNorm() - sol.z();
-  if (!sol.allFinite() || !(r2 > 0))
+  Circle circle;
+  if (!fitCircle(p, circle) || !circle.onBothSides(p) ||
+      !(circle.rms(p) <= std::max(0.0015, 0.05 * circle.radius)))
     return -1;
-  const double radius = std::sqrt(r2);
-  double sq_all = 0;
+  circle.place(r, u, v, closing, dd, camera);
+  return (r[1].centre - r[0].centre).dot(closing);
+}
+
+double
+uprightContacts(std::array<ContactRegion, 2>& r, const Eigen::Vector3d& closing,
+                const SupportPlane& support, const std::array<bool, 2>& dd,
+                const CameraIntrinsics& camera)
+{
+  const Eigen::Vector3d& n = support.normal;
+  // A jaw level with the support, within 15 deg.
+  if (!support.found || std::fabs(closing.dot(n)) > std::sin(15 * kDeg))
+    return -1;
+  const Eigen::Vector3d u = (closing - closing.dot(n) * n).normalized();
+  const Eigen::Vector3d v = u.cross(n);
+  std::array<std::vector<Eigen::Vector2d>, 2> p, own;
   for (int k = 0; k < 2; ++k) {
-    Eigen::Vector2d m = Eigen::Vector2d::Zero();
-    for (const Eigen::Vector2d& q : p[k]) {
-      const double e = (q - c).norm() - radius;
-      sq_all += e * e;
-      m += q;
-    }
-    m /= static_cast<double>(p[k].size());
-    // One arc on either side of the centre along the axis, region 0 first.
-    if ((k == 0 ? -1.0 : 1.0) * (m.x() - c.x()) < 0.5 * radius)
+    for (const auto* set : {&r[k].points, &r[k].beside})
+      for (const auto& q : *set)
+        p[k].emplace_back(q.dot(u), q.dot(v));
+    own[k].assign(p[k].begin(), p[k].begin() + static_cast<long>(r[k].points.size()));
+    if (p[k].size() < 8)
       return -1;
   }
-  if (!(std::sqrt(sq_all / n) <= std::max(0.0015, 0.05 * radius)))
+  Circle circle;
+  if (!fitCircle(p, circle))
     return -1;
-  for (int k = 0; k < 2; ++k) {
-    const double side = k == 0 ? -1.0 : 1.0;
-    double at_u = mean.x() + c.x() + side * radius;
-    if (dd[k])
-      at_u += side * detail::silhouetteShift(r[k].centre.z(), closing, camera.fx);
-    Eigen::Vector3d& q = r[k].centre;
-    q += (at_u - q.dot(u)) * u + (mean.y() + c.y() - q.dot(v)) * v;
-    // The contact moved across the axis too: its pixel with it.
-    if (q.z() > 1e-6)
-      r[k].centre_px = Eigen::Vector2d(camera.fx * q.x() / q.z() + camera.cx,
-                                       camera.fy * q.y() / q.z() + camera.cy);
-  }
+  // Once more without the points more than max(3 mm, 2.5 RMS) off the circle (a chain
+  // that runs on along another outline), when they are at most one in five.
+  const double keep = std::max(0.003, 2.5 * circle.rms(p));
+  std::array<std::vector<Eigen::Vector2d>, 2> kept;
+  std::size_t total = 0, left = 0;
+  for (int k = 0; k < 2; ++k)
+    for (const Eigen::Vector2d& q : p[k]) {
+      ++total;
+      if (std::fabs((q - circle.centre).norm() - circle.radius) <= keep) {
+        kept[k].push_back(q);
+        ++left;
+      }
+    }
+  if (5 * left < 4 * total || kept[0].size() < 3 || kept[1].size() < 3 ||
+      !fitCircle(kept, circle))
+    return -1;
+  // The regions' own points on the circle too, and on either side of its centre.
+  const double tol = std::max(0.0015, 0.05 * circle.radius);
+  if (!circle.onBothSides(own) || !(circle.rms(kept) <= tol) ||
+      !(circle.rms(own) <= tol))
+    return -1;
+  circle.place(r, u, v, closing, dd, camera);
   return (r[1].centre - r[0].centre).dot(closing);
+}
+
+Eigen::Vector3d
+graspApproach(const ApproachPlane& plane, const Eigen::Vector3d& position,
+              const Eigen::Vector3d& closing)
+{
+  Eigen::Vector3d a =
+      plane.normal.dot(position) > 0 ? plane.normal : Eigen::Vector3d(-plane.normal);
+  // closingAxis' axis lies in the plane (to rounding); silhouetteClosing's need not.
+  if (std::fabs(a.dot(closing)) > 1e-9)
+    a = (a - a.dot(closing) * closing).normalized();
+  return a;
 }
 
 void
@@ -242,11 +352,7 @@ graspPose(const OrganizedXYZ& xyz, const std::vector<Segment>& segments,
 {
   g = Grasp{};
   g.position = 0.5 * (r[0].centre + r[1].centre);
-  g.approach =
-      plane.normal.dot(g.position) > 0 ? plane.normal : Eigen::Vector3d(-plane.normal);
-  // closingAxis' axis lies in the plane (to rounding); silhouetteClosing's need not.
-  if (std::fabs(g.approach.dot(closing)) > 1e-9)
-    g.approach = (g.approach - g.approach.dot(closing) * closing).normalized();
+  g.approach = graspApproach(plane, g.position, closing);
   g.closing = closing;
   g.third = g.closing.cross(g.approach);
   g.orientation = detail::frameRotation(g.third, g.closing, g.approach);
