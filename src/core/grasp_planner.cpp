@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <functional>
+#include <iterator>
 #include <sstream>
 
 namespace edgegrasp {
@@ -330,29 +331,31 @@ planPairs(const OrganizedXYZ& frame, const PlannerParams& p,
         for (int k = 0; k < 2; ++k)
           stages::chainPoints(frame, out.segments, ids[k], 2, p.contacts, edges,
                               regions[k].beside);
-        // Contacts along one axis, the grasp's pose and the tests after it. Two arcs of
-        // one circle: its diameter (fitted in the plane across the viewing ray for a
-        // silhouette, else across the approach plane's normal); else, unless
-        // `circle_only`, the outermost points under the pads. Returns Closing, counting
-        // nothing, when `circle_only` and the arcs fit no circle.
+        // Contacts along one axis, the grasp's pose and the tests after it. `circle`:
+        // two arcs of one circle close on its diameter (rimContacts, fitted in the
+        // plane across the viewing ray for a silhouette, else across the approach
+        // plane's normal; else uprightContacts), or the try ends at Closing, counting
+        // nothing; else the outermost points under the pads (placeContacts).
         auto place = [&](const Eigen::Vector3d& axis,
                          std::array<stages::ContactRegion, 2>& rg, PlanStats& c,
-                         bool across_the_ray, bool circle_only) {
-          const Eigen::Vector3d across =
-              across_the_ray
-                  ? Eigen::Vector3d((rg[0].centre + rg[1].centre).normalized())
-                  : plane.normal;
-          double width = stages::rimContacts(rg, axis, across, dd, out.camera);
-          if (width < 0)
-            width = stages::uprightContacts(rg, axis, support, dd, out.camera);
-          if (width < 0) {
-            if (circle_only)
+                         bool across_the_ray, bool circle) {
+          double width;
+          if (circle) {
+            const Eigen::Vector3d across =
+                across_the_ray
+                    ? Eigen::Vector3d((rg[0].centre + rg[1].centre).normalized())
+                    : plane.normal;
+            width = stages::rimContacts(rg, axis, across, dd, out.camera);
+            if (width < 0)
+              width = stages::uprightContacts(rg, axis, support, dd, out.camera);
+            if (width < 0)
               return CandidateStage::Closing;
+          }
+          else
             width = stages::placeContacts(
                 rg, axis,
                 stages::graspApproach(plane, 0.5 * (rg[0].centre + rg[1].centre), axis),
                 dd, out.camera, gripper);
-          }
           if (!(width >= min_w && width <= max_w))
             return CandidateStage::Width;
           ++c.pass_width;
@@ -362,29 +365,46 @@ planPairs(const OrganizedXYZ& frame, const PlannerParams& p,
           return keepIfClear(frame, support, p, gripper, phi_deg, out.camera, c, g,
                              band.kept);
         };
-        // Round silhouettes, in this order: across the viewing ray on the silhouette's
-        // circle (a sphere); the plane's axis on a circle in the plane (a cylinder's
+        // The tries, in this order: round silhouettes across the viewing ray on the
+        // silhouette's circle (a sphere); the plane's axis on a circle (a cylinder's
         // rim, whose silhouette across the ray is an ellipse); across the ray on the
-        // outermost points; the plane's axis on them. The first that keeps a grasp
-        // decides, so no candidate is lost; the counts are those of the try that
-        // decided (the last one when none keeps a grasp).
+        // outermost points; the plane's axis on them. Other pairs: the plane's axis on
+        // a circle, then on the outermost points. Once a circle fitted, the points are
+        // not tried: the pads, wider than a chord's region, would close on a wider
+        // chord nearer its centre than the width says. The first that keeps a grasp
+        // decides; else the one that got furthest; the counts are the deciding try's.
+        struct Try {
+          bool ray, circle;
+        };
         Eigen::Vector3d across_ray;
-        if (dd[0] && dd[1] && stages::silhouetteClosing(regions, closing, across_ray)) {
-          struct Try {
-            bool ray, circle_only;
-          };
-          for (const Try t : {Try{true, true}, Try{false, true}, Try{true, false}}) {
-            PlanStats first;
-            std::array<stages::ContactRegion, 2> rg = regions;
-            if (place(t.ray ? across_ray : closing, rg, first, t.ray, t.circle_only) ==
-                CandidateStage::Kept) {
-              addGeometryCounts(first, counts);
-              rec.stage(CandidateStage::Kept);
-              return;
-            }
+        const bool round =
+            dd[0] && dd[1] && stages::silhouetteClosing(regions, closing, across_ray);
+        static constexpr Try kRound[] = {{true, true}, {false, true}, {true, false},
+                                         {false, false}};
+        static constexpr Try kOther[] = {{false, true}, {false, false}};
+        const Try* const tries = round ? kRound : kOther;
+        const std::size_t n_tries = round ? std::size(kRound) : std::size(kOther);
+        CandidateStage decided = CandidateStage::Closing;
+        PlanStats decided_counts;
+        bool fitted = false;
+        for (std::size_t k = 0; k < n_tries; ++k) {
+          const Try& t = tries[k];
+          if (fitted && !t.circle)
+            break;
+          PlanStats c;
+          std::array<stages::ContactRegion, 2> rg = regions;
+          const CandidateStage s =
+              place(t.ray ? across_ray : closing, rg, c, t.ray, t.circle);
+          fitted |= t.circle && s != CandidateStage::Closing;
+          if (k == 0 || s > decided) {
+            decided = s;
+            decided_counts = c;
           }
+          if (s == CandidateStage::Kept)
+            break;
         }
-        rec.stage(place(closing, regions, counts, false, false));
+        addGeometryCounts(decided_counts, counts);
+        rec.stage(decided);
       });
   out.timing.geometry_ms = msSince(t);
 

@@ -119,6 +119,19 @@ struct Circle {
     return n ? std::sqrt(sq / static_cast<double>(n)) : 0.0;
   }
 
+  // How much of the circle the points cover, in 5 deg steps (deg).
+  double
+  coverageDeg(const std::array<std::vector<Eigen::Vector2d>, 2>& p) const
+  {
+    std::array<bool, 72> seen{};
+    for (const auto& pk : p)
+      for (const Eigen::Vector2d& q : pk) {
+        const double a = std::atan2(q.y() - centre.y(), q.x() - centre.x()) / kDeg;
+        seen[static_cast<std::size_t>(std::clamp((a + 180.0) / 5.0, 0.0, 71.0))] = true;
+      }
+    return 5.0 * static_cast<double>(std::count(seen.begin(), seen.end(), true));
+  }
+
   // One set on either side of the centre along x (the axis), set 0 first: each mean at
   // least half a radius from it.
   bool
@@ -323,10 +336,12 @@ uprightContacts(std::array<ContactRegion, 2>& r, const Eigen::Vector3d& closing,
   if (5 * left < 4 * total || kept[0].size() < 3 || kept[1].size() < 3 ||
       !fitCircle(kept, circle))
     return -1;
-  // The regions' own points on the circle too, and on either side of its centre.
-  const double tol = std::max(0.0015, 0.05 * circle.radius);
+  // The regions' own points on the circle too, and on either side of its centre; the
+  // points around a quarter of it or more (a box's vertical edges seen along the normal
+  // are two dots, which any circle through them fits).
+  const double tol = std::max(0.001, 0.03 * circle.radius);
   if (!circle.onBothSides(own) || !(circle.rms(kept) <= tol) ||
-      !(circle.rms(own) <= tol))
+      !(circle.rms(own) <= tol) || circle.coverageDeg(kept) < 90)
     return -1;
   circle.place(r, u, v, closing, dd, camera);
   return (r[1].centre - r[0].centre).dot(closing);
