@@ -336,12 +336,14 @@ uprightContacts(std::array<ContactRegion, 2>& r, const Eigen::Vector3d& closing,
   if (5 * left < 4 * total || kept[0].size() < 3 || kept[1].size() < 3 ||
       !fitCircle(kept, circle))
     return -1;
-  // The regions' own points on the circle too, and on either side of its centre; the
-  // points around a quarter of it or more (a box's vertical edges seen along the normal
-  // are two dots, which any circle through them fits).
-  const double tol = std::max(0.001, 0.03 * circle.radius);
-  if (!circle.onBothSides(own) || !(circle.rms(kept) <= tol) ||
-      !(circle.rms(own) <= tol) || circle.coverageDeg(kept) < 90)
+  // All points within max(1 mm, 3 % of the radius) RMS of the circle (a box's outline
+  // seen along the normal fits one to 4.5-5 %), and around a quarter of it or more (its
+  // vertical edges are two dots, which any circle through them fits); the regions' own
+  // points, fewer and noisier, within rimContacts' max(1.5 mm, 5 %), on either side of
+  // its centre.
+  if (!(circle.rms(kept) <= std::max(0.001, 0.03 * circle.radius)) ||
+      circle.coverageDeg(kept) < 90 || !circle.onBothSides(own) ||
+      !(circle.rms(own) <= std::max(0.0015, 0.05 * circle.radius)))
     return -1;
   circle.place(r, u, v, closing, dd, camera);
   return (r[1].centre - r[0].centre).dot(closing);
