@@ -27,6 +27,9 @@ const CameraIntrinsics kCam = [] {
   return k;
 }();
 
+// Straight away from the camera: the approach of a hand seen from above.
+const Eigen::Vector3d kAway = Eigen::Vector3d::UnitZ();
+
 // A frame seen by kCam with depth(u, v) per pixel (NaN = missing).
 template <typename DepthFn>
 filters::OrganizedXYZ
@@ -356,14 +359,84 @@ TEST(StageContacts, ContactsOnAnArcAreItsOuterPointsNotItsChord)
   g.finger_width_m = 0.03;
   const std::array<ContactRegion, 2> arcs = regions;
   const Eigen::Vector3d closing = Eigen::Vector3d::UnitX();
-  const double width = placeContacts(regions, closing, {false, false}, kCam, g);
+  const double width = placeContacts(regions, closing, kAway, {false, false}, kCam, g);
   EXPECT_LT(chord, 2 * r - 0.001);
   EXPECT_NEAR(width, 2 * r, 0.0005);
   EXPECT_NEAR((regions[1].centre - regions[0].centre).dot(closing), width, 1e-12);
   // DD contacts reach one pixel further out on each side (0.7 m / 400 px).
   regions = arcs;
-  const double dd_width = placeContacts(regions, closing, {true, true}, kCam, g);
+  const double dd_width = placeContacts(regions, closing, kAway, {true, true}, kCam, g);
   EXPECT_NEAR(dd_width - width, 2 * 0.7 / 400.0, 1e-9);
+}
+
+TEST(StageContacts, ThePadTouchesWhatLiesOnItsFace)
+{
+  // Two straight edges 6 cm apart at 0.7 m, seen from above, and points beside one of
+  // them 6 mm further out: they count when they lie on the pad's face (2 cm across,
+  // from 6.5 cm behind the contacts to 1.5 cm past them along the approach), not when
+  // they lie beyond its tips or beside it.
+  GripperProfile g;
+  g.finger_width_m = 0.02;
+  g.finger_length_m = 0.08;
+  g.finger_insertion_m = 0.015;
+  std::array<ContactRegion, 2> edges;
+  for (int k = 0; k < 2; ++k) {
+    const double side = k == 0 ? -1.0 : 1.0;
+    for (int a = -10; a <= 10; ++a)
+      edges[k].points.emplace_back(side * 0.03, 0.001 * a, 0.7);
+    edges[k].centre = Eigen::Vector3d(side * 0.03, 0, 0.7);
+  }
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitX();
+  auto widthWith = [&](const Eigen::Vector3d& extra) {
+    std::array<ContactRegion, 2> r = edges;
+    for (int k = 0; k < 5; ++k)
+      r[0].points.push_back(extra);
+    return placeContacts(r, x, kAway, {false, false}, kCam, g);
+  };
+  EXPECT_NEAR(widthWith(Eigen::Vector3d(-0.03, 0, 0.7)), 0.06, 1e-12);
+  // 5 cm nearer the camera: on the pad, which reaches 6.5 cm back.
+  EXPECT_NEAR(widthWith(Eigen::Vector3d(-0.036, 0, 0.65)), 0.066, 1e-12);
+  // 5 cm deeper: beyond the finger tips.
+  EXPECT_NEAR(widthWith(Eigen::Vector3d(-0.036, 0, 0.75)), 0.06, 1e-12);
+  // 2 cm beside the centres: off the 2 cm wide pad.
+  EXPECT_NEAR(widthWith(Eigen::Vector3d(-0.036, 0.02, 0.7)), 0.06, 1e-12);
+  // A pad's face is a rectangle, not a disc: 9 mm across and 4 cm back is on it.
+  EXPECT_NEAR(widthWith(Eigen::Vector3d(-0.036, 0.009, 0.66)), 0.066, 1e-12);
+}
+
+TEST(StageContacts, ChainPointsAreTheNextSegmentsOfTheSameChain)
+{
+  // Segments as extractSegments numbers them: a chain's pieces in order, each starting
+  // on the last pixel of the one before, of one edge type.
+  const FacingPair f;
+  std::vector<Segment> segs = {
+      segment(0, {40, 10}, {59, 29}, {1, 0}), segment(1, {60, 30}, {60, 60}, {1, 0}),
+      segment(2, {60, 60}, {80, 80}, {1, 0}), segment(3, {80, 80}, {100, 80}, {0, 1}),
+      segment(4, {100, 80}, {110, 70}, {0, 1})};
+  segs[3].edge_type = filters::EDGE_CD_CONVEX;
+  const ContactParams params;
+  const filters::EdgeParams edges;
+  std::vector<Eigen::Vector3d> pts;
+  // From segment 1: segment 0 does not end where it starts; segment 2 follows, then
+  // segment 3 is a crease.
+  chainPoints(f.xyz, segs, 1, 2, params, edges, pts);
+  ASSERT_EQ(pts.size(), segs[2].pixels.size());
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    const int idx = segs[2].pixels[k];
+    EXPECT_LT(
+        (pts[k] - Eigen::Vector3d(f.xyz.x[idx], f.xyz.y[idx], f.xyz.z[idx])).norm(),
+        1e-9);
+  }
+  // From segment 2, one hop: segment 1 back (segment 3 is a crease).
+  chainPoints(f.xyz, segs, 2, 1, params, edges, pts);
+  EXPECT_EQ(pts.size(), segs[1].pixels.size());
+  // Segment 3 a depth edge too: two hops reach segments 3 and 4 from segment 2.
+  segs[3].edge_type = filters::EDGE_DD;
+  chainPoints(f.xyz, segs, 2, 2, params, edges, pts);
+  EXPECT_EQ(pts.size(),
+            segs[1].pixels.size() + segs[3].pixels.size() + segs[4].pixels.size());
+  chainPoints(f.xyz, segs, 2, 0, params, edges, pts);
+  EXPECT_TRUE(pts.empty());
 }
 
 TEST(StageInterior, FlatFaceIsContinuousAnEdgeBetweenBreaksIt)
@@ -508,9 +581,12 @@ TEST(StagePose, RoundSilhouettesCloseAcrossTheViewingRay)
   GripperProfile g;
   g.finger_width_m = 0.02;
   std::array<ContactRegion, 2> placed = arcs;
-  EXPECT_NEAR(placeContacts(placed, across, {false, false}, kCam, g), 2 * r, 0.0005);
+  const Eigen::Vector3d leaning_approach(-std::sin(M_PI / 6), 0, std::cos(M_PI / 6));
+  EXPECT_NEAR(placeContacts(placed, across, kAway, {false, false}, kCam, g), 2 * r,
+              0.0005);
   placed = arcs;
-  EXPECT_LT(placeContacts(placed, leaning, {false, false}, kCam, g), 2 * r - 0.008);
+  EXPECT_LT(placeContacts(placed, leaning, leaning_approach, {false, false}, kCam, g),
+            2 * r - 0.008);
   // The pose keeps that axis and turns the approach off the plane normal to be normal
   // to it: an orthonormal frame.
   const FacingPair f;
@@ -580,7 +656,7 @@ TEST(StagePose, ArcsOfOneCircleCloseOnItsDiameter)
   GripperProfile g;
   g.finger_width_m = 0.02;
   placed = arcs;
-  EXPECT_LT(placeContacts(placed, x, {false, false}, kCam, g), 2 * r - 0.005);
+  EXPECT_LT(placeContacts(placed, x, kAway, {false, false}, kCam, g), 2 * r - 0.005);
   // DD contacts: one pixel's footprint further out on either side (0.7 m / 400 px).
   placed = arcs;
   EXPECT_NEAR(rimContacts(placed, x, kUp, {true, true}, kCam), 2 * r + 2 * 0.7 / 400.0,
@@ -604,6 +680,77 @@ TEST(StagePose, ArcsOfOneCircleCloseOnItsDiameter)
     for (int t = 0; t <= 20; ++t)
       lines[k].points.emplace_back(k == 0 ? -0.03 : 0.03, 0.002 * t, 0.7);
   EXPECT_LT(rimContacts(lines, x, kUp, {false, false}, kCam), 0.0);
+}
+
+TEST(StagePose, AnUprightCanClosesOnItsDiameter)
+{
+  // A 6 cm can standing on a table at 0.8 m that faces the camera (support normal −z),
+  // its rim at 0.7 m. Each region is a run down the can's side, where the view grazes
+  // it, at 160 and 20 deg: 56.4 mm apart along x, not the 60 mm a jaw closes on. Beside
+  // each, along its chain, the rim's arc (100..220 deg, −40..80 deg).
+  const double r = 0.03;
+  const Eigen::Vector2d c(0.01, -0.02);
+  SupportPlane support;
+  support.found = true;
+  support.normal = Eigen::Vector3d(0, 0, -1);
+  support.offset = 0.8;
+  auto at = [&](double deg, double z) {
+    const double phi = deg * M_PI / 180.0;
+    return Eigen::Vector3d(c.x() + r * std::cos(phi), c.y() + r * std::sin(phi), z);
+  };
+  std::array<ContactRegion, 2> can;
+  for (int k = 0; k < 2; ++k) {
+    const double deg = k == 0 ? 160.0 : 20.0;
+    for (int a = 0; a <= 10; ++a)
+      can[k].points.push_back(at(deg, 0.71 + 0.005 * a));
+    can[k].centre = at(deg, 0.735);
+    for (int a = 0; a <= 24; ++a)
+      can[k].beside.push_back(at((k == 0 ? 100.0 : -40.0) + 5.0 * a, 0.7));
+  }
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitX();
+  std::array<ContactRegion, 2> placed = can;
+  EXPECT_NEAR(uprightContacts(placed, x, support, {false, false}, kCam), 2 * r, 1e-9);
+  // On the diameter through the can's axis, each at its own height.
+  for (int k = 0; k < 2; ++k) {
+    const Eigen::Vector3d want(c.x() + (k == 0 ? -r : r), c.y(), 0.735);
+    EXPECT_LT((placed[k].centre - want).norm(), 1e-9) << k;
+    EXPECT_NEAR(placed[k].centre_px.x(), 400 * want.x() / want.z() + 79.5, 1e-9);
+  }
+  // DD contacts one pixel's footprint further out on either side.
+  placed = can;
+  EXPECT_NEAR(uprightContacts(placed, x, support, {true, true}, kCam),
+              2 * r + 2 * 0.735 / 400.0, 1e-9);
+  // A few points of another outline along a chain are left out of the fit.
+  std::array<ContactRegion, 2> stray = can;
+  for (int a = 0; a < 4; ++a)
+    stray[1].beside.emplace_back(c.x() + 0.05, c.y() + 0.01 * a, 0.7);
+  EXPECT_NEAR(uprightContacts(stray, x, support, {false, false}, kCam), 2 * r, 1e-9);
+  // No support, or an axis 20 deg out of the table's plane: no circle.
+  placed = can;
+  SupportPlane none = support;
+  none.found = false;
+  EXPECT_LT(uprightContacts(placed, x, none, {false, false}, kCam), 0.0);
+  const Eigen::Vector3d tilted(std::cos(0.35), 0, std::sin(0.35));
+  EXPECT_LT(uprightContacts(placed, tilted, support, {false, false}, kCam), 0.0);
+  EXPECT_EQ(placed[0].centre, can[0].centre);
+  // A 6 cm box's vertical edges alone: two dots seen along the normal.
+  std::array<ContactRegion, 2> box = can;
+  for (int k = 0; k < 2; ++k) {
+    box[k].beside.clear();
+    for (auto& q : box[k].points)
+      q.head<2>() = c + Eigen::Vector2d(k == 0 ? -r : r, 0);
+  }
+  EXPECT_LT(uprightContacts(box, x, support, {false, false}, kCam), 0.0);
+  // With its top edges beside them: two parallel lines, 1.8 mm RMS off any circle.
+  for (int k = 0; k < 2; ++k)
+    for (int a = -10; a <= 10; ++a)
+      box[k].beside.emplace_back(c.x() + (k == 0 ? -r : r), c.y() + 0.003 * a, 0.7);
+  EXPECT_LT(uprightContacts(box, x, support, {false, false}, kCam), 0.0);
+  // Both regions on one side of the can's axis.
+  std::array<ContactRegion, 2> one_side = can;
+  one_side[0] = can[1];
+  one_side[0].centre = can[1].centre;
+  EXPECT_LT(uprightContacts(one_side, x, support, {false, false}, kCam), 0.0);
 }
 
 TEST(StageCollision, FingersIntoTheSurfaceCollideAboveItDoNot)

@@ -5,10 +5,12 @@
  *
  * plan() is exactly: labelEdges → extractSegments → findPairs → findSupportPlane → for
  * every pair (contactRegions → centreDistance → interiorContinuity →
- * approachPlanePixels → fitApproachPlane → closingAxis → (silhouetteClosing: its axis
- * first, closingAxis' when that gives no grasp) rimContacts or else placeContacts →
- * graspPose → onSupport → inWorkspace → clearHand (with beneathObject) → scoreGrasp) →
- * rankGrasps.
+ * approachPlanePixels → fitApproachPlane → closingAxis → chainPoints → up to four tries
+ * (silhouetteClosing's axis, then closingAxis', each first on a circle: rimContacts or
+ * uprightContacts, then on the outermost points: placeContacts; the points only when no
+ * circle fitted, nothing after a silhouette's circle), each → graspPose → onSupport →
+ * inWorkspace → clearHand (with beneathObject) → scoreGrasp, the first kept grasp
+ * ending them) → rankGrasps.
  * With a three-finger hand, findTriples and for every triple (threeFingerGrasp →
  * onSupport → inWorkspace → clearThreeFingerHand (with beneathObject) → scoreGrasp)
  * stand in for the pairs. No PCL header is
@@ -141,8 +143,8 @@ struct ContactRegion {
   /** 3D distance from the first to the last valid point (m). */
   double length_m = 0;
   /** 3D points of the segments next to the region's one along its edge chain
-   * (chainPoints), which a pad wider than the region touches too; placeContacts
-   * counts them. Empty unless filled. */
+   * (chainPoints): the rest of a rim past a chord, the side of a can below its rim.
+   * uprightContacts fits them with the region's points. Empty unless filled. */
   std::vector<Eigen::Vector3d> beside;
 };
 
@@ -194,7 +196,8 @@ centreDistance(const std::array<ContactRegion, 2>& regions);
  * its type whose end pixel is its first or last one (extractSegments splits a chain
  * there), up to `hops` segments each way, each DD pixel moved onto the object by
  * fixMixedPixel along its own segment's object side. A rim's outline is split into
- * straight chords; a pad wider than one chord touches the next one too. */
+ * straight chords of 9–17 px; the chords next to a region's show the circle it lies
+ * on. */
 void
 chainPoints(const filters::OrganizedXYZ& xyz, const std::vector<Segment>& segments,
             int id, int hops, const ContactParams& params,
@@ -331,11 +334,14 @@ rimContacts(std::array<ContactRegion, 2>& regions, const Eigen::Vector3d& closin
  * centre ∓ radius, keeping its height, a DD contact one pixel's footprint further out,
  * its pixel following. Returns the width (centre 1 − centre 0)·closing, or −1 (regions
  * unchanged) when no support was found, the axis leans more than 15 deg off the support
- * plane, a side has fewer than eight points, all points or a region's own lie more than
- * max(1.5 mm, 5 % of the radius) RMS off the circle, or the regions are not on either
- * side of its centre (their means at least half a radius from it). A noisy sensor
- * drops a round object's silhouette at grazing angles: the outermost points a jaw
- * could touch are missing there, and placeContacts' width came out up to 12 mm short. */
+ * plane, a side has fewer than eight points, the points lie more than max(1 mm, 3 % of
+ * the radius) RMS off the circle (a box's outline fits one to 4.5–5 %) or cover less
+ * than a quarter of it (a box's vertical edges project to two dots, which any circle
+ * through them fits), a region's own points lie more than max(1.5 mm, 5 %) RMS off it,
+ * or the regions are not on either side of its centre (their means at least half a
+ * radius from it). Seen obliquely, a can's silhouette on either side is where the
+ * sensor's view grazes its side: a noisy sensor loses those pixels, and the jaws
+ * placed on the last ones it kept came out up to 12 mm short of the diameter. */
 double
 uprightContacts(std::array<ContactRegion, 2>& regions, const Eigen::Vector3d& closing,
                 const SupportPlane& support, const std::array<bool, 2>& dd,

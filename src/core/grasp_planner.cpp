@@ -335,10 +335,11 @@ planPairs(const OrganizedXYZ& frame, const PlannerParams& p,
         // two arcs of one circle close on its diameter (rimContacts, fitted in the
         // plane across the viewing ray for a silhouette, else across the approach
         // plane's normal; else uprightContacts), or the try ends at Closing, counting
-        // nothing; else the outermost points under the pads (placeContacts).
+        // nothing; else the outermost points under the pads (placeContacts). `sphere`:
+        // set when a silhouette's circle across the viewing ray fitted.
         auto place = [&](const Eigen::Vector3d& axis,
                          std::array<stages::ContactRegion, 2>& rg, PlanStats& c,
-                         bool across_the_ray, bool circle) {
+                         bool across_the_ray, bool circle, bool& sphere) {
           double width;
           if (circle) {
             const Eigen::Vector3d across =
@@ -346,6 +347,7 @@ planPairs(const OrganizedXYZ& frame, const PlannerParams& p,
                     ? Eigen::Vector3d((rg[0].centre + rg[1].centre).normalized())
                     : plane.normal;
             width = stages::rimContacts(rg, axis, across, dd, out.camera);
+            sphere = across_the_ray && width >= 0;
             if (width < 0)
               width = stages::uprightContacts(rg, axis, support, dd, out.camera);
             if (width < 0)
@@ -371,8 +373,11 @@ planPairs(const OrganizedXYZ& frame, const PlannerParams& p,
         // outermost points; the plane's axis on them. Other pairs: the plane's axis on
         // a circle, then on the outermost points. Once a circle fitted, the points are
         // not tried: the pads, wider than a chord's region, would close on a wider
-        // chord nearer its centre than the width says. The first that keeps a grasp
-        // decides; else the one that got furthest; the counts are the deciding try's.
+        // chord nearer its centre than the width says; once the silhouette's circle
+        // fitted (a sphere's size), nothing else is (a circle in the plane of a
+        // sphere's silhouette arcs came out 4 mm smaller than the sphere). The first
+        // that keeps a grasp decides; else the one that got furthest; the counts are
+        // the deciding try's.
         struct Try {
           bool ray, circle;
         };
@@ -393,14 +398,15 @@ planPairs(const OrganizedXYZ& frame, const PlannerParams& p,
             break;
           PlanStats c;
           std::array<stages::ContactRegion, 2> rg = regions;
+          bool sphere = false;
           const CandidateStage s =
-              place(t.ray ? across_ray : closing, rg, c, t.ray, t.circle);
+              place(t.ray ? across_ray : closing, rg, c, t.ray, t.circle, sphere);
           fitted |= t.circle && s != CandidateStage::Closing;
           if (k == 0 || s > decided) {
             decided = s;
             decided_counts = c;
           }
-          if (s == CandidateStage::Kept)
+          if (s == CandidateStage::Kept || sphere)
             break;
         }
         addGeometryCounts(decided_counts, counts);
