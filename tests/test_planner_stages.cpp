@@ -741,10 +741,18 @@ TEST(StagePose, AnUprightCanClosesOnItsDiameter)
       q.head<2>() = c + Eigen::Vector2d(k == 0 ? -r : r, 0);
   }
   EXPECT_LT(uprightContacts(box, x, support, {false, false}, kCam), 0.0);
-  // With its top edges beside them: two parallel lines, 1.8 mm RMS off any circle.
-  for (int k = 0; k < 2; ++k)
-    for (int a = -10; a <= 10; ++a)
-      box[k].beside.emplace_back(c.x() + (k == 0 ? -r : r), c.y() + 0.003 * a, 0.7);
+  // Its top edges: 1 cm of each a region, 4 cm of it beside the region. Their points
+  // cover 130 deg of the circle through them, the regions' own lie 1.2 mm RMS off it,
+  // all 1.8 mm.
+  for (int k = 0; k < 2; ++k) {
+    const double ex = c.x() + (k == 0 ? -r : r);
+    box[k].points.clear();
+    for (int a = -5; a <= 5; ++a)
+      box[k].points.emplace_back(ex, c.y() + 0.001 * a, 0.7);
+    box[k].centre = Eigen::Vector3d(ex, c.y(), 0.7);
+    for (int a = 0; a <= 13; ++a)
+      box[k].beside.emplace_back(ex, c.y() - 0.02 + 0.003 * a, 0.7);
+  }
   EXPECT_LT(uprightContacts(box, x, support, {false, false}, kCam), 0.0);
   // Both regions on one side of the can's axis.
   std::array<ContactRegion, 2> one_side = can;
