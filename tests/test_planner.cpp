@@ -728,18 +728,19 @@ TEST(PlannerWidths, SyntheticSetWidthsAreExact)
                 "%.2f mm; under the pads %.2f mm, %.2f mm\n",
                 kv.first.c_str(), kv.second.size(), 1e3 * whole.first,
                 1e3 * whole.second, 1e3 * pads.first, 1e3 * pads.second);
-    // Measured when set (2026-12-25), under the pads: medians 0.82–1.15 mm clean,
-    // 0.53–1.87 mm noisy; 95th percentiles 4.0–5.8 mm clean, 5.5–10.2 mm noisy, the
-    // spheres' 2.1 and 1.6 mm. Before round silhouettes closed across the viewing ray
-    // and on the diameter of the circle through both arcs, the spheres' 95th
-    // percentile was 16.1 mm clean and noisy (their axes leaned along the ray, and
-    // their contacts spanned chords beside the centre). The whole extent is wider than
-    // what the pads touch on grasps across a box's corner region or a cylinder off its
-    // axis: medians 0.9–2.6 mm, 95th percentiles 4–14 mm.
+    // Measured when set (2026-12-25, late), under the pads: medians 0.75–0.89 mm clean,
+    // 0.53–1.67 mm noisy; 95th percentiles 2.1–4.8 mm clean, 1.6–4.7 mm noisy: issue
+    // 9's 1.5 / 3 mm and 5 mm. Before the pads were rectangles on the line through both
+    // contacts (they were discs about each) the boxes' 95th percentiles were 5.8 and
+    // 5.5 mm; before upright cans closed on the circle their rims and sides lie on
+    // (uprightContacts), the noisy cylinders' was 10.5 mm; before round silhouettes
+    // closed across the viewing ray and on the diameter of the circle through both
+    // arcs, the spheres' was 16.1 mm. The whole extent is wider than what the pads
+    // touch on grasps across a box's corner region or a cylinder off its axis: medians
+    // 0.6–1.9 mm, 95th percentiles 1.7–16.9 mm.
     const bool noisy = kv.first.find("noisy") != std::string::npos;
     EXPECT_LE(pads.first, noisy ? 0.0025 : 0.0015) << kv.first;
-    EXPECT_LE(pads.second, kv.first.rfind("sphere", 0) == 0 ? 0.004 : 0.011)
-        << kv.first;
+    EXPECT_LE(pads.second, 0.005) << kv.first;
     EXPECT_LE(whole.first, 0.0035) << kv.first;
     EXPECT_LE(whole.second, 0.025) << kv.first;
   }
