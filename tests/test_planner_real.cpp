@@ -103,13 +103,13 @@ TEST(PlannerRealData, MosdScoreMeetsTheStatedFloor)
                                        "/samples/grippers/three_finger_opposed.yaml"),
                 false);
   // Measured when the floors were set (2026-12-25, late, with the pads' faces as
-  // rectangles and upright cans closed on their circle): Baxter 36.6 % detected at 100
-  // % precision (most mOSD objects are wider than its 7 cm), Robotiq 2F-85 55.6 % at
-  // 100 %, unconstrained 84.1 % at 98.9 % (before them, the same day: 36.2 %, 56.0 %,
-  // 84.1 %). With the beneath check (2026-12-24: no
-  // jaw pressing up from under a flat box on the table or the upper of two stacked
-  // ones) Baxter had 35.3 %; before it 42.2 % and the Robotiq 59.5 %, 16 and 8 objects
-  // of them only by such grasps.
+  // rectangles and upright cans closed on their circle), objects detected and
+  // precision: Baxter 36.6 % and 100 % (most mOSD objects are wider than its 7 cm),
+  // Robotiq 2F-85 55.6 % and 100 %, unconstrained 84.1 % and 98.9 % (before them, the
+  // same day: 36.2 %, 56.0 %, 84.1 %). With the beneath check (2026-12-24: no jaw
+  // pressing up from under a flat box on the table or the upper of two stacked ones)
+  // Baxter had 35.3 %; before it 42.2 % and the Robotiq 59.5 %, 16 and 8 objects of
+  // them only by such grasps.
   // One object of margin under each measured count.
   EXPECT_GE(baxter.objectsDetected(), 0.36); // 85/232; 84 pass
   EXPECT_GE(baxter.precision(), 0.98);
