@@ -384,8 +384,8 @@ planPairs(const OrganizedXYZ& frame, const PlannerParams& p,
         Eigen::Vector3d across_ray;
         const bool round =
             dd[0] && dd[1] && stages::silhouetteClosing(regions, closing, across_ray);
-        static constexpr Try kRound[] = {{true, true}, {false, true}, {true, false},
-                                         {false, false}};
+        static constexpr Try kRound[] = {
+            {true, true}, {false, true}, {true, false}, {false, false}};
         static constexpr Try kOther[] = {{false, true}, {false, false}};
         const Try* const tries = round ? kRound : kOther;
         const std::size_t n_tries = round ? std::size(kRound) : std::size(kOther);
