@@ -339,9 +339,9 @@ rimContacts(std::array<ContactRegion, 2>& regions, const Eigen::Vector3d& closin
  * than a quarter of it (a box's vertical edges project to two dots, which any circle
  * through them fits), a region's own points lie more than max(1.5 mm, 5 %) RMS off it,
  * or the regions are not on either side of its centre (their means at least half a
- * radius from it). Seen obliquely, a can's silhouette on either side is where the
- * sensor's view grazes its side: a noisy sensor loses those pixels, and the jaws
- * placed on the last ones it kept came out up to 12 mm short of the diameter. */
+ * radius from it). On the synthetic set's noisy renders the last pixels seen down a
+ * can's side lay inside its silhouette, and jaws placed on them came out 5–30 mm short
+ * of the diameter. */
 double
 uprightContacts(std::array<ContactRegion, 2>& regions, const Eigen::Vector3d& closing,
                 const SupportPlane& support, const std::array<bool, 2>& dd,
