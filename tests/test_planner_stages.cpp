@@ -359,13 +359,15 @@ TEST(StageContacts, ContactsOnAnArcAreItsOuterPointsNotItsChord)
   g.finger_width_m = 0.03;
   const std::array<ContactRegion, 2> arcs = regions;
   const Eigen::Vector3d closing = Eigen::Vector3d::UnitX();
-  const double width = placeContacts(regions, closing, kAway, {false, false}, kCam, g);
+  const double width =
+      placeContacts(regions, closing, kAway, {false, false}, kCam, g, 0);
   EXPECT_LT(chord, 2 * r - 0.001);
   EXPECT_NEAR(width, 2 * r, 0.0005);
   EXPECT_NEAR((regions[1].centre - regions[0].centre).dot(closing), width, 1e-12);
   // DD contacts reach one pixel further out on each side (0.7 m / 400 px).
   regions = arcs;
-  const double dd_width = placeContacts(regions, closing, kAway, {true, true}, kCam, g);
+  const double dd_width =
+      placeContacts(regions, closing, kAway, {true, true}, kCam, g, 0);
   EXPECT_NEAR(dd_width - width, 2 * 0.7 / 400.0, 1e-9);
 }
 
@@ -373,8 +375,9 @@ TEST(StageContacts, ThePadTouchesWhatLiesOnItsFace)
 {
   // Two straight edges 6 cm apart at 0.7 m, seen from above, and points beside one of
   // them 6 mm further out: they count when they lie on the pad's face (2 cm across,
-  // from 6.5 cm behind the contacts to 1.5 cm past them along the approach), not when
-  // they lie beyond its tips or beside it.
+  // from 6.5 cm behind the contacts to the deepest insertion past them along the
+  // approach, on the line through both contacts), not when they lie beyond its tips or
+  // beside it.
   GripperProfile g;
   g.finger_width_m = 0.02;
   g.finger_length_m = 0.08;
@@ -387,21 +390,39 @@ TEST(StageContacts, ThePadTouchesWhatLiesOnItsFace)
     edges[k].centre = Eigen::Vector3d(side * 0.03, 0, 0.7);
   }
   const Eigen::Vector3d x = Eigen::Vector3d::UnitX();
-  auto widthWith = [&](const Eigen::Vector3d& extra) {
+  auto widthWith = [&](const Eigen::Vector3d& extra, double deepest = 0.015,
+                       double region1_y = 0) {
     std::array<ContactRegion, 2> r = edges;
+    for (auto& q : r[1].points)
+      q.y() += region1_y;
+    r[1].centre.y() += region1_y;
     for (int k = 0; k < 5; ++k)
       r[0].points.push_back(extra);
-    return placeContacts(r, x, kAway, {false, false}, kCam, g);
+    return placeContacts(r, x, kAway, {false, false}, kCam, g, deepest);
   };
   EXPECT_NEAR(widthWith(Eigen::Vector3d(-0.03, 0, 0.7)), 0.06, 1e-12);
   // 5 cm nearer the camera: on the pad, which reaches 6.5 cm back.
   EXPECT_NEAR(widthWith(Eigen::Vector3d(-0.036, 0, 0.65)), 0.066, 1e-12);
-  // 5 cm deeper: beyond the finger tips.
+  // 5 cm deeper: beyond the finger tips at the profile's insertion, on the pad when
+  // the fingers may go 7 cm deep.
   EXPECT_NEAR(widthWith(Eigen::Vector3d(-0.036, 0, 0.75)), 0.06, 1e-12);
+  EXPECT_NEAR(widthWith(Eigen::Vector3d(-0.036, 0, 0.75), 0.07), 0.066, 1e-12);
   // 2 cm beside the centres: off the 2 cm wide pad.
   EXPECT_NEAR(widthWith(Eigen::Vector3d(-0.036, 0.02, 0.7)), 0.06, 1e-12);
   // A pad's face is a rectangle, not a disc: 9 mm across and 4 cm back is on it.
   EXPECT_NEAR(widthWith(Eigen::Vector3d(-0.036, 0.009, 0.66)), 0.066, 1e-12);
+  // The pads lie on the line through the midpoint of both contacts: with the other
+  // region 8 mm over, 13 mm beside this one's centre is on its pad, 7 mm the other way
+  // is not.
+  EXPECT_NEAR(widthWith(Eigen::Vector3d(-0.036, 0.013, 0.7), 0.015, 0.008), 0.066,
+              1e-12);
+  EXPECT_NEAR(widthWith(Eigen::Vector3d(-0.036, -0.007, 0.7), 0.015, 0.008), 0.06,
+              1e-12);
+  // A region with no point on the pad: no width.
+  std::array<ContactRegion, 2> off = edges;
+  for (auto& q : off[0].points)
+    q.y() += 0.05;
+  EXPECT_TRUE(std::isnan(placeContacts(off, x, kAway, {false, false}, kCam, g, 0.015)));
 }
 
 TEST(StageContacts, ChainPointsAreTheNextSegmentsOfTheSameChain)
@@ -437,6 +458,16 @@ TEST(StageContacts, ChainPointsAreTheNextSegmentsOfTheSameChain)
             segs[1].pixels.size() + segs[3].pixels.size() + segs[4].pixels.size());
   chainPoints(f.xyz, segs, 2, 0, params, edges, pts);
   EXPECT_TRUE(pts.empty());
+  // A depth edge's pixels step onto the object (0.7 m, right of column 70) along their
+  // own segment's object side, off the background (0.9 m) they were found on.
+  const filters::OrganizedXYZ step =
+      frameFrom([](int u, int) { return u > 70 ? 0.7f : 0.9f; });
+  const std::vector<Segment> side = {segment(0, {70, 10}, {70, 40}, {1, 0}),
+                                     segment(1, {70, 40}, {70, 70}, {1, 0})};
+  chainPoints(step, side, 0, 1, params, edges, pts);
+  ASSERT_EQ(pts.size(), side[1].pixels.size());
+  for (const Eigen::Vector3d& q : pts)
+    EXPECT_NEAR(q.z(), 0.7, 1e-6);
 }
 
 TEST(StageInterior, FlatFaceIsContinuousAnEdgeBetweenBreaksIt)
@@ -582,11 +613,12 @@ TEST(StagePose, RoundSilhouettesCloseAcrossTheViewingRay)
   g.finger_width_m = 0.02;
   std::array<ContactRegion, 2> placed = arcs;
   const Eigen::Vector3d leaning_approach(-std::sin(M_PI / 6), 0, std::cos(M_PI / 6));
-  EXPECT_NEAR(placeContacts(placed, across, kAway, {false, false}, kCam, g), 2 * r,
+  EXPECT_NEAR(placeContacts(placed, across, kAway, {false, false}, kCam, g, 0), 2 * r,
               0.0005);
   placed = arcs;
-  EXPECT_LT(placeContacts(placed, leaning, leaning_approach, {false, false}, kCam, g),
-            2 * r - 0.008);
+  EXPECT_LT(
+      placeContacts(placed, leaning, leaning_approach, {false, false}, kCam, g, 0.07),
+      2 * r - 0.008);
   // The pose keeps that axis and turns the approach off the plane normal to be normal
   // to it: an orthonormal frame.
   const FacingPair f;
@@ -652,11 +684,12 @@ TEST(StagePose, ArcsOfOneCircleCloseOnItsDiameter)
   // Each contact's pixel follows it (kCam: 400 px focal length, centre 79.5, 59.5).
   EXPECT_NEAR(placed[1].centre_px.x(), 400 * (c.x() + r) / c.z() + 79.5, 1e-9);
   EXPECT_NEAR(placed[1].centre_px.y(), 400 * c.y() / c.z() + 59.5, 1e-9);
-  // The outermost points under 2 cm pads at each region's centre span less.
+  // The outermost points under 2 cm pads on the line through both regions' centres span
+  // less.
   GripperProfile g;
   g.finger_width_m = 0.02;
   placed = arcs;
-  EXPECT_LT(placeContacts(placed, x, kAway, {false, false}, kCam, g), 2 * r - 0.005);
+  EXPECT_LT(placeContacts(placed, x, kAway, {false, false}, kCam, g, 0), 2 * r - 0.005);
   // DD contacts: one pixel's footprint further out on either side (0.7 m / 400 px).
   placed = arcs;
   EXPECT_NEAR(rimContacts(placed, x, kUp, {true, true}, kCam), 2 * r + 2 * 0.7 / 400.0,

@@ -6,15 +6,16 @@
  * plan() is exactly: labelEdges → extractSegments → findPairs → findSupportPlane → for
  * every pair (contactRegions → centreDistance → interiorContinuity →
  * approachPlanePixels → fitApproachPlane → closingAxis → chainPoints → up to four tries
- * (silhouetteClosing's axis, then closingAxis', each first on a circle: rimContacts or
- * uprightContacts, then on the outermost points: placeContacts; the points only when no
- * circle fitted, nothing after a silhouette's circle), each → graspPose → onSupport →
- * inWorkspace → clearHand (with beneathObject) → scoreGrasp, the first kept grasp
- * ending them) → rankGrasps.
- * With a three-finger hand, findTriples and for every triple (threeFingerGrasp →
- * onSupport → inWorkspace → clearThreeFingerHand (with beneathObject) → scoreGrasp)
- * stand in for the pairs. No PCL header is
- * included here.
+ * (for two arcs of depth edges: silhouetteClosing's axis on a circle, closingAxis' on a
+ * circle, silhouetteClosing's on the outermost points, closingAxis' on them; for other
+ * pairs: closingAxis' on a circle, then on the outermost points; a circle is
+ * rimContacts' or else uprightContacts', the outermost points placeContacts'; the
+ * points are tried only when no circle fitted, nothing after a silhouette's circle),
+ * each → graspPose → onSupport → inWorkspace → clearHand (with beneathObject) →
+ * scoreGrasp, the first kept grasp ending them) → rankGrasps. With a three-finger hand,
+ * findTriples and for every triple (threeFingerGrasp → onSupport → inWorkspace →
+ * clearThreeFingerHand (with beneathObject) → scoreGrasp) stand in for the pairs. No
+ * PCL header is included here.
  */
 #pragma once
 
@@ -204,17 +205,19 @@ chainPoints(const filters::OrganizedXYZ& xyz, const std::vector<Segment>& segmen
             const filters::EdgeParams& edges, std::vector<Eigen::Vector3d>& out);
 
 /** Moves each region's centre along `closing` (unit, from region 0 toward region 1) to
- * the outermost points under the finger pad, where a jaw closing along that axis first
- * touches: the region's points and those `beside` it that lie on the pad face, which
- * is finger_width_m wide across the axis and reaches from finger_insertion_m −
- * finger_length_m to finger_insertion_m along `approach` (unit, normal to `closing`),
- * on the line through both centres. DD contacts also move one pixel's footprint
- * outward (the silhouette lies beyond the last pixel centre that sees the object).
- * Returns the width (centre 1 − centre 0)·closing (m). */
+ * the outermost of its points under the finger pad (10th percentile), where a jaw
+ * closing along that axis first touches. The pad face is finger_width_m wide across the
+ * axis and reaches along `approach` (unit, normal to `closing`) from finger_insertion_m
+ * − finger_length_m to `deepest_insertion_m` (the deepest the fingers may go; the
+ * insertion is chosen later, by the collision test), on the line through both
+ * centres. DD contacts also move one pixel's footprint outward (the silhouette lies
+ * beyond the last pixel centre that sees the object). Returns the width (centre 1 −
+ * centre 0)·closing (m), or NaN when a region has no point on the pad face. */
 double
 placeContacts(std::array<ContactRegion, 2>& regions, const Eigen::Vector3d& closing,
               const Eigen::Vector3d& approach, const std::array<bool, 2>& dd,
-              const CameraIntrinsics& camera, const GripperProfile& gripper);
+              const CameraIntrinsics& camera, const GripperProfile& gripper,
+              double deepest_insertion_m);
 
 // --- step 10: interior and approach plane -------------------------------------------
 
@@ -329,12 +332,13 @@ rimContacts(std::array<ContactRegion, 2>& regions, const Eigen::Vector3d& closin
  * side and rim lies on one circle. The regions' points and those `beside` them
  * (chainPoints: the rest of the rim past a chord, the side below it), projected on the
  * support plane, are fitted with a circle (algebraic least squares, then once more
- * without the points more than max(3 mm, 2.5 RMS) off it, when they are at most one in
- * five); each region's centre moves onto the diameter along the axis' level part, at
+ * without the points more than max(3 mm, 2.5 RMS) off it); each region's centre moves
+ * onto the diameter along the axis' level part, at
  * centre ∓ radius, keeping its height, a DD contact one pixel's footprint further out,
  * its pixel following. Returns the width (centre 1 − centre 0)·closing, or −1 (regions
- * unchanged) when no support was found, the axis leans more than 15 deg off the support
- * plane, a side has fewer than eight points, the points lie more than max(1 mm, 3 % of
+ * unchanged) when no support was found, the axis leans more than 5 deg off the support
+ * plane, a side has fewer than eight points, more than one in five lie off the first
+ * circle or fewer than three a side are left, the points lie more than max(1 mm, 3 % of
  * the radius) RMS off the circle (a box's outline fits one to 4.5–5 %) or cover less
  * than a quarter of it (a box's vertical edges project to two dots, which any circle
  * through them fits), a region's own points lie more than max(1.5 mm, 5 %) RMS off it,

@@ -357,7 +357,8 @@ planPairs(const OrganizedXYZ& frame, const PlannerParams& p,
             width = stages::placeContacts(
                 rg, axis,
                 stages::graspApproach(plane, 0.5 * (rg[0].centre + rg[1].centre), axis),
-                dd, out.camera, gripper);
+                dd, out.camera, gripper,
+                gripper.finger_length_m - p.collision.insertion_palm_standoff_m);
           if (!(width >= min_w && width <= max_w))
             return CandidateStage::Width;
           ++c.pass_width;

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 
 namespace edgegrasp {
 namespace stages {
@@ -221,20 +222,21 @@ centreDistance(const std::array<ContactRegion, 2>& r)
 
 // Each region's centre moves along the closing axis to the outermost points (10th
 // percentile, robust to a stray pixel) under the finger pad: the pad face,
-// finger_width_m across and from finger_insertion_m − finger_length_m to
-// finger_insertion_m along the approach, on the line through both centres. On a
+// finger_width_m across, along the approach from finger_insertion_m − finger_length_m
+// to the deepest insertion the hand may take, on the line through both centres. On a
 // straight edge normal to the axis this is the edge; on a rim arc it is the arc's apex,
 // not its chord.
 double
 placeContacts(std::array<ContactRegion, 2>& r, const Eigen::Vector3d& closing,
               const Eigen::Vector3d& approach, const std::array<bool, 2>& dd,
-              const CameraIntrinsics& camera, const GripperProfile& gripper)
+              const CameraIntrinsics& camera, const GripperProfile& gripper,
+              double deepest_insertion_m)
 {
   const Eigen::Vector3d mid = 0.5 * (r[0].centre + r[1].centre);
   const Eigen::Vector3d third = closing.cross(approach);
   const double half_width = 0.5 * gripper.finger_width_m;
   const double from = gripper.finger_insertion_m - gripper.finger_length_m,
-               to = gripper.finger_insertion_m;
+               to = std::max(gripper.finger_insertion_m, deepest_insertion_m);
   std::vector<double> proj;
   for (int k = 0; k < 2; ++k) {
     proj.clear();
@@ -245,8 +247,9 @@ placeContacts(std::array<ContactRegion, 2>& r, const Eigen::Vector3d& closing,
       if (std::fabs(d.dot(third)) <= half_width && along >= from && along <= to)
         proj.push_back(q.dot(closing));
     }
+    // No point of this region on the pad: the jaw touches it nowhere it can be placed.
     if (proj.empty())
-      continue;
+      return std::numeric_limits<double>::quiet_NaN();
     const std::size_t at = proj.size() / 10;
     if (k == 0)
       std::nth_element(proj.begin(), proj.begin() + at, proj.end());

@@ -303,8 +303,9 @@ uprightContacts(std::array<ContactRegion, 2>& r, const Eigen::Vector3d& closing,
                 const CameraIntrinsics& camera)
 {
   const Eigen::Vector3d& n = support.normal;
-  // A jaw level with the support, within 15 deg.
-  if (!support.found || std::fabs(closing.dot(n)) > std::sin(15 * kDeg))
+  // A jaw level with the support, within 5 deg: the contacts move along the axis' level
+  // part, and the width is taken along the axis (2R cos 5° is 0.4 % short of 2R).
+  if (!support.found || std::fabs(closing.dot(n)) > std::sin(5 * kDeg))
     return -1;
   const Eigen::Vector3d u = (closing - closing.dot(n) * n).normalized();
   const Eigen::Vector3d v = u.cross(n);
