@@ -418,11 +418,15 @@ TEST(StageContacts, ThePadTouchesWhatLiesOnItsFace)
               1e-12);
   EXPECT_NEAR(widthWith(Eigen::Vector3d(-0.036, -0.007, 0.7), 0.015, 0.008), 0.06,
               1e-12);
-  // A region with no point on the pad: no width.
+  // A region with no point on the pad (5 cm over, beside its 2 cm face): the outermost
+  // of all its points, here its last five 7 mm further out.
   std::array<ContactRegion, 2> off = edges;
   for (auto& q : off[0].points)
     q.y() += 0.05;
-  EXPECT_TRUE(std::isnan(placeContacts(off, x, kAway, {false, false}, kCam, g, 0.015)));
+  for (std::size_t k = off[0].points.size() - 5; k < off[0].points.size(); ++k)
+    off[0].points[k].x() = -0.037;
+  EXPECT_NEAR(placeContacts(off, x, kAway, {false, false}, kCam, g, 0.015), 0.067,
+              1e-12);
 }
 
 TEST(StageContacts, ChainPointsAreTheNextSegmentsOfTheSameChain)

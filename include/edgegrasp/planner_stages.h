@@ -211,8 +211,10 @@ chainPoints(const filters::OrganizedXYZ& xyz, const std::vector<Segment>& segmen
  * − finger_length_m to `deepest_insertion_m` (the deepest the fingers may go; the
  * insertion is chosen later, by the collision test), on the line through both
  * centres. DD contacts also move one pixel's footprint outward (the silhouette lies
- * beyond the last pixel centre that sees the object). Returns the width (centre 1 −
- * centre 0)·closing (m), or NaN when a region has no point on the pad face. */
+ * beyond the last pixel centre that sees the object). A region with no point on the pad
+ * face (two regions far apart along the approach, beyond a short finger's reach) takes
+ * the outermost of all its points. Returns the width (centre 1 − centre 0)·closing
+ * (m). */
 double
 placeContacts(std::array<ContactRegion, 2>& regions, const Eigen::Vector3d& closing,
               const Eigen::Vector3d& approach, const std::array<bool, 2>& dd,

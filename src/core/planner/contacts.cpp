@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
-#include <limits>
 
 namespace edgegrasp {
 namespace stages {
@@ -247,9 +246,13 @@ placeContacts(std::array<ContactRegion, 2>& r, const Eigen::Vector3d& closing,
       if (std::fabs(d.dot(third)) <= half_width && along >= from && along <= to)
         proj.push_back(q.dot(closing));
     }
-    // No point of this region on the pad: the jaw touches it nowhere it can be placed.
+    // None of the region's points on the pad face (the regions lie far apart along the
+    // approach, beyond a short finger's reach): the outermost of all of them.
     if (proj.empty())
-      return std::numeric_limits<double>::quiet_NaN();
+      for (const auto& q : r[k].points)
+        proj.push_back(q.dot(closing));
+    if (proj.empty())
+      continue;
     const std::size_t at = proj.size() / 10;
     if (k == 0)
       std::nth_element(proj.begin(), proj.begin() + at, proj.end());
