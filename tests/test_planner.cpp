@@ -728,8 +728,8 @@ TEST(PlannerWidths, SyntheticSetWidthsAreExact)
                 "%.2f mm; under the pads %.2f mm, %.2f mm\n",
                 kv.first.c_str(), kv.second.size(), 1e3 * whole.first,
                 1e3 * whole.second, 1e3 * pads.first, 1e3 * pads.second);
-    // Measured when set (2026-12-25, late), under the pads: medians 0.75–0.89 mm clean,
-    // 0.53–1.67 mm noisy; 95th percentiles 2.1–4.8 mm clean, 1.6–4.7 mm noisy: issue
+    // Measured when set (2026-12-25, late), under the pads: medians 0.76–0.89 mm clean,
+    // 0.53–1.69 mm noisy; 95th percentiles 2.1–4.8 mm clean, 1.6–4.3 mm noisy: issue
     // 9's 1.5 / 3 mm and 5 mm. Before the pads were rectangles on the line through both
     // contacts (they were discs about each) the boxes' 95th percentiles were 5.8 and
     // 5.5 mm; before upright cans closed on the circle their rims and sides lie on
@@ -737,7 +737,7 @@ TEST(PlannerWidths, SyntheticSetWidthsAreExact)
     // closed across the viewing ray and on the diameter of the circle through both
     // arcs, the spheres' was 16.1 mm. The whole extent is wider than what the pads
     // touch on grasps across a box's corner region or a cylinder off its axis: medians
-    // 0.6–1.9 mm, 95th percentiles 1.7–16.9 mm.
+    // 0.6–2.0 mm, 95th percentiles 1.7–14.7 mm.
     const bool noisy = kv.first.find("noisy") != std::string::npos;
     EXPECT_LE(pads.first, noisy ? 0.0025 : 0.0015) << kv.first;
     EXPECT_LE(pads.second, 0.005) << kv.first;
