@@ -5,17 +5,17 @@
  *
  * plan() is exactly: labelEdges → extractSegments → findPairs → findSupportPlane → for
  * every pair (contactRegions → centreDistance → interiorContinuity →
- * approachPlanePixels → fitApproachPlane → closingAxis → chainPoints → up to four tries
+ * approachPlanePixels → fitApproachPlane → closingAxis → up to four tries
  * (for two arcs of depth edges: silhouetteClosing's axis on a circle, closingAxis' on a
  * circle, silhouetteClosing's on the outermost points, closingAxis' on them; for other
  * pairs: closingAxis' on a circle, then on the outermost points; a circle is
- * rimContacts' or else uprightContacts', the outermost points placeContacts'; the
- * points are tried only when no circle fitted, nothing after a silhouette's circle),
- * each → graspPose → onSupport → inWorkspace → clearHand (with beneathObject) →
- * scoreGrasp, the first kept grasp ending them) → rankGrasps. With a three-finger hand,
- * findTriples and for every triple (threeFingerGrasp → onSupport → inWorkspace →
- * clearThreeFingerHand (with beneathObject) → scoreGrasp) stand in for the pairs. No
- * PCL header is included here.
+ * rimContacts' or else uprightContacts' (on chainPoints, found once per pair when first
+ * needed), the outermost points placeContacts'; the points are tried only when no
+ * circle fitted, nothing after a silhouette's circle), each → graspPose → onSupport →
+ * inWorkspace → clearHand (with beneathObject) → scoreGrasp, the first kept grasp
+ * ending them) → rankGrasps. With a three-finger hand, findTriples and for every triple
+ * (threeFingerGrasp → onSupport → inWorkspace → clearThreeFingerHand (with
+ * beneathObject) → scoreGrasp) stand in for the pairs. No PCL header is included here.
  */
 #pragma once
 

@@ -266,6 +266,127 @@ rank(std::vector<Grasp>& grasps, const RankingParams& ranking, PlanResult& out)
   out.timing.ranking_ms = msSince(t);
 }
 
+// What placing a pair's contacts needs besides the pair: the frame and its support,
+// the parameters, the hand and the result so far (segments, camera).
+struct PairScene {
+  const OrganizedXYZ& frame;
+  const stages::SupportPlane& support;
+  const PlannerParams& p;
+  const GripperProfile& gripper;
+  const filters::EdgeParams& edges;
+  double phi_deg;
+  const PlanResult& out;
+};
+
+// One placement of a pair's contacts along `axis`, the grasp's pose and the tests after
+// it, on copies of the regions. `circle`: two arcs of one circle close on its diameter
+// (rimContacts, fitted in the plane across the viewing ray when `across_the_ray`, else
+// across the approach plane's normal; else uprightContacts, on the regions' chain
+// points, found on first need into `regions`), or the try ends at Closing, counting
+// nothing; else the outermost points under the pads (placeContacts). `sphere`: set when
+// a silhouette's circle across the viewing ray fitted.
+CandidateStage
+placeOnce(const PairScene& c, const stages::PairCandidate& pair,
+          std::array<stages::ContactRegion, 2>& regions, bool& chained,
+          const stages::ApproachPlane& plane, const Eigen::Vector3d& axis,
+          bool across_the_ray, bool circle, PlanStats& counts, bool& sphere,
+          std::vector<Grasp>& kept)
+{
+  const std::array<bool, 2> dd = {c.out.segments[pair.i].edge_type == EDGE_DD,
+                                  c.out.segments[pair.j].edge_type == EDGE_DD};
+  std::array<stages::ContactRegion, 2> rg = regions;
+  double width;
+  if (circle) {
+    const Eigen::Vector3d across =
+        across_the_ray ? Eigen::Vector3d((rg[0].centre + rg[1].centre).normalized())
+                       : plane.normal;
+    width = stages::rimContacts(rg, axis, across, dd, c.out.camera);
+    sphere = across_the_ray && width >= 0;
+    if (width < 0) {
+      // The rest of each region's outline along its chain, once per pair.
+      if (!chained) {
+        const int ids[2] = {pair.i, pair.j};
+        for (int k = 0; k < 2; ++k)
+          stages::chainPoints(c.frame, c.out.segments, ids[k], 2, c.p.contacts, c.edges,
+                              regions[k].beside);
+        chained = true;
+      }
+      for (int k = 0; k < 2; ++k)
+        rg[k].beside = regions[k].beside;
+      width = stages::uprightContacts(rg, axis, c.support, dd, c.out.camera);
+    }
+    if (width < 0)
+      return CandidateStage::Closing;
+  }
+  else
+    width = stages::placeContacts(
+        rg, axis,
+        stages::graspApproach(plane, 0.5 * (rg[0].centre + rg[1].centre), axis), dd,
+        c.out.camera, c.gripper,
+        c.gripper.finger_length_m - c.p.collision.insertion_palm_standoff_m);
+  if (!(width >= c.gripper.min_opening_m && width <= c.gripper.maxObjectWidth()))
+    return CandidateStage::Width;
+  ++counts.pass_width;
+  Grasp g;
+  stages::graspPose(c.frame, c.out.segments, pair, rg, width, plane, axis, c.gripper,
+                    g);
+  return keepIfClear(c.frame, c.support, c.p, c.gripper, c.phi_deg, c.out.camera,
+                     counts, g, kept);
+}
+
+// The placements of one pair, in this order: two arcs of depth edges (round
+// silhouettes) across the viewing ray on the silhouette's circle (a sphere); the
+// plane's axis on a circle (a cylinder's rim, whose silhouette across the ray is an
+// ellipse); across the ray on the outermost points; the plane's axis on them. Other
+// pairs: the plane's axis on a circle, then on the outermost points. Once a circle
+// fitted, the points are not tried: the pads, wider than a chord's region, would close
+// on a wider chord nearer its centre than the width says; once the silhouette's circle
+// fitted (a sphere's size), nothing else is (a circle in the plane of a sphere's
+// silhouette arcs came out 4 mm smaller than the sphere). The first that keeps a grasp
+// decides; else the one that got furthest. Adds the deciding try's counts to the
+// band's and returns its stage.
+CandidateStage
+placePair(const PairScene& c, const stages::PairCandidate& pair,
+          std::array<stages::ContactRegion, 2>& regions,
+          const stages::ApproachPlane& plane, const Eigen::Vector3d& closing,
+          Band& band)
+{
+  struct Try {
+    bool ray, circle;
+  };
+  Eigen::Vector3d across_ray;
+  const bool round = c.out.segments[pair.i].edge_type == EDGE_DD &&
+                     c.out.segments[pair.j].edge_type == EDGE_DD &&
+                     stages::silhouetteClosing(regions, closing, across_ray);
+  static constexpr Try kRound[] = {
+      {true, true}, {false, true}, {true, false}, {false, false}};
+  static constexpr Try kOther[] = {{false, true}, {false, false}};
+  const Try* const tries = round ? kRound : kOther;
+  const std::size_t n_tries = round ? std::size(kRound) : std::size(kOther);
+  CandidateStage decided = CandidateStage::Closing;
+  PlanStats decided_counts;
+  bool fitted = false, chained = false;
+  for (std::size_t k = 0; k < n_tries; ++k) {
+    const Try& t = tries[k];
+    if (fitted && !t.circle)
+      break;
+    PlanStats counts;
+    bool sphere = false;
+    const CandidateStage s =
+        placeOnce(c, pair, regions, chained, plane, t.ray ? across_ray : closing, t.ray,
+                  t.circle, counts, sphere, band.kept);
+    fitted |= t.circle && s != CandidateStage::Closing;
+    if (k == 0 || s > decided) {
+      decided = s;
+      decided_counts = counts;
+    }
+    if (s == CandidateStage::Kept || sphere)
+      break;
+  }
+  addGeometryCounts(decided_counts, band.counts);
+  return decided;
+}
+
 // Steps 7–12 for jaws: pairs of segments, the geometry of each, then the ranking.
 void
 planPairs(const OrganizedXYZ& frame, const PlannerParams& p,
@@ -284,7 +405,7 @@ planPairs(const OrganizedXYZ& frame, const PlannerParams& p,
   t = Clock::now();
   const stages::SupportPlane support = supportOf(frame, p.scene, out);
   const double phi_deg = stages::angleLimitDeg(p.pairs, gripper);
-  const double max_w = gripper.maxObjectWidth(), min_w = gripper.min_opening_m;
+  const double max_w = gripper.maxObjectWidth();
   std::vector<Grasp> grasps =
       eachCandidate(pairs.size(), p, out, [&](std::size_t k, Band& band) {
         thread_local std::vector<int> plane_px;
@@ -325,93 +446,8 @@ planPairs(const OrganizedXYZ& frame, const PlannerParams& p,
         if (!stages::closingAxis(regions, plane, p.contacts, phi_deg, closing))
           return;
         ++counts.pass_closing;
-        const std::array<bool, 2> dd = {out.segments[pair.i].edge_type == EDGE_DD,
-                                        out.segments[pair.j].edge_type == EDGE_DD};
-        // The rest of each region's outline along its chain (uprightContacts).
-        for (int k = 0; k < 2; ++k)
-          stages::chainPoints(frame, out.segments, ids[k], 2, p.contacts, edges,
-                              regions[k].beside);
-        // Contacts along one axis, the grasp's pose and the tests after it. `circle`:
-        // two arcs of one circle close on its diameter (rimContacts, fitted in the
-        // plane across the viewing ray for a silhouette, else across the approach
-        // plane's normal; else uprightContacts), or the try ends at Closing, counting
-        // nothing; else the outermost points under the pads (placeContacts). `sphere`:
-        // set when a silhouette's circle across the viewing ray fitted.
-        auto place = [&](const Eigen::Vector3d& axis,
-                         std::array<stages::ContactRegion, 2>& rg, PlanStats& c,
-                         bool across_the_ray, bool circle, bool& sphere) {
-          double width;
-          if (circle) {
-            const Eigen::Vector3d across =
-                across_the_ray
-                    ? Eigen::Vector3d((rg[0].centre + rg[1].centre).normalized())
-                    : plane.normal;
-            width = stages::rimContacts(rg, axis, across, dd, out.camera);
-            sphere = across_the_ray && width >= 0;
-            if (width < 0)
-              width = stages::uprightContacts(rg, axis, support, dd, out.camera);
-            if (width < 0)
-              return CandidateStage::Closing;
-          }
-          else
-            width = stages::placeContacts(
-                rg, axis,
-                stages::graspApproach(plane, 0.5 * (rg[0].centre + rg[1].centre), axis),
-                dd, out.camera, gripper,
-                gripper.finger_length_m - p.collision.insertion_palm_standoff_m);
-          if (!(width >= min_w && width <= max_w))
-            return CandidateStage::Width;
-          ++c.pass_width;
-          Grasp g;
-          stages::graspPose(frame, out.segments, pair, rg, width, plane, axis, gripper,
-                            g);
-          return keepIfClear(frame, support, p, gripper, phi_deg, out.camera, c, g,
-                             band.kept);
-        };
-        // The tries, in this order: round silhouettes across the viewing ray on the
-        // silhouette's circle (a sphere); the plane's axis on a circle (a cylinder's
-        // rim, whose silhouette across the ray is an ellipse); across the ray on the
-        // outermost points; the plane's axis on them. Other pairs: the plane's axis on
-        // a circle, then on the outermost points. Once a circle fitted, the points are
-        // not tried: the pads, wider than a chord's region, would close on a wider
-        // chord nearer its centre than the width says; once the silhouette's circle
-        // fitted (a sphere's size), nothing else is (a circle in the plane of a
-        // sphere's silhouette arcs came out 4 mm smaller than the sphere). The first
-        // that keeps a grasp decides; else the one that got furthest; the counts are
-        // the deciding try's.
-        struct Try {
-          bool ray, circle;
-        };
-        Eigen::Vector3d across_ray;
-        const bool round =
-            dd[0] && dd[1] && stages::silhouetteClosing(regions, closing, across_ray);
-        static constexpr Try kRound[] = {
-            {true, true}, {false, true}, {true, false}, {false, false}};
-        static constexpr Try kOther[] = {{false, true}, {false, false}};
-        const Try* const tries = round ? kRound : kOther;
-        const std::size_t n_tries = round ? std::size(kRound) : std::size(kOther);
-        CandidateStage decided = CandidateStage::Closing;
-        PlanStats decided_counts;
-        bool fitted = false;
-        for (std::size_t k = 0; k < n_tries; ++k) {
-          const Try& t = tries[k];
-          if (fitted && !t.circle)
-            break;
-          PlanStats c;
-          std::array<stages::ContactRegion, 2> rg = regions;
-          bool sphere = false;
-          const CandidateStage s =
-              place(t.ray ? across_ray : closing, rg, c, t.ray, t.circle, sphere);
-          fitted |= t.circle && s != CandidateStage::Closing;
-          if (k == 0 || s > decided) {
-            decided = s;
-            decided_counts = c;
-          }
-          if (s == CandidateStage::Kept || sphere)
-            break;
-        }
-        addGeometryCounts(decided_counts, counts);
-        rec.stage(decided);
+        rec.stage(placePair(PairScene{frame, support, p, gripper, edges, phi_deg, out},
+                            pair, regions, plane, closing, band));
       });
   out.timing.geometry_ms = msSince(t);
 
