@@ -53,7 +53,7 @@ expectSchema(const nlohmann::json& j)
     EXPECT_TRUE(j.at("camera").contains(k)) << k;
   for (const char* k : {"pairs_tried", "pass_angle", "pass_overlap", "pass_friction",
                         "pass_width", "pass_plane", "pass_collision", "pass_beneath",
-                        "grasps", "flying_pixels", "speckle_pixels"})
+                        "grasps", "flying_pixels", "speckle_pixels", "ramp_pixels"})
     EXPECT_TRUE(j.at("stats").contains(k)) << k;
   for (const char* k : {"edges", "segments", "pairs", "geometry", "ranking", "total"})
     EXPECT_TRUE(j.at("timing_ms").contains(k)) << k;

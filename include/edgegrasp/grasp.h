@@ -158,7 +158,7 @@ struct PlanStats {
               pass_collision = 0, pass_support = 0, pass_workspace = 0,
               pass_beneath = 0, grasps = 0, suppressed = 0;
   /** Pixels the sensor pre-filter removed (prefilterDepth()). */
-  std::size_t flying_pixels = 0, speckle_pixels = 0;
+  std::size_t flying_pixels = 0, speckle_pixels = 0, ramp_pixels = 0;
   /** The first stage that left nothing, or empty when grasps were found. */
   std::string
   reason() const;

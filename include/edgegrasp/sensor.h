@@ -65,6 +65,13 @@ struct SensorModel {
   double
   depthStep(double z) const;
 
+  /** Active stereo: how far (px of an image of focal length image_focal_px; ≤ 0: the
+   * depth imager's) block matching spreads a depth jump onto the farther surface, half
+   * the matching window: correlation_px/2·image_focal_px/focal_px, rounded. 0 for other
+   * sensor kinds and when correlation_px is 0. */
+  int
+  rampPx(double image_focal_px = 0.0) const;
+
   /** Empty when valid, else one sentence naming the bad field. */
   std::string
   validate() const;
@@ -125,6 +132,8 @@ struct PrefilterCounts {
   std::size_t flying = 0;
   /** Active stereo: pixels of small islands cut off by depth jumps all round. */
   std::size_t speckle = 0;
+  /** Active stereo: pixels inside a depth jump spread over several pixels. */
+  std::size_t ramp = 0;
 };
 
 /**
@@ -132,15 +141,20 @@ struct PrefilterCounts {
  * the DD test sees the jump across them): flying pixels of time-of-flight sensors (a
  * pixel whose depth lies between its two neighbours along a row, column or diagonal, at
  * one or two pixels, more than the jump threshold from each; not in the 2-pixel frame
- * border) and speckles of stereo
- * sensors (4-connected islands of fewer than kMaxSpecklePx·(w·h)/(640·480) pixels
- * whose every border step is a depth jump, as cv::filterSpeckles finds them in
- * disparity). Structured light and unspecified sensors: nothing. `edges` gives the
- * jump threshold (use applySensor()'s).
+ * border); speckles of stereo sensors (4-connected islands of fewer than
+ * kMaxSpecklePx·(w·h)/(640·480) pixels whose every border step is a depth jump, as
+ * cv::filterSpeckles finds them in disparity), then stereo ramps: with k =
+ * SensorModel::rampPx(image_focal_px), a pixel whose neighbours k pixels before and
+ * after it along a row or column differ by more than twice the jump threshold, whose
+ * depth lies in the middle half of that step, and beside which the depth changes by
+ * less than a quarter of the step over the next k pixels on either side (a jump the
+ * block matcher spread out, not a slanted surface). Structured light and unspecified
+ * sensors: nothing. `edges` gives the jump threshold (use applySensor()'s);
+ * image_focal_px is the frame's focal length (≤ 0: the depth imager's).
  */
 PrefilterCounts
 prefilterDepth(const SensorModel& sensor, const filters::EdgeParams& edges,
-               filters::OrganizedXYZ& xyz);
+               filters::OrganizedXYZ& xyz, double image_focal_px = 0.0);
 
 /** Largest stereo speckle (px) at 640x480; scaled with the image area. */
 constexpr int kMaxSpecklePx = 60;

@@ -79,7 +79,7 @@ runEdges(int argc, char** argv)
       throw io::InputError(error);
     std::vector<std::uint32_t> labels;
     const auto t0 = std::chrono::steady_clock::now();
-    prefilterDepth(sensor, p, frame.xyz);
+    prefilterDepth(sensor, p, frame.xyz, camera ? camera->fx : 0.0);
     if (!filters::labelEdges(frame.xyz, p, labels, error))
       throw io::InputError(in_path + ": " + error);
     const double ms =

@@ -133,6 +133,15 @@ SensorModel::realsenseD435()
   return s;
 }
 
+int
+SensorModel::rampPx(double image_focal_px) const
+{
+  if (kind != Kind::ActiveStereo || !(correlation_px > 0) || !(focal_px > 0))
+    return 0;
+  const double f = image_focal_px > 0 ? image_focal_px : focal_px;
+  return static_cast<int>(std::lround(std::min(50.0, 0.5 * correlation_px * f / focal_px)));
+}
+
 bool
 SensorModel::preset(const std::string& name, SensorModel& out)
 {
@@ -311,6 +320,63 @@ removeFlyingPixels(const EdgeParams& edges, OrganizedXYZ& xyz)
   for (std::size_t i : drop)
     xyz.x[i] = xyz.y[i] = xyz.z[i] = nan;
   return drop.size();
+}
+
+// The ramp test of one line of n pixels (see removeRampPixels): c the pixels tested, a
+// and b those k pixels before and after each, a2 and b2 those 2k before and after.
+// out[u] |= 1 when a and b differ by more than twice the jump threshold of the nearer
+// (a table's own slope and ripple over 2k pixels reach one threshold), c lies in the
+// middle half of that step, and the steps a2 → a and b → b2 beside it are each under a
+// quarter of it (on a slanted plane they are half of it). NaN fails every test.
+// Branch-free, so it vectorizes.
+EDGEGRASP_ROW_KERNEL void
+rampRow(const float* __restrict a2, const float* __restrict a, const float* __restrict c,
+        const float* __restrict b, const float* __restrict b2, std::uint8_t* __restrict out,
+        int n, const EdgeParams p)
+{
+  for (int u = 0; u < n; ++u) {
+    const float za = a[u], zb = b[u], zi = c[u];
+    const float lo = za < zb ? za : zb;
+    const float hi = za < zb ? zb : za;
+    const float j = hi - lo, q = 0.25f * j;
+    const float oa = za - a2[u], ob = b2[u] - zb;
+    out[u] |= static_cast<std::uint8_t>(
+        static_cast<unsigned>(j > 2.0f * p.jumpThreshold(lo)) &
+        static_cast<unsigned>(zi - lo > q) & static_cast<unsigned>(hi - zi > q) &
+        static_cast<unsigned>(oa < q) & static_cast<unsigned>(-oa < q) &
+        static_cast<unsigned>(ob < q) & static_cast<unsigned>(-ob < q));
+  }
+}
+
+// Stereo ramps: a depth jump that block matching (and the depth's registration to a
+// colour camera) spread over several pixels. The pixels inside the ramp, between two
+// flat-ish sides k pixels away along a row or a column, are removed, so that the jump
+// test sees the jump across them (a shadow DD). k = 0: nothing.
+std::size_t
+removeRampPixels(const EdgeParams& edges, int k, OrganizedXYZ& xyz)
+{
+  const int w = xyz.width, h = xyz.height;
+  if (k <= 0)
+    return 0;
+  const std::vector<float> z = validDepths(xyz);
+  const std::size_t wz = static_cast<std::size_t>(w);
+  std::vector<std::uint8_t> ramp(wz * static_cast<std::size_t>(h), 0);
+  for (int v = 0; v < h; ++v) {
+    const float* c = z.data() + static_cast<std::size_t>(v) * wz;
+    std::uint8_t* o = ramp.data() + static_cast<std::size_t>(v) * wz;
+    if (w > 4 * k)
+      rampRow(c, c + k, c + 2 * k, c + 3 * k, c + 4 * k, o + 2 * k, w - 4 * k, edges);
+    if (v >= 2 * k && v + 2 * k < h)
+      rampRow(c - 2 * k * wz, c - k * wz, c, c + k * wz, c + 2 * k * wz, o, w, edges);
+  }
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::size_t removed = 0;
+  for (std::size_t i = 0; i < ramp.size(); ++i)
+    if (ramp[i]) {
+      xyz.x[i] = xyz.y[i] = xyz.z[i] = nan;
+      ++removed;
+    }
+  return removed;
 }
 
 // One row's joins (see removeSpeckles): bit 0 when pixel u is joined to u + 1, bit 1
@@ -494,7 +560,8 @@ removeSpeckles(const EdgeParams& edges, int max_px, OrganizedXYZ& xyz)
 } // namespace
 
 PrefilterCounts
-prefilterDepth(const SensorModel& sensor, const EdgeParams& edges, OrganizedXYZ& xyz)
+prefilterDepth(const SensorModel& sensor, const EdgeParams& edges, OrganizedXYZ& xyz,
+               double image_focal_px)
 {
   PrefilterCounts c;
   if (sensor.kind == SensorModel::Kind::TimeOfFlight)
@@ -503,6 +570,7 @@ prefilterDepth(const SensorModel& sensor, const EdgeParams& edges, OrganizedXYZ&
     const double area = double(xyz.width) * xyz.height / (640.0 * 480.0);
     const int max_px = std::max(4, static_cast<int>(std::lround(kMaxSpecklePx * area)));
     c.speckle = removeSpeckles(edges, max_px, xyz);
+    c.ramp = removeRampPixels(edges, sensor.rampPx(image_focal_px), xyz);
   }
   return c;
 }

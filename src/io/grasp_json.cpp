@@ -245,6 +245,7 @@ planToJson(const PlanResult& r, const GripperProfile& gripper, const std::string
                 {"pass_beneath", s.pass_beneath},
                 {"flying_pixels", s.flying_pixels},
                 {"speckle_pixels", s.speckle_pixels},
+                {"ramp_pixels", s.ramp_pixels},
                 {"suppressed", s.suppressed},
                 {"grasps", s.grasps}};
   j["reason"] = s.reason();

@@ -342,7 +342,7 @@ labelEdges(const py::handle& points, const py::handle& camera, const py::handle&
   bool ok = false;
   {
     py::gil_scoped_release free;
-    prefilterDepth(m, p, xyz);
+    prefilterDepth(m, p, xyz, cam ? cam->fx : 0.0);
     ok = filters::labelEdges(xyz, p, labels, error);
   }
   if (!ok)

@@ -273,6 +273,59 @@ dropPixel(std::size_t i, Rendering& out)
   out.labels[i] = 0;
 }
 
+// Active stereo spreads a depth jump onto the farther surface: a pixel d ≤ R px (R =
+// SensorModel::rampPx at the image's focal length) along its row or column from the
+// near side of a jump of the exact depth between neighbours (more than 2 % of depth, or
+// 1 cm), all of the pixels on the way rendered, is pulled
+// from its own depth toward the near pixel's, linearly, all the way at d = 0 and not
+// at all at d = R + 1: the window of the block matcher straddles the jump and the
+// nearer, more textured surface wins. A pixel pulled more than halfway takes the near
+// pixel's label.
+void
+stereoRamps(const CameraIntrinsics& k, const std::vector<double>& exact_z, Rendering& out)
+{
+  const int r = k.sensor.rampPx(k.fx);
+  if (r <= 0)
+    return;
+  const int w = k.width, h = k.height;
+  const std::vector<float> z(out.xyz.z.begin(), out.xyz.z.end());
+  const int du[4] = {1, -1, 0, 0}, dv[4] = {0, 0, 1, -1};
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      if (!std::isfinite(z[i]) || !std::isfinite(exact_z[i]))
+        continue;
+      // The nearest near side of a jump that way: d and the near pixel's depth.
+      int best = r + 1;
+      float near = z[i];
+      std::uint32_t near_label = 0;
+      for (int q = 0; q < 4; ++q)
+        for (int d = 1; d < best; ++d) {
+          const int uu = u + d * du[q], vv = v + d * dv[q];
+          if (uu < 0 || vv < 0 || uu >= w || vv >= h)
+            break;
+          const std::size_t j = static_cast<std::size_t>(vv) * w + uu;
+          const std::size_t prev = j - static_cast<std::size_t>(du[q] + dv[q] * w);
+          const double zj = exact_z[j];
+          if (!std::isfinite(zj) || !std::isfinite(z[j]))
+            break;
+          const double jump = std::max(0.02 * zj, 0.01);
+          if (exact_z[prev] - zj > jump && exact_z[i] - zj > jump) {
+            best = d;
+            near = z[j];
+            near_label = out.labels[j];
+            break;
+          }
+        }
+      if (best <= r) {
+        const double a = double(best) / (r + 1);
+        setDepth(k, i, near + a * (z[i] - near), out);
+        if (a < 0.5) // nearer the near side: labelled as what it shows
+          out.labels[i] = near_label;
+      }
+    }
+}
+
 // What a named sensor adds beyond per-pixel noise, from its own seeded stream:
 // time of flight — flying pixels (the pixel beside a jump, on the far side, returns a
 // blend of both depths) and multipath (depth lengthened by up to 4 mm within 6 px of a
@@ -348,6 +401,7 @@ sensorArtefacts(const Scene& s, const std::vector<double>& exact_z, Rendering& o
   }
   if (sensor.kind != SensorModel::Kind::ActiveStereo)
     return;
+  stereoRamps(k, exact_z, out);
   for (std::size_t i : far_side)
     if (uni(rng) < 0.5)
       dropPixel(i, out);
