@@ -200,7 +200,87 @@ TEST(Prefilter, NoisyPlaneAndSlantedPlaneLoseNoPixel)
   const EdgeParams es = applySensor(d435, EdgeParams{});
   OrganizedXYZ s2 = slant;
   EXPECT_EQ(prefilterDepth(tof, e, slant).flying, 0u);
-  EXPECT_EQ(prefilterDepth(d435, es, s2).speckle, 0u);
+  const PrefilterCounts c = prefilterDepth(d435, es, s2, 525.0);
+  EXPECT_EQ(c.speckle, 0u);
+  EXPECT_EQ(c.ramp, 0u);
+  // Nor a stereo frame's noisy plane, a roof (convex crease) or a floor meeting a
+  // steep wall (concave crease): no step there is a spread-out jump.
+  OrganizedXYZ n = plane(80, 60, 1.2f, static_cast<float>(d435.axialSigma(1.2)), 4);
+  OrganizedXYZ roof = plane(80, 60, 1.0f), wall = plane(80, 60, 1.0f);
+  for (int v = 0; v < 60; ++v)
+    for (int u = 0; u < 80; ++u) {
+      setDepth(roof, u, v, 0.8f + 0.005f * static_cast<float>(std::abs(u - 40)));
+      setDepth(wall, u, v, 0.8f + 0.005f * static_cast<float>(std::max(0, u - 40)));
+    }
+  for (OrganizedXYZ* f : {&n, &roof, &wall})
+    EXPECT_EQ(prefilterDepth(d435, es, *f, 525.0).ramp, 0u);
+}
+
+TEST(Prefilter, StereoRampsBecomeDepthJumps)
+{
+  // A box face 10 cm in front of a plane at 1 m whose right and lower sides the block
+  // matcher spread over 5 px (the D435's half window at 525 px: 3.5·525/384): the
+  // depth climbs 1/6 of the jump a pixel, under the jump threshold, so no DD there.
+  const int w = 200, h = 120;
+  OrganizedXYZ xyz = plane(w, h, 1.0f);
+  for (int v = 30; v < 90; ++v)
+    for (int u = 60; u < 120; ++u)
+      setDepth(xyz, u, v, 0.9f);
+  for (int d = 1; d <= 5; ++d) {
+    const float z = 0.9f + 0.1f * static_cast<float>(d) / 6.0f;
+    for (int v = 30; v < 90; ++v)
+      setDepth(xyz, 119 + d, v, z);
+    for (int u = 60; u < 120; ++u)
+      setDepth(xyz, u, 89 + d, z);
+  }
+  const SensorModel d435 = SensorModel::realsenseD435();
+  ASSERT_EQ(d435.rampPx(525.0), 5);
+  const EdgeParams e = applySensor(d435, EdgeParams{}, 525.0);
+  auto labels = [&](const OrganizedXYZ& f) {
+    std::vector<std::uint32_t> l;
+    std::string error;
+    EXPECT_TRUE(filters::labelEdges(f, e, l, error)) << error;
+    return l;
+  };
+  const auto at = [w](int u, int v) {
+    return static_cast<std::size_t>(v) * w + u;
+  };
+  const std::vector<std::uint32_t> before = labels(xyz);
+  for (int v = 40; v < 80; ++v)
+    for (int u = 118; u <= 126; ++u)
+      EXPECT_FALSE(before[at(u, v)] & filters::EDGE_DD) << u << ", " << v;
+  OrganizedXYZ f = xyz;
+  const PrefilterCounts c = prefilterDepth(d435, e, f, 525.0);
+  // The ramps' middle half (pixels 2, 3, 4 of 5) goes, on both sides, and nothing
+  // away from them.
+  EXPECT_GE(c.ramp, 2u * 3u * 60u);
+  EXPECT_LE(c.ramp, 2u * 3u * 60u + 20u);
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const bool right = v >= 30 && v < 90 && u >= 121 && u <= 123;
+      const bool below = u >= 60 && u < 120 && v >= 91 && v <= 93;
+      const bool corner = u >= 115 && u <= 128 && v >= 85 && v <= 98;
+      if (!corner)
+        EXPECT_EQ(f.finite(at(u, v)), !right && !below) << u << ", " << v;
+    }
+  // The jump test now sees the jump across the gap: a shadowed DD on the ramp's first
+  // pixel, the object side toward the box.
+  const std::vector<std::uint32_t> after = labels(f);
+  for (int v = 40; v < 80; ++v) {
+    EXPECT_TRUE(after[at(120, v)] & filters::EDGE_DD) << v;
+    EXPECT_TRUE(after[at(120, v)] & filters::EDGE_SHADOW) << v;
+  }
+  for (int u = 70; u < 110; ++u)
+    EXPECT_TRUE(after[at(u, 90)] & filters::EDGE_DD) << u;
+  // Other sensor kinds, and a stereo model without a matching window, keep the ramp.
+  SensorModel no_window = d435;
+  no_window.correlation_px = 0.0;
+  for (const SensorModel& m :
+       {SensorModel::kinectV1(), SensorModel::kinectOne(), no_window}) {
+    OrganizedXYZ g = xyz;
+    EXPECT_EQ(prefilterDepth(m, applySensor(m, EdgeParams{}, 525.0), g, 525.0).ramp, 0u)
+        << m.name;
+  }
 }
 
 TEST(Prefilter, StereoSpecklesGoAndObjectsStay)
@@ -364,7 +444,8 @@ TEST(Prefilter, FlyingPixelsAreThePixelByPixelTest)
 // non-finite x, frames from 1 px wide to 640 x 480 (so speckle sizes from 4 to 60 px).
 TEST(Prefilter, StereoSpecklesAreTheFloodFillsSmallRegions)
 {
-  const SensorModel d435 = SensorModel::realsenseD435();
+  SensorModel d435 = SensorModel::realsenseD435();
+  d435.correlation_px = 0.0; // no ramp filter: the speckles alone
   const EdgeParams e = applySensor(d435, EdgeParams{});
   std::mt19937 rng(41);
   std::size_t removed = 0, kept = 0;
@@ -417,6 +498,74 @@ TEST(Prefilter, StereoSpecklesAreTheFloodFillsSmallRegions)
   }
   EXPECT_GT(removed, 10000u);
   EXPECT_GT(kept, 100000u);
+}
+
+// The ramp filter against its definition, pixel by pixel, on random frames of blocks
+// with ramps between them, missing depth, and frames narrower or lower than the test
+// reaches (4k + 1 pixels), for several k (image focal lengths).
+TEST(Prefilter, StereoRampsAreThePixelByPixelTest)
+{
+  const SensorModel d435 = SensorModel::realsenseD435();
+  std::mt19937 rng(43);
+  std::size_t removed = 0;
+  for (const double focal : {150.0, 384.0, 613.0}) {
+    const int k = d435.rampPx(focal);
+    const EdgeParams e = applySensor(d435, EdgeParams{}, focal);
+    for (const auto& [w, h] :
+         {std::pair{160, 120}, {4 * k + 1, 30}, {4 * k, 4 * k}, {9, 1}}) {
+      OrganizedXYZ xyz = plane(w, h, 1.0f);
+      for (int v = 0; v < h; ++v)
+        for (int u = 0; u < w; ++u) {
+          const int bu = u / 12, bv = v / 10;
+          const float base = 0.7f + 0.1f * static_cast<float>((bu * 7 + bv * 3) % 4);
+          const float ramp = 0.02f * static_cast<float>(u % 12 + v % 10);
+          setDepth(xyz, u, v, base + (rng() % 3 == 0 ? ramp : 0.0f));
+          if (rng() % 50 == 0)
+            xyz.z[static_cast<std::size_t>(v) * w + u] =
+                std::numeric_limits<float>::quiet_NaN();
+        }
+      // The speckle pass runs first; the ramp test sees what it kept.
+      SensorModel speckles_only = d435;
+      speckles_only.correlation_px = 0.0;
+      OrganizedXYZ g = xyz;
+      prefilterDepth(speckles_only, e, g, focal);
+      const std::vector<float> z = g.z;
+      auto depth = [&](int u, int v) {
+        return u < 0 || v < 0 || u >= w || v >= h
+                   ? std::numeric_limits<float>::quiet_NaN()
+                   : z[static_cast<std::size_t>(v) * w + u];
+      };
+      auto ramp = [&](int u, int v, int du, int dv) {
+        const float a2 = depth(u - 2 * k * du, v - 2 * k * dv),
+                    a = depth(u - k * du, v - k * dv);
+        const float b = depth(u + k * du, v + k * dv),
+                    b2 = depth(u + 2 * k * du, v + 2 * k * dv);
+        const float c = depth(u, v), lo = std::min(a, b), hi = std::max(a, b),
+                    j = hi - lo;
+        if (!std::isfinite(a2) || !std::isfinite(a) || !std::isfinite(b) ||
+            !std::isfinite(b2) || !std::isfinite(c))
+          return false;
+        return j > 2.0f * e.jumpThreshold(lo) && c - lo > 0.25f * j &&
+               hi - c > 0.25f * j && std::fabs(a - a2) < 0.25f * j &&
+               std::fabs(b2 - b) < 0.25f * j;
+      };
+      OrganizedXYZ f = xyz;
+      const PrefilterCounts c = prefilterDepth(d435, e, f, focal);
+      std::size_t want = 0;
+      for (int v = 0; v < h; ++v)
+        for (int u = 0; u < w; ++u) {
+          const bool gone = ramp(u, v, 1, 0) || ramp(u, v, 0, 1);
+          const std::size_t i = static_cast<std::size_t>(v) * w + u;
+          want += gone;
+          if (g.finite(i) && f.finite(i) == gone)
+            ADD_FAILURE() << "k " << k << ", " << w << " x " << h << ", pixel " << u
+                          << ", " << v << (gone ? " kept" : " removed");
+        }
+      EXPECT_EQ(c.ramp, want);
+      removed += c.ramp;
+    }
+  }
+  EXPECT_GT(removed, 150u);
 }
 
 TEST(SensorProfiles, SensorBlocksParseStrictly)
@@ -538,6 +687,20 @@ TEST(SensorRendering, EachSensorRendersItsOwnArtefacts)
   synth::Rendering filtered = tof;
   filtered.xyz = f;
   EXPECT_LT(offSurface(filtered, exact) * 3, offSurface(tof, exact));
+  // Stereo: the jumps spread into ramps on the far side, and the structured light's
+  // depth stays on its surfaces; the stereo pre-filter takes the ramps' middle out.
+  const synth::Scene st = boxScene(SensorModel::realsenseD435());
+  const int r = st.camera.sensor.rampPx(st.camera.fx);
+  EXPECT_GE(r, 3);
+  EXPECT_GT(offSurface(stereo, exact), 100u);
+  EXPECT_LT(offSurface(sl, exact) * 10, offSurface(stereo, exact));
+  const EdgeParams es = applySensor(st.camera.sensor, EdgeParams{}, st.camera.fx);
+  OrganizedXYZ fs = stereo.xyz;
+  const PrefilterCounts cs = prefilterDepth(st.camera.sensor, es, fs, st.camera.fx);
+  synth::Rendering stereo_filtered = stereo;
+  stereo_filtered.xyz = fs;
+  EXPECT_GT(cs.ramp, 100u);
+  EXPECT_LT(offSurface(stereo_filtered, exact) * 4, offSurface(stereo, exact) * 3);
 }
 
 TEST(SensorRendering, TriangulationNoiseIsCorrelatedOverTheMatchingWindow)

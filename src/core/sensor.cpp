@@ -139,7 +139,8 @@ SensorModel::rampPx(double image_focal_px) const
   if (kind != Kind::ActiveStereo || !(correlation_px > 0) || !(focal_px > 0))
     return 0;
   const double f = image_focal_px > 0 ? image_focal_px : focal_px;
-  return static_cast<int>(std::lround(std::min(50.0, 0.5 * correlation_px * f / focal_px)));
+  return static_cast<int>(
+      std::lround(std::min(50.0, 0.5 * correlation_px * f / focal_px)));
 }
 
 bool
@@ -330,9 +331,10 @@ removeFlyingPixels(const EdgeParams& edges, OrganizedXYZ& xyz)
 // quarter of it (on a slanted plane they are half of it). NaN fails every test.
 // Branch-free, so it vectorizes.
 EDGEGRASP_ROW_KERNEL void
-rampRow(const float* __restrict a2, const float* __restrict a, const float* __restrict c,
-        const float* __restrict b, const float* __restrict b2, std::uint8_t* __restrict out,
-        int n, const EdgeParams p)
+rampRow(const float* __restrict a2, const float* __restrict a,
+        const float* __restrict c, const float* __restrict b,
+        const float* __restrict b2, std::uint8_t* __restrict out, int n,
+        const EdgeParams p)
 {
   for (int u = 0; u < n; ++u) {
     const float za = a[u], zb = b[u], zi = c[u];

@@ -282,7 +282,8 @@ dropPixel(std::size_t i, Rendering& out)
 // nearer, more textured surface wins. A pixel pulled more than halfway takes the near
 // pixel's label.
 void
-stereoRamps(const CameraIntrinsics& k, const std::vector<double>& exact_z, Rendering& out)
+stereoRamps(const CameraIntrinsics& k, const std::vector<double>& exact_z,
+            Rendering& out)
 {
   const int r = k.sensor.rampPx(k.fx);
   if (r <= 0)
