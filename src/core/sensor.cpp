@@ -336,17 +336,26 @@ rampRow(const float* __restrict a2, const float* __restrict a,
         const float* __restrict b2, std::uint8_t* __restrict out, int n,
         const EdgeParams p)
 {
+  // p.jumpThreshold(lo) with its noise floor switched by a factor, not a branch (the
+  // same floats; with the branch this loop does not vectorize).
+  const float floor_on = p.dd_noise_sigmas > 0.0f ? 1.0f : 0.0f;
   for (int u = 0; u < n; ++u) {
     const float za = a[u], zb = b[u], zi = c[u];
     const float lo = za < zb ? za : zb;
     const float hi = za < zb ? zb : za;
     const float j = hi - lo, q = 0.25f * j;
     const float oa = za - a2[u], ob = b2[u] - zb;
+    const float r = p.depth_jump_ratio * lo;
+    const float t_ratio = r < p.depth_jump_min_m ? p.depth_jump_min_m : r;
+    const float t_floor =
+        floor_on * (p.dd_noise_sigmas * 1.41421356f * p.noiseSigma(lo) +
+                    p.noise_step_quad_m * lo * lo);
+    const float t = t_ratio < t_floor ? t_floor : t_ratio;
     out[u] |= static_cast<std::uint8_t>(
-        static_cast<unsigned>(j > 2.0f * p.jumpThreshold(lo)) &
-        static_cast<unsigned>(zi - lo > q) & static_cast<unsigned>(hi - zi > q) &
-        static_cast<unsigned>(oa < q) & static_cast<unsigned>(-oa < q) &
-        static_cast<unsigned>(ob < q) & static_cast<unsigned>(-ob < q));
+        static_cast<unsigned>(j > 2.0f * t) & static_cast<unsigned>(zi - lo > q) &
+        static_cast<unsigned>(hi - zi > q) & static_cast<unsigned>(oa < q) &
+        static_cast<unsigned>(-oa < q) & static_cast<unsigned>(ob < q) &
+        static_cast<unsigned>(-ob < q));
   }
 }
 
@@ -360,24 +369,35 @@ removeRampPixels(const EdgeParams& edges, int k, OrganizedXYZ& xyz)
   const int w = xyz.width, h = xyz.height;
   if (k <= 0)
     return 0;
+  // The tests read this copy, so pixels can go from xyz as each row is done.
   const std::vector<float> z = validDepths(xyz);
   const std::size_t wz = static_cast<std::size_t>(w);
-  std::vector<std::uint8_t> ramp(wz * static_cast<std::size_t>(h), 0);
-  for (int v = 0; v < h; ++v) {
-    const float* c = z.data() + static_cast<std::size_t>(v) * wz;
-    std::uint8_t* o = ramp.data() + static_cast<std::size_t>(v) * wz;
-    if (w > 4 * k)
-      rampRow(c, c + k, c + 2 * k, c + 3 * k, c + 4 * k, o + 2 * k, w - 4 * k, edges);
-    if (v >= 2 * k && v + 2 * k < h)
-      rampRow(c - 2 * k * wz, c - k * wz, c, c + k * wz, c + 2 * k * wz, o, w, edges);
-  }
+  const std::size_t kw = static_cast<std::size_t>(k) * wz;
+  std::vector<std::uint8_t> ramp(wz, 0);
   const float nan = std::numeric_limits<float>::quiet_NaN();
   std::size_t removed = 0;
-  for (std::size_t i = 0; i < ramp.size(); ++i)
-    if (ramp[i]) {
-      xyz.x[i] = xyz.y[i] = xyz.z[i] = nan;
-      ++removed;
+  for (int v = 0; v < h; ++v) {
+    const std::size_t row = static_cast<std::size_t>(v) * wz;
+    const float* c = z.data() + row;
+    std::fill(ramp.begin(), ramp.end(), std::uint8_t(0));
+    if (w > 4 * k)
+      rampRow(c, c + k, c + 2 * k, c + 3 * k, c + 4 * k, ramp.data() + 2 * k, w - 4 * k,
+              edges);
+    if (v >= 2 * k && v + 2 * k < h)
+      rampRow(c - 2 * kw, c - kw, c, c + kw, c + 2 * kw, ramp.data(), w, edges);
+    for (int u = 0; u < w; u += 8) {
+      std::uint64_t word = 0;
+      std::memcpy(&word, ramp.data() + u, static_cast<std::size_t>(std::min(8, w - u)));
+      if (!word)
+        continue;
+      for (int q = u; q < std::min(w, u + 8); ++q)
+        if (ramp[static_cast<std::size_t>(q)]) {
+          const std::size_t i = row + static_cast<std::size_t>(q);
+          xyz.x[i] = xyz.y[i] = xyz.z[i] = nan;
+          ++removed;
+        }
     }
+  }
   return removed;
 }
 

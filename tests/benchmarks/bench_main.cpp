@@ -331,10 +331,10 @@ BENCHMARK(BM_PipelineOursSensor)
 
 // A real active-stereo frame to ranked grasps: the shared RealSense D4xx depth PNGs
 // with the D435 camera profile that ships in samples/ (its sensor model: thresholds
-// from the noise, the speckle filter), the Robotiq 2F-85, as `edgegrasp_pcd` runs them.
-// Skipped without the shared data.
+// from the noise, the speckle and ramp filters), the Robotiq 2F-85, as `edgegrasp_pcd`
+// runs them. Skipped without the shared data.
 void
-BM_PipelineRealSense(benchmark::State& state)
+realSenseFrame(benchmark::State& state, bool ramps)
 {
   static const char* const names[] = {"000000", "000001", "000002",
                                       "000003", "000005", "000007"};
@@ -346,9 +346,11 @@ BM_PipelineRealSense(benchmark::State& state)
     return;
   }
   static std::map<int, filters::OrganizedXYZ> cache;
-  const CameraIntrinsics camera =
+  CameraIntrinsics camera =
       io::loadCameraProfile(std::string(EDGEGRASP_SOURCE_DIR) +
                             "/samples/cameras/realsense_d435_640x480.yaml");
+  if (!ramps)
+    camera.sensor.correlation_px = 0.0; // the pre-filter without its ramp pass
   if (!cache.count(static_cast<int>(state.range(0))))
     cache[static_cast<int>(state.range(0))] = io::loadDepthImage(path, camera).xyz;
   const filters::OrganizedXYZ& xyz = cache[static_cast<int>(state.range(0))];
@@ -367,29 +369,45 @@ BM_PipelineRealSense(benchmark::State& state)
   state.counters["edges_ms"] = edges / static_cast<double>(state.iterations());
   state.counters["grasps"] = static_cast<double>(r.grasps.size());
 }
+
+void
+BM_PipelineRealSense(benchmark::State& state)
+{
+  realSenseFrame(state, true);
+}
 BENCHMARK(BM_PipelineRealSense)->DenseRange(0, 5)->Unit(benchmark::kMillisecond);
 
+// Baseline: the same without the stereo ramp filter.
+void
+BM_PipelineRealSenseNoRamps(benchmark::State& state)
+{
+  realSenseFrame(state, false);
+}
+BENCHMARK(BM_PipelineRealSenseNoRamps)->DenseRange(0, 5)->Unit(benchmark::kMillisecond);
+
 // The pre-filter alone (a copy of the frame, then flying pixels for time of flight,
-// speckles for stereo).
+// speckles and ramps for stereo; sensor 2: stereo without the ramp pass, the baseline).
 void
 BM_SensorPrefilter(benchmark::State& state)
 {
   const Frame& f = frame(static_cast<int>(state.range(0)));
-  const SensorModel s =
+  SensorModel s =
       state.range(1) == 0 ? SensorModel::kinectOne() : SensorModel::realsenseD435();
-  state.SetLabel(s.name);
-  const filters::EdgeParams e = applySensor(s, filters::EdgeParams{});
+  if (state.range(1) == 2)
+    s.correlation_px = 0.0;
+  state.SetLabel(state.range(1) == 2 ? s.name + " without ramps" : s.name);
+  const filters::EdgeParams e = applySensor(s, filters::EdgeParams{}, 525.0);
   std::size_t removed = 0;
   for (auto _ : state) {
     filters::OrganizedXYZ xyz = f.xyz;
-    const PrefilterCounts c = prefilterDepth(s, e, xyz);
-    removed = c.flying + c.speckle;
+    const PrefilterCounts c = prefilterDepth(s, e, xyz, 525.0);
+    removed = c.flying + c.speckle + c.ramp;
     benchmark::DoNotOptimize(xyz.z.data());
   }
   state.counters["removed_px"] = static_cast<double>(removed);
 }
 BENCHMARK(BM_SensorPrefilter)
-    ->ArgsProduct({{0, 1, 2, 3, 4}, {0, 1}})
+    ->ArgsProduct({{0, 1, 2, 3, 4}, {0, 1, 2}})
     ->Unit(benchmark::kMillisecond);
 
 // Baseline for the searches the simulator asked for: insertion fixed to the profile's,
