@@ -114,7 +114,8 @@ sensorFrame(const OrganizedXYZ& xyz, const CameraIntrinsics* camera,
       sensor.kind != SensorModel::Kind::ActiveStereo)
     return xyz;
   filtered = xyz;
-  const PrefilterCounts removed = prefilterDepth(sensor, edges, filtered, out.camera.fx);
+  const PrefilterCounts removed =
+      prefilterDepth(sensor, edges, filtered, out.camera.fx);
   out.stats.flying_pixels = removed.flying;
   out.stats.speckle_pixels = removed.speckle;
   out.stats.ramp_pixels = removed.ramp;
