@@ -773,4 +773,79 @@ TEST(SensorPlanner, TheCameraSensorWinsAndTheStatsCountThePrefilter)
   ASSERT_TRUE(GraspPlanner(p, g).plan(tof.xyz, &stereo, r, error)) << error;
   EXPECT_EQ(r.stats.flying_pixels, 0u);
   EXPECT_EQ(r.camera.sensor.name, "realsense_d435");
+  // A stereo render: the planner's ramp pass is the pre-filter's at the camera's focal
+  // length (k = 5 at 525 px, not the depth imager's 4).
+  synth::Rendering st;
+  ASSERT_TRUE(synth::render(boxScene(SensorModel::realsenseD435()), st, error))
+      << error;
+  ASSERT_TRUE(GraspPlanner(p, g).plan(st.xyz, &stereo, r, error)) << error;
+  const EdgeParams e = applySensor(stereo.sensor, p.edges, stereo.fx);
+  OrganizedXYZ at_fx = st.xyz, at_sensor = st.xyz;
+  const PrefilterCounts want = prefilterDepth(stereo.sensor, e, at_fx, stereo.fx);
+  EXPECT_GT(want.ramp, 100u);
+  EXPECT_EQ(r.stats.ramp_pixels, want.ramp);
+  EXPECT_EQ(r.stats.speckle_pixels, want.speckle);
+  EXPECT_NE(prefilterDepth(stereo.sensor, e, at_sensor, 0.0).ramp, want.ramp);
+}
+
+// The renderer's stereo ramps by their definition, noise and dropout off: beside each
+// jump of the exact depth along a row, the far pixels d = 1 .. R keep d/(R + 1) of
+// their difference from the near pixel's depth (those nearer another jump, or dropped
+// as a hole beside the jump, aside), and pixels farther than R from every jump keep
+// their depth.
+TEST(SensorRendering, StereoRampsAreLinearOverHalfTheMatchingWindow)
+{
+  synth::Scene s = boxScene(SensorModel::realsenseD435());
+  s.noise.axial_scale = 0.0;
+  s.noise.dropout_probability = 0.0;
+  synth::Scene clean = s;
+  clean.noise.enabled = false;
+  synth::Rendering st, exact;
+  std::string error;
+  ASSERT_TRUE(synth::render(s, st, error)) << error;
+  ASSERT_TRUE(synth::render(clean, exact, error)) << error;
+  const int w = s.camera.width, h = s.camera.height;
+  const int r = s.camera.sensor.rampPx(s.camera.fx);
+  ASSERT_EQ(r, 5);
+  const auto z = [&](const synth::Rendering& x, int u, int v) {
+    return x.xyz.z[static_cast<std::size_t>(v) * w + u];
+  };
+  std::size_t on_ramp = 0, off_ramp = 0;
+  for (int v = 0; v < h; ++v)
+    for (int u = 1; u + r + 1 < w; ++u) {
+      const float zn = z(exact, u - 1, v), zf = z(exact, u, v);
+      if (!(zf - zn > std::max(0.02f * zn, 0.01f)) || !st.xyz.finite(v * w + u - 1))
+        continue;
+      for (int d = 1; d <= r; ++d) {
+        const float e = z(exact, u + d - 1, v), got = z(st, u + d - 1, v);
+        if (!std::isfinite(got) || std::fabs(e - zf) > 0.01f)
+          break; // a hole, or the far surface ends
+        const float want = zn + static_cast<float>(d) / (r + 1) * (e - zn);
+        if (std::fabs(got - want) < 1e-3f)
+          ++on_ramp;
+        else
+          ++off_ramp;
+      }
+    }
+  EXPECT_GT(on_ramp, 100u);
+  EXPECT_LT(off_ramp * 5, on_ramp);
+  // Away from the jumps (more than R px from any change of the exact depth by a jump
+  // along the row and the column), the stereo depth is the exact one, speckles aside.
+  std::size_t same = 0, moved = 0;
+  for (int v = r + 1; v + r + 1 < h; v += 3)
+    for (int u = r + 1; u + r + 1 < w; u += 3) {
+      bool near_jump = false;
+      for (int d = -r - 1; d <= r && !near_jump; ++d) {
+        const float a = z(exact, u + d, v), b = z(exact, u + d + 1, v);
+        const float c = z(exact, u, v + d), e = z(exact, u, v + d + 1);
+        near_jump = !std::isfinite(a) || !std::isfinite(b) || !std::isfinite(c) ||
+                    !std::isfinite(e) || std::fabs(a - b) > 0.01f ||
+                    std::fabs(c - e) > 0.01f;
+      }
+      if (near_jump || !st.xyz.finite(v * w + u))
+        continue;
+      (std::fabs(z(st, u, v) - z(exact, u, v)) < 1e-4f ? same : moved) += 1;
+    }
+  EXPECT_GT(same, 1000u);
+  EXPECT_LT(moved * 100, same);
 }

@@ -62,6 +62,13 @@ bool
 estimateIntrinsics(const filters::OrganizedXYZ& xyz, IntrinsicsFit& fit,
                    std::string& error);
 
+/** The focal length (px) of the image `xyz` was taken with: the profile's fx when
+ * there is one, else the fx estimateIntrinsics() recovers from the cloud, else 0
+ * (applySensor() and prefilterDepth() then take the sensor's own). The planner uses
+ * the same, so the tools label edges with the thresholds it plans with. */
+double
+frameFocalPx(const filters::OrganizedXYZ& xyz, const CameraIntrinsics* camera);
+
 /** Median distance (px) between each valid point's projection with `k` and its own
  * pixel, over a grid of about 60 x 60 samples; `points` receives the sample count. */
 double

@@ -49,7 +49,8 @@ struct SensorModel {
   /** Triangulating sensors match blocks of this many pixels (at the depth imager's
    * resolution): their depth noise is correlated over about that width, so smoothing
    * does not reduce it. The renderer correlates its noise over it; 0 = independent
-   * pixels. */
+   * pixels. Active stereo: half of it is how far a depth jump spreads (rampPx()), for
+   * the renderer's ramps and the ramp pre-filter; 0 turns both off. */
   double correlation_px = 0.0;
 
   /** The range the sensor measures well (m); the edge labelling treats depth beyond
@@ -67,8 +68,8 @@ struct SensorModel {
 
   /** Active stereo: how far (px of an image of focal length image_focal_px; ≤ 0: the
    * depth imager's) block matching spreads a depth jump onto the farther surface, half
-   * the matching window: correlation_px/2·image_focal_px/focal_px, rounded. 0 for other
-   * sensor kinds and when correlation_px is 0. */
+   * the matching window: correlation_px/2·image_focal_px/focal_px, rounded, at most 50.
+   * 0 for other sensor kinds and when correlation_px is 0. */
   int
   rampPx(double image_focal_px = 0.0) const;
 
@@ -148,8 +149,9 @@ struct PrefilterCounts {
  * after it along a row or column differ by more than twice the jump threshold, whose
  * depth lies in the middle half of that step, and beside which the depth changes by
  * less than a quarter of the step over the next k pixels on either side (a jump the
- * block matcher spread out, not a slanted surface). Structured light and unspecified
- * sensors: nothing. `edges` gives the jump threshold (use applySensor()'s);
+ * block matcher spread out, not a slanted surface; pixels within 2k of the frame's
+ * edge along that row or column are not tested that way). Structured light and
+ * unspecified sensors: nothing. `edges` gives the jump threshold (use applySensor()'s);
  * image_focal_px is the frame's focal length (≤ 0: the depth imager's).
  */
 PrefilterCounts

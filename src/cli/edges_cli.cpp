@@ -73,13 +73,16 @@ runEdges(int argc, char** argv)
         camera && camera->sensor.kind != SensorModel::Kind::Unspecified ? camera->sensor
                                                                         : chosen;
     p.open_gaps_are_dd = !no_open_gaps;
-    p = applySensor(sensor, p, camera ? camera->fx : 0.0);
+    const double focal = sensor.kind == SensorModel::Kind::Unspecified
+                             ? 0.0
+                             : frameFocalPx(frame.xyz, camera.get());
+    p = applySensor(sensor, p, focal);
     std::string error = sensor.validate().empty() ? p.validate() : sensor.validate();
     if (!error.empty())
       throw io::InputError(error);
     std::vector<std::uint32_t> labels;
     const auto t0 = std::chrono::steady_clock::now();
-    prefilterDepth(sensor, p, frame.xyz, camera ? camera->fx : 0.0);
+    prefilterDepth(sensor, p, frame.xyz, focal);
     if (!filters::labelEdges(frame.xyz, p, labels, error))
       throw io::InputError(in_path + ": " + error);
     const double ms =

@@ -134,6 +134,16 @@ profileMedianResidualPx(const filters::OrganizedXYZ& xyz, const CameraIntrinsics
   return std::sqrt(r[r.size() / 2]);
 }
 
+double
+frameFocalPx(const filters::OrganizedXYZ& xyz, const CameraIntrinsics* camera)
+{
+  if (camera)
+    return camera->fx;
+  IntrinsicsFit fit;
+  std::string error;
+  return estimateIntrinsics(xyz, fit, error) ? fit.intrinsics.fx : 0.0;
+}
+
 bool
 estimateIntrinsics(const filters::OrganizedXYZ& xyz, IntrinsicsFit& fit,
                    std::string& error)

@@ -329,20 +329,22 @@ labelEdges(const py::handle& points, const py::handle& camera, const py::handle&
 {
   filters::OrganizedXYZ xyz = toXyz(points);
   const auto cam = cameraFrom(camera);
-  // As edgegrasp_edges: the camera's own sensor, else the one named; the camera's focal
-  // length scales the sensor's thresholds.
+  // As edgegrasp_edges: the camera's own sensor, else the one named; the frame's focal
+  // length (the camera's, else the cloud's) scales the sensor's thresholds.
   const SensorModel m = cam && cam->sensor.kind != SensorModel::Kind::Unspecified
                             ? cam->sensor
                             : sensorFrom(sensor, cam.get());
   filters::EdgeParams base;
   base.open_gaps_are_dd = open_gaps;
-  const filters::EdgeParams p = applySensor(m, base, cam ? cam->fx : 0.0);
+  const double focal =
+      m.kind == SensorModel::Kind::Unspecified ? 0.0 : frameFocalPx(xyz, cam.get());
+  const filters::EdgeParams p = applySensor(m, base, focal);
   std::vector<std::uint32_t> labels;
   std::string error;
   bool ok = false;
   {
     py::gil_scoped_release free;
-    prefilterDepth(m, p, xyz, cam ? cam->fx : 0.0);
+    prefilterDepth(m, p, xyz, focal);
     ok = filters::labelEdges(xyz, p, labels, error);
   }
   if (!ok)

@@ -273,14 +273,22 @@ dropPixel(std::size_t i, Rendering& out)
   out.labels[i] = 0;
 }
 
-// Active stereo spreads a depth jump onto the farther surface: a pixel d ≤ R px (R =
-// SensorModel::rampPx at the image's focal length) along its row or column from the
-// near side of a jump of the exact depth between neighbours (more than 2 % of depth, or
-// 1 cm), all of the pixels on the way rendered, is pulled
-// from its own depth toward the near pixel's, linearly, all the way at d = 0 and not
-// at all at d = R + 1: the window of the block matcher straddles the jump and the
-// nearer, more textured surface wins. A pixel pulled more than halfway takes the near
-// pixel's label.
+// The ground truth's depth jump between neighbours, nearer depth z: more than 2 % of
+// it, or 1 cm.
+double
+exactJump(double z)
+{
+  return std::max(0.02 * z, 0.01);
+}
+
+// Active stereo spreads a depth jump onto the farther surface: the window of the block
+// matcher straddles the jump and the nearer, more textured surface wins. A pixel on the
+// far side, d ≤ R px (R = SensorModel::rampPx at the image's focal length) along its
+// row or column from the near pixel of a jump of the exact depth between neighbours
+// (exactJump), every pixel on the way rendered and none of them a step up onto a
+// farther surface, is moved from the near pixel's depth toward its own: it keeps
+// d/(R + 1) of their difference. A pixel kept less than halfway takes the near pixel's
+// label. The nearest such jump of the four ways counts.
 void
 stereoRamps(const CameraIntrinsics& k, const std::vector<double>& exact_z,
             Rendering& out)
@@ -289,7 +297,9 @@ stereoRamps(const CameraIntrinsics& k, const std::vector<double>& exact_z,
   if (r <= 0)
     return;
   const int w = k.width, h = k.height;
+  // Depths and labels as rendered: the ramps read these, not each other's.
   const std::vector<float> z(out.xyz.z.begin(), out.xyz.z.end());
+  const std::vector<std::uint32_t> labels = out.labels;
   const int du[4] = {1, -1, 0, 0}, dv[4] = {0, 0, 1, -1};
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u) {
@@ -310,18 +320,20 @@ stereoRamps(const CameraIntrinsics& k, const std::vector<double>& exact_z,
           const double zj = exact_z[j];
           if (!std::isfinite(zj) || !std::isfinite(z[j]))
             break;
-          const double jump = std::max(0.02 * zj, 0.01);
-          if (exact_z[prev] - zj > jump && exact_z[i] - zj > jump) {
+          // Onto a farther surface first: pixel i is not beside this way's jump.
+          if (zj - exact_z[prev] > exactJump(exact_z[prev]))
+            break;
+          if (exact_z[prev] - zj > exactJump(zj) && exact_z[i] - zj > exactJump(zj)) {
             best = d;
             near = z[j];
-            near_label = out.labels[j];
+            near_label = labels[j];
             break;
           }
         }
       if (best <= r) {
         const double a = double(best) / (r + 1);
         setDepth(k, i, near + a * (z[i] - near), out);
-        if (a < 0.5) // nearer the near side: labelled as what it shows
+        if (a < 0.5) // nearer the near depth: labelled as what it shows
           out.labels[i] = near_label;
       }
     }
@@ -330,8 +342,9 @@ stereoRamps(const CameraIntrinsics& k, const std::vector<double>& exact_z,
 // What a named sensor adds beyond per-pixel noise, from its own seeded stream:
 // time of flight — flying pixels (the pixel beside a jump, on the far side, returns a
 // blend of both depths) and multipath (depth lengthened by up to 4 mm within 6 px of a
-// concave crease); active stereo — holes beside jumps (half the far-side pixels) and
-// speckles (3x3 islands of wrong depth, 8 σ off, on 1 pixel in 5000).
+// concave crease); active stereo — ramps (stereoRamps), then holes beside jumps (half
+// the far-side pixels) and speckles (3x3 islands of wrong depth, 8 σ off, on 1 pixel in
+// 5000).
 void
 sensorArtefacts(const Scene& s, const std::vector<double>& exact_z, Rendering& out)
 {
@@ -361,7 +374,7 @@ sensorArtefacts(const Scene& s, const std::vector<double>& exact_z, Rendering& o
         if (uu < 0 || vv < 0 || uu >= w || vv >= h)
           continue;
         const double zj = exact_z[static_cast<std::size_t>(vv) * w + uu];
-        if (std::isfinite(zj) && exact_z[i] - zj > std::max(0.02 * zj, 0.01))
+        if (std::isfinite(zj) && exact_z[i] - zj > exactJump(zj))
           nearest = std::min(nearest, zj);
       }
       if (nearest < exact_z[i]) {
@@ -533,7 +546,7 @@ renderWith(const Scene& s, const RayCaster& cast, Rendering& out, std::string& e
         const double inf = std::numeric_limits<double>::infinity();
         const double zi = out.surface[i] < 0 ? inf : exact_z[i],
                      zj = out.surface[j] < 0 ? inf : exact_z[j];
-        const double t = std::max(0.02 * std::min(zi, zj), 0.01);
+        const double t = exactJump(std::min(zi, zj));
         if (std::fabs(zi - zj) > t) {
           const std::size_t near = zi < zj ? i : j;
           out.gt_edges[near] |= EDGE_DD;
