@@ -264,7 +264,7 @@ TEST(Prefilter, StereoRampsBecomeDepthJumps)
         EXPECT_EQ(f.finite(at(u, v)), !right && !below) << u << ", " << v;
     }
   // The jump test now sees the jump across the gap: a shadowed DD on the ramp's first
-  // pixel, the object side toward the box.
+  // pixel.
   const std::vector<std::uint32_t> after = labels(f);
   for (int v = 40; v < 80; ++v) {
     EXPECT_TRUE(after[at(120, v)] & filters::EDGE_DD) << v;

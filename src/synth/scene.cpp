@@ -287,8 +287,8 @@ exactJump(double z)
 // row or column from the near pixel of a jump of the exact depth between neighbours
 // (exactJump), every pixel on the way rendered and none of them a step up onto a
 // farther surface, is moved from the near pixel's depth toward its own: it keeps
-// d/(R + 1) of their difference. A pixel kept less than halfway takes the near pixel's
-// label. The nearest such jump of the four ways counts.
+// d/(R + 1) of their difference. A pixel that keeps less than half of it takes the near
+// pixel's label. The nearest such jump of the four ways counts.
 void
 stereoRamps(const CameraIntrinsics& k, const std::vector<double>& exact_z,
             Rendering& out)
