@@ -391,24 +391,35 @@ TEST_F(Cli, ReadmePicturesAreWhatSetupMakes)
   }
 }
 
-// Depth images (16-bit PNG or TIFF plus a camera profile) in every program that reads
-// frames, with the colour image beside them under the pictures: the RGB-D datasets'
-// format, made here by edgegrasp_synth.
-TEST_F(Cli, DepthImagesInEveryApp)
+// Depth images (16-bit PNG or TIFF plus a camera profile), the RGB-D datasets' format,
+// made here by edgegrasp_synth: rgbd/0001-depth.png with cam.yaml, rgbd/0002-depth.tif,
+// and t.pcd, the same frame as a PCD.
+class CliDepthImages : public Cli {
+protected:
+  void
+  SetUp() override
+  {
+    Cli::SetUp();
+    const std::string src = edgegrasp::test::sourceDir();
+    fs::create_directories(path("rgbd"));
+    ASSERT_EQ(run(app("edgegrasp_synth") + " " + src +
+                  "/samples/scenes/table_mixed.yaml -o " + path("t.pcd") +
+                  " --depth-image " + path("rgbd/0001-depth.png") +
+                  " --camera-profile " + path("cam.yaml")),
+              0)
+        << err_;
+    ASSERT_EQ(run(app("edgegrasp_synth") + " " + src +
+                  "/samples/scenes/table_mixed.yaml -o " + path("t2.pcd") +
+                  " --depth-image " + path("rgbd/0002-depth.tif")),
+              0)
+        << err_;
+  }
+};
+
+// The same grasps from a PCD and from its depth image; a depth image without a camera
+// profile is one line of error.
+TEST_F(CliDepthImages, GiveThePcdsGrasps)
 {
-  const std::string src = edgegrasp::test::sourceDir();
-  fs::create_directories(path("rgbd"));
-  ASSERT_EQ(run(app("edgegrasp_synth") + " " + src +
-                "/samples/scenes/table_mixed.yaml -o " + path("t.pcd") +
-                " --depth-image " + path("rgbd/0001-depth.png") + " --camera-profile " +
-                path("cam.yaml")),
-            0)
-      << err_;
-  ASSERT_EQ(run(app("edgegrasp_synth") + " " + src +
-                "/samples/scenes/table_mixed.yaml -o " + path("t2.pcd") +
-                " --depth-image " + path("rgbd/0002-depth.tif")),
-            0)
-      << err_;
   // The same grasps from the PCD and from its depth image (millimetre depths).
   ASSERT_EQ(run(app("edgegrasp_pcd") + " " + path("t.pcd") + " -o " + path("p.json")),
             0);
@@ -450,8 +461,17 @@ TEST_F(Cli, DepthImagesInEveryApp)
                 path("x.json")),
             1);
   expectOneLineError("a depth image needs --camera");
+}
 
-  // A colour image beside the depth one colours the overlay; --color names one.
+// A colour image beside the depth one colours the overlay; --color names one, of the
+// frame's size.
+TEST_F(CliDepthImages, TheColourImageGoesUnderTheOverlay)
+{
+  ASSERT_EQ(run(app("edgegrasp_pcd") + " " + path("rgbd/0001-depth.png") +
+                " --camera " + path("cam.yaml") + " -o " + path("d.json") +
+                " --overlay " + path("d.png")),
+            0)
+      << err_;
   const cv::Mat grey = cv::imread(path("d.png"));
   ASSERT_FALSE(grey.empty());
   cv::Mat colour(480, 640, CV_8UC3, cv::Scalar(0, 0, 250)); // pure red
@@ -482,8 +502,12 @@ TEST_F(Cli, DepthImagesInEveryApp)
             1);
   expectOneLineError("colour image is 10 x 10 but the frame");
   EXPECT_FALSE(fs::exists(path("s.json")));
+}
 
-  // The edge labeller on the TIFF; the folder run takes both images with --camera.
+// Depth images in the other programs that read frames: the edge labeller on the TIFF,
+// the folder run with --camera, the evaluation on unlabelled depth images.
+TEST_F(CliDepthImages, InEveryApp)
+{
   ASSERT_EQ(run(app("edgegrasp_edges") + " " + path("rgbd/0002-depth.tif") +
                 " --camera " + path("cam.yaml") + " -o " + path("e.pcd")),
             0)
@@ -504,8 +528,7 @@ TEST_F(Cli, DepthImagesInEveryApp)
 }
 
 // The command-line conventions every program shares (README, "Exit codes"): usage
-// errors exit 2 in one line, --version, -o - for standard output, written and found
-// told apart, progress only on a terminal, -q.
+// errors exit 2 in one line, found before any work, and --version and --help.
 TEST_F(Cli, CommandLineConventions)
 {
   for (const char* prog :
@@ -553,7 +576,14 @@ TEST_F(Cli, CommandLineConventions)
             0)
       << err_; // any case
   EXPECT_TRUE(fs::exists(path("o.PNG")));
+}
 
+// Standard output and progress (README, "Exit codes"): -o - writes the document there
+// (and fails when it cannot), --seed reads decimal, -q and a redirected stderr keep the
+// output plain, and "-" is refused where it makes no sense.
+TEST_F(Cli, StandardOutputAndProgressConventions)
+{
+  const std::string pcd = sample("table_mixed");
   // -o - : the document on stdout, byte for byte the file's; the summary on stderr.
   ASSERT_EQ(
       run(app("edgegrasp_pcd") + " " + pcd + " -o " + path("f.json") + " --top 1"), 0)

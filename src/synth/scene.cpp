@@ -436,6 +436,55 @@ sensorArtefacts(const Scene& s, const std::vector<double>& exact_z, Rendering& o
     }
 }
 
+// Ground-truth edges (out.gt_edges) from the exact geometry (exact_z, out.surface): a
+// change of surface between 4-neighbours with a depth gap larger than exactJump is DD
+// on the nearer pixel, and so is a surface beside a ray that hits nothing (seen against
+// nothing); a change of surface without a gap is a crease, convex within one solid,
+// concave between solids.
+void
+groundTruthEdges(int w, int h, const std::vector<double>& exact_z, Rendering& out)
+{
+  using namespace edgegrasp::filters;
+  const std::size_t n = static_cast<std::size_t>(w) * h;
+  std::vector<float> su(n, 0.0f), sv(n, 0.0f);
+  const int du4[2] = {1, 0}, dv4[2] = {0, 1};
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      for (int q = 0; q < 2; ++q) {
+        const int uu = u + du4[q], vv = v + dv4[q];
+        if (uu >= w || vv >= h)
+          continue;
+        const std::size_t j = static_cast<std::size_t>(vv) * w + uu;
+        if ((out.surface[i] < 0 && out.surface[j] < 0) ||
+            out.surface[j] == out.surface[i])
+          continue;
+        const double inf = std::numeric_limits<double>::infinity();
+        const double zi = out.surface[i] < 0 ? inf : exact_z[i],
+                     zj = out.surface[j] < 0 ? inf : exact_z[j];
+        const double t = exactJump(std::min(zi, zj));
+        if (std::fabs(zi - zj) > t) {
+          const std::size_t near = zi < zj ? i : j;
+          out.gt_edges[near] |= EDGE_DD;
+          const float sign =
+              near == i ? -1.0f : 1.0f; // object side points away from far
+          su[near] += sign * du4[q];
+          sv[near] += sign * dv4[q];
+        }
+        else {
+          const std::uint32_t type = out.surface[i] / 8 == out.surface[j] / 8
+                                         ? EDGE_CD_CONVEX
+                                         : EDGE_CD_CONCAVE;
+          out.gt_edges[i] |= type;
+          out.gt_edges[j] |= type;
+        }
+      }
+    }
+  for (std::size_t i = 0; i < n; ++i)
+    if (out.gt_edges[i] & EDGE_DD)
+      out.gt_edges[i] = withObjectSide(EDGE_DD, su[i], sv[i]);
+}
+
 } // namespace
 
 bool
@@ -524,49 +573,7 @@ renderWith(const Scene& s, const RayCaster& cast, Rendering& out, std::string& e
       out.xyz.z[i] = static_cast<float>(z);
     }
 
-  // Ground-truth edges from the exact geometry: a change of surface between
-  // 4-neighbours with a depth gap larger than 2 % of depth (or 1 cm) is DD on the
-  // nearer pixel, and so is a surface beside a ray that hits nothing (seen against
-  // nothing); a change of surface without a gap is a crease, convex within one solid,
-  // concave between solids.
-  using namespace edgegrasp::filters;
-  std::vector<float> su(n, 0.0f), sv(n, 0.0f);
-  const int du4[2] = {1, 0}, dv4[2] = {0, 1};
-  for (int v = 0; v < h; ++v)
-    for (int u = 0; u < w; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * w + u;
-      for (int q = 0; q < 2; ++q) {
-        const int uu = u + du4[q], vv = v + dv4[q];
-        if (uu >= w || vv >= h)
-          continue;
-        const std::size_t j = static_cast<std::size_t>(vv) * w + uu;
-        if ((out.surface[i] < 0 && out.surface[j] < 0) ||
-            out.surface[j] == out.surface[i])
-          continue;
-        const double inf = std::numeric_limits<double>::infinity();
-        const double zi = out.surface[i] < 0 ? inf : exact_z[i],
-                     zj = out.surface[j] < 0 ? inf : exact_z[j];
-        const double t = exactJump(std::min(zi, zj));
-        if (std::fabs(zi - zj) > t) {
-          const std::size_t near = zi < zj ? i : j;
-          out.gt_edges[near] |= EDGE_DD;
-          const float sign =
-              near == i ? -1.0f : 1.0f; // object side points away from far
-          su[near] += sign * du4[q];
-          sv[near] += sign * dv4[q];
-        }
-        else {
-          const std::uint32_t type = out.surface[i] / 8 == out.surface[j] / 8
-                                         ? EDGE_CD_CONVEX
-                                         : EDGE_CD_CONCAVE;
-          out.gt_edges[i] |= type;
-          out.gt_edges[j] |= type;
-        }
-      }
-    }
-  for (std::size_t i = 0; i < n; ++i)
-    if (out.gt_edges[i] & EDGE_DD)
-      out.gt_edges[i] = withObjectSide(EDGE_DD, su[i], sv[i]);
+  groundTruthEdges(w, h, exact_z, out);
   if (s.noise.enabled && modelled)
     sensorArtefacts(s, exact_z, out);
   return true;
