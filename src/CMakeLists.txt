@@ -17,6 +17,7 @@ add_library(edgegrasp_core STATIC
   core/planner/box_count.cpp
   core/planner/pose.cpp
   core/planner/collision.cpp
+  core/planner/rims.cpp
   core/planner/ranking.cpp
   core/planner/triples.cpp
   core/planner/three_finger.cpp

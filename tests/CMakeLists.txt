@@ -30,7 +30,7 @@ if(TARGET edgegrasp_large_pages)
 endif()
 edgegrasp_add_test(test_edges_real SOURCES test_edges_real.cpp test_edges_threads.cpp
                    test_crease_batch.cpp LIBS edgegrasp_io)
-edgegrasp_add_test(test_planner SOURCES test_planner.cpp test_planner_threads.cpp
+edgegrasp_add_test(test_planner SOURCES test_planner.cpp test_planner_threads.cpp test_rim_pinch.cpp
                    LIBS edgegrasp_io)
 edgegrasp_add_test(test_three_finger SOURCES test_three_finger.cpp LIBS edgegrasp_io)
 edgegrasp_add_test(test_planner_stages SOURCES test_planner_stages.cpp LIBS edgegrasp_io)

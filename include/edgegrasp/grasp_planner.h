@@ -174,6 +174,27 @@ struct CollisionParams {
   validate() const;
 };
 
+/** Rim pinches (jaws only): the jaws straddle the wall of an open container (a bowl, a
+ * mug, a pot) at its rim where the camera sees the wall's inside below the rim: on a
+ * depth edge whose object side drops into a cavity (stages::rimPinch). */
+struct RimParams {
+  bool enabled = true;
+  /** The rim stands at least this far above the support (m). */
+  double min_height_m = 0.03;
+  /** The wall's inside is looked for within this distance inward of the rim (m): the
+   * wall's thickness and how far it leans in over the depth the pads reach. */
+  double wall_reach_m = 0.02;
+  /** Walls leaning farther than this from the support's normal are not pinched
+   * (degrees); the hand leans with the wall, fingers along it. */
+  double max_lean_deg = 45.0;
+  /** The camera looks down on the rim at least this steeply (degrees above the
+   * support): from beside it, the space behind an edge can be the object itself. */
+  double min_view_elevation_deg = 20.0;
+
+  std::string
+  validate() const;
+};
+
 /** Step 12: the explained score, ordering and duplicate suppression. */
 struct RankingParams {
   struct Weights {
@@ -238,6 +259,7 @@ struct PlannerParams {
   ContactParams contacts;
   PlaneParams plane;
   CollisionParams collision;
+  RimParams rims;
   RankingParams ranking;
   /** Threads for edge labelling and for the geometry of the candidate pairs or triples
    * (0 = one per hardware thread, at most 256); it replaces edges.threads. The grasps

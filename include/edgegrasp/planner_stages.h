@@ -400,6 +400,37 @@ clearHand(const filters::OrganizedXYZ& xyz, const CameraIntrinsics& camera,
           const GripperProfile& gripper, const CollisionParams& params, Grasp& grasp,
           BeneathCheck* beneath = nullptr);
 
+// --- rim pinches (jaws): the wall of an open container at its rim ------------------
+
+/** How a DD segment did as a rim (rimPinch). */
+enum class Rim {
+  None,  ///< not a rim seen from its cavity: no grasp is tried (nothing recorded)
+  Width, ///< a rim, but the measured wall outside the hand's range
+  Posed  ///< a rim: the grasp's pose, contacts and measurements are filled in
+};
+
+/** A pinch across the wall of an open container at its rim (RimParams), on a DD segment
+ * whose object side is the container's inside: the segment's points (one pixel in
+ * from the edge) stand at least min_height_m above the support, and within
+ * wall_reach_m inward of them, under the pad's width, the surface drops deeper than the
+ * pads reach (finger_insertion_m) below the rim — a cavity, not a lid or a box top.
+ * The wall is the observed inside down to the pads' reach: a line fit of how far it
+ * moves inward per depth gives its lean, and the hand leans with it (at most
+ * max_lean_deg): the approach runs down along the wall, the closing axis (contact 0 →
+ * contact 1) inward across it. Contact 0 is the rim's outer face (the DD points moved
+ * one pixel's footprint outward, as placeContacts does), contact 1 the wall's inside
+ * where a closing jaw first touches it (the 90th percentile of the wall points inward
+ * along the closing axis, at least one pixel's footprint inside contact 0): EDGE_NONE,
+ * segment −1, its pixel_segment the pad's width on that line. The fit's RMS stands for
+ * the plane RMS, the angle between the closing axis and the fitted wall's normal for
+ * the friction angle, the rim points' extent under the pad for the overlap. Needs the
+ * support; never for a three-finger hand. */
+Rim
+rimPinch(const filters::OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
+         const Segment& segment, const SupportPlane& support,
+         const CameraIntrinsics& camera, const GripperProfile& gripper,
+         const RimParams& params, double friction_deg, Grasp& grasp);
+
 // --- three-finger hands (GripperProfile::Kind::ThreeFinger) ------------------------
 
 /** The paper's triangular grasp in the plane: a force-focus point f strictly inside the

@@ -137,12 +137,13 @@ supportOf(const OrganizedXYZ& frame, const SceneParams& scene, PlanResult& out)
 // The stages every candidate grasp goes through once it has a pose, for either hand:
 // not all on the support (a crease or noise on the table, not an object) nor beneath
 // it (the floor beyond its edge), inside the workspace, clear of the observed points,
-// no finger beneath what stands on the support; then scored and kept.
+// no finger beneath what stands on the support (not for a rim pinch, whose outer pad
+// runs down the wall's outside under the rim by design); then scored and kept.
 CandidateStage
 keepIfClear(const OrganizedXYZ& frame, const stages::SupportPlane& support,
             const PlannerParams& p, const GripperProfile& gripper, double phi_deg,
             const CameraIntrinsics& camera, PlanStats& st, Grasp& g,
-            std::vector<Grasp>& grasps)
+            std::vector<Grasp>& grasps, bool rim = false)
 {
   if (stages::onSupport(g, support, p.scene))
     return CandidateStage::Support;
@@ -151,10 +152,10 @@ keepIfClear(const OrganizedXYZ& frame, const stages::SupportPlane& support,
     return CandidateStage::Workspace;
   ++st.pass_workspace;
   stages::BeneathCheck beneath{support, p.scene};
-  if (gripper.threeFinger()
-          ? !stages::clearThreeFingerHand(frame, camera, gripper, p.collision, g,
-                                          &beneath)
-          : !stages::clearHand(frame, camera, gripper, p.collision, g, &beneath)) {
+  if (gripper.threeFinger() ? !stages::clearThreeFingerHand(frame, camera, gripper,
+                                                            p.collision, g, &beneath)
+                            : !stages::clearHand(frame, camera, gripper, p.collision, g,
+                                                 rim ? nullptr : &beneath)) {
     if (!beneath.found)
       return CandidateStage::Collision;
     ++st.pass_collision;
@@ -209,6 +210,14 @@ public:
   {
     pixel(k, c.pixel);
     rec_.segment_id[static_cast<std::size_t>(k)] = c.segment_id;
+  }
+  // A grasp's two contacts (a rim pinch's: one segment, two contacts).
+  void
+  contacts(const Grasp& g)
+  {
+    rec_.count = 2;
+    contact(0, g.contacts[0]);
+    contact(1, g.contacts[1]);
   }
 
 private:
@@ -451,6 +460,28 @@ planPairs(const OrganizedXYZ& frame, const PlannerParams& p,
         rec.stage(placePair(PairScene{frame, support, p, gripper, edges, phi_deg, out},
                             pair, regions, plane, closing, band));
       });
+  // --- rim pinches: a DD segment whose object side is an open container's inside
+  std::vector<Grasp> rims =
+      eachCandidate(longs.size(), p, out, [&](std::size_t k, Band& band) {
+        Grasp g;
+        const stages::Rim rim = stages::rimPinch(
+            frame, out.edge_labels, out.segments[static_cast<std::size_t>(longs[k])],
+            support, out.camera, gripper, p.rims, phi_deg, g);
+        if (rim == stages::Rim::None)
+          return;
+        const int ids[1] = {longs[k]};
+        Recorder rec(p.record_candidates ? &band.records : nullptr, out.segments, ids,
+                     1);
+        if (rim == stages::Rim::Width) {
+          rec.stage(CandidateStage::Width);
+          return;
+        }
+        rec.contacts(g);
+        PlanStats rim_counts; // the pair counts stay the pairs'
+        rec.stage(keepIfClear(frame, support, p, gripper, phi_deg, out.camera,
+                              rim_counts, g, band.kept, true));
+      });
+  grasps.insert(grasps.end(), rims.begin(), rims.end());
   out.timing.geometry_ms = msSince(t);
 
   rank(grasps, p.ranking, out);

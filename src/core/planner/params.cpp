@@ -127,6 +127,20 @@ CollisionParams::validate() const
 }
 
 std::string
+RimParams::validate() const
+{
+  if (!(min_height_m > 0 && min_height_m < 1))
+    return bad("rims", "min_height_m", "in (0, 1) m");
+  if (!(wall_reach_m > 0 && wall_reach_m <= 0.1))
+    return bad("rims", "wall_reach_m", "in (0, 0.1] m");
+  if (!(max_lean_deg >= 0 && max_lean_deg < 90))
+    return bad("rims", "max_lean_deg", "in [0, 90) degrees");
+  if (!(min_view_elevation_deg >= 0 && min_view_elevation_deg < 90))
+    return bad("rims", "min_view_elevation_deg", "in [0, 90) degrees");
+  return {};
+}
+
+std::string
 RankingParams::validate() const
 {
   const Weights& w = weights;
@@ -148,7 +162,7 @@ PlannerParams::validate() const
   for (const std::string& e :
        {sensor.validate(), edges.validate(), scene.validate(), segments.validate(),
         pairs.validate(), contacts.validate(), plane.validate(), collision.validate(),
-        ranking.validate()})
+        rims.validate(), ranking.validate()})
     if (!e.empty())
       return e;
   if (threads < 0 || threads > 256)

@@ -1,0 +1,357 @@
+// Rim pinches: the jaws straddle the wall of an open container at its rim, where the
+// camera sees the wall's inside (planner_stages.h, rimPinch).
+#include "frame_access.h"
+
+#include <edgegrasp/filters/edge_label.h>
+#include <edgegrasp/planner_stages.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace edgegrasp {
+namespace stages {
+
+using namespace edgegrasp::filters;
+using detail::kDeg;
+using detail::roundPx;
+using detail::validAt;
+
+namespace {
+
+Eigen::Vector3d
+pointAt(const OrganizedXYZ& xyz, std::size_t i)
+{
+  return Eigen::Vector3d(xyz.x[i], xyz.y[i], xyz.z[i]);
+}
+
+Eigen::Vector2d
+project(const CameraIntrinsics& k, const Eigen::Vector3d& p)
+{
+  return Eigen::Vector2d(k.fx * p.x() / p.z() + k.cx, k.fy * p.y() / p.z() + k.cy);
+}
+
+double
+median(std::vector<double> v)
+{
+  const std::size_t k = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+  return v[k];
+}
+
+// The rim: the segment's points one pixel in from the edge (the edge pixel itself when
+// that one has no depth), in segment order, with their pixels.
+void
+rimPoints(const OrganizedXYZ& xyz, const Segment& s, std::vector<Eigen::Vector3d>& pts,
+          std::vector<Eigen::Vector2i>& px)
+{
+  const int du = roundPx(s.normal.x()), dv = roundPx(s.normal.y());
+  for (const int i : s.pixels) {
+    const int u = i % xyz.width, v = i / xyz.width;
+    for (const Eigen::Vector2i& q :
+         {Eigen::Vector2i(u + du, v + dv), Eigen::Vector2i(u, v)})
+      if (validAt(xyz, q.x(), q.y())) {
+        pts.push_back(
+            pointAt(xyz, static_cast<std::size_t>(q.y()) * xyz.width + q.x()));
+        px.push_back(q);
+        break;
+      }
+  }
+}
+
+// The wall's inside under the pad: points within half a pad of the rim's centre along
+// it, 0 < inward <= reach, from the rim's height down to `depth` below it.
+std::vector<Eigen::Vector3d>
+wallPoints(const OrganizedXYZ& xyz, const CameraIntrinsics& camera,
+           const SupportPlane& support, const Eigen::Vector3d& centre,
+           double rim_height, const Eigen::Vector3d& along,
+           const Eigen::Vector3d& inward, double half_pad, double reach, double depth)
+{
+  std::vector<Eigen::Vector3d> out;
+  const Eigen::Vector2d c = project(camera, centre);
+  const int r =
+      static_cast<int>(std::ceil(std::max(reach, half_pad) *
+                                 std::max(camera.fx, camera.fy) / centre.z())) +
+      2;
+  const int u0 = std::max(0, roundPx(c.x()) - r),
+            u1 = std::min(xyz.width - 1, roundPx(c.x()) + r);
+  const int v0 = std::max(0, roundPx(c.y()) - r),
+            v1 = std::min(xyz.height - 1, roundPx(c.y()) + r);
+  for (int v = v0; v <= v1; ++v)
+    for (int u = u0; u <= u1; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * xyz.width + u;
+      if (!xyz.finite(i))
+        continue;
+      const Eigen::Vector3d q = pointAt(xyz, i);
+      const Eigen::Vector3d d = q - centre;
+      const double y = d.dot(inward), below = rim_height - support.distance(q);
+      if (std::fabs(d.dot(along)) <= half_pad && y > 0 && y <= reach && below >= 0 &&
+          below <= depth)
+        out.push_back(q);
+    }
+  return out;
+}
+
+// Walks from the rim's centre along the object side `n` (image): true when, before
+// crossing a depth edge or going farther than `reach` along `inward`, the surface lies
+// more than `depth` below the rim (a few missing pixels are stepped over).
+bool
+cavityBeside(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
+             const CameraIntrinsics& camera, const SupportPlane& support,
+             const Eigen::Vector2f& n, const Eigen::Vector3d& centre, double rim_height,
+             double reach, double depth, const Eigen::Vector3d& inward)
+{
+  constexpr int kMaxGap = 2, kFirstEdgeFree = 3;
+  const Eigen::Vector2d c = project(camera, centre);
+  const int steps =
+      static_cast<int>(std::ceil(3.0 * reach * camera.fx / centre.z())) + 3;
+  int gap = 0;
+  for (int k = 1; k <= steps; ++k) {
+    const int u = roundPx(c.x() + k * n.x()), v = roundPx(c.y() + k * n.y());
+    if (!validAt(xyz, u, v)) {
+      if (++gap > kMaxGap)
+        return false;
+      continue;
+    }
+    gap = 0;
+    const std::size_t i = static_cast<std::size_t>(v) * xyz.width + u;
+    if (k > kFirstEdgeFree && (labels[i] & (EDGE_DD | EDGE_DD_OCCLUDED)))
+      return false;
+    const Eigen::Vector3d q = pointAt(xyz, i);
+    if (std::fabs((q - centre).dot(inward)) > reach)
+      return false;
+    if (rim_height - support.distance(q) > depth)
+      return true;
+  }
+  return false;
+}
+
+// Least squares y = a + b·below over the wall points: b is how far the wall moves
+// inward per metre down; rms the residual.
+bool
+wallLean(const std::vector<Eigen::Vector3d>& wall, const Eigen::Vector3d& centre,
+         const Eigen::Vector3d& inward, const SupportPlane& support, double rim_height,
+         double& b, double& rms)
+{
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double n = static_cast<double>(wall.size());
+  for (const Eigen::Vector3d& q : wall) {
+    const double x = rim_height - support.distance(q), y = (q - centre).dot(inward);
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+  }
+  const double var = sxx - sx * sx / n;
+  if (!(var > 1e-8)) // the points span under 0.1 mm in depth: no lean to tell
+    return false;
+  b = (sxy - sx * sy / n) / var;
+  const double a = (sy - b * sx) / n;
+  double ss = 0;
+  for (const Eigen::Vector3d& q : wall) {
+    const double x = rim_height - support.distance(q), y = (q - centre).dot(inward);
+    ss += (y - a - b * x) * (y - a - b * x);
+  }
+  rms = std::sqrt(ss / n);
+  return true;
+}
+
+// The angle (degrees) between `axis` and the normal of the plane fitted to `pts`.
+double
+angleToNormal(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& axis)
+{
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& q : pts)
+    mean += q;
+  mean /= static_cast<double>(pts.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3d& q : pts)
+    cov += (q - mean) * (q - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  return std::acos(detail::clamp01(std::fabs(es.eigenvectors().col(0).dot(axis)))) /
+         kDeg;
+}
+
+// Whether the camera sees past the inner jaw: samples over its pad face (across the
+// pad, and from the contacts down to the profile's insertion), at the jaws' closing
+// opening; a sample is seen free when the surface its pixel sees lies behind it along
+// the ray. Two thirds of them must be: where depth is missing (a hole in a stereo
+// frame), the space is not known to be free.
+bool
+innerJawSeenFree(const OrganizedXYZ& xyz, const CameraIntrinsics& camera,
+                 const GripperProfile& gripper, const Grasp& g)
+{
+  const double y =
+      0.5 * g.width_m + gripper.clearance_m + 0.5 * gripper.finger_thickness_m;
+  int seen = 0, total = 0;
+  for (int a = -1; a <= 1; ++a)
+    for (int b = 0; b <= 2; ++b) {
+      const Eigen::Vector3d q = g.position + y * g.closing +
+                                (0.4 * a * gripper.finger_width_m) * g.third +
+                                (0.5 * b * gripper.finger_insertion_m) * g.approach;
+      ++total;
+      if (!(q.z() > 0))
+        continue;
+      const Eigen::Vector2d px = project(camera, q);
+      const int u = roundPx(px.x()), v = roundPx(px.y());
+      if (validAt(xyz, u, v) &&
+          xyz.z[static_cast<std::size_t>(v) * xyz.width + u] > q.z())
+        ++seen;
+    }
+  return 3 * seen >= 2 * total;
+}
+
+} // namespace
+
+Rim
+rimPinch(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
+         const Segment& s, const SupportPlane& support, const CameraIntrinsics& camera,
+         const GripperProfile& gripper, const RimParams& p, double friction_deg,
+         Grasp& g)
+{
+  if (!p.enabled || !support.found || gripper.threeFinger() || s.edge_type != EDGE_DD ||
+      !s.has_side || s.pixels.size() < 3)
+    return Rim::None;
+  std::vector<Eigen::Vector3d> pts;
+  std::vector<Eigen::Vector2i> px;
+  rimPoints(xyz, s, pts, px);
+  if (pts.size() < 3)
+    return Rim::None;
+  // The rim's direction in the support plane: the points' principal axis.
+  const Eigen::Vector3d up = support.normal;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& q : pts)
+    mean += q;
+  mean /= static_cast<double>(pts.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3d& q : pts)
+    cov += (q - mean) * (q - mean).transpose();
+  Eigen::Vector3d along =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(2);
+  along -= along.dot(up) * up;
+  if (!(along.norm() > 0.5))
+    return Rim::None; // the rim runs along the support's normal: a wall's side, no rim
+  along.normalize();
+  // The rim's part under the pad, around its middle.
+  const Eigen::Vector3d mid = pts[pts.size() / 2];
+  const double half_pad = 0.5 * gripper.finger_width_m;
+  std::vector<Eigen::Vector3d> under;
+  std::vector<double> heights;
+  std::vector<Eigen::Vector2i> under_px;
+  double lo = 1e9, hi = -1e9;
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    const double x = (pts[k] - mid).dot(along);
+    if (std::fabs(x) > half_pad)
+      continue;
+    under.push_back(pts[k]);
+    under_px.push_back(px[k]);
+    heights.push_back(support.distance(pts[k]));
+    lo = std::min(lo, x);
+    hi = std::max(hi, x);
+  }
+  if (under.size() < 3)
+    return Rim::None;
+  const double rim_height = median(heights);
+  if (rim_height < p.min_height_m)
+    return Rim::None;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& q : under)
+    centre += q;
+  centre /= static_cast<double>(under.size());
+  // The camera looks down on the rim: from beside it (a box's top edge seen from the
+  // side) the space behind the edge is the object itself, hidden.
+  if (-centre.normalized().dot(up) < std::sin(p.min_view_elevation_deg * kDeg))
+    return Rim::None;
+  // Inward: across the rim in the support plane, toward the object side; the surface
+  // there, walked from the rim along the object side without crossing a depth edge,
+  // drops deeper than the pads reach within wall_reach_m: a cavity.
+  Eigen::Vector3d inward = up.cross(along).normalized();
+  if ((project(camera, centre + 0.01 * inward) - project(camera, centre))
+          .dot(s.normal.cast<double>()) < 0)
+    inward = -inward;
+  const double depth = gripper.finger_insertion_m;
+  if (!cavityBeside(xyz, labels, camera, support, s.normal, centre, rim_height,
+                    p.wall_reach_m, depth, inward))
+    return Rim::None;
+  // The wall's inside under the pad, from the rim down to the pads' reach.
+  const std::vector<Eigen::Vector3d> wall =
+      wallPoints(xyz, camera, support, centre, rim_height, along, inward, half_pad,
+                 p.wall_reach_m, depth);
+  constexpr std::size_t kMinWall = 5;
+  if (wall.size() < kMinWall)
+    return Rim::None;
+  double lean = 0, rms = 0;
+  if (!wallLean(wall, centre, inward, support, rim_height, lean, rms))
+    return Rim::None;
+  const double theta = std::atan(lean);
+  if (std::fabs(theta) > p.max_lean_deg * kDeg)
+    return Rim::None;
+  // The hand leans with the wall: approach down along it, closing inward across it.
+  const Eigen::Vector3d approach = -std::cos(theta) * up + std::sin(theta) * inward;
+  const Eigen::Vector3d closing = std::cos(theta) * inward + std::sin(theta) * up;
+  const Eigen::Vector3d c0 =
+      centre - detail::silhouetteShift(centre.z(), closing, camera.fx) * closing;
+  // Where a jaw closing outward from inside first touches the wall: the 90th
+  // percentile of the wall points along the closing axis, at least a pixel's footprint
+  // inside the outer contact.
+  std::vector<double> reach;
+  reach.reserve(wall.size());
+  for (const Eigen::Vector3d& q : wall)
+    reach.push_back((q - c0).dot(closing));
+  const std::size_t at = (reach.size() * 9) / 10;
+  std::nth_element(reach.begin(), reach.begin() + static_cast<long>(at), reach.end());
+  const double width = std::max(reach[at], centre.z() / camera.fx);
+  g = Grasp{};
+  if (!(width >= gripper.min_opening_m && width <= gripper.maxObjectWidth()))
+    return Rim::Width;
+  // Contact 1 on the line across the rim from contact 0, at the wall band's middle
+  // depth under the pad (the pad presses on all of it; the middle is where the wall is
+  // seen, a few pixels inside the rim).
+  std::vector<double> down;
+  down.reserve(wall.size());
+  for (const Eigen::Vector3d& q : wall)
+    down.push_back((q - c0).dot(approach));
+  const Eigen::Vector3d c1 =
+      c0 + width * closing + std::max(0.0, median(down)) * approach;
+  g.friction_angle_deg = angleToNormal(wall, closing);
+  if (g.friction_angle_deg > friction_deg)
+    return Rim::None; // not a wall the closing axis pushes across
+  g.position = 0.5 * (c0 + c1);
+  g.approach = approach;
+  g.closing = closing;
+  g.third = closing.cross(approach);
+  g.orientation = detail::frameRotation(g.third, g.closing, g.approach);
+  g.width_m = width;
+  g.pregrasp_position = g.position - gripper.pregrasp_backoff_m * approach;
+  Contact& outer = g.contacts[0];
+  outer.point = c0;
+  outer.pixel = project(camera, c0);
+  outer.pixel_segment << under_px.front().x(), under_px.front().y(),
+      under_px.back().x(), under_px.back().y();
+  outer.edge_type = EDGE_DD;
+  outer.segment_id = s.id;
+  Contact& inner = g.contacts[1];
+  inner.point = c1;
+  inner.pixel = project(camera, c1);
+  const Eigen::Vector2d e0 = project(camera, c1 - half_pad * along),
+                        e1 = project(camera, c1 + half_pad * along);
+  inner.pixel_segment << e0.x(), e0.y(), e1.x(), e1.y();
+  inner.edge_type = EDGE_NONE;
+  inner.segment_id = -1;
+  if (!innerJawSeenFree(xyz, camera, gripper, g))
+    return Rim::None;
+  const double rim_length = detail::segmentLength3d(xyz, s);
+  g.segment_length_m = {rim_length, rim_length};
+  g.overlap_m = hi - lo;
+  g.plane_rms_m = rms;
+  g.plane_inlier_ratio = 1.0;
+  g.approach_angle_deg =
+      std::acos(detail::clamp01(approach.dot(g.position.normalized()))) / kDeg;
+  return Rim::Posed;
+}
+
+} // namespace stages
+} // namespace edgegrasp
