@@ -105,7 +105,7 @@ TEST(PlannerRealData, MosdScoreMeetsTheStatedFloor)
   // Measured when the floors were set (2026-12-25, with rim pinches), objects detected
   // and precision: Baxter 36.6 % and 100 % (most mOSD objects are wider than its 7 cm;
   // its 2 cm minimum opening takes no wall), Robotiq 2F-85 56.9 % and 100 %,
-  // unconstrained 84.5 % and 99.1 % (before rim pinches 55.6 % and 84.1 %; before the
+  // unconstrained 84.5 % and 99.0 % (before rim pinches 55.6 % and 84.1 %; before the
   // pads' faces as rectangles and upright cans closed on their circle: 36.2 %, 56.0 %,
   // 84.1 %). With the beneath check (2026-12-24: no jaw
   // pressing up from under a flat box on the table or the upper of two stacked ones)

@@ -1,4 +1,6 @@
 // Rim pinches on a ray-cast bowl: a hemispherical shell standing open on a table.
+// The pinches are on its far and side rims: on the near rim the camera sees the wall's
+// outside drop to the table, no hollow.
 #include "test_util.h"
 
 #include <edgegrasp/eval/scoring.h>
@@ -22,7 +24,9 @@ namespace {
 // table, looking at the rim's centre.
 struct BowlScene {
   double radius = 0.06, wall = 0.004;
+  /** Instead of the bowl a solid box, `box_half` its half extents (x, y) and height. */
   bool solid_box = false;
+  Eigen::Vector3d box_half = Eigen::Vector3d(0.06, 0.06, 0.06);
   double distance = 0.7, elevation_deg = 45.0;
   /** Depth on every other pixel of the inside, in a checkerboard (a stereo frame's
    * holes): a walk down the wall steps over the gaps, but half of what lies past the
@@ -42,8 +46,8 @@ insideBowl(const BowlScene& s, const Eigen::Vector3d& p)
 {
   const Eigen::Vector3d c(0, 0, s.radius);
   if (s.solid_box)
-    return std::fabs(p.x()) <= s.radius && std::fabs(p.y()) <= s.radius && p.z() >= 0 &&
-           p.z() <= s.radius;
+    return std::fabs(p.x()) <= s.box_half.x() && std::fabs(p.y()) <= s.box_half.y() &&
+           p.z() >= 0 && p.z() <= s.box_half.z();
   const double r = (p - c).norm();
   return p.z() <= c.z() && r <= s.radius && r >= s.radius - s.wall;
 }
@@ -65,7 +69,7 @@ hitBowl(const BowlScene& s, const Eigen::Vector3d& eye, const Eigen::Vector3d& d
   }
   for (int axis = 0; axis < 3; ++axis)
     if (std::fabs(d[axis]) > 1e-12)
-      for (const double face : {-s.radius, 0.0, s.radius})
+      for (const double face : {-s.box_half[axis], 0.0, s.box_half[axis], s.radius})
         ts.push_back((face - eye[axis]) / d[axis]);
   std::sort(ts.begin(), ts.end());
   for (const double t : ts)
@@ -80,7 +84,7 @@ castBowl(const BowlScene& s, const CameraIntrinsics& k)
 {
   Cast out;
   const double e = s.elevation_deg * M_PI / 180.0;
-  const Eigen::Vector3d target(0, 0, s.radius);
+  const Eigen::Vector3d target(0, 0, s.solid_box ? s.box_half.z() : s.radius);
   out.eye = target + s.distance * Eigen::Vector3d(0, -std::cos(e), std::sin(e));
   const Eigen::Vector3d f = (target - out.eye).normalized();
   const Eigen::Vector3d x = f.cross(Eigen::Vector3d::UnitZ()).normalized();
@@ -176,8 +180,17 @@ TEST_F(RimPinch, ABowlWiderThanTheHandIsPinchedAtItsRim)
                 g->width_m, 1e-9);
     // The hand comes down along the wall (near vertical at a hemisphere's rim) and
     // closes across it.
+    EXPECT_NEAR(g->approach.dot(g->closing), 0.0, 1e-9);
+    EXPECT_LT((g->third - g->closing.cross(g->approach)).norm(), 1e-9);
+    const Eigen::Matrix3d rot = g->orientation.toRotationMatrix();
+    EXPECT_LT((rot.col(0) - g->third).norm(), 1e-6);
+    EXPECT_LT((rot.col(1) - g->closing).norm(), 1e-6);
+    EXPECT_LT((rot.col(2) - g->approach).norm(), 1e-6);
     const Eigen::Vector3d a = cast_.R * g->approach, y = cast_.R * g->closing;
     EXPECT_LT(std::acos(-a.z()) * 180 / M_PI, 25.0);
+    // Below its rim a hemisphere's wall curves toward the axis: the hand leans in, not
+    // out.
+    EXPECT_GE(-a.head<2>().dot(c0.head<2>().normalized()), -0.01);
     EXPECT_GT(std::fabs(y.head<2>().dot(c0.head<2>().normalized())), 0.9);
     const bool inward = y.head<2>().dot(c0.head<2>()) < 0;
     EXPECT_EQ(inward, r1 < r0);
@@ -198,6 +211,17 @@ TEST_F(RimPinch, ASolidBoxHasNoRim)
 {
   BowlScene s;
   s.solid_box = true;
+  plan(s);
+  EXPECT_TRUE(rimPinches(result_).empty());
+}
+
+// A slab 1.5 cm thick: past its top edge the surface drops (its front face) within the
+// wall's reach, but does not rise again before the table: a step, not a hollow.
+TEST_F(RimPinch, AThinSlabIsNoContainer)
+{
+  BowlScene s;
+  s.solid_box = true;
+  s.box_half = Eigen::Vector3d(0.06, 0.0075, 0.08);
   plan(s);
   EXPECT_TRUE(rimPinches(result_).empty());
 }

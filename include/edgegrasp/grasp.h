@@ -202,7 +202,8 @@ stageName(CandidateStage stage);
 /** One candidate's fate (PlannerParams::record_candidates). */
 struct CandidateRecord {
   CandidateStage stage = CandidateStage::Contacts;
-  /** 2 for a pair, 3 for a triple. */
+  /** 2 for a pair, 3 for a triple; a rim pinch: 2 (segment_id[1] −1, pixel[1] its wall
+   * contact), or 1 when its wall was outside the hand's range (Width). */
   int count = 2;
   std::array<int, 3> segment_id = {-1, -1, -1};
   /** Each contact's pixel: a pair's region centres once the regions exist, a kept

@@ -184,6 +184,10 @@ struct RimParams {
   /** The wall's inside is looked for within this distance inward of the rim (m): the
    * wall's thickness and how far it leans in over the depth the pads reach. */
   double wall_reach_m = 0.02;
+  /** The container's other side (its near wall or rim, rising back to the pads' reach
+   * below the rim) lies within this distance inward of the rim (m): the widest opening
+   * taken for a container. */
+  double max_opening_m = 0.3;
   /** Walls leaning farther than this from the support's normal are not pinched
    * (degrees); the hand leans with the wall, fingers along it. */
   double max_lean_deg = 45.0;

@@ -13,7 +13,9 @@
  * needed), the outermost points placeContacts'; the points are tried only when no
  * circle fitted, nothing after a silhouette's circle), each → graspPose → onSupport →
  * inWorkspace → clearHand (with beneathObject) → scoreGrasp, the first kept grasp
- * ending them) → rankGrasps. With a three-finger hand, findTriples and for every triple
+ * ending them), then for every long segment rimPinch → onSupport → inWorkspace →
+ * clearHand (without beneathObject) → scoreGrasp (jaws only, RimParams::enabled) →
+ * rankGrasps over both. With a three-finger hand, findTriples and for every triple
  * (threeFingerGrasp → onSupport → inWorkspace → clearThreeFingerHand (with
  * beneathObject) → scoreGrasp) stand in for the pairs. No PCL header is included here.
  */
@@ -410,24 +412,35 @@ enum class Rim {
 };
 
 /** A pinch across the wall of an open container at its rim (RimParams), on a DD segment
- * whose object side is the container's inside: the segment's points (one pixel in
- * from the edge) stand at least min_height_m above the support, and within
- * wall_reach_m inward of them, under the pad's width, the surface drops deeper than the
- * pads reach (finger_insertion_m) below the rim — a cavity, not a lid or a box top.
- * The wall is the observed inside down to the pads' reach: a line fit of how far it
- * moves inward per depth gives its lean, and the hand leans with it (at most
- * max_lean_deg): the approach runs down along the wall, the closing axis (contact 0 →
- * contact 1) inward across it. Contact 0 is the rim's outer face (the DD points moved
- * one pixel's footprint outward, as placeContacts does), contact 1 the wall's inside
- * where a closing jaw first touches it (the 90th percentile of the wall points inward
- * along the closing axis, at least one pixel's footprint inside contact 0): EDGE_NONE,
- * segment −1, its pixel_segment the pad's width on that line. The fit's RMS stands for
- * the plane RMS, the angle between the closing axis and the fitted wall's normal for
- * the friction angle, the rim points' extent under the pad for the overlap. Needs the
- * support; never for a three-finger hand. */
+ * whose object side is the container's inside (its far rim, or a side of it, as the
+ * camera sees it): the segment's points (one pixel in from the edge) stand at least
+ * min_height_m above the support, the camera looks down on them by
+ * min_view_elevation_deg or more, and a walk from the rim's middle along the object
+ * side finds an enclosed hollow: within wall_reach_m inward, crossing no depth edge,
+ * the surface drops deeper than the pads reach (finger_insertion_m) below the rim,
+ * then, within max_opening_m, rises again to the pads' reach below the rim —
+ * continuously (a visible surface that rises toward the camera faces away from it: a
+ * hollow's other wall) or across a depth edge to a nearer surface (a deep container's
+ * near rim), not after running along the support (the walk left the object) nor across
+ * an edge to a farther surface or outward of the rim. A solid's side or step, a lid, a
+ * box top, a cap, a near rim (its drop is the outer wall, down to the table) are no
+ * hollow. The wall is the observed surface under the pad from the rim down to the pads'
+ * reach: a line fit of how far it moves inward per depth gives its lean, and the hand
+ * leans with it (at most max_lean_deg): the approach runs down along the wall, the
+ * closing axis (contact 0 → contact 1) inward across it, within friction_deg of the
+ * fitted wall's normal. Contact 0 is the rim's outer face (the DD points moved one
+ * pixel's footprint outward, as placeContacts does), contact 1 the wall's inside where
+ * a closing jaw first touches it (the 90th percentile of the wall points along the
+ * closing axis, at least one pixel's footprint inside contact 0), on the line across
+ * the rim at the wall band's middle depth: EDGE_NONE, segment −1, its pixel_segment the
+ * pad's width on that line. The camera must see past the inner jaw (two thirds of nine
+ * samples over its pad face have depth behind them). The fit's RMS stands for the plane
+ * RMS, the angle to the wall's normal for the friction angle, the rim points' extent
+ * under the pad for the overlap. Rim::Width when all that holds but the width lies
+ * outside the hand's range. Needs the support; never for a three-finger hand. */
 Rim
 rimPinch(const filters::OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
-         const Segment& segment, const SupportPlane& support,
+         const Segment& segment, const SupportPlane& support, const SceneParams& scene,
          const CameraIntrinsics& camera, const GripperProfile& gripper,
          const RimParams& params, double friction_deg, Grasp& grasp);
 

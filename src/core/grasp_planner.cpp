@@ -466,7 +466,7 @@ planPairs(const OrganizedXYZ& frame, const PlannerParams& p,
         Grasp g;
         const stages::Rim rim = stages::rimPinch(
             frame, out.edge_labels, out.segments[static_cast<std::size_t>(longs[k])],
-            support, out.camera, gripper, p.rims, phi_deg, g);
+            support, p.scene, out.camera, gripper, p.rims, phi_deg, g);
         if (rim == stages::Rim::None)
           return;
         const int ids[1] = {longs[k]};

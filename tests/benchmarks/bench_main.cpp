@@ -270,6 +270,16 @@ BM_PipelineOurs(benchmark::State& state)
 }
 BENCHMARK(BM_PipelineOurs)->Apply(frameArgs)->Unit(benchmark::kMillisecond);
 
+// Baseline: the same without rim pinches (RimParams::enabled).
+void
+BM_PipelineOursNoRims(benchmark::State& state)
+{
+  PlannerParams p;
+  p.rims.enabled = false;
+  pipeline(state, p);
+}
+BENCHMARK(BM_PipelineOursNoRims)->Apply(frameArgs)->Unit(benchmark::kMillisecond);
+
 // The same without a camera profile: the intrinsics recovered from the cloud first
 // (estimateIntrinsics), as edgegrasp_pcd and edgegrasp_eval do without --camera.
 void
@@ -334,7 +344,7 @@ BENCHMARK(BM_PipelineOursSensor)
 // from the noise, the speckle and ramp filters), the Robotiq 2F-85, as `edgegrasp_pcd`
 // runs them. Skipped without the shared data.
 void
-realSenseFrame(benchmark::State& state, bool ramps)
+realSenseFrame(benchmark::State& state, bool ramps, bool rims = true)
 {
   static const char* const names[] = {"000000", "000001", "000002",
                                       "000003", "000005", "000007"};
@@ -354,7 +364,9 @@ realSenseFrame(benchmark::State& state, bool ramps)
   if (!cache.count(static_cast<int>(state.range(0))))
     cache[static_cast<int>(state.range(0))] = io::loadDepthImage(path, camera).xyz;
   const filters::OrganizedXYZ& xyz = cache[static_cast<int>(state.range(0))];
-  const GraspPlanner planner(PlannerParams{}, io::gripperByNameOrPath("robotiq_2f85"));
+  PlannerParams params;
+  params.rims.enabled = rims;
+  const GraspPlanner planner(params, io::gripperByNameOrPath("robotiq_2f85"));
   PlanResult r;
   std::string error;
   double edges = 0;
@@ -384,6 +396,14 @@ BM_PipelineRealSenseNoRamps(benchmark::State& state)
   realSenseFrame(state, false);
 }
 BENCHMARK(BM_PipelineRealSenseNoRamps)->DenseRange(0, 5)->Unit(benchmark::kMillisecond);
+
+// Baseline: the same without rim pinches (RimParams::enabled).
+void
+BM_PipelineRealSenseNoRims(benchmark::State& state)
+{
+  realSenseFrame(state, true, false);
+}
+BENCHMARK(BM_PipelineRealSenseNoRims)->DenseRange(0, 5)->Unit(benchmark::kMillisecond);
 
 // The pre-filter alone (a copy of the frame, then flying pixels for time of flight,
 // speckles and ramps for stereo; sensor 2: stereo without the ramp pass, the baseline).

@@ -138,5 +138,16 @@ def test_the_schema_refuses_what_the_programs_must_not_write(validator, scene):
     doc = copy.deepcopy(good)
     doc["schema"] = "edgegrasp.grasps/2"
     bad.append(doc)
+    doc = copy.deepcopy(good)
+    doc["grasps"][0]["contacts"][1]["edge_type"] = "NONE"  # on no edge, yet a segment
+    bad.append(doc)
+    doc = copy.deepcopy(good)
+    doc["grasps"][0]["contacts"][1]["segment_id"] = -1  # an edge, yet no segment
+    bad.append(doc)
     for doc in bad:
         assert errors(validator, doc), "the schema accepted a bad document"
+    # A rim pinch's wall contact: on no edge, segment -1.
+    doc = copy.deepcopy(good)
+    doc["grasps"][0]["contacts"][1]["edge_type"] = "NONE"
+    doc["grasps"][0]["contacts"][1]["segment_id"] = -1
+    assert errors(validator, doc) == []

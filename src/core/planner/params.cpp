@@ -133,6 +133,8 @@ RimParams::validate() const
     return bad("rims", "min_height_m", "in (0, 1) m");
   if (!(wall_reach_m > 0 && wall_reach_m <= 0.1))
     return bad("rims", "wall_reach_m", "in (0, 0.1] m");
+  if (!(max_opening_m > wall_reach_m && max_opening_m <= 2))
+    return bad("rims", "max_opening_m", "in (wall_reach_m, 2] m");
   if (!(max_lean_deg >= 0 && max_lean_deg < 90))
     return bad("rims", "max_lean_deg", "in [0, 90) degrees");
   if (!(min_view_elevation_deg >= 0 && min_view_elevation_deg < 90))

@@ -22,6 +22,9 @@ using detail::validAt;
 
 namespace {
 
+// Points nearer than this (m) are not pinched (a camera pressed against something).
+constexpr double kMinDepth = 0.05;
+
 Eigen::Vector3d
 pointAt(const OrganizedXYZ& xyz, std::size_t i)
 {
@@ -95,36 +98,70 @@ wallPoints(const OrganizedXYZ& xyz, const CameraIntrinsics& camera,
   return out;
 }
 
-// Walks from the rim's centre along the object side `n` (image): true when, before
-// crossing a depth edge or going farther than `reach` along `inward`, the surface lies
-// more than `depth` below the rim (a few missing pixels are stepped over).
+// Walks from the rim's centre along the object side `n` (image). A container's inside:
+// within `reach` inward, crossing no depth edge (a few missing pixels are stepped
+// over), the surface drops more than `depth` below the rim; then, within `span` inward,
+// it rises again to within `depth` of the rim's height (missing depth is passed:
+// insides have holes). A visible surface that rises as it comes toward the camera faces
+// away from it and up: the inside of a hollow, here its other wall. Or the rise lies
+// across a depth edge to a nearer surface (a deep container's near rim hides its
+// inside), but not after the walk ran along the support for kOnSupport: then it left
+// the object (the drop was a solid's side or step) and the edge is another object's. An
+// edge to a farther surface, or a surface outward of the rim, is the walk leaving the
+// object over its silhouette: no cavity.
 bool
-cavityBeside(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
-             const CameraIntrinsics& camera, const SupportPlane& support,
-             const Eigen::Vector2f& n, const Eigen::Vector3d& centre, double rim_height,
-             double reach, double depth, const Eigen::Vector3d& inward)
+enclosedCavity(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
+               const CameraIntrinsics& camera, const SupportPlane& support,
+               const SceneParams& scene, const Eigen::Vector2f& n,
+               const Eigen::Vector3d& centre, double rim_height, double reach,
+               double span, double depth, const Eigen::Vector3d& inward)
 {
   constexpr int kMaxGap = 2, kFirstEdgeFree = 3;
+  constexpr double kOnSupport = 0.015;
   const Eigen::Vector2d c = project(camera, centre);
   const int steps =
-      static_cast<int>(std::ceil(3.0 * reach * camera.fx / centre.z())) + 3;
+      static_cast<int>(std::ceil(3.0 * span * camera.fx / centre.z())) + 3;
+  bool dropped = false, left_object = false;
   int gap = 0;
+  double on_support = 0, last_z = centre.z();
   for (int k = 1; k <= steps; ++k) {
     const int u = roundPx(c.x() + k * n.x()), v = roundPx(c.y() + k * n.y());
+    if (u < 0 || v < 0 || u >= xyz.width || v >= xyz.height)
+      return false;
     if (!validAt(xyz, u, v)) {
-      if (++gap > kMaxGap)
+      if (!dropped && ++gap > kMaxGap)
         return false;
       continue;
     }
     gap = 0;
     const std::size_t i = static_cast<std::size_t>(v) * xyz.width + u;
-    if (k > kFirstEdgeFree && (labels[i] & (EDGE_DD | EDGE_DD_OCCLUDED)))
-      return false;
     const Eigen::Vector3d q = pointAt(xyz, i);
-    if (std::fabs((q - centre).dot(inward)) > reach)
+    const double y = (q - centre).dot(inward), below = rim_height - support.distance(q);
+    const double prev_z = last_z;
+    last_z = q.z();
+    if (!dropped) {
+      if (k > kFirstEdgeFree && (labels[i] & (EDGE_DD | EDGE_DD_OCCLUDED)))
+        return false;
+      if (std::fabs(y) > reach)
+        return false;
+      dropped = below > depth;
+      continue;
+    }
+    if (y > span || y < 0)
       return false;
-    if (rim_height - support.distance(q) > depth)
+    if (labels[i] & (EDGE_DD | EDGE_DD_OCCLUDED)) {
+      if (left_object || q.z() > prev_z)
+        return false;
+      continue;
+    }
+    if (below <= depth)
       return true;
+    if (std::fabs(support.distance(q)) <= supportTolerance(q, scene)) {
+      on_support += q.z() / camera.fx;
+      left_object |= on_support > kOnSupport;
+    }
+    else
+      on_support = 0;
   }
   return false;
 }
@@ -208,9 +245,9 @@ innerJawSeenFree(const OrganizedXYZ& xyz, const CameraIntrinsics& camera,
 
 Rim
 rimPinch(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
-         const Segment& s, const SupportPlane& support, const CameraIntrinsics& camera,
-         const GripperProfile& gripper, const RimParams& p, double friction_deg,
-         Grasp& g)
+         const Segment& s, const SupportPlane& support, const SceneParams& scene,
+         const CameraIntrinsics& camera, const GripperProfile& gripper,
+         const RimParams& p, double friction_deg, Grasp& g)
 {
   if (!p.enabled || !support.found || gripper.threeFinger() || s.edge_type != EDGE_DD ||
       !s.has_side || s.pixels.size() < 3)
@@ -261,6 +298,8 @@ rimPinch(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
   for (const Eigen::Vector3d& q : under)
     centre += q;
   centre /= static_cast<double>(under.size());
+  if (!(centre.z() > kMinDepth))
+    return Rim::None;
   // The camera looks down on the rim: from beside it (a box's top edge seen from the
   // side) the space behind the edge is the object itself, hidden.
   if (-centre.normalized().dot(up) < std::sin(p.min_view_elevation_deg * kDeg))
@@ -273,8 +312,8 @@ rimPinch(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
           .dot(s.normal.cast<double>()) < 0)
     inward = -inward;
   const double depth = gripper.finger_insertion_m;
-  if (!cavityBeside(xyz, labels, camera, support, s.normal, centre, rim_height,
-                    p.wall_reach_m, depth, inward))
+  if (!enclosedCavity(xyz, labels, camera, support, scene, s.normal, centre, rim_height,
+                      p.wall_reach_m, p.max_opening_m, depth, inward))
     return Rim::None;
   // The wall's inside under the pad, from the rim down to the pads' reach.
   const std::vector<Eigen::Vector3d> wall =
@@ -305,8 +344,6 @@ rimPinch(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
   std::nth_element(reach.begin(), reach.begin() + static_cast<long>(at), reach.end());
   const double width = std::max(reach[at], centre.z() / camera.fx);
   g = Grasp{};
-  if (!(width >= gripper.min_opening_m && width <= gripper.maxObjectWidth()))
-    return Rim::Width;
   // Contact 1 on the line across the rim from contact 0, at the wall band's middle
   // depth under the pad (the pad presses on all of it; the middle is where the wall is
   // seen, a few pixels inside the rim).
@@ -343,6 +380,8 @@ rimPinch(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
   inner.segment_id = -1;
   if (!innerJawSeenFree(xyz, camera, gripper, g))
     return Rim::None;
+  if (!(width >= gripper.min_opening_m && width <= gripper.maxObjectWidth()))
+    return Rim::Width;
   const double rim_length = detail::segmentLength3d(xyz, s);
   g.segment_length_m = {rim_length, rim_length};
   g.overlap_m = hi - lo;
