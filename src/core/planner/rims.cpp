@@ -243,6 +243,126 @@ innerJawSeenFree(const OrganizedXYZ& xyz, const CameraIntrinsics& camera,
 
 } // namespace
 
+namespace {
+
+// The rim's part under the pad, around the segment's middle: its centre, its direction
+// in the support plane (the segment points' principal axis), its median height above
+// the support, its first and last pixels and its extent along it.
+struct RimSpan {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero(), along = Eigen::Vector3d::Zero();
+  double height = 0, extent = 0;
+  Eigen::Vector2i px0 = Eigen::Vector2i::Zero(), px1 = Eigen::Vector2i::Zero();
+};
+
+bool
+rimSpan(const OrganizedXYZ& xyz, const Segment& s, const SupportPlane& support,
+        double half_pad, RimSpan& out)
+{
+  std::vector<Eigen::Vector3d> pts;
+  std::vector<Eigen::Vector2i> px;
+  rimPoints(xyz, s, pts, px);
+  if (pts.size() < 3)
+    return false;
+  const Eigen::Vector3d& up = support.normal;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& q : pts)
+    mean += q;
+  mean /= static_cast<double>(pts.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3d& q : pts)
+    cov += (q - mean) * (q - mean).transpose();
+  out.along = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(2);
+  out.along -= out.along.dot(up) * up;
+  if (!(out.along.norm() > 0.5))
+    return false; // the rim runs along the support's normal: a wall's side, no rim
+  out.along.normalize();
+  const Eigen::Vector3d mid = pts[pts.size() / 2];
+  std::vector<double> heights;
+  out.centre = Eigen::Vector3d::Zero();
+  double lo = 1e9, hi = -1e9;
+  bool first = true;
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    const double x = (pts[k] - mid).dot(out.along);
+    if (std::fabs(x) > half_pad)
+      continue;
+    out.centre += pts[k];
+    heights.push_back(support.distance(pts[k]));
+    if (first)
+      out.px0 = px[k];
+    out.px1 = px[k];
+    first = false;
+    lo = std::min(lo, x);
+    hi = std::max(hi, x);
+  }
+  if (heights.size() < 3)
+    return false;
+  out.centre /= static_cast<double>(heights.size());
+  out.height = median(heights);
+  out.extent = hi - lo;
+  return true;
+}
+
+// Where a jaw closing from inside first touches the wall: the 90th percentile of the
+// wall points along `closing` from c0, at least a pixel's footprint; `down` the wall
+// band's middle depth along `approach` (the pad presses on all of it; the middle is
+// where the wall is seen, a few pixels inside the rim).
+double
+wallWidth(const std::vector<Eigen::Vector3d>& wall, const Eigen::Vector3d& c0,
+          const Eigen::Vector3d& closing, const Eigen::Vector3d& approach,
+          double pixel_m, double& down)
+{
+  std::vector<double> reach, depth;
+  reach.reserve(wall.size());
+  depth.reserve(wall.size());
+  for (const Eigen::Vector3d& q : wall) {
+    reach.push_back((q - c0).dot(closing));
+    depth.push_back((q - c0).dot(approach));
+  }
+  const std::size_t at = (reach.size() * 9) / 10;
+  std::nth_element(reach.begin(), reach.begin() + static_cast<long>(at), reach.end());
+  down = std::max(0.0, median(depth));
+  return std::max(reach[at], pixel_m);
+}
+
+// The grasp of a rim pinch: contacts c0 (the rim, on segment s) and c1 (the wall, on no
+// edge), the frame, the pre-grasp; the measurements but the friction angle.
+void
+poseRim(const Eigen::Vector3d& c0, const Eigen::Vector3d& c1,
+        const Eigen::Vector3d& approach, const Eigen::Vector3d& closing,
+        const RimSpan& rim, double half_pad, const Segment& s, const OrganizedXYZ& xyz,
+        const CameraIntrinsics& camera, const GripperProfile& gripper, Grasp& g)
+{
+  g.position = 0.5 * (c0 + c1);
+  g.approach = approach;
+  g.closing = closing;
+  g.third = closing.cross(approach);
+  g.orientation = detail::frameRotation(g.third, g.closing, g.approach);
+  g.width_m = (c1 - c0).dot(closing);
+  g.pregrasp_position = g.position - gripper.pregrasp_backoff_m * approach;
+  Contact& outer = g.contacts[0];
+  outer.point = c0;
+  outer.pixel = project(camera, c0);
+  outer.pixel_segment << rim.px0.x(), rim.px0.y(), rim.px1.x(), rim.px1.y();
+  outer.edge_type = EDGE_DD;
+  outer.segment_id = s.id;
+  Contact& inner = g.contacts[1];
+  inner.point = c1;
+  inner.pixel = project(camera, c1);
+  const Eigen::Vector2d e0 = project(camera, c1 - half_pad * rim.along),
+                        e1 = project(camera, c1 + half_pad * rim.along);
+  inner.pixel_segment << e0.x(), e0.y(), e1.x(), e1.y();
+  inner.edge_type = EDGE_NONE;
+  inner.segment_id = -1;
+  const double rim_length = detail::segmentLength3d(xyz, s);
+  g.segment_length_m = {rim_length, rim_length};
+  g.overlap_m = rim.extent;
+  g.plane_inlier_ratio = 1.0;
+  g.approach_angle_deg =
+      std::acos(detail::clamp01(approach.dot(g.position.normalized()))) / kDeg;
+}
+
+} // namespace
+
 Rim
 rimPinch(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
          const Segment& s, const SupportPlane& support, const SceneParams& scene,
@@ -252,78 +372,36 @@ rimPinch(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
   if (!p.enabled || !support.found || gripper.threeFinger() || s.edge_type != EDGE_DD ||
       !s.has_side || s.pixels.size() < 3)
     return Rim::None;
-  std::vector<Eigen::Vector3d> pts;
-  std::vector<Eigen::Vector2i> px;
-  rimPoints(xyz, s, pts, px);
-  if (pts.size() < 3)
-    return Rim::None;
-  // The rim's direction in the support plane: the points' principal axis.
-  const Eigen::Vector3d up = support.normal;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const Eigen::Vector3d& q : pts)
-    mean += q;
-  mean /= static_cast<double>(pts.size());
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const Eigen::Vector3d& q : pts)
-    cov += (q - mean) * (q - mean).transpose();
-  Eigen::Vector3d along =
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(2);
-  along -= along.dot(up) * up;
-  if (!(along.norm() > 0.5))
-    return Rim::None; // the rim runs along the support's normal: a wall's side, no rim
-  along.normalize();
-  // The rim's part under the pad, around its middle.
-  const Eigen::Vector3d mid = pts[pts.size() / 2];
   const double half_pad = 0.5 * gripper.finger_width_m;
-  std::vector<Eigen::Vector3d> under;
-  std::vector<double> heights;
-  std::vector<Eigen::Vector2i> under_px;
-  double lo = 1e9, hi = -1e9;
-  for (std::size_t k = 0; k < pts.size(); ++k) {
-    const double x = (pts[k] - mid).dot(along);
-    if (std::fabs(x) > half_pad)
-      continue;
-    under.push_back(pts[k]);
-    under_px.push_back(px[k]);
-    heights.push_back(support.distance(pts[k]));
-    lo = std::min(lo, x);
-    hi = std::max(hi, x);
-  }
-  if (under.size() < 3)
+  RimSpan rim;
+  if (!rimSpan(xyz, s, support, half_pad, rim) || rim.height < p.min_height_m ||
+      !(rim.centre.z() > kMinDepth))
     return Rim::None;
-  const double rim_height = median(heights);
-  if (rim_height < p.min_height_m)
-    return Rim::None;
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  for (const Eigen::Vector3d& q : under)
-    centre += q;
-  centre /= static_cast<double>(under.size());
-  if (!(centre.z() > kMinDepth))
-    return Rim::None;
+  const Eigen::Vector3d& up = support.normal;
+  const Eigen::Vector3d& centre = rim.centre;
   // The camera looks down on the rim: from beside it (a box's top edge seen from the
   // side) the space behind the edge is the object itself, hidden.
   if (-centre.normalized().dot(up) < std::sin(p.min_view_elevation_deg * kDeg))
     return Rim::None;
-  // Inward: across the rim in the support plane, toward the object side; the surface
-  // there, walked from the rim along the object side without crossing a depth edge,
-  // drops deeper than the pads reach within wall_reach_m: a cavity.
-  Eigen::Vector3d inward = up.cross(along).normalized();
+  // Inward: across the rim in the support plane, toward the object side in the image;
+  // an enclosed hollow there.
+  Eigen::Vector3d inward = up.cross(rim.along).normalized();
   if ((project(camera, centre + 0.01 * inward) - project(camera, centre))
           .dot(s.normal.cast<double>()) < 0)
     inward = -inward;
   const double depth = gripper.finger_insertion_m;
-  if (!enclosedCavity(xyz, labels, camera, support, scene, s.normal, centre, rim_height,
+  if (!enclosedCavity(xyz, labels, camera, support, scene, s.normal, centre, rim.height,
                       p.wall_reach_m, p.max_opening_m, depth, inward))
     return Rim::None;
-  // The wall's inside under the pad, from the rim down to the pads' reach.
+  // The wall's inside under the pad, from the rim down to the pads' reach, and its
+  // lean.
   const std::vector<Eigen::Vector3d> wall =
-      wallPoints(xyz, camera, support, centre, rim_height, along, inward, half_pad,
+      wallPoints(xyz, camera, support, centre, rim.height, rim.along, inward, half_pad,
                  p.wall_reach_m, depth);
   constexpr std::size_t kMinWall = 5;
-  if (wall.size() < kMinWall)
-    return Rim::None;
   double lean = 0, rms = 0;
-  if (!wallLean(wall, centre, inward, support, rim_height, lean, rms))
+  if (wall.size() < kMinWall ||
+      !wallLean(wall, centre, inward, support, rim.height, lean, rms))
     return Rim::None;
   const double theta = std::atan(lean);
   if (std::fabs(theta) > p.max_lean_deg * kDeg)
@@ -333,62 +411,20 @@ rimPinch(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
   const Eigen::Vector3d closing = std::cos(theta) * inward + std::sin(theta) * up;
   const Eigen::Vector3d c0 =
       centre - detail::silhouetteShift(centre.z(), closing, camera.fx) * closing;
-  // Where a jaw closing outward from inside first touches the wall: the 90th
-  // percentile of the wall points along the closing axis, at least a pixel's footprint
-  // inside the outer contact.
-  std::vector<double> reach;
-  reach.reserve(wall.size());
-  for (const Eigen::Vector3d& q : wall)
-    reach.push_back((q - c0).dot(closing));
-  const std::size_t at = (reach.size() * 9) / 10;
-  std::nth_element(reach.begin(), reach.begin() + static_cast<long>(at), reach.end());
-  const double width = std::max(reach[at], centre.z() / camera.fx);
+  double down = 0;
+  const double width =
+      wallWidth(wall, c0, closing, approach, centre.z() / camera.fx, down);
   g = Grasp{};
-  // Contact 1 on the line across the rim from contact 0, at the wall band's middle
-  // depth under the pad (the pad presses on all of it; the middle is where the wall is
-  // seen, a few pixels inside the rim).
-  std::vector<double> down;
-  down.reserve(wall.size());
-  for (const Eigen::Vector3d& q : wall)
-    down.push_back((q - c0).dot(approach));
-  const Eigen::Vector3d c1 =
-      c0 + width * closing + std::max(0.0, median(down)) * approach;
   g.friction_angle_deg = angleToNormal(wall, closing);
   if (g.friction_angle_deg > friction_deg)
     return Rim::None; // not a wall the closing axis pushes across
-  g.position = 0.5 * (c0 + c1);
-  g.approach = approach;
-  g.closing = closing;
-  g.third = closing.cross(approach);
-  g.orientation = detail::frameRotation(g.third, g.closing, g.approach);
-  g.width_m = width;
-  g.pregrasp_position = g.position - gripper.pregrasp_backoff_m * approach;
-  Contact& outer = g.contacts[0];
-  outer.point = c0;
-  outer.pixel = project(camera, c0);
-  outer.pixel_segment << under_px.front().x(), under_px.front().y(),
-      under_px.back().x(), under_px.back().y();
-  outer.edge_type = EDGE_DD;
-  outer.segment_id = s.id;
-  Contact& inner = g.contacts[1];
-  inner.point = c1;
-  inner.pixel = project(camera, c1);
-  const Eigen::Vector2d e0 = project(camera, c1 - half_pad * along),
-                        e1 = project(camera, c1 + half_pad * along);
-  inner.pixel_segment << e0.x(), e0.y(), e1.x(), e1.y();
-  inner.edge_type = EDGE_NONE;
-  inner.segment_id = -1;
+  poseRim(c0, c0 + width * closing + down * approach, approach, closing, rim, half_pad,
+          s, xyz, camera, gripper, g);
+  g.plane_rms_m = rms;
   if (!innerJawSeenFree(xyz, camera, gripper, g))
     return Rim::None;
   if (!(width >= gripper.min_opening_m && width <= gripper.maxObjectWidth()))
     return Rim::Width;
-  const double rim_length = detail::segmentLength3d(xyz, s);
-  g.segment_length_m = {rim_length, rim_length};
-  g.overlap_m = hi - lo;
-  g.plane_rms_m = rms;
-  g.plane_inlier_ratio = 1.0;
-  g.approach_angle_deg =
-      std::acos(detail::clamp01(approach.dot(g.position.normalized()))) / kDeg;
   return Rim::Posed;
 }
 
