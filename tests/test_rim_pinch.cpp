@@ -154,10 +154,9 @@ protected:
 
 } // namespace
 
-// A 12 cm bowl is wider than the 8.5 cm hand: the jaws can take it only by its wall.
-// On the far rim the camera sees the wall's inside (contact 0 outside, closing toward
-// the bowl's axis); on the near rim its outside (contact 0 on the rim's inner edge,
-// closing outward).
+// A 12 cm bowl is wider than the 8.5 cm hand: the jaws can take it only by its wall, on
+// its far and side rims, where the camera sees the wall's inside (contact 0 outside,
+// closing toward the bowl's axis).
 TEST_F(RimPinch, ABowlWiderThanTheHandIsPinchedAtItsRim)
 {
   BowlScene s;
@@ -192,9 +191,9 @@ TEST_F(RimPinch, ABowlWiderThanTheHandIsPinchedAtItsRim)
     // out.
     EXPECT_GE(-a.head<2>().dot(c0.head<2>().normalized()), -0.01);
     EXPECT_GT(std::fabs(y.head<2>().dot(c0.head<2>().normalized())), 0.9);
-    const bool inward = y.head<2>().dot(c0.head<2>()) < 0;
-    EXPECT_EQ(inward, r1 < r0);
-    far_rim += c0.y() > 0 && inward;
+    EXPECT_LT(y.head<2>().dot(c0.head<2>()), 0.0);
+    EXPECT_LT(r1, r0);
+    far_rim += c0.y() > 0;
     EXPECT_EQ(g->contacts[0].edge_type, filters::EDGE_DD);
     EXPECT_EQ(g->contacts[1].edge_type, filters::EDGE_NONE);
     EXPECT_EQ(g->contacts[1].segment_id, -1);
@@ -227,18 +226,14 @@ TEST_F(RimPinch, AThinSlabIsNoContainer)
 }
 
 // Where the inside has no depth (a hole in a stereo frame), nothing says the inner jaw
-// has room: no pinch closes toward the bowl's axis from outside (one on the near rim,
-// its inner jaw in front of the wall's outside, still may).
+// has room: no pinch (the walk down the wall steps over the checkerboard's gaps; the
+// inner jaw's samples do not see past it).
 TEST_F(RimPinch, AnUnseenInsideIsNoRoomForTheInnerJaw)
 {
   BowlScene s;
   s.hide_inside = true;
   plan(s);
-  for (const Grasp* g : rimPinches(result_)) {
-    const Eigen::Vector3d c0 = world(g->contacts[0].point),
-                          c1 = world(g->contacts[1].point);
-    EXPECT_GT(std::hypot(c1.x(), c1.y()), std::hypot(c0.x(), c0.y()));
-  }
+  EXPECT_TRUE(rimPinches(result_).empty());
 }
 
 // Seen from nearly level, the space behind a rim could be the object itself.

@@ -202,13 +202,13 @@ stageName(CandidateStage stage);
 /** One candidate's fate (PlannerParams::record_candidates). */
 struct CandidateRecord {
   CandidateStage stage = CandidateStage::Contacts;
-  /** 2 for a pair, 3 for a triple; a rim pinch: 2 (segment_id[1] −1, pixel[1] its wall
-   * contact), or 1 when its wall was outside the hand's range (Width). */
+  /** 2 for a pair or a rim pinch, 3 for a triple. */
   int count = 2;
   std::array<int, 3> segment_id = {-1, -1, -1};
   /** Each contact's pixel: a pair's region centres once the regions exist, a kept
-   * triple's contacts (segment_id then follows the contacts); otherwise the segments'
-   * midpoints. */
+   * triple's contacts (segment_id then follows the contacts), a rim pinch's contacts
+   * (segment_id[1] −1: contact 1 lies on the wall, on no segment); otherwise the
+   * segments' midpoints. */
   std::array<Eigen::Vector2f, 3> pixel = {
       Eigen::Vector2f::Zero(), Eigen::Vector2f::Zero(), Eigen::Vector2f::Zero()};
 };

@@ -472,11 +472,11 @@ planPairs(const OrganizedXYZ& frame, const PlannerParams& p,
         const int ids[1] = {longs[k]};
         Recorder rec(p.record_candidates ? &band.records : nullptr, out.segments, ids,
                      1);
+        rec.contacts(g);
         if (rim == stages::Rim::Width) {
           rec.stage(CandidateStage::Width);
           return;
         }
-        rec.contacts(g);
         PlanStats rim_counts; // the pair counts stay the pairs'
         rec.stage(keepIfClear(frame, support, p, gripper, phi_deg, out.camera,
                               rim_counts, g, band.kept, true));
