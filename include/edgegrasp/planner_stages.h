@@ -406,7 +406,9 @@ clearHand(const filters::OrganizedXYZ& xyz, const CameraIntrinsics& camera,
 
 /** How a DD segment did as a rim (rimPinch). */
 enum class Rim {
-  None,  ///< not a rim seen from its cavity: no grasp is tried (nothing recorded)
+  None,  ///< no pinch, nothing recorded: not a rim seen from its hollow, or a wall the
+         ///< hand cannot pinch (too few wall points, leaning too far, outside the
+         ///< friction cone, no room seen for the inner jaw)
   Width, ///< a rim, but the measured wall outside the hand's range
   Posed  ///< a rim: the grasp's pose, contacts and measurements are filled in
 };
@@ -428,16 +430,17 @@ enum class Rim {
  * reach: a line fit of how far it moves inward per depth gives its lean, and the hand
  * leans with it (at most max_lean_deg): the approach runs down along the wall, the
  * closing axis (contact 0 → contact 1) inward across it, within friction_deg of the
- * fitted wall's normal. Contact 0 is the rim's outer face (the DD points moved one
- * pixel's footprint outward, as placeContacts does), contact 1 the wall's inside where
- * a closing jaw first touches it (the 90th percentile of the wall points along the
- * closing axis, at least one pixel's footprint inside contact 0), on the line across
- * the rim at the wall band's middle depth: EDGE_NONE, segment −1, its pixel_segment the
- * pad's width on that line. The camera must see past the inner jaw (two thirds of nine
- * samples over its pad face have depth behind them). The fit's RMS stands for the plane
- * RMS, the angle to the wall's normal for the friction angle, the rim points' extent
- * under the pad for the overlap. Rim::Width when all that holds but the width lies
- * outside the hand's range. Needs the support; never for a three-finger hand. */
+ * fitted wall's normal. Contact 0 is the rim's outer face (its points one pixel in from
+ * the edge, moved one pixel's footprint outward along the closing axis), contact 1 the
+ * wall's inside where a closing jaw first touches it (the 90th percentile of the wall
+ * points along the closing axis, at least one pixel's footprint inside contact 0), on
+ * the line across the rim at the wall band's middle depth: EDGE_NONE, segment −1, its
+ * pixel_segment the pad's width on that line. The camera must see past the inner jaw
+ * (two thirds of nine samples over its pad face have depth behind them). The fit's RMS
+ * stands for the plane RMS, the angle to the wall's normal for the friction angle, the
+ * rim points' extent under the pad for the overlap. Rim::Width when all that holds but
+ * the width lies outside the hand's range. Needs the support; never for a three-finger
+ * hand. */
 Rim
 rimPinch(const filters::OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
          const Segment& segment, const SupportPlane& support, const SceneParams& scene,

@@ -104,11 +104,13 @@ wallPoints(const OrganizedXYZ& xyz, const CameraIntrinsics& camera,
 // it rises again to within `depth` of the rim's height (missing depth is passed:
 // insides have holes). A visible surface that rises as it comes toward the camera faces
 // away from it and up: the inside of a hollow, here its other wall. Or the rise lies
-// across a depth edge to a nearer surface (a deep container's near rim hides its
-// inside), but not after the walk ran along the support for kOnSupport: then it left
-// the object (the drop was a solid's side or step) and the edge is another object's. An
-// edge to a farther surface, or a surface outward of the rim, is the walk leaving the
-// object over its silhouette: no cavity.
+// across a depth edge to a nearer surface (its far side, DD_OCCLUDED, met first, or its
+// near side nearer than the surface before it: a deep container's near rim hides its
+// inside), but not after the walk ran along the support
+// for kOnSupport: then it left the object (the drop was a solid's side or step) and the
+// edge is another object's. An edge to a farther surface (its near side, DD, met
+// first, no nearer), or a surface more than `reach` outward of the rim, is the walk
+// leaving the object over its silhouette: no cavity.
 bool
 enclosedCavity(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
                const CameraIntrinsics& camera, const SupportPlane& support,
@@ -117,13 +119,13 @@ enclosedCavity(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels
                double span, double depth, const Eigen::Vector3d& inward)
 {
   constexpr int kMaxGap = 2, kFirstEdgeFree = 3;
-  constexpr double kOnSupport = 0.015;
+  constexpr double kOnSupport = 0.015, kJump = 0.02; // kJump: the DD test's ratio
   const Eigen::Vector2d c = project(camera, centre);
   const int steps =
       static_cast<int>(std::ceil(3.0 * span * camera.fx / centre.z())) + 3;
-  bool dropped = false, left_object = false;
+  bool dropped = false, left_object = false, nearer_ahead = false;
   int gap = 0;
-  double on_support = 0, last_z = centre.z();
+  double on_support = 0, last_z = centre.z(); // last_z: the last pixel off any edge
   for (int k = 1; k <= steps; ++k) {
     const int u = roundPx(c.x() + k * n.x()), v = roundPx(c.y() + k * n.y());
     if (u < 0 || v < 0 || u >= xyz.width || v >= xyz.height)
@@ -137,23 +139,30 @@ enclosedCavity(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels
     const std::size_t i = static_cast<std::size_t>(v) * xyz.width + u;
     const Eigen::Vector3d q = pointAt(xyz, i);
     const double y = (q - centre).dot(inward), below = rim_height - support.distance(q);
-    const double prev_z = last_z;
-    last_z = q.z();
     if (!dropped) {
       if (k > kFirstEdgeFree && (labels[i] & (EDGE_DD | EDGE_DD_OCCLUDED)))
         return false;
+      last_z = q.z();
       if (std::fabs(y) > reach)
         return false;
       dropped = below > depth;
       continue;
     }
-    if (y > span || y < 0)
+    if (y > span || y < -reach)
       return false;
-    if (labels[i] & (EDGE_DD | EDGE_DD_OCCLUDED)) {
-      if (left_object || q.z() > prev_z)
+    // Into a depth jump: its far side (DD_OCCLUDED) first, or its near side (DD) nearer
+    // by a jump than the last pixel off the edge (a jump across missing depth labels no
+    // far side), and a nearer surface lies ahead; its near side first and no nearer,
+    // the walk leaves this surface for a farther one.
+    const std::uint32_t edge = labels[i] & (EDGE_DD | EDGE_DD_OCCLUDED);
+    if (edge) {
+      nearer_ahead |= (edge & EDGE_DD_OCCLUDED) || q.z() < (1.0 - kJump) * last_z;
+      if (!nearer_ahead || left_object)
         return false;
       continue;
     }
+    nearer_ahead = false;
+    last_z = q.z();
     if (below <= depth)
       return true;
     if (std::fabs(support.distance(q)) <= supportTolerance(q, scene)) {
