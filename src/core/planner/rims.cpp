@@ -205,9 +205,10 @@ wallLean(const std::vector<Eigen::Vector3d>& wall, const Eigen::Vector3d& centre
   return true;
 }
 
-// The angle (degrees) between `axis` and the normal of the plane fitted to `pts`.
-double
-angleToNormal(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& axis)
+// The principal axes of `pts` (columns, by increasing spread): the last runs along
+// them, the first is the normal of the plane fitted to them.
+Eigen::Matrix3d
+principalAxes(const std::vector<Eigen::Vector3d>& pts)
 {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const Eigen::Vector3d& q : pts)
@@ -216,8 +217,14 @@ angleToNormal(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& ax
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   for (const Eigen::Vector3d& q : pts)
     cov += (q - mean) * (q - mean).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
-  return std::acos(detail::clamp01(std::fabs(es.eigenvectors().col(0).dot(axis)))) /
+  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors();
+}
+
+// The angle (degrees) between `axis` and the normal of the plane fitted to `pts`.
+double
+angleToNormal(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& axis)
+{
+  return std::acos(detail::clamp01(std::fabs(principalAxes(pts).col(0).dot(axis)))) /
          kDeg;
 }
 
@@ -273,14 +280,7 @@ rimSpan(const OrganizedXYZ& xyz, const Segment& s, const SupportPlane& support,
   if (pts.size() < 3)
     return false;
   const Eigen::Vector3d& up = support.normal;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const Eigen::Vector3d& q : pts)
-    mean += q;
-  mean /= static_cast<double>(pts.size());
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const Eigen::Vector3d& q : pts)
-    cov += (q - mean) * (q - mean).transpose();
-  out.along = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(2);
+  out.along = principalAxes(pts).col(2);
   out.along -= out.along.dot(up) * up;
   if (!(out.along.norm() > 0.5))
     return false; // the rim runs along the support's normal: a wall's side, no rim
