@@ -102,21 +102,21 @@ TEST(PlannerRealData, MosdScoreMeetsTheStatedFloor)
       scoreMosd(io::loadGripperProfile(test::sourceDir() +
                                        "/samples/grippers/three_finger_opposed.yaml"),
                 false);
-  // Measured when the floors were set (2026-12-25, with rim pinches), objects detected
-  // and precision: Baxter 36.6 % and 100 % (most mOSD objects are wider than its 7 cm;
-  // its 2 cm minimum opening takes no wall), Robotiq 2F-85 56.9 % and 100 %,
-  // unconstrained 84.5 % and 99.0 % (before rim pinches 55.6 % and 84.1 %; before the
-  // pads' faces as rectangles and upright cans closed on their circle: 36.2 %, 56.0 %,
-  // 84.1 %). With the beneath check (2026-12-24: no jaw
-  // pressing up from under a flat box on the table or the upper of two stacked ones)
-  // Baxter had 35.3 %; before it 42.2 % and the Robotiq 59.5 %, 16 and 8 objects of
-  // them only by such grasps.
-  // One object of margin under each measured count.
-  EXPECT_GE(baxter.objectsDetected(), 0.36); // 85/232; 84 pass
+  // Measured when the floors were set (2026-12-25, interior lines ending on the
+  // regions' pixels), objects detected and precision: Baxter 37.5 % and 100 % (most
+  // mOSD objects are wider than its 7 cm; its 2 cm minimum opening takes no wall),
+  // Robotiq 2F-85 58.6 % and 100 %, unconstrained 84.9 % and 99.4 % (ending on the
+  // regions' chords 36.6 %, 56.9 %, 84.5 %; before rim pinches 55.6 % and 84.1 %;
+  // before the pads' faces as rectangles and upright cans closed on their circle: 36.2
+  // %, 56.0 %, 84.1 %). With the beneath check (2026-12-24: no jaw pressing up from
+  // under a flat box on the table or the upper of two stacked ones) Baxter had 35.3 %;
+  // before it 42.2 % and the Robotiq 59.5 %, 16 and 8 objects of them only by such
+  // grasps. One object of margin under each measured count.
+  EXPECT_GE(baxter.objectsDetected(), 0.370); // 87/232; 86 pass
   EXPECT_GE(baxter.precision(), 0.98);
-  EXPECT_GE(robotiq.objectsDetected(), 0.564); // 132/232; 131 pass
+  EXPECT_GE(robotiq.objectsDetected(), 0.581); // 136/232; 135 pass
   EXPECT_GE(robotiq.precision(), 0.98);
-  EXPECT_GE(free.objectsDetected(), 0.840); // 196/232; 195 pass
+  EXPECT_GE(free.objectsDetected(), 0.844); // 197/232; 196 pass
   EXPECT_GE(free.precision(), 0.97);
   // Three fingers with a reach like the 2F-85's find at least as many objects (59.5 %
   // against 58.2 % at 100 % precision when this was set; 58.2 % against 56.0 % with the

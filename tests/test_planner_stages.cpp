@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 using namespace edgegrasp;
 using namespace edgegrasp::stages;
@@ -487,6 +488,52 @@ TEST(StageInterior, FlatFaceIsContinuousAnEdgeBetweenBreaksIt)
   const auto step = frameFrom([](int u, int) { return u < 80 ? 0.7f : 0.8f; });
   std::fill(labels.begin(), labels.end(), 0u);
   EXPECT_FALSE(interiorContinuous(step, labels, q, filters::EdgeParams{}));
+}
+
+// A face at 0.7 m from column 50 to right(v), missing depth beyond both sides (a stereo
+// camera's shadow), its outline labelled DD; the contact regions lie on the DD pixels.
+// Region 1 follows an outline that bends outward below row 60.
+InteriorQuad
+bentQuad(const filters::OrganizedXYZ& xyz, std::vector<std::uint32_t>& labels,
+         const std::function<int(int)>& right)
+{
+  std::fill(labels.begin(), labels.end(), 0u);
+  InteriorQuad q{{50, 40}, {50, 80}, {double(right(40)), 40}, {double(right(80)), 80}};
+  for (int v = 40; v <= 80; ++v) {
+    labels[static_cast<std::size_t>(v) * xyz.width + 50] = filters::EDGE_DD;
+    labels[static_cast<std::size_t>(v) * xyz.width + right(v)] = filters::EDGE_DD;
+    q.path_a.emplace_back(50, v);
+    q.path_b.emplace_back(right(v), v);
+  }
+  return q;
+}
+
+TEST(StageInterior, LinesEndOnARegionThatBendsWithinTwoPixelsOfItsChord)
+{
+  // The outline moves 4 px outward from row 60 to row 80: its chord passes up to 2 px
+  // outside the face, and lines ending on the chord start across the face's own DD.
+  const auto slant = [](int v) {
+    return v <= 60 ? 110 : 110 + (v - 60) / 5;
+  };
+  const auto face = frameFrom([&](int u, int v) {
+    return u >= 50 && u <= slant(std::clamp(v, 40, 80)) ? 0.7f : NAN;
+  });
+  std::vector<std::uint32_t> labels(face.size(), 0u);
+  InteriorQuad q = bentQuad(face, labels, slant);
+  EXPECT_TRUE(interiorContinuous(face, labels, q, filters::EdgeParams{}));
+  q.path_a.clear();
+  q.path_b.clear();
+  EXPECT_FALSE(interiorContinuous(face, labels, q, filters::EdgeParams{}));
+  // A step of 6 px (a wider object under the target, flush with it): the region leaves
+  // its chord by 3 px, and the lines end on the chord, across the narrower part's DD.
+  const auto step = [](int v) {
+    return v <= 60 ? 110 : 116;
+  };
+  const auto stacked = frameFrom([&](int u, int v) {
+    return u >= 50 && u <= step(std::clamp(v, 40, 80)) ? 0.7f : NAN;
+  });
+  q = bentQuad(stacked, labels, step);
+  EXPECT_FALSE(interiorContinuous(stacked, labels, q, filters::EdgeParams{}));
 }
 
 TEST(StagePlane, TiltedPlaneIsRecoveredAndALineIsNot)

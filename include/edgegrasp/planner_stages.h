@@ -226,9 +226,18 @@ placeContacts(std::array<ContactRegion, 2>& regions, const Eigen::Vector3d& clos
 // --- step 10: interior and approach plane -------------------------------------------
 
 /** The image quadrilateral between the two contact regions: a0→a1 on region 0 and
- * b0→b1 on region 1, with b0 facing a0. */
+ * b0→b1 on region 1, with b0 facing a0. When `path_a`/`path_b` are set (interiorQuad()
+ * sets them), the interior lines end on those pixels, in order a0→a1 and b0→b1, rather
+ * than on the straight sides: a region along an edge that bends (a box's corner,
+ * a stereo camera's ragged outline) leaves its chord by pixels, onto the other side of
+ * its own edge. */
 struct InteriorQuad {
   Eigen::Vector2d a0, a1, b0, b1;
+  std::vector<Eigen::Vector2d> path_a, path_b;
+
+  /** The ends of the line at fraction s (0..1) along both sides. */
+  void
+  lineAt(double s, Eigen::Vector2d& e0, Eigen::Vector2d& e1) const;
 };
 
 InteriorQuad

@@ -23,10 +23,49 @@ interiorQuad(const std::array<ContactRegion, 2>& r)
   // Pair the ends of region 1 with those of region 0 that they face.
   q.b0 = Eigen::Vector2d(r[1].px_segment[0], r[1].px_segment[1]);
   q.b1 = Eigen::Vector2d(r[1].px_segment[2], r[1].px_segment[3]);
-  if ((q.b0 - q.a0).norm() + (q.b1 - q.a1).norm() >
-      (q.b1 - q.a0).norm() + (q.b0 - q.a1).norm())
+  const bool flip = (q.b0 - q.a0).norm() + (q.b1 - q.a1).norm() >
+                    (q.b1 - q.a0).norm() + (q.b0 - q.a1).norm();
+  if (flip)
     std::swap(q.b0, q.b1);
+  for (const auto& px : r[0].pixels)
+    q.path_a.push_back(px.cast<double>());
+  for (const auto& px : r[1].pixels)
+    q.path_b.push_back(px.cast<double>());
+  if (flip)
+    std::reverse(q.path_b.begin(), q.path_b.end());
   return q;
+}
+
+namespace {
+
+// How far (px) a region's pixel may lie off its chord and still end an interior line:
+// an edge's own rasterization and the mixed-pixel fix's one-pixel move. Farther off,
+// the region bends (a step onto an object stacked on the target, flush with it), and
+// the chord is what a straight pad spans.
+constexpr double kPathOffChordPx = 2.0;
+
+// The pixel at fraction s of `path` when it lies within kPathOffChordPx of the chord
+// c0 → c1, else (or when there is no path) the point at s on the chord.
+Eigen::Vector2d
+alongSide(const std::vector<Eigen::Vector2d>& path, const Eigen::Vector2d& c0,
+          const Eigen::Vector2d& c1, double s)
+{
+  const Eigen::Vector2d c = c0 + s * (c1 - c0);
+  if (path.empty() || !((c1 - c0).norm() > 0.0))
+    return c;
+  const double at = s * static_cast<double>(path.size() - 1);
+  const Eigen::Vector2d q = path[static_cast<std::size_t>(std::lround(at))];
+  const Eigen::Vector2d d = (c1 - c0).normalized(), r = q - c0;
+  return std::fabs(r.x() * d.y() - r.y() * d.x()) <= kPathOffChordPx ? q : c;
+}
+
+} // namespace
+
+void
+InteriorQuad::lineAt(double s, Eigen::Vector2d& e0, Eigen::Vector2d& e1) const
+{
+  e0 = alongSide(path_a, a0, a1, s);
+  e1 = alongSide(path_b, b0, b1, s);
 }
 
 namespace {
@@ -55,6 +94,36 @@ depthNear(const OrganizedXYZ& xyz, const Eigen::Vector2d& from,
   return NAN;
 }
 
+// The samples of the line e0 → e1 away from its ends (k = 2 … steps − 2 of `steps`, one
+// per pixel of its length): visit(k, steps, pixel index) for each with depth, until it
+// returns false (then `stopped`); the others are counted as missing.
+struct LineWalk {
+  int missing = 0, samples = 0;
+  bool stopped = false;
+};
+
+template <class Visit>
+LineWalk
+walkLine(const OrganizedXYZ& xyz, const Eigen::Vector2d& e0, const Eigen::Vector2d& e1,
+         Visit&& visit)
+{
+  const int steps = static_cast<int>(std::ceil((e1 - e0).norm()));
+  LineWalk w;
+  for (int k = 2; k <= steps - 2; ++k) {
+    ++w.samples;
+    const long at = sampleAt(xyz, e0, e1, k, steps);
+    if (at < 0) {
+      ++w.missing;
+      continue;
+    }
+    if (!visit(k, steps, static_cast<std::size_t>(at))) {
+      w.stopped = true;
+      break;
+    }
+  }
+  return w;
+}
+
 // A broken line whose breaks all come from something nearer than the surface between
 // its ends (an object on top of the target, or in front of it): the depth expected
 // between the ends is their linear interpolation; no sample lies behind it (a gap
@@ -71,18 +140,9 @@ occludedOnly(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
   const float z0 = depthNear(xyz, e0, e1), z1 = depthNear(xyz, e1, e0);
   if (!std::isfinite(z0) || !std::isfinite(z1))
     return false;
-  const int steps = static_cast<int>(std::ceil((e1 - e0).norm()));
   std::vector<int> occluder, edges_at, surface;
-  int missing = 0, samples = 0;
-  for (int k = 2; k <= steps - 2; ++k) {
+  const LineWalk walk = walkLine(xyz, e0, e1, [&](int k, int steps, std::size_t idx) {
     const double f = static_cast<double>(k) / steps;
-    ++samples;
-    const long at = sampleAt(xyz, e0, e1, k, steps);
-    if (at < 0) {
-      ++missing;
-      continue;
-    }
-    const std::size_t idx = static_cast<std::size_t>(at);
     const float z = xyz.z[idx];
     const float ref = static_cast<float>(z0 + f * (z1 - z0));
     const float t = edges.jumpThreshold(ref);
@@ -94,8 +154,9 @@ occludedOnly(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
       edges_at.push_back(k);
     else
       surface.push_back(k);
-  }
-  if (occluder.empty() || 2 * missing > samples)
+    return true;
+  });
+  if (walk.stopped || occluder.empty() || 2 * walk.missing > walk.samples)
     return false;
   // The face shows on both sides of the occluder: two objects side by side, one taller,
   // look like an occluder reaching one end.
@@ -118,52 +179,48 @@ occludedOnly(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
   return true;
 }
 
+// Whether the line e0 → e1, away from its ends, crosses a depth jump, a DD or concave
+// CD pixel, or mostly missing depth.
+bool
+lineBroken(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
+           const Eigen::Vector2d& e0, const Eigen::Vector2d& e1,
+           const EdgeParams& edges)
+{
+  float prev = NAN;
+  const LineWalk walk = walkLine(xyz, e0, e1, [&](int, int, std::size_t idx) {
+    const float z = xyz.z[idx];
+    // A concave crease or a depth edge between the contacts separates two surfaces
+    // (touching or stacked objects): not one face to squeeze.
+    if (labels[idx] & (EDGE_CD_CONCAVE | EDGE_DD | EDGE_DD_OCCLUDED))
+      return false;
+    if (std::isfinite(prev) &&
+        std::fabs(z - prev) > edges.jumpThreshold(std::min(z, prev)))
+      return false;
+    prev = z;
+    return true;
+  });
+  return walk.stopped || (walk.samples > 0 && 10 * walk.missing > 3 * walk.samples);
+}
+
 } // namespace
 
-// Walk five lines from contact region 0 to region 1 and look, away from their ends, for
-// a depth jump, a DD or concave CD pixel, or mostly missing depth. Two objects side by
-// side or stacked, or an occluder between the contacts, break them; two of five broken
-// lines reject the pair, unless every broken line is broken only by something in front
-// of the surface (Occluded: the hand may still fit, the collision test decides).
+// Walk five lines from contact region 0 to region 1. Two objects side by side or
+// stacked, or an occluder between the contacts, break them; two of five broken lines
+// reject the pair, unless every broken line is broken only by something in front of the
+// surface (Occluded: the hand may still fit, the collision test decides).
 Interior
 interiorContinuity(const OrganizedXYZ& xyz, const std::vector<std::uint32_t>& labels,
                    const InteriorQuad& quad, const EdgeParams& edges,
                    bool tell_occluded)
 {
   int broken = 0, occluded = 0;
-  const double fractions[5] = {0.2, 0.35, 0.5, 0.65, 0.8};
-  for (double s : fractions) {
-    const Eigen::Vector2d e0 = quad.a0 + s * (quad.a1 - quad.a0),
-                          e1 = quad.b0 + s * (quad.b1 - quad.b0);
-    const int steps = static_cast<int>(std::ceil((e1 - e0).norm()));
-    int missing = 0, samples = 0;
-    float prev = NAN;
-    bool jump = false;
-    for (int k = 2; k <= steps - 2 && !jump; ++k) {
-      ++samples;
-      const long at = sampleAt(xyz, e0, e1, k, steps);
-      if (at < 0) {
-        ++missing;
-        continue;
-      }
-      const std::size_t idx = static_cast<std::size_t>(at);
-      const float z = xyz.z[idx];
-      // A concave crease or a depth edge between the contacts separates two surfaces
-      // (touching or stacked objects): not one face to squeeze.
-      if (labels[idx] & (EDGE_CD_CONCAVE | EDGE_DD | EDGE_DD_OCCLUDED)) {
-        jump = true;
-        break;
-      }
-      if (std::isfinite(prev)) {
-        const float t = edges.jumpThreshold(std::min(z, prev));
-        jump = std::fabs(z - prev) > t;
-      }
-      prev = z;
-    }
-    if (jump || (samples > 0 && 10 * missing > 3 * samples)) {
-      ++broken;
-      occluded += tell_occluded && occludedOnly(xyz, labels, e0, e1, edges);
-    }
+  for (double s : {0.2, 0.35, 0.5, 0.65, 0.8}) {
+    Eigen::Vector2d e0, e1;
+    quad.lineAt(s, e0, e1);
+    if (!lineBroken(xyz, labels, e0, e1, edges))
+      continue;
+    ++broken;
+    occluded += tell_occluded && occludedOnly(xyz, labels, e0, e1, edges);
   }
   if (broken < 2)
     return Interior::Continuous;
