@@ -518,6 +518,46 @@ TEST_F(Planner, PregraspOpeningAndInsertionAreCollisionFreeExtremes)
   EXPECT_NEAR(result_.grasps[0].insertion_m, robotiq.finger_insertion_m, 1e-12);
 }
 
+// An upright can wider than the 2F-85's fingers are long (7.6 cm across, 4.5 cm
+// fingers) seen from the side, its top rim thin: closed across its silhouettes along
+// the plane of its front, the palm meets the front's bulge. Placed again from above,
+// the fingers go down beside it and the palm stays over its top.
+TEST_F(Planner, UprightCanSeenFromTheSideIsTakenFromAbove)
+{
+  GripperProfile robotiq;
+  robotiq.name = "robotiq_like";
+  robotiq.min_opening_m = 0.0;
+  robotiq.max_opening_m = 0.085;
+  robotiq.finger_width_m = 0.022;
+  robotiq.finger_thickness_m = 0.009;
+  robotiq.finger_length_m = 0.045;
+  robotiq.finger_insertion_m = 0.012;
+  robotiq.palm_thickness_m = 0.03;
+  synth::Scene s = test::cylinderScene(0.038);
+  s.camera_position = Eigen::Vector3d(0.0, -0.7, 0.11);
+  s.look_at = Eigen::Vector3d(0, 0, 0.06);
+  auto fromAbove = [&] {
+    int n = 0;
+    for (const Grasp& g : result_.grasps)
+      if (world_.dir(g.approach).z() < -0.95) {
+        ++n;
+        EXPECT_NEAR(g.width_m, 0.076, 0.006);
+        for (const Contact& c : g.contacts)
+          EXPECT_NEAR(world_.point(c.point).z(), 0.12 - robotiq.finger_insertion_m,
+                      0.006);
+        expectFrame(g);
+      }
+    return n;
+  };
+  params_.plane.from_above = false;
+  plan(s, robotiq);
+  EXPECT_EQ(fromAbove(), 0);
+  EXPECT_GT(result_.stats.pass_width, result_.stats.pass_collision);
+  params_.plane.from_above = true;
+  plan(s, robotiq);
+  EXPECT_GT(fromAbove(), 0) << result_.stats.reason();
+}
+
 TEST_F(Planner, PregraspOpeningNarrowsBesideANeighbour)
 {
   // Box A (5 cm along x) with a box B 1.5 cm beside it along x: jaws closing along x

@@ -119,6 +119,12 @@ struct PlaneParams {
    * 78.0 % of the objects unconstrained at 96.9 % instead of 98.8 % precision, and no
    * more with the Robotiq 2F-85 or Baxter profiles (their palms meet the occluder). */
   bool accept_occluded_interior = false;
+  /** A pair whose hand meets observed points along the approach plane's normal is
+   * placed again from above, along the support's normal, on the points near the top of
+   * what its regions outline (stages::fromAbove), when its closing axis lies along the
+   * support: an upright can's silhouettes seen from the side, whose front bulges into
+   * the palm. The first placement's stage stays the pair's when this one fails too. */
+  bool from_above = true;
 
   std::string
   validate() const;

@@ -364,6 +364,19 @@ uprightContacts(std::array<ContactRegion, 2>& regions, const Eigen::Vector3d& cl
                 const SupportPlane& support, const std::array<bool, 2>& dd,
                 const CameraIntrinsics& camera);
 
+/** A pair seen from the side (its closing axis within 10° of the support) placed from
+ * above: `top` takes the support's normal (the rest of it stays), and `out` the regions
+ * with each centre at the mean of its points within 5 mm of the height
+ * finger_insertion_m under the highest point of both (over the support), centre_px
+ * that point's pixel. The fingers then reach finger_insertion_m past the contacts, and
+ * the palm stays above the top. False without a support, when the closing axis leaves
+ * the support by more, or when a region has no point at that height. */
+bool
+fromAbove(const std::array<ContactRegion, 2>& regions, const Eigen::Vector3d& closing,
+          const SupportPlane& support, const GripperProfile& gripper,
+          const CameraIntrinsics& camera, ApproachPlane& top,
+          std::array<ContactRegion, 2>& out);
+
 // --- step 11: pose and collision -----------------------------------------------------
 
 /** The grasp's approach at `position`: the plane normal pointing away from the camera,

@@ -341,8 +341,30 @@ placeOnce(const PairScene& c, const stages::PairCandidate& pair,
   Grasp g;
   stages::graspPose(c.frame, c.out.segments, pair, rg, width, plane, axis, c.gripper,
                     g);
-  return keepIfClear(c.frame, c.support, c.p, c.gripper, c.phi_deg, c.out.camera,
-                     counts, g, kept);
+  const PlanStats placed = counts;
+  const CandidateStage stage = keepIfClear(c.frame, c.support, c.p, c.gripper,
+                                           c.phi_deg, c.out.camera, counts, g, kept);
+  if (stage != CandidateStage::Collision || !c.p.plane.from_above)
+    return stage;
+  // The hand met observed points along the plane's normal: a pair seen from the side
+  // (an upright can's silhouettes, its front bulging into the palm) tried again from
+  // above, on the points near the top of what the regions outline.
+  stages::ApproachPlane top = plane;
+  if (!stages::fromAbove(regions, axis, c.support, c.gripper, c.out.camera, top, rg))
+    return stage;
+  const double w_top = stages::placeContacts(
+      rg, axis, stages::graspApproach(top, 0.5 * (rg[0].centre + rg[1].centre), axis),
+      dd, c.out.camera, c.gripper,
+      c.gripper.finger_length_m - c.p.collision.insertion_palm_standoff_m);
+  if (!(w_top >= c.gripper.min_opening_m && w_top <= c.gripper.maxObjectWidth()))
+    return stage;
+  PlanStats again = placed;
+  stages::graspPose(c.frame, c.out.segments, pair, rg, w_top, top, axis, c.gripper, g);
+  if (keepIfClear(c.frame, c.support, c.p, c.gripper, c.phi_deg, c.out.camera, again, g,
+                  kept) != CandidateStage::Kept)
+    return stage;
+  counts = again;
+  return CandidateStage::Kept;
 }
 
 // The placements of one pair, in this order: two arcs of depth edges (round

@@ -268,5 +268,40 @@ placeContacts(std::array<ContactRegion, 2>& r, const Eigen::Vector3d& closing,
   return (r[1].centre - r[0].centre).dot(closing);
 }
 
+bool
+fromAbove(const std::array<ContactRegion, 2>& regions, const Eigen::Vector3d& closing,
+          const SupportPlane& support, const GripperProfile& gripper,
+          const CameraIntrinsics& camera, ApproachPlane& top,
+          std::array<ContactRegion, 2>& out)
+{
+  constexpr double kAlongSupport = 0.17364817766693; // sin 10°
+  constexpr double kBand = 0.005;
+  if (!support.found || std::fabs(closing.dot(support.normal)) > kAlongSupport)
+    return false;
+  double highest = -1e9;
+  for (const ContactRegion& r : regions)
+    for (const auto& q : r.points)
+      highest = std::max(highest, support.distance(q));
+  const double at = highest - gripper.finger_insertion_m;
+  out = regions;
+  for (ContactRegion& r : out) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    int n = 0;
+    for (const auto& q : r.points)
+      if (std::fabs(support.distance(q) - at) <= kBand) {
+        sum += q;
+        ++n;
+      }
+    if (n == 0)
+      return false;
+    r.centre = sum / n;
+    r.centre_px = Eigen::Vector2d(camera.fx * r.centre.x() / r.centre.z() + camera.cx,
+                                  camera.fy * r.centre.y() / r.centre.z() + camera.cy);
+  }
+  top.normal = support.normal;
+  top.offset = support.offset;
+  return true;
+}
+
 } // namespace stages
 } // namespace edgegrasp
