@@ -123,7 +123,9 @@ struct PlaneParams {
    * placed again from above, along the support's normal, on the points near the top of
    * what its regions outline (stages::fromAbove), when its closing axis lies along the
    * support: an upright can's silhouettes seen from the side, whose front bulges into
-   * the palm. The first placement's stage stays the pair's when this one fails too. */
+   * the palm. It must clear the observed points with the collision boxes unshrunk
+   * (margin 0). The first placement's stage stays the pair's when this one fails too.
+   */
   bool from_above = true;
 
   std::string

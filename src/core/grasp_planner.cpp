@@ -360,8 +360,13 @@ placeOnce(const PairScene& c, const stages::PairCandidate& pair,
     return stage;
   PlanStats again = placed;
   stages::graspPose(c.frame, c.out.segments, pair, rg, w_top, top, axis, c.gripper, g);
-  if (keepIfClear(c.frame, c.support, c.p, c.gripper, c.phi_deg, c.out.camera, again, g,
-                  kept) != CandidateStage::Kept)
+  // A placement tried after a collision clears the observed points with its boxes
+  // unshrunk, as the three-finger retries do: otherwise it may only pass inside the
+  // margin of what the first one met.
+  PlannerParams strict = c.p;
+  strict.collision.margin_m = 0.0;
+  if (keepIfClear(c.frame, c.support, strict, c.gripper, c.phi_deg, c.out.camera, again,
+                  g, kept) != CandidateStage::Kept)
     return stage;
   counts = again;
   return CandidateStage::Kept;
