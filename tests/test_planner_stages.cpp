@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 
@@ -491,20 +492,29 @@ TEST(StageInterior, FlatFaceIsContinuousAnEdgeBetweenBreaksIt)
 }
 
 // A face at 0.7 m from column 50 to right(v), missing depth beyond both sides (a stereo
-// camera's shadow), its outline labelled DD; the contact regions lie on the DD pixels.
-// Region 1 follows an outline that bends outward below row 60.
+// camera's shadow), its outline labelled DD; the contact regions lie on the DD pixels,
+// region 0 on column 50 from row 40 to 80, region 1 on the right outline from row 80 up
+// to 40 (the other way, as a segment traced from its other end gives it): the quad
+// comes from interiorQuad(), which turns region 1 to face region 0.
 InteriorQuad
 bentQuad(const filters::OrganizedXYZ& xyz, std::vector<std::uint32_t>& labels,
          const std::function<int(int)>& right)
 {
   std::fill(labels.begin(), labels.end(), 0u);
-  InteriorQuad q{{50, 40}, {50, 80}, {double(right(40)), 40}, {double(right(80)), 80}};
+  std::array<ContactRegion, 2> r;
   for (int v = 40; v <= 80; ++v) {
     labels[static_cast<std::size_t>(v) * xyz.width + 50] = filters::EDGE_DD;
     labels[static_cast<std::size_t>(v) * xyz.width + right(v)] = filters::EDGE_DD;
-    q.path_a.emplace_back(50, v);
-    q.path_b.emplace_back(right(v), v);
+    r[0].pixels.emplace_back(50, v);
+    r[1].pixels.emplace_back(right(120 - v), 120 - v);
   }
+  for (ContactRegion& c : r)
+    c.px_segment = Eigen::Vector4d(c.pixels.front().x(), c.pixels.front().y(),
+                                   c.pixels.back().x(), c.pixels.back().y());
+  const InteriorQuad q = interiorQuad(r);
+  EXPECT_EQ(q.b0, Eigen::Vector2d(right(40), 40));
+  EXPECT_EQ(q.path_b.front(), q.b0);
+  EXPECT_EQ(q.path_b.back(), q.b1);
   return q;
 }
 
@@ -525,7 +535,8 @@ TEST(StageInterior, LinesEndOnARegionThatBendsWithinTwoPixelsOfItsChord)
   q.path_b.clear();
   EXPECT_FALSE(interiorContinuous(face, labels, q, filters::EdgeParams{}));
   // A step of 6 px (a wider object under the target, flush with it): the region leaves
-  // its chord by 3 px, and the lines end on the chord, across the narrower part's DD.
+  // its chord by up to 3 px, and the lines at 35, 50 and 65 % end on the chord; those
+  // at 35 and 50 % start across the narrower part's DD.
   const auto step = [](int v) {
     return v <= 60 ? 110 : 116;
   };

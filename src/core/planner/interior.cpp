@@ -27,8 +27,10 @@ interiorQuad(const std::array<ContactRegion, 2>& r)
                     (q.b1 - q.a0).norm() + (q.b0 - q.a1).norm();
   if (flip)
     std::swap(q.b0, q.b1);
+  q.path_a.reserve(r[0].pixels.size());
   for (const auto& px : r[0].pixels)
     q.path_a.push_back(px.cast<double>());
+  q.path_b.reserve(r[1].pixels.size());
   for (const auto& px : r[1].pixels)
     q.path_b.push_back(px.cast<double>());
   if (flip)
@@ -44,8 +46,9 @@ namespace {
 // the chord is what a straight pad spans.
 constexpr double kPathOffChordPx = 2.0;
 
-// The pixel at fraction s of `path` when it lies within kPathOffChordPx of the chord
-// c0 → c1, else (or when there is no path) the point at s on the chord.
+// The pixel at fraction s of `path` (by count: the region's pixels, ordered along its
+// segment) when it lies within kPathOffChordPx of the chord c0 → c1, else (or when
+// there is no path) the point at s on the chord.
 Eigen::Vector2d
 alongSide(const std::vector<Eigen::Vector2d>& path, const Eigen::Vector2d& c0,
           const Eigen::Vector2d& c1, double s)
@@ -53,7 +56,7 @@ alongSide(const std::vector<Eigen::Vector2d>& path, const Eigen::Vector2d& c0,
   const Eigen::Vector2d c = c0 + s * (c1 - c0);
   if (path.empty() || !((c1 - c0).norm() > 0.0))
     return c;
-  const double at = s * static_cast<double>(path.size() - 1);
+  const double at = std::clamp(s, 0.0, 1.0) * static_cast<double>(path.size() - 1);
   const Eigen::Vector2d q = path[static_cast<std::size_t>(std::lround(at))];
   const Eigen::Vector2d d = (c1 - c0).normalized(), r = q - c0;
   return std::fabs(r.x() * d.y() - r.y() * d.x()) <= kPathOffChordPx ? q : c;
@@ -94,14 +97,15 @@ depthNear(const OrganizedXYZ& xyz, const Eigen::Vector2d& from,
   return NAN;
 }
 
-// The samples of the line e0 → e1 away from its ends (k = 2 … steps − 2 of `steps`, one
-// per pixel of its length): visit(k, steps, pixel index) for each with depth, until it
-// returns false (then `stopped`); the others are counted as missing.
+// What walkLine saw: samples taken, those without depth, and whether visit stopped it.
 struct LineWalk {
   int missing = 0, samples = 0;
   bool stopped = false;
 };
 
+// The samples of the line e0 → e1 away from its ends (k = 2 … steps − 2 of `steps`, one
+// per pixel of its length): visit(k, steps, pixel index) for each with depth, until it
+// returns false; the others are counted as missing.
 template <class Visit>
 LineWalk
 walkLine(const OrganizedXYZ& xyz, const Eigen::Vector2d& e0, const Eigen::Vector2d& e1,
