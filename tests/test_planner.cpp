@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -534,7 +535,9 @@ TEST_F(Planner, UprightCanSeenFromTheSideIsTakenFromAbove)
   robotiq.finger_insertion_m = 0.012;
   robotiq.palm_thickness_m = 0.03;
   synth::Scene s = test::cylinderScene(0.038);
-  s.camera_position = Eigen::Vector3d(0.0, -0.7, 0.11);
+  // The camera 5 mm over the can's top: the top is seen edge-on (no rim), and the
+  // contacts, 12 mm under it, lie lower than the camera.
+  s.camera_position = Eigen::Vector3d(0.0, -0.7, 0.125);
   s.look_at = Eigen::Vector3d(0, 0, 0.06);
   auto fromAbove = [&] {
     int n = 0;
@@ -550,9 +553,12 @@ TEST_F(Planner, UprightCanSeenFromTheSideIsTakenFromAbove)
     return n;
   };
   params_.plane.from_above = false;
+  params_.record_candidates = true;
   plan(s, robotiq);
   EXPECT_EQ(fromAbove(), 0);
-  EXPECT_GT(result_.stats.pass_width, result_.stats.pass_collision);
+  EXPECT_TRUE(std::any_of(
+      result_.candidates.begin(), result_.candidates.end(),
+      [](const CandidateRecord& c) { return c.stage == CandidateStage::Collision; }));
   params_.plane.from_above = true;
   plan(s, robotiq);
   EXPECT_GT(fromAbove(), 0) << result_.stats.reason();

@@ -547,6 +547,41 @@ TEST(StageInterior, LinesEndOnARegionThatBendsWithinTwoPixelsOfItsChord)
   EXPECT_FALSE(interiorContinuous(stacked, labels, q, filters::EdgeParams{}));
 }
 
+// fromAbove on two vertical columns of points 8 cm apart (closing along x), 10 cm tall,
+// over a support 0.5 m under the camera (normal −y in the camera frame, offset 0.5).
+TEST(StageFromAbove, ContactsGoUnderTheTopAndNeverAboveTheCamera)
+{
+  GripperProfile g;
+  g.finger_insertion_m = 0.012;
+  SupportPlane support;
+  support.found = true;
+  support.normal = Eigen::Vector3d(0, -1, 0);
+  auto regions = [](double bottom_y) {
+    std::array<ContactRegion, 2> r;
+    for (int k = 0; k < 2; ++k)
+      for (int i = 0; i <= 100; ++i)
+        r[k].points.emplace_back(k == 0 ? -0.04 : 0.04, bottom_y - 0.001 * i, 0.8);
+    return r;
+  };
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitX();
+  ApproachPlane top;
+  std::array<ContactRegion, 2> out;
+  // Standing on the support (y = 0.5) up to 0.4: the contacts 12 mm under the top.
+  support.offset = 0.5;
+  ASSERT_TRUE(fromAbove(regions(0.5), x, support, g, kCam, top, out));
+  EXPECT_EQ(top.normal, support.normal);
+  for (const ContactRegion& r : out)
+    EXPECT_NEAR(support.distance(r.centre), 0.1 - 0.012, 0.003);
+  // A closing axis 20° off the support: not seen from the side.
+  const Eigen::Vector3d tilted(std::cos(0.35), std::sin(0.35), 0);
+  EXPECT_FALSE(fromAbove(regions(0.5), tilted, support, g, kCam, top, out));
+  // The camera only 5 cm over the support: the contacts, 8.8 cm up, lie above it.
+  support.offset = 0.05;
+  EXPECT_FALSE(fromAbove(regions(0.05), x, support, g, kCam, top, out));
+  support.found = false;
+  EXPECT_FALSE(fromAbove(regions(0.5), x, support, g, kCam, top, out));
+}
+
 TEST(StagePlane, TiltedPlaneIsRecoveredAndALineIsNot)
 {
   // z = 0.7 + 0.5·x (a plane tilted about the camera's y axis).

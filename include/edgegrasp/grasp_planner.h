@@ -121,11 +121,12 @@ struct PlaneParams {
   bool accept_occluded_interior = false;
   /** A pair whose hand meets observed points along the approach plane's normal is
    * placed again from above, along the support's normal, on the points near the top of
-   * what its regions outline (stages::fromAbove), when its closing axis lies along the
-   * support: an upright can's silhouettes seen from the side, whose front bulges into
-   * the palm. It must clear the observed points with the collision boxes unshrunk
-   * (margin 0). The first placement's stage stays the pair's when this one fails too.
-   */
+   * its regions (stages::fromAbove), when its closing axis lies along the support and
+   * the contacts lie lower over it than the camera: an upright can's silhouettes seen
+   * from the side, whose front bulges into the palm. It must clear the observed points,
+   * and keep its pads from beneath what rests on the support, with the boxes unshrunk
+   * (collision margin 0). The first placement's stage stays the pair's when this one
+   * fails too. */
   bool from_above = true;
 
   std::string

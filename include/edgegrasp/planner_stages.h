@@ -368,12 +368,14 @@ uprightContacts(std::array<ContactRegion, 2>& regions, const Eigen::Vector3d& cl
                 const CameraIntrinsics& camera);
 
 /** A pair seen from the side (its closing axis within 10° of the support) placed from
- * above: `top` takes the support's normal (the rest of it stays), and `out` the regions
- * with each centre at the mean of its points within 5 mm of the height
- * finger_insertion_m under the highest point of both (over the support), centre_px
- * that point's pixel. The fingers then reach finger_insertion_m past the contacts, and
- * the palm stays above the top. False without a support, when the closing axis leaves
- * the support by more, or when a region has no point at that height. */
+ * above: `top` takes the support's normal and offset (its fit's rms and inlier ratio
+ * stay), and `out` the regions with each centre at the mean of its points within 5 mm
+ * of the height finger_insertion_m under the highest point of both regions (over the
+ * support), centre_px that point's pixel. The insertion search and the collision test
+ * decide the rest. False without a support, when the closing axis leaves the support by
+ * more, when a region has no point at that height, or when the contacts lie higher over
+ * the support than the camera (the hand would have to come toward the camera, from
+ * under the table). */
 bool
 fromAbove(const std::array<ContactRegion, 2>& regions, const Eigen::Vector3d& closing,
           const SupportPlane& support, const GripperProfile& gripper,

@@ -377,12 +377,13 @@ placeOnce(const PairScene& c, const stages::PairCandidate& pair,
 // plane's axis on a circle (a cylinder's rim, whose silhouette across the ray is an
 // ellipse); across the ray on the outermost points; the plane's axis on them. Other
 // pairs: the plane's axis on a circle, then on the outermost points. Once a circle
-// fitted, the points are not tried: the pads, wider than a chord's region, would close
-// on a wider chord nearer its centre than the width says; once the silhouette's circle
-// fitted (a sphere's size), nothing else is (a circle in the plane of a sphere's
-// silhouette arcs came out 4 mm smaller than the sphere). The first that keeps a grasp
-// decides; else the one that got furthest. Adds the deciding try's counts to the
-// band's and returns its stage.
+// fitted, the points are not tried (only placeOnce's placement from above, after a
+// collision, takes the points near the regions' top): the pads, wider than a chord's
+// region, would close on a wider chord nearer its centre than the width says; once the
+// silhouette's circle fitted (a sphere's size), nothing else is (a circle in the plane
+// of a sphere's silhouette arcs came out 4 mm smaller than the sphere). The first that
+// keeps a grasp decides; else the one that got furthest. Adds the deciding try's counts
+// to the band's and returns its stage.
 CandidateStage
 placePair(const PairScene& c, const stages::PairCandidate& pair,
           std::array<stages::ContactRegion, 2>& regions,

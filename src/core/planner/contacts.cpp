@@ -295,9 +295,16 @@ fromAbove(const std::array<ContactRegion, 2>& regions, const Eigen::Vector3d& cl
     if (n == 0)
       return false;
     r.centre = sum / n;
+    if (!(r.centre.z() > 1e-6))
+      return false;
     r.centre_px = Eigen::Vector2d(camera.fx * r.centre.x() / r.centre.z() + camera.cx,
                                   camera.fy * r.centre.y() / r.centre.z() + camera.cy);
   }
+  // The camera lies support.offset over the support: contacts higher than it would turn
+  // the hand toward the camera (graspApproach keeps the approach pointing away from
+  // it), up from under the table.
+  if (!(support.distance(0.5 * (out[0].centre + out[1].centre)) < support.offset))
+    return false;
   top.normal = support.normal;
   top.offset = support.offset;
   return true;
