@@ -231,14 +231,14 @@ placeContacts(std::array<ContactRegion, 2>& regions, const Eigen::Vector3d& clos
  * at its fraction of a path when that pixel lies within 2 px of the straight side,
  * else on the straight side. Where a region follows an edge that bends a little (a
  * box's corner, a stereo camera's ragged outline) its straight side leaves the object
- * across the region's own edge, and lines ending there would start broken; a region
- * that leaves it by more steps onto another object (a wider one stacked flush under the
- * target), where the straight side is what a flat pad spans. */
+ * across the region's own edge, and lines ending there would start broken. A region
+ * that leaves it by more has stepped onto another object (a wider one stacked flush
+ * under the target), and there the straight side is what a flat pad spans. */
 struct InteriorQuad {
   Eigen::Vector2d a0, a1, b0, b1;
   std::vector<Eigen::Vector2d> path_a, path_b;
 
-  /** The ends of the line at fraction s (clamped to 0..1) along both sides. */
+  /** The ends of the line at fraction s (0..1) along both sides. */
   void
   lineAt(double s, Eigen::Vector2d& e0, Eigen::Vector2d& e1) const;
 };
