@@ -480,7 +480,7 @@ TEST(StageInterior, FlatFaceIsContinuousAnEdgeBetweenBreaksIt)
 {
   const auto xyz = frameFrom([](int, int) { return 0.7f; });
   std::vector<std::uint32_t> labels(xyz.size(), 0u);
-  InteriorQuad q{{50, 40}, {50, 80}, {110, 40}, {110, 80}};
+  InteriorQuad q{{50, 40}, {50, 80}, {110, 40}, {110, 80}, {}, {}};
   EXPECT_TRUE(interiorContinuous(xyz, labels, q, filters::EdgeParams{}));
   for (int v = 0; v < xyz.height; ++v)
     labels[static_cast<std::size_t>(v) * xyz.width + 80] = filters::EDGE_DD;
