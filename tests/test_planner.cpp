@@ -482,9 +482,9 @@ TEST(Intrinsics, RowKernelsGiveThePixelLoopsBits)
 
 namespace {
 
-// The pre-grasp opening and the insertion depth: as wide and as deep as the observed
-// points allow, never narrower than the contact width plus clearance on both sides.
-TEST_F(Planner, PregraspOpeningAndInsertionAreCollisionFreeExtremes)
+// A 2F-85's jaws: 0–8.5 cm, 22 × 9 mm fingers 45 mm long, 12 mm insertion, a 3 cm palm.
+GripperProfile
+robotiqLike()
 {
   GripperProfile robotiq;
   robotiq.name = "robotiq_like";
@@ -495,6 +495,14 @@ TEST_F(Planner, PregraspOpeningAndInsertionAreCollisionFreeExtremes)
   robotiq.finger_length_m = 0.045;
   robotiq.finger_insertion_m = 0.012;
   robotiq.palm_thickness_m = 0.03;
+  return robotiq;
+}
+
+// The pre-grasp opening and the insertion depth: as wide and as deep as the observed
+// points allow, never narrower than the contact width plus clearance on both sides.
+TEST_F(Planner, PregraspOpeningAndInsertionAreCollisionFreeExtremes)
+{
+  const GripperProfile robotiq = robotiqLike();
   plan(boxFromAbove(), robotiq);
   ASSERT_FALSE(result_.grasps.empty()) << result_.stats.reason();
   for (const Grasp& g : result_.grasps) {
@@ -525,15 +533,7 @@ TEST_F(Planner, PregraspOpeningAndInsertionAreCollisionFreeExtremes)
 // the fingers go down beside it and the palm stays over its top.
 TEST_F(Planner, UprightCanSeenFromTheSideIsTakenFromAbove)
 {
-  GripperProfile robotiq;
-  robotiq.name = "robotiq_like";
-  robotiq.min_opening_m = 0.0;
-  robotiq.max_opening_m = 0.085;
-  robotiq.finger_width_m = 0.022;
-  robotiq.finger_thickness_m = 0.009;
-  robotiq.finger_length_m = 0.045;
-  robotiq.finger_insertion_m = 0.012;
-  robotiq.palm_thickness_m = 0.03;
+  const GripperProfile robotiq = robotiqLike();
   synth::Scene s = test::cylinderScene(0.038);
   // The camera 5 mm over the can's top: the top is seen edge-on (no rim), and the
   // contacts, 12 mm under it, lie lower than the camera.
